@@ -1,0 +1,5 @@
+"""``python -m servoqp``: the command line."""
+
+from servoqp.cli import main
+
+main()

@@ -1,0 +1,80 @@
+"""Normalisation of array arguments, with errors that name the argument."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from servoqp.exceptions import SensorConfigError, StateError
+
+FloatArray = NDArray[np.float64]
+"""A float64 array (what servoqp returns)."""
+
+VectorLike = ArrayLike
+"""Anything ``numpy.asarray`` turns into a vector (what servoqp accepts)."""
+
+
+def as_vector(
+    value: Any, size: int, name: str, *, error: type[Exception] = StateError
+) -> FloatArray:
+    """Return ``value`` as a finite float vector of length ``size``.
+
+    Args:
+        value: Anything ``numpy.asarray`` accepts.
+        size: Required length.
+        name: Name of the argument, used in the error message (e.g. ``"q"``).
+        error: Exception class to raise.
+
+    Raises:
+        StateError: (or ``error``) if the shape is wrong or a value is NaN or infinite.
+    """
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise error(f"{name} must be a vector of {size} numbers, got {value!r}.") from exc
+    if array.shape != (size,):
+        raise error(f"{name} must be a vector of length {size}, got shape {array.shape}.")
+    if not np.all(np.isfinite(array)):
+        bad = [int(i) for i in np.flatnonzero(~np.isfinite(array))]
+        raise error(f"{name} holds NaN or infinite values at index {bad}: {array.tolist()}.")
+    return array
+
+
+def as_points(value: Any, dim: int, name: str) -> FloatArray:
+    """Return ``value`` as a finite ``(n, dim)`` float array (``n >= 1``).
+
+    Raises:
+        SensorConfigError: if the shape is wrong or a value is not finite.
+    """
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise SensorConfigError(
+            f"{name} must be an array of {dim}-D points, got {value!r}."
+        ) from exc
+    if array.ndim != 2 or array.shape[1] != dim or array.shape[0] < 1:
+        raise SensorConfigError(
+            f"{name} must have shape (n, {dim}) with n >= 1, got shape {array.shape}."
+        )
+    if not np.all(np.isfinite(array)):
+        raise SensorConfigError(f"{name} holds NaN or infinite values.")
+    return array
+
+
+def positive(value: float, name: str, unit: str) -> float:
+    """Return ``value`` as a float, raising if it is not finite and strictly positive."""
+    number = float(value)
+    if not math.isfinite(number) or number <= 0.0:
+        raise SensorConfigError(f"{name} must be a positive number ({unit}), got {value!r}.")
+    return number
+
+
+def non_negative(value: float, name: str, unit: str) -> float:
+    """Return ``value`` as a float, raising if it is not finite and >= 0."""
+    number = float(value)
+    if not math.isfinite(number) or number < 0.0:
+        raise SensorConfigError(f"{name} must be a number >= 0 ({unit}), got {value!r}.")
+    return number

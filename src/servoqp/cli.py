@@ -1,0 +1,100 @@
+"""The ``servoqp`` command line.
+
+Exit codes: 0 on success, 2 on a user's mistake (bad file, bad value: a message, no traceback),
+1 on an internal error.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import click
+import numpy as np
+
+from servoqp.exceptions import ServoqpError
+
+
+def _matrix(name: str, matrix: np.ndarray, columns: tuple[str, ...], rows: tuple[str, ...]) -> str:
+    width = 11
+    head = " " * 10 + "".join(f"{c:>{width}}" for c in columns)
+    lines = [f"{name}:", head]
+    for label, row in zip(rows, matrix, strict=True):
+        lines.append(f"{label:>10}" + "".join(f"{value:>{width}.5f}" for value in row))
+    return "\n".join(lines)
+
+
+@click.group()
+@click.version_option(package_name="servoqp")
+def cli() -> None:
+    """servoqp: sensor-based, QP-based whole-body control of robots."""
+
+
+@cli.command()
+@click.option("--urdf", type=click.Path(path_type=Path), default=None, help="URDF file.")
+@click.option(
+    "--planar-config",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="Planar-configuration YAML (default: robot_description/planar_config.yaml).",
+)
+def info(urdf: Path | None, planar_config: Path | None) -> None:
+    """Show the robot: its parameters and its Jacobian at the home configuration."""
+    from servoqp.robot import INPUT_NAMES, load_robot
+
+    robot = load_robot(urdf=urdf, planar_config=planar_config)
+    params = robot.parameters
+    q = robot.home_configuration()
+    click.echo(f"Robot: {robot.urdf_path}")
+    click.echo(f"Planar configuration: {robot.config.where}")
+    locked = ", ".join(f"{k} = {v:.4f} rad" for k, v in robot.config.locked_joints.items())
+    click.echo(f"Locked joints: {locked}")
+    click.echo(f"Controlled joints: q1 = {robot.config.q1_joint}, q5 = {robot.config.q5_joint}")
+    click.echo("")
+    click.echo("Parameters of eq. (1) (m):")
+    click.echo(f"  Dx = {params.Dx:.4f}   d1 = {params.d1:.4f}   d2 = {params.d2:.4f}")
+    c1, c2 = params.camera_offset
+    click.echo(f"  O6C in F0 at q1 = q5: ({c1:.4f}, {c2:.4f})")
+    click.echo(f"  camera height = {params.camera_height:.4f}")
+    lx, ly = params.laser_position
+    click.echo(f"  laser at ({lx:.4f}, {ly:.4f}) in F_M, height {params.laser_height:.4f}")
+    limits = robot.joint_limits()
+    for i, joint in enumerate(("q1", "q5")):
+        click.echo(
+            f"  {joint} in [{limits.lower[i]:.3f}, {limits.upper[i]:.3f}] rad,"
+            f" |{joint}dot| <= {limits.velocity[i]:.2f} rad/s"
+        )
+    click.echo("")
+    click.echo(f"Home configuration q = [x, y, theta, q1, q5] = {np.round(q, 4).tolist()}")
+    rows = ("V_xc", "V_zc", "Omega_yc")
+    J = robot.camera_jacobian(q)
+    click.echo(
+        _matrix("J_arm from Pinocchio (LOCAL frame Jacobian x input map)", J, INPUT_NAMES, rows)
+    )
+    gap = float(np.max(np.abs(J - robot.paper_jacobian(q))))
+    click.echo(f"max |J_pinocchio - J_eq.(1)| = {gap:.2e}")
+    det = float(np.linalg.det(J[:, :3]))
+    click.echo(f"det(J_arm[:, :3]) = {det:.6f}  (footnote 3: -Dx = {-params.Dx:.6f})")
+    pose = robot.camera_pose(q)
+    heading = math.degrees(math.atan2(pose[1, 2], pose[0, 2])) + 0.0
+    click.echo(
+        f"Camera at {np.round(pose[:3, 3], 4).tolist()} m, optical axis heading {heading:.1f} deg"
+    )
+
+
+def main() -> None:
+    """Entry point: run the CLI, turning servoqp errors into a message and exit code 2."""
+    try:
+        cli.main(standalone_mode=False)
+    except click.exceptions.Abort:
+        click.echo("Aborted.", err=True)
+        sys.exit(1)
+    except click.ClickException as exc:
+        exc.show()
+        sys.exit(2)
+    except ServoqpError as exc:
+        click.echo(f"error: {exc}", err=True)
+        sys.exit(2)
+    except click.exceptions.Exit as exc:
+        sys.exit(exc.exit_code)

@@ -1,0 +1,54 @@
+"""The unicycle base: input map and exact integration (DESIGN §1).
+
+The base is a Pinocchio ``JointModelPlanar`` whose local velocity is ``(vx, vy, omega)``. A
+unicycle cannot slide sideways (``vy = 0``), so its inputs ``(v, omega)`` enter through the
+constant map
+
+    (vx, vy, omega) = B (v, omega),   B = [[1, 0], [0, 0], [0, 1]].
+
+For constant ``(v, omega)`` the motion is an arc of circle, integrated exactly by
+:func:`integrate_unicycle` (the exponential map of SE(2)).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from servoqp._validation import FloatArray
+
+UNICYCLE_INPUT_MAP: FloatArray = np.array([[1.0, 0.0], [0.0, 0.0], [0.0, 1.0]])
+"""``B``, 3x2: planar-joint local velocity ``(vx, vy, omega)`` from the inputs ``(v, omega)``."""
+
+
+def integrate_unicycle(
+    x: float, y: float, theta: float, v: float, omega: float, dt: float
+) -> tuple[float, float, float]:
+    """Exact pose of a unicycle after ``dt`` seconds at constant ``(v, omega)``.
+
+    ``(xdot, ydot, thetadot) = (v cos theta, v sin theta, omega)``, integrated in closed form.
+
+    Args:
+        x: Position of ``M`` along the world x axis, m.
+        y: Position of ``M`` along the world y axis, m.
+        theta: Heading of ``x_M`` from the world x axis, rad.
+        v: Linear velocity of ``M`` along ``x_M``, m/s.
+        omega: Angular velocity, rad/s.
+        dt: Duration, s.
+
+    Returns:
+        The new ``(x, y, theta)``; ``theta`` is not wrapped, so it stays continuous.
+    """
+    dtheta = omega * dt
+    if abs(dtheta) < 1e-9:
+        # Second-order expansion of the arc: exact to rounding for |dtheta| < 1e-9.
+        heading = theta + 0.5 * dtheta
+        return x + v * dt * math.cos(heading), y + v * dt * math.sin(heading), theta + dtheta
+    radius = v / omega
+    new_theta = theta + dtheta
+    return (
+        x + radius * (math.sin(new_theta) - math.sin(theta)),
+        y - radius * (math.cos(new_theta) - math.cos(theta)),
+        new_theta,
+    )
