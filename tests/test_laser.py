@@ -1,0 +1,266 @@
+"""Laser range finder: ray casting, and (d, alpha, chi) extracted from the scan alone."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from servoqp.exceptions import SensorConfigError
+from servoqp.sensors import (
+    Circle,
+    ConvexPolygon,
+    LaserScanner,
+    NoObstacle,
+    ObstacleExtractor,
+    ObstacleMeasurement,
+)
+
+RESOLUTION = math.radians(0.5)
+
+
+def wrap(angle):
+    return math.remainder(angle, 2 * math.pi)
+
+
+def analytic_tangent(reference_world, heading, center):
+    """alpha and side for the closest point of a circle, by Remark 1's orientation."""
+    n = (reference_world - center) / np.linalg.norm(reference_world - center)
+    alpha = wrap(math.atan2(n[0], -n[1]) - heading)  # tau = n turned by +90 deg
+    if abs(alpha) > math.pi / 2:
+        return wrap(alpha + math.pi), -1
+    return alpha, 1
+
+
+def measure(scanner, laser_pose, obstacles, reference=(0.0, 0.0), **kwargs):
+    """Laser at the base's origin (laser_mount zero), so the base frame is the laser frame."""
+    return ObstacleExtractor(**kwargs).measure(scanner.scan(laser_pose, obstacles), reference)
+
+
+@pytest.mark.parametrize(
+    ("R", "D"), [(0.5, 2.0), (0.5, 6.0), (1.0, 3.0), (1.0, 8.0), (2.0, 5.0), (3.0, 9.0)]
+)
+@pytest.mark.parametrize("bearing", [0.0, 0.7, -2.0, math.pi])
+def test_circle_distance_curvature_and_tangent(R, D, bearing):
+    heading = 0.4
+    scanner = LaserScanner(resolution=RESOLUTION, max_range=12.0)
+    center = D * np.array([math.cos(bearing), math.sin(bearing)])
+    m = measure(scanner, [0.0, 0.0, heading], [Circle(center, R)])
+    assert isinstance(m, ObstacleMeasurement)
+    # One ray of resolution: the nearest echo is within half a ray of the closest point; on a
+    # circle that costs at most D (D - R) (res/2)^2 / (2R) of distance.
+    assert abs(m.d - (D - R)) <= D * (D - R) * (RESOLUTION / 2) ** 2 / (2 * R)
+    assert m.chi == pytest.approx(1.0 / R, rel=0.05)
+    alpha, side = analytic_tangent(np.zeros(2), heading, center)
+    assert m.alpha == pytest.approx(alpha, abs=1e-6)
+    assert m.side == side
+    assert -math.pi / 2 <= m.alpha <= math.pi / 2
+
+
+def test_nearest_echo_alone_would_use_the_whole_resolution_bound():
+    """The bound above is not vacuous: the raw nearest echo does err by up to it."""
+    R, D = 0.5, 6.0
+    scanner = LaserScanner(resolution=RESOLUTION)
+    errors = []
+    for bearing in np.linspace(0.0, RESOLUTION, 11):
+        scan = scanner.scan(
+            [0.0, 0.0, 0.0], [Circle(D * np.array([math.cos(bearing), math.sin(bearing)]), R)]
+        )
+        errors.append(scan.ranges[scan.hit].min() - (D - R))
+    bound = D * (D - R) * (RESOLUTION / 2) ** 2 / (2 * R)
+    assert 0.5 * bound < max(errors) <= 1.01 * bound
+
+
+def test_distance_from_another_point_of_the_base():
+    """d from O0 ahead of the laser, not from the laser itself."""
+    scanner = LaserScanner(resolution=RESOLUTION)
+    mount = (0.36, 0.0, 0.0)
+    reference = np.array([0.30, 0.0])
+    base = np.array([1.0, -2.0, 0.3])
+    center = np.array([3.0, 0.5])
+    c, s = math.cos(base[2]), math.sin(base[2])
+    laser_world = base[:2] + np.array([[c, -s], [s, c]]) @ mount[:2]
+    scan = scanner.scan([*laser_world, base[2]], [Circle(center, 1.0)])
+    m = ObstacleExtractor(laser_mount=mount).measure(scan, reference)
+    reference_world = base[:2] + np.array([[c, -s], [s, c]]) @ reference
+    assert m.d == pytest.approx(np.linalg.norm(reference_world - center) - 1.0, abs=1e-9)
+    alpha, side = analytic_tangent(reference_world, base[2], center)
+    assert m.alpha == pytest.approx(alpha, abs=1e-9)
+    assert m.side == side
+    np.testing.assert_allclose(m.closest_point + m.d * m.normal, reference, atol=1e-12)
+
+
+def test_polygon_edge_has_zero_curvature():
+    scanner = LaserScanner(resolution=RESOLUTION)
+    box = ConvexPolygon([[2.0, -1.0], [3.0, -1.0], [3.0, 1.5], [2.0, 1.5]])
+    m = measure(scanner, [0.0, 0.2, 0.3], [box])
+    assert abs(m.chi) < 1e-6
+    assert m.d == pytest.approx(2.0, abs=1e-9)
+    # The face x = 2 runs along world y; seen from a base heading 0.3 rad, tau is at pi/2 - 0.3.
+    assert m.alpha == pytest.approx(math.pi / 2 - 0.3, abs=1e-9)
+
+
+def test_nothing_in_range_is_an_explicit_no_obstacle():
+    scanner = LaserScanner(max_range=5.0)
+    reading = measure(scanner, [0.0, 0.0, 0.0], [Circle([20.0, 0.0], 1.0)])
+    assert isinstance(reading, NoObstacle)
+    assert reading.detected is False
+    assert reading.d == math.inf
+    assert not math.isnan(reading.d)
+    assert isinstance(measure(scanner, [0, 0, 0], []), NoObstacle)
+
+
+def test_limited_field_of_view_does_not_see_behind():
+    scanner = LaserScanner(fov=math.radians(180), resolution=RESOLUTION)
+    assert scanner.angles[0] == pytest.approx(-math.pi / 2)
+    assert scanner.angles[-1] == pytest.approx(math.pi / 2)
+    assert isinstance(measure(scanner, [0, 0, 0], [Circle([-3.0, 0.0], 1.0)]), NoObstacle)
+    assert isinstance(
+        measure(scanner, [0, 0, math.pi], [Circle([-3.0, 0.0], 1.0)]), ObstacleMeasurement
+    )
+
+
+def test_the_nearer_obstacle_is_measured_and_occludes():
+    scanner = LaserScanner(resolution=RESOLUTION)
+    near, far = Circle([2.0, 0.0], 0.5), Circle([5.0, 0.0], 1.0)
+    scan = scanner.scan([0.0, 0.0, 0.0], [far, near])
+    assert scan.ranges[np.argmin(np.abs(scan.angles))] == pytest.approx(1.5)
+    m = ObstacleExtractor().measure(scan)
+    assert m.d == pytest.approx(1.5, abs=1e-9)
+    assert m.chi == pytest.approx(2.0, rel=1e-6)
+
+
+def test_closest_point_across_the_seam_of_a_full_scan():
+    """An obstacle right behind the laser straddles the first and last beams."""
+    scanner = LaserScanner(resolution=RESOLUTION)
+    m = measure(scanner, [0.0, 0.0, 0.0], [Circle([-3.0, 0.0], 1.0)])
+    assert m.d == pytest.approx(2.0, abs=1e-9)
+    assert m.chi == pytest.approx(1.0, rel=1e-6)
+    assert m.n_points > 10
+
+
+def test_circle_ray_casting_is_exact():
+    circle = Circle([3.0, 0.0], 1.0)
+    directions = np.array([[1.0, 0.0], [0.0, 1.0], [math.cos(0.2), math.sin(0.2)]])
+    t = circle.ray_distances(np.zeros(2), directions)
+    expected = 3 * math.cos(0.2) - math.sqrt(1 - (3 * math.sin(0.2)) ** 2)
+    np.testing.assert_allclose(t, [2.0, math.inf, expected])
+
+
+def test_polygon_distance_and_ray_casting():
+    square = ConvexPolygon([[1, 1], [1, -1], [-1, -1], [-1, 1]])  # clockwise, reversed
+    assert square.distance([3.0, 0.0]) == pytest.approx(2.0)
+    assert square.distance([2.0, 2.0]) == pytest.approx(math.sqrt(2))
+    assert square.distance([0.5, 0.0]) == pytest.approx(-0.5)
+    t = square.ray_distances(np.array([-5.0, 0.0]), np.array([[1.0, 0.0], [-1.0, 0.0]]))
+    np.testing.assert_allclose(t, [4.0, math.inf])
+
+
+class TestNoise:
+    def test_seeded_noise_is_reproducible(self):
+        scans = [
+            LaserScanner(noise_std=0.01, seed=7).scan([0, 0, 0], [Circle([3, 0], 1)])
+            for _ in range(2)
+        ]
+        np.testing.assert_array_equal(scans[0].ranges, scans[1].ranges)
+        other = LaserScanner(noise_std=0.01, seed=8).scan([0, 0, 0], [Circle([3, 0], 1)])
+        assert not np.array_equal(scans[0].ranges, other.ranges)
+
+    def test_noisy_measurement_stays_close(self):
+        """2 mm range noise, R = 0.5 m at 1.5 m: d within 3 mm, chi within 10 % (median 5 %)."""
+        scanner = LaserScanner(resolution=RESOLUTION, noise_std=0.002, seed=1)
+        readings = [measure(scanner, [0, 0, 0], [Circle([2.0, 0.0], 0.5)]) for _ in range(50)]
+        d_error = np.array([r.d - 1.5 for r in readings])
+        chi_error = np.array([r.chi * 0.5 - 1.0 for r in readings])
+        assert np.max(np.abs(d_error)) < 0.003
+        assert np.median(np.abs(chi_error)) < 0.05
+        assert np.max(np.abs(chi_error)) < 0.10
+
+
+class TestDistanceJacobian:
+    """J_d = sigma [sin alpha, -Dx cos alpha, 0, 0] for d measured from O0 (eq. (13))."""
+
+    @pytest.mark.parametrize(
+        "center", [[2.0, 1.6], [2.0, -1.6], [1.0, 2.5], [-1.5, -2.0], [3.5, 0.3]]
+    )
+    def test_against_finite_differences_of_the_true_distance(self, robot, center):
+        circle = Circle(center, 0.8)
+        Dx = robot.paper_parameters()["Dx"]
+        extractor = ObstacleExtractor(laser_mount=robot.parameters.laser_mount)
+        scanner = LaserScanner(resolution=RESOLUTION)
+        rng = np.random.default_rng(30)
+        for q in np.column_stack(
+            (
+                rng.uniform(-0.3, 0.3, (6, 2)),
+                rng.uniform(-1, 1, 6),
+                rng.uniform(1, 2, 6),
+                np.zeros(6),
+            )
+        ):
+            m = extractor.measure(scanner.scan(robot.laser_pose(q), [circle]), (Dx, 0.0))
+            assert m.d == pytest.approx(circle.distance(robot.arm_base_position(q)), abs=1e-8)
+            J_d = m.distance_jacobian()
+            np.testing.assert_allclose(
+                J_d, m.side * np.array([math.sin(m.alpha), -Dx * math.cos(m.alpha), 0, 0])
+            )
+            for u in np.eye(4):
+                plus = circle.distance(robot.arm_base_position(robot.integrate(q, u, 1e-6)))
+                minus = circle.distance(robot.arm_base_position(robot.integrate(q, u, -1e-6)))
+                assert J_d @ u == pytest.approx((plus - minus) / 2e-6, abs=1e-6)
+
+    def test_both_sides_occur(self, robot):
+        Dx = robot.paper_parameters()["Dx"]
+        extractor = ObstacleExtractor(laser_mount=robot.parameters.laser_mount)
+        q = np.array([0.0, 0.0, 0.0, math.pi / 2, 0.0])
+        sides = set()
+        for center in ([2.0, 1.6], [2.0, -1.6]):
+            m = extractor.measure(
+                LaserScanner().scan(robot.laser_pose(q), [Circle(center, 0.8)]), (Dx, 0.0)
+            )
+            sides.add(m.side)
+        assert sides == {-1, 1}
+
+    def test_from_m_only_v_moves_d(self):
+        m = measure(LaserScanner(), [0, 0, 0], [Circle([2.0, 1.0], 0.5)])
+        J_d = m.distance_jacobian()
+        assert J_d[1:] == pytest.approx([0.0, 0.0, 0.0])
+        assert J_d[0] == pytest.approx(m.side * math.sin(m.alpha))
+
+
+@pytest.mark.parametrize(
+    ("factory", "message"),
+    [
+        (lambda: Circle([0, 0], -1.0), "Circle.radius must be a positive number"),
+        (lambda: Circle([0, math.nan], 1.0), "Circle.center holds NaN"),
+        (lambda: ConvexPolygon([[0, 0], [1, 0]]), "at least 3 vertices"),
+        (lambda: ConvexPolygon([[0, 0], [2, 0], [1, 0.2], [1, 2]]), "convex polygon"),
+        (lambda: LaserScanner(fov=7.0), "at most 2 pi rad"),
+        (lambda: LaserScanner(resolution=0.0), "resolution must be a positive number"),
+        (lambda: LaserScanner(min_range=5.0, max_range=2.0), "must be below max_range"),
+        (lambda: LaserScanner(noise_std=-0.1), "noise_std must be a number >= 0"),
+        (lambda: ObstacleExtractor(window=0.0), "window must be a positive number"),
+    ],
+)
+def test_bad_sensor_parameters(factory, message):
+    with pytest.raises(SensorConfigError, match=message):
+        factory()
+
+
+def test_a_rotated_and_offset_laser_mount():
+    """Echoes go through the mount pose: the result is the base-frame truth."""
+    mount = np.array([0.2, 0.1, 0.5])
+    base = np.array([1.0, 1.0, -0.4])
+    c, s = math.cos(base[2]), math.sin(base[2])
+    laser_world = base[:2] + np.array([[c, -s], [s, c]]) @ mount[:2]
+    center = np.array([3.0, 2.5])
+    scan = LaserScanner().scan([*laser_world, base[2] + mount[2]], [Circle(center, 0.7)])
+    m = ObstacleExtractor(laser_mount=mount).measure(scan, (0.0, 0.0))
+    assert m.d == pytest.approx(np.linalg.norm(base[:2] - center) - 0.7, abs=1e-9)
+    alpha, side = analytic_tangent(base[:2], base[2], center)
+    assert m.alpha == pytest.approx(alpha, abs=1e-9)
+    assert m.side == side
+
+
+def test_robot_laser_mount_matches_the_urdf(robot):
+    assert robot.parameters.laser_mount == pytest.approx((0.36, 0.0, 0.0), abs=1e-12)
