@@ -77,7 +77,7 @@ def info(urdf: Path | None, planar_config: Path | None) -> None:
     det = float(np.linalg.det(J[:, :3]))
     click.echo(f"det(J_arm[:, :3]) = {det:.6f}  (footnote 3: -Dx = {-params.Dx:.6f})")
     pose = robot.camera_pose(q)
-    heading = math.degrees(math.atan2(pose[1, 2], pose[0, 2])) + 0.0
+    heading = round(math.degrees(math.atan2(pose[1, 2], pose[0, 2])), 1) + 0.0
     click.echo(
         f"Camera at {np.round(pose[:3, 3], 4).tolist()} m, optical axis heading {heading:.1f} deg"
     )

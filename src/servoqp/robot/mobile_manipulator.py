@@ -10,6 +10,7 @@ paper on the model's geometry, as a reference. Conventions: ``docs/conventions.m
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -567,7 +568,7 @@ def load_robot(
     else:
         config = load_planar_config(planar_config)
     if urdf is not None:
-        config = PlanarConfig(**{**config.__dict__, "urdf": Path(urdf)})
+        config = dataclasses.replace(config, urdf=Path(urdf))
     check_urdf_file(config.urdf)
     try:
         full_model = pin.buildModelFromUrdf(str(config.urdf), pin.JointModelPlanar())
