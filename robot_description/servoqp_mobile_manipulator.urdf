@@ -88,11 +88,13 @@
     <origin xyz="-0.15 0 0.05" rpy="0 0 0"/>
   </joint>
 
-  <!-- Laser range finder: scan plane at x = 0.36 m, z = 0.40 m on the base, facing forward -->
+  <!-- Laser range finder: on the front face of the chassis, scan plane at x = 0.42 m, z = 0.25 m,
+       facing forward. Obstacles lower than the arm (0.45 m) but taller than 0.25 m are seen by the
+       laser and pass under the arm, as the paper assumes ("obstacles smaller than the target"). -->
   <link name="laser_frame">
     <visual>
-      <origin xyz="0 0 -0.02" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.04" length="0.06"/></geometry>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.035" length="0.06"/></geometry>
       <material name="laser_yellow"/>
     </visual>
     <inertial>
@@ -103,7 +105,7 @@
   <joint name="laser_mount" type="fixed">
     <parent link="base_link"/>
     <child link="laser_frame"/>
-    <origin xyz="0.36 0 0.40" rpy="0 0 0"/>
+    <origin xyz="0.42 0 0.25" rpy="0 0 0"/>
   </joint>
 
   <!-- ===================== Arm: 6 revolute joints ===================== -->

@@ -263,4 +263,4 @@ def test_a_rotated_and_offset_laser_mount():
 
 
 def test_robot_laser_mount_matches_the_urdf(robot):
-    assert robot.parameters.laser_mount == pytest.approx((0.36, 0.0, 0.0), abs=1e-12)
+    assert robot.parameters.laser_mount == pytest.approx((0.42, 0.0, 0.0), abs=1e-12)

@@ -94,7 +94,8 @@ def test_paper_parameters_match_the_robot_description_readme(robot):
     assert params["d2"] == pytest.approx(0.40, abs=1e-12)
     assert params["camera_offset"] == pytest.approx((0.12, 0.04), abs=1e-12)
     assert params["camera_height"] == pytest.approx(0.50, abs=1e-12)
-    assert params["laser_position"] == pytest.approx((0.36, 0.0), abs=1e-12)
+    assert params["laser_position"] == pytest.approx((0.42, 0.0), abs=1e-12)
+    assert params["laser_height"] == pytest.approx(0.25, abs=1e-12)
 
 
 @pytest.mark.parametrize(
