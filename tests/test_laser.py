@@ -264,3 +264,37 @@ def test_a_rotated_and_offset_laser_mount():
 
 def test_robot_laser_mount_matches_the_urdf(robot):
     assert robot.parameters.laser_mount == pytest.approx((0.42, 0.0, 0.0), abs=1e-12)
+
+
+def test_closed_form_smallest_eigenvector_matches_eigh():
+    from servoqp.sensors.laser import _smallest_eigenvector
+
+    rng = np.random.default_rng(40)
+    for _ in range(500):
+        A = rng.normal(size=(6, 3)) * rng.uniform(0.01, 10, 3)
+        M = A.T @ A
+        values, vectors = np.linalg.eigh(M)
+        v = np.array(_smallest_eigenvector(M))
+        assert abs(abs(v @ vectors[:, 0]) - 1.0) < 1e-8
+        np.testing.assert_allclose(M @ v, values[0] * v, atol=1e-9 * values[-1])
+
+
+def test_sector_casting_on_circles_matches_casting_every_beam():
+    """The scanner casts only the beams of a circle's sector; Circle.ray_distances casts all."""
+    rng = np.random.default_rng(41)
+    for fov in (2 * math.pi, math.radians(270), math.radians(90)):
+        scanner = LaserScanner(fov=fov, resolution=math.radians(0.7), max_range=50.0)
+        for _ in range(40):
+            pose = rng.uniform([-3, -3, -math.pi], [3, 3, math.pi])
+            circles = [Circle(rng.uniform(-6, 6, 2), rng.uniform(0.1, 2.0)) for _ in range(3)]
+            circles = [c for c in circles if c.distance(pose[:2]) > 0.05]
+            scan = scanner.scan(pose, circles)
+            directions = scanner.scan(pose, []).directions
+            c, s = math.cos(pose[2]), math.sin(pose[2])
+            world = directions @ np.array([[c, s], [-s, c]])
+            expected = np.full(len(world), math.inf)
+            for circle in circles:
+                expected = np.minimum(expected, circle.ray_distances(pose[:2], world))
+            hit = expected <= scanner.max_range
+            np.testing.assert_array_equal(scan.hit, hit)
+            np.testing.assert_allclose(scan.ranges[hit], expected[hit], atol=1e-9)

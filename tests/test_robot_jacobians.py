@@ -228,3 +228,28 @@ def test_joint_limits_come_from_the_urdf(robot):
     np.testing.assert_allclose(limits.lower, [-1.3962634015954636, -2.0])
     np.testing.assert_allclose(limits.upper, [4.537856055185257, 2.0])
     np.testing.assert_allclose(limits.velocity, [2.0, 2.0])
+
+
+def test_cached_kinematics_follow_the_state(robot):
+    """Poses and Jacobians asked in any order at alternating states are those of each state."""
+    rng = np.random.default_rng(14)
+    states = random_states(rng, 2)
+    expected = [(robot.paper_jacobian(q), robot.camera_pose(q)) for q in states]
+    for _ in range(3):
+        for q, (J, T) in zip(states, expected, strict=True):
+            np.testing.assert_allclose(robot.camera_jacobian(q), J, atol=1e-12)
+            np.testing.assert_allclose(robot.camera_pose(q), T, atol=1e-12)
+            np.testing.assert_allclose(robot.camera_jacobian(q.copy()), J, atol=1e-12)
+
+
+def test_closed_form_laser_pose_matches_pinocchio(robot):
+    rng = np.random.default_rng(15)
+    laser = robot.model.getFrameId("laser_frame")
+    data = robot.model.createData()  # not robot.data, whose kinematics the robot caches
+    for q in random_states(rng, 50):
+        pin.framesForwardKinematics(robot.model, data, robot.pinocchio_configuration(q))
+        placement = data.oMf[laser]
+        yaw = math.atan2(placement.rotation[1, 0], placement.rotation[0, 0])
+        x, y, laser_yaw = robot.laser_pose(q)
+        np.testing.assert_allclose([x, y], placement.translation[:2], atol=1e-12)
+        assert math.remainder(laser_yaw - yaw, 2 * math.pi) == pytest.approx(0.0, abs=1e-12)

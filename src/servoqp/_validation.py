@@ -31,6 +31,13 @@ def as_vector(
     Raises:
         StateError: (or ``error``) if the shape is wrong or a value is NaN or infinite.
     """
+    if (
+        type(value) is np.ndarray
+        and value.shape == (size,)
+        and value.dtype == np.float64
+        and math.isfinite(float(value.sum()))  # a finite sum means every entry is finite
+    ):
+        return value
     try:
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:

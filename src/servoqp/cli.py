@@ -83,6 +83,42 @@ def info(urdf: Path | None, planar_config: Path | None) -> None:
     )
 
 
+@cli.command()
+@click.argument("config", type=click.Path(path_type=Path))
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="Output directory (default: runs/<scenario name>).",
+)
+@click.option("--no-figures", is_flag=True, help="Skip the figures.")
+@click.option("--quiet", is_flag=True, help="No progress bar, only the summary line.")
+def run(config: Path, out: Path | None, no_figures: bool, quiet: bool) -> None:
+    """Run the scenario CONFIG and write its log, summary and figures."""
+    from servoqp.config.loader import load_scenario
+    from servoqp.sim.runner import run_scenario
+    from servoqp.sim.scenario import build_scenario
+
+    scenario_config = load_scenario(config)
+    scenario = build_scenario(scenario_config, base_dir=config.parent, source=config)
+    directory = out if out is not None else Path("runs") / scenario_config.name
+    output = run_scenario(scenario, directory, progress=not quiet, figures=not no_figures)
+    m = output.summary["metrics"]
+
+    def show(value: float | None, unit: str = "", digits: int = 3) -> str:
+        return "n/a" if value is None else f"{value:.{digits}f}{unit}"
+
+    click.echo(
+        f"{scenario_config.name}: {m['status']} after {m['simulated_time_s']:.1f} s simulated "
+        f"({m['wall_time_s']:.2f} s wall); min d {show(m['min_distance'], ' m')}, final "
+        f"||s - s*|| {show(m['final_feature_error'], '', 6)}, "
+        f"min |det J_T| {show(m['min_abs_det_JT'])}"
+    )
+    if m["message"]:
+        click.echo(f"  {m['message']}")
+    click.echo(f"  outputs in {directory}/ (summary.json, log.csv, figures/)")
+
+
 def main() -> None:
     """Entry point: run the CLI, turning servoqp errors into a message and exit code 2."""
     try:

@@ -30,6 +30,18 @@ class SensorConfigError(ServoqpError, ValueError):
     """A sensor, target or obstacle parameter is out of its allowed range."""
 
 
+class ConfigError(ServoqpError, ValueError):
+    """A scenario, controller or simulation parameter is invalid."""
+
+    def __init__(self, message: str, *, errors: list[str] | None = None) -> None:
+        super().__init__(message)
+        self.errors = errors if errors is not None else [message]
+
+
+class ControlError(ServoqpError):
+    """A controller could not compute a finite command (a singular task Jacobian, ...)."""
+
+
 class ServoqpWarning(UserWarning):
     """Base class of the warnings servoqp gives its users."""
 

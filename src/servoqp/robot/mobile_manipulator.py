@@ -128,8 +128,12 @@ class MobileManipulator:
         self._input_map[self.model.joints[self._q5_id].idx_v, 3] = 1.0
         self._q1_iq = self.model.joints[self._q1_id].idx_q
         self._q5_iq = self.model.joints[self._q5_id].idx_q
+        # The state whose placements and joint Jacobians ``data`` holds.
+        self._placed: list[float] | None = None
         _check_conventions(self)
         self._parameters = self._read_parameters()
+        # A laser fixed on the base moves with the root joint only: its pose is closed-form.
+        self._laser_on_base = self.model.frames[self._laser_id].parentJoint == 1
 
     # ------------------------------------------------------------------ configuration
     def _frame_id(self, name: str, key: str) -> int:
@@ -197,12 +201,20 @@ class MobileManipulator:
 
     # ------------------------------------------------------------------ kinematics
     def _placements(self, q: Any) -> None:
-        pin.framesForwardKinematics(self.model, self.data, self.pinocchio_configuration(q))
+        """Bring ``data`` (placements and joint Jacobians) to the state ``q``, once per state.
+
+        One ``computeJointJacobians`` serves every pose and Jacobian asked at the same state.
+        """
+        state = self.check_state(q).tolist()
+        if state == self._placed:
+            return
+        pin.computeJointJacobians(self.model, self.data, self.pinocchio_configuration(q))
+        pin.updateFramePlacements(self.model, self.data)
+        self._placed = state
 
     def _local_jacobian(self, q: Any, frame_id: int) -> FloatArray:
         """6 x nv LOCAL Jacobian of a frame; leaves ``data.oMf`` up to date for ``q``."""
-        pin.computeJointJacobians(self.model, self.data, self.pinocchio_configuration(q))
-        pin.updateFramePlacements(self.model, self.data)
+        self._placements(q)
         return np.asarray(pin.getFrameJacobian(self.model, self.data, frame_id, pin.LOCAL))
 
     def frame_pose(self, q: Any, frame: str) -> FloatArray:
@@ -222,6 +234,11 @@ class MobileManipulator:
 
     def laser_pose(self, q: Any) -> FloatArray:
         """Planar world pose ``(x, y, yaw)`` of the laser scan frame, m and rad."""
+        if self._laser_on_base:
+            q = self.check_state(q)
+            lx, ly, lyaw = self._parameters.laser_mount
+            c, s = math.cos(q[2]), math.sin(q[2])
+            return np.array([q[0] + c * lx - s * ly, q[1] + s * lx + c * ly, q[2] + lyaw])
         self._placements(q)
         placement = self.data.oMf[self._laser_id]
         rotation = placement.rotation
@@ -464,8 +481,7 @@ def _reduce(full_model: pin.Model, config: PlanarConfig) -> pin.Model:
 def _joint_axis_world(robot: MobileManipulator, joint_id: int, q: FloatArray) -> FloatArray:
     """Unit rotation axis of a revolute joint in world coordinates."""
     model, data = robot.model, robot.data
-    q_pin = robot.pinocchio_configuration(q)
-    pin.computeJointJacobians(model, data, q_pin)
+    robot._placements(q)
     column = pin.getJointJacobian(model, data, joint_id, pin.LOCAL_WORLD_ALIGNED)[
         3:, model.joints[joint_id].idx_v
     ]

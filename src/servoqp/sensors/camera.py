@@ -89,14 +89,17 @@ class CameraIntrinsics:
         ).ravel()
 
     def in_image(self, s: FloatArray, margin: float = 0.0) -> np.ndarray:
-        """Per point: is it inside the image with ``margin`` pixels to spare on each side?"""
-        uv = self.to_pixels(s)
-        return (
-            (uv[:, 0] >= margin)
-            & (uv[:, 0] <= self.width - margin)
-            & (uv[:, 1] >= margin)
-            & (uv[:, 1] <= self.height - margin)
-        )
+        """Per point: is it inside the image with ``margin`` pixels to spare on each side?
+
+        ``margin <= u <= width - margin`` and ``margin <= v <= height - margin``, checked on the
+        normalised coordinates (``u = cx - fx X``, ``v = cy - fy Y``).
+        """
+        xy = np.asarray(s, dtype=np.float64).reshape(-1, 2)
+        x_max, y_max = (self.cx - margin) / self.fx, (self.cy - margin) / self.fy
+        x_min = (self.cx - self.width + margin) / self.fx
+        y_min = (self.cy - self.height + margin) / self.fy
+        X, Y = xy[:, 0], xy[:, 1]
+        return (x_min <= X) & (x_max >= X) & (y_min <= Y) & (y_max >= Y)
 
 
 @dataclass(frozen=True)

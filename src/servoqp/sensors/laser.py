@@ -73,8 +73,7 @@ class Circle:
 
     def distance(self, point: FloatArray) -> float:
         """Euclidean distance from ``point`` to the circle, m (negative inside)."""
-        offset = np.asarray(point, dtype=np.float64) - self.center
-        return math.hypot(offset[0], offset[1]) - self.radius
+        return math.hypot(point[0] - self.center[0], point[1] - self.center[1]) - self.radius
 
 
 @dataclass(frozen=True)
@@ -206,14 +205,51 @@ class LaserScanner:
         self._directions = np.column_stack((np.cos(self.angles), np.sin(self.angles)))
         self._rng = np.random.default_rng(seed)
 
+    def _cast_on_circle(
+        self, circle: Circle, x: float, y: float, c: float, s: float, ranges: FloatArray
+    ) -> None:
+        """Lower ``ranges`` where the beams hit ``circle``; only beams of its sector are cast."""
+        wx, wy = circle.center[0] - x, circle.center[1] - y
+        fx, fy = c * wx + s * wy, -s * wx + c * wy  # centre in the laser frame
+        rho = math.hypot(fx, fy)
+        if rho <= circle.radius:  # the laser is inside the circle
+            ranges[:] = 0.0
+            return
+        half = math.asin(circle.radius / rho)
+        bearing = math.atan2(fy, fx)
+        first, step = float(self.angles[0]), float(self.angles[1] - self.angles[0])
+        count = len(self.angles)
+        lo = math.ceil((bearing - half - first) / step - 1e-9)
+        hi = math.floor((bearing + half - first) / step + 1e-9) + 1
+        if self.full_circle:
+            # The sector as at most two slices of the beam array, across the seam at -pi.
+            if lo < 0:
+                lo, hi = lo + count, hi + count
+            spans = [(lo, min(hi, count))] + ([(0, hi - count)] if hi > count else [])
+        else:
+            spans = [(max(lo, 0), min(hi, count))]
+        c_sq = rho * rho - circle.radius**2
+        for start, stop in spans:
+            if stop <= start:
+                continue
+            u = self._directions[start:stop]
+            b = u @ (fx, fy)  # distance along each beam to the foot of the centre
+            t = b - np.sqrt(np.maximum(b * b - c_sq, 0.0))
+            np.minimum(ranges[start:stop], t, out=ranges[start:stop])
+
     def scan(self, pose: VectorLike, obstacles: Sequence[Obstacle]) -> LaserScan:
         """Cast the beams from the planar world pose ``(x, y, yaw)`` of the laser."""
         x, y, yaw = as_vector(pose, 3, "laser pose (x, y, yaw)")
         c, s = math.cos(yaw), math.sin(yaw)
-        directions = self._directions @ np.array([[c, s], [-s, c]])
         origin = np.array([x, y])
         ranges = np.full(len(self.angles), _NO_HIT)
+        directions: FloatArray | None = None
         for obstacle in obstacles:
+            if isinstance(obstacle, Circle):
+                self._cast_on_circle(obstacle, x, y, c, s, ranges)
+                continue
+            if directions is None:
+                directions = self._directions @ np.array([[c, s], [-s, c]])
             ranges = np.minimum(ranges, obstacle.ray_distances(origin, directions))
         hit = (ranges >= self.min_range) & (ranges <= self.max_range)
         if self.noise_std > 0.0:
@@ -296,37 +332,94 @@ def _fit_local(points: FloatArray, reference: FloatArray) -> _LocalFit:
     eigenvector of a 3x3 symmetric problem. ``F`` is then scaled to Pratt's normalisation
     ``b^2 + c^2 - 4 a e = 1`` and signed so that ``F(reference) > 0``; the distance is then
     ``2F / (1 + sqrt(1 + 4 a F))`` (exact for circles and lines) and the signed curvature ``2a``.
+    All the sums come from one moment matrix ``Z^T Z``, ``Z = [x, y, x^2 + y^2, 1]``.
     """
-    if len(points) == 1:
-        offset = reference - points[0]
-        norm = float(math.hypot(*offset))
-        return _LocalFit(norm, offset / norm, 0.0)
-    mean = points.sum(axis=0) / len(points)
-    centred = points - mean
-    scale = float(np.sqrt((centred * centred).sum(axis=1).max()))
-    u = centred / scale
-    r = (reference - mean) / scale
-    z = (u * u).sum(axis=1)
-    z_mean = float(z.sum()) / len(z)
-    if len(points) == 2:
-        direction = (u[1] - u[0]) / math.hypot(*(u[1] - u[0]))
-        a, b, c, e = 0.0, -direction[1], direction[0], 0.0
+    n = len(points)
+    if n == 1:
+        ox, oy = reference[0] - points[0, 0], reference[1] - points[0, 1]
+        norm = math.hypot(ox, oy)
+        return _LocalFit(norm, np.array([ox / norm, oy / norm]), 0.0)
+    # Coordinates relative to the middle point and scaled, for conditioning.
+    origin = points[n // 2]
+    shifted = points - origin
+    scale = math.sqrt(float((shifted * shifted).sum()) / n) or 1.0
+    u = shifted / scale
+    rx, ry = (reference[0] - origin[0]) / scale, (reference[1] - origin[1]) / scale
+    if n == 2:
+        dx, dy = u[1, 0] - u[0, 0], u[1, 1] - u[0, 1]
+        norm = math.hypot(dx, dy)
+        a, b, c = 0.0, -dy / norm, dx / norm
+        e = -(b * u[0, 0] + c * u[0, 1])
     else:
-        # Taubin: minimise sum F_i^2 subject to mean |grad F|^2 = 4 a^2 z_mean + b^2 + c^2 = 1,
-        # with e = -a z_mean (centred data); scaling a by 2 sqrt(z_mean) makes it symmetric.
+        Z = np.empty((n, 3))
+        Z[:, :2] = u
+        Z[:, 2] = (u * u).sum(axis=1)
+        (sxx, sxy, sxz), (_, syy, syz), (_, _, szz) = (Z.T @ Z).tolist()
+        sx, sy, sz = Z.sum(axis=0).tolist()
+        mx, my, mz = sx / n, sy / n, sz / n
+        # Centre at the mean: x' = x - mx, z' = |p - m|^2 - mean = z - 2 mx x - 2 my y + k0.
+        cxx, cyy, cxy = sxx / n - mx * mx, syy / n - my * my, sxy / n - mx * my
+        czz_raw = szz / n - mz * mz
+        cxz_raw, cyz_raw = sxz / n - mx * mz, syz / n - my * mz
+        cxz = cxz_raw - 2.0 * (mx * cxx + my * cxy)
+        cyz = cyz_raw - 2.0 * (mx * cxy + my * cyy)
+        czz = (
+            czz_raw
+            - 4.0 * (mx * cxz_raw + my * cyz_raw)
+            + 4.0 * (mx * mx * cxx + 2.0 * mx * my * cxy + my * my * cyy)
+        )
+        z_mean = cxx + cyy  # mean of |p - m|^2
+        # Taubin: minimise sum F_i^2 subject to 4 a^2 z_mean + b^2 + c^2 = 1, with e fixed by
+        # the centring; scaling a by k = 2 sqrt(z_mean) makes the problem symmetric.
         k = 2.0 * math.sqrt(z_mean)
-        W = np.column_stack(((z - z_mean) / k, u))
-        _, vectors = np.linalg.eigh(W.T @ W)
-        a, b, c = vectors[0, 0] / k, vectors[1, 0], vectors[2, 0]
-        e = -a * z_mean
+        M = np.array([[czz / (k * k), cxz / k, cyz / k], [cxz / k, cxx, cxy], [cyz / k, cxy, cyy]])
+        a, b, c = _smallest_eigenvector(M)
+        a /= k
+        # Back from the centred coordinates: F = a |p - m|^2 + b (x - mx) + c (y - my) - a z_mean.
+        e = a * (mx * mx + my * my - z_mean) - b * mx - c * my
+        b, c = b - 2.0 * a * mx, c - 2.0 * a * my
         pratt = b * b + c * c - 4.0 * a * e
-        a, b, c, e = (value / math.sqrt(pratt) for value in (a, b, c, e))
-    F = a * float(r @ r) + b * r[0] + c * r[1] + e
+        root = math.sqrt(pratt)
+        a, b, c, e = a / root, b / root, c / root, e / root
+    F = a * (rx * rx + ry * ry) + b * rx + c * ry + e
     if F < 0.0:
         a, b, c, e, F = -a, -b, -c, -e, -F
     distance = 2.0 * F / (1.0 + math.sqrt(max(1.0 + 4.0 * a * F, 0.0)))
-    gradient = np.array([2.0 * a * r[0] + b, 2.0 * a * r[1] + c])
-    return _LocalFit(distance * scale, gradient / math.hypot(*gradient), 2.0 * a / scale)
+    gx, gy = 2.0 * a * rx + b, 2.0 * a * ry + c
+    norm = math.hypot(gx, gy)
+    return _LocalFit(distance * scale, np.array([gx / norm, gy / norm]), 2.0 * a / scale)
+
+
+def _smallest_eigenvector(M: FloatArray) -> tuple[float, float, float]:
+    """Unit eigenvector of the smallest eigenvalue of a symmetric positive semi-definite 3x3.
+
+    Closed form: the eigenvalue by the trigonometric solution of the characteristic cubic, the
+    vector as the largest cross product of two rows of ``M - lambda I`` (the eigenvalue must be
+    simple, which it is for three or more distinct points).
+    """
+    (m00, m01, m02), (_, m11, m12), (_, _, m22) = M.tolist()
+    off = m01 * m01 + m02 * m02 + m12 * m12
+    mean = (m00 + m11 + m22) / 3.0
+    d0, d1, d2 = m00 - mean, m11 - mean, m22 - mean
+    spread = math.sqrt((d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * off) / 6.0)
+    if spread == 0.0:
+        return (1.0, 0.0, 0.0)
+    det = (
+        d0 * (d1 * d2 - m12 * m12) - m01 * (m01 * d2 - m12 * m02) + m02 * (m01 * m12 - d1 * m02)
+    ) / spread**3
+    phi = math.acos(min(max(0.5 * det, -1.0), 1.0)) / 3.0
+    lam = mean + 2.0 * spread * math.cos(phi + 2.0 * math.pi / 3.0)
+    r0 = (m00 - lam, m01, m02)
+    r1 = (m01, m11 - lam, m12)
+    r2 = (m02, m12, m22 - lam)
+    best, size = (1.0, 0.0, 0.0), -1.0
+    for a, b in ((r0, r1), (r0, r2), (r1, r2)):
+        v = (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+        n = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+        if n > size:
+            best, size = v, n
+    norm = math.sqrt(size)
+    return (best[0] / norm, best[1] / norm, best[2] / norm)
 
 
 class ObstacleExtractor:
@@ -335,15 +428,12 @@ class ObstacleExtractor:
     Args:
         laser_mount: Planar pose ``(x, y, yaw)`` of the laser in the base frame ``F_M``.
         window: Radius around the closest echo of the echoes used for the local fit, m.
-        segment_gap: Two consecutive echoes farther apart than this belong to different
-            obstacles, m.
     """
 
     def __init__(
         self,
         laser_mount: VectorLike = (0.0, 0.0, 0.0),
         window: float = 0.25,
-        segment_gap: float = 0.3,
     ) -> None:
         x, y, yaw = as_vector(laser_mount, 3, "laser_mount (x, y, yaw)", error=SensorConfigError)
         self._rotation = np.array(
@@ -351,40 +441,43 @@ class ObstacleExtractor:
         )
         self._translation = np.array([x, y])
         self.window = positive(window, "ObstacleExtractor.window", "m")
-        self.segment_gap = positive(segment_gap, "ObstacleExtractor.segment_gap", "m")
+        self._laser_references: dict[tuple[float, float], FloatArray] = {}
 
     def echoes_in_base(self, scan: LaserScan) -> FloatArray:
         """``(k, 2)`` echoes of ``scan`` in ``F_M``, m, in beam order."""
         return np.asarray(scan.points() @ self._rotation.T + self._translation)
 
-    def _segment(self, scan: LaserScan, points: FloatArray, index: int) -> FloatArray:
-        """The echoes of the obstacle that holds echo ``index``, in beam order.
+    def _neighbourhood(self, scan: LaserScan, beam: int) -> FloatArray:
+        """The echoes around ``beam`` that the local fit uses, in the laser frame, beam order.
 
-        Consecutive echoes belong to one obstacle when their beams are neighbours and the echoes
-        are at most ``segment_gap`` apart; on a full-circle scan the last and first beams are
-        neighbours too.
+        The run of consecutive beams that return an echo within ``window`` of the echo of
+        ``beam`` (on a full-circle scan the last and first beams are neighbours). When that
+        run holds fewer than 3 echoes, the nearest consecutive echoes make it up to 3. Two
+        obstacles closer to each other than ``window`` are seen as one.
         """
-        beams = np.flatnonzero(scan.hit)
-        steps = np.diff(points, axis=0)
-        gaps_sq = steps[:, 0] ** 2 + steps[:, 1] ** 2
-        breaks = np.flatnonzero((np.diff(beams) != 1) | (gaps_sq > self.segment_gap**2))
-        # Segment k spans echoes starts[k] .. ends[k].
-        starts = np.concatenate(([0], breaks + 1))
-        ends = np.concatenate((breaks, [len(points) - 1]))
-        k = int(np.searchsorted(ends, index))
-        segment = points[starts[k] : ends[k] + 1]
-        wraps = (
-            len(starts) > 1
-            and scan.full_circle
-            and beams[0] == 0
-            and beams[-1] == len(scan.angles) - 1
-            and float(math.hypot(*(points[0] - points[-1]))) <= self.segment_gap
-        )
-        if wraps and k == 0:
-            segment = np.vstack((points[starts[-1] :], segment))
-        elif wraps and k == len(starts) - 1:
-            segment = np.vstack((segment, points[: ends[0] + 1]))
-        return segment
+        count = len(scan.angles)
+        r_k = float(scan.ranges[beam])
+        spacing = max(r_k * float(scan.angles[1] - scan.angles[0]), 1e-6)
+        # Echoes within the window are at most window / (r res) beams apart (normal incidence).
+        half = min(int(self.window / spacing) + 3, (count - 1) // 2)
+        lo, hi = beam - half, beam + half + 1
+        if scan.full_circle and (lo < 0 or hi > count):
+            index = np.arange(lo, hi) % count
+            ranges, directions, hit = scan.ranges[index], scan.directions[index], scan.hit[index]
+            centre = half
+        else:
+            lo, hi = max(lo, 0), min(hi, count)
+            ranges, directions, hit = scan.ranges[lo:hi], scan.directions[lo:hi], scan.hit[lo:hi]
+            centre = beam - lo
+        points = ranges[:, None] * directions
+        around = points - points[centre]
+        keep = hit & ((around * around).sum(axis=1) <= self.window**2)
+        lo, hi = _run(keep, centre)
+        if hi - lo < 2:
+            lo, hi = _run(hit, centre)
+            if hi - lo >= 2:
+                lo, hi = max(lo, min(centre - 1, hi - 2)), min(hi, max(centre + 1, lo + 2))
+        return np.asarray(points[lo : hi + 1])
 
     def measure(
         self, scan: LaserScan, reference_point: VectorLike = (0.0, 0.0)
@@ -395,21 +488,21 @@ class ObstacleExtractor:
             :class:`ObstacleMeasurement`, or :class:`NoObstacle` when no beam returned an echo.
         """
         reference = as_vector(reference_point, 2, "reference_point", error=SensorConfigError)
-        if not np.any(scan.hit):
+        beams = np.flatnonzero(scan.hit)
+        if len(beams) == 0:
             return NoObstacle(scan.max_range)
-        points = self.echoes_in_base(scan)
-        offsets = points - reference
-        index = int(np.argmin(offsets[:, 0] ** 2 + offsets[:, 1] ** 2))
-        segment = self._segment(scan, points, index)
-        nearest = points[index]
-        around = segment - nearest
-        spread = around[:, 0] ** 2 + around[:, 1] ** 2
-        local = segment[spread <= self.window**2]
-        if len(local) < 3 <= len(segment):
-            order = np.argsort(spread)
-            local = segment[np.sort(order[:3])]
-        fit = _fit_local(local, reference)
-        normal = fit.normal
+        # The fit runs in the laser frame; its results are turned into F_M.
+        key = (float(reference[0]), float(reference[1]))
+        laser_ref = self._laser_references.get(key)
+        if laser_ref is None:
+            laser_ref = self._rotation.T @ (reference - self._translation)
+            self._laser_references[key] = laser_ref
+        r = scan.ranges[beams]
+        along = scan.directions[beams] @ laser_ref
+        beam = int(beams[np.argmin(r * (r - 2.0 * along))])
+        local = self._neighbourhood(scan, beam)
+        fit = _fit_local(local, laser_ref)
+        normal = self._rotation @ fit.normal
         tangent = np.array([-normal[1], normal[0]])
         alpha = math.atan2(tangent[1], tangent[0])
         side = 1
@@ -427,3 +520,12 @@ class ObstacleExtractor:
             reference_point=reference,
             n_points=len(local),
         )
+
+
+def _run(keep: np.ndarray, centre: int) -> tuple[int, int]:
+    """First and last positions of the run of kept positions around ``centre``."""
+    left = np.flatnonzero(~keep[:centre])
+    right = np.flatnonzero(~keep[centre:])
+    lo = int(left[-1]) + 1 if len(left) else 0
+    hi = centre + int(right[0]) - 1 if len(right) else len(keep) - 1
+    return lo, hi

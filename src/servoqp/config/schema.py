@@ -1,0 +1,211 @@
+"""Schema of a scenario YAML: robot, sensors, scene, initial state, controller, bounds, simulation.
+
+Every key has a unit in its description; angles are in degrees where the key ends in ``_deg``,
+lengths in m, times in s. Unknown keys are errors. :func:`servoqp.config.load_scenario` reads a
+file against this schema and reports every error with the file, the key path and what is allowed.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat
+
+NonNegativeFloat = Annotated[float, Field(ge=0.0)]
+Point2 = tuple[float, float]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+class RobotConfig(_Strict):
+    """The robot description (default: the bundled ``robot_description/``)."""
+
+    urdf: str | None = Field(None, description="URDF file, relative to the scenario file.")
+    planar_config: str | None = Field(
+        None, description="Planar-configuration YAML, relative to the scenario file."
+    )
+
+
+class IntrinsicsConfig(_Strict):
+    """Pinhole intrinsics, px."""
+
+    fx: PositiveFloat = Field(600.0, description="Horizontal focal length, px.")
+    fy: PositiveFloat = Field(600.0, description="Vertical focal length, px.")
+    cx: float = Field(320.0, description="Principal point, horizontal, px.")
+    cy: float = Field(240.0, description="Principal point, vertical, px.")
+    width: Annotated[int, Field(gt=0)] = Field(640, description="Image width, px.")
+    height: Annotated[int, Field(gt=0)] = Field(480, description="Image height, px.")
+
+
+class CameraConfig(_Strict):
+    """The camera on the arm."""
+
+    intrinsics: IntrinsicsConfig = Field(default_factory=IntrinsicsConfig)
+    interaction: Literal["desired", "current", "mean"] = Field(
+        "desired",
+        description="Interaction matrix: L_red(s*) (the paper), L_red(s, Z), or their mean.",
+    )
+
+
+class LaserConfig(_Strict):
+    """The 2-D laser range finder on the base."""
+
+    fov_deg: Annotated[float, Field(gt=0.0, le=360.0)] = Field(
+        360.0, description="Field of view, deg, centred on the laser's x axis."
+    )
+    resolution_deg: PositiveFloat = Field(0.5, description="Angle between beams, deg.")
+    max_range: PositiveFloat = Field(10.0, description="Maximum range, m.")
+    min_range: NonNegativeFloat = Field(0.02, description="Minimum range, m.")
+    noise_std: NonNegativeFloat = Field(0.0, description="Gaussian range noise, m.")
+    window: PositiveFloat = Field(
+        0.25, description="Radius of the echoes used to fit the closest obstacle, m."
+    )
+
+
+class TargetConfig(_Strict):
+    """A vertical square of four points, seen straight on at the desired pose."""
+
+    center: Point2 = Field(description="Centre of the square in the world plane (x, y), m.")
+    height: float | None = Field(
+        None, description="Height of the centre, m; default: the camera's height."
+    )
+    facing_deg: float = Field(
+        description="Heading of the square's normal, on the side the camera looks from, deg."
+    )
+    side: PositiveFloat = Field(0.5, description="Side of the square, m.")
+    desired_distance: PositiveFloat = Field(
+        1.0, description="Distance from the centre to the desired camera pose (Z*), m."
+    )
+
+
+class CircleConfig(_Strict):
+    """A vertical cylinder."""
+
+    type: Literal["circle"]
+    center: Point2 = Field(description="Centre (x, y), m.")
+    radius: PositiveFloat = Field(description="Radius, m.")
+    height: PositiveFloat = Field(0.35, description="Height, m (drawing only).")
+
+
+class PolygonConfig(_Strict):
+    """A vertical prism on a convex polygon."""
+
+    type: Literal["polygon"]
+    vertices: list[Point2] = Field(min_length=3, description="Corners (x, y) in order, m.")
+    height: PositiveFloat = Field(0.35, description="Height, m (drawing only).")
+
+
+ObstacleConfig = Annotated[CircleConfig | PolygonConfig, Field(discriminator="type")]
+
+
+class SceneConfig(_Strict):
+    """What the sensors see."""
+
+    target: TargetConfig
+    obstacles: list[ObstacleConfig] = Field(default_factory=list)
+
+
+class InitialStateConfig(_Strict):
+    """Initial state q = [x, y, theta, q1, q5]."""
+
+    x: float = Field(0.0, description="Position of M, m.")
+    y: float = Field(0.0, description="Position of M, m.")
+    theta_deg: float = Field(0.0, description="Heading of the base, deg.")
+    q1_deg: float = Field(90.0, description="Joint 1, deg (90: arm forward).")
+    q5_deg: float = Field(0.0, description="Joint 5, deg.")
+
+
+class Method1Config(_Strict):
+    """Method 1 (sec. 4): pan platform, laws (7), (8) combined by (9)."""
+
+    law: Literal["method1"]
+    lambda2: PositiveFloat = Field(1.0, description="Gain of e1dot = -lambda2 e1, 1/s.")
+    lambda_final: PositiveFloat = Field(0.5, description="Gain of the final task (2), 1/s.")
+    d_plus: PositiveFloat = Field(5.0, description="Envelope xi_+ (slow-down starts), m.")
+    d0: PositiveFloat = Field(3.0, description="Envelope xi_0 (mu starts rising), m.")
+    d_minus: PositiveFloat = Field(2.0, description="Envelope xi_- (mu = 1, v = v_sec), m.")
+    v_max: PositiveFloat = Field(0.9, description="Free-space linear velocity, m/s.")
+    v_sec: PositiveFloat = Field(0.5, description="Security velocity on xi_-, m/s.")
+    acceleration_time: PositiveFloat = Field(
+        1.0, description="Time constant of the start-up v = v_max (1 - exp(-t/T)), s."
+    )
+    phi_bar: Literal["bisector", "printed"] = Field(
+        "bisector", description="phi_bar = (1 - exp(-t)/2) phi (bisector) or (1 - exp(-t)) phi."
+    )
+    alpha_bar: Literal["bisector", "printed"] = Field(
+        "bisector", description="alpha_bar = alpha (1 - exp(-(t - t0))/2) or (1 - exp(-(t - t0)))."
+    )
+    phi_end_deg: PositiveFloat = Field(
+        3.0, description="|q1 - 90| the arm must exceed before q1 = 90 ends the avoidance, deg."
+    )
+    final_switch_error: PositiveFloat = Field(
+        0.67, description="||C (s - s*)|| below which the full-rank task (2) takes over."
+    )
+
+
+class Law15Config(_Strict):
+    """Method 2 (sec. 5): mixed task function (14), law (15)."""
+
+    law: Literal["law15"]
+    lam: PositiveFloat = Field(0.1, alias="lambda", description="Gain of law (15), 1/s.")
+    q5_star_deg: float = Field(0.0, description="q5*, the desired joint-5 angle, deg.")
+    d0: PositiveFloat = Field(0.6, description="Envelope xi_0 (followed), m.")
+    d_plus: PositiveFloat = Field(0.7, description="Envelope xi_+ (mu starts rising), m.")
+
+
+class Law16Config(_Strict):
+    """The redundancy-formalism variant (16), combined by (9)."""
+
+    law: Literal["law16"]
+    lambda_vs: PositiveFloat = Field(0.1, description="Gain of qdot_VS = -lambda_VS e_VS, 1/s.")
+    lambda_av: PositiveFloat = Field(1.0, description="Gain of qdot_AV = -lambda_AV e_AV, 1/s.")
+    beta_vs: PositiveFloat = Field(1.0, description="Weight of g_VS (joint centring).")
+    beta_av: PositiveFloat = Field(1.0, description="Weight of g_AV (image error).")
+    q1_star_deg: float = Field(90.0, description="q1* of h_VS, deg.")
+    q5_star_deg: float = Field(0.0, description="q5* of h_VS, deg.")
+    d0: PositiveFloat = Field(0.6, description="Envelope xi_0: e_d = d - d0, m.")
+    d_minus: PositiveFloat = Field(0.5, description="Envelope xi_- (mu = 1), m.")
+
+
+ControllerConfig = Annotated[Method1Config | Law15Config | Law16Config, Field(discriminator="law")]
+
+
+class BoundsConfig(_Strict):
+    """Actuator velocity bounds; null for none."""
+
+    v: PositiveFloat | None = Field(None, description="|v| bound, m/s.")
+    omega: PositiveFloat | None = Field(None, description="|omega| bound, rad/s.")
+    q1dot: PositiveFloat | None = Field(None, description="|q1dot| bound, rad/s.")
+    q5dot: PositiveFloat | None = Field(None, description="|q5dot| bound, rad/s.")
+
+
+class SimulationConfig(_Strict):
+    """How to run."""
+
+    dt: PositiveFloat = Field(0.01, description="Control period, s.")
+    duration: PositiveFloat = Field(60.0, description="Simulated time, s.")
+    integrator: Literal["exact", "euler"] = Field(
+        "exact", description="exact: the unicycle arc; euler: first order."
+    )
+    saturation: Literal["clip", "scale"] = Field(
+        "clip", description="clip: each actuator at its bound; scale: the whole command."
+    )
+    stop_on_collision: bool = Field(True, description="End the run when the base touches.")
+    seed: int = Field(0, description="Seed of the laser noise.")
+
+
+class ScenarioConfig(_Strict):
+    """A whole scenario."""
+
+    name: str = Field(description="Short name, used in outputs.")
+    description: str = Field("", description="What the scenario shows.")
+    robot: RobotConfig = Field(default_factory=RobotConfig)
+    camera: CameraConfig = Field(default_factory=CameraConfig)
+    laser: LaserConfig = Field(default_factory=LaserConfig)
+    scene: SceneConfig
+    initial_state: InitialStateConfig = Field(default_factory=InitialStateConfig)
+    controller: ControllerConfig
+    bounds: BoundsConfig = Field(default_factory=BoundsConfig)
+    simulation: SimulationConfig = Field(default_factory=SimulationConfig)

@@ -1,0 +1,248 @@
+"""Method 1 (sec. 4): the pan platform, laws (7) and (8) combined by (9).
+
+``q5`` is locked at 0; the inputs are ``[v, omega, q1dot]``, ``v`` set outside the sensor loop.
+The vision task is the one-dimensional ``e1 = l^T (s - s*)`` (3), with ``l`` averaging the
+**horizontal** coordinates ``X_i`` (DESIGN §2: the vertical ones average to zero here).
+With ``K2 = l^T L_red J_p1`` and ``A`` of (5):
+
+    (7)  qdot' = A^{-1} a1,  a1 = [-lambda2 e1 - K2_v v;  v / Dx tan(phi_bar)]
+    (8)  qdot' = A^{-1} a2,  a2 = [-lambda2 e1 - K2_v v;  v / Dx tan(alpha_bar)]
+    (9)  qdot' = (1 - mu(d)) qdot'_VS + mu(d) qdot'_AV,   mu: 0 on xi_0, 1 on xi_-
+
+where ``qdot' = [omega, q1dot]``, ``phi = q1 - pi/2``, ``d`` measured from ``M``. The first row of
+``A qdot' = a`` is ``e1dot = -lambda2 e1``; the second fixes ``omega`` so that ``O1`` moves along
+the direction ``phi_bar`` (towards the target) or ``alpha_bar`` (along the obstacle's tangent).
+
+Choices where the text is open (docs/reproduction.md):
+
+- ``phi_bar = (1 - k exp(-t)) phi`` and ``alpha_bar = (1 - k exp(-(t - t0))) alpha``, with
+  ``k = 1/2`` ("bisector", the text's reading and the default) or ``k = 1`` ("printed").
+- ``t0``: the time ``mu`` first becomes positive (``d <= d0``), when (8) starts to act.
+- Passing side (Remark 1): ``tau`` is oriented on detection (``d <= d+``) so that ``alpha`` lies
+  in ``[-pi/2, pi/2]``; that orientation is kept until the obstacle is left.
+- End of the avoidance: ``q1`` back at ``pi/2`` (``phi`` changes sign after having left
+  ``+-phi_end``); ``mu`` is then held at 0 until the robot leaves ``xi_+``.
+- ``v``: ``v_max (1 - exp(-t / T_acc))`` in free space, lowered by a cubic in ``d`` from ``v_max``
+  on ``xi_+`` to ``v_sec`` on ``xi_-`` (the smaller of the two).
+- Final switch to the full-rank task (2), ``qdot_p = -lambda_final (C L_red J_p1)^{-1} e``, when
+  ``||C (s - s*)|| < final_switch_error`` (close to the target), latched.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from servoqp._validation import FloatArray
+from servoqp.blending import Smoothstep
+from servoqp.controllers.base import Command, DistanceReference, Measurements
+from servoqp.exceptions import ConfigError, ControlError
+from servoqp.robot import MobileManipulator
+from servoqp.sensors.laser import ObstacleMeasurement
+from servoqp.sensors.visual import InteractionModel
+
+BarReading = Literal["bisector", "printed"]
+"""``bisector``: ``(1 - exp(-t)/2) x``; ``printed``: ``(1 - exp(-t)) x`` (DESIGN §4)."""
+
+_BAR_FACTOR = {"bisector": 0.5, "printed": 1.0}
+
+
+def pan_selector(n_points: int) -> FloatArray:
+    """``l`` of (3): the mean of the horizontal coordinates ``X_i`` of ``n_points`` points."""
+    l_vec = np.zeros(2 * n_points)
+    l_vec[0::2] = 1.0 / n_points
+    return l_vec
+
+
+@dataclass(frozen=True)
+class Method1Parameters:
+    """Parameters of method 1 (section 6, first simulation).
+
+    Attributes:
+        lambda2: Gain of ``e1dot = -lambda2 e1``, 1/s (not given by the paper).
+        lambda_final: Gain of the final full-rank task (2), 1/s (not given by the paper).
+        d_plus: ``xi_+``, where ``v`` starts decreasing and the passing side is chosen, m.
+        d0: ``xi_0``, where ``mu`` starts rising, m.
+        d_minus: ``xi_-``, where ``mu = 1`` and ``v = v_sec``, m.
+        v_max: Free-space linear velocity, m/s.
+        v_sec: Security velocity on ``xi_-``, m/s.
+        acceleration_time: Time constant of the start-up ``v = v_max (1 - exp(-t/T))``, s.
+        phi_bar: Reading of ``phi_bar`` (DESIGN §4).
+        alpha_bar: Reading of ``alpha_bar``.
+        phi_end: ``|phi|`` the arm must exceed before ``q1 = pi/2`` ends the avoidance, rad.
+        final_switch_error: ``||C (s - s*)||`` below which task (2) takes over.
+    """
+
+    lambda2: float = 1.0
+    lambda_final: float = 0.5
+    d_plus: float = 5.0
+    d0: float = 3.0
+    d_minus: float = 2.0
+    v_max: float = 0.9
+    v_sec: float = 0.5
+    acceleration_time: float = 1.0
+    phi_bar: BarReading = "bisector"
+    alpha_bar: BarReading = "bisector"
+    phi_end: float = 0.05
+    final_switch_error: float = 0.67
+
+    def __post_init__(self) -> None:
+        for name in ("lambda2", "lambda_final", "v_max", "v_sec", "acceleration_time"):
+            if not getattr(self, name) > 0.0:
+                raise ConfigError(f"method 1: {name} must be > 0, got {getattr(self, name)}.")
+        if not 0.0 < self.d_minus < self.d0 < self.d_plus:
+            raise ConfigError(
+                "method 1: the envelopes need 0 < d_minus < d0 < d_plus (m); got "
+                f"{self.d_minus}, {self.d0}, {self.d_plus}."
+            )
+        if self.v_sec > self.v_max:
+            raise ConfigError(
+                f"method 1: v_sec ({self.v_sec} m/s) must not exceed v_max ({self.v_max} m/s)."
+            )
+        for name in ("phi_bar", "alpha_bar"):
+            if getattr(self, name) not in _BAR_FACTOR:
+                value = getattr(self, name)
+                raise ConfigError(
+                    f"method 1: {name} must be 'bisector' or 'printed', got {value!r}."
+                )
+
+
+@dataclass(frozen=True)
+class PanTerms:
+    """The terms of (3)-(8) at one instant.
+
+    Attributes:
+        e1: (3), the pan-centring error.
+        K2: ``l^T L_red J_p1`` (3,), over ``(v, omega, q1dot)``.
+        A: (5) (2x2).
+        a: ``a1`` (6) or ``a2`` (2,).
+        qdot_reduced: ``A^{-1} a`` = ``(omega, q1dot)``.
+    """
+
+    e1: float
+    K2: FloatArray
+    A: FloatArray
+    a: FloatArray
+    qdot_reduced: FloatArray
+
+
+def pan_law(
+    *, e1: float, K2: FloatArray, v: float, direction: float, lambda2: float, Dx: float
+) -> PanTerms:
+    """Law (7) (``direction = phi_bar``) or (8) (``direction = alpha_bar``).
+
+    Raises:
+        ControlError: if ``A`` is singular (``K2_q1 = 0``).
+    """
+    A = np.array([[K2[1], K2[2]], [1.0, 0.0]])
+    a = np.array([-lambda2 * e1 - K2[0] * v, v / Dx * math.tan(direction)])
+    if abs(K2[2]) < 1e-12:
+        raise ControlError("method 1: A of (5) is singular (the pan joint does not move e1).")
+    return PanTerms(e1, K2, A, a, np.linalg.solve(A, a))
+
+
+class PanPlatformController:
+    """Method 1 of the paper (sec. 4): pan-platform visual servoing with laser avoidance.
+
+    Args:
+        robot: The robot; ``q5`` stays at 0.
+        interaction: ``s*``, the interaction matrix choice and ``C``.
+        params: Gains, envelopes, velocities and readings.
+    """
+
+    name = "method1"
+    distance_reference: DistanceReference = "M"
+
+    def __init__(
+        self, robot: MobileManipulator, interaction: InteractionModel, params: Method1Parameters
+    ) -> None:
+        self.robot = robot
+        self.interaction = interaction
+        self.params = params
+        self.Dx = robot.parameters.Dx
+        self.l_vec = pan_selector(len(interaction.Z_star))
+        self.mu_of_d = Smoothstep(params.d0, params.d_minus)
+        self.slowdown = Smoothstep(params.d_plus, params.d_minus)
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the start: no obstacle met, no avoidance, no final phase."""
+        self._side: int | None = None  # passing side chosen on detection (Remark 1)
+        self._t0: float | None = None  # start of the avoidance phase
+        self._phi_sign = 0.0  # sign of phi once the avoidance has turned the arm
+        self._avoidance_done = False
+        self._final = False
+
+    def linear_velocity(self, t: float, d: float) -> float:
+        """The externally defined ``v``: start-up ramp, lowered near obstacles, m/s."""
+        p = self.params
+        ramp = p.v_max * (1.0 - math.exp(-t / p.acceleration_time))
+        near = p.v_max - (p.v_max - p.v_sec) * self.slowdown(d)
+        return min(ramp, near)
+
+    def step(self, measurements: Measurements) -> Command:
+        """(9) of laws (7) and (8), or task (2) once close to the target."""
+        p = self.params
+        t, q, s = measurements.t, measurements.q, measurements.s
+        if abs(q[4]) > 1e-9:
+            raise ControlError(f"method 1 locks q5 at 0; the state has q5 = {q[4]} rad.")
+        L_red = self.interaction.L_red(s, measurements.depths)
+        J_p1 = self.robot.pan_jacobian(q)
+        e = self.interaction.task_error(s)
+        if self._final or float(np.linalg.norm(e)) < p.final_switch_error:
+            self._final = True
+            try:
+                qdot_p = -p.lambda_final * np.linalg.solve(self.interaction.C @ L_red @ J_p1, e)
+            except np.linalg.LinAlgError as exc:
+                raise ControlError(
+                    "method 1: C L_red J_p1 is singular in the final task."
+                ) from exc
+            return Command(qdot=np.append(qdot_p, 0.0), mu=0.0, phase="final")
+
+        obstacle = measurements.obstacle
+        d = obstacle.d
+        e1 = float(self.l_vec @ (s - self.interaction.s_star))
+        K2 = self.l_vec @ L_red @ J_p1
+        v = self.linear_velocity(t, d)
+        phi = q[3] - 0.5 * math.pi
+        phi_bar = (1.0 - _BAR_FACTOR[p.phi_bar] * math.exp(-t)) * phi
+        visual = pan_law(e1=e1, K2=K2, v=v, direction=phi_bar, lambda2=p.lambda2, Dx=self.Dx)
+
+        mu, alpha, phase = 0.0, math.nan, "visual"
+        if isinstance(obstacle, ObstacleMeasurement) and d <= p.d_plus:
+            if self._side is None:
+                self._side = obstacle.side
+            alpha = (
+                obstacle.alpha
+                if obstacle.side == self._side
+                else math.remainder(obstacle.alpha + math.pi, 2 * math.pi)
+            )
+            mu = 0.0 if self._avoidance_done else self.mu_of_d(d)
+        else:
+            # Out of xi_+: the next obstacle gets a fresh side and a fresh avoidance.
+            self._side, self._t0, self._phi_sign, self._avoidance_done = None, None, 0.0, False
+
+        qdot_reduced = visual.qdot_reduced
+        if mu > 0.0:
+            if self._t0 is None:
+                self._t0 = t
+            alpha_bar = (1.0 - _BAR_FACTOR[p.alpha_bar] * math.exp(-(t - self._t0))) * alpha
+            avoid = pan_law(e1=e1, K2=K2, v=v, direction=alpha_bar, lambda2=p.lambda2, Dx=self.Dx)
+            qdot_reduced = (1.0 - mu) * visual.qdot_reduced + mu * avoid.qdot_reduced
+            phase = "avoidance" if mu == 1.0 else "blend"
+            if self._phi_sign == 0.0 and abs(phi) > p.phi_end:
+                self._phi_sign = math.copysign(1.0, phi)
+            elif self._phi_sign != 0.0 and phi * self._phi_sign <= 0.0:
+                # q1 is back at pi/2: the camera axis is tangent to the envelope; avoidance ends.
+                self._avoidance_done = True
+        elif self._avoidance_done:
+            phase = "after_avoidance"
+        return Command(
+            qdot=np.array([v, qdot_reduced[0], qdot_reduced[1], 0.0]),
+            mu=mu,
+            phase=phase,
+            diagnostics={"e_pan": e1, "v_ext": v, "alpha_used": alpha, "phi": phi},
+        )

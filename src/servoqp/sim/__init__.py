@@ -1,0 +1,1 @@
+"""servoqp.sim."""

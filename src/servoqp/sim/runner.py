@@ -1,0 +1,261 @@
+"""Run a scenario and write its outputs.
+
+The outputs are ``config.resolved.yaml``, ``log.csv``, ``summary.json`` and ``figures/*.png``.
+
+The outputs are written into a temporary directory beside ``DIR`` and moved into place only when
+complete, so that a failed run never leaves a directory that looks like a finished one.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from servoqp.config.schema import Law15Config, Law16Config, Method1Config
+from servoqp.exceptions import ConfigError
+from servoqp.sim.scenario import Scenario
+from servoqp.sim.simulator import LOG_COLUMNS, PHASES, SimulationResult
+
+OUTPUT_MARKER = "summary.json"
+"""A directory holding this file is a servoqp run, which ``servoqp run`` may replace."""
+
+
+@dataclass(frozen=True)
+class RunOutput:
+    """A finished run.
+
+    Attributes:
+        result: The simulation result (log, status).
+        summary: The content of ``summary.json``.
+        directory: Where the outputs were written, if anywhere.
+        figures: The figure files written.
+    """
+
+    result: SimulationResult
+    summary: dict[str, Any]
+    directory: Path | None
+    figures: list[Path]
+
+
+def _finite(value: float) -> float | None:
+    """JSON has no NaN: NaN and infinities become null."""
+    return float(value) if math.isfinite(value) else None
+
+
+def _max_abs(values: np.ndarray) -> float | None:
+    finite = values[np.isfinite(values)]
+    return float(np.max(np.abs(finite))) if finite.size else None
+
+
+def _min(values: np.ndarray) -> float | None:
+    finite = values[np.isfinite(values)]
+    return float(np.min(finite)) if finite.size else None
+
+
+def _max(values: np.ndarray) -> float | None:
+    finite = values[np.isfinite(values)]
+    return float(np.max(finite)) if finite.size else None
+
+
+def law_parameters(scenario: Scenario) -> dict[str, Any]:
+    """The law's parameters with the names of the paper (``lambda``, ``d0``, ...)."""
+    c = scenario.config.controller
+    common: dict[str, Any] = {"law": c.law}
+    if isinstance(c, Method1Config):
+        common.update(
+            {
+                "lambda": c.lambda2,
+                "q5_star": 0.0,
+                "d0": c.d0,
+                "d_plus": c.d_plus,
+                "d_minus": c.d_minus,
+            }
+        )
+    elif isinstance(c, Law15Config):
+        common.update(
+            {
+                "lambda": c.lam,
+                "q5_star": math.radians(c.q5_star_deg),
+                "d0": c.d0,
+                "d_plus": c.d_plus,
+                "d_minus": None,
+            }
+        )
+    elif isinstance(c, Law16Config):
+        common.update(
+            {
+                "lambda": c.lambda_vs,
+                "q5_star": math.radians(c.q5_star_deg),
+                "d0": c.d0,
+                "d_plus": None,
+                "d_minus": c.d_minus,
+            }
+        )
+    common["controller"] = c.model_dump(by_alias=True, mode="json")
+    return common
+
+
+def envelopes(scenario: Scenario) -> dict[str, float]:
+    """The envelopes a law uses, by name (``d+``, ``d0``, ``d-``), m."""
+    p = law_parameters(scenario)
+    named = {"d+": p["d_plus"], "d0": p["d0"], "d-": p["d_minus"]}
+    return {name: value for name, value in named.items() if value is not None}
+
+
+def summarise(scenario: Scenario, result: SimulationResult) -> dict[str, Any]:
+    """The content of ``summary.json``: parameters and metrics of a run."""
+    log = result.log
+    parameters = law_parameters(scenario)
+    parameters.update(
+        {
+            "Dx": scenario.robot.parameters.Dx,
+            "dt": scenario.params.dt,
+            "duration": scenario.params.duration,
+            "s_star": scenario.interaction.s_star.tolist(),
+            "Z_star": scenario.interaction.Z_star.tolist(),
+            "interaction": scenario.interaction.mode.value,
+            "distance_from": scenario.controller.distance_reference,
+            "q0": scenario.q0.tolist(),
+            "bounds": [_finite(b) for b in scenario.params.bounds.limits.tolist()],
+        }
+    )
+    reference = "d_true_M" if scenario.controller.distance_reference == "M" else "d_true_O0"
+    metrics = {
+        "status": result.status,
+        "message": result.message,
+        "min_distance": _min(log["d"]),
+        "min_distance_true": _min(log[reference]),
+        "min_clearance": _min(log["clearance"]),
+        "final_feature_error": _finite(float(log["feature_error"][-1])),
+        "final_task_error": _finite(float(np.linalg.norm([log[f"e{i}"][-1] for i in range(3)]))),
+        "max_abs_v": _max_abs(log["v"]),
+        "max_abs_omega": _max_abs(log["omega"]),
+        "max_abs_q1dot": _max_abs(log["q1dot"]),
+        "max_abs_q5dot": _max_abs(log["q5dot"]),
+        "max_abs_v_cmd": _max_abs(log["v_cmd"]),
+        "max_abs_omega_cmd": _max_abs(log["omega_cmd"]),
+        "max_abs_q1dot_cmd": _max_abs(log["q1dot_cmd"]),
+        "max_abs_q5dot_cmd": _max_abs(log["q5dot_cmd"]),
+        "saturated_fraction": float(np.mean(log["saturated"])),
+        "max_mu": _max(log["mu"]),
+        "min_abs_det_JT": _min(np.abs(log["det_JT"])),
+        "target_always_visible": bool(np.all(log["visible"] == 1.0)),
+        "steps": len(log),
+        "simulated_time_s": float(log["t"][-1] + scenario.params.dt) if len(log) else 0.0,
+        "wall_time_s": result.wall_time,
+        "collided": result.status == "collided",
+    }
+    return {"scenario": scenario.config.name, "parameters": parameters, "metrics": metrics}
+
+
+def write_log(result: SimulationResult, path: Path) -> None:
+    """``log.csv``: one row per step, columns :data:`LOG_COLUMNS`, ``phase`` as its label."""
+    phase = LOG_COLUMNS.index("phase")
+    numeric = [i for i in range(len(LOG_COLUMNS)) if i != phase]
+    row_format = ",".join(["%.10g"] * len(numeric)) + ",%s\n"
+    data = result.log.data
+    with path.open("w", encoding="utf-8") as out:
+        out.write(",".join([LOG_COLUMNS[i] for i in numeric] + ["phase"]) + "\n")
+        for row in data:
+            out.write(row_format % (*row[numeric].tolist(), PHASES[int(row[phase])]))
+
+
+def resolved_config(scenario: Scenario) -> dict[str, Any]:
+    """The scenario with every default filled in and the robot files made absolute."""
+    data = scenario.config.model_dump(by_alias=True, mode="json")
+    data["robot"] = {
+        "urdf": str(scenario.robot.urdf_path),
+        "planar_config": str(scenario.robot.config.source)
+        if scenario.robot.config.source
+        else None,
+    }
+    return data
+
+
+def _prepare(out: Path) -> None:
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out}: exists and is not a directory.")
+    if out.is_dir() and any(out.iterdir()) and not (out / OUTPUT_MARKER).is_file():
+        raise ConfigError(
+            f"--out {out}: the directory is not empty and does not hold a servoqp run; "
+            "choose another directory (servoqp only replaces its own outputs)."
+        )
+
+
+def run_scenario(
+    scenario: Scenario, out: Path | None = None, *, progress: bool = False, figures: bool = True
+) -> RunOutput:
+    """Simulate ``scenario``; with ``out``, write its outputs there.
+
+    Args:
+        scenario: A built scenario.
+        out: Output directory (replaced if it holds an earlier servoqp run).
+        progress: Show a progress bar (from one second on).
+        figures: Draw the paper's figures.
+    """
+    if out is not None:
+        _prepare(out)
+    callback = None
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=scenario.params.steps, delay=1.0, unit="step", desc=scenario.config.name)
+
+        def callback(step: int, steps: int) -> None:
+            bar.update(step - bar.n)
+
+    try:
+        result = scenario.simulator().run(scenario.q0, progress=callback)
+    finally:
+        if bar is not None:
+            bar.close()
+    summary = summarise(scenario, result)
+    if out is None:
+        return RunOutput(result, summary, None, [])
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        (staging / "config.resolved.yaml").write_text(
+            yaml.safe_dump(resolved_config(scenario), sort_keys=False), encoding="utf-8"
+        )
+        write_log(result, staging / "log.csv")
+        written: list[Path] = []
+        if figures:
+            written = _draw(scenario, result, staging / "figures")
+        (staging / OUTPUT_MARKER).write_text(json.dumps(summary, indent=2), encoding="utf-8")
+        if out.exists():
+            shutil.rmtree(out)
+        staging.rename(out)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    return RunOutput(result, summary, out, [out / "figures" / p.name for p in written])
+
+
+def _draw(scenario: Scenario, result: SimulationResult, directory: Path) -> list[Path]:
+    from servoqp.viz.figures import FigureContext, paper_figures, save_figures
+
+    limits = scenario.params.bounds.limits.tolist()
+    ctx = FigureContext(
+        law=scenario.config.controller.law,
+        scene=scenario.scene,
+        envelopes=envelopes(scenario),
+        distance_from=scenario.controller.distance_reference,
+        Dx=scenario.robot.parameters.Dx,
+        footprint=scenario.simulator().footprint,
+        intrinsics=scenario.sensors.camera.intrinsics,
+        s_star=scenario.interaction.s_star,
+        bounds=dict(zip(("v", "omega", "q1dot", "q5dot"), limits, strict=True)),
+        title=scenario.config.name,
+        robot=scenario.robot,
+    )
+    return save_figures(paper_figures(result.log, ctx), directory)

@@ -1,0 +1,125 @@
+"""The scene of a simulation: the target, its desired view, the obstacles, the robot footprint."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from servoqp._validation import FloatArray
+from servoqp.sensors.camera import Camera, PointTarget, desired_camera_pose
+from servoqp.sensors.laser import Circle, ConvexPolygon, Obstacle
+from servoqp.sensors.visual import InteractionMode, InteractionModel
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Target, desired camera pose and obstacles.
+
+    Attributes:
+        target: The target points (world, m).
+        target_facing: Heading of the target's normal on the camera side, rad.
+        desired_distance: Distance from the target centre to the desired camera pose, m (``Z*``).
+        obstacles: Circles and convex polygons (world, m).
+        obstacle_heights: Height of each obstacle, m (drawing only; the laser sees them all).
+    """
+
+    target: PointTarget
+    target_facing: float
+    desired_distance: float
+    obstacles: Sequence[Obstacle]
+    obstacle_heights: Sequence[float] = ()
+
+    def desired_camera_pose(self) -> FloatArray:
+        """The camera pose at which ``s = s*``."""
+        return desired_camera_pose(self.target, self.target_facing, self.desired_distance)
+
+    def interaction_model(
+        self, camera: Camera, mode: InteractionMode = InteractionMode.DESIRED
+    ) -> InteractionModel:
+        """``s*``, ``Z*`` and ``C`` from the target seen at the desired pose."""
+        projection = camera.project(self.desired_camera_pose(), self.target.points)
+        return InteractionModel(projection.s, projection.depths, mode)
+
+
+def _separated(a: FloatArray, b: FloatArray) -> bool:
+    """Separating-axis test for two convex polygons (vertices in order)."""
+    for poly in (a, b):
+        edges = np.roll(poly, -1, axis=0) - poly
+        for edge in edges:
+            axis = np.array([-edge[1], edge[0]])
+            pa, pb = a @ axis, b @ axis
+            if pa.max() < pb.min() or pb.max() < pa.min():
+                return True
+    return False
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """The base's outline in ``F_M``, a convex polygon, m; for collision checks.
+
+    Attributes:
+        vertices: ``(k, 2)`` corners in ``F_M``, counter-clockwise.
+    """
+
+    vertices: FloatArray
+
+    _box: tuple[float, float, float, float] | None = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        v = np.asarray(self.vertices, dtype=np.float64)
+        object.__setattr__(self, "vertices", v)
+        # (x_min, x_max, y_min, y_max) when the footprint is an axis-aligned rectangle.
+        box = None
+        if len(v) == 4:
+            x_min, x_max = float(v[:, 0].min()), float(v[:, 0].max())
+            y_min, y_max = float(v[:, 1].min()), float(v[:, 1].max())
+            if np.all(np.isin(v[:, 0], (x_min, x_max)) & np.isin(v[:, 1], (y_min, y_max))):
+                box = (x_min, x_max, y_min, y_max)
+        object.__setattr__(self, "_box", box)
+
+    @classmethod
+    def rectangle(cls, x_min: float, x_max: float, half_width: float) -> Footprint:
+        """A rectangle from ``x_min`` to ``x_max`` along ``x_M``, ``+-half_width`` across."""
+        return cls(
+            np.array(
+                [
+                    [x_min, -half_width],
+                    [x_max, -half_width],
+                    [x_max, half_width],
+                    [x_min, half_width],
+                ]
+            )
+        )
+
+    def in_world(self, x: float, y: float, theta: float) -> FloatArray:
+        """Corners in the world for the base pose ``(x, y, theta)``."""
+        c, s = math.cos(theta), math.sin(theta)
+        return np.asarray(self.vertices @ np.array([[c, s], [-s, c]]) + np.array([x, y]))
+
+    def clearance(self, x: float, y: float, theta: float, obstacle: Obstacle) -> float:
+        """Distance from the footprint to ``obstacle``, m; ``<= 0`` when they touch or overlap."""
+        if isinstance(obstacle, Circle) and self._box is not None:
+            # The circle's centre in F_M, against the axis-aligned rectangle.
+            c, s = math.cos(theta), math.sin(theta)
+            dx, dy = obstacle.center[0] - x, obstacle.center[1] - y
+            px, py = c * dx + s * dy, -s * dx + c * dy
+            x_min, x_max, y_min, y_max = self._box
+            ox = max(x_min - px, 0.0, px - x_max)
+            oy = max(y_min - py, 0.0, py - y_max)
+            if ox == 0.0 and oy == 0.0:
+                inside = min(px - x_min, x_max - px, py - y_min, y_max - py)
+                return -float(inside) - float(obstacle.radius)
+            return math.hypot(ox, oy) - float(obstacle.radius)
+        corners = self.in_world(x, y, theta)
+        outline = ConvexPolygon(corners)
+        if isinstance(obstacle, Circle):
+            return outline.distance(obstacle.center) - obstacle.radius
+        if not _separated(corners, obstacle.vertices):
+            return 0.0
+        return min(
+            min(obstacle.distance(p) for p in corners),
+            min(outline.distance(p) for p in obstacle.vertices),
+        )

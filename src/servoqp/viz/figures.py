@@ -1,0 +1,293 @@
+"""The paper's figures, from a run's log.
+
+Method 1 (sec. 6): trajectory (fig. 4), image features (5), ``v`` (6), ``omega`` (7), ``q1`` (8).
+Method 2: trajectory (9), image features (10), ``mu`` (11), ``det(J_T)`` (12), ``v`` (13),
+``omega`` (14), ``q1`` (15), ``q5`` (16). The variant (16) gets the method-2 set.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle as CirclePatch
+from matplotlib.patches import Polygon as PolygonPatch
+
+from servoqp._validation import FloatArray
+from servoqp.robot import MobileManipulator
+from servoqp.sensors.camera import CameraIntrinsics
+from servoqp.sensors.laser import Circle, ConvexPolygon, Obstacle
+from servoqp.sim.scene import Footprint, Scene
+from servoqp.sim.simulator import SimulationLog
+
+_BASE = "#4C72B0"
+_CAMERA = "#DD8452"
+_OBSTACLE = "#55555F"
+_ENVELOPES = ("#C44E52", "#8172B3", "#937860")
+
+
+@dataclass(frozen=True)
+class FigureContext:
+    """What the figures need besides the log.
+
+    Attributes:
+        law: ``method1``, ``law15`` or ``law16``.
+        scene: Target and obstacles.
+        envelopes: ``{"d+": ..., "d0": ..., "d-": ...}`` of the law, m (those it uses).
+        distance_from: ``M`` or ``O0``: the point the envelopes are measured from.
+        Dx: ``M`` to ``O0``, m.
+        footprint: The base outline.
+        intrinsics: The camera's, for the image plot.
+        s_star: Desired features.
+        bounds: ``{"v": ..., "omega": ..., "q1dot": ..., "q5dot": ...}`` to draw, where finite.
+        title: A short scenario name for the figure titles.
+        robot: The robot, for the camera's track.
+    """
+
+    law: str
+    scene: Scene
+    envelopes: dict[str, float]
+    distance_from: str
+    Dx: float
+    footprint: Footprint
+    intrinsics: CameraIntrinsics
+    s_star: FloatArray
+    bounds: dict[str, float]
+    title: str
+    robot: MobileManipulator
+
+
+def _offset_outline(obstacle: Obstacle, distance: float) -> FloatArray:
+    """Points at ``distance`` from an obstacle (an envelope ``xi``)."""
+    if isinstance(obstacle, Circle):
+        angles = np.linspace(0.0, 2.0 * math.pi, 181)
+        radius = obstacle.radius + distance
+        return np.column_stack(
+            (
+                obstacle.center[0] + radius * np.cos(angles),
+                obstacle.center[1] + radius * np.sin(angles),
+            )
+        )
+    assert isinstance(obstacle, ConvexPolygon)
+    pieces = []
+    vertices = obstacle.vertices
+    for i, corner in enumerate(vertices):
+        before = corner - vertices[i - 1]
+        after = vertices[(i + 1) % len(vertices)] - corner
+        a0 = math.atan2(-before[0], before[1])  # outward normal of the edge ending at corner
+        a1 = math.atan2(-after[0], after[1])
+        if a1 < a0:
+            a1 += 2.0 * math.pi
+        arc = np.linspace(a0, a1, 12)
+        pieces.append(corner + distance * np.column_stack((np.cos(arc), np.sin(arc))))
+    pieces.append(pieces[0][:1])
+    return np.vstack(pieces)
+
+
+def _draw_obstacles(ax: Axes, ctx: FigureContext) -> None:
+    for obstacle in ctx.scene.obstacles:
+        if isinstance(obstacle, Circle):
+            ax.add_patch(
+                CirclePatch(tuple(obstacle.center), obstacle.radius, color=_OBSTACLE, zorder=3)
+            )
+        else:
+            ax.add_patch(PolygonPatch(obstacle.vertices, closed=True, color=_OBSTACLE, zorder=3))
+        for distance, colour in zip(ctx.envelopes.values(), _ENVELOPES, strict=False):
+            outline = _offset_outline(obstacle, distance)
+            ax.plot(outline[:, 0], outline[:, 1], "--", color=colour, lw=0.9, label=None)
+    for (name, distance), colour in zip(ctx.envelopes.items(), _ENVELOPES, strict=False):
+        ax.plot(
+            [],
+            [],
+            "--",
+            color=colour,
+            lw=0.9,
+            label=f"$\\xi_{{{name[1:] or '0'}}}$: {name} = {distance:g} m",
+        )
+
+
+def _draw_target(ax: Axes, ctx: FigureContext) -> None:
+    points = ctx.scene.target.points
+    ax.plot(points[:, 0], points[:, 1], "s", color="#2CA02C", ms=5, zorder=4, label="target")
+    pose = ctx.scene.desired_camera_pose()
+    ax.plot(pose[0, 3], pose[1, 3], "*", color="#2CA02C", ms=11, zorder=4, label="desired camera")
+
+
+def trajectory_figure(log: SimulationLog, ctx: FigureContext, figure_number: int) -> Figure:
+    """The robot's trajectory with the obstacles, the envelopes and the target."""
+    fig, ax = plt.subplots(figsize=(8.0, 6.0), constrained_layout=True)
+    x, y, theta, q1, q5 = (log[c] for c in ("x", "y", "theta", "q1", "q5"))
+    o0 = np.column_stack((x + ctx.Dx * np.cos(theta), y + ctx.Dx * np.sin(theta)))
+    _draw_obstacles(ax, ctx)
+    _draw_target(ax, ctx)
+    ax.plot(x, y, color=_BASE, lw=1.6, label="M (base reference point)")
+    ax.plot(o0[:, 0], o0[:, 1], color=_BASE, lw=0.8, ls=":", label="$O_0$")
+    camera = _camera_track(log, ctx)
+    ax.plot(camera[:, 0], camera[:, 1], color=_CAMERA, lw=1.2, label="camera C")
+    for k in np.linspace(0, len(log) - 1, 12).astype(int):
+        outline = ctx.footprint.in_world(x[k], y[k], theta[k])
+        ax.add_patch(PolygonPatch(outline, closed=True, fill=False, ec=_BASE, lw=0.7, alpha=0.7))
+        heading = theta[k] + q1[k] - q5[k] - math.pi / 2
+        cx, cy = camera[k]
+        ax.annotate(
+            "",
+            xy=(cx + 0.35 * math.cos(heading), cy + 0.35 * math.sin(heading)),
+            xytext=(cx, cy),
+            arrowprops={"arrowstyle": "->", "color": _CAMERA, "lw": 1.0},
+        )
+        ax.plot([o0[k, 0], cx], [o0[k, 1], cy], color=_CAMERA, lw=0.6, alpha=0.6)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    every = log["t"][-1] / 11
+    ax.set_title(
+        f"Fig. {figure_number}: trajectory ({ctx.title}); base and camera every {every:.1f} s"
+    )
+    return fig
+
+
+def log_index(column: str) -> int:
+    """Index of a log column."""
+    from servoqp.sim.simulator import LOG_COLUMNS
+
+    return LOG_COLUMNS.index(column)
+
+
+def _camera_track(log: SimulationLog, ctx: FigureContext) -> FloatArray:
+    """Camera positions in the world plane at every logged state, m."""
+    states = log.data[:, [log_index(c) for c in ("x", "y", "theta", "q1", "q5")]]
+    return np.array([ctx.robot.camera_pose(q)[:2, 3] for q in states])
+
+
+def features_figure(log: SimulationLog, ctx: FigureContext, figure_number: int) -> Figure:
+    """The four points in the image (pixels) and their coordinates over time."""
+    fig, (ax_image, ax_time) = plt.subplots(1, 2, figsize=(11.0, 4.4), constrained_layout=True)
+    s = log.data[:, [log_index(f"s{i}") for i in range(8)]]
+    intr = ctx.intrinsics
+    for i in range(4):
+        uv = intr.to_pixels(s[:, 2 * i : 2 * i + 2].ravel())
+        ax_image.plot(uv[:, 0], uv[:, 1], lw=1.0, label=f"point {i + 1}")
+        ax_image.plot(uv[0, 0], uv[0, 1], "o", color="k", ms=3)
+    star = intr.to_pixels(ctx.s_star)
+    ax_image.plot(star[:, 0], star[:, 1], "x", color="#C44E52", ms=8, mew=2, label="s*")
+    ax_image.set_xlim(0, intr.width)
+    ax_image.set_ylim(intr.height, 0)
+    ax_image.set_aspect("equal")
+    ax_image.set_xlabel("u (px)")
+    ax_image.set_ylabel("v (px)")
+    ax_image.set_title("image plane (o: start, x: desired)")
+    ax_image.legend(fontsize=7, loc="lower right")
+    t = log["t"]
+    for i in range(8):
+        ax_time.plot(t, s[:, i] - ctx.s_star[i], lw=0.9, label=f"{'XY'[i % 2]}{i // 2 + 1}")
+    ax_time.set_xlabel("t (s)")
+    ax_time.set_ylabel("$s - s^*$ (normalised)")
+    ax_time.grid(alpha=0.3)
+    ax_time.legend(ncol=4, fontsize=7)
+    fig.suptitle(f"Fig. {figure_number}: image features ({ctx.title})")
+    return fig
+
+
+def _time_figure(
+    log: SimulationLog,
+    ctx: FigureContext,
+    column: str,
+    label: str,
+    figure_number: int | None,
+    *,
+    bound: float | None = None,
+    commanded: str | None = None,
+    degrees: bool = False,
+    lines: Sequence[tuple[float, str]] = (),
+) -> Figure:
+    fig, ax = plt.subplots(figsize=(7.0, 3.6), constrained_layout=True)
+    t = log["t"]
+    values = log[column]
+    scale = 180.0 / math.pi if degrees else 1.0
+    if commanded is not None and not np.allclose(log[commanded], values, equal_nan=True):
+        ax.plot(t, log[commanded] * scale, color="#999999", lw=0.8, label="commanded")
+    ax.plot(t, values * scale, color=_BASE, lw=1.4, label="applied" if commanded else None)
+    if bound is not None and math.isfinite(bound):
+        for sign in (1, -1):
+            ax.axhline(sign * bound * scale, color="#C44E52", ls="--", lw=0.8)
+        ax.plot([], [], color="#C44E52", ls="--", lw=0.8, label=f"bound {bound:g}")
+    for value, text in lines:
+        ax.axhline(value * scale, color="#8172B3", ls=":", lw=0.9)
+        ax.plot([], [], color="#8172B3", ls=":", lw=0.9, label=text)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel(label)
+    ax.grid(alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
+    prefix = f"Fig. {figure_number}: " if figure_number is not None else ""
+    ax.set_title(f"{prefix}{label} ({ctx.title})")
+    return fig
+
+
+def distance_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
+    """``d`` measured by the laser, with the law's envelopes (not a figure of the paper)."""
+    return _time_figure(
+        log,
+        ctx,
+        "d",
+        f"d from {ctx.distance_from} (m)",
+        None,
+        lines=[(value, f"{name} = {value:g} m") for name, value in ctx.envelopes.items()],
+    )
+
+
+def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
+    """The paper's figure set for ``ctx.law``, by file stem, and the distance plot."""
+    b = ctx.bounds
+    if ctx.law == "method1":
+        return {
+            "distance": distance_figure(log, ctx),
+            "fig04_trajectory": trajectory_figure(log, ctx, 4),
+            "fig05_features": features_figure(log, ctx, 5),
+            "fig06_v": _time_figure(
+                log, ctx, "v", "v (m/s)", 6, bound=b.get("v"), commanded="v_cmd"
+            ),
+            "fig07_omega": _time_figure(
+                log, ctx, "omega", "omega (rad/s)", 7, bound=b.get("omega"), commanded="omega_cmd"
+            ),
+            "fig08_q1": _time_figure(
+                log, ctx, "q1", "q1 (deg)", 8, degrees=True, lines=[(math.pi / 2, "q1 = 90 deg")]
+            ),
+        }
+    return {
+        "fig09_trajectory": trajectory_figure(log, ctx, 9),
+        "fig10_features": features_figure(log, ctx, 10),
+        "fig11_mu": _time_figure(log, ctx, "mu", "mu", 11),
+        "fig12_det_JT": _time_figure(log, ctx, "det_JT", "det(J_T)", 12, lines=[(0.0, "0")]),
+        "fig13_v": _time_figure(log, ctx, "v", "v (m/s)", 13, bound=b.get("v"), commanded="v_cmd"),
+        "fig14_omega": _time_figure(
+            log, ctx, "omega", "omega (rad/s)", 14, bound=b.get("omega"), commanded="omega_cmd"
+        ),
+        "fig15_q1": _time_figure(log, ctx, "q1", "q1 (deg)", 15, degrees=True),
+        "fig16_q5": _time_figure(log, ctx, "q5", "q5 (deg)", 16, degrees=True),
+        "distance": distance_figure(log, ctx),
+    }
+
+
+def save_figures(figures: dict[str, Figure], directory: Path) -> list[Path]:
+    """Write each figure as ``directory/<stem>.png`` and close it."""
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for stem, fig in figures.items():
+        path = directory / f"{stem}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths
