@@ -125,8 +125,11 @@ def _draw_target(ax: Axes, ctx: FigureContext) -> None:
 
 def trajectory_figure(log: SimulationLog, ctx: FigureContext, figure_number: int) -> Figure:
     """The robot's trajectory with the obstacles, the envelopes and the target."""
-    fig, ax = plt.subplots(figsize=(8.0, 6.0), constrained_layout=True)
     x, y, theta, q1, q5 = (log[c] for c in ("x", "y", "theta", "q1", "q5"))
+    span = _extent(log, ctx)
+    width = 10.0
+    height = min(max(width * (span[3] - span[2]) / (span[1] - span[0]), 2.5), 8.0) + 2.2
+    fig, ax = plt.subplots(figsize=(width, height), constrained_layout=True)
     o0 = np.column_stack((x + ctx.Dx * np.cos(theta), y + ctx.Dx * np.sin(theta)))
     _draw_obstacles(ax, ctx)
     _draw_target(ax, ctx)
@@ -147,15 +150,37 @@ def trajectory_figure(log: SimulationLog, ctx: FigureContext, figure_number: int
         )
         ax.plot([o0[k, 0], cx], [o0[k, 1], cy], color=_CAMERA, lw=0.6, alpha=0.6)
     ax.set_aspect("equal")
+    ax.set_xlim(span[0], span[1])
+    ax.set_ylim(span[2], span[3])
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.grid(alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=4, fontsize=8, frameon=False)
     every = log["t"][-1] / 11
     ax.set_title(
         f"Fig. {figure_number}: trajectory ({ctx.title}); base and camera every {every:.1f} s"
     )
     return fig
+
+
+def _extent(log: SimulationLog, ctx: FigureContext) -> tuple[float, float, float, float]:
+    """``(x_min, x_max, y_min, y_max)`` around the path, the target and the largest envelope."""
+    xs = [log["x"], ctx.scene.target.points[:, 0]]
+    ys = [log["y"], ctx.scene.target.points[:, 1]]
+    reach = max(ctx.envelopes.values(), default=0.0)
+    for obstacle in ctx.scene.obstacles:
+        outline = _offset_outline(obstacle, reach)
+        xs.append(outline[:, 0])
+        ys.append(outline[:, 1])
+    x = np.concatenate(xs)
+    y = np.concatenate(ys)
+    margin = 0.06 * max(float(np.ptp(x)), float(np.ptp(y)), 1.0)
+    return (
+        float(x.min()) - margin,
+        float(x.max()) + margin,
+        float(y.min()) - margin,
+        float(y.max()) + margin,
+    )
 
 
 def log_index(column: str) -> int:

@@ -1,0 +1,27 @@
+"""The bundled paper scenarios, run once per test session (shared by several test files)."""
+
+from __future__ import annotations
+
+from functools import cache
+from pathlib import Path
+
+from servoqp.config.loader import load_scenario
+from servoqp.config.schema import ScenarioConfig
+from servoqp.sim.runner import RunOutput, run_scenario
+from servoqp.sim.scenario import Scenario, build_scenario
+
+CONFIGS = Path(__file__).resolve().parent.parent / "configs"
+
+
+def scenario(name: str, **updates: object) -> Scenario:
+    path = CONFIGS / f"{name}.yaml"
+    config: ScenarioConfig = load_scenario(path)
+    if updates:
+        config = config.model_copy(update=updates)
+    return build_scenario(config, path.parent, path)
+
+
+@cache
+def paper_run(name: str) -> tuple[Scenario, RunOutput]:
+    built = scenario(name)
+    return built, run_scenario(built)
