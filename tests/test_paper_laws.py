@@ -150,13 +150,19 @@ class TestLaw15:
 
     def test_a_singular_J_T_is_a_control_error(self, robot, world):
         target, interaction = world
-        controller = MixedTaskController(robot, interaction, self.params)
         m = measure(robot, target, random_state(np.random.default_rng(53)), [], "O0")
-        singular = InteractionModel(interaction.s_star, interaction.Z_star)
-        object.__setattr__(singular, "C", np.zeros_like(interaction.C))
+
+        class Frozen:
+            """A robot whose camera does not move: J_arm = 0, so J_T is singular."""
+
+            def camera_jacobian(self, q):
+                return np.zeros((3, 4))
+
         with pytest.raises(ControlError, match="J_T is singular"):
-            MixedTaskController(robot, singular, self.params).step(m)
-        assert np.all(np.isfinite(controller.step(m).qdot))
+            MixedTaskController(Frozen(), interaction, self.params).step(m)  # type: ignore[arg-type]
+        assert np.all(
+            np.isfinite(MixedTaskController(robot, interaction, self.params).step(m).qdot)
+        )
 
     def test_bad_parameters(self):
         with pytest.raises(ConfigError, match="0 < d0 < d_plus"):

@@ -35,7 +35,7 @@ def as_vector(
         type(value) is np.ndarray
         and value.shape == (size,)
         and value.dtype == np.float64
-        and math.isfinite(float(value.sum()))  # a finite sum means every entry is finite
+        and math.isfinite(np.add.reduce(value))  # a finite sum means every entry is finite
     ):
         return value
     try:

@@ -63,7 +63,9 @@ class Command:
     diagnostics: Mapping[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "qdot", np.asarray(self.qdot, dtype=np.float64).reshape(4))
+        qdot = self.qdot
+        if not (type(qdot) is np.ndarray and qdot.shape == (4,) and qdot.dtype == np.float64):
+            object.__setattr__(self, "qdot", np.asarray(qdot, dtype=np.float64).reshape(4))
 
 
 class Controller(Protocol):

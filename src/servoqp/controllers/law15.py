@@ -56,31 +56,55 @@ class Law15Parameters:
 
 @dataclass(frozen=True)
 class Law15Terms:
-    """Every term of (10)-(15) at one instant, for logging and for tests.
+    """The terms of (10)-(15) at one instant, for logging and for tests.
+
+    ``J_VS``, ``J_AV``, ``e_VS`` and ``e_AV`` share their first three rows (``C L_red J_arm``
+    and ``e``); only their last rows differ, so only those are stored and the full matrices are
+    built on demand.
 
     Attributes:
         e: ``C (s - s*)`` (3,).
-        e_VS: (10) (4,).
-        e_AV: (12) (4,); equal to ``e_VS`` when no obstacle is seen.
-        e_prime: (14) (4,).
-        J_VS: (11) (4x4).
-        J_AV: (13) (4x4).
+        CLJ: ``C L_red J_arm`` (3x4).
+        e_vs_last: ``q5 - q5*``, the last entry of ``e_VS`` (10).
+        e_av_last: ``d - d0``, the last entry of ``e_AV`` (12); ``q5 - q5*`` with no obstacle.
+        J_d: ``J_d`` of (13) (4,); ``J_q5`` with no obstacle.
         J_mu: ``mu'(d) J_d`` (4,).
-        J_T: the matrix of (15) (4x4).
         mu: ``mu(d)``.
+        e_prime: (14) (4,).
+        J_T: the matrix of (15) (4x4).
         qdot: ``-lambda J_T^{-1} e'`` (4,).
     """
 
     e: FloatArray
-    e_VS: FloatArray
-    e_AV: FloatArray
-    e_prime: FloatArray
-    J_VS: FloatArray
-    J_AV: FloatArray
+    CLJ: FloatArray
+    e_vs_last: float
+    e_av_last: float
+    J_d: FloatArray
     J_mu: FloatArray
-    J_T: FloatArray
     mu: float
+    e_prime: FloatArray
+    J_T: FloatArray
     qdot: FloatArray
+
+    @property
+    def e_VS(self) -> FloatArray:
+        """(10): ``[e; q5 - q5*]`` (4,)."""
+        return np.append(self.e, self.e_vs_last)
+
+    @property
+    def e_AV(self) -> FloatArray:
+        """(12): ``[e; d - d0]`` (4,)."""
+        return np.append(self.e, self.e_av_last)
+
+    @property
+    def J_VS(self) -> FloatArray:
+        """(11): ``[C L_red J_arm; J_q5]`` (4x4)."""
+        return np.vstack((self.CLJ, J_Q5))
+
+    @property
+    def J_AV(self) -> FloatArray:
+        """(13): ``[C L_red J_arm; J_d]`` (4x4)."""
+        return np.vstack((self.CLJ, self.J_d))
 
 
 def law15_terms(
@@ -105,33 +129,28 @@ def law15_terms(
     Raises:
         ControlError: if ``J_T`` is singular.
     """
-    # J_VS, J_AV and J_T share their first three rows, C L_red J_arm; only the last differs,
-    # and so does the last entry of the errors (e_AV - e_VS = [0, 0, 0, (d - d0) - (q5 - q5*)]).
-    e_VS = np.empty(4)
-    e_VS[:3] = e
-    e_VS[3] = q5 - params.q5_star
-    J_VS = np.empty((4, 4))
-    J_VS[:3] = CLJ
-    J_VS[3] = J_Q5
+    e_vs_last = q5 - params.q5_star
+    J_T = np.empty((4, 4))
+    J_T[:3] = CLJ
+    e_prime = np.empty(4)
+    e_prime[:3] = e
     if isinstance(obstacle, ObstacleMeasurement):
         J_d = obstacle.distance_jacobian()
-        e_AV = e_VS.copy()
-        e_AV[3] = obstacle.d - params.d0
-        J_AV = J_VS.copy()
-        J_AV[3] = J_d
+        e_av_last = obstacle.d - params.d0
         mu = mu_of_d(obstacle.d)
         J_mu = mu_of_d.derivative(obstacle.d) * J_d
+        # Last rows: e_AV - e_VS = [0, 0, 0, (d - d0) - (q5 - q5*)], so (15) changes only there.
+        J_T[3] = (1.0 - mu) * J_Q5 + mu * J_d + (e_av_last - e_vs_last) * J_mu
+        e_prime[3] = (1.0 - mu) * e_vs_last + mu * e_av_last
     else:
-        e_AV, J_AV, mu, J_mu = e_VS, J_VS, 0.0, np.zeros(4)
-    e_prime = e_VS.copy()
-    e_prime[3] = (1.0 - mu) * e_VS[3] + mu * e_AV[3]
-    J_T = J_VS.copy()
-    J_T[3] = (1.0 - mu) * J_VS[3] + mu * J_AV[3] + (e_AV[3] - e_VS[3]) * J_mu
+        J_d, e_av_last, mu, J_mu = J_Q5, e_vs_last, 0.0, np.zeros(4)
+        J_T[3] = J_Q5
+        e_prime[3] = e_vs_last
     try:
-        qdot = -params.lam * np.linalg.solve(J_T, e_prime)
+        qdot = np.asarray(-params.lam * np.linalg.solve(J_T, e_prime), dtype=np.float64)
     except np.linalg.LinAlgError as exc:
         raise ControlError(f"law (15): J_T is singular (mu = {mu:.3f}).") from exc
-    return Law15Terms(e, e_VS, e_AV, e_prime, J_VS, J_AV, J_mu, J_T, mu, qdot)
+    return Law15Terms(e, CLJ, e_vs_last, e_av_last, J_d, J_mu, mu, e_prime, J_T, qdot)
 
 
 class MixedTaskController:
@@ -159,8 +178,8 @@ class MixedTaskController:
 
     def terms(self, measurements: Measurements) -> Law15Terms:
         """All the terms of (10)-(15) for these measurements."""
-        L_red = self.interaction.L_red(measurements.s, measurements.depths)
-        CLJ = self.interaction.C @ L_red @ self.robot.camera_jacobian(measurements.q)
+        CL = self.interaction.CL(measurements.s, measurements.depths)
+        CLJ = CL @ self.robot.camera_jacobian(measurements.q)
         return law15_terms(
             e=self.interaction.task_error(measurements.s),
             CLJ=CLJ,
@@ -179,5 +198,5 @@ class MixedTaskController:
             mu=terms.mu,
             det_JT=float(np.linalg.det(terms.J_T)),
             phase=phase,
-            diagnostics={"e_av": float(terms.e_AV[3]) if terms.mu > 0 else math.nan},
+            diagnostics={"e_av": terms.e_av_last if terms.mu > 0 else math.nan},
         )

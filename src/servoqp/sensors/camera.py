@@ -121,7 +121,7 @@ class Projection:
     @property
     def visible(self) -> bool:
         """Whether every point is in front of the camera and inside the image."""
-        return bool(np.all(self.in_image))
+        return bool(np.logical_and.reduce(self.in_image))
 
 
 @dataclass(frozen=True)
@@ -205,7 +205,7 @@ class Camera:
         points = np.asarray(points_world, dtype=np.float64)
         p_c = (points - pose[:3, 3]) @ pose[:3, :3]
         depths = p_c[:, 2]
-        if np.any(np.abs(depths) < _MIN_DEPTH):
+        if np.logical_or.reduce(np.abs(depths) < _MIN_DEPTH):
             raise SensorConfigError(
                 "A target point lies in the camera's focal plane (depth 0 m); it has no image."
             )

@@ -71,6 +71,11 @@ class Circle:
         t[candidates] = np.where(disc >= 0.0, -b - np.sqrt(np.maximum(disc, 0.0)), _NO_HIT)
         return t
 
+    def distances(self, points: FloatArray) -> FloatArray:
+        """Distances from each of ``points`` (k, 2) to the circle, m (negative inside)."""
+        offsets = np.asarray(points) - self.center
+        return np.asarray(np.hypot(offsets[:, 0], offsets[:, 1]) - self.radius)
+
     def distance(self, point: FloatArray) -> float:
         """Euclidean distance from ``point`` to the circle, m (negative inside)."""
         return math.hypot(point[0] - self.center[0], point[1] - self.center[1]) - self.radius
@@ -119,6 +124,10 @@ class ConvexPolygon:
             s = (w[:, 0] * u[..., 1] - w[:, 1] * u[..., 0]) / denom
         valid = (np.abs(denom) > 1e-12) & (t >= 0.0) & (s >= 0.0) & (s <= 1.0)
         return np.asarray(np.where(valid, t, _NO_HIT).min(axis=1))
+
+    def distances(self, points: FloatArray) -> FloatArray:
+        """Distances from each of ``points`` (k, 2) to the boundary, m (negative inside)."""
+        return np.array([self.distance(p) for p in np.asarray(points)])
 
     def distance(self, point: FloatArray) -> float:
         """Euclidean distance from ``point`` to the polygon's boundary, m (negative inside)."""
@@ -320,7 +329,7 @@ ObstacleReading = ObstacleMeasurement | NoObstacle
 @dataclass(frozen=True)
 class _LocalFit:
     distance: float
-    normal: FloatArray
+    normal: tuple[float, float]
     curvature: float
 
 
@@ -338,11 +347,11 @@ def _fit_local(points: FloatArray, reference: FloatArray) -> _LocalFit:
     if n == 1:
         ox, oy = reference[0] - points[0, 0], reference[1] - points[0, 1]
         norm = math.hypot(ox, oy)
-        return _LocalFit(norm, np.array([ox / norm, oy / norm]), 0.0)
+        return _LocalFit(norm, (ox / norm, oy / norm), 0.0)
     # Coordinates relative to the middle point and scaled, for conditioning.
     origin = points[n // 2]
     shifted = points - origin
-    scale = math.sqrt(float((shifted * shifted).sum()) / n) or 1.0
+    scale = math.sqrt(float(np.add.reduce(shifted * shifted, axis=None)) / n) or 1.0
     u = shifted / scale
     rx, ry = (reference[0] - origin[0]) / scale, (reference[1] - origin[1]) / scale
     if n == 2:
@@ -353,9 +362,9 @@ def _fit_local(points: FloatArray, reference: FloatArray) -> _LocalFit:
     else:
         Z = np.empty((n, 3))
         Z[:, :2] = u
-        Z[:, 2] = (u * u).sum(axis=1)
+        Z[:, 2] = np.add.reduce(u * u, axis=1)
         (sxx, sxy, sxz), (_, syy, syz), (_, _, szz) = (Z.T @ Z).tolist()
-        sx, sy, sz = Z.sum(axis=0).tolist()
+        sx, sy, sz = np.add.reduce(Z, axis=0).tolist()
         mx, my, mz = sx / n, sy / n, sz / n
         # Centre at the mean: x' = x - mx, z' = |p - m|^2 - mean = z - 2 mx x - 2 my y + k0.
         cxx, cyy, cxy = sxx / n - mx * mx, syy / n - my * my, sxy / n - mx * my
@@ -387,7 +396,7 @@ def _fit_local(points: FloatArray, reference: FloatArray) -> _LocalFit:
     distance = 2.0 * F / (1.0 + math.sqrt(max(1.0 + 4.0 * a * F, 0.0)))
     gx, gy = 2.0 * a * rx + b, 2.0 * a * ry + c
     norm = math.hypot(gx, gy)
-    return _LocalFit(distance * scale, np.array([gx / norm, gy / norm]), 2.0 * a / scale)
+    return _LocalFit(distance * scale, (gx / norm, gy / norm), 2.0 * a / scale)
 
 
 def _smallest_eigenvector(M: FloatArray) -> tuple[float, float, float]:
@@ -440,6 +449,7 @@ class ObstacleExtractor:
             [[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]]
         )
         self._translation = np.array([x, y])
+        self._cos_yaw, self._sin_yaw = math.cos(yaw), math.sin(yaw)
         self.window = positive(window, "ObstacleExtractor.window", "m")
         self._laser_references: dict[tuple[float, float], FloatArray] = {}
 
@@ -471,7 +481,7 @@ class ObstacleExtractor:
             centre = beam - lo
         points = ranges[:, None] * directions
         around = points - points[centre]
-        keep = hit & ((around * around).sum(axis=1) <= self.window**2)
+        keep = hit & (np.add.reduce(around * around, axis=1) <= self.window**2)
         lo, hi = _run(keep, centre)
         if hi - lo < 2:
             lo, hi = _run(hit, centre)
@@ -488,7 +498,7 @@ class ObstacleExtractor:
             :class:`ObstacleMeasurement`, or :class:`NoObstacle` when no beam returned an echo.
         """
         reference = as_vector(reference_point, 2, "reference_point", error=SensorConfigError)
-        beams = np.flatnonzero(scan.hit)
+        beams = scan.hit.nonzero()[0]
         if len(beams) == 0:
             return NoObstacle(scan.max_range)
         # The fit runs in the laser frame; its results are turned into F_M.
@@ -502,21 +512,22 @@ class ObstacleExtractor:
         beam = int(beams[np.argmin(r * (r - 2.0 * along))])
         local = self._neighbourhood(scan, beam)
         fit = _fit_local(local, laser_ref)
-        normal = self._rotation @ fit.normal
-        tangent = np.array([-normal[1], normal[0]])
-        alpha = math.atan2(tangent[1], tangent[0])
+        c, s = self._cos_yaw, self._sin_yaw
+        nx, ny = fit.normal
+        nx, ny = c * nx - s * ny, s * nx + c * ny  # into F_M
+        tx, ty = -ny, nx  # tau: the normal turned by +90 deg (obstacle on its left)
         side = 1
-        if abs(alpha) > 0.5 * math.pi:
-            tangent, side = -tangent, -1
-            alpha = math.atan2(tangent[1], tangent[0])
+        if abs(math.atan2(ty, tx)) > 0.5 * math.pi:  # Remark 1: alpha in [-pi/2, pi/2]
+            tx, ty, side = -tx, -ty, -1
+        d = fit.distance
         return ObstacleMeasurement(
-            d=fit.distance,
-            alpha=alpha,
+            d=d,
+            alpha=math.atan2(ty, tx),
             chi=fit.curvature,
             side=side,
-            closest_point=reference - fit.distance * normal,
-            normal=normal,
-            tangent=tangent,
+            closest_point=np.array([reference[0] - d * nx, reference[1] - d * ny]),
+            normal=np.array([nx, ny]),
+            tangent=np.array([tx, ty]),
             reference_point=reference,
             n_points=len(local),
         )
@@ -524,8 +535,8 @@ class ObstacleExtractor:
 
 def _run(keep: np.ndarray, centre: int) -> tuple[int, int]:
     """First and last positions of the run of kept positions around ``centre``."""
-    left = np.flatnonzero(~keep[:centre])
-    right = np.flatnonzero(~keep[centre:])
+    left = (~keep[:centre]).nonzero()[0]
+    right = (~keep[centre:]).nonzero()[0]
     lo = int(left[-1]) + 1 if len(left) else 0
     hi = centre + int(right[0]) - 1 if len(right) else len(keep) - 1
     return lo, hi

@@ -81,6 +81,7 @@ class InteractionModel:
         mode: Which ``L_red`` :meth:`L_red` returns.
         L_star: ``L_red(s*, Z*)`` (2n x 3).
         C: ``pinv(L_red(s*, Z*))`` (3 x 2n), so that ``C L_star = I3``.
+        CL_star: ``C L_star`` (3 x 3), the identity up to rounding.
     """
 
     s_star: FloatArray
@@ -88,6 +89,7 @@ class InteractionModel:
     mode: InteractionMode = InteractionMode.DESIRED
     L_star: FloatArray = field(init=False, repr=False)
     C: FloatArray = field(init=False, repr=False)
+    CL_star: FloatArray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         s_star = np.asarray(self.s_star, dtype=np.float64).ravel()
@@ -110,6 +112,7 @@ class InteractionModel:
             )
         object.__setattr__(self, "L_star", L_star)
         object.__setattr__(self, "C", np.linalg.pinv(L_star))
+        object.__setattr__(self, "CL_star", self.C @ L_star)
 
     def L_red(self, s: FloatArray | None = None, depths: FloatArray | None = None) -> FloatArray:
         """The reduced interaction matrix of :attr:`mode` (2n x 3).
@@ -128,6 +131,12 @@ class InteractionModel:
         if self.mode is InteractionMode.CURRENT:
             return current
         return 0.5 * (current + self.L_star)
+
+    def CL(self, s: FloatArray | None = None, depths: FloatArray | None = None) -> FloatArray:
+        """``C L_red`` (3x3) for :attr:`mode`; a constant for ``DESIRED``."""
+        if self.mode is InteractionMode.DESIRED:
+            return self.CL_star
+        return np.asarray(self.C @ self.L_red(s, depths))
 
     def task_error(self, s: FloatArray) -> FloatArray:
         """``e = C (s - s*)`` of eq. (2) (3,)."""

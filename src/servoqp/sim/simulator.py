@@ -53,7 +53,9 @@ PHASES: tuple[str, ...] = (
     "final",
     "stopped",
 )
-"""Codes of the ``phase`` column: its value is the index in this tuple."""
+"""Codes of the ``phase`` column: its value is the index in this tuple (0 for other labels)."""
+
+_PHASE_CODES = {label: float(code) for code, label in enumerate(PHASES)}
 
 
 @dataclass(frozen=True)
@@ -258,7 +260,7 @@ class Simulator:
             measurements = self.sensors.measure(q, t, reference)
             try:
                 command = self.controller.step(measurements)
-                if not np.all(np.isfinite(command.qdot)):
+                if not math.isfinite(np.add.reduce(command.qdot)):
                     raise ControlError(
                         f"{self.controller.name}: non-finite command {command.qdot}."
                     )
@@ -278,6 +280,7 @@ class Simulator:
             if progress is not None and k % 100 == 0:
                 progress(k, steps)
         wall = time.perf_counter() - start
+        self._derive(data[:rows])
         if progress is not None:
             progress(steps, steps)
         if status != "completed":
@@ -310,31 +313,45 @@ class Simulator:
         obstacles: Sequence[Any],
         Dx: float,
     ) -> None:
-        """Write one log row, in the order of :data:`LOG_COLUMNS`."""
+        """Write the measured and commanded part of a log row (order of :data:`LOG_COLUMNS`).
+
+        The columns derived from these (``e``, ``feature_error``, ``saturated`` and the
+        ground-truth distances) are filled for the whole log by :meth:`_derive`; the footprint's
+        clearance is computed here, since a collision ends the run.
+        """
         nan = math.nan
         obstacle = measurements.obstacle
         if isinstance(obstacle, ObstacleMeasurement):
             laser = [obstacle.d, obstacle.alpha, obstacle.chi, float(obstacle.side)]
         else:
             laser = [nan, nan, nan, nan]
+        clearance = nan
         if obstacles:
-            x, y, theta = float(q[0]), float(q[1]), float(q[2])
-            o0 = (x + Dx * math.cos(theta), y + Dx * math.sin(theta))
-            truth = [
-                min(o.distance((x, y)) for o in obstacles),
-                min(o.distance(o0) for o in obstacles),
-                min(self.footprint.clearance(x, y, theta, o) for o in obstacles),
-            ]
-        else:
-            truth = [nan, nan, nan]
-        error = measurements.s - self.interaction.s_star
+            x, y, theta = q[0], q[1], q[2]
+            clearance = min(self.footprint.clearance(x, y, theta, o) for o in obstacles)
         diagnostics = command.diagnostics
         row[:] = (
-            [t, *q.tolist(), *applied.tolist(), *command.qdot.tolist()]
-            + [float(not np.array_equal(applied, command.qdot)), *laser, *truth]
-            + [command.mu, command.det_JT, *(self.interaction.C @ error).tolist()]
-            + [diagnostics.get("e_pan", nan), diagnostics.get("e_av", nan)]
-            + [math.sqrt(float(error @ error)), *measurements.s[:8].tolist()]
-            + [*measurements.depths[:4].tolist(), float(measurements.visible)]
-            + [float(PHASES.index(command.phase)) if command.phase in PHASES else 0.0]
+            [t, *q.tolist(), *applied.tolist(), *command.qdot.tolist(), nan, *laser]
+            + [nan, nan, clearance, command.mu, command.det_JT, nan, nan, nan]
+            + [diagnostics.get("e_pan", nan), diagnostics.get("e_av", nan), nan]
+            + [*measurements.s[:8].tolist(), *measurements.depths[:4].tolist()]
+            + [float(measurements.visible), _PHASE_CODES.get(command.phase, 0.0)]
         )
+
+    def _derive(self, data: FloatArray) -> None:
+        """Fill the derived columns of the whole log in place."""
+        c = {name: i for i, name in enumerate(LOG_COLUMNS)}
+        applied = data[:, c["v"] : c["q5dot"] + 1]
+        commanded = data[:, c["v_cmd"] : c["q5dot_cmd"] + 1]
+        data[:, c["saturated"]] = np.any(applied != commanded, axis=1)
+        error = data[:, c["s0"] : c["s7"] + 1] - self.interaction.s_star
+        data[:, c["e0"] : c["e2"] + 1] = error @ self.interaction.C.T
+        data[:, c["feature_error"]] = np.linalg.norm(error, axis=1)
+        obstacles = self.sensors.scene.obstacles
+        if obstacles:
+            x, y, theta = data[:, c["x"]], data[:, c["y"]], data[:, c["theta"]]
+            Dx = self.robot.parameters.Dx
+            m = np.column_stack((x, y))
+            o0 = np.column_stack((x + Dx * np.cos(theta), y + Dx * np.sin(theta)))
+            data[:, c["d_true_M"]] = np.min([o.distances(m) for o in obstacles], axis=0)
+            data[:, c["d_true_O0"]] = np.min([o.distances(o0) for o in obstacles], axis=0)
