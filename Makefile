@@ -1,5 +1,5 @@
 # servoqp: the two commands of the README.
-#   make run   fresh machine -> .venv -> install -> the main job
+#   make run   fresh machine -> .venv -> install -> the paper's method-2 scenario (runs/paper_method2/)
 #   make test  fresh machine -> .venv -> install -> lint + test suite
 PYTHON ?= python3
 VENV   ?= .venv
@@ -18,6 +18,7 @@ $(STAMP): pyproject.toml
 
 run: $(STAMP)
 	$(VENV)/bin/servoqp info
+	$(VENV)/bin/servoqp run configs/paper_method2.yaml --out runs/paper_method2
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check src tests benchmarks scripts

@@ -92,6 +92,10 @@ def claims(runs: dict[str, Any]) -> list[str]:
         f"M1 features centred: max |e1| before the obstacle {np.nanmax(np.abs(log['e_pan'][before])):.4f},"
         f" during the avoidance {np.nanmax(np.abs(log['e_pan'][avoid])):.4f} (normalised units)"
     )
+    k3 = int(np.argmax(t > 3.0))
+    lines.append(
+        f"M1 heading at t = 3 s: {math.degrees(log['theta'][k3]):.1f} deg (45 deg at the start)"
+    )
     k = int(np.nanargmin(d))
     lines.append(
         f"M1 v on xi_-: min d = {d[k]:.3f} m at t = {t[k]:.2f} s, v there = {log['v'][k]:.4f} m/s"
@@ -162,6 +166,10 @@ def claims(runs: dict[str, Any]) -> list[str]:
         f"(16): min d = {np.nanmin(log['d']):.3f} m (d- = 0.5, d0 = 0.6), max mu {np.nanmax(log['mu']):.3f};"
         f" mean v {np.mean(log['v'][approach]):.4f} m/s on the approach, {np.mean(log['v'][blend]):.4f} m/s"
         f" while mu > 0.05 ({blend.sum() * scenario.params.dt:.1f} s), min v there {np.min(log['v'][blend]):.4f} m/s"
+    )
+    track = camera_track(scenario, log)
+    lines.append(
+        f"(16): the camera leaves y = 7.04 m by up to {np.max(np.abs(track[:, 1] - 7.04)):.3f} m"
     )
     return lines
 
