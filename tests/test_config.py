@@ -5,9 +5,10 @@ from __future__ import annotations
 import pytest
 import yaml
 
-from paper_runs import CONFIGS
 from servoqp.config.loader import load_scenario, scenario_from_mapping
 from servoqp.exceptions import ConfigError
+
+from paper_runs import CONFIGS
 
 BUNDLED = sorted(CONFIGS.glob("*.yaml"))
 

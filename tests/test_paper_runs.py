@@ -10,23 +10,12 @@ import math
 import numpy as np
 import pytest
 
-from paper_runs import CONFIGS, paper_run, scenario
 from servoqp.config.loader import load_scenario
 from servoqp.config.schema import BoundsConfig, CameraConfig, SimulationConfig
 from servoqp.sim.runner import run_scenario
 
-
-def interaction_rows(s, Z):
-    rows = []
-    for X, Y, z in zip(s[0::2], s[1::2], Z, strict=True):
-        rows.append([-1 / z, X / z, -(1 + X * X)])
-        rows.append([0.0, Y / z, -X * Y])
-    return np.array(rows)
-
-
-def smoothstep(d, d_start, d_end):
-    u = min(max((d_start - d) / (d_start - d_end), 0.0), 1.0)
-    return 3 * u**2 - 2 * u**3, -6 * u * (1 - u) / (d_start - d_end)
+from equations import interaction_rows, smoothstep
+from paper_runs import CONFIGS, paper_run, scenario
 
 
 class TestMethod1:

@@ -7,10 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from paper_runs import scenario
 from servoqp.config.schema import BoundsConfig, SimulationConfig
 from servoqp.controllers.base import Command
 from servoqp.sim.simulator import LOG_COLUMNS, Bounds, Simulator
+
+from paper_runs import scenario
 
 
 class Constant:

@@ -68,6 +68,13 @@ class Command:
             object.__setattr__(self, "qdot", np.asarray(qdot, dtype=np.float64).reshape(4))
 
 
+def blend_phase(mu: float) -> str:
+    """The phase label of a blended law: ``visual`` (mu = 0), ``blend``, ``avoidance`` (mu = 1)."""
+    if mu == 0.0:
+        return "visual"
+    return "avoidance" if mu == 1.0 else "blend"
+
+
 class Controller(Protocol):
     """What the simulator needs of a controller."""
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
-from servoqp.controllers.base import Command, DistanceReference, Measurements
+from servoqp.controllers.base import Command, DistanceReference, Measurements, blend_phase
 from servoqp.exceptions import ConfigError, ControlError
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
@@ -192,11 +192,10 @@ class MixedTaskController:
     def step(self, measurements: Measurements) -> Command:
         """Law (15): ``qdot = -lambda J_T^{-1} e'``."""
         terms = self.terms(measurements)
-        phase = "visual" if terms.mu == 0.0 else ("avoidance" if terms.mu == 1.0 else "blend")
         return Command(
             qdot=terms.qdot,
             mu=terms.mu,
             det_JT=float(np.linalg.det(terms.J_T)),
-            phase=phase,
+            phase=blend_phase(terms.mu),
             diagnostics={"e_av": terms.e_av_last if terms.mu > 0 else math.nan},
         )

@@ -19,7 +19,7 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
-from servoqp.controllers.base import Command, DistanceReference, Measurements
+from servoqp.controllers.base import Command, DistanceReference, Measurements, blend_phase
 from servoqp.exceptions import ConfigError
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
@@ -160,5 +160,4 @@ class RedundancyController:
     def step(self, measurements: Measurements) -> Command:
         """(9) of the two controllers of (16)."""
         terms = self.terms(measurements)
-        phase = "visual" if terms.mu == 0.0 else ("avoidance" if terms.mu == 1.0 else "blend")
-        return Command(qdot=terms.qdot, mu=terms.mu, phase=phase)
+        return Command(qdot=terms.qdot, mu=terms.mu, phase=blend_phase(terms.mu))

@@ -38,7 +38,7 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
-from servoqp.controllers.base import Command, DistanceReference, Measurements
+from servoqp.controllers.base import Command, DistanceReference, Measurements, blend_phase
 from servoqp.exceptions import ConfigError, ControlError
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement
@@ -232,7 +232,7 @@ class PanPlatformController:
             alpha_bar = (1.0 - _BAR_FACTOR[p.alpha_bar] * math.exp(-(t - self._t0))) * alpha
             avoid = pan_law(e1=e1, K2=K2, v=v, direction=alpha_bar, lambda2=p.lambda2, Dx=self.Dx)
             qdot_reduced = (1.0 - mu) * visual.qdot_reduced + mu * avoid.qdot_reduced
-            phase = "avoidance" if mu == 1.0 else "blend"
+            phase = blend_phase(mu)
             if self._phi_sign == 0.0 and abs(phi) > p.phi_end:
                 self._phi_sign = math.copysign(1.0, phi)
             elif self._phi_sign != 0.0 and phi * self._phi_sign <= 0.0:
