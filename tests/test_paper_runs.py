@@ -109,7 +109,7 @@ class TestMethod2:
         C = np.linalg.pinv(L)
         Dx = robot.parameters.Dx
         worst = 0.0
-        for k in range(0, len(log), 7):
+        for k in range(len(log)):
             q = log.data[k, [log_index(c) for c in ("x", "y", "theta", "q1", "q5")]]
             s = log.data[k, [log_index(f"s{i}") for i in range(8)]]
             qdot = log.data[

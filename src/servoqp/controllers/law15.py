@@ -138,9 +138,12 @@ def law15_terms(
         J_d = obstacle.distance_jacobian()
         e_av_last = obstacle.d - params.d0
         mu = mu_of_d(obstacle.d)
-        J_mu = mu_of_d.derivative(obstacle.d) * J_d
-        # Last rows: e_AV - e_VS = [0, 0, 0, (d - d0) - (q5 - q5*)], so (15) changes only there.
-        J_T[3] = (1.0 - mu) * J_Q5 + mu * J_d + (e_av_last - e_vs_last) * J_mu
+        dmu = mu_of_d.derivative(obstacle.d)
+        J_mu = dmu * J_d
+        # Last rows: e_AV - e_VS = [0, 0, 0, (d - d0) - (q5 - q5*)], so (15) changes only there;
+        # J_d = [j0, j1, 0, 0] and J_q5 = [0, 0, 0, 1].
+        k = mu + (e_av_last - e_vs_last) * dmu
+        J_T[3] = (k * float(J_d[0]), k * float(J_d[1]), 0.0, 1.0 - mu)
         e_prime[3] = (1.0 - mu) * e_vs_last + mu * e_av_last
     else:
         J_d, e_av_last, mu, J_mu = J_Q5, e_vs_last, 0.0, np.zeros(4)

@@ -381,8 +381,9 @@ def _fit_local(points: FloatArray, reference: FloatArray) -> _LocalFit:
         # Taubin: minimise sum F_i^2 subject to 4 a^2 z_mean + b^2 + c^2 = 1, with e fixed by
         # the centring; scaling a by k = 2 sqrt(z_mean) makes the problem symmetric.
         k = 2.0 * math.sqrt(z_mean)
-        M = np.array([[czz / (k * k), cxz / k, cyz / k], [cxz / k, cxx, cxy], [cyz / k, cxy, cyy]])
-        a, b, c = _smallest_eigenvector(M)
+        a, b, c = _smallest_eigenvector(
+            [[czz / (k * k), cxz / k, cyz / k], [cxz / k, cxx, cxy], [cyz / k, cxy, cyy]]
+        )
         a /= k
         # Back from the centred coordinates: F = a |p - m|^2 + b (x - mx) + c (y - my) - a z_mean.
         e = a * (mx * mx + my * my - z_mean) - b * mx - c * my
@@ -399,14 +400,15 @@ def _fit_local(points: FloatArray, reference: FloatArray) -> _LocalFit:
     return _LocalFit(distance * scale, (gx / norm, gy / norm), 2.0 * a / scale)
 
 
-def _smallest_eigenvector(M: FloatArray) -> tuple[float, float, float]:
+def _smallest_eigenvector(M: FloatArray | list[list[float]]) -> tuple[float, float, float]:
     """Unit eigenvector of the smallest eigenvalue of a symmetric positive semi-definite 3x3.
 
     Closed form: the eigenvalue by the trigonometric solution of the characteristic cubic, the
     vector as the largest cross product of two rows of ``M - lambda I`` (the eigenvalue must be
     simple, which it is for three or more distinct points).
     """
-    (m00, m01, m02), (_, m11, m12), (_, _, m22) = M.tolist()
+    rows = M.tolist() if isinstance(M, np.ndarray) else M
+    (m00, m01, m02), (_, m11, m12), (_, _, m22) = rows
     off = m01 * m01 + m02 * m02 + m12 * m12
     mean = (m00 + m11 + m22) / 3.0
     d0, d1, d2 = m00 - mean, m11 - mean, m22 - mean
@@ -507,9 +509,10 @@ class ObstacleExtractor:
         if laser_ref is None:
             laser_ref = self._rotation.T @ (reference - self._translation)
             self._laser_references[key] = laser_ref
+        # The echo nearest to P: |r u - P|^2 = r (r - 2 u . P) + |P|^2 in the laser frame.
         r = scan.ranges[beams]
         along = scan.directions[beams] @ laser_ref
-        beam = int(beams[np.argmin(r * (r - 2.0 * along))])
+        beam = int(beams[(r * (r - 2.0 * along)).argmin()])
         local = self._neighbourhood(scan, beam)
         fit = _fit_local(local, laser_ref)
         c, s = self._cos_yaw, self._sin_yaw
