@@ -22,6 +22,14 @@ joints:
   q5: arm_joint_5
   elbow: arm_joint_3
 
+# The base's outline in the base frame F_M (x forward, y left), m, for collision checks:
+# the chassis (x from -0.20 to 0.40 m), the laser on its front (to 0.42 m), the wheels (y = +-0.285 m).
+footprint:
+  - [-0.20, -0.29]
+  - [0.42, -0.29]
+  - [0.42, 0.29]
+  - [-0.20, 0.29]
+
 # Frames the sensors and the tasks use.
 frames:
   base: base_link

@@ -232,3 +232,13 @@ class TestCommandLine:
         result = self.run("info", "--frobnicate")
         assert result.returncode == 2
         assert "Traceback" not in result.stderr
+
+
+def test_footprint_comes_from_the_description(robot, description):
+    assert robot.config.footprint == ((-0.20, -0.29), (0.42, -0.29), (0.42, 0.29), (-0.20, 0.29))
+    _, planar = description
+    edit_yaml(planar, lambda d: d.update({"footprint": [[0, 0], [1, "a"]]}))
+    with pytest.raises(
+        PlanarConfigError, match=r"footprint must be a list of at least 3 corners \[x, y\] in m"
+    ):
+        load_robot(planar_config=planar)

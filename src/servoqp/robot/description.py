@@ -25,7 +25,7 @@ DESCRIPTION_DIR = (Path(__file__).resolve().parent.parent / "robot_description")
 DEFAULT_PLANAR_CONFIG = DESCRIPTION_DIR / "planar_config.yaml"
 """The bundled planar configuration of the paper's robot."""
 
-_TOP_KEYS = ("urdf", "locked_joints", "joints", "frames")
+_TOP_KEYS = ("urdf", "locked_joints", "joints", "frames", "footprint")
 _JOINT_KEYS = ("q1", "q5", "elbow")
 _FRAME_KEYS = ("base", "camera", "laser")
 
@@ -43,6 +43,8 @@ class PlanarConfig:
         base_frame: Frame at ``M``, the middle of the drive-wheel axle.
         camera_frame: Camera optical frame (``z_c`` optical axis, ``y_c`` up).
         laser_frame: Frame of the laser scan plane.
+        footprint: The base's outline in ``F_M``, corners ``(x, y)`` in m, for collision checks;
+            ``None``: no outline is known.
         source: File the configuration was read from, if any (used in error messages).
     """
 
@@ -54,6 +56,7 @@ class PlanarConfig:
     base_frame: str = "base_link"
     camera_frame: str = "camera_optical_frame"
     laser_frame: str = "laser_frame"
+    footprint: tuple[tuple[float, float], ...] | None = None
     source: Path | None = field(default=None, compare=False)
 
     @property
@@ -129,7 +132,25 @@ def planar_config_from_mapping(
     for key in _FRAME_KEYS:
         if key in frames:
             names[f"{key}_frame"] = _name(frames[key], f"{where}: frames.{key}")
-    return PlanarConfig(urdf=urdf, locked_joints=locked, source=source, **names)
+    footprint = None
+    if data.get("footprint") is not None:
+        corners = data["footprint"]
+        valid = isinstance(corners, list) and len(corners) >= 3
+        valid = valid and all(
+            isinstance(c, list)
+            and len(c) == 2
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in c)
+            for c in corners
+        )
+        if not valid:
+            raise PlanarConfigError(
+                f"{where}: footprint must be a list of at least 3 corners [x, y] in m (in the "
+                f"base frame, in order), got {corners!r}."
+            )
+        footprint = tuple((float(x), float(y)) for x, y in corners)
+    return PlanarConfig(
+        urdf=urdf, locked_joints=locked, footprint=footprint, source=source, **names
+    )
 
 
 def load_planar_config(path: str | Path | None = None) -> PlanarConfig:

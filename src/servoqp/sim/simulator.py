@@ -215,7 +215,9 @@ class Simulator:
         controller: Any :class:`~servoqp.controllers.base.Controller`.
         params: Period, duration, bounds, saturation.
         interaction: Defines the logged ``e = C (s - s*)`` (the same for every law on a scene).
-        footprint: The base outline for collision checks (default: the bundled robot's).
+        footprint: The base outline for collision checks (default: the robot description's
+            ``footprint``; without one, the distances from ``M`` and ``O0`` are still logged
+            but no collision is detected).
     """
 
     def __init__(
@@ -232,9 +234,9 @@ class Simulator:
         self.controller = controller
         self.params = params
         self.interaction = interaction
-        self.footprint = (
-            footprint if footprint is not None else Footprint.rectangle(-0.20, 0.42, 0.29)
-        )
+        if footprint is None and robot.config.footprint is not None:
+            footprint = Footprint(np.array(robot.config.footprint))
+        self.footprint: Footprint | None = footprint
 
     def run(self, q0: Any, progress: Callable[[int, int], None] | None = None) -> SimulationResult:
         """Simulate from the state ``q0``.
@@ -273,7 +275,7 @@ class Simulator:
             rows = k + 1
             if status != "completed":
                 break
-            if p.stop_on_collision and row[clearance_column] <= 0.0:
+            if p.stop_on_collision and row[clearance_column] <= 0.0:  # NaN: no footprint
                 status, message = "collided", f"t = {t:.2f} s: the base touches an obstacle."
                 break
             q = self._integrate(q, applied)
@@ -326,7 +328,7 @@ class Simulator:
         else:
             laser = [nan, nan, nan, nan]
         clearance = nan
-        if obstacles:
+        if obstacles and self.footprint is not None:
             x, y, theta = q[0], q[1], q[2]
             clearance = min(self.footprint.clearance(x, y, theta, o) for o in obstacles)
         diagnostics = command.diagnostics

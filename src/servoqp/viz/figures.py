@@ -46,7 +46,7 @@ class FigureContext:
         envelopes: ``{"d+": ..., "d0": ..., "d-": ...}`` of the law, m (those it uses).
         distance_from: ``M`` or ``O0``: the point the envelopes are measured from.
         Dx: ``M`` to ``O0``, m.
-        footprint: The base outline.
+        footprint: The base outline, if the robot description gives one.
         intrinsics: The camera's, for the image plot.
         s_star: Desired features.
         bounds: ``{"v": ..., "omega": ..., "q1dot": ..., "q5dot": ...}`` to draw, where finite.
@@ -59,7 +59,7 @@ class FigureContext:
     envelopes: dict[str, float]
     distance_from: str
     Dx: float
-    footprint: Footprint
+    footprint: Footprint | None
     intrinsics: CameraIntrinsics
     s_star: FloatArray
     bounds: dict[str, float]
@@ -138,8 +138,11 @@ def trajectory_figure(log: SimulationLog, ctx: FigureContext, figure_number: int
     camera = _camera_track(log, ctx)
     ax.plot(camera[:, 0], camera[:, 1], color=_CAMERA, lw=1.2, label="camera C")
     for k in np.linspace(0, len(log) - 1, 12).astype(int):
-        outline = ctx.footprint.in_world(x[k], y[k], theta[k])
-        ax.add_patch(PolygonPatch(outline, closed=True, fill=False, ec=_BASE, lw=0.7, alpha=0.7))
+        if ctx.footprint is not None:
+            outline = ctx.footprint.in_world(x[k], y[k], theta[k])
+            ax.add_patch(
+                PolygonPatch(outline, closed=True, fill=False, ec=_BASE, lw=0.7, alpha=0.7)
+            )
         heading = theta[k] + q1[k] - q5[k] - math.pi / 2
         cx, cy = camera[k]
         ax.annotate(
