@@ -243,6 +243,12 @@ def _time_figure(
     fig, ax = plt.subplots(figsize=(7.0, 3.6), constrained_layout=True)
     t = log["t"]
     values = log[column]
+    prefix = f"Fig. {figure_number}: " if figure_number is not None else ""
+    if not np.any(np.isfinite(values)):
+        ax.text(0.5, 0.5, f"{label} is not defined for {ctx.law}", ha="center", va="center")
+        ax.set_axis_off()
+        ax.set_title(f"{prefix}{label} ({ctx.title})")
+        return fig
     scale = 180.0 / math.pi if degrees else 1.0
     if commanded is not None and not np.allclose(log[commanded], values, equal_nan=True):
         ax.plot(t, log[commanded] * scale, color="#999999", lw=0.8, label="commanded")
@@ -259,7 +265,6 @@ def _time_figure(
     ax.grid(alpha=0.3)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)
-    prefix = f"Fig. {figure_number}: " if figure_number is not None else ""
     ax.set_title(f"{prefix}{label} ({ctx.title})")
     return fig
 
