@@ -22,7 +22,7 @@ def _key_path(loc: tuple[Any, ...]) -> str:
     for item in loc:
         if isinstance(item, int):
             parts.append(f"[{item}]")
-        elif item in ("circle", "polygon", "method1", "law15", "law16"):
+        elif item in ("circle", "polygon", "method1", "law15", "law16", "paper15-qp"):
             continue
         else:
             parts.append(("." if parts else "") + str(item))
@@ -40,6 +40,7 @@ def _model_at(loc: tuple[Any, ...]) -> type[BaseModel] | None:
         "method1": schema.Method1Config,
         "law15": schema.Law15Config,
         "law16": schema.Law16Config,
+        "paper15-qp": schema.Paper15QPConfig,
     }
     for item in loc:
         if isinstance(item, int):

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from servoqp.config.schema import Law15Config, Law16Config, Method1Config
+from servoqp.config.schema import Law15Config, Law16Config, Method1Config, Paper15QPConfig
 from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import Scenario
 from servoqp.sim.simulator import LOG_COLUMNS, PHASES, SimulationResult
@@ -79,7 +79,7 @@ def law_parameters(scenario: Scenario) -> dict[str, Any]:
                 "d_minus": c.d_minus,
             }
         )
-    elif isinstance(c, Law15Config):
+    elif isinstance(c, Law15Config | Paper15QPConfig):
         common.update(
             {
                 "lambda": c.lam,

@@ -14,12 +14,14 @@ from servoqp.config.schema import (
     Law15Config,
     Law16Config,
     Method1Config,
+    Paper15QPConfig,
     ScenarioConfig,
 )
 from servoqp.controllers.base import Controller
 from servoqp.controllers.law15 import Law15Parameters, MixedTaskController
 from servoqp.controllers.law16 import Law16Parameters, RedundancyController
 from servoqp.controllers.method1 import Method1Parameters, PanPlatformController
+from servoqp.controllers.qp_paper import Paper15QPController
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.robot import MobileManipulator, load_robot
 from servoqp.sensors.camera import Camera, CameraIntrinsics, PointTarget
@@ -95,6 +97,15 @@ def build_controller(
             Law15Parameters(
                 lam=c.lam, q5_star=math.radians(c.q5_star_deg), d0=c.d0, d_plus=c.d_plus
             ),
+        )
+    if isinstance(c, Paper15QPConfig):
+        return Paper15QPController(
+            robot,
+            interaction,
+            Law15Parameters(
+                lam=c.lam, q5_star=math.radians(c.q5_star_deg), d0=c.d0, d_plus=c.d_plus
+            ),
+            solver=c.solver,
         )
     if isinstance(c, Law16Config):
         return RedundancyController(

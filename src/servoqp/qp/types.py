@@ -1,0 +1,106 @@
+"""Value types of the QP layer: what tasks and constraints contribute, what a solve returns.
+
+The QP over the inputs ``x`` (``qdot``) is
+
+    minimise   1/2 x^T H x + c^T x
+    subject to G x <= h,   A x = b,   lb <= x <= ub.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from servoqp._validation import FloatArray
+
+
+@dataclass(frozen=True)
+class Objective:
+    """A quadratic cost ``1/2 x^T H x + c^T x``.
+
+    Attributes:
+        H: ``(n, n)`` symmetric positive semi-definite.
+        c: ``(n,)``.
+    """
+
+    H: FloatArray
+    c: FloatArray
+
+    def __add__(self, other: Objective) -> Objective:
+        return Objective(self.H + other.H, self.c + other.c)
+
+    @classmethod
+    def zero(cls, n: int) -> Objective:
+        """The null cost over ``n`` variables."""
+        return cls(np.zeros((n, n)), np.zeros(n))
+
+
+@dataclass(frozen=True)
+class Inequality:
+    """Linear inequalities ``G x <= h``.
+
+    Attributes:
+        G: ``(m, n)``.
+        h: ``(m,)``.
+    """
+
+    G: FloatArray
+    h: FloatArray
+
+
+@dataclass(frozen=True)
+class Equality:
+    """Linear equalities ``A x = b``.
+
+    Attributes:
+        A: ``(m, n)``.
+        b: ``(m,)``.
+    """
+
+    A: FloatArray
+    b: FloatArray
+
+
+@dataclass(frozen=True)
+class Bounds:
+    """Simple bounds ``lb <= x <= ub`` (passed to the solver as bounds, not as rows).
+
+    Attributes:
+        lb: ``(n,)``, ``-inf`` where unbounded.
+        ub: ``(n,)``, ``inf`` where unbounded.
+    """
+
+    lb: FloatArray
+    ub: FloatArray
+
+
+@dataclass(frozen=True)
+class QPResult:
+    """The outcome of one solve.
+
+    Attributes:
+        qdot: The solution, or zeros when the solve failed (never NaN).
+        status: ``optimal``, or ``failed`` with :attr:`message`.
+        message: Why the solve failed, empty otherwise.
+        solver: The backend that solved it.
+        task_errors: ``||e||`` of each task, by name.
+        build_time: Seconds to build the problem.
+        solve_time: Seconds in the solver.
+        problem: The ``qpsolvers.Problem`` solved, to save and replay.
+    """
+
+    qdot: FloatArray
+    status: str
+    message: str
+    solver: str
+    task_errors: dict[str, float] = field(default_factory=dict)
+    build_time: float = 0.0
+    solve_time: float = 0.0
+    problem: Any = None
+
+    @property
+    def ok(self) -> bool:
+        """Whether the solver found a solution."""
+        return self.status == "optimal"

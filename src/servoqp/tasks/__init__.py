@@ -1,0 +1,24 @@
+"""Tasks: an error, its Jacobian over the robot's inputs, a gain, a weight, a priority.
+
+Importing this package registers every task type in :data:`TASKS`.
+"""
+
+from servoqp.tasks.base import ControlContext, Task, TaskValue
+from servoqp.tasks.composite import BlendedTask, StackedTask
+from servoqp.tasks.distance import DistanceTask
+from servoqp.tasks.joint import JointTask
+from servoqp.tasks.registry import TASKS, Registry
+from servoqp.tasks.visual import VisualPointsTask
+
+__all__ = [
+    "TASKS",
+    "BlendedTask",
+    "ControlContext",
+    "DistanceTask",
+    "JointTask",
+    "Registry",
+    "StackedTask",
+    "Task",
+    "TaskValue",
+    "VisualPointsTask",
+]

@@ -1,0 +1,146 @@
+"""Every registered task: its Jacobian against finite differences of its error, through the sensors.
+
+The error is measured by the simulated camera and laser at states moved along the unicycle input
+map; the interaction matrix is CURRENT (true depths), so that J is the exact derivative.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from servoqp.config.schema import CameraConfig
+from servoqp.exceptions import ConfigError
+from servoqp.tasks import (
+    TASKS,
+    BlendedTask,
+    ControlContext,
+    DistanceTask,
+    JointTask,
+    Registry,
+    StackedTask,
+    VisualPointsTask,
+)
+
+from paper_runs import scenario
+
+
+@pytest.fixture(scope="module")
+def world():
+    built = scenario("paper_method2", camera=CameraConfig(interaction="current"))
+    return built
+
+
+FACTORIES = {
+    "visual_points": lambda w: VisualPointsTask(w.interaction),
+    "joint": lambda w: JointTask("q5", 0.1),
+    "distance": lambda w: DistanceTask(0.6),
+    "stack": lambda w: StackedTask([VisualPointsTask(w.interaction), DistanceTask(0.6)]),
+    "blend": lambda w: BlendedTask(
+        StackedTask([VisualPointsTask(w.interaction), JointTask("q5", 0.0)]),
+        StackedTask([VisualPointsTask(w.interaction), DistanceTask(0.6)]),
+        0.7,
+        0.6,
+    ),
+}
+
+
+def test_every_registered_task_has_a_test():
+    assert set(FACTORIES) == set(TASKS.names())
+
+
+def error_at(world, task, q):
+    context = ControlContext(world.robot, world.sensors.measure(q, 0.0, "O0"))
+    return task.evaluate(context)
+
+
+@pytest.mark.parametrize("name", sorted(FACTORIES))
+def test_jacobian_against_finite_differences(world, name):
+    task = FACTORIES[name](world)
+    rng = np.random.default_rng(60)
+    checked = 0
+    for _ in range(40):
+        # Near the obstacle, in the blending zone of xi_+ .. xi_0 for most samples.
+        q = np.array([3.0 + rng.uniform(-0.3, 0.3), 7.05 + rng.uniform(-0.05, 0.1),
+                      rng.uniform(-0.3, 0.3), math.pi / 2 + rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3)])  # fmt: skip
+        value = error_at(world, task, q)
+        if not value.active:
+            continue
+        for u in np.eye(4):
+            plus = error_at(world, task, world.robot.integrate(q, u, 1e-6)).e
+            minus = error_at(world, task, world.robot.integrate(q, u, -1e-6)).e
+            np.testing.assert_allclose(value.J @ u, (plus - minus) / 2e-6, atol=2e-6)
+        checked += 1
+    assert checked >= 20
+
+
+def test_blend_covers_the_transition(world):
+    task = FACTORIES["blend"](world)
+    mus = []
+    for y in np.linspace(7.2, 7.6, 41):
+        context = ControlContext(
+            world.robot,
+            world.sensors.measure(np.array([3.3, y, 0.0, math.pi / 2, 0.0]), 0.0, "O0"),
+        )
+        mus.append(task.mu(context))
+    assert min(mus) == 0.0
+    assert max(mus) == 1.0
+    assert any(0.0 < m < 1.0 for m in mus)
+
+
+def test_fulfilled_tasks_have_zero_error(world):
+    q = world.q0.copy()
+    goal = world.scene.desired_camera_pose()
+    pose = world.robot.camera_pose(q)
+    q[0] += goal[0, 3] - pose[0, 3]
+    q[1] += goal[1, 3] - pose[1, 3]
+    context = ControlContext(world.robot, world.sensors.measure(q, 0.0, "O0"))
+    np.testing.assert_allclose(
+        VisualPointsTask(world.interaction).evaluate(context).e, 0.0, atol=1e-12
+    )
+    assert JointTask("q1", q[3]).evaluate(context).e[0] == 0.0
+
+
+def test_distance_task_is_inactive_without_obstacle(world):
+    far = np.array([30.0, 30.0, 0.0, math.pi / 2, 0.0])
+    value = error_at(world, DistanceTask(0.6), far)
+    assert not value.active
+    context = ControlContext(world.robot, world.sensors.measure(far, 0.0, "O0"))
+    assert np.all(DistanceTask(0.6).objective(context).H == 0.0)
+
+
+def test_registry_errors():
+    with pytest.raises(
+        ConfigError, match=r"unknown task type 'visual_point'\. Did you mean 'visual_points'\?"
+    ):
+        TASKS.get("visual_point")
+    registry = Registry("task")
+
+    class First:
+        pass
+
+    class Second:
+        pass
+
+    registry.register("x")(First)
+    assert registry.get("x") is First
+    with pytest.raises(ConfigError, match="registered twice"):
+        registry.register("x")(Second)
+
+
+@pytest.mark.parametrize(
+    ("factory", "message"),
+    [
+        (lambda: JointTask("q3", 0.0), "joint must be one of"),
+        (lambda: DistanceTask(0.0), "d0 must be > 0"),
+        (lambda: JointTask("q5", 0.0, gain=0.0), "gain must be > 0"),
+        (lambda: JointTask("q5", 0.0, weight=-1.0), "weight must be > 0"),
+        (lambda: JointTask("q5", 0.0, priority=-1), "priority must be an integer >= 0"),
+        (lambda: StackedTask([]), "needs at least one task"),
+    ],
+)
+def test_bad_task_parameters(factory, message):
+    with pytest.raises(ConfigError, match=message):
+        factory()
