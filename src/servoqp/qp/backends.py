@@ -18,6 +18,10 @@ SOLVER_SETTINGS: dict[str, dict[str, Any]] = {
 """Per-backend settings: tight tolerances for the first-order solvers (proxqp, osqp)."""
 
 
+SPARSE_BACKENDS = frozenset({"osqp", "clarabel", "scs", "piqp"})
+"""Backends that take their matrices in CSC form."""
+
+
 def check_solver(name: str) -> str:
     """Return ``name`` if qpsolvers can use it here.
 

@@ -22,8 +22,9 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 import qpsolvers
+import scipy.sparse
 
-from servoqp.qp.backends import check_solver, settings
+from servoqp.qp.backends import SPARSE_BACKENDS, check_solver, settings
 from servoqp.qp.types import Bounds, Inequality, Objective, QPResult
 from servoqp.tasks.base import ControlContext, Task
 
@@ -114,7 +115,19 @@ class WeightedQP:
         h = np.concatenate([r.h for r in rows]) if rows else None
         lb = self.bounds.lb if self.bounds is not None else None
         ub = self.bounds.ub if self.bounds is not None else None
-        return qpsolvers.Problem(0.5 * (cost.H + cost.H.T), cost.c, G, h, None, None, lb, ub)
+        P = 0.5 * (cost.H + cost.H.T)
+        if self.solver in SPARSE_BACKENDS:
+            return qpsolvers.Problem(
+                scipy.sparse.csc_matrix(P),
+                cost.c,
+                None if G is None else scipy.sparse.csc_matrix(G),
+                h,
+                None,
+                None,
+                lb,
+                ub,
+            )
+        return qpsolvers.Problem(P, cost.c, G, h, None, None, lb, ub)
 
     def solve(self, context: ControlContext) -> QPResult:
         """Build and solve; on failure, zeros with the reason and the problem attached."""
