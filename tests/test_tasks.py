@@ -144,3 +144,11 @@ def test_registry_errors():
 def test_bad_task_parameters(factory, message):
     with pytest.raises(ConfigError, match=message):
         factory()
+
+
+def test_the_context_cache_is_not_fooled_by_recycled_objects(world):
+    """Values are cached per task object: a new task never gets another's cached value."""
+    context = ControlContext(world.robot, world.sensors.measure(world.q0, 0.0, "O0"))
+    for target in np.linspace(-1.0, 1.0, 50):
+        task = JointTask("q5", float(target))  # the previous task is freed each time
+        assert context.value_of(task).e[0] == pytest.approx(world.q0[4] - target)

@@ -10,7 +10,7 @@ from servoqp.exceptions import ConfigError, did_you_mean
 
 SOLVER_SETTINGS: dict[str, dict[str, Any]] = {
     "daqp": {},
-    "proxqp": {"eps_abs": 1e-12, "eps_rel": 0.0},
+    "proxqp": {"eps_abs": 1e-10, "eps_rel": 0.0},
     "osqp": {"eps_abs": 1e-10, "eps_rel": 1e-10, "polishing": True, "max_iter": 20000},
     "quadprog": {},
     "clarabel": {},

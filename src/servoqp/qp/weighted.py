@@ -11,8 +11,9 @@ The cost is kept in least-squares form ``||A qdot + b||^2 / 2`` (rows ``sqrt(w_i
 number of ``A`` squared: near a singularity of a task Jacobian a backend's solution is accurate
 to only ``cond(A)^2 eps``. :meth:`WeightedQP.solve` therefore refines it by one Gauss-Newton
 step on the variables that are not at a bound, solved by least squares on ``A`` (not on ``H``),
-which brings it to ``cond(A) eps``. The step is taken when no inequality row is active, and kept
-only if it stays feasible.
+which brings it to ``cond(A) eps``; bounds the backend left within ``1e-5`` are made exact first
+(first-order backends stop short of them). The step is taken when no inequality row is active,
+and kept only if it is feasible and satisfies the KKT conditions.
 """
 
 from __future__ import annotations
@@ -62,24 +63,33 @@ class WeightedQP:
     def _refine(
         problem: qpsolvers.Problem, A: np.ndarray, b: np.ndarray, x: np.ndarray
     ) -> np.ndarray:
-        """One Gauss-Newton step on the free variables, by least squares on ``A``."""
+        """Polish a backend's solution: exact active bounds, one Gauss-Newton step on the rest.
+
+        Variables within ``1e-5`` of a bound are set on it; the others move by the least-squares
+        step on ``A``. The result is kept only if it is feasible and satisfies the KKT signs on
+        the bound variables (the gradient pushes them outwards); otherwise ``x`` is returned.
+        """
         n = len(x)
         tol = 1e-9
         lb = problem.lb if problem.lb is not None else np.full(n, -np.inf)
         ub = problem.ub if problem.ub is not None else np.full(n, np.inf)
         G, h = problem.G, problem.h
-        if G is not None and h is not None and np.any(G @ x >= h - tol):
+        if G is not None and h is not None and np.any(G @ x >= h - 1e-7):
             return x  # an inequality row is active: the step would need its multiplier
-        free = (x > lb + tol) & (x < ub - tol)
-        if not np.any(free):
-            return x
-        step = np.linalg.lstsq(A[:, free], -(A @ x + b), rcond=None)[0]
-        refined = x.copy()
-        refined[free] += step
+        near = 1e-5 * (1.0 + np.abs(x))
+        at_lower = np.isfinite(lb) & (x <= lb + near)
+        at_upper = np.isfinite(ub) & (x >= ub - near) & ~at_lower
+        free = ~(at_lower | at_upper)
+        refined = np.where(at_lower, lb, np.where(at_upper, ub, x))
+        if np.any(free):
+            step = np.linalg.lstsq(A[:, free], -(A @ refined + b), rcond=None)[0]
+            refined[free] += step
+        gradient = A.T @ (A @ refined + b)
         feasible = bool(np.all(refined >= lb - tol) and np.all(refined <= ub + tol))
+        kkt = bool(np.all(gradient[at_lower] >= -1e-9) and np.all(gradient[at_upper] <= 1e-9))
         if G is not None and h is not None:
             feasible = feasible and bool(np.all(G @ refined <= h + tol))
-        return refined if feasible and np.all(np.isfinite(refined)) else x
+        return refined if feasible and kkt and np.all(np.isfinite(refined)) else x
 
     def least_squares(self, context: ControlContext) -> tuple[np.ndarray, np.ndarray]:
         """``(A, b)`` with cost ``||A qdot + b||^2 / 2``: every active task, and the damping."""

@@ -45,11 +45,14 @@ class ControlContext:
         return self.robot.nu
 
     def value_of(self, task: Task) -> TaskValue:
-        """``task.evaluate(self)``, computed once per step."""
-        key = ("task", id(task))
-        if key not in self._cache:
-            self._cache[key] = task.evaluate(self)
-        value: TaskValue = self._cache[key]
+        """``task.evaluate(self)``, computed once per step.
+
+        Keyed by the task object itself (not its ``id``), which the cache keeps alive, so that
+        a context is never confused by a new task at a recycled address.
+        """
+        if task not in self._cache:
+            self._cache[task] = task.evaluate(self)
+        value: TaskValue = self._cache[task]
         return value
 
     def camera_jacobian(self) -> FloatArray:

@@ -1,0 +1,11 @@
+"""Constraints: bounds on the inputs and inequality rows, as functions of the control context.
+
+Every constraint implements ``bounds(context) -> Bounds | None`` or
+``inequality(context) -> Inequality | None``; a constraint with nothing to say this step
+returns ``None``.
+"""
+
+from servoqp.constraints.limits import JointPositionLimits, VelocityBounds, combine_bounds
+from servoqp.constraints.obstacle import ObstacleDamper
+
+__all__ = ["JointPositionLimits", "ObstacleDamper", "VelocityBounds", "combine_bounds"]

@@ -1,0 +1,43 @@
+"""Obstacle avoidance as an inequality: the velocity damper on the laser distance."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from servoqp.exceptions import ConfigError
+from servoqp.qp.types import Inequality
+from servoqp.sensors.laser import ObstacleMeasurement
+from servoqp.tasks.base import ControlContext
+
+
+class ObstacleDamper:
+    """``ddot >= -xi (d - d_s) / (d_i - d_s)`` while ``d < d_i`` (Faverjon and Tournassoud).
+
+    As a row: ``-J_d qdot <= xi (d - d_s) / (d_i - d_s)``, with ``d`` and ``J_d`` from the laser.
+    The distance then approaches ``d_s`` no faster than exponentially and never crosses it.
+
+    Args:
+        d_influence: ``d_i``, distance below which the row is active, m.
+        d_security: ``d_s``, the distance never to cross, m (``< d_i``).
+        xi: Convergence speed, m/s (> 0).
+    """
+
+    def __init__(self, d_influence: float, d_security: float, xi: float = 0.5) -> None:
+        if not 0.0 < d_security < d_influence:
+            raise ConfigError(
+                f"obstacle damper: need 0 < d_security < d_influence (m), got {d_security}, "
+                f"{d_influence}."
+            )
+        if not xi > 0.0:
+            raise ConfigError(f"obstacle damper: xi must be > 0 (m/s), got {xi}.")
+        self.d_influence = float(d_influence)
+        self.d_security = float(d_security)
+        self.xi = float(xi)
+
+    def inequality(self, context: ControlContext) -> Inequality | None:
+        """The damper row for the closest obstacle, or ``None`` beyond ``d_i``."""
+        obstacle = context.measurements.obstacle
+        if not isinstance(obstacle, ObstacleMeasurement) or obstacle.d >= self.d_influence:
+            return None
+        margin = self.xi * (obstacle.d - self.d_security) / (self.d_influence - self.d_security)
+        return Inequality(-obstacle.distance_jacobian().reshape(1, -1), np.array([margin]))

@@ -1,0 +1,114 @@
+"""``hqp``: the paper's robot under a strict hierarchy with hard constraints.
+
+Hard: the actuator velocity bounds, the URDF joint limits (velocity level) and the obstacle
+velocity damper on the laser distance from ``O0``. Level 1: the visual task (2). Level 2: the
+joint-5 regularisation ``q5 -> q5*``. Unlike law (15), nothing here is inverted: where the visual
+task and the avoidance conflict (the singularity of ``J_T``), the damper wins and the visual
+task is met as well as it can be, with bounded velocities.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from servoqp.constraints import JointPositionLimits, ObstacleDamper, VelocityBounds
+from servoqp.controllers.base import Command, DistanceReference, Measurements
+from servoqp.exceptions import ConfigError
+from servoqp.qp.hierarchy import HierarchicalQP, Level
+from servoqp.robot import MobileManipulator
+from servoqp.sensors.laser import ObstacleMeasurement
+from servoqp.sensors.visual import InteractionModel
+from servoqp.tasks import ControlContext, JointTask, VisualPointsTask
+
+
+@dataclass(frozen=True)
+class HQPParameters:
+    """Parameters of the ``hqp`` mode.
+
+    Attributes:
+        lam: Gain of the visual task, 1/s.
+        q5_star: Target of the joint-5 regularisation, rad.
+        q5_gain: Its gain, 1/s.
+        d_influence: Distance below which the damper acts, m.
+        d_security: Distance never crossed, m.
+        xi: Damper speed, m/s.
+        joint_limit_gain: Gain of the velocity-level joint limits, 1/s.
+        bounds: ``|v|, |omega|, |q1dot|, |q5dot|`` bounds.
+    """
+
+    lam: float = 0.1
+    q5_star: float = 0.0
+    q5_gain: float = 0.5
+    d_influence: float = 0.7
+    d_security: float = 0.6
+    xi: float = 0.05
+    joint_limit_gain: float = 1.0
+    bounds: tuple[float, float, float, float] = (0.9, 1.0, 1.4, 2.0)
+
+    def __post_init__(self) -> None:
+        if not self.lam > 0.0:
+            raise ConfigError(f"hqp: lambda must be > 0 (1/s), got {self.lam}.")
+
+
+class HQPController:
+    """The paper's task under a strict hierarchy (see the module docstring).
+
+    Args:
+        robot: The robot.
+        interaction: ``s*``, the interaction-matrix choice and ``C``.
+        params: Gains, damper, bounds.
+        solver: A qpsolvers backend.
+    """
+
+    name = "hqp"
+    distance_reference: DistanceReference = "O0"
+
+    def __init__(
+        self,
+        robot: MobileManipulator,
+        interaction: InteractionModel,
+        params: HQPParameters,
+        solver: str = "daqp",
+    ) -> None:
+        self.robot = robot
+        self.interaction = interaction
+        self.params = params
+        limits = robot.joint_limits()
+        self.damper = ObstacleDamper(params.d_influence, params.d_security, params.xi)
+        self.visual = VisualPointsTask(interaction, gain=params.lam, name="visual")
+        self.posture = JointTask("q5", params.q5_star, gain=params.q5_gain, name="q5")
+        self.qp = HierarchicalQP(
+            [Level([self.visual], name="visual"), Level([self.posture], name="q5")],
+            bounds=[
+                VelocityBounds(np.array(params.bounds)).bounds,
+                JointPositionLimits(limits.lower, limits.upper, params.joint_limit_gain).bounds,
+            ],
+            inequalities=[self.damper.inequality],
+            solver=solver,
+        )
+
+    def reset(self) -> None:
+        """No state between steps."""
+
+    def step(self, measurements: Measurements) -> Command:
+        """Solve the cascade of this step."""
+        context = ControlContext(self.robot, measurements)
+        result = self.qp.solve(context)
+        obstacle = measurements.obstacle
+        near = isinstance(obstacle, ObstacleMeasurement) and obstacle.d < self.params.d_influence
+        phase = (
+            "stopped"
+            if not result.levels or result.levels[0].status != "optimal"
+            else ("avoidance" if near else "visual")
+        )
+        return Command(
+            qdot=result.qdot,
+            mu=math.nan,
+            phase=phase,
+            diagnostics={
+                "visual_residual": result.levels[0].task_residual if result.levels else math.nan
+            },
+        )

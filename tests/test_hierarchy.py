@@ -1,0 +1,146 @@
+"""The strict hierarchy: a lower level cannot degrade an upper one; levels hold inequalities."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from servoqp.config.schema import SimulationConfig
+from servoqp.controllers.base import Measurements
+from servoqp.controllers.hqp import HQPController, HQPParameters
+from servoqp.qp import Bounds, Inequality, WeightedQP
+from servoqp.qp.hierarchy import HierarchicalQP, Level
+from servoqp.sensors.laser import NoObstacle
+from servoqp.sim.simulator import Simulator
+from servoqp.tasks import ControlContext, Task, TaskValue
+from test_dependencies import REQUIRED_SOLVERS
+
+from paper_runs import paper_run, scenario
+
+
+class Fixed(Task):
+    """A task with a given error and Jacobian (for checking the solver alone)."""
+
+    def __init__(self, J, e, **kwargs):
+        super().__init__(**kwargs)
+        self.J, self.e = np.asarray(J, dtype=float), np.asarray(e, dtype=float)
+
+    def evaluate(self, context):
+        return TaskValue.of(self.e, self.J)
+
+
+@pytest.fixture(scope="module")
+def make_context():
+    built = scenario("paper_method2")
+    m = Measurements(0.0, built.q0, np.zeros(8), np.ones(4), True, NoObstacle(10.0))
+    return lambda: ControlContext(built.robot, m)
+
+
+@pytest.fixture
+def context(make_context):
+    return make_context()
+
+
+def fixed(row, value):
+    return lambda context: Inequality(np.atleast_2d(row), np.atleast_1d(value))
+
+
+SOLVERS = sorted(REQUIRED_SOLVERS)
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_a_lower_level_leaves_the_upper_optimum_unchanged(make_context, solver):
+    rng = np.random.default_rng(80)
+    for _ in range(30):
+        upper = Fixed(rng.normal(size=(2, 4)), rng.normal(size=2))
+        lower = Fixed(rng.normal(size=(3, 4)), rng.normal(size=3))
+        bounds = Bounds(np.full(4, -2.0), np.full(4, 2.0))
+        alone = HierarchicalQP(
+            [Level([upper])], bounds=[lambda c, b=bounds: b], solver=solver
+        ).solve(make_context())
+        both = HierarchicalQP(
+            [Level([upper]), Level([lower])], bounds=[lambda c, b=bounds: b], solver=solver
+        ).solve(make_context())
+        assert alone.ok
+        assert both.ok
+        r_alone = upper.J @ alone.qdot + upper.e
+        r_both = upper.J @ both.qdot + upper.e
+        assert np.linalg.norm(r_both) == pytest.approx(np.linalg.norm(r_alone), abs=1e-6)
+        # The lower level did use the freedom left (the two solutions differ).
+        assert (
+            both.levels[1].task_residual <= np.linalg.norm(lower.J @ alone.qdot + lower.e) + 1e-6
+        )
+
+
+def test_the_first_level_is_the_bounded_least_squares_optimum(make_context):
+    rng = np.random.default_rng(81)
+    for _ in range(20):
+        task = Fixed(rng.normal(size=(4, 4)), 3.0 * rng.normal(size=4))
+        bounds = Bounds(np.full(4, -0.5), np.full(4, 0.5))
+        hierarchy = HierarchicalQP([Level([task])], bounds=[lambda c, b=bounds: b], epsilon=1e-12)
+        weighted = WeightedQP([task], bounds=bounds)
+        x_h = hierarchy.solve(make_context()).qdot
+        x_w = weighted.solve(make_context()).qdot
+        assert np.linalg.norm(task.J @ x_h + task.e) == pytest.approx(
+            np.linalg.norm(task.J @ x_w + task.e), abs=1e-6
+        )
+
+
+def test_inequalities_at_a_level_keep_their_optimal_slack(context):
+    """x0 <= -1 (level 0, soft) against the hard bound x0 >= -0.5: slack 0.5, kept below."""
+    level0 = Level(inequalities=[fixed([1.0, 0, 0, 0], -1.0)], name="ineq")
+    level1 = Level([Fixed(np.eye(4), -np.ones(4))], name="pull")  # wants x = 1
+    bounds = Bounds(np.full(4, -0.5), np.full(4, 2.0))
+    result = HierarchicalQP([level0, level1], bounds=[lambda c: bounds]).solve(context)
+    assert result.ok
+    assert result.qdot[0] == pytest.approx(-0.5, abs=1e-6)  # level 1 did not pull it back
+    np.testing.assert_allclose(result.qdot[1:], 1.0, atol=1e-6)
+    assert result.levels[0].slack == pytest.approx(0.5, abs=1e-6)
+
+
+def test_equality_tasks_with_redundant_rows_across_levels(context):
+    row = np.array([[1.0, 2.0, 0.0, 0.0]])
+    levels = [
+        Level([Fixed(row, [1.0])]),
+        Level([Fixed(2 * row, [2.0])]),
+        Level([Fixed(np.eye(4), np.zeros(4))]),
+    ]
+    result = HierarchicalQP(levels).solve(context)
+    assert result.ok
+    assert (row @ result.qdot)[0] == pytest.approx(-1.0, abs=1e-6)
+
+
+def test_infeasible_hard_constraints_stop_the_robot(context):
+    bounds = Bounds(np.full(4, 1.0), np.full(4, -1.0))
+    result = HierarchicalQP(
+        [Level([Fixed(np.eye(4), np.ones(4))])], bounds=[lambda c: bounds]
+    ).solve(context)
+    assert not result.ok
+    assert result.status.startswith("failed at level 0")
+    np.testing.assert_array_equal(result.qdot, np.zeros(4))
+
+
+def test_hqp_passes_the_mirror_scene_where_law_15_goes_singular():
+    """DESIGN §4: no collision, bounded velocities, the damper's distance kept.
+
+    The first 50 s hold the whole avoidance (the obstacle is met at about 20 s, left by 45 s).
+    """
+    built = scenario("paper_method2_mirror", simulation=SimulationConfig(dt=0.01, duration=50.0))
+    controller = HQPController(built.robot, built.interaction, HQPParameters())
+    result = Simulator(
+        built.robot, built.sensors, controller, built.params, built.interaction
+    ).run(built.q0)
+    log = result.log
+    assert result.status == "completed"
+    assert np.nanmin(log["d"]) >= 0.6 - 1e-3
+    assert np.nanmin(log["clearance"]) > 0.1
+    commanded = np.abs(
+        np.column_stack([log[c] for c in ("v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd")])
+    )
+    assert np.all(commanded <= np.array([0.9, 1.0, 1.4, 2.0]) + 1e-9)
+    assert np.all(log["saturated"] == 0.0)
+    assert log["feature_error"][-1] < 0.8 * log["feature_error"][0]  # the visual task goes on
+    # Law (15) on the same scene: det(J_T) through 0 and velocities beyond every bound.
+    law15 = paper_run("paper_method2_mirror")[1].summary["metrics"]
+    assert law15["min_abs_det_JT"] < 0.01
+    assert law15["max_abs_omega_cmd"] > 10.0
