@@ -57,7 +57,7 @@ def test_unknown_law_lists_the_allowed_ones():
     data["controller"]["law"] = "law17"
     (error,) = errors_of(data)
     assert "controller:" in error
-    assert "'method1', 'law15', 'law16', 'paper15-qp'" in error
+    assert "'method1', 'law15', 'law16', 'paper15-qp', 'paper16-qp', 'hqp'" in error
 
 
 def test_missing_required_key():

@@ -143,3 +143,42 @@ def test_unknown_solver():
         ConfigError, match=r"QP solver 'dapq' is not available\. Did you mean 'daqp'\?"
     ):
         check_solver("dapq")
+
+
+def test_variant_16_through_two_hierarchies_equals_the_closed_form_on_1000_states():
+    from servoqp.controllers.qp_law16 import Paper16QPController
+
+    world = scenario("paper_law16")
+    qp_controller = Paper16QPController(world.robot, world.interaction, world.controller.params)
+    rng = np.random.default_rng(73)
+    worst = 0.0
+    blends = 0
+    for _ in range(1000):
+        q = near_obstacle(rng)
+        q[1] += rng.uniform(0.0, 0.2)
+        m = world.sensors.measure(q, 0.0, "O0")
+        closed = world.controller.step(m)
+        worst = max(worst, float(np.max(np.abs(qp_controller.step(m).qdot - closed.qdot))))
+        blends += 0.0 < closed.mu < 1.0
+    assert worst < 1e-9
+    assert blends > 100
+
+
+@pytest.mark.parametrize("law", ["paper16-qp", "hqp"])
+def test_qp_modes_run_from_yaml(law):
+    import yaml
+
+    path = (
+        load_scenario.__globals__["Path"](__file__).resolve().parent.parent
+        / "configs"
+        / "paper_method2.yaml"
+    )
+    data = yaml.safe_load(path.read_text())
+    data["controller"] = {"law": law}
+    data["simulation"]["duration"] = 3.0
+    from servoqp.config.loader import scenario_from_mapping
+
+    built = build_scenario(scenario_from_mapping(data), path.parent, path)
+    output = run_scenario(built)
+    assert output.result.status == "completed"
+    assert output.summary["parameters"]["law"] == law

@@ -22,7 +22,16 @@ def _key_path(loc: tuple[Any, ...]) -> str:
     for item in loc:
         if isinstance(item, int):
             parts.append(f"[{item}]")
-        elif item in ("circle", "polygon", "method1", "law15", "law16", "paper15-qp"):
+        elif item in (
+            "circle",
+            "polygon",
+            "method1",
+            "law15",
+            "law16",
+            "paper15-qp",
+            "paper16-qp",
+            "hqp",
+        ):
             continue
         else:
             parts.append(("." if parts else "") + str(item))
@@ -41,6 +50,8 @@ def _model_at(loc: tuple[Any, ...]) -> type[BaseModel] | None:
         "law15": schema.Law15Config,
         "law16": schema.Law16Config,
         "paper15-qp": schema.Paper15QPConfig,
+        "paper16-qp": schema.Paper16QPConfig,
+        "hqp": schema.HQPConfig,
     }
     for item in loc:
         if isinstance(item, int):

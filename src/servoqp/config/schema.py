@@ -180,8 +180,30 @@ class Paper15QPConfig(_Strict):
     solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
 
 
+class Paper16QPConfig(Law16Config):
+    """The variant (16) as two strict hierarchies blended by (9)."""
+
+    law: Literal["paper16-qp"]  # type: ignore[assignment]
+    solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
+
+
+class HQPConfig(_Strict):
+    """The paper's task under a strict hierarchy with hard bounds and the obstacle damper."""
+
+    law: Literal["hqp"]
+    lam: PositiveFloat = Field(0.1, alias="lambda", description="Gain of the visual task, 1/s.")
+    q5_star_deg: float = Field(0.0, description="Target of the joint-5 regularisation, deg.")
+    q5_gain: PositiveFloat = Field(0.5, description="Gain of the joint-5 regularisation, 1/s.")
+    d_influence: PositiveFloat = Field(0.7, description="The damper acts below this d, m.")
+    d_security: PositiveFloat = Field(0.6, description="The distance never crossed, m.")
+    xi: PositiveFloat = Field(0.05, description="Damper speed, m/s.")
+    joint_limit_gain: PositiveFloat = Field(1.0, description="Velocity-level joint limits, 1/s.")
+    solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
+
+
 ControllerConfig = Annotated[
-    Method1Config | Law15Config | Law16Config | Paper15QPConfig, Field(discriminator="law")
+    Method1Config | Law15Config | Law16Config | Paper15QPConfig | Paper16QPConfig | HQPConfig,
+    Field(discriminator="law"),
 ]
 
 

@@ -146,6 +146,40 @@ class HierarchicalQP:
             return Inequality(np.zeros((0, context.nu)), np.zeros(0))
         return Inequality(np.vstack([r.G for r in found]), np.concatenate([r.h for r in found]))
 
+    @staticmethod
+    def _polish(
+        problem: qpsolvers.Problem,
+        AN: FloatArray,
+        residual: FloatArray,
+        y: FloatArray,
+        w: FloatArray,
+    ) -> tuple[FloatArray, FloatArray]:
+        """The exact solution of a level where nothing is active, if the backend's is such.
+
+        With no bound, row or slack active, the level's optimum (as ``eps -> 0``) is the
+        minimum-norm least-squares step ``y = -(A N)^+ (A x_p + b)``, which backends compute
+        poorly when ``A N`` is rank-deficient (the QP's ``P`` is then nearly singular). It is
+        kept only if feasible.
+        """
+        tol = 1e-7
+        r = len(y)
+        z = np.concatenate((y, w))
+        lb = problem.lb if problem.lb is not None else np.full(len(z), -np.inf)
+        ub = problem.ub if problem.ub is not None else np.full(len(z), np.inf)
+        G, h = problem.G, problem.h
+        at_bound = ((z <= lb + tol) & np.isfinite(lb)) | ((z >= ub - tol) & np.isfinite(ub))
+        if np.any(w > tol) or np.any(at_bound):
+            return y, w
+        if G is not None and h is not None and np.any(G @ z >= h - tol):
+            return y, w
+        exact = np.linalg.lstsq(AN, -residual, rcond=None)[0] if AN.shape[0] else np.zeros(r)
+        candidate = np.concatenate((exact, w))
+        if np.any(candidate < lb - 1e-12) or np.any(candidate > ub + 1e-12):
+            return y, w
+        if G is not None and h is not None and np.any(G @ candidate > h + 1e-12):
+            return y, w
+        return np.asarray(exact, dtype=np.float64), w
+
     def solve(self, context: ControlContext) -> HierarchyResult:
         """Solve the cascade for this step.
 
@@ -221,6 +255,7 @@ class HierarchicalQP:
                 break
             y = np.asarray(z[:r], dtype=np.float64)
             w = np.maximum(np.asarray(z[r:], dtype=np.float64), 0.0)
+            y, w = self._polish(problem, AN, A @ x_p + b, y, w)
             x_p = x_p + N @ y
             records.append((name, "optimal", A, b, w))
             # Keep this level's optimum for the levels below: its rows and its slacks.

@@ -19,7 +19,13 @@ from typing import Any
 import numpy as np
 import yaml
 
-from servoqp.config.schema import Law15Config, Law16Config, Method1Config, Paper15QPConfig
+from servoqp.config.schema import (
+    HQPConfig,
+    Law15Config,
+    Law16Config,
+    Method1Config,
+    Paper15QPConfig,
+)
 from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import Scenario
 from servoqp.sim.simulator import LOG_COLUMNS, PHASES, SimulationResult
@@ -86,6 +92,16 @@ def law_parameters(scenario: Scenario) -> dict[str, Any]:
                 "q5_star": math.radians(c.q5_star_deg),
                 "d0": c.d0,
                 "d_plus": c.d_plus,
+                "d_minus": None,
+            }
+        )
+    elif isinstance(c, HQPConfig):
+        common.update(
+            {
+                "lambda": c.lam,
+                "q5_star": math.radians(c.q5_star_deg),
+                "d0": c.d_security,
+                "d_plus": c.d_influence,
                 "d_minus": None,
             }
         )

@@ -11,16 +11,20 @@ import numpy as np
 from servoqp._validation import FloatArray
 from servoqp.config.schema import (
     CircleConfig,
+    HQPConfig,
     Law15Config,
     Law16Config,
     Method1Config,
     Paper15QPConfig,
+    Paper16QPConfig,
     ScenarioConfig,
 )
 from servoqp.controllers.base import Controller
+from servoqp.controllers.hqp import HQPController, HQPParameters
 from servoqp.controllers.law15 import Law15Parameters, MixedTaskController
 from servoqp.controllers.law16 import Law16Parameters, RedundancyController
 from servoqp.controllers.method1 import Method1Parameters, PanPlatformController
+from servoqp.controllers.qp_law16 import Paper16QPController
 from servoqp.controllers.qp_paper import Paper15QPController
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.robot import MobileManipulator, load_robot
@@ -107,20 +111,37 @@ def build_controller(
             ),
             solver=c.solver,
         )
-    if isinstance(c, Law16Config):
-        return RedundancyController(
+    if isinstance(c, HQPConfig):
+        b = config.bounds
+        limits = [math.inf if v is None else v for v in (b.v, b.omega, b.q1dot, b.q5dot)]
+        return HQPController(
             robot,
             interaction,
-            Law16Parameters(
-                lambda_vs=c.lambda_vs,
-                lambda_av=c.lambda_av,
-                beta_vs=c.beta_vs,
-                beta_av=c.beta_av,
-                q_arm_star=(math.radians(c.q1_star_deg), math.radians(c.q5_star_deg)),
-                d0=c.d0,
-                d_minus=c.d_minus,
+            HQPParameters(
+                lam=c.lam,
+                q5_star=math.radians(c.q5_star_deg),
+                q5_gain=c.q5_gain,
+                d_influence=c.d_influence,
+                d_security=c.d_security,
+                xi=c.xi,
+                joint_limit_gain=c.joint_limit_gain,
+                bounds=(limits[0], limits[1], limits[2], limits[3]),
             ),
+            solver=c.solver,
         )
+    if isinstance(c, Law16Config):  # the variant (16), closed form or as QPs
+        params16 = Law16Parameters(
+            lambda_vs=c.lambda_vs,
+            lambda_av=c.lambda_av,
+            beta_vs=c.beta_vs,
+            beta_av=c.beta_av,
+            q_arm_star=(math.radians(c.q1_star_deg), math.radians(c.q5_star_deg)),
+            d0=c.d0,
+            d_minus=c.d_minus,
+        )
+        if isinstance(c, Paper16QPConfig):
+            return Paper16QPController(robot, interaction, params16, solver=c.solver)
+        return RedundancyController(robot, interaction, params16)
     raise ConfigError(f"controller.law: unknown law {c!r}.")  # pragma: no cover (schema)
 
 

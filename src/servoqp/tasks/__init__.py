@@ -6,6 +6,7 @@ Importing this package registers every task type in :data:`TASKS`.
 from servoqp.tasks.base import ControlContext, Task, TaskValue
 from servoqp.tasks.composite import BlendedTask, StackedTask
 from servoqp.tasks.distance import DistanceTask
+from servoqp.tasks.gradient import GradientTask
 from servoqp.tasks.joint import JointTask
 from servoqp.tasks.registry import TASKS, Registry
 from servoqp.tasks.visual import VisualPointsTask
@@ -15,6 +16,7 @@ __all__ = [
     "BlendedTask",
     "ControlContext",
     "DistanceTask",
+    "GradientTask",
     "JointTask",
     "Registry",
     "StackedTask",
