@@ -18,6 +18,7 @@ from servoqp.tasks import (
     BlendedTask,
     ControlContext,
     DistanceTask,
+    GradientTask,
     JointTask,
     Registry,
     StackedTask,
@@ -44,6 +45,9 @@ FACTORIES = {
         0.7,
         0.6,
     ),
+    "gradient": lambda w: GradientTask(
+        lambda c: np.array([0.0, 0.0, *(c.measurements.q[3:5] - 1.0)]), beta=0.7
+    ),
 }
 
 
@@ -60,6 +64,15 @@ def error_at(world, task, q):
 def test_jacobian_against_finite_differences(world, name):
     task = FACTORIES[name](world)
     rng = np.random.default_rng(60)
+    if not task.is_task_function:
+        # A velocity target: J selects the inputs and e is beta g, asked as qdot = -gain beta g.
+        q = world.q0 + [0.0, 0.0, 0.0, 0.2, -0.1]
+        value = error_at(world, task, q)
+        np.testing.assert_array_equal(value.J, np.eye(4))
+        np.testing.assert_allclose(
+            task.target_rate(value), -task.gain * 0.7 * np.array([0, 0, q[3] - 1, q[4] - 1])
+        )
+        return
     checked = 0
     for _ in range(40):
         # Near the obstacle, in the blending zone of xi_+ .. xi_0 for most samples.

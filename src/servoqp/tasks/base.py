@@ -106,6 +106,10 @@ class Task(ABC):
     type_name = "task"
     """Set by the registry decorator."""
 
+    is_task_function = True
+    """Whether ``J`` is the derivative of ``e`` over the inputs (False for a velocity target such
+    as :class:`~servoqp.tasks.gradient.GradientTask`, whose ``J`` selects the inputs)."""
+
     def __init__(
         self, *, gain: float = 1.0, weight: float = 1.0, priority: int = 0, name: str | None = None
     ) -> None:

@@ -25,6 +25,8 @@ class GradientTask(Task):
         **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
     """
 
+    is_task_function = False
+
     def __init__(
         self, gradient: Callable[[ControlContext], FloatArray], beta: float = 1.0, **kwargs: Any
     ) -> None:
