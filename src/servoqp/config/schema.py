@@ -169,14 +169,10 @@ class Law16Config(_Strict):
     d_minus: PositiveFloat = Field(0.5, description="Envelope xi_- (mu = 1), m.")
 
 
-class Paper15QPConfig(_Strict):
+class Paper15QPConfig(Law15Config):
     """Law (15) posed as a QP over servoqp's tasks (the same command, by a QP backend)."""
 
-    law: Literal["paper15-qp"]
-    lam: PositiveFloat = Field(0.1, alias="lambda", description="Gain of law (15), 1/s.")
-    q5_star_deg: float = Field(0.0, description="q5*, the desired joint-5 angle, deg.")
-    d0: PositiveFloat = Field(0.6, description="Envelope xi_0 (followed), m.")
-    d_plus: PositiveFloat = Field(0.7, description="Envelope xi_+ (mu starts rising), m.")
+    law: Literal["paper15-qp"]  # type: ignore[assignment]
     solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
 
 

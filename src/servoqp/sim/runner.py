@@ -24,7 +24,6 @@ from servoqp.config.schema import (
     Law15Config,
     Law16Config,
     Method1Config,
-    Paper15QPConfig,
 )
 from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import Scenario
@@ -85,7 +84,7 @@ def law_parameters(scenario: Scenario) -> dict[str, Any]:
                 "d_minus": c.d_minus,
             }
         )
-    elif isinstance(c, Law15Config | Paper15QPConfig):
+    elif isinstance(c, Law15Config):
         common.update(
             {
                 "lambda": c.lam,

@@ -94,23 +94,13 @@ def build_controller(
             final_switch_error=c.final_switch_error,
         )
         return PanPlatformController(robot, interaction, params)
-    if isinstance(c, Law15Config):
-        return MixedTaskController(
-            robot,
-            interaction,
-            Law15Parameters(
-                lam=c.lam, q5_star=math.radians(c.q5_star_deg), d0=c.d0, d_plus=c.d_plus
-            ),
+    if isinstance(c, Law15Config):  # law (15), closed form or as a QP
+        params15 = Law15Parameters(
+            lam=c.lam, q5_star=math.radians(c.q5_star_deg), d0=c.d0, d_plus=c.d_plus
         )
-    if isinstance(c, Paper15QPConfig):
-        return Paper15QPController(
-            robot,
-            interaction,
-            Law15Parameters(
-                lam=c.lam, q5_star=math.radians(c.q5_star_deg), d0=c.d0, d_plus=c.d_plus
-            ),
-            solver=c.solver,
-        )
+        if isinstance(c, Paper15QPConfig):
+            return Paper15QPController(robot, interaction, params15, solver=c.solver)
+        return MixedTaskController(robot, interaction, params15)
     if isinstance(c, HQPConfig):
         b = config.bounds
         limits = [math.inf if v is None else v for v in (b.v, b.omega, b.q1dot, b.q5dot)]
