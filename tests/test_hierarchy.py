@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -144,3 +146,37 @@ def test_hqp_passes_the_mirror_scene_where_law_15_goes_singular():
     law15 = paper_run("paper_method2_mirror")[1].summary["metrics"]
     assert law15["min_abs_det_JT"] < 0.01
     assert law15["max_abs_omega_cmd"] > 10.0
+
+
+def test_the_damper_has_a_row_per_obstacle(make_context):
+    from servoqp.constraints import ObstacleDamper
+    from servoqp.sensors import Circle, LaserScanner, ObstacleExtractor
+
+    built = scenario("paper_method2")
+    q = np.array([3.3, 7.1, 0.0, math.pi / 2, 0.0])
+    extractor = ObstacleExtractor(laser_mount=built.robot.parameters.laser_mount)
+    obstacles = [Circle([3.6, 6.5], 0.2), Circle([3.7, 7.7], 0.2), Circle([9.0, 9.0], 0.2)]
+    scan = LaserScanner().scan(built.robot.laser_pose(q), obstacles)
+    seen = tuple(extractor.measure_all(scan, (built.robot.parameters.Dx, 0.0)))
+    m = Measurements(0.0, q, np.zeros(8), np.ones(4), True, seen[0], seen)
+    rows = ObstacleDamper(0.7, 0.6, xi=0.05).inequality(ControlContext(built.robot, m))
+    assert rows is not None
+    assert rows.G.shape == (2, 4)  # the far obstacle is beyond d_influence
+    for row, h, obstacle in zip(rows.G, rows.h, seen[:2], strict=True):
+        np.testing.assert_allclose(row, -obstacle.distance_jacobian())
+        assert h == pytest.approx(0.05 * (obstacle.d - 0.6) / 0.1)
+
+
+def test_hqp_weaves_between_three_obstacles_closer_than_2_d_plus():
+    """Beyond the paper: neighbours 1.26 and 1.30 m apart (< 2 d+ = 1.4 m)."""
+    built = scenario("hqp_three_obstacles", simulation=SimulationConfig(dt=0.01, duration=72.0))
+    result = Simulator(
+        built.robot, built.sensors, built.controller, built.params, built.interaction
+    ).run(built.q0)
+    log = result.log
+    assert result.status == "completed"
+    assert np.nanmin(log["d_true_O0"]) >= 0.6 - 1e-3  # from every obstacle, ground truth
+    assert np.nanmin(log["clearance"]) > 0.1
+    assert np.all(log["saturated"] == 0.0)
+    assert log["x"][-1] > 5.6  # past the third obstacle
+    assert log["feature_error"][-1] < log["feature_error"][0]

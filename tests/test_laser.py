@@ -298,3 +298,43 @@ def test_sector_casting_on_circles_matches_casting_every_beam():
             hit = expected <= scanner.max_range
             np.testing.assert_array_equal(scan.hit, hit)
             np.testing.assert_allclose(scan.ranges[hit], expected[hit], atol=1e-9)
+
+
+class TestEveryObstacle:
+    def test_each_visible_obstacle_is_measured_closest_first(self):
+        scanner = LaserScanner(resolution=RESOLUTION)
+        obstacles = [
+            Circle([2.0, 0.0], 0.5),
+            Circle([0.0, 3.0], 0.3),
+            Circle([-2.0, -2.0], 0.4),
+            ConvexPolygon([[4, -1], [5, -1], [5, 1], [4, 1]]),  # hidden behind the first circle
+            # Above the second circle, whose shadow cuts it in two pieces: the scan alone sees two.
+            ConvexPolygon([[-1, 4], [1, 4], [1, 5], [-1, 5]]),
+        ]
+        found = ObstacleExtractor().measure_all(scanner.scan([0, 0, 0], obstacles), (0.0, 0.0))
+        distances = [m.d for m in found]
+        assert distances == sorted(distances)
+        np.testing.assert_allclose(distances[:3], [1.5, math.hypot(2, 2) - 0.4, 2.7], atol=1e-9)
+        assert len(found) == 5
+        for piece in found[3:]:
+            # Each piece is fitted by the line of the edge y = 4: its distance is the polygon's
+            # own (4 m), although the nearest point of the edge lies in the circle's shadow.
+            assert piece.d == pytest.approx(4.0, abs=1e-9)
+            assert abs(piece.chi) < 1e-6
+        assert found[0].d == ObstacleExtractor().measure(scanner.scan([0, 0, 0], obstacles)).d
+
+    def test_an_obstacle_across_the_seam_is_one(self):
+        scanner = LaserScanner(resolution=RESOLUTION)
+        found = ObstacleExtractor().measure_all(
+            scanner.scan([0, 0, 0], [Circle([-3.0, 0.0], 1.0)])
+        )
+        assert len(found) == 1
+        assert found[0].d == pytest.approx(2.0, abs=1e-9)
+
+    def test_nothing_in_range(self):
+        assert (
+            ObstacleExtractor().measure_all(
+                LaserScanner(max_range=2.0).scan([0, 0, 0], [Circle([5, 0], 1)])
+            )
+            == []
+        )

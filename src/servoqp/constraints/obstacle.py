@@ -35,9 +35,19 @@ class ObstacleDamper:
         self.xi = float(xi)
 
     def inequality(self, context: ControlContext) -> Inequality | None:
-        """The damper row for the closest obstacle, or ``None`` beyond ``d_i``."""
-        obstacle = context.measurements.obstacle
-        if not isinstance(obstacle, ObstacleMeasurement) or obstacle.d >= self.d_influence:
+        """One damper row per obstacle within ``d_i``, or ``None``.
+
+        The obstacles are ``measurements.obstacles`` when the laser measured them all, else the
+        closest one.
+        """
+        m = context.measurements
+        seen = m.obstacles or (
+            (m.obstacle,) if isinstance(m.obstacle, ObstacleMeasurement) else ()
+        )
+        near = [o for o in seen if o.d < self.d_influence]
+        if not near:
             return None
-        margin = self.xi * (obstacle.d - self.d_security) / (self.d_influence - self.d_security)
-        return Inequality(-obstacle.distance_jacobian().reshape(1, -1), np.array([margin]))
+        scale = self.xi / (self.d_influence - self.d_security)
+        G = np.vstack([-o.distance_jacobian() for o in near])
+        h = np.array([scale * (o.d - self.d_security) for o in near])
+        return Inequality(G, h)

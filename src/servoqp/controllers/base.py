@@ -15,7 +15,7 @@ from typing import Literal, Protocol
 import numpy as np
 
 from servoqp._validation import FloatArray
-from servoqp.sensors.laser import ObstacleReading
+from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
 
 DistanceReference = Literal["M", "O0"]
 """The base point ``d`` is measured from: ``M`` (sec. 4) or ``O0`` (sec. 5)."""
@@ -34,6 +34,8 @@ class Measurements:
         visible: Whether all target points are in the image.
         obstacle: The closest obstacle from the laser, measured from the controller's
             :attr:`Controller.distance_reference`.
+        obstacles: Every obstacle the laser sees, closest first, for controllers that set
+            ``uses_all_obstacles``; empty otherwise.
     """
 
     t: float
@@ -42,6 +44,7 @@ class Measurements:
     depths: FloatArray
     visible: bool
     obstacle: ObstacleReading
+    obstacles: tuple[ObstacleMeasurement, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -65,6 +65,8 @@ class HQPController:
 
     name = "hqp"
     distance_reference: DistanceReference = "O0"
+    uses_all_obstacles = True
+    """The damper needs a row for every obstacle in view."""
 
     def __init__(
         self,

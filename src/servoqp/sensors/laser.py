@@ -491,28 +491,19 @@ class ObstacleExtractor:
                 lo, hi = max(lo, min(centre - 1, hi - 2)), min(hi, max(centre + 1, lo + 2))
         return np.asarray(points[lo : hi + 1])
 
-    def measure(
-        self, scan: LaserScan, reference_point: VectorLike = (0.0, 0.0)
-    ) -> ObstacleReading:
-        """The closest obstacle seen by ``scan``, measured from ``reference_point`` (``F_M``, m).
-
-        Returns:
-            :class:`ObstacleMeasurement`, or :class:`NoObstacle` when no beam returned an echo.
-        """
-        reference = as_vector(reference_point, 2, "reference_point", error=SensorConfigError)
-        beams = scan.hit.nonzero()[0]
-        if len(beams) == 0:
-            return NoObstacle(scan.max_range)
-        # The fit runs in the laser frame; its results are turned into F_M.
+    def _laser_reference(self, reference: FloatArray) -> FloatArray:
+        """The reference point in the laser frame (cached per point)."""
         key = (float(reference[0]), float(reference[1]))
         laser_ref = self._laser_references.get(key)
         if laser_ref is None:
             laser_ref = self._rotation.T @ (reference - self._translation)
             self._laser_references[key] = laser_ref
-        # The echo nearest to P: |r u - P|^2 = r (r - 2 u . P) + |P|^2 in the laser frame.
-        r = scan.ranges[beams]
-        along = scan.directions[beams] @ laser_ref
-        beam = int(beams[(r * (r - 2.0 * along)).argmin()])
+        return laser_ref
+
+    def _measurement_at(
+        self, scan: LaserScan, beam: int, reference: FloatArray, laser_ref: FloatArray
+    ) -> ObstacleMeasurement:
+        """``(d, alpha, chi)`` of the obstacle whose echo nearest to ``P`` is on ``beam``."""
         local = self._neighbourhood(scan, beam)
         fit = _fit_local(local, laser_ref)
         c, s = self._cos_yaw, self._sin_yaw
@@ -534,6 +525,65 @@ class ObstacleExtractor:
             reference_point=reference,
             n_points=len(local),
         )
+
+    def measure(
+        self, scan: LaserScan, reference_point: VectorLike = (0.0, 0.0)
+    ) -> ObstacleReading:
+        """The closest obstacle seen by ``scan``, measured from ``reference_point`` (``F_M``, m).
+
+        Returns:
+            :class:`ObstacleMeasurement`, or :class:`NoObstacle` when no beam returned an echo.
+        """
+        reference = as_vector(reference_point, 2, "reference_point", error=SensorConfigError)
+        beams = scan.hit.nonzero()[0]
+        if len(beams) == 0:
+            return NoObstacle(scan.max_range)
+        laser_ref = self._laser_reference(reference)
+        # The echo nearest to P: |r u - P|^2 = r (r - 2 u . P) + |P|^2 in the laser frame.
+        r = scan.ranges[beams]
+        along = scan.directions[beams] @ laser_ref
+        beam = int(beams[(r * (r - 2.0 * along)).argmin()])
+        return self._measurement_at(scan, beam, reference, laser_ref)
+
+    def measure_all(
+        self, scan: LaserScan, reference_point: VectorLike = (0.0, 0.0)
+    ) -> list[ObstacleMeasurement]:
+        """Every obstacle seen by ``scan``, closest first, each measured like :meth:`measure`.
+
+        Consecutive beams belong to one obstacle while both return an echo and the echoes are
+        at most ``2 window`` apart (so no local fit straddles two obstacles); on a full-circle
+        scan the last and first beams are neighbours.
+        """
+        reference = as_vector(reference_point, 2, "reference_point", error=SensorConfigError)
+        beams = scan.hit.nonzero()[0]
+        if len(beams) == 0:
+            return []
+        laser_ref = self._laser_reference(reference)
+        r = scan.ranges[beams]
+        points = r[:, None] * scan.directions[beams]
+        steps = np.diff(points, axis=0)
+        gap = 2.0 * self.window
+        breaks = (
+            (np.diff(beams) != 1) | (np.add.reduce(steps * steps, axis=1) > gap**2)
+        ).nonzero()[0]
+        starts = np.concatenate(([0], breaks + 1))
+        stops = np.concatenate((breaks + 1, [len(beams)]))
+        segments = [np.arange(a, b) for a, b in zip(starts, stops, strict=True)]
+        wraps = (
+            scan.full_circle
+            and len(segments) > 1
+            and beams[0] == 0
+            and beams[-1] == len(scan.angles) - 1
+            and float(np.add.reduce((points[0] - points[-1]) ** 2)) <= gap**2
+        )
+        if wraps:
+            segments[0] = np.concatenate((segments.pop(), segments[0]))
+        square = r * (r - 2.0 * (scan.directions[beams] @ laser_ref))
+        found = []
+        for segment in segments:
+            beam = int(beams[segment[int(square[segment].argmin())]])
+            found.append(self._measurement_at(scan, beam, reference, laser_ref))
+        return sorted(found, key=lambda m: m.d)
 
 
 def _run(keep: np.ndarray, centre: int) -> tuple[int, int]:

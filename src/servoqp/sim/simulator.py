@@ -22,7 +22,13 @@ from servoqp.controllers.base import Command, Controller, Measurements
 from servoqp.exceptions import ConfigError, ControlError
 from servoqp.robot import MobileManipulator, integrate_unicycle
 from servoqp.sensors.camera import Camera
-from servoqp.sensors.laser import LaserScanner, ObstacleExtractor, ObstacleMeasurement
+from servoqp.sensors.laser import (
+    LaserScanner,
+    NoObstacle,
+    ObstacleExtractor,
+    ObstacleMeasurement,
+    ObstacleReading,
+)
 from servoqp.sensors.visual import InteractionModel
 from servoqp.sim.scene import Footprint, Scene
 
@@ -191,11 +197,26 @@ class SensorSuite:
         """``M`` or ``O0`` in ``F_M``, m."""
         return self._references[name]
 
-    def measure(self, q: FloatArray, t: float, reference: str) -> Measurements:
-        """Camera and laser measurements at state ``q``."""
+    def measure(
+        self, q: FloatArray, t: float, reference: str, all_obstacles: bool = False
+    ) -> Measurements:
+        """Camera and laser measurements at state ``q``.
+
+        Args:
+            q: The state.
+            t: Time, s.
+            reference: ``M`` or ``O0``, the point distances are measured from.
+            all_obstacles: Also measure every obstacle in view (``Measurements.obstacles``).
+        """
         projection = self.camera.project(self.robot.camera_pose(q), self.scene.target.points)
         scan = self.scanner.scan(self.robot.laser_pose(q), self.scene.obstacles)
-        obstacle = self.extractor.measure(scan, self._references[reference])
+        point = self._references[reference]
+        everything: tuple[ObstacleMeasurement, ...] = ()
+        if all_obstacles:
+            everything = tuple(self.extractor.measure_all(scan, point))
+            obstacle: ObstacleReading = everything[0] if everything else NoObstacle(scan.max_range)
+        else:
+            obstacle = self.extractor.measure(scan, point)
         return Measurements(
             t=t,
             q=q,
@@ -203,6 +224,7 @@ class SensorSuite:
             depths=projection.depths,
             visible=projection.visible,
             obstacle=obstacle,
+            obstacles=everything,
         )
 
 
@@ -253,13 +275,14 @@ class Simulator:
         obstacles = self.sensors.scene.obstacles
         Dx = self.robot.parameters.Dx
         reference = self.controller.distance_reference
+        all_obstacles = bool(getattr(self.controller, "uses_all_obstacles", False))
         self.controller.reset()
         status, message = "completed", ""
         start = time.perf_counter()
         rows = 0
         for k in range(steps):
             t = k * p.dt
-            measurements = self.sensors.measure(q, t, reference)
+            measurements = self.sensors.measure(q, t, reference, all_obstacles)
             try:
                 command = self.controller.step(measurements)
                 if not math.isfinite(np.add.reduce(command.qdot)):
