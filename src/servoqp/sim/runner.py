@@ -27,6 +27,7 @@ from servoqp.config.schema import (
 )
 from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import Scenario
+from servoqp.sim.scene import Footprint
 from servoqp.sim.simulator import LOG_COLUMNS, PHASES, SimulationResult
 
 OUTPUT_MARKER = "summary.json"
@@ -266,7 +267,7 @@ def _draw(scenario: Scenario, result: SimulationResult, directory: Path) -> list
         envelopes=envelopes(scenario),
         distance_from=scenario.controller.distance_reference,
         Dx=scenario.robot.parameters.Dx,
-        footprint=scenario.simulator().footprint,
+        footprint=Footprint(np.array(fp)) if (fp := scenario.robot.config.footprint) else None,
         intrinsics=scenario.sensors.camera.intrinsics,
         s_star=scenario.interaction.s_star,
         bounds=dict(zip(("v", "omega", "q1dot", "q5dot"), limits, strict=True)),
