@@ -118,11 +118,14 @@ def test_a_whole_run_of_paper15_qp_follows_law_15():
     config = load_scenario(path)
     controller = config.controller.model_dump(by_alias=True)
     controller["law"] = "paper15-qp"
-    config = config.model_validate({**config.model_dump(by_alias=True), "controller": controller})
+    data = config.model_dump(by_alias=True)
+    data["simulation"]["duration"] = 60.0  # the whole avoidance (20 s to 41 s) and beyond
+    config = config.model_validate({**data, "controller": controller})
     qp_run = run_scenario(build_scenario(config, path.parent, path)).result.log
     closed = paper_run("paper_method2")[1].result.log
+    steps = len(qp_run)
     columns = [qp_run.data[:, i] for i in range(1, 6)]
-    reference = [closed.data[:, i] for i in range(1, 6)]
+    reference = [closed.data[:steps, i] for i in range(1, 6)]
     for mine, theirs in zip(columns, reference, strict=True):
         np.testing.assert_allclose(mine, theirs, atol=1e-6)
     assert np.nanmax(qp_run["mu"]) > 0.95
