@@ -5,7 +5,14 @@ Every constraint implements ``bounds(context) -> Bounds | None`` or
 returns ``None``.
 """
 
+from servoqp.constraints.field_of_view import FieldOfView
 from servoqp.constraints.limits import JointPositionLimits, VelocityBounds, combine_bounds
 from servoqp.constraints.obstacle import ObstacleDamper
 
-__all__ = ["JointPositionLimits", "ObstacleDamper", "VelocityBounds", "combine_bounds"]
+__all__ = [
+    "FieldOfView",
+    "JointPositionLimits",
+    "ObstacleDamper",
+    "VelocityBounds",
+    "combine_bounds",
+]

@@ -1,0 +1,56 @@
+"""The camera's field of view as inequalities: the target points stay in the image."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from servoqp.exceptions import ConfigError
+from servoqp.qp.types import Inequality
+from servoqp.sensors.camera import CameraIntrinsics
+from servoqp.sensors.visual import reduced_interaction_matrix
+from servoqp.tasks.base import ControlContext
+
+
+class FieldOfView:
+    """Every target point inside the image, ``margin`` pixels from its edges.
+
+    In normalised coordinates each ``X_i`` stays in ``[X_min, X_max]`` and each ``Y_i`` in
+    ``[Y_min, Y_max]`` (``u = cx - fx X``, ``v = cy - fy Y``). At velocity level, for each
+    coordinate ``c``,
+
+        cdot <= gain (c_max - c),    -cdot <= gain (c - c_min),
+
+    with ``cdot = L_c(s, Z) J_arm qdot``: the rows of the true interaction matrix (current
+    features and depths), whatever matrix the tasks use. A point approaches an edge no faster
+    than exponentially and does not cross it (for ``gain dt <= 1``).
+
+    Args:
+        intrinsics: The camera's.
+        margin: Pixels to keep from each edge, >= 0.
+        gain: 1/s, > 0.
+    """
+
+    def __init__(
+        self, intrinsics: CameraIntrinsics, margin: float = 20.0, gain: float = 1.0
+    ) -> None:
+        if not 0.0 <= margin < 0.5 * min(intrinsics.width, intrinsics.height):
+            raise ConfigError(
+                f"field of view: margin must be in [0, half the image) px, got {margin} px."
+            )
+        if not gain > 0.0:
+            raise ConfigError(f"field of view: gain must be > 0 (1/s), got {gain}.")
+        self.gain = float(gain)
+        i = intrinsics
+        self.x_range = ((i.cx - i.width + margin) / i.fx, (i.cx - margin) / i.fx)
+        self.y_range = ((i.cy - i.height + margin) / i.fy, (i.cy - margin) / i.fy)
+
+    def inequality(self, context: ControlContext) -> Inequality:
+        """Two rows per image coordinate (16 for four points)."""
+        m = context.measurements
+        rows = reduced_interaction_matrix(m.s, m.depths) @ context.camera_jacobian()
+        low = np.tile([self.x_range[0], self.y_range[0]], len(m.depths))
+        high = np.tile([self.x_range[1], self.y_range[1]], len(m.depths))
+        return Inequality(
+            np.vstack((rows, -rows)),
+            np.concatenate((self.gain * (high - m.s), self.gain * (m.s - low))),
+        )
