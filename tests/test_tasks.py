@@ -17,9 +17,12 @@ from servoqp.tasks import (
     TASKS,
     BlendedTask,
     ControlContext,
+    DampingTask,
     DistanceTask,
+    FrameTask,
     GradientTask,
     JointTask,
+    PostureTask,
     Registry,
     StackedTask,
     VisualPointsTask,
@@ -45,6 +48,12 @@ FACTORIES = {
         0.7,
         0.6,
     ),
+    "frame": lambda w: FrameTask(
+        "camera_optical_frame",
+        w.robot.frame_placement(w.q0 + [1.0, 0.5, 0.2, 0.1, 0.1], "camera_optical_frame"),
+    ),
+    "posture": lambda w: PostureTask(w.q0 + [0.0, 0.0, 0.0, 0.3, -0.2]),
+    "damping": lambda w: DampingTask(),
     "gradient": lambda w: GradientTask(
         lambda c: np.array([0.0, 0.0, *(c.measurements.q[3:5] - 1.0)]), beta=0.7
     ),
@@ -65,13 +74,12 @@ def test_jacobian_against_finite_differences(world, name):
     task = FACTORIES[name](world)
     rng = np.random.default_rng(60)
     if not task.is_task_function:
-        # A velocity target: J selects the inputs and e is beta g, asked as qdot = -gain beta g.
+        # A velocity target: J selects the inputs; gradient asks qdot = -gain beta g, damping 0.
         q = world.q0 + [0.0, 0.0, 0.0, 0.2, -0.1]
         value = error_at(world, task, q)
         np.testing.assert_array_equal(value.J, np.eye(4))
-        np.testing.assert_allclose(
-            task.target_rate(value), -task.gain * 0.7 * np.array([0, 0, q[3] - 1, q[4] - 1])
-        )
+        beta_g = 0.7 * np.array([0, 0, q[3] - 1, q[4] - 1]) if name == "gradient" else 0.0
+        np.testing.assert_allclose(task.target_rate(value), -task.gain * beta_g)
         return
     checked = 0
     for _ in range(40):

@@ -10,6 +10,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from servoqp.exceptions import SensorConfigError, StateError
 
+_FLOAT64 = np.dtype(np.float64)
+
 FloatArray = NDArray[np.float64]
 """A float64 array (what servoqp returns)."""
 
@@ -33,8 +35,8 @@ def as_vector(
     """
     if (
         type(value) is np.ndarray
+        and value.dtype is _FLOAT64
         and value.shape == (size,)
-        and value.dtype == np.float64
         and math.isfinite(np.add.reduce(value))  # a finite sum means every entry is finite
     ):
         return value
@@ -85,3 +87,11 @@ def non_negative(value: float, name: str, unit: str) -> float:
     if not math.isfinite(number) or number < 0.0:
         raise SensorConfigError(f"{name} must be a number >= 0 ({unit}), got {value!r}.")
     return number
+
+
+def index_or_slice(indices: Any) -> slice | NDArray[np.intp]:
+    """A slice for contiguous increasing indices (much cheaper to apply than an index array)."""
+    array = np.asarray(indices, dtype=np.intp)
+    if len(array) and np.array_equal(array, np.arange(array[0], array[0] + len(array))):
+        return slice(int(array[0]), int(array[0]) + len(array))
+    return array

@@ -46,7 +46,7 @@ class FieldOfView:
 
     def inequality(self, context: ControlContext) -> Inequality:
         """Two rows per image coordinate (16 for four points)."""
-        m = context.measurements
+        m = context.sensed
         rows = reduced_interaction_matrix(m.s, m.depths) @ context.camera_jacobian()
         low = np.tile([self.x_range[0], self.y_range[0]], len(m.depths))
         high = np.tile([self.x_range[1], self.y_range[1]], len(m.depths))

@@ -6,9 +6,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from servoqp._validation import FloatArray
+from servoqp._validation import FloatArray, index_or_slice
 from servoqp.exceptions import ConfigError
 from servoqp.qp.types import Bounds
+from servoqp.robot.kinematics import Kinematics, PositionLimits
 from servoqp.tasks.base import ControlContext
 
 
@@ -17,64 +18,88 @@ def combine_bounds(parts: Sequence[Bounds | None], n: int) -> Bounds | None:
     present = [b for b in parts if b is not None]
     if not present:
         return None
-    lb = np.full(n, -np.inf)
-    ub = np.full(n, np.inf)
-    for b in present:
+    lb, ub = present[0].lb, present[0].ub
+    for b in present[1:]:
         lb = np.maximum(lb, b.lb)
         ub = np.minimum(ub, b.ub)
     return Bounds(lb, ub)
 
 
 class VelocityBounds:
-    """``|qdot_i| <= limit_i`` for ``v, omega, q1dot, q5dot`` (m/s, rad/s, ...).
+    """``|u_i| <= limit_i`` on every input, m/s or rad/s (``v, omega, q1dot, q5dot`` here).
 
     Args:
-        limits: The four bounds; ``inf`` where an actuator has none.
+        limits: One bound per input; ``inf`` where an actuator has none.
     """
 
     def __init__(self, limits: Sequence[float] | FloatArray) -> None:
-        values = np.asarray(limits, dtype=np.float64).reshape(4)
-        if np.any(np.isnan(values)) or np.any(values <= 0.0):
+        values = np.asarray(limits, dtype=np.float64).ravel()
+        if values.size == 0 or np.any(np.isnan(values)) or np.any(values <= 0.0):
             raise ConfigError(f"velocity bounds must be > 0 (or inf), got {values.tolist()}.")
         self.limits = values
+        self._bounds = Bounds(-values, values.copy())
+
+    @classmethod
+    def from_robot(cls, robot: Kinematics, scale: float = 1.0) -> VelocityBounds:
+        """The URDF's velocity limits, times ``scale`` (``0 < scale``)."""
+        if not scale > 0.0:
+            raise ConfigError(f"velocity bounds: scale must be > 0, got {scale}.")
+        return cls(scale * robot.velocity_limits())
 
     def bounds(self, context: ControlContext) -> Bounds:
-        """``-limits <= qdot <= limits``."""
-        return Bounds(-self.limits, self.limits.copy())
+        """``-limits <= u <= limits`` (the same object at every step: never write to it).
+
+        Raises:
+            ConfigError: if the robot has another number of inputs.
+        """
+        if len(self.limits) != context.nu:
+            raise ConfigError(
+                f"velocity bounds: {len(self.limits)} limits for a robot with {context.nu} inputs."
+            )
+        return self._bounds
 
 
 class JointPositionLimits:
-    """``gain (q_min - q) <= qdot_j <= gain (q_max - q)`` for ``q1`` and ``q5`` (URDF limits).
+    """``gain (q_min - q) <= qdot_j <= gain (q_max - q)`` for every joint with limits.
 
     At velocity level: with the gain in 1/s, a joint slows down exponentially as it nears a
     limit and never crosses it (for ``gain dt <= 1``).
 
     Args:
-        lower: ``(q1_min, q5_min)``, rad.
-        upper: ``(q1_max, q5_max)``, rad.
+        limits: The joints, their indices and their limits (``robot.position_limits()``).
         gain: 1/s, > 0.
     """
 
-    def __init__(
-        self,
-        lower: Sequence[float] | FloatArray,
-        upper: Sequence[float] | FloatArray,
-        gain: float = 1.0,
-    ) -> None:
-        self.lower = np.asarray(lower, dtype=np.float64)
-        self.upper = np.asarray(upper, dtype=np.float64)
+    def __init__(self, limits: PositionLimits, gain: float = 1.0) -> None:
         if not gain > 0.0:
             raise ConfigError(f"joint limits: gain must be > 0 (1/s), got {gain}.")
-        if np.any(self.lower >= self.upper):
+        below = np.flatnonzero(limits.lower >= limits.upper)
+        if below.size:
+            names = [limits.names[i] if i < len(limits.names) else str(i) for i in below]
             raise ConfigError(
-                f"joint limits: lower {self.lower} must be below upper {self.upper}."
+                f"joint limits: the lower limit must be below the upper one (rad or m), not so "
+                f"for {', '.join(names)}."
             )
+        self.limits = limits
         self.gain = float(gain)
+        self._gain_lower = self.gain * limits.lower
+        self._gain_upper = self.gain * limits.upper
+        self._q_index = index_or_slice(limits.configuration_indices)
+        self._u_index = index_or_slice(limits.input_indices)
+
+    @classmethod
+    def from_robot(cls, robot: Kinematics, gain: float = 1.0) -> JointPositionLimits:
+        """The URDF's position limits of ``robot``."""
+        return cls(robot.position_limits(), gain)
 
     def bounds(self, context: ControlContext) -> Bounds:
-        """Bounds on ``q1dot``, ``q5dot``; the base inputs are free."""
+        """Bounds on the limited joints' velocities; every other input is free."""
         # lb < ub always (q_min < q_max); outside a limit both point back inside.
-        q = context.measurements.q[3:5]
-        lb = np.array([-np.inf, -np.inf, *(self.gain * (self.lower - q))])
-        ub = np.array([np.inf, np.inf, *(self.gain * (self.upper - q))])
+        gain_q = self.gain * context.q[self._q_index]
+        if len(self._gain_lower) == context.nu:  # every input is a limited joint
+            return Bounds(self._gain_lower - gain_q, self._gain_upper - gain_q)
+        lb = np.full(context.nu, -np.inf)
+        ub = np.full(context.nu, np.inf)
+        lb[self._u_index] = self._gain_lower - gain_q
+        ub[self._u_index] = self._gain_upper - gain_q
         return Bounds(lb, ub)

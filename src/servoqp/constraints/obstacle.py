@@ -40,7 +40,7 @@ class ObstacleDamper:
         The obstacles are ``measurements.obstacles`` when the laser measured them all, else the
         closest one.
         """
-        m = context.measurements
+        m = context.sensed
         seen = m.obstacles or (
             (m.obstacle,) if isinstance(m.obstacle, ObstacleMeasurement) else ()
         )

@@ -78,7 +78,6 @@ class HQPController:
         self.robot = robot
         self.interaction = interaction
         self.params = params
-        limits = robot.joint_limits()
         self.damper = ObstacleDamper(params.d_influence, params.d_security, params.xi)
         self.visual = VisualPointsTask(interaction, gain=params.lam, name="visual")
         self.posture = JointTask("q5", params.q5_star, gain=params.q5_gain, name="q5")
@@ -86,7 +85,7 @@ class HQPController:
             [Level([self.visual], name="visual"), Level([self.posture], name="q5")],
             bounds=[
                 VelocityBounds(np.array(params.bounds)).bounds,
-                JointPositionLimits(limits.lower, limits.upper, params.joint_limit_gain).bounds,
+                JointPositionLimits.from_robot(robot, params.joint_limit_gain).bounds,
             ],
             inequalities=[self.damper.inequality],
             solver=solver,

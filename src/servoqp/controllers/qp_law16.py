@@ -49,10 +49,10 @@ class Paper16QPController:
         q_star = np.array(params.q_arm_star)
 
         def g_vs(context: ControlContext) -> FloatArray:
-            return np.concatenate(([0.0, 0.0], context.measurements.q[3:5] - q_star))
+            return np.concatenate(([0.0, 0.0], context.q[3:5] - q_star))
 
         def g_av(context: ControlContext) -> FloatArray:
-            m = context.measurements
+            m = context.sensed
             L_red = interaction.L_red(m.s, m.depths)
             return np.asarray(context.camera_jacobian().T @ L_red.T @ (m.s - interaction.s_star))
 

@@ -58,7 +58,7 @@ class Paper15QPController:
         self.interaction = interaction
         self.params = params
         self.task = law15_task(interaction, params)
-        self.qp = WeightedQP([self.task], solver=solver)
+        self.qp = WeightedQP([self.task], solver=solver, refine=True)
 
     def reset(self) -> None:
         """No state between steps."""

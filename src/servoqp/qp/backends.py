@@ -1,11 +1,22 @@
-"""QP backends through qpsolvers, with the settings servoqp uses for each."""
+"""QP backends by their qpsolvers names, with the settings servoqp uses for each.
+
+:func:`solve_problem` is the one place a backend is called. ``daqp`` is called through its own
+interface (the library qpsolvers calls, without the per-call conversions that dominate a small
+problem); every other backend goes through ``qpsolvers.solve_problem``.
+"""
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
 from typing import Any
 
+import daqp
+import numpy as np
 import qpsolvers
+import scipy.sparse
 
+from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError, did_you_mean
 
 SOLVER_SETTINGS: dict[str, dict[str, Any]] = {
@@ -17,6 +28,9 @@ SOLVER_SETTINGS: dict[str, dict[str, Any]] = {
 }
 """Per-backend settings: tight tolerances for the first-order solvers (proxqp, osqp)."""
 
+
+ACTIVE_SET_BACKENDS = frozenset({"daqp", "quadprog"})
+"""Backends whose active constraints hold exactly at the solution."""
 
 SPARSE_BACKENDS = frozenset({"osqp", "clarabel", "scs", "piqp"})
 """Backends that take their matrices in CSC form."""
@@ -40,3 +54,106 @@ def check_solver(name: str) -> str:
 def settings(name: str) -> dict[str, Any]:
     """The keyword arguments servoqp passes to ``qpsolvers.solve_problem`` for ``name``."""
     return dict(SOLVER_SETTINGS.get(name, {}))
+
+
+@dataclass(frozen=True)
+class BackendSolution:
+    """What a backend returned for one problem.
+
+    Attributes:
+        x: The primal solution, finite, or ``None``.
+        reason: Why there is none (empty when ``x`` is set).
+        iterations: The backend's iteration count, where it reports one (else -1).
+    """
+
+    x: FloatArray | None
+    reason: str = ""
+    iterations: int = -1
+
+
+_SENSES: dict[int, np.ndarray] = {}
+
+
+_EMPTY: dict[int, np.ndarray] = {}
+
+
+def _no_rows(n: int) -> np.ndarray:
+    """A ``0 x n`` matrix (shared)."""
+    if n not in _EMPTY:
+        _EMPTY[n] = np.zeros((0, n))
+    return _EMPTY[n]
+
+
+def _senses(m: int) -> np.ndarray:
+    """DAQP's constraint types, all "inequality" (shared: DAQP does not write to them)."""
+    if m not in _SENSES:
+        _SENSES[m] = np.zeros(m, dtype=np.intc)
+    return _SENSES[m]
+
+
+def _solve_daqp(problem: qpsolvers.Problem, initvals: FloatArray | None) -> BackendSolution:
+    """DAQP through its own interface: the bounds as DAQP's simple bounds, rows after them.
+
+    The same library qpsolvers calls, without its per-call conversions (a large share of a
+    small problem's time). ``initvals`` warm-starts the active set.
+    """
+    P, q = problem.P, problem.q
+    n = len(q)
+    if problem.G is None:
+        G, h = _no_rows(n), None
+    else:
+        G, h = np.ascontiguousarray(problem.G), problem.h
+    if problem.lb is None and problem.ub is None:
+        if h is None:
+            G, upper, lower = np.zeros((1, n)), np.ones(1), np.full(1, -np.inf)  # DAQP needs a row
+        else:
+            upper, lower = h, np.full(len(h), -np.inf)
+    else:
+        lb = problem.lb if problem.lb is not None else np.full(n, -np.inf)
+        ub = problem.ub if problem.ub is not None else np.full(n, np.inf)
+        if h is None:
+            upper, lower = ub, lb
+        else:
+            upper = np.concatenate((ub, h))
+            lower = np.concatenate((lb, np.full(len(h), -np.inf)))
+    if not P.flags.c_contiguous:
+        P = np.ascontiguousarray(P)
+    sense = _senses(len(upper))
+    if initvals is None:
+        x, _, exitflag, info = daqp.solve(P, q, G, upper, lower, sense)
+    else:
+        x, _, exitflag, info = daqp.solve(P, q, G, upper, lower, sense, primal_start=initvals)
+    if exitflag < 0:
+        return BackendSolution(None, f"daqp exit flag {exitflag}")
+    if not math.isfinite(np.add.reduce(x)):
+        return BackendSolution(None, "daqp returned a non-finite solution")
+    return BackendSolution(x, "", info["iterations"])
+
+
+def solve_problem(
+    problem: qpsolvers.Problem, solver: str, initvals: FloatArray | None = None
+) -> BackendSolution:
+    """Solve ``problem`` with the backend ``solver`` and servoqp's settings for it.
+
+    ``daqp`` is called directly (see :func:`_solve_daqp`); every other backend goes through
+    ``qpsolvers.solve_problem``. A backend's own exception becomes a reason, never a NaN.
+
+    Args:
+        problem: A dense problem (``daqp``), or one in the backend's format.
+        solver: A backend name, checked by :func:`check_solver`.
+        initvals: A warm start (the previous solution), for backends that use one.
+    """
+    try:
+        if solver == "daqp" and not scipy.sparse.issparse(problem.P):
+            return _solve_daqp(problem, initvals)
+        solution = qpsolvers.solve_problem(
+            problem, solver=solver, initvals=initvals, **settings(solver)
+        )
+    except Exception as exc:  # a backend's own failure: reported, never NaN
+        return BackendSolution(None, f"{solver} failed: {exc}")
+    if not solution.found or solution.x is None:
+        return BackendSolution(None, f"{solver} found no solution")
+    x = np.asarray(solution.x, dtype=np.float64)
+    if not np.all(np.isfinite(x)):
+        return BackendSolution(None, f"{solver} returned a non-finite solution")
+    return BackendSolution(x)

@@ -1,37 +1,44 @@
-"""Strict hierarchy of any depth, each level with equality tasks and inequalities: a QP cascade.
+"""Strict hierarchy of any depth, each level with equality tasks and inequalities.
 
-Level ``k`` solves, over ``x = qdot`` and slacks ``w_k``,
+Level ``k`` minimises, over ``x = qdot`` and slacks ``w_k``,
 
-    minimise   ||A_k x + b_k||^2 / 2 + ||w_k||^2 / 2 + eps ||x||^2 / 2
+    ||A_k x + b_k||^2 / 2 + ||w_k||^2 / 2
     subject to hard bounds and hard rows,
                G_k x - w_k <= h_k,  w_k >= 0                 (this level's inequalities, soft)
                A_j x = A_j x_j*             for every j < k  (their tasks keep their optimum)
                G_j x <= h_j + w_j*          for every j < k  (their optimal slacks)
 
-``A_j x = A_j x_j*`` is exactly the set of minimisers of level ``j``'s least squares, so a lower
-level cannot degrade an upper one. It is enforced by construction, by solving each level in the
-null space of the task rows above it (see :meth:`HierarchicalQP.solve`). If a level cannot be
-solved, the solution of the levels above it is kept (it satisfies the hard constraints); if the
-first level fails, the command is zero and the status says why.
+so a lower level cannot degrade an upper one. It is solved as a cascade of QPs: level ``k``
+solves for ``x = x_p + N y`` in the null space ``N`` of the task rows above it (``A_j x =
+A_j x_j*`` is exactly the set of minimisers of level ``j``'s least squares), with the slack
+inequalities above kept as rows and ``eps ||x||^2 / 2`` keeping each QP strictly convex. No
+equality is ever passed to a backend.
+
+If a level cannot be solved, the solution of the levels above it is kept (it satisfies the hard
+constraints); if the first level fails, the command is zero and the status says why.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import qpsolvers
 
 from servoqp._validation import FloatArray
-from servoqp.constraints.limits import combine_bounds
-from servoqp.qp.backends import check_solver, settings
+from servoqp.qp.backends import check_solver, solve_problem
+from servoqp.qp.sources import (
+    BoundsSource,
+    InequalitySource,
+    as_bound_sources,
+    gather_bounds,
+    gather_rows,
+    task_rows,
+)
 from servoqp.qp.types import Bounds, Inequality
 from servoqp.tasks.base import ControlContext, Task
-
-BoundsSource = Callable[[ControlContext], Bounds | None]
-InequalitySource = Callable[[ControlContext], Inequality | None]
 
 
 @dataclass
@@ -99,52 +106,103 @@ def _null_space(matrix: FloatArray, tol: float = 1e-10) -> FloatArray:
     return np.asarray(vt[rank:].T)
 
 
+@dataclass(frozen=True)
+class StackedLevel:
+    """One level's rows at one step: tasks ``||A x + b||^2 / 2`` and soft rows ``G x <= h``.
+
+    Attributes:
+        name: The level's label.
+        A: Task rows, each task's scaled by ``sqrt(weight)`` (k x n).
+        b: ``-sqrt(weight) (-gain e - de/dt)``: the residual is ``A x + b`` (k,).
+        soft: The level's inequalities (m x n).
+    """
+
+    name: str
+    A: FloatArray
+    b: FloatArray
+    soft: Inequality
+
+
+@dataclass(frozen=True)
+class StackedHierarchy:
+    """The hierarchy's data at one step, before any solver sees it (save it to replay a step).
+
+    Attributes:
+        lb: Hard lower bounds on ``qdot`` (n,), ``-inf`` where none.
+        ub: Hard upper bounds (n,), ``inf`` where none.
+        hard: Hard rows ``G qdot <= h``.
+        levels: The levels, highest priority first.
+    """
+
+    lb: FloatArray
+    ub: FloatArray
+    hard: Inequality
+    levels: list[StackedLevel]
+
+
 class HierarchicalQP:
-    """A strict hierarchy solved as a cascade of QPs.
+    """A strict hierarchy (see the module docstring).
 
     Args:
         levels: From the highest priority to the lowest.
-        bounds: Hard bounds on ``qdot`` (intersected).
+        bounds: Hard bounds on ``qdot``: fixed :class:`Bounds`, or functions of the context
+            (intersected).
         inequalities: Hard rows ``G qdot <= h``.
-        epsilon: Regularisation ``eps ||x||^2 / 2`` of every level, keeping each QP strictly
-            convex (> 0, small).
-        solver: A qpsolvers backend.
+        epsilon: Regularisation ``eps ||x||^2 / 2`` of every level of the cascade (> 0, small).
+        solver: ``daqp`` (one hierarchical call) or any qpsolvers backend (cascade).
     """
 
     def __init__(
         self,
         levels: Sequence[Level],
         *,
-        bounds: Sequence[BoundsSource] = (),
+        bounds: Bounds | BoundsSource | Sequence[BoundsSource] | None = None,
         inequalities: Sequence[InequalitySource] = (),
         epsilon: float = 1e-9,
         solver: str = "daqp",
     ) -> None:
         self.levels = list(levels)
-        self.bound_sources = list(bounds)
+        self.bound_sources = as_bound_sources(bounds)
         self.hard_sources = list(inequalities)
         self.epsilon = float(epsilon)
         self.solver = check_solver(solver)
 
-    @staticmethod
-    def _least_squares(level: Level, context: ControlContext) -> tuple[FloatArray, FloatArray]:
-        rows, residuals = [], []
-        for task in level.tasks:
-            value = context.value_of(task)
-            if value.active:
-                scale = np.sqrt(task.weight)
-                rows.append(scale * value.J)
-                residuals.append(-scale * task.target_rate(value))
-        if not rows:
-            return np.zeros((0, context.nu)), np.zeros(0)
-        return np.vstack(rows), np.concatenate(residuals)
+    def stack(self, context: ControlContext) -> StackedHierarchy:
+        """Evaluate every task and constraint of this step."""
+        n = context.nu
+        hard_bounds = gather_bounds(self.bound_sources, context)
+        lb = hard_bounds.lb if hard_bounds is not None else np.full(n, -np.inf)
+        ub = hard_bounds.ub if hard_bounds is not None else np.full(n, np.inf)
+        levels = []
+        for index, level in enumerate(self.levels):
+            A, b = task_rows(level.tasks, context)
+            levels.append(
+                StackedLevel(
+                    level.name or f"level {index}", A, b, gather_rows(level.inequalities, context)
+                )
+            )
+        return StackedHierarchy(lb, ub, gather_rows(self.hard_sources, context), levels)
+
+    def solve(self, context: ControlContext) -> HierarchyResult:
+        """Solve the hierarchy for this step."""
+        stacked = self.stack(context)
+        return self._solve_cascade(stacked)
 
     @staticmethod
-    def _rows(sources: Sequence[InequalitySource], context: ControlContext) -> Inequality:
-        found = [row for row in (source(context) for source in sources) if row is not None]
-        if not found:
-            return Inequality(np.zeros((0, context.nu)), np.zeros(0))
-        return Inequality(np.vstack([r.G for r in found]), np.concatenate([r.h for r in found]))
+    def _results(stacked: StackedHierarchy, x: FloatArray) -> list[LevelResult]:
+        results = []
+        for level in stacked.levels:
+            if len(level.b) + len(level.soft.h) == 0:
+                results.append(LevelResult(level.name, "empty", 0.0, 0.0))
+                continue
+            residual = float(np.linalg.norm(level.A @ x + level.b)) if len(level.b) else 0.0
+            slack = (
+                float(np.linalg.norm(np.maximum(level.soft.G @ x - level.soft.h, 0.0)))
+                if len(level.soft.h)
+                else 0.0
+            )
+            results.append(LevelResult(level.name, "optimal", residual, slack))
+        return results
 
     @staticmethod
     def _polish(
@@ -180,8 +238,8 @@ class HierarchicalQP:
             return y, w
         return np.asarray(exact, dtype=np.float64), w
 
-    def solve(self, context: ControlContext) -> HierarchyResult:
-        """Solve the cascade for this step.
+    def _solve_cascade(self, stacked: StackedHierarchy) -> HierarchyResult:
+        """A cascade of QPs through qpsolvers, one per level.
 
         Level ``k`` solves for ``x = x_p + N y``: ``x_p`` is the solution of the levels above and
         the columns of ``N`` span the directions they leave free (the null space of their task
@@ -189,11 +247,8 @@ class HierarchicalQP:
         ever passed to a backend. The first level has ``N = I`` and its bounds are passed as
         bounds; below it they become rows in ``y``.
         """
-        n = context.nu
-        hard_bounds = combine_bounds([source(context) for source in self.bound_sources], n)
-        lb = hard_bounds.lb if hard_bounds is not None else np.full(n, -np.inf)
-        ub = hard_bounds.ub if hard_bounds is not None else np.full(n, np.inf)
-        hard = self._rows(self.hard_sources, context)
+        n = len(stacked.lb)
+        lb, ub, hard = stacked.lb, stacked.ub, stacked.hard
         x_p = np.zeros(n)
         N = np.eye(n)
         kept_G, kept_h = hard.G, hard.h  # hard rows, then upper levels' rows with their slacks
@@ -201,10 +256,8 @@ class HierarchicalQP:
         records: list[tuple[str, str, FloatArray, FloatArray, FloatArray]] = []
         solve_time = 0.0
         status = "optimal"
-        for index, level in enumerate(self.levels):
-            name = level.name or f"level {index}"
-            A, b = self._least_squares(level, context)
-            soft = self._rows(level.inequalities, context)
+        for index, level in enumerate(stacked.levels):
+            name, A, b, soft = level.name, level.A, level.b, level.soft
             m = soft.G.shape[0]
             r = N.shape[1]
             if (A.shape[0] == 0 and m == 0) or r == 0:
@@ -238,16 +291,10 @@ class HierarchicalQP:
             )
             problems.append(problem)
             start = time.perf_counter()
-            reason = f"{self.solver} found no solution"
-            try:
-                solution = qpsolvers.solve_problem(
-                    problem, solver=self.solver, **settings(self.solver)
-                )
-                z = solution.x if solution.found else None
-            except Exception as exc:  # a backend's own failure: reported, never NaN
-                z, reason = None, f"{self.solver} failed: {exc}"
+            solution = solve_problem(problem, self.solver)
+            z, reason = solution.x, solution.reason
             solve_time += time.perf_counter() - start
-            if z is None or not np.all(np.isfinite(z)):
+            if z is None:
                 status = f"failed at level {index} ({name}): {reason}"
                 records.append((name, "failed", A, b, np.zeros(m)))
                 if index == 0:

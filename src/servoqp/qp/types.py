@@ -85,7 +85,7 @@ class QPResult:
         status: ``optimal``, or ``failed`` with :attr:`message`.
         message: Why the solve failed, empty otherwise.
         solver: The backend that solved it.
-        task_errors: ``||e||`` of each task, by name.
+        task_values: Each task's error ``e`` at this step, by name.
         build_time: Seconds to build the problem.
         solve_time: Seconds in the solver.
         problem: The ``qpsolvers.Problem`` solved, to save and replay.
@@ -95,7 +95,7 @@ class QPResult:
     status: str
     message: str
     solver: str
-    task_errors: dict[str, float] = field(default_factory=dict)
+    task_values: dict[str, FloatArray] = field(default_factory=dict)
     build_time: float = 0.0
     solve_time: float = 0.0
     problem: Any = None
@@ -104,3 +104,8 @@ class QPResult:
     def ok(self) -> bool:
         """Whether the solver found a solution."""
         return self.status == "optimal"
+
+    @property
+    def task_errors(self) -> dict[str, float]:
+        """``||e||`` of each task, by name (computed when asked)."""
+        return {name: float(np.linalg.norm(e)) for name, e in self.task_values.items()}

@@ -13,20 +13,36 @@ to only ``cond(A)^2 eps``. :meth:`WeightedQP.solve` therefore refines it by one 
 step on the variables that are not at a bound, solved by least squares on ``A`` (not on ``H``),
 which brings it to ``cond(A) eps``; bounds the backend left within ``1e-5`` are made exact first
 (first-order backends stop short of them). The step is taken when no inequality row is active,
-and kept only if it is feasible and satisfies the KKT conditions.
+and kept only if it is feasible and satisfies the KKT conditions. By default it runs after the
+first-order backends (proxqp, osqp), which stop short of active bounds, and not after the
+active-set ones (daqp, quadprog), whose bounds are exact; ``paper15-qp`` always refines (law
+(15) is inverted near the singularity of ``J_T``).
+
+With ``warm_start`` each solve starts from the previous step's solution (by default after the
+first-order backends only).
 """
 
 from __future__ import annotations
 
+import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import qpsolvers
 import scipy.sparse
 
-from servoqp.qp.backends import SPARSE_BACKENDS, check_solver, settings
-from servoqp.qp.types import Bounds, Inequality, Objective, QPResult
+from servoqp.exceptions import ConfigError
+from servoqp.qp.backends import ACTIVE_SET_BACKENDS, SPARSE_BACKENDS, check_solver, solve_problem
+from servoqp.qp.sources import (
+    BoundsSource,
+    InequalitySource,
+    as_bound_sources,
+    gather_bounds,
+    gather_rows,
+    task_rows,
+)
+from servoqp.qp.types import Bounds, Objective, QPResult
 from servoqp.tasks.base import ControlContext, Task
 
 
@@ -34,30 +50,44 @@ class WeightedQP:
     """Tasks weighted in one cost.
 
     Args:
-        tasks: The tasks; each contributes its :meth:`Task.objective`.
-        inequalities: Hard rows ``G qdot <= h``, as functions of the context.
-        bounds: Simple bounds on ``qdot``, as a function of the context, or ``None``.
+        tasks: The tasks; each contributes ``weight ||J qdot + gain e + de/dt||^2 / 2``.
+        inequalities: Hard rows ``G qdot <= h``, as functions of the context (``None``: none).
+        bounds: Simple bounds on ``qdot``: fixed :class:`Bounds`, or functions of the context
+            (intersected), or ``None``.
         damping: Weight of ``||qdot||^2 / 2`` (keeps ``H`` positive definite), >= 0.
         solver: A qpsolvers backend name (``daqp``, ``proxqp``, ``osqp``, ...).
-        refine: Refine the backend's solution by one Newton step (see the module docstring).
+        refine: Refine the backend's solution by one Gauss-Newton step (module docstring);
+            ``None``: for the first-order backends (proxqp, osqp, ...), which stop short of
+            active bounds, and not for the active-set ones (daqp, quadprog).
+        warm_start: Start each solve from the previous step's solution; ``None``: for the
+            first-order backends (their iterate), not for the active-set ones (on the problems
+            of ``benchmarks/bench_pink.py`` a warm-started daqp was no faster).
     """
 
     def __init__(
         self,
         tasks: Sequence[Task],
         *,
-        inequalities: Sequence[Callable[[ControlContext], Inequality]] = (),
-        bounds: Bounds | None = None,
+        inequalities: Sequence[InequalitySource] = (),
+        bounds: Bounds | BoundsSource | Sequence[BoundsSource] | None = None,
         damping: float = 0.0,
         solver: str = "daqp",
-        refine: bool = True,
+        refine: bool | None = None,
+        warm_start: bool | None = None,
     ) -> None:
         self.tasks = list(tasks)
         self.inequalities = list(inequalities)
-        self.bounds = bounds
+        self.bound_sources = as_bound_sources(bounds)
+        if not damping >= 0.0:
+            raise ConfigError(f"weighted QP: damping must be >= 0, got {damping}.")
         self.damping = float(damping)
         self.solver = check_solver(solver)
-        self.refine = refine
+        self.refine = self.solver not in ACTIVE_SET_BACKENDS if refine is None else refine
+        self.warm_start = (
+            self.solver not in ACTIVE_SET_BACKENDS if warm_start is None else warm_start
+        )
+        self._previous: np.ndarray | None = None
+        self._damping_eye: np.ndarray | None = None
 
     @staticmethod
     def _refine(
@@ -93,21 +123,12 @@ class WeightedQP:
 
     def least_squares(self, context: ControlContext) -> tuple[np.ndarray, np.ndarray]:
         """``(A, b)`` with cost ``||A qdot + b||^2 / 2``: every active task, and the damping."""
-        rows = []
-        residuals = []
-        for task in self.tasks:
-            value = context.value_of(task)
-            if not value.active:
-                continue
-            scale = np.sqrt(task.weight)
-            rows.append(scale * value.J)
-            residuals.append(-scale * task.target_rate(value))
+        A, b = task_rows(self.tasks, context)
         if self.damping > 0.0:
-            rows.append(np.sqrt(self.damping) * np.eye(context.nu))
-            residuals.append(np.zeros(context.nu))
-        if not rows:
-            return np.zeros((0, context.nu)), np.zeros(0)
-        return np.vstack(rows), np.concatenate(residuals)
+            n = context.nu
+            A = np.concatenate((A, math.sqrt(self.damping) * np.eye(n)))
+            b = np.concatenate((b, np.zeros(n)))
+        return A, b
 
     def objective(self, context: ControlContext) -> Objective:
         """The summed cost of every task, plus the damping."""
@@ -118,18 +139,24 @@ class WeightedQP:
 
     def build(self, context: ControlContext) -> qpsolvers.Problem:
         """The QP of this step."""
-        A, b = self.least_squares(context)
-        cost = Objective(A.T @ A, A.T @ b)
-        rows = [source(context) for source in self.inequalities]
-        G = np.vstack([r.G for r in rows]) if rows else None
-        h = np.concatenate([r.h for r in rows]) if rows else None
-        lb = self.bounds.lb if self.bounds is not None else None
-        ub = self.bounds.ub if self.bounds is not None else None
-        P = 0.5 * (cost.H + cost.H.T)
+        return self._problem(context, *task_rows(self.tasks, context))
+
+    def _problem(self, context: ControlContext, A: np.ndarray, b: np.ndarray) -> qpsolvers.Problem:
+        """``P = A^T A + damping I``, ``c = A^T b``, the rows and the bounds of this step."""
+        P = A.T @ A
+        if self.damping > 0.0:
+            P += self._damping_matrix(len(P))
+        c = A.T @ b
+        rows = gather_rows(self.inequalities, context)
+        G = rows.G if len(rows.h) else None
+        h = rows.h if len(rows.h) else None
+        bounds = gather_bounds(self.bound_sources, context)
+        lb = bounds.lb if bounds is not None else None
+        ub = bounds.ub if bounds is not None else None
         if self.solver in SPARSE_BACKENDS:
             return qpsolvers.Problem(
                 scipy.sparse.csc_matrix(P),
-                cost.c,
+                c,
                 None if G is None else scipy.sparse.csc_matrix(G),
                 h,
                 None,
@@ -137,43 +164,37 @@ class WeightedQP:
                 lb,
                 ub,
             )
-        return qpsolvers.Problem(P, cost.c, G, h, None, None, lb, ub)
+        return qpsolvers.Problem(P, c, G, h, None, None, lb, ub)
+
+    def _damping_matrix(self, n: int) -> np.ndarray:
+        if self._damping_eye is None or len(self._damping_eye) != n:
+            self._damping_eye = self.damping * np.eye(n)
+        return self._damping_eye
 
     def solve(self, context: ControlContext) -> QPResult:
         """Build and solve; on failure, zeros with the reason and the problem attached."""
         start = time.perf_counter()
         problem = self.build(context)
         built = time.perf_counter()
-        errors = {
-            task.name: float(np.linalg.norm(context.value_of(task).e)) for task in self.tasks
-        }
-        try:
-            solution = qpsolvers.solve_problem(
-                problem, solver=self.solver, **settings(self.solver)
-            )
-            found = (
-                bool(solution.found) and solution.x is not None and np.all(np.isfinite(solution.x))
-            )
-            message = "" if found else f"{self.solver} found no solution"
-        except Exception as exc:  # a backend's own failure, reported, never raised as NaN
-            found, message, solution = False, f"{self.solver} failed: {exc}", None
-        if found and solution is not None and self.refine:
-            A, b = self.least_squares(context)
-            solution.x = self._refine(problem, A, b, np.asarray(solution.x, dtype=np.float64))
+        initvals = self._previous if self.warm_start else None
+        solution = solve_problem(problem, self.solver, initvals)
+        x = solution.x
+        if x is not None and self.refine:
+            x = self._refine(problem, *self.least_squares(context), x)
         done = time.perf_counter()
-        if not found:
+        errors = {task.name: context.value_of(task).e for task in self.tasks}
+        self._previous = x
+        if x is None:
             return QPResult(
                 np.zeros(context.nu),
                 "failed",
-                message,
+                solution.reason,
                 self.solver,
                 errors,
                 built - start,
                 done - built,
                 problem,
             )
-        assert solution is not None
         return QPResult(
-            np.asarray(solution.x, dtype=np.float64), "optimal", "", self.solver, errors,
-            built - start, done - built, problem,
-        )  # fmt: skip
+            x, "optimal", "", self.solver, errors, built - start, done - built, problem
+        )

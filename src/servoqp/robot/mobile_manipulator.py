@@ -28,6 +28,7 @@ from servoqp.robot.description import (
     load_planar_config,
     planar_config_from_mapping,
 )
+from servoqp.robot.kinematics import REFERENCE_FRAMES, PositionLimits
 from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP, integrate_unicycle
 
 STATE_NAMES = ("x", "y", "theta", "q1", "q5")
@@ -83,6 +84,10 @@ class JointLimits:
     lower: FloatArray
     upper: FloatArray
     velocity: FloatArray
+
+
+_POSTURE_ROWS = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
+"""The rows of ``q1dot`` and ``q5dot`` in ``[v, omega, q1dot, q5dot]``."""
 
 
 def _rot2(angle: float) -> FloatArray:
@@ -295,6 +300,67 @@ class MobileManipulator:
         rotation = self.data.oMf[frame_id].rotation
         linear_local = jacobian[:3] - pin.skew(offset) @ jacobian[3:]
         return np.asarray(rotation @ linear_local @ self._input_map)
+
+    # ------------------------------------------------------------------ Kinematics protocol
+    def frame_placement(self, q: Any, frame: str) -> pin.SE3:
+        """``T_world_frame`` of any frame of the model, as a ``pin.SE3`` (a copy)."""
+        frame_id = self._frame_id(frame, "frame")
+        self._placements(q)
+        return pin.SE3(self.data.oMf[frame_id])
+
+    def frame_jacobian(self, q: Any, frame: str, reference: str = "local") -> FloatArray:
+        """6x4 map from ``qdot = [v, omega, q1dot, q5dot]`` to the frame's twist ``(v, omega)``.
+
+        Pinocchio's frame Jacobian in ``reference`` (``local``, ``world`` or
+        ``local_world_aligned``) times the unicycle input map.
+        """
+        frame_id = self._frame_id(frame, "frame")
+        self._placements(q)
+        jacobian = pin.getFrameJacobian(
+            self.model, self.data, frame_id, REFERENCE_FRAMES[reference]
+        )
+        return np.asarray(jacobian @ self._input_map)
+
+    def prepare(self, q: Any) -> FloatArray:
+        """Check the state ``q`` (the kinematics are computed when first asked).
+
+        Raises:
+            StateError: unless ``q`` is 5 finite numbers ``[x, y, theta, q1, q5]``.
+        """
+        return self.check_state(q)
+
+    def frame_kinematics(self, q: Any, frame: str) -> tuple[pin.SE3, FloatArray]:
+        """``T_world_frame`` and the LOCAL frame Jacobian over the inputs (6x4), in one call.
+
+        The placement is Pinocchio's own, valid until the next state: read it, do not keep it.
+        """
+        frame_id = self._frame_id(frame, "frame")
+        jacobian = self._local_jacobian(q, frame_id) @ self._input_map
+        return self.data.oMf[frame_id], np.asarray(jacobian)
+
+    def posture_error(self, q: Any, q_ref: Any) -> tuple[FloatArray, FloatArray]:
+        """``(q1 - q1_ref, q5 - q5_ref)`` and its Jacobian, the rows of ``q1dot`` and ``q5dot``.
+
+        The base pose is not a posture: a posture task leaves ``v`` and ``omega`` free.
+        """
+        q = self.check_state(q)
+        q_ref = self.check_state(q_ref)
+        return q[3:5] - q_ref[3:5], _POSTURE_ROWS.copy()
+
+    def position_limits(self) -> PositionLimits:
+        """The URDF limits of ``q1`` (state index 3, input 2) and ``q5`` (4, 3)."""
+        limits = self.joint_limits()
+        return PositionLimits(
+            configuration_indices=np.array([3, 4]),
+            input_indices=np.array([2, 3]),
+            lower=limits.lower,
+            upper=limits.upper,
+            names=(self.config.q1_joint, self.config.q5_joint),
+        )
+
+    def velocity_limits(self) -> FloatArray:
+        """``(inf, inf, q1dot_max, q5dot_max)``: the URDF bounds the joints, not the wheels."""
+        return np.array([np.inf, np.inf, *self.joint_limits().velocity])
 
     # ------------------------------------------------------------------ eq. (1)
     def paper_parameters(self) -> dict[str, Any]:

@@ -5,9 +5,12 @@ Importing this package registers every task type in :data:`TASKS`.
 
 from servoqp.tasks.base import ControlContext, Task, TaskValue
 from servoqp.tasks.composite import BlendedTask, StackedTask
+from servoqp.tasks.damping import DampingTask
 from servoqp.tasks.distance import DistanceTask
+from servoqp.tasks.frame import FrameTask
 from servoqp.tasks.gradient import GradientTask
 from servoqp.tasks.joint import JointTask
+from servoqp.tasks.posture import PostureTask
 from servoqp.tasks.registry import TASKS, Registry
 from servoqp.tasks.visual import VisualPointsTask
 
@@ -15,9 +18,12 @@ __all__ = [
     "TASKS",
     "BlendedTask",
     "ControlContext",
+    "DampingTask",
     "DistanceTask",
+    "FrameTask",
     "GradientTask",
     "JointTask",
+    "PostureTask",
     "Registry",
     "StackedTask",
     "Task",

@@ -21,28 +21,66 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.controllers.base import Measurements
-from servoqp.exceptions import ConfigError
+from servoqp.exceptions import ConfigError, ControlError
 from servoqp.qp.types import Equality, Objective
-from servoqp.robot import MobileManipulator
+from servoqp.robot import MobileManipulator, RobotModel
 
 
 @dataclass
 class ControlContext:
     """What tasks read at one control step, and what is computed once for all of them.
 
+    Build it from the paper robot's sensor measurements, ``ControlContext(robot,
+    measurements)``, or for any robot from a configuration alone, ``ControlContext.at(robot,
+    q)``.
+
     Attributes:
-        robot: The robot.
-        measurements: Joint angles, image features, the closest obstacle.
+        robot: The robot model (:class:`~servoqp.robot.RobotModel` or
+            :class:`~servoqp.robot.MobileManipulator`).
+        measurements: Joint angles, image features, obstacles (the paper robot's sensors), or
+            ``None`` when only the configuration is known.
+        q: The configuration (from ``measurements`` when they are given).
+        t: Time, s.
     """
 
-    robot: MobileManipulator
-    measurements: Measurements
+    robot: RobotModel | MobileManipulator
+    measurements: Measurements | None = None
+    q: FloatArray = field(default_factory=lambda: np.zeros(0))
+    t: float = 0.0
     _cache: dict[Any, Any] = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.measurements is not None:
+            self.q = self.measurements.q
+            self.t = self.measurements.t
+
+    @classmethod
+    def at(cls, robot: RobotModel | MobileManipulator, q: Any, t: float = 0.0) -> ControlContext:
+        """A context from the configuration alone (no camera, no laser).
+
+        Raises:
+            StateError: if ``q`` is not a configuration of ``robot``.
+        """
+        return cls(robot, None, robot.prepare(q), float(t))
 
     @property
     def nu(self) -> int:
         """Number of inputs."""
         return self.robot.nu
+
+    @property
+    def sensed(self) -> Measurements:
+        """The sensor measurements.
+
+        Raises:
+            ControlError: when the context was built from a configuration alone.
+        """
+        if self.measurements is None:
+            raise ControlError(
+                "this task reads the camera or the laser: build the context from measurements, "
+                "ControlContext(robot, measurements)."
+            )
+        return self.measurements
 
     def value_of(self, task: Task) -> TaskValue:
         """``task.evaluate(self)``, computed once per step.
@@ -55,10 +93,23 @@ class ControlContext:
         value: TaskValue = self._cache[task]
         return value
 
+    def paper_robot(self) -> MobileManipulator:
+        """The robot, which must be the paper's (its camera and laser).
+
+        Raises:
+            ControlError: for any other robot.
+        """
+        if not isinstance(self.robot, MobileManipulator):
+            raise ControlError(
+                f"this task needs the paper's mobile manipulator (camera, laser), not "
+                f"{type(self.robot).__name__}."
+            )
+        return self.robot
+
     def camera_jacobian(self) -> FloatArray:
         """``J_arm`` (3 x 4) at the measured state, computed once per step."""
         if "J_arm" not in self._cache:
-            self._cache["J_arm"] = self.robot.camera_jacobian(self.measurements.q)
+            self._cache["J_arm"] = self.paper_robot().camera_jacobian(self.q)
         return np.asarray(self._cache["J_arm"])
 
 
@@ -69,28 +120,33 @@ class TaskValue:
     Attributes:
         e: Error (k,), in the task's units.
         J: Jacobian (k x nu): ``edot = J qdot + de/dt``.
-        feedforward: ``de/dt`` at fixed ``q`` (k,); zeros for a fixed target.
+        feedforward: ``de/dt`` at fixed ``q`` (k,); ``None`` for a fixed target (zero).
         active: False when the task cannot be evaluated now (e.g. no obstacle in range); an
             inactive task contributes nothing.
     """
 
     e: FloatArray
     J: FloatArray
-    feedforward: FloatArray
+    feedforward: FloatArray | None = None
     active: bool = True
+
+    def rate(self) -> FloatArray:
+        """``de/dt`` at fixed ``q`` as a vector (zeros for a fixed target)."""
+        return np.zeros(len(self.e)) if self.feedforward is None else self.feedforward
 
     @classmethod
     def of(cls, e: Any, J: Any, feedforward: Any = None) -> TaskValue:
         """Build a value from array-likes (a scalar error is a 1-row task)."""
         e_arr = np.atleast_1d(np.asarray(e, dtype=np.float64))
         J_arr = np.atleast_2d(np.asarray(J, dtype=np.float64))
-        ff = np.zeros_like(e_arr) if feedforward is None else np.atleast_1d(feedforward)
-        return cls(e_arr, J_arr, np.asarray(ff, dtype=np.float64))
+        if feedforward is None:
+            return cls(e_arr, J_arr)
+        return cls(e_arr, J_arr, np.atleast_1d(np.asarray(feedforward, dtype=np.float64)))
 
     @classmethod
     def inactive(cls, size: int, nu: int) -> TaskValue:
         """A task that contributes nothing this step."""
-        return cls(np.zeros(size), np.zeros((size, nu)), np.zeros(size), active=False)
+        return cls(np.zeros(size), np.zeros((size, nu)), active=False)
 
 
 class Task(ABC):
@@ -130,15 +186,22 @@ class Task(ABC):
 
     def target_rate(self, value: TaskValue) -> FloatArray:
         """``J qdot`` this task asks for: ``-gain e - de/dt``."""
-        return np.asarray(-self.gain * value.e - value.feedforward)
+        return -self.residual(value)
+
+    def residual(self, value: TaskValue) -> FloatArray:
+        """``gain e + de/dt``: the cost's residual is ``J qdot + residual``."""
+        if value.feedforward is None:
+            return self.gain * value.e
+        return self.gain * value.e + value.feedforward
 
     def objective(self, context: ControlContext) -> Objective:
         """``weight ||J qdot + gain e + de/dt||^2 / 2`` as ``(H, c)``."""
         value = context.value_of(self)
         if not value.active:
             return Objective.zero(context.nu)
-        residual = -self.target_rate(value)
-        return Objective(self.weight * value.J.T @ value.J, self.weight * value.J.T @ residual)
+        return Objective(
+            self.weight * value.J.T @ value.J, self.weight * value.J.T @ self.residual(value)
+        )
 
     def equality(self, context: ControlContext) -> Equality:
         """``J qdot = -gain e - de/dt`` as rows ``A x = b`` (none when inactive)."""

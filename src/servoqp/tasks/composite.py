@@ -38,7 +38,9 @@ class StackedTask(Task):
         stacked = TaskValue(
             np.concatenate([v.e for v in values]),
             np.vstack([v.J for v in values]),
-            np.concatenate([v.feedforward for v in values]),
+            None
+            if all(v.feedforward is None for v in values)
+            else np.concatenate([v.rate() for v in values]),
         )
         if not all(v.active for v in values):
             return TaskValue.inactive(len(stacked.e), context.nu)
@@ -70,13 +72,13 @@ class BlendedTask(Task):
 
     def mu(self, context: ControlContext) -> float:
         """``mu(d)`` at this step (0 with no obstacle)."""
-        obstacle = context.measurements.obstacle
+        obstacle = context.sensed.obstacle
         return self.mu_of_d(obstacle.d) if isinstance(obstacle, ObstacleMeasurement) else 0.0
 
     def evaluate(self, context: ControlContext) -> TaskValue:
         """(14) and the matrix of (15)."""
         a = self.task_a.evaluate(context)
-        obstacle = context.measurements.obstacle
+        obstacle = context.sensed.obstacle
         if not isinstance(obstacle, ObstacleMeasurement):
             return a
         b = self.task_b.evaluate(context)
@@ -89,5 +91,7 @@ class BlendedTask(Task):
         return TaskValue(
             (1.0 - mu) * a.e + mu * b.e,
             (1.0 - mu) * a.J + mu * b.J + np.outer(b.e - a.e, J_mu),
-            (1.0 - mu) * a.feedforward + mu * b.feedforward,
+            None
+            if a.feedforward is None and b.feedforward is None
+            else (1.0 - mu) * a.rate() + mu * b.rate(),
         )

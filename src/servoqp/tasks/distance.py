@@ -30,7 +30,7 @@ class DistanceTask(Task):
 
     def evaluate(self, context: ControlContext) -> TaskValue:
         """``d - d0`` and ``J_d``, or an inactive value with no obstacle."""
-        obstacle = context.measurements.obstacle
+        obstacle = context.sensed.obstacle
         if not isinstance(obstacle, ObstacleMeasurement):
             return TaskValue.inactive(1, context.nu)
         return TaskValue.of(obstacle.d - self.d0, obstacle.distance_jacobian())

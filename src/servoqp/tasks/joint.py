@@ -37,4 +37,4 @@ class JointTask(Task):
 
     def evaluate(self, context: ControlContext) -> TaskValue:
         """``q_j - target`` and its unit row."""
-        return TaskValue.of(context.measurements.q[self._state_index] - self.target, self._row)
+        return TaskValue.of(context.q[self._state_index] - self.target, self._row)

@@ -27,6 +27,6 @@ class VisualPointsTask(Task):
 
     def evaluate(self, context: ControlContext) -> TaskValue:
         """``C (s - s*)`` and ``C L_red J_arm``."""
-        m = context.measurements
+        m = context.sensed
         CL = self.interaction.CL(m.s, m.depths)
         return TaskValue.of(self.interaction.task_error(m.s), CL @ context.camera_jacobian())

@@ -1,0 +1,88 @@
+"""Where the QPs get their bounds and rows at each step: functions of the control context."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from servoqp._validation import FloatArray
+from servoqp.constraints.limits import combine_bounds
+from servoqp.qp.types import Bounds, Inequality
+from servoqp.tasks.base import ControlContext, Task
+
+BoundsSource = Callable[[ControlContext], Bounds | None]
+"""``context -> Bounds`` (e.g. ``JointPositionLimits(...).bounds``), or ``None`` for none."""
+
+InequalitySource = Callable[[ControlContext], Inequality | None]
+"""``context -> Inequality`` (e.g. ``ObstacleDamper(...).inequality``), or ``None`` for none."""
+
+_NO_ROWS: dict[int, Inequality] = {}
+
+
+def no_rows(n: int) -> Inequality:
+    """An empty set of rows over ``n`` variables (shared: value types are never mutated)."""
+    if n not in _NO_ROWS:
+        _NO_ROWS[n] = Inequality(np.zeros((0, n)), np.zeros(0))
+    return _NO_ROWS[n]
+
+
+def as_bound_sources(
+    bounds: Bounds | BoundsSource | Sequence[BoundsSource] | None,
+) -> list[BoundsSource]:
+    """Normalise what a QP accepts as bounds: fixed bounds, one source, several, or none."""
+    if bounds is None:
+        return []
+    if isinstance(bounds, Bounds):
+        fixed = bounds
+        return [lambda context: fixed]
+    if callable(bounds):
+        return [bounds]
+    return list(bounds)
+
+
+def gather_bounds(sources: Sequence[BoundsSource], context: ControlContext) -> Bounds | None:
+    """The intersection of every source's bounds at this step (``None`` if there are none)."""
+    if len(sources) == 1:
+        return sources[0](context)
+    if len(sources) == 2:
+        first, second = sources[0](context), sources[1](context)
+        if first is not None and second is not None:
+            return Bounds(np.maximum(first.lb, second.lb), np.minimum(first.ub, second.ub))
+    return combine_bounds([source(context) for source in sources], context.nu)
+
+
+def gather_rows(sources: Sequence[InequalitySource], context: ControlContext) -> Inequality:
+    """Every source's rows at this step, stacked (an empty set if there are none)."""
+    found = [row for row in (source(context) for source in sources) if row is not None]
+    if not found:
+        return no_rows(context.nu)
+    if len(found) == 1:
+        return found[0]
+    return Inequality(np.vstack([r.G for r in found]), np.concatenate([r.h for r in found]))
+
+
+def task_rows(tasks: Sequence[Task], context: ControlContext) -> tuple[FloatArray, FloatArray]:
+    """``(A, b)`` with ``sum_i w_i ||J_i qdot + gain_i e_i + de_i/dt||^2 = ||A qdot + b||^2``.
+
+    Rows ``sqrt(w_i) J_i`` and residuals ``sqrt(w_i) (gain_i e_i + de_i/dt)`` of every active
+    task, in order (none: a ``0 x nu`` matrix).
+    """
+    rows, residuals = [], []
+    for task in tasks:
+        value = context.value_of(task)
+        if not value.active:
+            continue
+        if task.weight == 1.0:
+            rows.append(value.J)
+            residuals.append(task.residual(value))
+        else:
+            scale = math.sqrt(task.weight)
+            rows.append(scale * value.J)
+            residuals.append(scale * task.residual(value))
+    if not rows:
+        return np.zeros((0, context.nu)), np.zeros(0)
+    if len(rows) == 1:
+        return rows[0], residuals[0]
+    return np.concatenate(rows), np.concatenate(residuals)

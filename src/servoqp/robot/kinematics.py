@@ -1,0 +1,69 @@
+"""What tasks and constraints read from a robot, whatever its base: :class:`Kinematics`.
+
+Two models implement it: :class:`~servoqp.robot.RobotModel` (any URDF; inputs are Pinocchio's
+velocity) and :class:`~servoqp.robot.MobileManipulator` (the paper's robot; inputs
+``[v, omega, q1dot, q5dot]`` through the unicycle map). Every Jacobian is over the inputs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+import pinocchio as pin
+
+from servoqp._validation import FloatArray
+
+REFERENCE_FRAMES = {
+    "local": pin.LOCAL,
+    "world": pin.WORLD,
+    "local_world_aligned": pin.LOCAL_WORLD_ALIGNED,
+}
+"""Where a frame Jacobian's twist is expressed (Pinocchio's reference frames)."""
+
+
+@dataclass(frozen=True)
+class PositionLimits:
+    """Position limits of the joints that have them.
+
+    Attributes:
+        configuration_indices: Where each joint's position is in the configuration (k,).
+        input_indices: Where its velocity is in the input (k,).
+        lower: Lower limits (k,), rad or m.
+        upper: Upper limits (k,), rad or m.
+        names: The joints' names.
+    """
+
+    configuration_indices: np.ndarray
+    input_indices: np.ndarray
+    lower: FloatArray
+    upper: FloatArray
+    names: tuple[str, ...] = ()
+
+
+class Kinematics(Protocol):
+    """The kinematic interface of a robot model, over its inputs (``nu`` of them)."""
+
+    nu: int
+
+    def prepare(self, q: Any) -> FloatArray:
+        """Check a configuration, once per control step; returns it as checked."""
+
+    def frame_placement(self, q: Any, frame: str) -> pin.SE3:
+        """``T_world_frame``."""
+
+    def frame_jacobian(self, q: Any, frame: str, reference: str = "local") -> FloatArray:
+        """6 x nu: inputs to the frame's twist ``(v, omega)`` in ``reference``."""
+
+    def frame_kinematics(self, q: Any, frame: str) -> tuple[pin.SE3, FloatArray]:
+        """``T_world_frame`` (read it, do not keep it) and the LOCAL Jacobian, in one call."""
+
+    def posture_error(self, q: Any, q_ref: Any) -> tuple[FloatArray, FloatArray]:
+        """``q ⊖ q_ref`` on the joints, and its Jacobian over the inputs."""
+
+    def position_limits(self) -> PositionLimits:
+        """The joints' position limits."""
+
+    def velocity_limits(self) -> FloatArray:
+        """``|u_i|`` bounds (nu,), ``inf`` where none."""

@@ -1,0 +1,426 @@
+"""Any robot Pinocchio can load: a fixed-base arm, a humanoid on a free flyer, ...
+
+:class:`RobotModel` is the generic kinematic model the tasks, constraints and QPs work on. Its
+inputs are the model's generalised velocity (``nu = nv``; a free flyer's six velocities, in its
+LOCAL frame, first). The paper's wheeled robot, whose inputs go through the unicycle map, is
+:class:`~servoqp.robot.MobileManipulator`; both offer the same kinematic methods
+(:class:`~servoqp.robot.kinematics.Kinematics`), so one frame, posture or limit definition
+serves both.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from servoqp._validation import FloatArray, as_vector, index_or_slice
+from servoqp.exceptions import RobotDescriptionError, StateError, did_you_mean
+from servoqp.robot.kinematics import REFERENCE_FRAMES, PositionLimits
+
+_FLOAT64 = np.dtype(np.float64)
+
+_UNBOUNDED = 1e300
+"""URDF importers write ``DBL_MAX`` for "no limit"; anything beyond this is infinite."""
+
+
+def _finite_or_inf(values: Any) -> FloatArray:
+    array = np.array(values, dtype=np.float64)
+    array[array > _UNBOUNDED] = np.inf
+    array[array < -_UNBOUNDED] = -np.inf
+    return array
+
+
+class RobotModel:
+    """A Pinocchio model with its data, a kinematics cache and named frames.
+
+    Build one with :meth:`from_urdf` or :meth:`from_example_robot_data`. The object keeps one
+    ``pin.Data``; it is not meant to be shared between threads.
+
+    Args:
+        model: The Pinocchio model (kinematics only).
+        name: A label (the robot's name).
+        source: Where the model came from, for error messages (a URDF path).
+        reference_configurations: Named configurations (``nq``,), e.g. from an SRDF.
+
+    Attributes:
+        model: The Pinocchio model.
+        data: Its ``pin.Data``.
+    """
+
+    def __init__(
+        self,
+        model: pin.Model,
+        *,
+        name: str = "",
+        source: str = "",
+        reference_configurations: Mapping[str, FloatArray] | None = None,
+    ) -> None:
+        self.model = model
+        self.data = model.createData()
+        self.name = name or model.name
+        self.source = source or self.name
+        self.nq = int(model.nq)
+        self.nv = int(model.nv)
+        self.nu = self.nv
+        self.reference_configurations = {
+            key: np.array(value, dtype=np.float64)
+            for key, value in (reference_configurations or {}).items()
+        }
+        self._placed: bytes | None = None
+        self._frame_ids: dict[str, int] = {}
+        root = model.joints[1] if model.njoints > 1 else None
+        self.floating_base = root is not None and root.nv == 6 and root.nq == 7
+        self._posture_v = self._joint_velocity_indices()
+        self._posture_iv = np.array([v for _, v, _ in self._posture_v], dtype=int)
+        self._posture_J = np.zeros((len(self._posture_iv), self.nu))
+        self._posture_J[np.arange(len(self._posture_iv)), self._posture_iv] = 1.0
+        self._posture_J.flags.writeable = False
+        self._posture_index = index_or_slice(self._posture_iv)
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_urdf(
+        cls,
+        path: str | Path,
+        *,
+        floating_base: bool = False,
+        locked_joints: Mapping[str, float] | None = None,
+        srdf: str | Path | None = None,
+        name: str = "",
+    ) -> RobotModel:
+        """Load the kinematic tree of a URDF (no meshes are read).
+
+        Args:
+            path: The URDF file.
+            floating_base: Put the tree on a free flyer (a humanoid, a quadruped).
+            locked_joints: Joints to fix, by name, at the given position (rad or m), e.g. a
+                gripper's fingers.
+            srdf: An SRDF whose ``group_state`` entries become :attr:`reference_configurations`.
+            name: A label (default: the URDF's robot name).
+
+        Raises:
+            RobotDescriptionError: if the file is missing or unreadable, or a locked joint is
+                not in it.
+        """
+        urdf = Path(path)
+        if not urdf.is_file():
+            raise RobotDescriptionError(f"{urdf}: no such URDF file.")
+        try:
+            if floating_base:
+                model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+            else:
+                model = pin.buildModelFromUrdf(str(urdf))
+        except (RuntimeError, ValueError) as exc:
+            raise RobotDescriptionError(f"{urdf}: Pinocchio cannot read it: {exc}") from exc
+        references: dict[str, FloatArray] = {}
+        if srdf is not None:
+            pin.loadReferenceConfigurations(model, str(srdf), False)
+            references = {
+                entry.key(): np.array(entry.data()) for entry in model.referenceConfigurations
+            }
+        if locked_joints:
+            model, references = _lock(model, dict(locked_joints), references, str(urdf))
+        return cls(model, name=name, source=str(urdf), reference_configurations=references)
+
+    @classmethod
+    def from_example_robot_data(
+        cls, robot: str, *, locked_joints: Mapping[str, float] | None = None
+    ) -> RobotModel:
+        """Load a robot shipped by the ``example-robot-data`` package, from the installed files.
+
+        Only the kinematic tree is read (no meshes, no network). The SRDF's reference postures
+        (``half_sitting`` for talos, ``default`` for panda) are kept.
+
+        Args:
+            robot: The package's name for it: ``panda``, ``ur5``, ``talos``, ...
+            locked_joints: Joints to fix, by name (see :meth:`from_urdf`).
+
+        Raises:
+            RobotDescriptionError: if the package is not installed (with the install command)
+                or does not know ``robot``.
+        """
+        try:
+            loaders = importlib.import_module("example_robot_data.robots_loader")
+            paths = importlib.import_module("example_robot_data.utils")
+        except ImportError as exc:
+            raise RobotDescriptionError(
+                "example-robot-data is not installed: pip install 'servoqp[robots]' "
+                "(or pip install example-robot-data-loaders)."
+            ) from exc
+        known: dict[str, Any] = loaders.ROBOTS
+        if robot not in known:
+            raise RobotDescriptionError(
+                f"example-robot-data has no robot '{robot}'.{did_you_mean(robot, known)} "
+                f"Known: {', '.join(sorted(known))}."
+            )
+        loader = known[robot]
+        relative = Path(loader.path) / loader.urdf_subpath / loader.urdf_filename
+        root = Path(paths.getModelPath(str(relative)))
+        srdf = None
+        if loader.srdf_filename:
+            srdf = root / loader.path / loader.srdf_subpath / loader.srdf_filename
+        return cls.from_urdf(
+            root / relative,
+            floating_base=bool(loader.free_flyer),
+            locked_joints=locked_joints,
+            srdf=srdf if srdf is not None and srdf.is_file() else None,
+            name=robot,
+        )
+
+    # ------------------------------------------------------------------ configurations
+    def check_configuration(self, q: Any) -> FloatArray:
+        """Return ``q`` (``nq`` finite numbers) as a float vector.
+
+        Raises:
+            StateError: naming the expected size.
+        """
+        return as_vector(q, self.nq, f"configuration of {self.name} (nq = {self.nq})")
+
+    def check_input(self, u: Any) -> FloatArray:
+        """Return ``u`` (``nu`` finite numbers) as a float vector.
+
+        Raises:
+            StateError: naming the expected size.
+        """
+        return as_vector(u, self.nu, f"input of {self.name} (nu = {self.nu})")
+
+    def neutral(self) -> FloatArray:
+        """Pinocchio's neutral configuration (zero joint angles, identity base)."""
+        return np.asarray(pin.neutral(self.model))
+
+    def reference_configuration(self, key: str) -> FloatArray:
+        """A named configuration from the SRDF (e.g. ``half_sitting``).
+
+        Raises:
+            StateError: listing the known names.
+        """
+        if key not in self.reference_configurations:
+            known = self.reference_configurations
+            raise StateError(
+                f"{self.source}: no reference configuration '{key}'.{did_you_mean(key, known)} "
+                f"Known: {', '.join(sorted(known)) or 'none'}."
+            )
+        reference: FloatArray = self.reference_configurations[key].copy()
+        return reference
+
+    def random_configuration(self, rng: np.random.Generator, margin: float = 0.0) -> FloatArray:
+        """A configuration drawn uniformly within the joint limits, ``margin`` inside them.
+
+        Unbounded coordinates (a free flyer's position) are drawn in ``[-1, 1]`` m; a free
+        flyer's orientation uniformly.
+        """
+        q = self.neutral()
+        limits = self.position_limits()
+        span = limits.upper - limits.lower
+        q[limits.configuration_indices] = (
+            limits.lower + margin * span + (1.0 - 2.0 * margin) * span * rng.random(len(span))
+        )
+        if self.floating_base:
+            q[0:3] = rng.uniform(-1.0, 1.0, 3)
+            quaternion = rng.normal(size=4)
+            q[3:7] = quaternion / np.linalg.norm(quaternion)
+        return q
+
+    def integrate(self, q: Any, u: Any, dt: float) -> FloatArray:
+        """Configuration after ``dt`` s at constant input ``u``.
+
+        ``pin.integrate``: exact on the Lie group of every joint.
+        """
+        q = self.check_configuration(q)
+        u = self.check_input(u)
+        return np.asarray(pin.integrate(self.model, q, u * float(dt)))
+
+    def difference(self, q0: Any, q1: Any) -> FloatArray:
+        """``q1 - q0`` on the configuration manifold (``nv``,).
+
+        The constant input that takes ``q0`` to ``q1`` in 1 s.
+        """
+        return np.asarray(
+            pin.difference(self.model, self.check_configuration(q0), self.check_configuration(q1))
+        )
+
+    # ------------------------------------------------------------------ kinematics
+    def frame_id(self, frame: str) -> int:
+        """The index of a frame, by name.
+
+        Raises:
+            RobotDescriptionError: with a "did you mean" among the model's frames.
+        """
+        if frame not in self._frame_ids:
+            if not self.model.existFrame(frame):
+                names = [f.name for f in self.model.frames]
+                raise RobotDescriptionError(
+                    f"{self.source}: no frame '{frame}'.{did_you_mean(frame, names)}"
+                )
+            self._frame_ids[frame] = int(self.model.getFrameId(frame))
+        return self._frame_ids[frame]
+
+    def prepare(self, q: Any) -> FloatArray:
+        """Check ``q`` and compute its kinematics once, for every task of a control step.
+
+        Returns:
+            ``q`` as checked (``nq`` finite floats).
+
+        Raises:
+            StateError: naming the expected size.
+        """
+        return self._placements(q)
+
+    def _placements(self, q: Any) -> FloatArray:
+        """Bring ``data`` (placements and joint Jacobians) to ``q``, once per configuration.
+
+        A configuration is checked when it is new, so that asking several frames at the same
+        configuration costs one check and one ``computeJointJacobians``. Returns ``q`` as
+        checked.
+        """
+        if type(q) is np.ndarray and q.dtype is _FLOAT64 and q.tobytes() == self._placed:
+            known: FloatArray = q
+            return known
+        checked = self.check_configuration(q)
+        pin.computeJointJacobians(self.model, self.data, checked)
+        pin.updateFramePlacements(self.model, self.data)
+        self._placed = checked.tobytes()
+        return checked
+
+    def frame_placement(self, q: Any, frame: str) -> pin.SE3:
+        """``T_world_frame`` of any frame, as a ``pin.SE3`` (a copy)."""
+        frame_id = self.frame_id(frame)
+        self._placements(q)
+        return pin.SE3(self.data.oMf[frame_id])
+
+    def frame_pose(self, q: Any, frame: str) -> FloatArray:
+        """``T_world_frame`` as a 4x4 homogeneous matrix."""
+        return np.asarray(self.frame_placement(q, frame).homogeneous)
+
+    def frame_kinematics(self, q: Any, frame: str) -> tuple[pin.SE3, FloatArray]:
+        """``T_world_frame`` and the LOCAL frame Jacobian (6 x nu), in one call.
+
+        The placement is Pinocchio's own, valid until the next configuration: read it, do not
+        keep it (:meth:`frame_placement` returns a copy).
+        """
+        frame_id = self.frame_id(frame)
+        self._placements(q)
+        return self.data.oMf[frame_id], pin.getFrameJacobian(
+            self.model, self.data, frame_id, pin.LOCAL
+        )
+
+    def frame_jacobian(self, q: Any, frame: str, reference: str = "local") -> FloatArray:
+        """6 x nu map from the inputs to the frame's twist ``(v, omega)``.
+
+        Args:
+            q: Configuration (``nq``,).
+            frame: A frame of the model.
+            reference: ``local`` (twist in the frame), ``world`` (spatial twist in the world
+                frame) or ``local_world_aligned`` (the frame origin's velocity and the angular
+                velocity, in world axes).
+        """
+        frame_id = self.frame_id(frame)
+        self._placements(q)
+        return np.asarray(
+            pin.getFrameJacobian(self.model, self.data, frame_id, REFERENCE_FRAMES[reference])
+        )
+
+    # ------------------------------------------------------------------ joints
+    def _joint_velocity_indices(self) -> list[tuple[int, int, str]]:
+        """``(idx_q, idx_v, name)`` of every 1-dof joint below the root.
+
+        Revolute, prismatic and continuous joints; any other below the root is refused.
+        """
+        indices = []
+        first = 2 if self.floating_base else 1
+        for joint_id in range(first, self.model.njoints):
+            joint = self.model.joints[joint_id]
+            if joint.nv == 0:
+                continue
+            if joint.nv != 1:
+                raise RobotDescriptionError(
+                    f"{self.source}: joint '{self.model.names[joint_id]}' has {joint.nv} degrees "
+                    "of freedom; only 1-dof joints (revolute, prismatic, continuous) are "
+                    "supported below the root."
+                )
+            indices.append((int(joint.idx_q), int(joint.idx_v), str(self.model.names[joint_id])))
+        return indices
+
+    @property
+    def joint_names(self) -> list[str]:
+        """The 1-dof joints below the root, in velocity order."""
+        return [name for _, _, name in self._posture_v]
+
+    def posture_error(self, q: Any, q_ref: Any) -> tuple[FloatArray, FloatArray]:
+        """``q ⊖ q_ref`` on the joints below the root, and its Jacobian over the inputs.
+
+        Returns:
+            ``e`` (k,), rad or m, and ``J`` (k x nu, read-only), the rows of the joints'
+            velocities (``de/dt = J u`` exactly; a continuous joint's angle is wrapped to
+            ``(-pi, pi]``).
+        """
+        if not (type(q) is np.ndarray and q.dtype is _FLOAT64 and q.tobytes() == self._placed):
+            q = self.check_configuration(q)
+        q_ref = self.check_configuration(q_ref)
+        full = pin.difference(self.model, q_ref, q)
+        return full[self._posture_index], self._posture_J
+
+    def position_limits(self) -> PositionLimits:
+        """The finite position limits of the URDF, per 1-dof joint (continuous ones have none)."""
+        lower = _finite_or_inf(self.model.lowerPositionLimit)
+        upper = _finite_or_inf(self.model.upperPositionLimit)
+        rows = [
+            (iq, iv, name)
+            for iq, iv, name in self._posture_v
+            if self.model.nqs[self.model.getJointId(name)] == 1
+            and math.isfinite(lower[iq])
+            and math.isfinite(upper[iq])
+        ]
+        return PositionLimits(
+            configuration_indices=np.array([iq for iq, _, _ in rows], dtype=int),
+            input_indices=np.array([iv for _, iv, _ in rows], dtype=int),
+            lower=np.array([lower[iq] for iq, _, _ in rows]),
+            upper=np.array([upper[iq] for iq, _, _ in rows]),
+            names=tuple(name for _, _, name in rows),
+        )
+
+    def velocity_limits(self) -> FloatArray:
+        """``|u_i| <=`` the URDF's velocity limit (``inf`` where none, e.g. a free flyer)."""
+        limits = _finite_or_inf(self.model.velocityLimit)
+        limits[limits <= 0.0] = np.inf  # a URDF without a limit tag gives 0
+        return limits
+
+
+def _lock(
+    model: pin.Model,
+    locked: dict[str, float],
+    references: dict[str, FloatArray],
+    source: str,
+) -> tuple[pin.Model, dict[str, FloatArray]]:
+    """Fix joints at given positions (``pin.buildReducedModel``), and shorten the references."""
+    q = pin.neutral(model)
+    ids = []
+    for name, position in locked.items():
+        if not model.existJointName(name):
+            names = list(model.names)[1:]
+            raise RobotDescriptionError(
+                f"{source}: no joint '{name}' to lock.{did_you_mean(name, names)}"
+            )
+        joint_id = model.getJointId(name)
+        joint = model.joints[joint_id]
+        if joint.nq != 1:
+            raise RobotDescriptionError(
+                f"{source}: only 1-dof joints can be locked, not '{name}'."
+            )
+        q[joint.idx_q] = float(position)
+        ids.append(joint_id)
+    reduced = pin.buildReducedModel(model, ids, q)
+    kept = [i for i in range(1, model.njoints) if i not in ids]
+    shortened: dict[str, FloatArray] = {}
+    for key, value in references.items():
+        parts = [
+            value[model.joints[i].idx_q : model.joints[i].idx_q + model.joints[i].nq] for i in kept
+        ]
+        shortened[key] = np.concatenate(parts) if parts else np.zeros(0)
+    return reduced, shortened
