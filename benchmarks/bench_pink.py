@@ -47,7 +47,8 @@ PINK_LIMIT_GAIN = 0.5
 POSTURE_COST = 1e-3
 """Pink's posture cost; servoqp's weight is its square (Pink weighs the residual by the cost)."""
 DAMPING = 1e-12
-"""Pink's default Tikhonov damping on ``Delta q``; servoqp's is on ``qdot = Delta q / dt``."""
+"""Pink's default Tikhonov damping. Pink's cost is over ``Delta q = qdot dt``: ``dt^2`` times
+servoqp's over ``qdot``, damping included, so the same weight serves both."""
 
 
 @dataclass
@@ -94,7 +95,7 @@ def build(name: str, robot: RobotModel, targets: dict[str, pin.SE3], q0: np.ndar
             VelocityBounds.from_robot(robot).bounds,
             JointPositionLimits.from_robot(robot, PINK_LIMIT_GAIN / DT).bounds,
         ],
-        damping=DAMPING * DT**2,
+        damping=DAMPING,
         solver="daqp",
     )
 

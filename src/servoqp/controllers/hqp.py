@@ -89,6 +89,7 @@ class HQPController:
             ],
             inequalities=[self.damper.inequality],
             solver=solver,
+            polish=False,  # the regularised optimum (eps = 1e-9) is close enough, and cheaper
         )
 
     def reset(self) -> None:

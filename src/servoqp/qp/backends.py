@@ -8,8 +8,7 @@ problem); every other backend goes through ``qpsolvers.solve_problem``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import daqp
 import numpy as np
@@ -56,8 +55,7 @@ def settings(name: str) -> dict[str, Any]:
     return dict(SOLVER_SETTINGS.get(name, {}))
 
 
-@dataclass(frozen=True)
-class BackendSolution:
+class BackendSolution(NamedTuple):
     """What a backend returned for one problem.
 
     Attributes:

@@ -20,6 +20,7 @@ constraints); if the first level fails, the command is zero and the status says 
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -97,6 +98,13 @@ class HierarchyResult:
         return self.status == "optimal"
 
 
+_NO_SLACK = np.zeros(0)
+
+
+def _norm(vector: FloatArray) -> float:
+    return math.sqrt(float(vector @ vector))
+
+
 def _null_space(matrix: FloatArray, tol: float = 1e-10) -> FloatArray:
     """An orthonormal basis (as columns) of the null space of ``matrix``."""
     if matrix.shape[0] == 0:
@@ -149,7 +157,9 @@ class HierarchicalQP:
             (intersected).
         inequalities: Hard rows ``G qdot <= h``.
         epsilon: Regularisation ``eps ||x||^2 / 2`` of every level of the cascade (> 0, small).
-        solver: ``daqp`` (one hierarchical call) or any qpsolvers backend (cascade).
+        solver: A qpsolvers backend name (daqp is called directly).
+        polish: Replace a level's solution by the exact minimum-norm least-squares step when
+            nothing is active at it (removes the ``eps`` bias; costs a least-squares solve).
     """
 
     def __init__(
@@ -160,12 +170,15 @@ class HierarchicalQP:
         inequalities: Sequence[InequalitySource] = (),
         epsilon: float = 1e-9,
         solver: str = "daqp",
+        polish: bool = True,
     ) -> None:
         self.levels = list(levels)
         self.bound_sources = as_bound_sources(bounds)
         self.hard_sources = list(inequalities)
         self.epsilon = float(epsilon)
         self.solver = check_solver(solver)
+        self.polish = polish
+        self._eps_eyes: dict[int, FloatArray] = {}
 
     def stack(self, context: ControlContext) -> StackedHierarchy:
         """Evaluate every task and constraint of this step."""
@@ -238,56 +251,79 @@ class HierarchicalQP:
             return y, w
         return np.asarray(exact, dtype=np.float64), w
 
+    def _eps_eye(self, r: int) -> FloatArray:
+        if r not in self._eps_eyes:
+            self._eps_eyes[r] = self.epsilon * np.eye(r)
+        return self._eps_eyes[r]
+
     def _solve_cascade(self, stacked: StackedHierarchy) -> HierarchyResult:
-        """A cascade of QPs through qpsolvers, one per level.
+        """A cascade of QPs, one per level.
 
         Level ``k`` solves for ``x = x_p + N y``: ``x_p`` is the solution of the levels above and
         the columns of ``N`` span the directions they leave free (the null space of their task
         rows), so a lower level cannot change what an upper one achieved, and no equality is
-        ever passed to a backend. The first level has ``N = I`` and its bounds are passed as
-        bounds; below it they become rows in ``y``.
+        ever passed to a backend. Until a level has task rows, ``N = I`` and the bounds are
+        passed as bounds; below, they become rows in ``y``. The last level needs no null space.
         """
         n = len(stacked.lb)
         lb, ub, hard = stacked.lb, stacked.ub, stacked.hard
         x_p = np.zeros(n)
-        N = np.eye(n)
+        N: FloatArray | None = None  # None: the identity
+        finite_u, finite_l = np.isfinite(ub), np.isfinite(lb)
         kept_G, kept_h = hard.G, hard.h  # hard rows, then upper levels' rows with their slacks
         problems: list[qpsolvers.Problem] = []
         records: list[tuple[str, str, FloatArray, FloatArray, FloatArray]] = []
         solve_time = 0.0
         status = "optimal"
+        last = len(stacked.levels) - 1
         for index, level in enumerate(stacked.levels):
             name, A, b, soft = level.name, level.A, level.b, level.soft
             m = soft.G.shape[0]
-            r = N.shape[1]
+            r = n if N is None else N.shape[1]
             if (A.shape[0] == 0 and m == 0) or r == 0:
                 records.append((name, "empty" if r else "optimal", A, b, np.zeros(m)))
                 continue
-            AN = A @ N
-            P = np.zeros((r + m, r + m))
-            P[:r, :r] = AN.T @ AN + self.epsilon * np.eye(r)
-            P[r:, r:] = np.eye(m)
-            q = np.concatenate((AN.T @ (A @ x_p + b), np.zeros(m)))
-            G_parts = [np.hstack((kept_G @ N, np.zeros((kept_G.shape[0], m))))]
-            h_parts = [kept_h - kept_G @ x_p]
-            G_parts.append(np.hstack((soft.G @ N, -np.eye(m))))
-            h_parts.append(soft.h - soft.G @ x_p)
-            identity = index == 0 or np.array_equal(N, np.eye(n))
-            if identity:
-                z_lb = np.concatenate((lb - x_p, np.zeros(m)))
-                z_ub = np.concatenate((ub - x_p, np.full(m, np.inf)))
+            AN = A if N is None else A @ N
+            residual = A @ x_p + b
+            kept_GN = kept_G if N is None else kept_G @ N
+            if m == 0:
+                P = AN.T @ AN + self._eps_eye(r)
+                q = AN.T @ residual
+                G_parts = [kept_GN]
             else:
-                finite_u, finite_l = np.isfinite(ub), np.isfinite(lb)
-                G_parts.append(np.hstack((N[finite_u], np.zeros((int(finite_u.sum()), m)))))
+                P = np.zeros((r + m, r + m))
+                P[:r, :r] = AN.T @ AN + self._eps_eye(r)
+                P[r:, r:] = np.eye(m)
+                q = np.concatenate((AN.T @ residual, np.zeros(m)))
+                soft_GN = soft.G if N is None else soft.G @ N
+                G_parts = [
+                    np.hstack((kept_GN, np.zeros((kept_G.shape[0], m)))),
+                    np.hstack((soft_GN, -np.eye(m))),
+                ]
+            h_parts = [kept_h - kept_G @ x_p]
+            if m:
+                h_parts.append(soft.h - soft.G @ x_p)
+            z_lb: FloatArray | None
+            z_ub: FloatArray | None
+            if N is None:
+                z_lb = lb - x_p if m == 0 else np.concatenate((lb - x_p, np.zeros(m)))
+                z_ub = ub - x_p if m == 0 else np.concatenate((ub - x_p, np.full(m, np.inf)))
+            else:
+                upper_rows, lower_rows = N[finite_u], -N[finite_l]
+                if m:
+                    upper_rows = np.hstack((upper_rows, np.zeros((len(upper_rows), m))))
+                    lower_rows = np.hstack((lower_rows, np.zeros((len(lower_rows), m))))
+                G_parts.append(upper_rows)
                 h_parts.append((ub - x_p)[finite_u])
-                G_parts.append(np.hstack((-N[finite_l], np.zeros((int(finite_l.sum()), m)))))
+                G_parts.append(lower_rows)
                 h_parts.append((x_p - lb)[finite_l])
-                z_lb = np.concatenate((np.full(r, -np.inf), np.zeros(m)))
-                z_ub = np.full(r + m, np.inf)
-            G = np.vstack(G_parts)
-            h = np.concatenate(h_parts)
+                z_lb = np.concatenate((np.full(r, -np.inf), np.zeros(m))) if m else None
+                z_ub = None
+            G = G_parts[0] if len(G_parts) == 1 else np.vstack(G_parts)
+            h = h_parts[0] if len(h_parts) == 1 else np.concatenate(h_parts)
+            has_rows = G.shape[0] > 0
             problem = qpsolvers.Problem(
-                P, q, G if G.shape[0] else None, h if G.shape[0] else None, None, None, z_lb, z_ub
+                P, q, G if has_rows else None, h if has_rows else None, None, None, z_lb, z_ub
             )
             problems.append(problem)
             start = time.perf_counter()
@@ -300,14 +336,18 @@ class HierarchicalQP:
                 if index == 0:
                     x_p = np.zeros(n)
                 break
-            y = np.asarray(z[:r], dtype=np.float64)
-            w = np.maximum(np.asarray(z[r:], dtype=np.float64), 0.0)
-            y, w = self._polish(problem, AN, A @ x_p + b, y, w)
-            x_p = x_p + N @ y
+            y = z[:r] if m else z
+            w = np.maximum(z[r:], 0.0) if m else _NO_SLACK
+            if self.polish:
+                y, w = self._polish(problem, AN, residual, y, w)
+            x_p = x_p + (y if N is None else N @ y)
             records.append((name, "optimal", A, b, w))
+            if index == last:
+                break
             # Keep this level's optimum for the levels below: its rows and its slacks.
             if A.shape[0]:
-                N = N @ _null_space(AN)
+                basis = _null_space(AN)
+                N = basis if N is None else N @ basis
             if m:
                 kept_G = np.vstack((kept_G, soft.G))
                 kept_h = np.concatenate((kept_h, soft.h + w))
@@ -315,8 +355,8 @@ class HierarchicalQP:
             LevelResult(
                 name,
                 level_status,
-                float(np.linalg.norm(A @ x_p + b)) if A.shape[0] else 0.0,
-                float(np.linalg.norm(w)),
+                _norm(A @ x_p + b) if A.shape[0] else 0.0,
+                _norm(w) if len(w) else 0.0,
             )
             for name, level_status, A, b, w in records
         ]

@@ -38,6 +38,7 @@ INPUT_NAMES = ("v", "omega", "q1dot", "q5dot")
 """Names of the input components, units m/s, rad/s, rad/s, rad/s."""
 
 REDUCED_TWIST_ROWS = (0, 2, 4)
+_REDUCED_ROWS = slice(0, 6, 2)  # the same rows, as a slice
 """Rows ``V_xc, V_zc, Omega_yc`` of a 6-D twist ordered linear-then-angular."""
 
 _AXIS_TOL = 1e-9
@@ -172,12 +173,7 @@ class MobileManipulator:
 
         The planar joint stores ``(x, y, cos theta, sin theta)``.
         """
-        q = self.check_state(q)
-        q_pin = np.empty(self.model.nq)
-        q_pin[0:4] = (q[0], q[1], math.cos(q[2]), math.sin(q[2]))
-        q_pin[self._q1_iq] = q[3]
-        q_pin[self._q5_iq] = q[4]
-        return q_pin
+        return self._configuration(self.check_state(q).tolist())
 
     def home_configuration(self) -> FloatArray:
         """``[0, 0, 0, pi/2, 0]``: base at the origin, arm and camera pointing forward."""
@@ -210,12 +206,21 @@ class MobileManipulator:
 
         One ``computeJointJacobians`` serves every pose and Jacobian asked at the same state.
         """
-        state = self.check_state(q).tolist()
+        checked = self.check_state(q)
+        state = checked.tolist()
         if state == self._placed:
             return
-        pin.computeJointJacobians(self.model, self.data, self.pinocchio_configuration(q))
+        pin.computeJointJacobians(self.model, self.data, self._configuration(state))
         pin.updateFramePlacements(self.model, self.data)
         self._placed = state
+
+    def _configuration(self, state: list[float]) -> FloatArray:
+        """:meth:`pinocchio_configuration` of a checked state, as a list."""
+        x, y, theta, q1, q5 = state
+        values = [x, y, math.cos(theta), math.sin(theta), 0.0, 0.0]
+        values[self._q1_iq] = q1
+        values[self._q5_iq] = q5
+        return np.array(values[: self.model.nq])
 
     def _local_jacobian(self, q: Any, frame_id: int) -> FloatArray:
         """6 x nv LOCAL Jacobian of a frame; leaves ``data.oMf`` up to date for ``q``."""
@@ -274,7 +279,7 @@ class MobileManipulator:
         Rows 0, 2, 4 of :meth:`camera_twist_jacobian`; columns ``v, omega, q1dot, q5dot``. Equal
         to eq. (1) of the paper (:meth:`paper_jacobian`) under the conventions of DESIGN §1.
         """
-        return self.camera_twist_jacobian(q)[list(REDUCED_TWIST_ROWS), :]
+        return self.camera_twist_jacobian(q)[_REDUCED_ROWS]
 
     def point_position(self, q: Any, frame: str, point: Any = (0.0, 0.0, 0.0)) -> FloatArray:
         """World position (3,) of a point given by its coordinates ``point`` in ``frame``, m."""

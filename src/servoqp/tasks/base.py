@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -113,9 +113,8 @@ class ControlContext:
         return np.asarray(self._cache["J_arm"])
 
 
-@dataclass(frozen=True)
-class TaskValue:
-    """A task at one instant.
+class TaskValue(NamedTuple):
+    """A task at one instant (an immutable record, cheap to build at every step).
 
     Attributes:
         e: Error (k,), in the task's units.

@@ -32,9 +32,10 @@ class JointTask(Task):
         self.joint = joint
         self.target = float(target)
         self._state_index, input_index = _JOINTS[joint]
-        self._row = np.zeros(4)
-        self._row[input_index] = 1.0
+        self._row = np.zeros((1, 4))
+        self._row[0, input_index] = 1.0
+        self._row.flags.writeable = False
 
     def evaluate(self, context: ControlContext) -> TaskValue:
         """``q_j - target`` and its unit row."""
-        return TaskValue.of(context.q[self._state_index] - self.target, self._row)
+        return TaskValue(np.array([context.q[self._state_index] - self.target]), self._row)

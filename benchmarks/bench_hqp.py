@@ -1,0 +1,75 @@
+"""Cost of one ``hqp`` control step on the paper robot, by part, with daqp.
+
+A step is ``controller.step(measurements)``: the task values from the measured features and
+obstacles (the visual task ``C (s - s*)`` and ``C L J_arm`` with Pinocchio's camera Jacobian, the
+``q5`` task, one damper row per obstacle in range), the bounds, and the cascade of QPs. The
+measurements (image features, laser obstacles) are recorded once along a closed-loop run of the
+three-obstacle scene, so the sensors' simulation is not counted. Prints the median and the
+10th-90th percentiles in microseconds, over every recorded step and several rounds.
+
+Run: ``.venv/bin/python benchmarks/bench_hqp.py [--rounds R] [--solver NAME]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from servoqp.config.loader import load_scenario
+from servoqp.controllers.hqp import HQPController
+from servoqp.sim.scenario import build_scenario
+from servoqp.tasks import ControlContext
+
+SCENARIO = Path(__file__).resolve().parents[1] / "configs" / "hqp_three_obstacles.yaml"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--rounds", type=int, default=5, help="passes over the recorded steps")
+    parser.add_argument("--every", type=int, default=10, help="record one step in N")
+    parser.add_argument("--solver", default="daqp", help="QP backend")
+    args = parser.parse_args()
+
+    scenario = build_scenario(load_scenario(SCENARIO))
+    result = scenario.simulator().run(scenario.q0)
+    log = result.log
+    states = np.column_stack([log[c] for c in ("x", "y", "theta", "q1", "q5")])[:: args.every]
+    measurements = [
+        scenario.sensors.measure(q, float(t), "O0", all_obstacles=True)
+        for q, t in zip(states, log["t"][:: args.every], strict=True)
+    ]
+    assert isinstance(scenario.controller, HQPController)
+    controller = HQPController(
+        scenario.robot, scenario.interaction, scenario.controller.params, solver=args.solver
+    )
+    qp = controller.qp
+    parts: dict[str, list[float]] = {"step": [], "tasks and bounds": [], "cascade": []}
+    for _ in range(args.rounds):
+        for m in measurements:
+            start = time.perf_counter()
+            controller.step(m)
+            parts["step"].append(time.perf_counter() - start)
+            start = time.perf_counter()
+            stacked = qp.stack(ControlContext(scenario.robot, m))
+            middle = time.perf_counter()
+            qp._solve_cascade(stacked)
+            parts["tasks and bounds"].append(middle - start)
+            parts["cascade"].append(time.perf_counter() - middle)
+    near = sum(
+        1 for m in measurements if any(o.d < controller.params.d_influence for o in m.obstacles)
+    )
+    print(
+        f"hqp step, {len(measurements)} recorded steps ({near} with a damper row) x {args.rounds}"
+        f" rounds, solver {args.solver}"
+    )
+    print(f"{'part':<20}{'median us':>11}{'p10':>9}{'p90':>9}")
+    for name, times in parts.items():
+        p10, p50, p90 = np.percentile(np.array(times) * 1e6, [10, 50, 90])
+        print(f"{name:<20}{p50:>11.1f}{p10:>9.1f}{p90:>9.1f}")
+
+
+if __name__ == "__main__":
+    main()
