@@ -95,3 +95,9 @@ def index_or_slice(indices: Any) -> slice | NDArray[np.intp]:
     if len(array) and np.array_equal(array, np.arange(array[0], array[0] + len(array))):
         return slice(int(array[0]), int(array[0]) + len(array))
     return array
+
+
+def read_only(array: NDArray[Any]) -> NDArray[Any]:
+    """``array``, made read-only (for constants shared between calls)."""
+    array.flags.writeable = False
+    return array

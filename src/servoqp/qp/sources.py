@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from servoqp._validation import FloatArray
+from servoqp._validation import FloatArray, read_only
 from servoqp.constraints.limits import combine_bounds
 from servoqp.qp.types import Bounds, Inequality
 from servoqp.tasks.base import ControlContext, Task
@@ -18,14 +19,11 @@ BoundsSource = Callable[[ControlContext], Bounds | None]
 InequalitySource = Callable[[ControlContext], Inequality | None]
 """``context -> Inequality`` (e.g. ``ObstacleDamper(...).inequality``), or ``None`` for none."""
 
-_NO_ROWS: dict[int, Inequality] = {}
 
-
+@functools.cache
 def no_rows(n: int) -> Inequality:
-    """An empty set of rows over ``n`` variables (shared: value types are never mutated)."""
-    if n not in _NO_ROWS:
-        _NO_ROWS[n] = Inequality(np.zeros((0, n)), np.zeros(0))
-    return _NO_ROWS[n]
+    """An empty set of rows over ``n`` variables (read-only, shared)."""
+    return Inequality(read_only(np.zeros((0, n))), read_only(np.zeros(0)))
 
 
 def as_bound_sources(

@@ -8,8 +8,10 @@ The QP over the inputs ``x`` (``qdot``) is
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -76,9 +78,8 @@ class Bounds:
     ub: FloatArray
 
 
-@dataclass(frozen=True)
-class QPResult:
-    """The outcome of one solve.
+class QPResult(NamedTuple):
+    """The outcome of one solve (an immutable record).
 
     Attributes:
         qdot: The solution, or zeros when the solve failed (never NaN).
@@ -95,7 +96,7 @@ class QPResult:
     status: str
     message: str
     solver: str
-    task_values: dict[str, FloatArray] = field(default_factory=dict)
+    task_values: Mapping[str, FloatArray] = MappingProxyType({})
     build_time: float = 0.0
     solve_time: float = 0.0
     problem: Any = None
