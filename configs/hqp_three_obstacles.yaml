@@ -28,6 +28,7 @@ controller:
   d_influence: 0.7                 # m: the damper acts below this distance from O0 (d+)
   d_security: 0.6                  # m: never closer than this (d0)
   xi: 0.05                         # m/s
+  field_of_view_margin_px: 20.0    # px: every target point stays 20 px inside the image (hard)
   solver: daqp
 
 bounds: {v: 0.9, omega: 1.0, q1dot: 1.4, q5dot: 2.0}   # section 6, method 2

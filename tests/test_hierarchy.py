@@ -180,3 +180,38 @@ def test_hqp_weaves_between_three_obstacles_closer_than_2_d_plus():
     assert np.all(log["saturated"] == 0.0)
     assert log["x"][-1] > 5.6  # past the third obstacle
     assert log["feature_error"][-1] < log["feature_error"][0]
+
+
+def pixels(built, log):
+    intrinsics = built.sensors.camera.intrinsics
+    X = np.column_stack([log[f"s{2 * i}"] for i in range(4)])
+    Y = np.column_stack([log[f"s{2 * i + 1}"] for i in range(4)])
+    return intrinsics, intrinsics.cx - intrinsics.fx * X, intrinsics.cy - intrinsics.fy * Y
+
+
+def test_hqp_keeps_the_target_in_the_image_with_a_hard_field_of_view():
+    """The slalom with a 100 px margin: without it the points come to 92 px from an edge (the
+    desired image is that wide); with it none comes closer than 100 px, and the damper holds."""
+    margin = 100.0
+    runs = {}
+    for fov in (None, margin):
+        controller = scenario("hqp_three_obstacles").config.controller.model_copy(
+            update={"field_of_view_margin_px": fov}
+        )
+        built = scenario("hqp_three_obstacles", controller=controller)  # 120 s, to the target
+        result = Simulator(
+            built.robot, built.sensors, built.controller, built.params, built.interaction
+        ).run(built.q0)
+        assert result.status == "completed"
+        runs[fov] = (built, result.log)
+    intrinsics, u, v = pixels(*runs[None])
+    free_edge = min(u.min(), v.min(), intrinsics.width - u.max(), intrinsics.height - v.max())
+    assert free_edge < margin - 5.0  # the constraint has something to do
+    built, log = runs[margin]
+    intrinsics, u, v = pixels(built, log)
+    assert np.all(u >= margin - 1e-6)
+    assert np.all(u <= intrinsics.width - margin + 1e-6)
+    assert np.all(v >= margin - 1e-6)
+    assert np.all(v <= intrinsics.height - margin + 1e-6)
+    assert np.nanmin(log["d_true_O0"]) >= 0.6 - 1e-3
+    assert log["feature_error"][-1] < 0.2 * log["feature_error"][0]

@@ -194,6 +194,12 @@ class HQPConfig(_Strict):
     d_security: PositiveFloat = Field(0.6, description="The distance never crossed, m.")
     xi: PositiveFloat = Field(0.05, description="Damper speed, m/s.")
     joint_limit_gain: PositiveFloat = Field(1.0, description="Velocity-level joint limits, 1/s.")
+    field_of_view_margin_px: NonNegativeFloat | None = Field(
+        None,
+        description="Keep every target point this many pixels inside the image, as hard rows "
+        "(null: no field-of-view constraint).",
+    )
+    field_of_view_gain: PositiveFloat = Field(1.0, description="Field-of-view rows' gain, 1/s.")
     solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
 
 

@@ -1,7 +1,7 @@
 """``hqp``: the paper's robot under a strict hierarchy with hard constraints.
 
-Hard: the actuator velocity bounds, the URDF joint limits (velocity level) and the obstacle
-velocity damper on the laser distance from ``O0``. Level 1: the visual task (2). Level 2: the
+Hard: the actuator velocity bounds, the URDF joint limits (velocity level), the obstacle
+velocity damper on the laser distance from ``O0`` and, if asked, the camera's field of view. Level 1: the visual task (2). Level 2: the
 joint-5 regularisation ``q5 -> q5*``. Unlike law (15), nothing here is inverted: where the visual
 task and the avoidance conflict (the singularity of ``J_T``), the damper wins and the visual
 task is met as well as it can be, with bounded velocities.
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from servoqp.constraints import JointPositionLimits, ObstacleDamper, VelocityBounds
+from servoqp.constraints import FieldOfView, JointPositionLimits, ObstacleDamper, VelocityBounds
 from servoqp.controllers.base import Command, DistanceReference, Measurements
 from servoqp.exceptions import ConfigError
 from servoqp.qp.hierarchy import HierarchicalQP, Level
@@ -61,6 +61,7 @@ class HQPController:
         interaction: ``s*``, the interaction-matrix choice and ``C``.
         params: Gains, damper, bounds.
         solver: A qpsolvers backend.
+        field_of_view: Keep the target in the image, as hard rows (``None``: not constrained).
     """
 
     name = "hqp"
@@ -74,6 +75,7 @@ class HQPController:
         interaction: InteractionModel,
         params: HQPParameters,
         solver: str = "daqp",
+        field_of_view: FieldOfView | None = None,
     ) -> None:
         self.robot = robot
         self.interaction = interaction
@@ -87,7 +89,8 @@ class HQPController:
                 VelocityBounds(np.array(params.bounds)).bounds,
                 JointPositionLimits.from_robot(robot, params.joint_limit_gain).bounds,
             ],
-            inequalities=[self.damper.inequality],
+            inequalities=[self.damper.inequality]
+            + ([field_of_view.inequality] if field_of_view is not None else []),
             solver=solver,
             polish=False,  # the regularised optimum (eps = 1e-9) is close enough, and cheaper
         )

@@ -19,6 +19,7 @@ from servoqp.config.schema import (
     Paper16QPConfig,
     ScenarioConfig,
 )
+from servoqp.constraints import FieldOfView
 from servoqp.controllers.base import Controller
 from servoqp.controllers.hqp import HQPController, HQPParameters
 from servoqp.controllers.law15 import Law15Parameters, MixedTaskController
@@ -104,6 +105,12 @@ def build_controller(
     if isinstance(c, HQPConfig):
         b = config.bounds
         limits = [math.inf if v is None else v for v in (b.v, b.omega, b.q1dot, b.q5dot)]
+        field_of_view = None
+        if c.field_of_view_margin_px is not None:
+            intrinsics = CameraIntrinsics(**config.camera.intrinsics.model_dump())
+            field_of_view = FieldOfView(
+                intrinsics, c.field_of_view_margin_px, c.field_of_view_gain
+            )
         return HQPController(
             robot,
             interaction,
@@ -118,6 +125,7 @@ def build_controller(
                 bounds=(limits[0], limits[1], limits[2], limits[3]),
             ),
             solver=c.solver,
+            field_of_view=field_of_view,
         )
     if isinstance(c, Law16Config):  # the variant (16), closed form or as QPs
         params16 = Law16Parameters(
