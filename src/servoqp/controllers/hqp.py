@@ -2,9 +2,10 @@
 
 Hard: the actuator velocity bounds, the URDF joint limits (velocity level), the obstacle
 velocity damper on the laser distance from ``O0`` and, if asked, the camera's field of view.
-Level 1: the visual task (2). Level 2: the joint-5 regularisation ``q5 -> q5*``. Unlike law (15), nothing here is inverted: where the visual
-task and the avoidance conflict (the singularity of ``J_T``), the damper wins and the visual
-task is met as well as it can be, with bounded velocities.
+Level 1: the visual task (2). Level 2: the joint-5 regularisation ``q5 -> q5*``. Unlike law
+(15), nothing here is inverted: where the visual task and the avoidance conflict (the
+singularity of ``J_T``), the damper wins and the visual task is met as well as it can be, with
+bounded velocities.
 """
 
 from __future__ import annotations
