@@ -2,7 +2,8 @@
 
 A step is ``controller.step(measurements)``: the task values from the measured features and
 obstacles (the visual task ``C (s - s*)`` and ``C L J_arm`` with Pinocchio's camera Jacobian, the
-``q5`` task, one damper row per obstacle in range), the bounds, and the cascade of QPs. The
+``q5`` task, one damper row per obstacle in range), the bounds, and the cascade of QPs; then the
+same with the field of view's 16 hard rows (20 px margin). The
 measurements (image features, laser obstacles) are recorded once along a closed-loop run of the
 three-obstacle scene, so the sensors' simulation is not counted. Prints the median and the
 10th-90th percentiles in microseconds, over every recorded step and several rounds.
@@ -19,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from servoqp.config.loader import load_scenario
+from servoqp.constraints import FieldOfView
 from servoqp.controllers.hqp import HQPController
 from servoqp.sim.scenario import build_scenario
 from servoqp.tasks import ControlContext
@@ -42,33 +44,34 @@ def main() -> None:
         for q, t in zip(states, log["t"][:: args.every], strict=True)
     ]
     assert isinstance(scenario.controller, HQPController)
-    controller = HQPController(
-        scenario.robot, scenario.interaction, scenario.controller.params, solver=args.solver
-    )
-    qp = controller.qp
-    parts: dict[str, list[float]] = {"step": [], "tasks and bounds": [], "cascade": []}
-    for _ in range(args.rounds):
-        for m in measurements:
-            start = time.perf_counter()
-            controller.step(m)
-            parts["step"].append(time.perf_counter() - start)
-            start = time.perf_counter()
-            stacked = qp.stack(ControlContext(scenario.robot, m))
-            middle = time.perf_counter()
-            qp._solve_cascade(stacked)
-            parts["tasks and bounds"].append(middle - start)
-            parts["cascade"].append(time.perf_counter() - middle)
-    near = sum(
-        1 for m in measurements if any(o.d < controller.params.d_influence for o in m.obstacles)
-    )
+    params = scenario.controller.params
+    intrinsics = scenario.sensors.camera.intrinsics
+    near = sum(1 for m in measurements if any(o.d < params.d_influence for o in m.obstacles))
     print(
         f"hqp step, {len(measurements)} recorded steps ({near} with a damper row) x {args.rounds}"
         f" rounds, solver {args.solver}"
     )
-    print(f"{'part':<20}{'median us':>11}{'p10':>9}{'p90':>9}")
-    for name, times in parts.items():
-        p10, p50, p90 = np.percentile(np.array(times) * 1e6, [10, 50, 90])
-        print(f"{name:<20}{p50:>11.1f}{p10:>9.1f}{p90:>9.1f}")
+    print(f"{'part':<34}{'median us':>11}{'p10':>9}{'p90':>9}")
+    for label, field_of_view in (("", None), ("+ field of view: ", FieldOfView(intrinsics, 20.0))):
+        controller = HQPController(
+            scenario.robot, scenario.interaction, params, args.solver, field_of_view
+        )
+        qp = controller.qp
+        parts: dict[str, list[float]] = {"step": [], "tasks and bounds": [], "cascade": []}
+        for _ in range(args.rounds):
+            for m in measurements:
+                start = time.perf_counter()
+                controller.step(m)
+                parts["step"].append(time.perf_counter() - start)
+                start = time.perf_counter()
+                stacked = qp.stack(ControlContext(scenario.robot, m))
+                middle = time.perf_counter()
+                qp._solve_cascade(stacked)
+                parts["tasks and bounds"].append(middle - start)
+                parts["cascade"].append(time.perf_counter() - middle)
+        for name, times in parts.items():
+            p10, p50, p90 = np.percentile(np.array(times) * 1e6, [10, 50, 90])
+            print(f"{label + name:<34}{p50:>11.1f}{p10:>9.1f}{p90:>9.1f}")
 
 
 if __name__ == "__main__":

@@ -43,14 +43,22 @@ class FieldOfView:
         i = intrinsics
         self.x_range = ((i.cx - i.width + margin) / i.fx, (i.cx - margin) / i.fx)
         self.y_range = ((i.cy - i.height + margin) / i.fy, (i.cy - margin) / i.fy)
+        self._gain_limits: tuple[np.ndarray, np.ndarray] | None = None
 
     def inequality(self, context: ControlContext) -> Inequality:
         """Two rows per image coordinate (16 for four points)."""
         m = context.sensed
         rows = reduced_interaction_matrix(m.s, m.depths) @ context.camera_jacobian()
-        low = np.tile([self.x_range[0], self.y_range[0]], len(m.depths))
-        high = np.tile([self.x_range[1], self.y_range[1]], len(m.depths))
+        gain_high, gain_low = self._limits(len(m.s))
+        gain_s = self.gain * m.s
         return Inequality(
-            np.vstack((rows, -rows)),
-            np.concatenate((self.gain * (high - m.s), self.gain * (m.s - low))),
+            np.concatenate((rows, -rows)), np.concatenate((gain_high - gain_s, gain_s - gain_low))
         )
+
+    def _limits(self, size: int) -> tuple[np.ndarray, np.ndarray]:
+        """``gain c_max`` and ``gain c_min`` for ``size`` coordinates (kept between steps)."""
+        if self._gain_limits is None or len(self._gain_limits[0]) != size:
+            high = np.tile([self.x_range[1], self.y_range[1]], size // 2)
+            low = np.tile([self.x_range[0], self.y_range[0]], size // 2)
+            self._gain_limits = (self.gain * high, self.gain * low)
+        return self._gain_limits

@@ -48,6 +48,6 @@ class ObstacleDamper:
         if not near:
             return None
         scale = self.xi / (self.d_influence - self.d_security)
-        G = np.vstack([-o.distance_jacobian() for o in near])
+        G = -np.array([o.distance_jacobian() for o in near])
         h = np.array([scale * (o.d - self.d_security) for o in near])
         return Inequality(G, h)

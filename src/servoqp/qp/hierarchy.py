@@ -20,6 +20,7 @@ constraints); if the first level fails, the command is zero and the status says 
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Sequence
@@ -28,8 +29,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import qpsolvers
 
-from servoqp._validation import FloatArray
-from servoqp.qp.backends import check_solver, solve_problem
+from servoqp._validation import FloatArray, read_only
+from servoqp.qp.backends import BackendSolution, check_solver, solve_problem
 from servoqp.qp.sources import (
     BoundsSource,
     InequalitySource,
@@ -106,12 +107,60 @@ def _norm(vector: FloatArray) -> float:
 
 
 def _null_space(matrix: FloatArray, tol: float = 1e-10) -> FloatArray:
-    """An orthonormal basis (as columns) of the null space of ``matrix``."""
-    if matrix.shape[0] == 0:
-        return np.eye(matrix.shape[1])
+    """An orthonormal basis (as columns) of the null space of ``matrix``.
+
+    A ``(r - 1) x r`` matrix of full rank (a task one row short of the free directions, as the
+    paper's visual task on the four inputs) has the vector of its signed maximal minors as its
+    null space, which is cheaper than an SVD; any other shape, or a rank-deficient one, takes the
+    SVD.
+    """
+    rows, cols = matrix.shape
+    if rows == 0:
+        return np.eye(cols)
+    if rows == cols - 1 and cols > 1:
+        minors = np.linalg.det(matrix[:, _deleted_columns(cols)].transpose(1, 0, 2))
+        vector = _alternating_signs(cols) * minors
+        size = math.sqrt(float(vector @ vector))
+        scale = float(np.max(np.abs(matrix)))
+        if size > tol * max(scale, 1.0) ** rows:
+            basis: FloatArray = (vector / size).reshape(cols, 1)
+            return basis
     _, singular, vt = np.linalg.svd(matrix, full_matrices=True)
     rank = int(np.sum(singular > tol * max(float(singular[0]), 1.0))) if singular.size else 0
     return np.asarray(vt[rank:].T)
+
+
+def _solve_scalar(problem: qpsolvers.Problem) -> BackendSolution:
+    """A level with one free direction: ``min p y^2 / 2 + q y`` on an interval, in closed form.
+
+    Exact, whatever the backend: the unconstrained minimiser clipped to the interval that the
+    rows (and bounds) leave; infeasible if that interval is empty (beyond 1e-12).
+    """
+    p, q = float(problem.P[0, 0]), float(problem.q[0])
+    low = -math.inf if problem.lb is None else float(problem.lb[0])
+    high = math.inf if problem.ub is None else float(problem.ub[0])
+    if problem.G is not None and problem.h is not None:
+        for g, h in zip(problem.G[:, 0].tolist(), problem.h.tolist(), strict=True):
+            if g > 0.0:
+                high = min(high, h / g)
+            elif g < 0.0:
+                low = max(low, h / g)
+            elif h < -1e-12:
+                return BackendSolution(None, "the level's constraints are infeasible")
+    if low > high + 1e-12:
+        return BackendSolution(None, "the level's constraints are infeasible")
+    return BackendSolution(np.array([min(max(-q / p, low), high)]))
+
+
+@functools.cache
+def _deleted_columns(cols: int) -> np.ndarray:
+    """``[[j for j != i] for i]`` (cols x cols - 1): the columns of each maximal minor."""
+    return read_only(np.array([[j for j in range(cols) if j != i] for i in range(cols)]))
+
+
+@functools.cache
+def _alternating_signs(cols: int) -> np.ndarray:
+    return read_only(np.array([(-1.0) ** i for i in range(cols)]))
 
 
 @dataclass(frozen=True)
@@ -276,6 +325,7 @@ class HierarchicalQP:
         solve_time = 0.0
         status = "optimal"
         last = len(stacked.levels) - 1
+        solved = 0  # levels solved so far (x_p = 0 before the first)
         for index, level in enumerate(stacked.levels):
             name, A, b, soft = level.name, level.A, level.b, level.soft
             m = soft.G.shape[0]
@@ -284,7 +334,7 @@ class HierarchicalQP:
                 records.append((name, "empty" if r else "optimal", A, b, np.zeros(m)))
                 continue
             AN = A if N is None else A @ N
-            residual = A @ x_p + b
+            residual = b if solved == 0 else A @ x_p + b
             kept_GN = kept_G if N is None else kept_G @ N
             if m == 0:
                 P = AN.T @ AN + self._eps_eye(r)
@@ -327,7 +377,8 @@ class HierarchicalQP:
             )
             problems.append(problem)
             start = time.perf_counter()
-            solution = solve_problem(problem, self.solver)
+            scalar = r == 1 and m == 0
+            solution = _solve_scalar(problem) if scalar else solve_problem(problem, self.solver)
             z, reason = solution.x, solution.reason
             solve_time += time.perf_counter() - start
             if z is None:
@@ -341,6 +392,7 @@ class HierarchicalQP:
             if self.polish:
                 y, w = self._polish(problem, AN, residual, y, w)
             x_p = x_p + (y if N is None else N @ y)
+            solved += 1
             records.append((name, "optimal", A, b, w))
             if index == last:
                 break

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import functools
-import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -72,13 +71,9 @@ def task_rows(tasks: Sequence[Task], context: ControlContext) -> tuple[FloatArra
         value = context.value_of(task)
         if not value.active:
             continue
-        if task.weight == 1.0:
-            rows.append(value.J)
-            residuals.append(task.residual(value))
-        else:
-            scale = math.sqrt(task.weight)
-            rows.append(scale * value.J)
-            residuals.append(scale * task.residual(value))
+        J, r = task.weighted_rows(value)
+        rows.append(J)
+        residuals.append(r)
     if not rows:
         return np.zeros((0, context.nu)), np.zeros(0)
     if len(rows) == 1:

@@ -304,9 +304,10 @@ class ObstacleMeasurement:
         0, 0]``; for ``P = O0 = (Dx, 0)`` this is ``sigma [sin alpha, -Dx cos alpha, 0, 0]``,
         the ``J_d`` of eq. (13).
         """
-        px, py = self.reference_point
+        px, py = self.reference_point.tolist()
         sa, ca = math.sin(self.alpha), math.cos(self.alpha)
-        return self.side * np.array([sa, -px * ca - py * sa, 0.0, 0.0])
+        side = self.side
+        return np.array([side * sa, side * (-px * ca - py * sa), 0.0, 0.0])
 
 
 @dataclass(frozen=True)

@@ -54,8 +54,26 @@ def interaction_matrix(s: FloatArray, depths: FloatArray) -> FloatArray:
 
 
 def reduced_interaction_matrix(s: FloatArray, depths: FloatArray) -> FloatArray:
-    """``L_red`` (2n x 3): columns ``V_xc, V_zc, Omega_yc`` of :func:`interaction_matrix`."""
-    return interaction_matrix(s, depths)[:, list(REDUCED_COLUMNS)]
+    """``L_red`` (2n x 3): columns ``V_xc, V_zc, Omega_yc`` of :func:`interaction_matrix`.
+
+    ``[-1/Z, X/Z, -(1 + X^2)]`` for ``X`` and ``[0, Y/Z, -X Y]`` for ``Y``, built directly.
+    """
+    xy = np.asarray(s, dtype=np.float64).reshape(-1, 2)
+    Z = np.asarray(depths, dtype=np.float64)
+    if Z.shape != (xy.shape[0],):
+        raise SensorConfigError(
+            f"depths must hold one value per point ({xy.shape[0]}), got shape {Z.shape}."
+        )
+    X, Y = xy[:, 0], xy[:, 1]
+    inv_z = 1.0 / Z
+    L = np.empty((2 * len(Z), 3))
+    L[0::2, 0] = -inv_z
+    L[0::2, 1] = X * inv_z
+    L[0::2, 2] = -1.0 - X * X
+    L[1::2, 0] = 0.0
+    L[1::2, 1] = Y * inv_z
+    L[1::2, 2] = -X * Y
+    return L
 
 
 class InteractionMode(str, Enum):

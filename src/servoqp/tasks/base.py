@@ -13,8 +13,8 @@ an :class:`Equality`. Tasks never import a solver.
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
-from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -26,7 +26,6 @@ from servoqp.qp.types import Equality, Objective
 from servoqp.robot import MobileManipulator, RobotModel
 
 
-@dataclass
 class ControlContext:
     """What tasks read at one control step, and what is computed once for all of them.
 
@@ -34,25 +33,37 @@ class ControlContext:
     measurements)``, or for any robot from a configuration alone, ``ControlContext.at(robot,
     q)``.
 
-    Attributes:
+    Args:
         robot: The robot model (:class:`~servoqp.robot.RobotModel` or
             :class:`~servoqp.robot.MobileManipulator`).
         measurements: Joint angles, image features, obstacles (the paper robot's sensors), or
             ``None`` when only the configuration is known.
+        q: The configuration, when there are no measurements (checked by :meth:`at`).
+        t: Time, s, when there are no measurements.
+
+    Attributes:
         q: The configuration (from ``measurements`` when they are given).
         t: Time, s.
     """
 
-    robot: RobotModel | MobileManipulator
-    measurements: Measurements | None = None
-    q: FloatArray = field(default_factory=lambda: np.zeros(0))
-    t: float = 0.0
-    _cache: dict[Any, Any] = field(default_factory=dict, repr=False)
+    __slots__ = ("_cache", "measurements", "q", "robot", "t")
 
-    def __post_init__(self) -> None:
-        if self.measurements is not None:
-            self.q = self.measurements.q
-            self.t = self.measurements.t
+    def __init__(
+        self,
+        robot: RobotModel | MobileManipulator,
+        measurements: Measurements | None = None,
+        q: FloatArray | None = None,
+        t: float = 0.0,
+    ) -> None:
+        self.robot = robot
+        self.measurements = measurements
+        if measurements is not None:
+            self.q: FloatArray = measurements.q
+            self.t = measurements.t
+        else:
+            self.q = np.zeros(0) if q is None else q
+            self.t = t
+        self._cache: dict[Any, Any] = {}
 
     @classmethod
     def at(cls, robot: RobotModel | MobileManipulator, q: Any, t: float = 0.0) -> ControlContext:
@@ -178,6 +189,7 @@ class Task(ABC):
         self.weight = float(weight)
         self.priority = int(priority)
         self.name = name if name is not None else self.type_name
+        self._scaled: tuple[FloatArray, FloatArray] | None = None
 
     @abstractmethod
     def evaluate(self, context: ControlContext) -> TaskValue:
@@ -186,6 +198,21 @@ class Task(ABC):
     def target_rate(self, value: TaskValue) -> FloatArray:
         """``J qdot`` this task asks for: ``-gain e - de/dt``."""
         return -self.residual(value)
+
+    def weighted_rows(self, value: TaskValue) -> tuple[FloatArray, FloatArray]:
+        """``(sqrt(weight) J, sqrt(weight) (gain e + de/dt))``: rows of ``||A qdot + b||^2``.
+
+        A read-only ``J`` (a constant selection, as the posture's) is scaled once and kept.
+        """
+        if self.weight == 1.0:
+            return value.J, self.residual(value)
+        scale = math.sqrt(self.weight)
+        J = value.J
+        if J.flags.writeable:
+            return scale * J, scale * self.residual(value)
+        if self._scaled is None or self._scaled[0] is not J:
+            self._scaled = (J, scale * J)
+        return self._scaled[1], scale * self.residual(value)
 
     def residual(self, value: TaskValue) -> FloatArray:
         """``gain e + de/dt``: the cost's residual is ``J qdot + residual``."""
