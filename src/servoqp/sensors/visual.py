@@ -24,6 +24,17 @@ REDUCED_COLUMNS = (0, 2, 4)
 """Columns ``vx, vz, wy`` of the 6-column interaction matrix kept in ``L_red``."""
 
 
+def _points(s: FloatArray, depths: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``X``, ``Y`` and ``1 / Z`` of ``n`` points, checked."""
+    xy = np.asarray(s, dtype=np.float64).reshape(-1, 2)
+    Z = np.asarray(depths, dtype=np.float64)
+    if Z.shape != (xy.shape[0],):
+        raise SensorConfigError(
+            f"depths must hold one value per point ({xy.shape[0]}), got shape {Z.shape}."
+        )
+    return xy[:, 0], xy[:, 1], 1.0 / Z
+
+
 def interaction_matrix(s: FloatArray, depths: FloatArray) -> FloatArray:
     """Interaction matrix ``L`` (2n x 6) of ``n`` image points.
 
@@ -31,15 +42,8 @@ def interaction_matrix(s: FloatArray, depths: FloatArray) -> FloatArray:
         s: Normalised coordinates ``(X1, Y1, ..., Xn, Yn)``.
         depths: Depths ``Z_i`` (n,), m.
     """
-    xy = np.asarray(s, dtype=np.float64).reshape(-1, 2)
-    Z = np.asarray(depths, dtype=np.float64)
-    if Z.shape != (xy.shape[0],):
-        raise SensorConfigError(
-            f"depths must hold one value per point ({xy.shape[0]}), got shape {Z.shape}."
-        )
-    X, Y = xy[:, 0], xy[:, 1]
-    inv_z = 1.0 / Z
-    L = np.zeros((2 * len(Z), 6))
+    X, Y, inv_z = _points(s, depths)
+    L = np.zeros((2 * len(X), 6))
     L[0::2, 0] = -inv_z
     L[0::2, 2] = X * inv_z
     L[0::2, 3] = X * Y
@@ -58,15 +62,8 @@ def reduced_interaction_matrix(s: FloatArray, depths: FloatArray) -> FloatArray:
 
     ``[-1/Z, X/Z, -(1 + X^2)]`` for ``X`` and ``[0, Y/Z, -X Y]`` for ``Y``, built directly.
     """
-    xy = np.asarray(s, dtype=np.float64).reshape(-1, 2)
-    Z = np.asarray(depths, dtype=np.float64)
-    if Z.shape != (xy.shape[0],):
-        raise SensorConfigError(
-            f"depths must hold one value per point ({xy.shape[0]}), got shape {Z.shape}."
-        )
-    X, Y = xy[:, 0], xy[:, 1]
-    inv_z = 1.0 / Z
-    L = np.empty((2 * len(Z), 3))
+    X, Y, inv_z = _points(s, depths)
+    L = np.empty((2 * len(X), 3))
     L[0::2, 0] = -inv_z
     L[0::2, 1] = X * inv_z
     L[0::2, 2] = -1.0 - X * X
