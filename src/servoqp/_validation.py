@@ -19,6 +19,18 @@ VectorLike = ArrayLike
 """Anything ``numpy.asarray`` turns into a vector (what servoqp accepts)."""
 
 
+def all_finite(vector: NDArray[np.float64]) -> bool:
+    """Whether every entry of a float vector is finite.
+
+    A finite sum means every entry is finite (an overflowing sum of finite entries only sends
+    the caller to its slower, exact check). Summed in Python below 32 entries: a numpy reduction
+    costs more than the whole sum on such sizes.
+    """
+    if len(vector) < 32:
+        return math.isfinite(sum(vector.tolist()))
+    return math.isfinite(np.add.reduce(vector))
+
+
 def as_vector(
     value: Any, size: int, name: str, *, error: type[Exception] = StateError
 ) -> FloatArray:
@@ -37,7 +49,7 @@ def as_vector(
         type(value) is np.ndarray
         and value.dtype is _FLOAT64
         and value.shape == (size,)
-        and math.isfinite(np.add.reduce(value))  # a finite sum means every entry is finite
+        and all_finite(value)
     ):
         return value
     try:

@@ -7,15 +7,13 @@ problem); every other backend goes through ``qpsolvers.solve_problem``.
 
 from __future__ import annotations
 
-import math
 from typing import Any, NamedTuple
 
 import daqp
 import numpy as np
 import qpsolvers
-import scipy.sparse
 
-from servoqp._validation import FloatArray
+from servoqp._validation import FloatArray, all_finite
 from servoqp.exceptions import ConfigError, did_you_mean
 
 SOLVER_SETTINGS: dict[str, dict[str, Any]] = {
@@ -69,24 +67,9 @@ class BackendSolution(NamedTuple):
     iterations: int = -1
 
 
-_SENSES: dict[int, np.ndarray] = {}
-
-
-_EMPTY: dict[int, np.ndarray] = {}
-
-
-def _no_rows(n: int) -> np.ndarray:
-    """A ``0 x n`` matrix (shared)."""
-    if n not in _EMPTY:
-        _EMPTY[n] = np.zeros((0, n))
-    return _EMPTY[n]
-
-
-def _senses(m: int) -> np.ndarray:
-    """DAQP's constraint types, all "inequality" (shared: DAQP does not write to them)."""
-    if m not in _SENSES:
-        _SENSES[m] = np.zeros(m, dtype=np.intc)
-    return _SENSES[m]
+def _usable(array: np.ndarray) -> bool:
+    flags = array.flags
+    return bool(flags.c_contiguous and flags.writeable)
 
 
 def _solve_daqp(problem: qpsolvers.Problem, initvals: FloatArray | None) -> BackendSolution:
@@ -98,7 +81,7 @@ def _solve_daqp(problem: qpsolvers.Problem, initvals: FloatArray | None) -> Back
     P, q = problem.P, problem.q
     n = len(q)
     if problem.G is None:
-        G, h = _no_rows(n), None
+        G, h = np.zeros((0, n)), None
     else:
         G, h = np.ascontiguousarray(problem.G), problem.h
     if problem.lb is None and problem.ub is None:
@@ -114,16 +97,21 @@ def _solve_daqp(problem: qpsolvers.Problem, initvals: FloatArray | None) -> Back
         else:
             upper = np.concatenate((ub, h))
             lower = np.concatenate((lb, np.full(len(h), -np.inf)))
-    if not P.flags.c_contiguous:
-        P = np.ascontiguousarray(P)
-    sense = _senses(len(upper))
+    # DAQP takes writeable C-contiguous buffers (it does not write to them).
+    if not _usable(P):
+        P = np.array(P, order="C")
+    if not _usable(G):
+        G = np.array(G, order="C")
+    if not (q.flags.writeable and upper.flags.writeable and lower.flags.writeable):
+        q, upper, lower = q.copy(), upper.copy(), lower.copy()
+    sense = np.zeros(len(upper), dtype=np.intc)  # every row an inequality
     if initvals is None:
         x, _, exitflag, info = daqp.solve(P, q, G, upper, lower, sense)
     else:
         x, _, exitflag, info = daqp.solve(P, q, G, upper, lower, sense, primal_start=initvals)
     if exitflag < 0:
         return BackendSolution(None, f"daqp exit flag {exitflag}")
-    if not math.isfinite(np.add.reduce(x)):
+    if not all_finite(x) and not np.all(np.isfinite(x)):
         return BackendSolution(None, "daqp returned a non-finite solution")
     return BackendSolution(x, "", info["iterations"])
 
@@ -142,7 +130,7 @@ def solve_problem(
         initvals: A warm start (the previous solution), for backends that use one.
     """
     try:
-        if solver == "daqp" and not scipy.sparse.issparse(problem.P):
+        if solver == "daqp" and type(problem.P) is np.ndarray:
             return _solve_daqp(problem, initvals)
         solution = qpsolvers.solve_problem(
             problem, solver=solver, initvals=initvals, **settings(solver)

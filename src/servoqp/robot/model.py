@@ -63,11 +63,14 @@ class RobotModel:
     ) -> None:
         self.model = model
         self.data = model.createData()
+        self._oMf = self.data.oMf  # Pinocchio's frame placements (a view, kept: cheaper to index)
         self.name = name or model.name
         self.source = source or self.name
         self.nq = int(model.nq)
         self.nv = int(model.nv)
         self.nu = self.nv
+        self._configuration_label = f"configuration of {self.name} (nq = {self.nq})"
+        self._input_label = f"input of {self.name} (nu = {self.nu})"
         self.reference_configurations = {
             key: np.array(value, dtype=np.float64)
             for key, value in (reference_configurations or {}).items()
@@ -82,6 +85,7 @@ class RobotModel:
         self._posture_J[np.arange(len(self._posture_iv)), self._posture_iv] = 1.0
         self._posture_J.flags.writeable = False
         self._posture_index = index_or_slice(self._posture_iv)
+        self._reference_checked: bytes | None = None
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -180,7 +184,7 @@ class RobotModel:
         Raises:
             StateError: naming the expected size.
         """
-        return as_vector(q, self.nq, f"configuration of {self.name} (nq = {self.nq})")
+        return as_vector(q, self.nq, self._configuration_label)
 
     def check_input(self, u: Any) -> FloatArray:
         """Return ``u`` (``nu`` finite numbers) as a float vector.
@@ -188,7 +192,7 @@ class RobotModel:
         Raises:
             StateError: naming the expected size.
         """
-        return as_vector(u, self.nu, f"input of {self.name} (nu = {self.nu})")
+        return as_vector(u, self.nu, self._input_label)
 
     def neutral(self) -> FloatArray:
         """Pinocchio's neutral configuration (zero joint angles, identity base)."""
@@ -306,7 +310,7 @@ class RobotModel:
         """
         frame_id = self.frame_id(frame)
         self._placements(q)
-        return self.data.oMf[frame_id], pin.getFrameJacobian(
+        return self._oMf[frame_id], pin.getFrameJacobian(
             self.model, self.data, frame_id, pin.LOCAL
         )
 
@@ -362,7 +366,13 @@ class RobotModel:
         """
         if not (type(q) is np.ndarray and q.dtype is _FLOAT64 and q.tobytes() == self._placed):
             q = self.check_configuration(q)
-        q_ref = self.check_configuration(q_ref)
+        if not (
+            type(q_ref) is np.ndarray
+            and q_ref.dtype is _FLOAT64
+            and q_ref.tobytes() == self._reference_checked
+        ):
+            q_ref = self.check_configuration(q_ref)
+            self._reference_checked = q_ref.tobytes()  # the same bytes are not checked again
         full = pin.difference(self.model, q_ref, q)
         return full[self._posture_index], self._posture_J
 

@@ -17,7 +17,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from servoqp._validation import FloatArray, as_vector
+from servoqp._validation import FloatArray, all_finite, as_vector
 from servoqp.controllers.base import Command, Controller, Measurements
 from servoqp.exceptions import ConfigError, ControlError
 from servoqp.robot import MobileManipulator, integrate_unicycle
@@ -285,7 +285,7 @@ class Simulator:
             measurements = self.sensors.measure(q, t, reference, all_obstacles)
             try:
                 command = self.controller.step(measurements)
-                if not math.isfinite(np.add.reduce(command.qdot)):
+                if not all_finite(command.qdot):
                     raise ControlError(
                         f"{self.controller.name}: non-finite command {command.qdot}."
                     )

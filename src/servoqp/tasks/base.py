@@ -99,9 +99,9 @@ class ControlContext:
         Keyed by the task object itself (not its ``id``), which the cache keeps alive, so that
         a context is never confused by a new task at a recycled address.
         """
-        if task not in self._cache:
-            self._cache[task] = task.evaluate(self)
-        value: TaskValue = self._cache[task]
+        value: TaskValue | None = self._cache.get(task)
+        if value is None:
+            value = self._cache[task] = task.evaluate(self)
         return value
 
     def paper_robot(self) -> MobileManipulator:
