@@ -5,8 +5,11 @@ obstacles (the visual task ``C (s - s*)`` and ``C L J_arm`` with Pinocchio's cam
 ``q5`` task, one damper row per obstacle in range), the bounds, and the cascade of QPs; then the
 same with the field of view's 16 hard rows (20 px margin). The
 measurements (image features, laser obstacles) are recorded once along a closed-loop run of the
-three-obstacle scene, so the sensors' simulation is not counted. Prints the median and the
-10th-90th percentiles in microseconds, over every recorded step and several rounds.
+three-obstacle scene, so the sensors' simulation is not counted. The steps run one after the
+other, as in a control loop; then the generic cascade's two parts are timed apart. Prints the
+median and the 10th-90th percentiles in microseconds, over every recorded step and several
+rounds. With daqp and no field of view the step runs the controller's kernel
+(``PaperHQPKernel``); otherwise the generic ``HierarchicalQP``.
 
 Run: ``.venv/bin/python benchmarks/bench_hqp.py [--rounds R] [--solver NAME]``.
 """
@@ -51,27 +54,37 @@ def main() -> None:
         f"hqp step, {len(measurements)} recorded steps ({near} with a damper row) x {args.rounds}"
         f" rounds, solver {args.solver}"
     )
-    print(f"{'part':<34}{'median us':>11}{'p10':>9}{'p90':>9}")
+    print(f"{'part':<40}{'median us':>11}{'p10':>9}{'p90':>9}")
+    rows: list[tuple[str, list[float]]] = []
     for label, field_of_view in (("", None), ("+ field of view: ", FieldOfView(intrinsics, 20.0))):
         controller = HQPController(
             scenario.robot, scenario.interaction, params, args.solver, field_of_view
         )
-        qp = controller.qp
-        parts: dict[str, list[float]] = {"step": [], "tasks and bounds": [], "cascade": []}
-        for _ in range(args.rounds):
+        path = "kernel" if controller.kernel is not None else "generic cascade"
+        steps: list[float] = []
+        for _ in range(args.rounds):  # a control loop: one step after the other
             for m in measurements:
                 start = time.perf_counter()
                 controller.step(m)
-                parts["step"].append(time.perf_counter() - start)
+                steps.append(time.perf_counter() - start)
+        rows.append((f"{label}step ({path})", steps))
+        # The generic path's parts, timed apart.
+        qp = controller.qp
+        stack: list[float] = []
+        cascade: list[float] = []
+        for _ in range(args.rounds):
+            for m in measurements:
                 start = time.perf_counter()
                 stacked = qp.stack(ControlContext(scenario.robot, m))
                 middle = time.perf_counter()
                 qp._solve_cascade(stacked)
-                parts["tasks and bounds"].append(middle - start)
-                parts["cascade"].append(time.perf_counter() - middle)
-        for name, times in parts.items():
-            p10, p50, p90 = np.percentile(np.array(times) * 1e6, [10, 50, 90])
-            print(f"{label + name:<34}{p50:>11.1f}{p10:>9.1f}{p90:>9.1f}")
+                stack.append(middle - start)
+                cascade.append(time.perf_counter() - middle)
+        rows.append((f"{label}generic: tasks and bounds", stack))
+        rows.append((f"{label}generic: cascade", cascade))
+    for name, times in rows:
+        p10, p50, p90 = np.percentile(np.array(times) * 1e6, [10, 50, 90])
+        print(f"{name:<40}{p50:>11.1f}{p10:>9.1f}{p90:>9.1f}")
 
 
 if __name__ == "__main__":

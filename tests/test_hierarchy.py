@@ -215,3 +215,30 @@ def test_hqp_keeps_the_target_in_the_image_with_a_hard_field_of_view():
     assert np.all(v <= intrinsics.height - margin + 1e-6)
     assert np.nanmin(log["d_true_O0"]) >= 0.6 - 1e-3
     assert log["feature_error"][-1] < 0.2 * log["feature_error"][0]
+
+
+def test_the_hqp_kernel_is_the_generic_cascade_at_every_step():
+    """The kernel (daqp, no field of view) against HierarchicalQP on the same measurements:
+    every recorded step of the slalom, obstacles in and out of the damper's range."""
+    built = scenario("hqp_three_obstacles")
+    log = (
+        Simulator(built.robot, built.sensors, built.controller, built.params, built.interaction)
+        .run(built.q0)
+        .log
+    )
+    controller = HQPController(built.robot, built.interaction, built.controller.params)
+    assert controller.kernel is not None
+    states = np.column_stack([log[c] for c in ("x", "y", "theta", "q1", "q5")])[::10]
+    worst, damped = 0.0, 0
+    for q, t in zip(states, log["t"][::10], strict=True):
+        m = built.sensors.measure(q, float(t), "O0", all_obstacles=True)
+        fast = controller.kernel.solve(m)
+        generic = controller.qp.solve(ControlContext(built.robot, m))
+        assert fast is not None
+        assert fast.ok
+        assert generic.ok
+        worst = max(worst, float(np.max(np.abs(fast.qdot - generic.qdot))))
+        assert fast.visual_residual == pytest.approx(generic.levels[0].task_residual, abs=1e-9)
+        damped += any(o.d < controller.params.d_influence for o in m.obstacles)
+    assert worst < 1e-9
+    assert damped > 100  # the damper rows were exercised

@@ -17,6 +17,7 @@ import numpy as np
 
 from servoqp.constraints import FieldOfView, JointPositionLimits, ObstacleDamper, VelocityBounds
 from servoqp.controllers.base import Command, DistanceReference, Measurements
+from servoqp.controllers.hqp_kernel import PaperHQPKernel
 from servoqp.exceptions import ConfigError
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.robot import MobileManipulator
@@ -63,6 +64,10 @@ class HQPController:
         params: Gains, damper, bounds.
         solver: A qpsolvers backend.
         field_of_view: Keep the target in the image, as hard rows (``None``: not constrained).
+
+    With daqp and no field of view, each step runs :class:`PaperHQPKernel`, the same cascade
+    with its structure built in; otherwise (and where the kernel does not apply) the generic
+    :class:`HierarchicalQP` in :attr:`qp`.
     """
 
     name = "hqp"
@@ -95,26 +100,26 @@ class HQPController:
             solver=solver,
             polish=False,  # the regularised optimum (eps = 1e-9) is close enough, and cheaper
         )
+        self.kernel: PaperHQPKernel | None = None
+        if solver == "daqp" and field_of_view is None:
+            self.kernel = PaperHQPKernel(robot, interaction, params)
 
     def reset(self) -> None:
         """No state between steps."""
 
     def step(self, measurements: Measurements) -> Command:
-        """Solve the cascade of this step."""
-        context = ControlContext(self.robot, measurements)
-        result = self.qp.solve(context)
+        """Solve the cascade of this step (with the kernel where it applies)."""
+        fast = self.kernel.solve(measurements) if self.kernel is not None else None
+        if fast is not None:
+            qdot, solved, residual = fast.qdot, fast.ok, fast.visual_residual
+        else:
+            result = self.qp.solve(ControlContext(self.robot, measurements))
+            qdot = result.qdot
+            solved = bool(result.levels) and result.levels[0].status == "optimal"
+            residual = result.levels[0].task_residual if result.levels else math.nan
         obstacle = measurements.obstacle
         near = isinstance(obstacle, ObstacleMeasurement) and obstacle.d < self.params.d_influence
-        phase = (
-            "stopped"
-            if not result.levels or result.levels[0].status != "optimal"
-            else ("avoidance" if near else "visual")
-        )
+        phase = "stopped" if not solved else ("avoidance" if near else "visual")
         return Command(
-            qdot=result.qdot,
-            mu=math.nan,
-            phase=phase,
-            diagnostics={
-                "visual_residual": result.levels[0].task_residual if result.levels else math.nan
-            },
+            qdot=qdot, mu=math.nan, phase=phase, diagnostics={"visual_residual": residual}
         )

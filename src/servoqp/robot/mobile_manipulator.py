@@ -38,7 +38,6 @@ INPUT_NAMES = ("v", "omega", "q1dot", "q5dot")
 """Names of the input components, units m/s, rad/s, rad/s, rad/s."""
 
 REDUCED_TWIST_ROWS = (0, 2, 4)
-_REDUCED_ROWS = slice(0, 6, 2)  # the same rows, as a slice
 """Rows ``V_xc, V_zc, Omega_yc`` of a 6-D twist ordered linear-then-angular."""
 
 _AXIS_TOL = 1e-9
@@ -132,8 +131,17 @@ class MobileManipulator:
         self._input_map[0:3, 0:2] = UNICYCLE_INPUT_MAP
         self._input_map[self.model.joints[self._q1_id].idx_v, 2] = 1.0
         self._input_map[self.model.joints[self._q5_id].idx_v, 3] = 1.0
+        self._input_columns = [int(np.flatnonzero(column)[0]) for column in self._input_map.T]
+        # Flat indices (C order) of rows 0, 2, 4 and the input columns of a 6 x nv Jacobian.
+        nv = self.model.nv
+        self._reduced_inputs = np.array(
+            [row * nv + col for row in REDUCED_TWIST_ROWS for col in self._input_columns]
+        )
+        if not np.array_equal(self._input_map, np.eye(self.model.nv)[:, self._input_columns]):
+            raise RobotDescriptionError(f"{self.urdf_path}: the input map must select velocities.")
         self._q1_iq = self.model.joints[self._q1_id].idx_q
         self._q5_iq = self.model.joints[self._q5_id].idx_q
+        self._q_pin = np.zeros(self.model.nq)  # the buffer of :meth:`_configuration`
         # The state whose placements and joint Jacobians ``data`` holds.
         self._placed: list[float] | None = None
         _check_conventions(self)
@@ -173,7 +181,8 @@ class MobileManipulator:
 
         The planar joint stores ``(x, y, cos theta, sin theta)``.
         """
-        return self._configuration(self.check_state(q).tolist())
+        configuration: FloatArray = self._configuration(self.check_state(q).tolist()).copy()
+        return configuration
 
     def home_configuration(self) -> FloatArray:
         """``[0, 0, 0, pi/2, 0]``: base at the origin, arm and camera pointing forward."""
@@ -217,10 +226,11 @@ class MobileManipulator:
     def _configuration(self, state: list[float]) -> FloatArray:
         """:meth:`pinocchio_configuration` of a checked state, as a list."""
         x, y, theta, q1, q5 = state
-        values = [x, y, math.cos(theta), math.sin(theta), 0.0, 0.0]
+        values = self._q_pin
+        values[0], values[1], values[2], values[3] = x, y, math.cos(theta), math.sin(theta)
         values[self._q1_iq] = q1
         values[self._q5_iq] = q5
-        return np.array(values[: self.model.nq])
+        return values
 
     def _local_jacobian(self, q: Any, frame_id: int) -> FloatArray:
         """6 x nv LOCAL Jacobian of a frame; leaves ``data.oMf`` up to date for ``q``."""
@@ -279,7 +289,12 @@ class MobileManipulator:
         Rows 0, 2, 4 of :meth:`camera_twist_jacobian`; columns ``v, omega, q1dot, q5dot``. Equal
         to eq. (1) of the paper (:meth:`paper_jacobian`) under the conventions of DESIGN §1.
         """
-        return self.camera_twist_jacobian(q)[_REDUCED_ROWS]
+        self._placements(q)
+        local = pin.getFrameJacobian(self.model, self.data, self._camera_id, pin.LOCAL)
+        # The input map's columns are unit vectors: (vx, omega, q1dot, q5dot) of the velocity.
+        if not local.flags.c_contiguous:
+            local = np.ascontiguousarray(local)
+        return np.asarray(local.take(self._reduced_inputs).reshape(3, 4))
 
     def point_position(self, q: Any, frame: str, point: Any = (0.0, 0.0, 0.0)) -> FloatArray:
         """World position (3,) of a point given by its coordinates ``point`` in ``frame``, m."""
