@@ -17,6 +17,8 @@ import numpy as np
 from servoqp._validation import FloatArray
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
 
+_FLOAT64 = np.dtype(np.float64)
+
 DistanceReference = Literal["M", "O0"]
 """The base point ``d`` is measured from: ``M`` (sec. 4) or ``O0`` (sec. 5)."""
 
@@ -67,7 +69,7 @@ class Command:
 
     def __post_init__(self) -> None:
         qdot = self.qdot
-        if not (type(qdot) is np.ndarray and qdot.shape == (4,) and qdot.dtype == np.float64):
+        if not (type(qdot) is np.ndarray and qdot.dtype is _FLOAT64 and qdot.shape == (4,)):
             object.__setattr__(self, "qdot", np.asarray(qdot, dtype=np.float64).reshape(4))
 
 

@@ -194,11 +194,13 @@ class PaperHQPKernel:
             slope = g0 * n[0] + g1 * n[1] + g2 * n[2] + g3 * n[3]
             room = h - (g0 * x[0] + g1 * x[1] + g2 * x[2] + g3 * x[3])
             low, high = _narrow(low, high, slope, room)
-        for i in range(4):
-            if upper[i] < math.inf:
-                low, high = _narrow(low, high, n[i], upper[i] - x[i])
-            if lower[i] > -math.inf:
-                low, high = _narrow(low, high, -n[i], x[i] - lower[i])
+        for ni, xi, lo, up in zip(n, x, lower, upper, strict=True):  # lo <= xi + ni y <= up
+            if ni > 0.0:
+                low, high = max(low, (lo - xi) / ni), min(high, (up - xi) / ni)
+            elif ni < 0.0:
+                low, high = max(low, (up - xi) / ni), min(high, (lo - xi) / ni)
+            elif xi > up + 1e-12 or xi < lo - 1e-12:
+                low, high = math.inf, -math.inf
         # An empty interval: level 2 is infeasible and the cascade keeps level 1's solution.
         y = 0.0 if low > high + 1e-12 else min(max(-a5 * r5 / (a5 * a5 + EPSILON), low), high)
         u = [x[0] + y * n[0], x[1] + y * n[1], x[2] + y * n[2], x[3] + y * n[3]]
