@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
-from typing import Literal, Protocol
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any, Literal, NamedTuple, Protocol
 
 import numpy as np
 
@@ -18,6 +19,7 @@ from servoqp._validation import FloatArray
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
 
 _FLOAT64 = np.dtype(np.float64)
+_NO_DIAGNOSTICS: Mapping[str, float] = MappingProxyType({})
 
 DistanceReference = Literal["M", "O0"]
 """The base point ``d`` is measured from: ``M`` (sec. 4) or ``O0`` (sec. 5)."""
@@ -49,9 +51,16 @@ class Measurements:
     obstacles: tuple[ObstacleMeasurement, ...] = ()
 
 
-@dataclass(frozen=True)
-class Command:
-    """A controller's output for one step.
+class _CommandFields(NamedTuple):
+    qdot: FloatArray
+    mu: float = math.nan
+    det_JT: float = math.nan
+    phase: str = ""
+    diagnostics: Mapping[str, float] = MappingProxyType({})
+
+
+class Command(_CommandFields):
+    """A controller's output for one step (an immutable record).
 
     Attributes:
         qdot: Requested input ``[v, omega, q1dot, q5dot]`` (m/s, rad/s, rad/s, rad/s), finite.
@@ -61,16 +70,23 @@ class Command:
         diagnostics: Further named scalars to log.
     """
 
-    qdot: FloatArray
-    mu: float = math.nan
-    det_JT: float = math.nan
-    phase: str = ""
-    diagnostics: Mapping[str, float] = field(default_factory=dict)
+    __slots__ = ()
 
-    def __post_init__(self) -> None:
-        qdot = self.qdot
+    def __new__(
+        cls,
+        qdot: Any,
+        mu: float = math.nan,
+        det_JT: float = math.nan,
+        phase: str = "",
+        diagnostics: Mapping[str, float] | None = None,
+    ) -> Command:
+        """Normalise ``qdot`` to a float vector of 4."""
         if not (type(qdot) is np.ndarray and qdot.dtype is _FLOAT64 and qdot.shape == (4,)):
-            object.__setattr__(self, "qdot", np.asarray(qdot, dtype=np.float64).reshape(4))
+            qdot = np.asarray(qdot, dtype=np.float64).reshape(4)
+        return super().__new__(
+            cls, qdot, mu, det_JT, phase, _NO_DIAGNOSTICS if diagnostics is None else diagnostics
+        )
+
 
 
 def blend_phase(mu: float) -> str:

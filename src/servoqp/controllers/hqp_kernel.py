@@ -148,12 +148,16 @@ class PaperHQPKernel:
         p12 = a1 * a2 + b1 * b2 + c1 * c2
         p13 = a1 * a3 + b1 * b3 + c1 * c3
         p23 = a2 * a3 + b2 * b3 + c2 * c3
+        p00 = a0 * a0 + b0 * b0 + c0 * c0
+        p11 = a1 * a1 + b1 * b1 + c1 * c1
+        p22 = a2 * a2 + b2 * b2 + c2 * c2
+        p33 = a3 * a3 + b3 * b3 + c3 * c3
         P = np.array(
             [
-                [a0 * a0 + b0 * b0 + c0 * c0 + EPSILON, p01, p02, p03],
-                [p01, a1 * a1 + b1 * b1 + c1 * c1 + EPSILON, p12, p13],
-                [p02, p12, a2 * a2 + b2 * b2 + c2 * c2 + EPSILON, p23],
-                [p03, p13, p23, a3 * a3 + b3 * b3 + c3 * c3 + EPSILON],
+                [p00 + EPSILON, p01, p02, p03],
+                [p01, p11 + EPSILON, p12, p13],
+                [p02, p12, p22 + EPSILON, p23],
+                [p03, p13, p23, p33 + EPSILON],
             ]
         )
         c = np.array(
@@ -182,7 +186,7 @@ class PaperHQPKernel:
         n2 = a0 * (b1 * c3 - b3 * c1) - a1 * (b0 * c3 - b3 * c0) + a3 * (b0 * c1 - b1 * c0)
         n3 = -(a0 * (b1 * c2 - b2 * c1) - a1 * (b0 * c2 - b2 * c0) + a2 * (b0 * c1 - b1 * c0))
         size = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)
-        scale = max(map(abs, (a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3)))
+        scale = math.sqrt(p00 + p11 + p22 + p33)  # ||J||_F: the minors scale as its cube
         if not size > 1e-10 * max(scale, 1.0) ** 3:
             return None
         n = (n0 / size, n1 / size, n2 / size, n3 / size)

@@ -144,6 +144,7 @@ class MobileManipulator:
         self._q_pin = np.zeros(self.model.nq)  # the buffer of :meth:`_configuration`
         # The state whose placements and joint Jacobians ``data`` holds.
         self._placed: list[float] | None = None
+        self._frames_placed = False
         _check_conventions(self)
         self._parameters = self._read_parameters()
         # A laser fixed on the base moves with the root joint only: its pose is closed-form.
@@ -210,18 +211,21 @@ class MobileManipulator:
         return np.array([x, y, theta, q[3] + dt * qdot[2], q[4] + dt * qdot[3]])
 
     # ------------------------------------------------------------------ kinematics
-    def _placements(self, q: Any) -> None:
+    def _placements(self, q: Any, frames: bool = True) -> None:
         """Bring ``data`` (placements and joint Jacobians) to the state ``q``, once per state.
 
-        One ``computeJointJacobians`` serves every pose and Jacobian asked at the same state.
+        One ``computeJointJacobians`` serves every pose and Jacobian asked at the same state;
+        the frames' placements are updated when first needed (a frame Jacobian needs only the
+        joints').
         """
-        checked = self.check_state(q)
-        state = checked.tolist()
-        if state == self._placed:
-            return
-        pin.computeJointJacobians(self.model, self.data, self._configuration(state))
-        pin.updateFramePlacements(self.model, self.data)
-        self._placed = state
+        state = self.check_state(q).tolist()
+        if state != self._placed:
+            pin.computeJointJacobians(self.model, self.data, self._configuration(state))
+            self._placed = state
+            self._frames_placed = False
+        if frames and not self._frames_placed:
+            pin.updateFramePlacements(self.model, self.data)
+            self._frames_placed = True
 
     def _configuration(self, state: list[float]) -> FloatArray:
         """:meth:`pinocchio_configuration` of a checked state, as a list."""
@@ -289,7 +293,7 @@ class MobileManipulator:
         Rows 0, 2, 4 of :meth:`camera_twist_jacobian`; columns ``v, omega, q1dot, q5dot``. Equal
         to eq. (1) of the paper (:meth:`paper_jacobian`) under the conventions of DESIGN §1.
         """
-        self._placements(q)
+        self._placements(q, frames=False)
         local = pin.getFrameJacobian(self.model, self.data, self._camera_id, pin.LOCAL)
         # The input map's columns are unit vectors: (vx, omega, q1dot, q5dot) of the velocity.
         if not local.flags.c_contiguous:
