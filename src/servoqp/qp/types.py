@@ -39,8 +39,7 @@ class Objective:
         return cls(np.zeros((n, n)), np.zeros(n))
 
 
-@dataclass(frozen=True)
-class Inequality:
+class Inequality(NamedTuple):
     """Linear inequalities ``G x <= h``.
 
     Attributes:
@@ -52,8 +51,7 @@ class Inequality:
     h: FloatArray
 
 
-@dataclass(frozen=True)
-class Equality:
+class Equality(NamedTuple):
     """Linear equalities ``A x = b``.
 
     Attributes:
@@ -65,8 +63,7 @@ class Equality:
     b: FloatArray
 
 
-@dataclass(frozen=True)
-class Bounds:
+class Bounds(NamedTuple):
     """Simple bounds ``lb <= x <= ub`` (passed to the solver as bounds, not as rows).
 
     Attributes:
