@@ -88,7 +88,6 @@ class Command(_CommandFields):
         )
 
 
-
 def blend_phase(mu: float) -> str:
     """The phase label of a blended law: ``visual`` (mu = 0), ``blend``, ``avoidance`` (mu = 1)."""
     if mu == 0.0:

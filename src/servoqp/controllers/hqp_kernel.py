@@ -154,12 +154,12 @@ class PaperHQPKernel:
         p33 = a3 * a3 + b3 * b3 + c3 * c3
         P = np.array(
             [
-                [p00 + EPSILON, p01, p02, p03],
-                [p01, p11 + EPSILON, p12, p13],
-                [p02, p12, p22 + EPSILON, p23],
-                [p03, p13, p23, p33 + EPSILON],
+                *(p00 + EPSILON, p01, p02, p03),
+                *(p01, p11 + EPSILON, p12, p13),
+                *(p02, p12, p22 + EPSILON, p23),
+                *(p03, p13, p23, p33 + EPSILON),
             ]
-        )
+        ).reshape(4, 4)
         c = np.array(
             [
                 a0 * r0 + b0 * r1 + c0 * r2,
