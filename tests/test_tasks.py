@@ -22,6 +22,7 @@ from servoqp.tasks import (
     FrameTask,
     GradientTask,
     JointTask,
+    PanCentringTask,
     PostureTask,
     Registry,
     StackedTask,
@@ -54,6 +55,7 @@ FACTORIES = {
     ),
     "posture": lambda w: PostureTask(w.q0 + [0.0, 0.0, 0.0, 0.3, -0.2]),
     "damping": lambda w: DampingTask(),
+    "pan_centring": lambda w: PanCentringTask(w.interaction),
     "gradient": lambda w: GradientTask(
         lambda c: np.array([0.0, 0.0, *(c.measurements.q[3:5] - 1.0)]), beta=0.7
     ),
@@ -173,3 +175,25 @@ def test_the_context_cache_is_not_fooled_by_recycled_objects(world):
     for target in np.linspace(-1.0, 1.0, 50):
         task = JointTask("q5", float(target))  # the previous task is freed each time
         assert context.value_of(task).e[0] == pytest.approx(world.q0[4] - target)
+
+
+def test_pan_centring_is_method_1s_e1_and_K2(world):
+    """``e1`` and the first three columns of its Jacobian are (3) and ``K2`` of method 1."""
+    from servoqp.controllers.method1 import pan_selector
+
+    rng = np.random.default_rng(61)
+    task = PanCentringTask(world.interaction)
+    l_vec = pan_selector(4)
+    for _ in range(20):
+        q = world.q0 + [
+            rng.uniform(0, 2),
+            rng.uniform(-0.3, 0.3),
+            rng.uniform(-0.2, 0.2),
+            rng.uniform(-0.3, 0.3),
+            0.0,
+        ]
+        m = world.sensors.measure(q, 0.0, "O0")
+        value = task.evaluate(ControlContext(world.robot, m))
+        assert value.e[0] == pytest.approx(l_vec @ (m.s - world.interaction.s_star), abs=1e-15)
+        K2 = l_vec @ world.interaction.L_red(m.s, m.depths) @ world.robot.pan_jacobian(q)
+        np.testing.assert_allclose(value.J[0, :3], K2, atol=1e-14)
