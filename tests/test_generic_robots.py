@@ -16,7 +16,8 @@ from servoqp.constraints import JointPositionLimits, VelocityBounds
 from servoqp.exceptions import ConfigError, RobotDescriptionError, StateError
 from servoqp.qp import HierarchicalQP, Level, WeightedQP
 from servoqp.robot import RobotModel
-from servoqp.tasks import ControlContext, DampingTask, FrameTask, PostureTask
+from servoqp.sensors import Circle, ConvexPolygon
+from servoqp.tasks import ControlContext, DampingTask, FrameTask, ObstacleDistanceTask, PostureTask
 from test_dependencies import REQUIRED_SOLVERS
 
 FINGERS = {"panda_finger_joint1": 0.0, "panda_finger_joint2": 0.0}
@@ -291,3 +292,35 @@ def test_bad_input_on_generic_robots(panda, tmp_path):
         panda.reference_configuration("home")
     with pytest.raises(ConfigError, match=r"4 limits for a robot with 7 inputs"):
         VelocityBounds([1.0, 1.0, 1.0, 1.0]).bounds(ControlContext.at(panda, panda.neutral()))
+
+
+@pytest.mark.parametrize(
+    "obstacle",
+    [Circle([0.5, 0.3], 0.1), ConvexPolygon([[0.4, -0.5], [0.8, -0.5], [0.8, -0.2], [0.4, -0.2]])],
+    ids=["circle", "polygon"],
+)
+def test_obstacle_distance_task_on_panda_against_finite_differences(panda, obstacle):
+    rng = np.random.default_rng(96)
+    task = ObstacleDistanceTask(obstacle, 0.1, "panda_hand_tcp", point=[0.0, 0.0, 0.05])
+    for _ in range(8):
+        q = panda.random_configuration(rng, 0.1)
+        value = task.evaluate(ControlContext.at(panda, q))
+        p = panda.point_position(q, "panda_hand_tcp", [0.0, 0.0, 0.05])
+        assert value.e[0] == pytest.approx(obstacle.distance(p[:2]) - 0.1)
+        for u in np.eye(panda.nu):
+            np.testing.assert_allclose(
+                value.J @ u, finite_difference(panda, task, q, u), atol=1e-6
+            )
+
+
+def test_point_jacobian_against_finite_differences(talos):
+    rng = np.random.default_rng(97)
+    q = talos.random_configuration(rng, 0.1)
+    offset = [0.05, -0.02, 0.1]
+    J = talos.point_jacobian(q, "gripper_left_base_link", offset)
+    for u in np.eye(talos.nu)[::3]:
+        plus = talos.point_position(talos.integrate(q, u, 1e-6), "gripper_left_base_link", offset)
+        minus = talos.point_position(
+            talos.integrate(q, u, -1e-6), "gripper_left_base_link", offset
+        )
+        np.testing.assert_allclose(J @ u, (plus - minus) / 2e-6, atol=1e-6)

@@ -22,6 +22,7 @@ from servoqp.tasks import (
     FrameTask,
     GradientTask,
     JointTask,
+    ObstacleDistanceTask,
     PanCentringTask,
     PostureTask,
     Registry,
@@ -56,6 +57,11 @@ FACTORIES = {
     "posture": lambda w: PostureTask(w.q0 + [0.0, 0.0, 0.0, 0.3, -0.2]),
     "damping": lambda w: DampingTask(),
     "pan_centring": lambda w: PanCentringTask(w.interaction),
+    "obstacle_distance": lambda w: ObstacleDistanceTask(
+        w.scene.obstacles[0],
+        0.6,
+        "arm_link_1",  # the frame of O0 (the joint-1 axis' foot)
+    ),
     "gradient": lambda w: GradientTask(
         lambda c: np.array([0.0, 0.0, *(c.measurements.q[3:5] - 1.0)]), beta=0.7
     ),
@@ -197,3 +203,23 @@ def test_pan_centring_is_method_1s_e1_and_K2(world):
         assert value.e[0] == pytest.approx(l_vec @ (m.s - world.interaction.s_star), abs=1e-15)
         K2 = l_vec @ world.interaction.L_red(m.s, m.depths) @ world.robot.pan_jacobian(q)
         np.testing.assert_allclose(value.J[0, :3], K2, atol=1e-14)
+
+
+def test_obstacle_distance_from_geometry_is_the_lasers_d_from_O0(world):
+    """On the paper robot, the geometric distance from ``O0`` and the laser's agree (the laser's
+    bound: a fraction of a millimetre here), and so do their Jacobians over ``v, omega``."""
+    obstacle = world.scene.obstacles[0]
+    task = ObstacleDistanceTask(obstacle, 0.6, "arm_link_1")
+    rng = np.random.default_rng(62)
+    compared = 0
+    for _ in range(20):
+        q = np.array([3.0 + rng.uniform(-0.4, 0.2), 7.05 + rng.uniform(-0.1, 0.1),
+                      rng.uniform(-0.3, 0.3), math.pi / 2, 0.0])  # fmt: skip
+        m = world.sensors.measure(q, 0.0, "O0")
+        if not m.obstacle.detected:
+            continue
+        value = task.evaluate(ControlContext(world.robot, m))
+        assert value.e[0] + 0.6 == pytest.approx(m.obstacle.d, abs=2e-3)
+        np.testing.assert_allclose(value.J[0], m.obstacle.distance_jacobian(), atol=5e-3)
+        compared += 1
+    assert compared >= 15

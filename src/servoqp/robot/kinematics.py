@@ -59,6 +59,12 @@ class Kinematics(Protocol):
     def frame_kinematics(self, q: Any, frame: str) -> tuple[pin.SE3, FloatArray]:
         """``T_world_frame`` (read it, do not keep it) and the LOCAL Jacobian, in one call."""
 
+    def point_position(self, q: Any, frame: str, point: Any = (0.0, 0.0, 0.0)) -> FloatArray:
+        """World position of a point fixed in ``frame``, m."""
+
+    def point_jacobian(self, q: Any, frame: str, point: Any = (0.0, 0.0, 0.0)) -> FloatArray:
+        """3 x nu: inputs to the world velocity of a point fixed in ``frame``."""
+
     def posture_error(self, q: Any, q_ref: Any) -> tuple[FloatArray, FloatArray]:
         """``q ⊖ q_ref`` on the joints, and its Jacobian over the inputs."""
 

@@ -330,6 +330,25 @@ class RobotModel:
             pin.getFrameJacobian(self.model, self.data, frame_id, REFERENCE_FRAMES[reference])
         )
 
+    def point_position(self, q: Any, frame: str, point: Any = (0.0, 0.0, 0.0)) -> FloatArray:
+        """World position (3,) of a point given by its coordinates ``point`` in ``frame``, m."""
+        frame_id = self.frame_id(frame)
+        offset = as_vector(point, 3, "point")
+        self._placements(q)
+        return np.asarray(self._oMf[frame_id].act(offset))
+
+    def point_jacobian(self, q: Any, frame: str, point: Any = (0.0, 0.0, 0.0)) -> FloatArray:
+        """3 x nu map from the inputs to the world velocity of a point fixed in ``frame``.
+
+        ``R (J_v - [p]x J_w)`` from the frame's LOCAL Jacobian, ``p`` the point in the frame.
+        """
+        frame_id = self.frame_id(frame)
+        offset = as_vector(point, 3, "point")
+        self._placements(q)
+        local = pin.getFrameJacobian(self.model, self.data, frame_id, pin.LOCAL)
+        rotation = self._oMf[frame_id].rotation
+        return np.asarray(rotation @ (local[:3] - pin.skew(offset) @ local[3:]))
+
     # ------------------------------------------------------------------ joints
     def _joint_velocity_indices(self) -> list[tuple[int, int, str]]:
         """``(idx_q, idx_v, name)`` of every 1-dof joint below the root.

@@ -80,6 +80,18 @@ class Circle:
         """Euclidean distance from ``point`` to the circle, m (negative inside)."""
         return math.hypot(point[0] - self.center[0], point[1] - self.center[1]) - self.radius
 
+    def distance_gradient(self, point: FloatArray) -> FloatArray:
+        """``d distance / d point`` (2,): the unit normal of the circle towards ``point``.
+
+        Raises:
+            SensorConfigError: at the centre, where the distance has no gradient.
+        """
+        offset = np.asarray(point, dtype=np.float64)[:2] - self.center
+        size = math.hypot(offset[0], offset[1])
+        if size == 0.0:
+            raise SensorConfigError("Circle: the distance has no gradient at the centre.")
+        return np.asarray(offset / size)
+
 
 @dataclass(frozen=True)
 class ConvexPolygon:
@@ -140,6 +152,30 @@ class ConvexPolygon:
         nearest = float(np.min(np.linalg.norm(start + s[:, None] * edge - p, axis=1)))
         outward = edge[:, 1] * (p - start)[:, 0] - edge[:, 0] * (p - start)[:, 1]
         return -nearest if np.all(outward <= 0.0) else nearest
+
+    def distance_gradient(self, point: FloatArray) -> FloatArray:
+        """``d distance / d point`` (2,), a unit vector.
+
+        From the closest boundary point to ``point``; the opposite inside, where the distance is
+        negative.
+
+        Raises:
+            SensorConfigError: on the boundary, where the signed distance has no gradient.
+        """
+        p = np.asarray(point, dtype=np.float64)[:2]
+        start = self.vertices
+        edge = np.roll(self.vertices, -1, axis=0) - start
+        s = np.clip(
+            np.einsum("ij,ij->i", p - start, edge) / np.einsum("ij,ij->i", edge, edge), 0, 1
+        )
+        candidates = start + s[:, None] * edge
+        gaps = np.linalg.norm(candidates - p, axis=1)
+        closest = int(np.argmin(gaps))
+        if gaps[closest] == 0.0:
+            raise SensorConfigError("ConvexPolygon: the distance has no gradient on the boundary.")
+        away = (p - candidates[closest]) / gaps[closest]
+        inside = self.distance(p) < 0.0
+        return np.asarray(-away if inside else away)
 
 
 Obstacle = Circle | ConvexPolygon

@@ -10,6 +10,7 @@ from servoqp.tasks.distance import DistanceTask
 from servoqp.tasks.frame import FrameTask
 from servoqp.tasks.gradient import GradientTask
 from servoqp.tasks.joint import JointTask
+from servoqp.tasks.obstacle_distance import ObstacleDistanceTask
 from servoqp.tasks.pan import PanCentringTask
 from servoqp.tasks.posture import PostureTask
 from servoqp.tasks.registry import TASKS, Registry
@@ -24,6 +25,7 @@ __all__ = [
     "FrameTask",
     "GradientTask",
     "JointTask",
+    "ObstacleDistanceTask",
     "PanCentringTask",
     "PostureTask",
     "Registry",
