@@ -324,3 +324,42 @@ def test_point_jacobian_against_finite_differences(talos):
             talos.integrate(q, u, -1e-6), "gripper_left_base_link", offset
         )
         np.testing.assert_allclose(J @ u, (plus - minus) / 2e-6, atol=1e-6)
+
+
+def test_acceleration_bounds_limit_each_change_of_command(panda):
+    """Panda reaching with |du| <= a dt at every step; without them the first step jumps."""
+    from servoqp.constraints import AccelerationBounds
+
+    q0 = panda.reference_configuration("default")
+    goal = panda.frame_placement(q0, "panda_hand_tcp")
+    goal.translation += np.array([0.15, -0.1, -0.1])
+    dt, accel = 0.01, np.full(7, 5.0)  # rad/s^2
+
+    def run(with_accel):
+        task = FrameTask("panda_hand_tcp", goal, gain=5.0)
+        limit = AccelerationBounds(accel, dt)
+        bounds = [
+            VelocityBounds.from_robot(panda).bounds,
+            JointPositionLimits.from_robot(panda, 10.0).bounds,
+        ]
+        qp = WeightedQP(
+            [task, DampingTask(weight=1e-6)],
+            bounds=[*bounds, limit.bounds] if with_accel else bounds,
+        )
+        q, commands = q0.copy(), [np.zeros(7)]
+        limit.record(commands[0])
+        for _ in range(150):
+            result = qp.solve(ControlContext.at(panda, q))
+            assert result.ok
+            limit.record(result.qdot)
+            commands.append(result.qdot)
+            q = panda.integrate(q, result.qdot, dt)
+        return np.abs(np.diff(np.array(commands), axis=0)).max(axis=1), task.evaluate(
+            ControlContext.at(panda, q)
+        ).e
+
+    bounded, error = run(True)
+    assert np.all(bounded <= accel[0] * dt + 1e-9)
+    assert np.linalg.norm(error[:3]) < 0.02  # still reaching
+    free, _ = run(False)
+    assert free[0] > 5 * accel[0] * dt

@@ -6,10 +6,16 @@ returns ``None``.
 """
 
 from servoqp.constraints.field_of_view import FieldOfView
-from servoqp.constraints.limits import JointPositionLimits, VelocityBounds, combine_bounds
+from servoqp.constraints.limits import (
+    AccelerationBounds,
+    JointPositionLimits,
+    VelocityBounds,
+    combine_bounds,
+)
 from servoqp.constraints.obstacle import ObstacleDamper
 
 __all__ = [
+    "AccelerationBounds",
     "FieldOfView",
     "JointPositionLimits",
     "ObstacleDamper",

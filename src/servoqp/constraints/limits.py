@@ -8,7 +8,7 @@ import numpy as np
 
 from servoqp._validation import FloatArray, index_or_slice
 from servoqp.exceptions import ConfigError
-from servoqp.qp.types import Bounds
+from servoqp.qp.types import Bounds, Inequality
 from servoqp.robot.kinematics import Kinematics, PositionLimits
 from servoqp.tasks.base import ControlContext
 
@@ -103,3 +103,66 @@ class JointPositionLimits:
         lb[self._u_index] = self._gain_lower - gain_q
         ub[self._u_index] = self._gain_upper - gain_q
         return Bounds(lb, ub)
+
+
+class AccelerationBounds:
+    """``|u_i - u_i^prev| <= a_i dt``: each input changes by at most ``a_i dt`` per period.
+
+    The constraint keeps the last command it was told of (:meth:`record`); before the first, it
+    bounds nothing. As simple bounds it intersects the others, and a hard intersection can be
+    empty (a joint limit closing faster than the deceleration allows): put it in a level of a
+    hierarchy as rows (:meth:`inequality`) to have it met as well as possible instead.
+
+    Args:
+        limits: One acceleration bound per input (m/s^2, rad/s^2; ``inf`` where none), > 0.
+        dt: The control period, s (> 0).
+    """
+
+    def __init__(self, limits: Sequence[float] | FloatArray, dt: float) -> None:
+        values = np.asarray(limits, dtype=np.float64).ravel()
+        if values.size == 0 or np.any(np.isnan(values)) or np.any(values <= 0.0):
+            raise ConfigError(
+                "acceleration bounds must be > 0 (or inf), m/s^2 or rad/s^2, got "
+                f"{values.tolist()}."
+            )
+        if not dt > 0.0:
+            raise ConfigError(f"acceleration bounds: dt must be > 0 (s), got {dt}.")
+        self.step = values * float(dt)
+        self.previous: FloatArray | None = None
+
+    def record(self, command: FloatArray) -> None:
+        """The command just sent: the next bounds are centred on it."""
+        self.previous = np.array(command, dtype=np.float64)
+
+    def reset(self) -> None:
+        """Forget the last command (no bound until the next :meth:`record`)."""
+        self.previous = None
+
+    def bounds(self, context: ControlContext) -> Bounds | None:
+        """``previous - a dt <= u <= previous + a dt``, or ``None`` before the first command.
+
+        Raises:
+            ConfigError: if the robot has another number of inputs.
+        """
+        if self.previous is None:
+            return None
+        if len(self.step) != context.nu:
+            raise ConfigError(
+                f"acceleration bounds: {len(self.step)} limits for a robot with {context.nu} "
+                "inputs."
+            )
+        return Bounds(self.previous - self.step, self.previous + self.step)
+
+    def inequality(self, context: ControlContext) -> Inequality | None:
+        """The same bounds as rows ``[I; -I] u <= [previous + a dt; a dt - previous]``.
+
+        For a soft level of a hierarchy, where they are met as well as possible.
+        """
+        band = self.bounds(context)
+        if band is None:
+            return None
+        finite = np.isfinite(self.step)
+        eye = np.eye(context.nu)[finite]
+        return Inequality(
+            np.concatenate((eye, -eye)), np.concatenate((band.ub[finite], -band.lb[finite]))
+        )
