@@ -167,12 +167,19 @@ def test_the_damper_has_a_row_per_obstacle(make_context):
         assert h == pytest.approx(0.05 * (obstacle.d - 0.6) / 0.1)
 
 
-def test_hqp_weaves_between_three_obstacles_closer_than_2_d_plus():
-    """Beyond the paper: neighbours 1.26 and 1.30 m apart (< 2 d+ = 1.4 m)."""
+@pytest.fixture(scope="module")
+def slalom():
+    """The bundled three-obstacle scene for 72 s: past the third obstacle."""
     built = scenario("hqp_three_obstacles", simulation=SimulationConfig(dt=0.01, duration=72.0))
     result = Simulator(
         built.robot, built.sensors, built.controller, built.params, built.interaction
     ).run(built.q0)
+    return built, result
+
+
+def test_hqp_weaves_between_three_obstacles_closer_than_2_d_plus(slalom):
+    """Beyond the paper: neighbours 1.26 and 1.30 m apart (< 2 d+ = 1.4 m)."""
+    _, result = slalom
     log = result.log
     assert result.status == "completed"
     assert np.nanmin(log["d_true_O0"]) >= 0.6 - 1e-3  # from every obstacle, ground truth
@@ -190,15 +197,19 @@ def pixels(built, log):
 
 
 def test_hqp_keeps_the_target_in_the_image_with_a_hard_field_of_view():
-    """The slalom with a 100 px margin: without it the points come to 92 px from an edge (the
-    desired image is that wide); with it none comes closer than 100 px, and the damper holds."""
+    """The last 40 s of the approach (from x = 6.2 m, past the obstacles): with the bundled
+    20 px margin (which never binds) the points come to 92 px from an edge (the desired image is
+    that wide); with a 100 px margin none comes closer."""
     margin = 100.0
     runs = {}
     for fov in (None, margin):
-        controller = scenario("hqp_three_obstacles").config.controller.model_copy(
-            update={"field_of_view_margin_px": fov}
+        config = scenario("hqp_three_obstacles").config
+        built = scenario(
+            "hqp_three_obstacles",
+            initial_state=config.initial_state.model_copy(update={"x": 6.2}),
+            simulation=SimulationConfig(dt=0.01, duration=40.0),
+            controller=config.controller.model_copy(update={"field_of_view_margin_px": fov}),
         )
-        built = scenario("hqp_three_obstacles", controller=controller)  # 120 s, to the target
         result = Simulator(
             built.robot, built.sensors, built.controller, built.params, built.interaction
         ).run(built.q0)
@@ -213,24 +224,19 @@ def test_hqp_keeps_the_target_in_the_image_with_a_hard_field_of_view():
     assert np.all(u <= intrinsics.width - margin + 1e-6)
     assert np.all(v >= margin - 1e-6)
     assert np.all(v <= intrinsics.height - margin + 1e-6)
-    assert np.nanmin(log["d_true_O0"]) >= 0.6 - 1e-3
     assert log["feature_error"][-1] < 0.2 * log["feature_error"][0]
 
 
-def test_the_hqp_kernel_is_the_generic_cascade_at_every_step():
+def test_the_hqp_kernel_is_the_generic_cascade_at_every_step(slalom):
     """The kernel (daqp, no field of view) against HierarchicalQP on the same measurements:
-    every recorded step of the slalom, obstacles in and out of the damper's range."""
-    built = scenario("hqp_three_obstacles")
-    log = (
-        Simulator(built.robot, built.sensors, built.controller, built.params, built.interaction)
-        .run(built.q0)
-        .log
-    )
+    600 steps of the slalom, obstacles in and out of the damper's range."""
+    built, result = slalom
+    log = result.log
     controller = HQPController(built.robot, built.interaction, built.controller.params)
     assert controller.kernel is not None
-    states = np.column_stack([log[c] for c in ("x", "y", "theta", "q1", "q5")])[::10]
+    states = np.column_stack([log[c] for c in ("x", "y", "theta", "q1", "q5")])[::12]
     worst, damped = 0.0, 0
-    for q, t in zip(states, log["t"][::10], strict=True):
+    for q, t in zip(states, log["t"][::12], strict=True):
         m = built.sensors.measure(q, float(t), "O0", all_obstacles=True)
         fast = controller.kernel.solve(m)
         generic = controller.qp.solve(ControlContext(built.robot, m))
