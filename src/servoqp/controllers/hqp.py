@@ -100,6 +100,7 @@ class HQPController:
             solver=solver,
             polish=False,  # the regularised optimum (eps = 1e-9) is close enough, and cheaper
         )
+        self._d_influence = params.d_influence
         self.kernel: PaperHQPKernel | None = None
         if solver == "daqp" and field_of_view is None:
             self.kernel = PaperHQPKernel(robot, interaction, params)
@@ -118,8 +119,6 @@ class HQPController:
             solved = bool(result.levels) and result.levels[0].status == "optimal"
             residual = result.levels[0].task_residual if result.levels else math.nan
         obstacle = measurements.obstacle
-        near = isinstance(obstacle, ObstacleMeasurement) and obstacle.d < self.params.d_influence
+        near = isinstance(obstacle, ObstacleMeasurement) and obstacle.d < self._d_influence
         phase = "stopped" if not solved else ("avoidance" if near else "visual")
-        return Command(
-            qdot=qdot, mu=math.nan, phase=phase, diagnostics={"visual_residual": residual}
-        )
+        return Command(qdot, math.nan, math.nan, phase, {"visual_residual": residual})

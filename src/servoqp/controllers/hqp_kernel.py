@@ -78,6 +78,7 @@ class PaperHQPKernel:
         self.d_influence = params.d_influence
         self.d_security = params.d_security
         self.damper_scale = params.xi / (params.d_influence - params.d_security)
+        self._desired = interaction.mode is InteractionMode.DESIRED
         identity_error = float(np.max(np.abs(interaction.CL_star - np.eye(3))))
         self._CL_star_is_identity = identity_error < 1e-12  # C = pinv(L*): exact but rounding
         self._lam_C = params.lam * interaction.C
@@ -131,7 +132,7 @@ class PaperHQPKernel:
         interaction = self.interaction
         J_arm = self.robot.camera_jacobian(m.q)  # checks the state
         _, _, _, q1, q5 = m.q.tolist()
-        if interaction.mode is not InteractionMode.DESIRED:
+        if not self._desired:
             J = interaction.CL(m.s, m.depths) @ J_arm
         elif self._CL_star_is_identity:
             J = J_arm  # C L(s*) = I up to rounding: the product would change J by < 1e-12
