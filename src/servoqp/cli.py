@@ -119,6 +119,76 @@ def run(config: Path, out: Path | None, no_figures: bool, quiet: bool) -> None:
     click.echo(f"  outputs in {directory}/ (summary.json, log.csv, figures/)")
 
 
+SCENARIOS_DIR = (Path(__file__).resolve().parent / "configs").resolve()
+"""The bundled scenarios (``configs/`` of the repository, shipped with the package)."""
+
+
+@cli.command()
+@click.argument("configs", nargs=-1, required=True, type=click.Path(path_type=Path))
+def check(configs: tuple[Path, ...]) -> None:
+    """Validate each scenario CONFIG (schema, robot, sensors, controller) without running it.
+
+    Exit code 2, with every problem named by file and key path, if any is invalid.
+    """
+    from servoqp.config.loader import load_scenario
+    from servoqp.sim.scenario import build_scenario
+
+    failures = []
+    for path in configs:
+        try:
+            config = load_scenario(path)
+            scenario = build_scenario(config, base_dir=path.parent, source=path)
+        except ServoqpError as exc:
+            failures.append(f"{path}: invalid\n  {exc}")
+            continue
+        click.echo(
+            f"{path}: ok ({config.controller.law}, {scenario.params.steps} steps of "
+            f"{scenario.params.dt} s, {len(scenario.scene.obstacles)} obstacles)"
+        )
+    if failures:
+        for failure in failures:
+            click.echo(failure, err=True)
+        raise SystemExit(2)
+
+
+@cli.command(name="list")
+def list_scenarios() -> None:
+    """List the bundled scenarios, with their law and description."""
+    import yaml
+
+    paths = sorted(SCENARIOS_DIR.glob("*.yaml"))
+    if not paths:
+        raise ServoqpError(f"no bundled scenarios in {SCENARIOS_DIR}.")
+    width = max(len(p.stem) for p in paths)
+    for path in paths:
+        data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        law = (data.get("controller") or {}).get("law", "?")
+        description = " ".join(str(data.get("description", "")).split())
+        click.echo(f"{path.stem:<{width}}  {law:<11} {description}")
+    click.echo(f"\n(in {SCENARIOS_DIR}; run one with: servoqp run {SCENARIOS_DIR}/<name>.yaml)")
+
+
+@cli.command()
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="Write the schema to this file (default: print it).",
+)
+def schema(out: Path | None) -> None:
+    """The JSON schema of scenario files, for editors (YAML language servers, VS Code)."""
+    import json
+
+    from servoqp.config.schema import ScenarioConfig
+
+    text = json.dumps(ScenarioConfig.model_json_schema(by_alias=True), indent=2)
+    if out is None:
+        click.echo(text)
+    else:
+        out.write_text(text + "\n", encoding="utf-8")
+        click.echo(f"schema written to {out}")
+
+
 def main() -> None:
     """Entry point: run the CLI, turning servoqp errors into a message and exit code 2."""
     try:
