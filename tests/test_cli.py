@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import csv
 import json
 
+import pytest
 import yaml
 
 from test_run_outputs import servoqp
@@ -55,3 +57,54 @@ def test_schema_describes_every_key_of_the_bundled_scenarios(tmp_path):
     laws = json.dumps(schema["$defs"])
     for law in ("method1", "law15", "law16", "paper15-qp", "paper16-qp", "hqp"):
         assert f'"{law}"' in laws
+
+
+def short(tmp_path, name, **controller):
+    data = yaml.safe_load((CONFIGS / "paper_method2.yaml").read_text())
+    data["name"] = name
+    data["simulation"]["duration"] = 4.0
+    data["controller"].update(controller)
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_compare_writes_a_table_figures_and_each_run(tmp_path):
+    a = short(tmp_path, "closed_form")
+    b = short(tmp_path, "as_a_qp", law="paper15-qp")
+    out = tmp_path / "cmp"
+    result = servoqp("compare", a, b, "--out", out, "--quiet")
+    assert result.returncode == 0, result.stderr
+    assert {p.name for p in out.iterdir()} >= {"compare.md", "compare.csv", "figures", "runs"}
+    table = (out / "compare.md").read_text()
+    assert "| closed_form | `law15` |" in table
+    assert "| as_a_qp | `paper15-qp` |" in table
+    with (out / "compare.csv").open() as handle:
+        rows = {row["scenario"]: row for row in csv.DictReader(handle)}
+    for label in ("closed_form", "as_a_qp"):
+        summary = json.loads((out / "runs" / label / "summary.json").read_text())
+        assert (
+            float(rows[label]["final_feature_error"]) == summary["metrics"]["final_feature_error"]
+        )
+    # law (15) and its QP agree, so the two rows do too
+    assert float(rows["closed_form"]["final_feature_error"]) == pytest.approx(
+        float(rows["as_a_qp"]["final_feature_error"]), rel=1e-6
+    )
+    assert {p.name for p in (out / "figures").iterdir()} == {
+        "feature_error.png",
+        "distance.png",
+        "v_cmd.png",
+        "omega_cmd.png",
+        "paths.png",
+    }
+
+
+def test_compare_checks_every_config_before_running_any(tmp_path):
+    good = short(tmp_path, "good")
+    bad = short(tmp_path, "bad", lamda=1.0)
+    out = tmp_path / "never"
+    result = servoqp("compare", good, bad, "--out", out)
+    assert result.returncode == 2
+    assert "controller.lamda: unknown key" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not out.exists()

@@ -151,6 +151,38 @@ def check(configs: tuple[Path, ...]) -> None:
         raise SystemExit(2)
 
 
+@cli.command()
+@click.argument("configs", nargs=-1, required=True, type=click.Path(path_type=Path))
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    default=Path("runs/compare"),
+    show_default=True,
+    help="Output directory.",
+)
+@click.option("--no-figures", is_flag=True, help="Skip the overlaid figures.")
+@click.option("--quiet", is_flag=True, help="No progress bars.")
+def compare(configs: tuple[Path, ...], out: Path, no_figures: bool, quiet: bool) -> None:
+    """Run several scenarios (e.g. one scene under several controllers) and compare them.
+
+    Writes compare.md, compare.csv, overlaid figures and each run's outputs. Every CONFIG is
+    checked before anything runs.
+    """
+    from servoqp.config.loader import load_scenario
+    from servoqp.sim.compare import compare_scenarios
+    from servoqp.sim.scenario import build_scenario
+
+    scenarios = [
+        build_scenario(load_scenario(path), base_dir=path.parent, source=path) for path in configs
+    ]
+    result = compare_scenarios(scenarios, out, figures=not no_figures, progress=not quiet)
+    click.echo((out / "compare.md").read_text(encoding="utf-8").rstrip())
+    click.echo(
+        f"\n{len(result.labels)} runs compared; outputs in {out}/ (compare.md, "
+        "compare.csv, figures/, runs/)"
+    )
+
+
 @cli.command(name="list")
 def list_scenarios() -> None:
     """List the bundled scenarios, with their law and description."""

@@ -94,14 +94,20 @@ def _offset_outline(obstacle: Obstacle, distance: float) -> FloatArray:
     return np.vstack(pieces)
 
 
-def _draw_obstacles(ax: Axes, ctx: FigureContext) -> None:
-    for obstacle in ctx.scene.obstacles:
+def draw_obstacles(ax: Axes, obstacles: Sequence[Obstacle]) -> None:
+    """The obstacles, filled, in the world plane."""
+    for obstacle in obstacles:
         if isinstance(obstacle, Circle):
             ax.add_patch(
                 CirclePatch(tuple(obstacle.center), obstacle.radius, color=_OBSTACLE, zorder=3)
             )
         else:
             ax.add_patch(PolygonPatch(obstacle.vertices, closed=True, color=_OBSTACLE, zorder=3))
+
+
+def _draw_obstacles(ax: Axes, ctx: FigureContext) -> None:
+    draw_obstacles(ax, ctx.scene.obstacles)
+    for obstacle in ctx.scene.obstacles:
         for distance, colour in zip(ctx.envelopes.values(), _ENVELOPES, strict=False):
             outline = _offset_outline(obstacle, distance)
             ax.plot(outline[:, 0], outline[:, 1], "--", color=colour, lw=0.9, label=None)
