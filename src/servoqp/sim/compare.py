@@ -13,14 +13,12 @@ from __future__ import annotations
 
 import csv
 import json
-import shutil
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from servoqp.sim.runner import OUTPUT_MARKER, RunOutput, _prepare, run_scenario
+from servoqp.sim.runner import OUTPUT_MARKER, RunOutput, _prepare, run_scenario, staged_directory
 from servoqp.sim.scenario import Scenario
 
 COLUMNS: tuple[tuple[str, str, str], ...] = (
@@ -81,9 +79,7 @@ def compare_scenarios(
     """
     _prepare(out)
     labels = _labels(scenarios)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    try:
+    with staged_directory(out) as staging:
         outputs = [
             run_scenario(s, staging / "runs" / label, progress=progress, figures=False)
             for s, label in zip(scenarios, labels, strict=True)
@@ -107,12 +103,6 @@ def compare_scenarios(
         if figures:
             _overlay(labels, scenarios, outputs, staging / "figures")
         (staging / OUTPUT_MARKER).write_text(json.dumps({"compared": labels}), encoding="utf-8")
-        if out.exists():
-            shutil.rmtree(out)
-        staging.rename(out)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
     final = [
         RunOutput(o.result, o.summary, out / "runs" / label, [])
         for o, label in zip(outputs, labels, strict=True)

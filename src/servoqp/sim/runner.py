@@ -12,6 +12,8 @@ import json
 import math
 import shutil
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -196,6 +198,25 @@ def resolved_config(scenario: Scenario) -> dict[str, Any]:
     return data
 
 
+@contextmanager
+def staged_directory(out: Path) -> Iterator[Path]:
+    """A staging directory beside ``out``, renamed to ``out`` when the block ends.
+
+    It replaces an earlier output, and is deleted if the block raises: no half-written output
+    ever looks complete.
+    """
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        yield staging
+        if out.exists():
+            shutil.rmtree(out)
+        staging.rename(out)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+
+
 def _prepare(out: Path) -> None:
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out}: exists and is not a directory.")
@@ -237,9 +258,7 @@ def run_scenario(
     summary = summarise(scenario, result)
     if out is None:
         return RunOutput(result, summary, None, [])
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    try:
+    with staged_directory(out) as staging:
         (staging / "config.resolved.yaml").write_text(
             yaml.safe_dump(resolved_config(scenario), sort_keys=False), encoding="utf-8"
         )
@@ -248,12 +267,6 @@ def run_scenario(
         if figures:
             written = _draw(scenario, result, staging / "figures")
         (staging / OUTPUT_MARKER).write_text(json.dumps(summary, indent=2), encoding="utf-8")
-        if out.exists():
-            shutil.rmtree(out)
-        staging.rename(out)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
     return RunOutput(result, summary, out, [out / "figures" / p.name for p in written])
 
 
