@@ -13,16 +13,17 @@ from servoqp.robot.kinematics import Kinematics, PositionLimits
 from servoqp.tasks.base import ControlContext
 
 
-def combine_bounds(parts: Sequence[Bounds | None], n: int) -> Bounds | None:
+def combine_bounds(parts: Sequence[Bounds | None]) -> Bounds | None:
     """The intersection of several bounds (``None`` parts ignored; ``None`` if none)."""
-    present = [b for b in parts if b is not None]
-    if not present:
-        return None
-    lb, ub = present[0].lb, present[0].ub
-    for b in present[1:]:
-        lb = np.maximum(lb, b.lb)
-        ub = np.minimum(ub, b.ub)
-    return Bounds(lb, ub)
+    combined: Bounds | None = None
+    for b in parts:
+        if b is None:
+            continue
+        if combined is None:
+            combined = b
+        else:
+            combined = Bounds(np.maximum(combined.lb, b.lb), np.minimum(combined.ub, b.ub))
+    return combined
 
 
 class VelocityBounds:

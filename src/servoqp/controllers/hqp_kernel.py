@@ -27,6 +27,7 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.controllers.base import Measurements
+from servoqp.qp.hierarchy import narrow_interval
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.visual import InteractionMode, InteractionModel
@@ -198,7 +199,7 @@ class PaperHQPKernel:
         for (g0, g1, g2, g3), h in zip(rows, row_bounds, strict=True):
             slope = g0 * n[0] + g1 * n[1] + g2 * n[2] + g3 * n[3]
             room = h - (g0 * x[0] + g1 * x[1] + g2 * x[2] + g3 * x[3])
-            low, high = _narrow(low, high, slope, room)
+            low, high = narrow_interval(low, high, slope, room)
         for ni, xi, lo, up in zip(n, x, lower, upper, strict=True):  # lo <= xi + ni y <= up
             if ni > 0.0:
                 low, high = max(low, (lo - xi) / ni), min(high, (up - xi) / ni)
@@ -213,14 +214,3 @@ class PaperHQPKernel:
         e1 = b0 * u[0] + b1 * u[1] + b2 * u[2] + b3 * u[3] + r1
         e2 = c0 * u[0] + c1 * u[1] + c2 * u[2] + c3 * u[3] + r2
         return KernelStep(np.array(u), True, math.sqrt(e0 * e0 + e1 * e1 + e2 * e2))
-
-
-def _narrow(low: float, high: float, slope: float, room: float) -> tuple[float, float]:
-    """The interval of ``y`` with ``slope y <= room``, intersected with ``[low, high]``."""
-    if slope > 0.0:
-        return low, min(high, room / slope)
-    if slope < 0.0:
-        return max(low, room / slope), high
-    if room < -1e-12:
-        return math.inf, -math.inf  # empty
-    return low, high

@@ -130,6 +130,17 @@ def _null_space(matrix: FloatArray, tol: float = 1e-10) -> FloatArray:
     return np.asarray(vt[rank:].T)
 
 
+def narrow_interval(low: float, high: float, slope: float, room: float) -> tuple[float, float]:
+    """``[low, high]`` intersected with ``{y : slope y <= room}`` (empty: ``low > high``)."""
+    if slope > 0.0:
+        return low, min(high, room / slope)
+    if slope < 0.0:
+        return max(low, room / slope), high
+    if room < -1e-12:
+        return math.inf, -math.inf
+    return low, high
+
+
 def _solve_scalar(problem: qpsolvers.Problem) -> BackendSolution:
     """A level with one free direction: ``min p y^2 / 2 + q y`` on an interval, in closed form.
 
@@ -141,12 +152,7 @@ def _solve_scalar(problem: qpsolvers.Problem) -> BackendSolution:
     high = math.inf if problem.ub is None else float(problem.ub[0])
     if problem.G is not None and problem.h is not None:
         for g, h in zip(problem.G[:, 0].tolist(), problem.h.tolist(), strict=True):
-            if g > 0.0:
-                high = min(high, h / g)
-            elif g < 0.0:
-                low = max(low, h / g)
-            elif h < -1e-12:
-                return BackendSolution(None, "the level's constraints are infeasible")
+            low, high = narrow_interval(low, high, g, h)
     if low > high + 1e-12:
         return BackendSolution(None, "the level's constraints are infeasible")
     return BackendSolution(np.array([min(max(-q / p, low), high)]))
@@ -318,7 +324,7 @@ class HierarchicalQP:
         lb, ub, hard = stacked.lb, stacked.ub, stacked.hard
         x_p = np.zeros(n)
         N: FloatArray | None = None  # None: the identity
-        finite_u, finite_l = np.isfinite(ub), np.isfinite(lb)
+        finite: tuple[np.ndarray, np.ndarray] | None = None  # bounds with a limit, when needed
         kept_G, kept_h = hard.G, hard.h  # hard rows, then upper levels' rows with their slacks
         problems: list[qpsolvers.Problem] = []
         records: list[tuple[str, str, FloatArray, FloatArray, FloatArray]] = []
@@ -359,6 +365,9 @@ class HierarchicalQP:
                 z_lb = lb - x_p if m == 0 else np.concatenate((lb - x_p, np.zeros(m)))
                 z_ub = ub - x_p if m == 0 else np.concatenate((ub - x_p, np.full(m, np.inf)))
             else:
+                if finite is None:
+                    finite = (np.isfinite(ub), np.isfinite(lb))
+                finite_u, finite_l = finite
                 upper_rows, lower_rows = N[finite_u], -N[finite_l]
                 if m:
                     upper_rows = np.hstack((upper_rows, np.zeros((len(upper_rows), m))))

@@ -41,13 +41,7 @@ def as_bound_sources(
 
 def gather_bounds(sources: Sequence[BoundsSource], context: ControlContext) -> Bounds | None:
     """The intersection of every source's bounds at this step (``None`` if there are none)."""
-    if len(sources) == 1:
-        return sources[0](context)
-    if len(sources) == 2:
-        first, second = sources[0](context), sources[1](context)
-        if first is not None and second is not None:
-            return Bounds(np.maximum(first.lb, second.lb), np.minimum(first.ub, second.ub))
-    return combine_bounds([source(context) for source in sources], context.nu)
+    return combine_bounds([source(context) for source in sources])
 
 
 def gather_rows(sources: Sequence[InequalitySource], context: ControlContext) -> Inequality:
