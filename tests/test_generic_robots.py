@@ -17,7 +17,14 @@ from servoqp.exceptions import ConfigError, RobotDescriptionError, StateError
 from servoqp.qp import HierarchicalQP, Level, WeightedQP
 from servoqp.robot import RobotModel
 from servoqp.sensors import Circle, ConvexPolygon
-from servoqp.tasks import ControlContext, DampingTask, FrameTask, ObstacleDistanceTask, PostureTask
+from servoqp.tasks import (
+    CameraPointsTask,
+    ControlContext,
+    DampingTask,
+    FrameTask,
+    ObstacleDistanceTask,
+    PostureTask,
+)
 from test_dependencies import REQUIRED_SOLVERS
 
 FINGERS = {"panda_finger_joint1": 0.0, "panda_finger_joint2": 0.0}
@@ -363,3 +370,55 @@ def test_acceleration_bounds_limit_each_change_of_command(panda):
     assert np.linalg.norm(error[:3]) < 0.02  # still reaching
     free, _ = run(False)
     assert free[0] > 5 * accel[0] * dt
+
+
+def _square_seen_from(T_world_camera, distance=0.5, side=0.1):
+    """Four world points, a square facing the camera ``distance`` ahead of it."""
+    corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=float) * side / 2
+    in_camera = np.column_stack([corners, np.full(4, distance)])
+    return in_camera @ T_world_camera.rotation.T + T_world_camera.translation
+
+
+@pytest.mark.parametrize("interaction", ["desired", "current", "mean"])
+def test_camera_task_jacobian_against_finite_differences(panda, interaction):
+    rng = np.random.default_rng(92)
+    desired = panda.frame_placement(panda.reference_configurations["default"], "panda_hand")
+    task = CameraPointsTask(
+        "panda_hand", _square_seen_from(desired), desired, interaction=interaction
+    )
+    for _ in range(5):
+        q = panda.integrate(panda.reference_configurations["default"], rng.normal(0, 0.05, 7), 1)
+        value = task.evaluate(ControlContext.at(panda, q))
+        assert value.active and value.J.shape == (8, 7)
+        if interaction != "current":
+            continue  # only L(s, Z) is the derivative of s; the others are approximations
+        for u in np.eye(panda.nu):
+            np.testing.assert_allclose(
+                value.J @ u, finite_difference(panda, task, q, u), atol=1e-6
+            )
+
+
+def test_camera_task_is_zero_at_the_desired_pose_and_converges(panda):
+    """Image-based servoing of the hand camera from a perturbed posture, within the limits."""
+    home = panda.reference_configurations["default"]
+    desired = panda.frame_placement(home, "panda_hand")
+    task = CameraPointsTask("panda_hand", _square_seen_from(desired), desired, gain=2.0)
+    assert np.max(np.abs(task.evaluate(ControlContext.at(panda, home)).e)) < 1e-12
+    qp = WeightedQP(
+        [task, PostureTask(home, weight=1e-4)],
+        bounds=[
+            JointPositionLimits.from_robot(panda).bounds,
+            VelocityBounds.from_robot(panda).bounds,
+        ],
+        damping=1e-6,
+    )
+    q = panda.integrate(home, np.array([0.2, -0.15, 0.1, 0.1, -0.1, 0.15, 0.2]), 1.0)
+    first = np.linalg.norm(task.evaluate(ControlContext.at(panda, q)).e)
+    for _ in range(500):  # 5 s at gain 2: exp(-10) if the decay is exponential
+        result = qp.solve(ControlContext.at(panda, q))
+        assert result.ok
+        q = panda.integrate(q, result.qdot, 0.01)
+    last = np.linalg.norm(task.evaluate(ControlContext.at(panda, q)).e)
+    assert first > 0.05 and last < 1e-3 * first
+    placement = panda.frame_placement(q, "panda_hand")
+    assert np.linalg.norm(placement.translation - desired.translation) < 1e-3

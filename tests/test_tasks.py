@@ -16,6 +16,7 @@ from servoqp.exceptions import ConfigError
 from servoqp.tasks import (
     TASKS,
     BlendedTask,
+    CameraPointsTask,
     ControlContext,
     DampingTask,
     DistanceTask,
@@ -61,6 +62,12 @@ FACTORIES = {
         w.scene.obstacles[0],
         0.6,
         "arm_link_1",  # the frame of O0 (the joint-1 axis' foot)
+    ),
+    "camera_points": lambda w: CameraPointsTask(
+        "camera_optical_frame",
+        w.scene.target.points,
+        w.scene.desired_camera_pose(),
+        interaction="current",
     ),
     "gradient": lambda w: GradientTask(
         lambda c: np.array([0.0, 0.0, *(c.measurements.q[3:5] - 1.0)]), beta=0.7
@@ -223,3 +230,13 @@ def test_obstacle_distance_from_geometry_is_the_lasers_d_from_O0(world):
         np.testing.assert_allclose(value.J[0], m.obstacle.distance_jacobian(), atol=5e-3)
         compared += 1
     assert compared >= 15
+
+
+def test_camera_task_sees_what_the_simulated_camera_sees(world):
+    """The generic camera task on the paper robot: the features of the simulated camera."""
+    task = FACTORIES["camera_points"](world)
+    for q in (world.q0, world.q0 + [1.0, -0.1, 0.1, 0.2, -0.3]):
+        measurements = world.sensors.measure(q, 0.0, "O0")
+        value = task.evaluate(ControlContext(world.robot, measurements))
+        np.testing.assert_allclose(value.e + task.s_star, measurements.s, atol=1e-12)
+        np.testing.assert_allclose(task.s_star, world.interaction.s_star, atol=1e-12)

@@ -4,6 +4,7 @@ Importing this package registers every task type in :data:`TASKS`.
 """
 
 from servoqp.tasks.base import ControlContext, Task, TaskValue
+from servoqp.tasks.camera_points import CameraPointsTask
 from servoqp.tasks.composite import BlendedTask, StackedTask
 from servoqp.tasks.damping import DampingTask
 from servoqp.tasks.distance import DistanceTask
@@ -19,6 +20,7 @@ from servoqp.tasks.visual import VisualPointsTask
 __all__ = [
     "TASKS",
     "BlendedTask",
+    "CameraPointsTask",
     "ControlContext",
     "DampingTask",
     "DistanceTask",
