@@ -389,7 +389,8 @@ def test_camera_task_jacobian_against_finite_differences(panda, interaction):
     for _ in range(5):
         q = panda.integrate(panda.reference_configurations["default"], rng.normal(0, 0.05, 7), 1)
         value = task.evaluate(ControlContext.at(panda, q))
-        assert value.active and value.J.shape == (8, 7)
+        assert value.active
+        assert value.J.shape == (8, 7)
         if interaction != "current":
             continue  # only L(s, Z) is the derivative of s; the others are approximations
         for u in np.eye(panda.nu):
@@ -419,6 +420,7 @@ def test_camera_task_is_zero_at_the_desired_pose_and_converges(panda):
         assert result.ok
         q = panda.integrate(q, result.qdot, 0.01)
     last = np.linalg.norm(task.evaluate(ControlContext.at(panda, q)).e)
-    assert first > 0.05 and last < 1e-3 * first
+    assert first > 0.05
+    assert last < 1e-3 * first
     placement = panda.frame_placement(q, "panda_hand")
     assert np.linalg.norm(placement.translation - desired.translation) < 1e-3

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from types import UnionType
+from typing import Annotated, Any, Literal, Union, get_args, get_origin
 
 import yaml
 from pydantic import BaseModel, ValidationError
@@ -13,84 +14,101 @@ from servoqp.config.schema import ScenarioConfig
 from servoqp.exceptions import ConfigError, did_you_mean
 
 
-def _key_path(loc: tuple[Any, ...]) -> str:
-    """``('scene', 'obstacles', 0, 'circle', 'radius')`` -> ``scene.obstacles[0].radius``.
+def _unwrap(annotation: Any) -> Any:
+    """``Annotated[X, ...]`` and ``X | None`` -> ``X``."""
+    while True:
+        if get_origin(annotation) is Annotated:
+            annotation = get_args(annotation)[0]
+            continue
+        args = get_args(annotation)
+        if get_origin(annotation) in (Union, UnionType) and type(None) in args:
+            rest = [a for a in args if a is not type(None)]
+            if len(rest) == 1:
+                annotation = rest[0]
+                continue
+        return annotation
 
-    Tagged-union members (the ``type`` or ``law`` value pydantic inserts) are dropped.
+
+def _members(annotation: Any) -> list[Any]:
+    """The members of a union (the annotation itself if it is not one)."""
+    if get_origin(annotation) in (Union, UnionType):
+        return list(get_args(annotation))
+    return [annotation]
+
+
+def _is_model(annotation: Any) -> bool:
+    return isinstance(annotation, type) and issubclass(annotation, BaseModel)
+
+
+def _tag(model: type[BaseModel]) -> set[str]:
+    """The discriminator values a tagged-union member answers to (``law``, ``type``)."""
+    tags: set[str] = set()
+    for key in ("law", "type"):
+        field = model.model_fields.get(key)
+        if field is not None and get_origin(field.annotation) is Literal:
+            tags.update(str(a) for a in get_args(field.annotation))
+    return tags
+
+
+def _field(model: type[BaseModel], key: str) -> Any:
+    field = model.model_fields.get(key)
+    if field is None:
+        field = next((f for f in model.model_fields.values() if f.alias == key), None)
+    return field
+
+
+def _walk(root: type[BaseModel], loc: tuple[Any, ...]) -> tuple[str, type[BaseModel] | None]:
+    """The key path of a pydantic error location, and the model whose fields are allowed there.
+
+    ``('controller', 'qp', 'tasks', 2, 'frame', 'gain')`` -> ``controller.tasks[2].gain``: the
+    tags pydantic inserts for union members (``qp``, ``frame``, ``list[...]``) are dropped by
+    following the schema, so that a field named like a tag (``joint`` of a joint task) stays.
     """
     parts: list[str] = []
+    current: Any = root
     for item in loc:
+        current = _unwrap(current)
+        members = [_unwrap(m) for m in _members(current)]
+        if len(members) > 1 and isinstance(item, str):
+            chosen = next(
+                (m for m in members if _is_model(m) and (item in _tag(m) or item == m.__name__)),
+                None,
+            )
+            if chosen is not None:
+                current = chosen
+                continue
+            if "[" in item or item in {getattr(m, "__name__", "") for m in members}:
+                current = next((m for m in members if get_origin(m) is list), None)
+                continue
         if isinstance(item, int):
             parts.append(f"[{item}]")
-        elif item in (
-            "circle",
-            "polygon",
-            "method1",
-            "law15",
-            "law16",
-            "paper15-qp",
-            "paper16-qp",
-            "hqp",
-        ):
+            inner = get_args(current)
+            current = inner[0] if get_origin(current) in (list, tuple) and inner else None
             continue
-        else:
-            parts.append(("." if parts else "") + str(item))
-    return "".join(parts) or "(top level)"
-
-
-def _model_at(loc: tuple[Any, ...]) -> type[BaseModel] | None:
-    """The model class whose fields are allowed at ``loc`` (for "did you mean")."""
-    from servoqp.config import schema
-
-    model: Any = ScenarioConfig
-    tags = {
-        "circle": schema.CircleConfig,
-        "polygon": schema.PolygonConfig,
-        "method1": schema.Method1Config,
-        "law15": schema.Law15Config,
-        "law16": schema.Law16Config,
-        "paper15-qp": schema.Paper15QPConfig,
-        "paper16-qp": schema.Paper16QPConfig,
-        "hqp": schema.HQPConfig,
-    }
-    for item in loc:
-        if isinstance(item, int):
-            continue
-        if item in tags:
-            model = tags[item]
-            continue
-        if not (isinstance(model, type) and issubclass(model, BaseModel)):
-            return None
-        field = model.model_fields.get(str(item))
-        if field is None:
-            field = next((f for f in model.model_fields.values() if f.alias == item), None)
-        if field is None:
-            return None
-        annotation = field.annotation
-        inner = getattr(annotation, "__args__", ())
-        candidates = [annotation, *inner]
-        nested = [c for c in candidates if isinstance(c, type) and issubclass(c, BaseModel)]
-        model = nested[0] if nested else annotation
-    return model if isinstance(model, type) and issubclass(model, BaseModel) else None
+        parts.append(("." if parts else "") + str(item))
+        field = _field(current, str(item)) if _is_model(current) else None
+        current = field.annotation if field is not None else None
+    current = _unwrap(current)
+    return "".join(parts) or "(top level)", current if _is_model(current) else None
 
 
 def _allowed_keys(model: type[BaseModel]) -> list[str]:
     return [f.alias or name for name, f in model.model_fields.items()]
 
 
-def _describe(error: Mapping[str, Any]) -> str:
+def _describe(error: Mapping[str, Any], root: type[BaseModel]) -> str:
     loc = tuple(error["loc"])
-    path = _key_path(loc)
+    path, _ = _walk(root, loc)
     kind = error["type"]
     value = error.get("input")
     if kind == "extra_forbidden":
-        parent = _model_at(loc[:-1])
+        parent = _walk(root, loc[:-1])[1]
         allowed = _allowed_keys(parent) if parent is not None else []
         hint = did_you_mean(str(loc[-1]), allowed)
         listing = f" Allowed keys here: {', '.join(allowed)}." if allowed else ""
         return f"{path}: unknown key.{hint}{listing}"
     if kind == "missing":
-        parent = _model_at(loc[:-1])
+        parent = _walk(root, loc[:-1])[1]
         described = ""
         if parent is not None:
             field = parent.model_fields.get(str(loc[-1]))
@@ -99,10 +117,12 @@ def _describe(error: Mapping[str, Any]) -> str:
         return f"{path}: missing{described}."
     if kind in ("union_tag_invalid", "union_tag_not_found"):
         context = error.get("ctx", {})
-        expected = context.get("expected_tags", "")
-        return f"{path}: {error['msg']}; allowed: {expected}."
+        expected = str(context.get("expected_tags", ""))
+        tag = context.get("tag")
+        hint = did_you_mean(str(tag), [t.strip(" '") for t in expected.split(",")]) if tag else ""
+        return f"{path}: {error['msg']}.{hint} Allowed: {expected}."
     field_doc = ""
-    parent = _model_at(loc[:-1]) if loc else None
+    parent = _walk(root, loc[:-1])[1] if loc else None
     if parent is not None and loc:
         field = parent.model_fields.get(str(loc[-1]))
         if field is None:
@@ -123,7 +143,7 @@ def scenario_from_mapping(data: Any, source: str = "scenario") -> ScenarioConfig
     try:
         return ScenarioConfig.model_validate(data)
     except ValidationError as exc:
-        lines = [f"{source}: {_describe(e)}" for e in exc.errors()]
+        lines = [f"{source}: {_describe(e, ScenarioConfig)}" for e in exc.errors()]
         header = f"{source}: {len(lines)} error(s) in the scenario:"
         raise ConfigError("\n  ".join([header, *lines]), errors=lines) from None
 

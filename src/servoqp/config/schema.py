@@ -11,6 +11,8 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat
 
+from servoqp.config.stack import TaskStackConfig
+
 NonNegativeFloat = Annotated[float, Field(ge=0.0)]
 Point2 = tuple[float, float]
 
@@ -42,7 +44,10 @@ class IntrinsicsConfig(_Strict):
 class CameraConfig(_Strict):
     """The camera on the arm."""
 
-    intrinsics: IntrinsicsConfig = Field(default_factory=IntrinsicsConfig)
+    intrinsics: IntrinsicsConfig = Field(
+        default_factory=IntrinsicsConfig,
+        description="Focal lengths, principal point, image size, px.",
+    )
     interaction: Literal["desired", "current", "mean"] = Field(
         "desired",
         description="Interaction matrix: L_red(s*) (the paper), L_red(s, Z), or their mean.",
@@ -103,8 +108,10 @@ ObstacleConfig = Annotated[CircleConfig | PolygonConfig, Field(discriminator="ty
 class SceneConfig(_Strict):
     """What the sensors see."""
 
-    target: TargetConfig
-    obstacles: list[ObstacleConfig] = Field(default_factory=list)
+    target: TargetConfig = Field(description="The four-point target the camera servoes on.")
+    obstacles: list[ObstacleConfig] = Field(
+        default_factory=list, description="Circles and convex polygons the laser sees."
+    )
 
 
 class InitialStateConfig(_Strict):
@@ -204,7 +211,13 @@ class HQPConfig(_Strict):
 
 
 ControllerConfig = Annotated[
-    Method1Config | Law15Config | Law16Config | Paper15QPConfig | Paper16QPConfig | HQPConfig,
+    Method1Config
+    | Law15Config
+    | Law16Config
+    | Paper15QPConfig
+    | Paper16QPConfig
+    | HQPConfig
+    | TaskStackConfig,
     Field(discriminator="law"),
 ]
 

@@ -371,6 +371,20 @@ class MobileManipulator:
         q_ref = self.check_state(q_ref)
         return q[3:5] - q_ref[3:5], _POSTURE_ROWS.copy()
 
+    def configuration_index(self, joint: str) -> int:
+        """The index of ``q1`` (3) or ``q5`` (4) in the state.
+
+        Raises:
+            RobotDescriptionError: for any other name.
+        """
+        indices = {"q1": 3, "q5": 4}
+        if joint not in indices:
+            raise RobotDescriptionError(
+                f"no joint '{joint}' in the state; the joints are q1 and q5."
+                f"{did_you_mean(joint, indices)}"
+            )
+        return indices[joint]
+
     def position_limits(self) -> PositionLimits:
         """The URDF limits of ``q1`` (state index 3, input 2) and ``q5`` (4, 3)."""
         limits = self.joint_limits()

@@ -375,6 +375,20 @@ class RobotModel:
         """The 1-dof joints below the root, in velocity order."""
         return [name for _, _, name in self._posture_v]
 
+    def configuration_index(self, joint: str) -> int:
+        """The index of a 1-dof joint below the root in ``q``.
+
+        Raises:
+            RobotDescriptionError: with a "did you mean" among :attr:`joint_names`.
+        """
+        for index, _, name in self._posture_v:
+            if name == joint:
+                return index
+        raise RobotDescriptionError(
+            f"{self.source}: no joint '{joint}' below the root."
+            f"{did_you_mean(joint, self.joint_names)}"
+        )
+
     def posture_error(self, q: Any, q_ref: Any) -> tuple[FloatArray, FloatArray]:
         """``q ⊖ q_ref`` on the joints below the root, and its Jacobian over the inputs.
 

@@ -27,6 +27,15 @@ from servoqp.config.schema import (
     Law16Config,
     Method1Config,
 )
+from servoqp.config.stack import (
+    BlendSpec,
+    DistanceSpec,
+    JointSpec,
+    ObstacleDamperSpec,
+    StackSpec,
+    TaskSpecBase,
+    TaskStackConfig,
+)
 from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import Scenario
 from servoqp.sim.scene import Footprint
@@ -73,6 +82,47 @@ def _max(values: np.ndarray) -> float | None:
     return float(np.max(finite)) if finite.size else None
 
 
+def _flatten(specs: list[TaskSpecBase]) -> list[TaskSpecBase]:
+    """Every task spec, nested ones included."""
+    found: list[TaskSpecBase] = []
+    for spec in specs:
+        found.append(spec)
+        if isinstance(spec, StackSpec):
+            found.extend(_flatten(list(spec.tasks)))
+        elif isinstance(spec, BlendSpec):
+            found.extend(_flatten([spec.a, spec.b]))
+    return found
+
+
+def stack_parameters(c: TaskStackConfig) -> dict[str, Any]:
+    """``lambda``, ``q5*`` and the envelopes of a task stack, for the summary and the figures.
+
+    ``lambda`` is the first task's gain; the envelopes come from the first blend (``d+`` its
+    ``d_start``, ``d0`` its ``d_end``), else the obstacle damper (``d_influence``,
+    ``d_security``), else a distance task (``d0``).
+    """
+    specs = _flatten(list(c.tasks))
+    q5 = next((s for s in specs if isinstance(s, JointSpec) and s.joint == "q5"), None)
+    blend = next((s for s in specs if isinstance(s, BlendSpec)), None)
+    damper = next((s for s in c.constraints if isinstance(s, ObstacleDamperSpec)), None)
+    distance = next((s for s in specs if isinstance(s, DistanceSpec)), None)
+    d0: float | None = None
+    d_plus: float | None = None
+    if blend is not None:
+        d0, d_plus = blend.d_end, blend.d_start
+    elif damper is not None:
+        d0, d_plus = damper.d_security, damper.d_influence
+    elif distance is not None:
+        d0 = distance.d0
+    return {
+        "lambda": c.tasks[0].gain,
+        "q5_star": math.radians(q5.target_deg) if q5 is not None else 0.0,
+        "d0": d0,
+        "d_plus": d_plus,
+        "d_minus": None,
+    }
+
+
 def law_parameters(scenario: Scenario) -> dict[str, Any]:
     """The law's parameters with the names of the paper (``lambda``, ``d0``, ...)."""
     c = scenario.config.controller
@@ -107,6 +157,8 @@ def law_parameters(scenario: Scenario) -> dict[str, Any]:
                 "d_minus": None,
             }
         )
+    elif isinstance(c, TaskStackConfig):
+        common.update(stack_parameters(c))
     elif isinstance(c, Law16Config):
         common.update(
             {

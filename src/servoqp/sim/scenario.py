@@ -19,6 +19,7 @@ from servoqp.config.schema import (
     Paper16QPConfig,
     ScenarioConfig,
 )
+from servoqp.config.stack import BuildEnvironment, TaskStackConfig
 from servoqp.constraints import FieldOfView
 from servoqp.controllers.base import Controller
 from servoqp.controllers.hqp import HQPController, HQPParameters
@@ -27,6 +28,7 @@ from servoqp.controllers.law16 import Law16Parameters, RedundancyController
 from servoqp.controllers.method1 import Method1Parameters, PanPlatformController
 from servoqp.controllers.qp_law16 import Paper16QPController
 from servoqp.controllers.qp_paper import Paper15QPController
+from servoqp.controllers.stack import build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.robot import MobileManipulator, load_robot
 from servoqp.sensors.camera import Camera, CameraIntrinsics, PointTarget
@@ -75,10 +77,33 @@ def _resolve(path: str | None, base_dir: Path) -> Path | None:
 
 
 def build_controller(
-    config: ScenarioConfig, robot: MobileManipulator, interaction: InteractionModel
+    config: ScenarioConfig,
+    robot: MobileManipulator,
+    interaction: InteractionModel,
+    scene: Scene | None = None,
+    q0: FloatArray | None = None,
 ) -> Controller:
-    """The controller of ``config.controller``."""
+    """The controller of ``config.controller`` (``scene`` and ``q0`` for ``law: qp``)."""
     c = config.controller
+    if isinstance(c, TaskStackConfig):
+        if scene is None or q0 is None:
+            raise ConfigError("controller: law qp needs the scene and the initial state.")
+        b = config.bounds
+        intrinsics = CameraIntrinsics(**config.camera.intrinsics.model_dump())
+        env = BuildEnvironment(
+            robot=robot,
+            q0=q0,
+            obstacles=list(scene.obstacles),
+            interaction=interaction,
+            intrinsics=intrinsics,
+            target_points=scene.target.points,
+            desired_camera_pose=scene.desired_camera_pose(),
+            velocity_limits=np.array(
+                [math.inf if v is None else v for v in (b.v, b.omega, b.q1dot, b.q5dot)]
+            ),
+            dt=config.simulation.dt,
+        )
+        return build_stack_controller(c, env)
     if isinstance(c, Method1Config):
         params = Method1Parameters(
             lambda2=c.lambda2,
@@ -198,7 +223,17 @@ def build_scenario(
             seed=config.simulation.seed,
         )
         sensors = SensorSuite(robot, scene, camera, scanner, window=laser.window)
-        controller = build_controller(config, robot, interaction)
+        s0 = config.initial_state
+        q0 = np.array(
+            [
+                s0.x,
+                s0.y,
+                math.radians(s0.theta_deg),
+                math.radians(s0.q1_deg),
+                math.radians(s0.q5_deg),
+            ]
+        )
+        controller = build_controller(config, robot, interaction, scene, q0)
         b = config.bounds
         limits = [
             math.inf if value is None else value for value in (b.v, b.omega, b.q1dot, b.q5dot)
@@ -211,16 +246,6 @@ def build_scenario(
             saturation=sim.saturation,
             integrator=sim.integrator,
             stop_on_collision=sim.stop_on_collision,
-        )
-        s0 = config.initial_state
-        q0 = np.array(
-            [
-                s0.x,
-                s0.y,
-                math.radians(s0.theta_deg),
-                math.radians(s0.q1_deg),
-                math.radians(s0.q5_deg),
-            ]
         )
     except ConfigError as exc:
         raise ConfigError(f"{where}: {exc}") from None

@@ -63,14 +63,18 @@ class CameraPointsTask(Task):
         where = f"camera task '{self.name}'"
         array = np.asarray(points, dtype=np.float64)
         if array.ndim != 2 or array.shape[1] != 3 or len(array) == 0:
-            raise ConfigError(f"{where}: points must be a list of (x, y, z), got shape {array.shape}.")
+            raise ConfigError(
+                f"{where}: points must be a list of (x, y, z), got shape {array.shape}."
+            )
         if not np.all(np.isfinite(array)):
             raise ConfigError(f"{where}: points must be finite.")
         try:
             self.mode = InteractionMode(interaction)
         except ValueError:
             allowed = ", ".join(m.value for m in InteractionMode)
-            raise ConfigError(f"{where}: interaction {interaction!r}; allowed: {allowed}.") from None
+            raise ConfigError(
+                f"{where}: interaction {interaction!r}; allowed: {allowed}."
+            ) from None
         self.frame = frame
         self.points = array
         self.desired_pose = _as_placement(desired_pose, where)

@@ -1,0 +1,442 @@
+"""Tasks and constraints in YAML: one spec per registered type, and what builds it.
+
+A spec names its type (``type: frame``), the task's ``gain`` (1/s), ``weight`` and ``priority``
+(a level of the hierarchy, 0 the highest) and the type's parameters, each with its unit. The
+task types are those of :data:`servoqp.tasks.TASKS` (every registered type has a spec here but
+``gradient``, whose gradient is a Python function); the constraint types those of
+:data:`CONSTRAINT_TYPES`. :meth:`TaskSpecBase.build` turns a spec into the task object, through
+the registry, with what the scene supplies (:class:`BuildEnvironment`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Annotated, Any, Literal
+
+import numpy as np
+import pinocchio as pin
+from pydantic import BaseModel, ConfigDict, Field, NonNegativeInt, PositiveFloat
+
+from servoqp._validation import FloatArray
+from servoqp.exceptions import ConfigError
+from servoqp.sensors.camera import CameraIntrinsics
+from servoqp.sensors.laser import Circle, ConvexPolygon
+from servoqp.sensors.visual import InteractionModel
+from servoqp.tasks import TASKS, Task
+
+NonNegativeFloat = Annotated[float, Field(ge=0.0)]
+Point3 = tuple[float, float, float]
+
+PYTHON_ONLY_TASKS = frozenset({"gradient"})
+"""Registered task types that take a Python function and so have no YAML form."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+@dataclass
+class BuildEnvironment:
+    """What a spec may need from the scenario to build its task or constraint.
+
+    Attributes:
+        robot: The robot (its frames, limits).
+        q0: The initial configuration (``posture: initial``).
+        obstacles: The scene's obstacles, by index.
+        interaction: The paper robot's ``s*`` and ``C`` (``None`` on another robot).
+        intrinsics: The camera's (``None`` without the paper's camera).
+        target_points: The scene's target points (world, n x 3), if any.
+        desired_camera_pose: ``T_world_camera`` at the desired image, if any.
+        velocity_limits: The scenario's input bounds (``inf`` where none), if it sets some.
+        dt: The control period, s.
+    """
+
+    robot: Any
+    q0: FloatArray
+    obstacles: list[Circle | ConvexPolygon] = field(default_factory=list)
+    interaction: InteractionModel | None = None
+    intrinsics: CameraIntrinsics | None = None
+    target_points: FloatArray | None = None
+    desired_camera_pose: FloatArray | None = None
+    velocity_limits: FloatArray | None = None
+    dt: float = 0.01
+
+    def need_interaction(self, what: str) -> InteractionModel:
+        """The interaction model, or an error naming ``what`` needs it."""
+        if self.interaction is None:
+            raise ConfigError(f"{what} needs the paper robot's camera and target (scene.target).")
+        return self.interaction
+
+
+class PoseConfig(_Strict):
+    """A pose in the world: position, then roll-pitch-yaw (``R = Rz(yaw) Ry(pitch) Rx(roll)``)."""
+
+    position: Point3 = Field(description="Position (x, y, z) in the world, m.")
+    rpy_deg: Point3 = Field(
+        (0.0, 0.0, 0.0), description="Roll, pitch, yaw about the world's fixed x, y, z, deg."
+    )
+
+    def placement(self) -> pin.SE3:
+        """The pose as a ``pin.SE3``."""
+        rotation = pin.rpy.rpyToMatrix(*(math.radians(a) for a in self.rpy_deg))
+        return pin.SE3(rotation, np.array(self.position))
+
+
+class TaskSpecBase(_Strict):
+    """What every task has."""
+
+    type: str
+    name: str | None = Field(None, description="A label for logs and plots (default: the type).")
+    gain: PositiveFloat = Field(1.0, description="lambda of edot = -lambda e, 1/s.")
+    weight: PositiveFloat = Field(1.0, description="Weight of the task's cost (unitless).")
+    priority: NonNegativeInt = Field(
+        0, description="Level in a strict hierarchy, 0 the highest (mode: hierarchy)."
+    )
+
+    def common(self) -> dict[str, Any]:
+        """The keyword arguments of :class:`~servoqp.tasks.Task`."""
+        return {"gain": self.gain, "weight": self.weight, "priority": self.priority,
+                "name": self.name}  # fmt: skip
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The type's own constructor arguments."""
+        return {}
+
+    def build(self, env: BuildEnvironment) -> Task:
+        """The task, through the registry."""
+        cls = TASKS.get(self.type)
+        task: Task = cls(**self.parameters(env), **self.common())
+        return task
+
+
+class VisualPointsSpec(TaskSpecBase):
+    """The paper's visual task (2): ``C (s - s*)`` of the four target points (paper robot)."""
+
+    type: Literal["visual_points"]
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The constructor arguments of this type."""
+        return {"interaction": env.need_interaction("visual_points")}
+
+
+class PanCentringSpec(TaskSpecBase):
+    """``e1`` of (3): the target's centre on the optical axis, by the pan joint (paper robot)."""
+
+    type: Literal["pan_centring"]
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The constructor arguments of this type."""
+        return {"interaction": env.need_interaction("pan_centring")}
+
+
+class JointSpec(TaskSpecBase):
+    """One arm joint of the paper robot to a target angle."""
+
+    type: Literal["joint"]
+    joint: Literal["q1", "q5"] = Field(description="The joint.")
+    target_deg: float = Field(description="Target angle, deg.")
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The constructor arguments of this type."""
+        return {"joint": self.joint, "target": math.radians(self.target_deg)}
+
+
+class DistanceSpec(TaskSpecBase):
+    """``d - d0``, ``d`` the laser distance to the closest obstacle (paper robot)."""
+
+    type: Literal["distance"]
+    d0: PositiveFloat = Field(description="Distance to keep, m.")
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The constructor arguments of this type."""
+        return {"d0": self.d0}
+
+
+class ObstacleDistanceSpec(TaskSpecBase):
+    """``d - d0`` from geometry: a point of any robot to an obstacle of the scene."""
+
+    type: Literal["obstacle_distance"]
+    obstacle: NonNegativeInt = Field(description="Index of the obstacle in scene.obstacles.")
+    d0: PositiveFloat = Field(description="Distance to keep, m.")
+    frame: str = Field(description="The robot's frame the point is fixed in.")
+    point: Point3 = Field((0.0, 0.0, 0.0), description="The point in that frame, m.")
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The constructor arguments of this type."""
+        if self.obstacle >= len(env.obstacles):
+            raise ConfigError(
+                f"obstacle {self.obstacle}: the scene has {len(env.obstacles)} obstacle(s) "
+                f"(indices from 0)."
+            )
+        return {"obstacle": env.obstacles[self.obstacle], "d0": self.d0, "frame": self.frame,
+                "point": self.point}  # fmt: skip
+
+
+Axis = Literal["x", "y", "z", "rx", "ry", "rz"]
+
+
+class FrameSpec(TaskSpecBase):
+    """A frame of the robot to a pose, in SE(3) or on a subset of its axes."""
+
+    type: Literal["frame"]
+    frame: str = Field(description="A frame of the robot's model.")
+    target: PoseConfig | Literal["initial"] = Field(
+        description="The target pose, or 'initial': the frame's pose at the initial state."
+    )
+    axes: Literal["all"] | list[Axis] = Field(
+        "all", description="The error's components: all, or some of x y z (m), rx ry rz (rad)."
+    )
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The constructor arguments of this type."""
+        target = (
+            env.robot.frame_placement(env.q0, self.frame)
+            if self.target == "initial"
+            else self.target.placement()
+        )
+        return {"frame": self.frame, "target": target, "axes": self.axes}
+
+
+class PostureSpec(TaskSpecBase):
+    """Every joint (not the base) to a posture."""
+
+    type: Literal["posture"]
+    target: str = Field(
+        "initial",
+        description="'initial' (the initial state) or a posture of the robot's SRDF (default, "
+        "half_sitting, ...).",
+    )
+    joints: dict[str, float] = Field(
+        default_factory=dict,
+        description="Values replacing the posture's for some joints: rad (revolute), m "
+        "(prismatic), as in the URDF.",
+    )
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The constructor arguments of this type."""
+        robot = env.robot
+        if self.target == "initial":
+            q = np.array(env.q0, dtype=np.float64)
+        else:
+            postures = getattr(robot, "reference_configurations", {})
+            if self.target not in postures:
+                known = ", ".join(["initial", *sorted(postures)])
+                raise ConfigError(f"target: no posture '{self.target}'; known: {known}.")
+            q = np.array(postures[self.target], dtype=np.float64)
+        for joint, value in self.joints.items():
+            q[robot.configuration_index(joint)] = value
+        return {"target": q}
+
+
+class DampingSpec(TaskSpecBase):
+    """``||qdot||^2``: the least motion (a regularisation)."""
+
+    type: Literal["damping"]
+
+
+class CameraPointsSpec(TaskSpecBase):
+    """Image points seen by a camera on any frame (image-based visual servoing)."""
+
+    type: Literal["camera_points"]
+    frame: str = Field(description="The camera's frame (z: the optical axis).")
+    points: list[Point3] | Literal["target"] = Field(
+        "target",
+        description="The points in the world, m, or 'target': the scene's target points.",
+    )
+    desired_pose: PoseConfig | Literal["target"] = Field(
+        "target",
+        description="T_world_camera at the desired image, or 'target': the scene's desired "
+        "camera pose.",
+    )
+    interaction: Literal["desired", "current", "mean"] = Field(
+        "desired", description="Interaction matrix: L(s*, Z*), L(s, Z), or their mean."
+    )
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The constructor arguments of this type."""
+        if self.points == "target":
+            if env.target_points is None:
+                raise ConfigError("points: 'target' needs a scene target.")
+            points: Any = env.target_points
+        else:
+            points = self.points
+        if self.desired_pose == "target":
+            if env.desired_camera_pose is None:
+                raise ConfigError("desired_pose: 'target' needs a scene target.")
+            desired: Any = env.desired_camera_pose
+        else:
+            desired = self.desired_pose.placement()
+        return {"frame": self.frame, "points": points, "desired_pose": desired,
+                "interaction": self.interaction}  # fmt: skip
+
+
+class StackSpec(TaskSpecBase):
+    """Several tasks as one (errors and Jacobians stacked), e.g. ``e_VS = [visual; q5 - q5*]``."""
+
+    type: Literal["stack"]
+    tasks: list[TaskSpec] = Field(min_length=1, description="The tasks, stacked in order.")
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The constructor arguments of this type."""
+        return {"tasks": [_build_nested(spec, env, f"tasks[{i}]") for i, spec in
+                          enumerate(self.tasks)]}  # fmt: skip
+
+
+class BlendSpec(TaskSpecBase):
+    """``(1 - mu(d)) a + mu(d) b`` with the ``J_mu`` term of (15); ``d`` from the laser."""
+
+    type: Literal["blend"]
+    a: TaskSpec = Field(description="The task far from obstacles (mu = 0).")
+    b: TaskSpec = Field(description="The task near them (mu = 1); the same size as a.")
+    d_start: PositiveFloat = Field(description="mu = 0 beyond this distance, m (d+ of (15)).")
+    d_end: PositiveFloat = Field(description="mu = 1 below this distance, m (d0 of (15)).")
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The constructor arguments of this type."""
+        if not self.d_end < self.d_start:
+            raise ConfigError(f"d_end ({self.d_end} m) must be < d_start ({self.d_start} m).")
+        return {"task_a": _build_nested(self.a, env, "a"),
+                "task_b": _build_nested(self.b, env, "b"),
+                "d_start": self.d_start, "d_end": self.d_end}  # fmt: skip
+
+
+def _build_nested(spec: TaskSpecBase, env: BuildEnvironment, where: str) -> Task:
+    try:
+        return spec.build(env)
+    except ConfigError as exc:
+        raise ConfigError(
+            f"{where}.{exc}" if str(exc)[:1].isalpha() else f"{where}{exc}"
+        ) from None
+
+
+TaskSpec = Annotated[
+    VisualPointsSpec
+    | PanCentringSpec
+    | JointSpec
+    | DistanceSpec
+    | ObstacleDistanceSpec
+    | FrameSpec
+    | PostureSpec
+    | DampingSpec
+    | CameraPointsSpec
+    | StackSpec
+    | BlendSpec,
+    Field(discriminator="type"),
+]
+"""A task in YAML: the ``type`` key picks the spec."""
+
+StackSpec.model_rebuild()
+BlendSpec.model_rebuild()
+
+TASK_SPECS: dict[str, type[TaskSpecBase]] = {
+    cls.model_fields["type"].annotation.__args__[0]: cls  # type: ignore[union-attr]
+    for cls in (VisualPointsSpec, PanCentringSpec, JointSpec, DistanceSpec, ObstacleDistanceSpec,
+                FrameSpec, PostureSpec, DampingSpec, CameraPointsSpec, StackSpec, BlendSpec)
+}  # fmt: skip
+"""The spec of each YAML task type, by its registry name."""
+
+
+# --------------------------------------------------------------------------- constraints
+class ConstraintSpecBase(_Strict):
+    """What every constraint has."""
+
+    type: str
+
+
+class VelocityBoundsSpec(ConstraintSpecBase):
+    """``|u_i| <= limit_i`` as hard bounds."""
+
+    type: Literal["velocity_bounds"]
+    limits: list[PositiveFloat] | None = Field(
+        None,
+        description="One bound per input (m/s, rad/s); null: the scenario's bounds section on "
+        "the paper robot, the URDF velocity limits on another robot.",
+    )
+    scale: PositiveFloat = Field(1.0, description="Factor applied to the limits (unitless).")
+
+
+class JointLimitsSpec(ConstraintSpecBase):
+    """URDF position limits at velocity level: ``gain (q_min - q) <= qdot <= gain (q_max - q)``."""
+
+    type: Literal["joint_limits"]
+    gain: PositiveFloat = Field(1.0, description="How fast a limit may be approached, 1/s.")
+
+
+class ObstacleDamperSpec(ConstraintSpecBase):
+    """The velocity damper on every obstacle the laser sees (paper robot)."""
+
+    type: Literal["obstacle_damper"]
+    d_influence: PositiveFloat = Field(description="The damper acts below this d, m.")
+    d_security: PositiveFloat = Field(description="The distance never crossed, m.")
+    xi: PositiveFloat = Field(0.05, description="Damper speed, m/s.")
+    priority: NonNegativeInt | None = Field(
+        None, description="null: hard; k: rows of level k, met as well as possible."
+    )
+
+
+class FieldOfViewSpec(ConstraintSpecBase):
+    """Every target point ``margin_px`` inside the image (paper robot's camera)."""
+
+    type: Literal["field_of_view"]
+    margin_px: NonNegativeFloat = Field(20.0, description="Margin to the image's edges, px.")
+    gain: PositiveFloat = Field(1.0, description="How fast an edge may be approached, 1/s.")
+    priority: NonNegativeInt | None = Field(
+        None, description="null: hard; k: rows of level k, met as well as possible."
+    )
+
+
+class AccelerationBoundsSpec(ConstraintSpecBase):
+    """``|u_i - u_i_prev| <= a_i dt`` between two steps."""
+
+    type: Literal["acceleration_bounds"]
+    limits: list[PositiveFloat] = Field(
+        min_length=1,
+        description="One bound per input, m/s^2 or rad/s^2 (a single value: the same for all).",
+    )
+    priority: NonNegativeInt | None = Field(
+        None, description="null: hard bounds; k: rows of level k, met as well as possible."
+    )
+
+
+ConstraintSpec = Annotated[
+    VelocityBoundsSpec
+    | JointLimitsSpec
+    | ObstacleDamperSpec
+    | FieldOfViewSpec
+    | AccelerationBoundsSpec,
+    Field(discriminator="type"),
+]
+"""A constraint in YAML: the ``type`` key picks the spec."""
+
+CONSTRAINT_TYPES: tuple[str, ...] = (
+    "velocity_bounds",
+    "joint_limits",
+    "obstacle_damper",
+    "field_of_view",
+    "acceleration_bounds",
+)
+"""The constraint types a scenario may name."""
+
+
+class TaskStackConfig(_Strict):
+    """Your own controller: tasks and constraints of the registry, weighted or prioritised."""
+
+    law: Literal["qp"]
+    mode: Literal["hierarchy", "weighted"] = Field(
+        "hierarchy",
+        description="hierarchy: strict priorities (each task's priority); weighted: one cost.",
+    )
+    solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
+    damping: NonNegativeFloat = Field(
+        1e-9,
+        description="Weighted mode: weight of ||qdot||^2 / 2 (keeps the cost strictly convex). "
+        "Hierarchy: the regularisation of each level.",
+    )
+    distance_from: Literal["O0", "M"] = Field(
+        "O0", description="The base point the laser distance is measured from (paper robot)."
+    )
+    tasks: list[TaskSpec] = Field(min_length=1, description="The tasks.")
+    constraints: list[ConstraintSpec] = Field(
+        default_factory=list, description="The constraints, hard unless a priority is given."
+    )

@@ -1,0 +1,229 @@
+"""``qp``: a controller made of the registry's tasks and constraints, from YAML or from Python.
+
+``mode: weighted`` puts every task in one cost (:class:`~servoqp.qp.WeightedQP`); ``mode:
+hierarchy`` gives each distinct priority its own level, 0 the highest
+(:class:`~servoqp.qp.HierarchicalQP`). Bounds are hard; inequality rows are hard, or rows of a
+level when they have a priority, met there as well as possible.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from servoqp._validation import FloatArray
+from servoqp.config.stack import (
+    AccelerationBoundsSpec,
+    BuildEnvironment,
+    FieldOfViewSpec,
+    JointLimitsSpec,
+    ObstacleDamperSpec,
+    TaskStackConfig,
+    VelocityBoundsSpec,
+)
+from servoqp.constraints import (
+    AccelerationBounds,
+    FieldOfView,
+    JointPositionLimits,
+    ObstacleDamper,
+    VelocityBounds,
+)
+from servoqp.controllers.base import Command, DistanceReference, Measurements, blend_phase
+from servoqp.exceptions import ConfigError, ServoqpError
+from servoqp.qp.hierarchy import HierarchicalQP, Level
+from servoqp.qp.sources import BoundsSource, InequalitySource
+from servoqp.qp.weighted import WeightedQP
+from servoqp.robot import MobileManipulator
+from servoqp.tasks import BlendedTask, ControlContext, Task
+
+
+class TaskStackController:
+    """Tasks and constraints, weighted or strictly prioritised (see the module docstring).
+
+    Args:
+        robot: The robot (the paper's or any :class:`~servoqp.robot.RobotModel`).
+        tasks: The tasks; their ``priority`` picks the level in ``hierarchy`` mode.
+        mode: ``hierarchy`` or ``weighted``.
+        solver: A qpsolvers backend.
+        damping: ``weighted``: weight of ``||qdot||^2 / 2``; ``hierarchy``: each level's
+            regularisation ``eps``.
+        bounds: Hard bounds on the inputs, as functions of the context.
+        inequalities: Hard rows.
+        level_inequalities: Rows of a level, by priority.
+        acceleration: Acceleration bounds to tell of each command sent.
+        distance_reference: The base point of the laser distance (paper robot).
+    """
+
+    name = "qp"
+
+    def __init__(
+        self,
+        robot: Any,
+        tasks: Sequence[Task],
+        *,
+        mode: str = "hierarchy",
+        solver: str = "daqp",
+        damping: float = 1e-9,
+        bounds: Sequence[BoundsSource] = (),
+        inequalities: Sequence[InequalitySource] = (),
+        level_inequalities: dict[int, list[InequalitySource]] | None = None,
+        acceleration: Sequence[AccelerationBounds] = (),
+        distance_reference: DistanceReference = "O0",
+        uses_all_obstacles: bool = False,
+    ) -> None:
+        if not tasks:
+            raise ConfigError("qp controller: needs at least one task.")
+        self.robot = robot
+        self.tasks = list(tasks)
+        self.mode = mode
+        self.distance_reference = distance_reference
+        self.uses_all_obstacles = uses_all_obstacles
+        self.acceleration = list(acceleration)
+        self.blend = next((t for t in self.tasks if isinstance(t, BlendedTask)), None)
+        soft = level_inequalities or {}
+        if mode == "weighted":
+            self.qp: WeightedQP | HierarchicalQP = WeightedQP(
+                self.tasks, inequalities=inequalities, bounds=list(bounds), damping=damping,
+                solver=solver,
+            )  # fmt: skip
+            self.levels: list[int] = [0]
+        elif mode == "hierarchy":
+            self.levels = sorted({t.priority for t in self.tasks} | set(soft))
+            levels = [
+                Level(
+                    [t for t in self.tasks if t.priority == p],
+                    soft.get(p, []),
+                    name=f"priority {p}",
+                )
+                for p in self.levels
+            ]
+            self.qp = HierarchicalQP(
+                levels, bounds=list(bounds), inequalities=inequalities, solver=solver,
+                epsilon=damping if damping > 0.0 else 1e-9, polish=False,
+            )  # fmt: skip
+        else:
+            raise ConfigError(f"qp controller: mode must be hierarchy or weighted, got {mode!r}.")
+
+    def reset(self) -> None:
+        """Forget the last command (acceleration bounds)."""
+        for constraint in self.acceleration:
+            constraint.reset()
+
+    def solve(self, context: ControlContext) -> tuple[FloatArray, str]:
+        """The command and the solver's status at this step (zeros when it failed)."""
+        result = self.qp.solve(context)
+        qdot = np.asarray(result.qdot, dtype=np.float64)
+        if not result.ok:
+            qdot = np.zeros(context.nu)
+        for constraint in self.acceleration:
+            constraint.record(qdot)
+        return qdot, result.status if result.ok else f"failed: {result.status}"
+
+    def step(self, measurements: Measurements) -> Command:
+        """The command for this step (the paper robot's simulator)."""
+        context = ControlContext(self.robot, measurements)
+        qdot, status = self.solve(context)
+        mu = self.blend.mu(context) if self.blend is not None else float("nan")
+        if status != "optimal":
+            phase = "stopped"
+        elif self.blend is not None:
+            phase = blend_phase(mu)
+        else:
+            phase = "visual"
+        return Command(qdot=qdot, mu=mu, phase=phase)
+
+
+def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> TaskStackController:
+    """The controller of a ``law: qp`` section.
+
+    Raises:
+        ConfigError: naming the key path (``controller.tasks[2]...``) of what cannot be built.
+    """
+    paper = isinstance(env.robot, MobileManipulator)
+    tasks = []
+    for index, spec in enumerate(config.tasks):
+        where = f"controller.tasks[{index}]"
+        try:
+            tasks.append(spec.build(env))
+        except ServoqpError as exc:
+            raise ConfigError(f"{where} ({spec.type}): {exc}") from None
+        if config.mode == "weighted" and spec.priority != config.tasks[0].priority:
+            raise ConfigError(
+                f"{where}.priority: tasks of different priorities need mode: hierarchy "
+                "(mode: weighted has one level)."
+            )
+    bounds: list[BoundsSource] = []
+    hard: list[InequalitySource] = []
+    soft: dict[int, list[InequalitySource]] = {}
+    acceleration: list[AccelerationBounds] = []
+    all_obstacles = False
+    for index, c in enumerate(config.constraints):
+        where = f"controller.constraints[{index}] ({c.type})"
+        priority = getattr(c, "priority", None)
+        if priority is not None and config.mode == "weighted":
+            raise ConfigError(
+                f"controller.constraints[{index}].priority: soft rows need mode: hierarchy; "
+                "in mode: weighted every constraint is hard (priority: null)."
+            )
+        try:
+            if isinstance(c, VelocityBoundsSpec):
+                limits = c.limits if c.limits is not None else env.velocity_limits
+                source = (
+                    VelocityBounds(np.asarray(limits, dtype=np.float64) * c.scale)
+                    if limits is not None
+                    else VelocityBounds.from_robot(env.robot, c.scale)
+                )
+                if len(source.limits) != env.robot.nu:
+                    raise ConfigError(
+                        f"limits: one per input ({env.robot.nu}), got {len(source.limits)}."
+                    )
+                bounds.append(source.bounds)
+                continue
+            if isinstance(c, JointLimitsSpec):
+                bounds.append(JointPositionLimits.from_robot(env.robot, c.gain).bounds)
+                continue
+            if isinstance(c, AccelerationBoundsSpec):
+                values = list(c.limits) * (env.robot.nu if len(c.limits) == 1 else 1)
+                if len(values) != env.robot.nu:
+                    raise ConfigError(
+                        f"limits: one per input ({env.robot.nu}) or a single one, got "
+                        f"{len(c.limits)}."
+                    )
+                constraint = AccelerationBounds(values, env.dt)
+                acceleration.append(constraint)
+                if c.priority is None:
+                    bounds.append(constraint.bounds)
+                else:
+                    soft.setdefault(c.priority, []).append(constraint.inequality)
+                continue
+            if not paper:
+                raise ConfigError(
+                    "needs the paper robot's camera and laser; on another robot, keep away from "
+                    "obstacles with an obstacle_distance task."
+                )
+            if isinstance(c, ObstacleDamperSpec):
+                rows: InequalitySource = ObstacleDamper(
+                    c.d_influence, c.d_security, c.xi
+                ).inequality
+                all_obstacles = True
+            else:
+                assert isinstance(c, FieldOfViewSpec)
+                if env.intrinsics is None:
+                    raise ConfigError("needs the camera's intrinsics.")
+                rows = FieldOfView(env.intrinsics, c.margin_px, c.gain).inequality
+            if c.priority is None:
+                hard.append(rows)
+            else:
+                soft.setdefault(c.priority, []).append(rows)
+        except ServoqpError as exc:
+            raise ConfigError(f"{where}: {exc}") from None
+    try:
+        return TaskStackController(
+            env.robot, tasks, mode=config.mode, solver=config.solver, damping=config.damping,
+            bounds=bounds, inequalities=hard, level_inequalities=soft, acceleration=acceleration,
+            distance_reference=config.distance_from, uses_all_obstacles=all_obstacles,
+        )  # fmt: skip
+    except ServoqpError as exc:
+        raise ConfigError(f"controller: {exc}") from None
