@@ -30,7 +30,7 @@ format: $(STAMP)
 	$(VENV)/bin/ruff format src tests benchmarks scripts
 
 test: lint
-	$(PY) -m pytest
+	$(PY) -m pytest -n auto --dist loadfile
 
 clean:
 	rm -rf $(VENV) build dist src/*.egg-info .pytest_cache .mypy_cache .ruff_cache

@@ -45,18 +45,35 @@ def test_list_shows_the_bundled_scenarios_and_their_laws():
         assert law in line
 
 
-def test_schema_describes_every_key_of_the_bundled_scenarios(tmp_path):
+def test_the_exported_schema_accepts_the_bundled_scenarios_and_refuses_mistakes(tmp_path):
+    """What an editor checks with the JSON schema is what the loader checks."""
+    import jsonschema
+
     out = tmp_path / "servoqp.schema.json"
     result = servoqp("schema", "--out", out)
     assert result.returncode == 0, result.stderr
     schema = json.loads(out.read_text())
-    assert schema["additionalProperties"] is False  # unknown keys are refused
+    validator = jsonschema.Draft202012Validator(schema)
     for path in BUNDLED:
-        for key in yaml.safe_load(path.read_text()):
-            assert key in schema["properties"], f"{path.name}: {key}"
+        data = yaml.safe_load(path.read_text())
+        assert not list(validator.iter_errors(data)), path.name
     laws = json.dumps(schema["$defs"])
-    for law in ("method1", "law15", "law16", "paper15-qp", "paper16-qp", "hqp"):
+    for law in ("method1", "law15", "law16", "paper15-qp", "paper16-qp", "hqp", "qp"):
         assert f'"{law}"' in laws
+    for mistake in (
+        {"controller": {"lamda": 0.2}},  # an unknown key of a paper law
+        {"simulation": {"dt": -0.01}},  # a value out of range
+    ):
+        data = yaml.safe_load((CONFIGS / "paper_method2.yaml").read_text())
+        for section, values in mistake.items():
+            data[section].update(values)
+        assert list(validator.iter_errors(data))
+    stack = yaml.safe_load((CONFIGS / "qp_task_stack.yaml").read_text())
+    stack["controller"]["tasks"][1]["gian"] = 1.0  # an unknown key of a task
+    assert list(validator.iter_errors(stack))
+    arm = yaml.safe_load((CONFIGS / "panda_camera.yaml").read_text())
+    arm["robot"]["locked"] = {}  # an unknown key of any robot
+    assert list(validator.iter_errors(arm))
 
 
 def short(tmp_path, name, **controller):

@@ -83,6 +83,27 @@ def info(urdf: Path | None, planar_config: Path | None) -> None:
     )
 
 
+VIEWERS = ("none", "meshcat", "html")
+
+
+def _show(value: float | None, unit: str = "", digits: int = 3) -> str:
+    return "n/a" if value is None else f"{value:.{digits}f}{unit}"
+
+
+def _wait_in_viewer(url: str) -> None:
+    """Keep the meshcat server up until Ctrl-C, when someone is at the terminal."""
+    import time
+
+    if not sys.stdin.isatty():
+        return
+    click.echo(f"Replay in the viewer: {url}  (Ctrl-C to close it)")
+    try:
+        while True:
+            time.sleep(0.5)
+    except KeyboardInterrupt:
+        click.echo("")
+
+
 @cli.command()
 @click.argument("config", type=click.Path(path_type=Path))
 @click.option(
@@ -91,32 +112,127 @@ def info(urdf: Path | None, planar_config: Path | None) -> None:
     default=None,
     help="Output directory (default: runs/<scenario name>).",
 )
+@click.option(
+    "--viewer",
+    type=click.Choice(VIEWERS),
+    default=None,
+    help="meshcat: follow the run live in a browser, then replay it; html: also write "
+    "viewer.html (a self-contained 3-D animation); none. Default: the scenario's "
+    "outputs.viewer.",
+)
 @click.option("--no-figures", is_flag=True, help="Skip the figures.")
 @click.option("--quiet", is_flag=True, help="No progress bar, only the summary line.")
-def run(config: Path, out: Path | None, no_figures: bool, quiet: bool) -> None:
-    """Run the scenario CONFIG and write its log, summary and figures."""
-    from servoqp.config.loader import load_scenario
-    from servoqp.sim.runner import run_scenario
-    from servoqp.sim.scenario import build_scenario
-
-    scenario_config = load_scenario(config)
-    scenario = build_scenario(scenario_config, base_dir=config.parent, source=config)
-    directory = out if out is not None else Path("runs") / scenario_config.name
-    output = run_scenario(scenario, directory, progress=not quiet, figures=not no_figures)
-    m = output.summary["metrics"]
-
-    def show(value: float | None, unit: str = "", digits: int = 3) -> str:
-        return "n/a" if value is None else f"{value:.{digits}f}{unit}"
-
-    click.echo(
-        f"{scenario_config.name}: {m['status']} after {m['simulated_time_s']:.1f} s simulated "
-        f"({m['wall_time_s']:.2f} s wall); min d {show(m['min_distance'], ' m')}, final "
-        f"||s - s*|| {show(m['final_feature_error'], '', 6)}, "
-        f"min |det J_T| {show(m['min_abs_det_JT'])}"
+def run(config: Path, out: Path | None, viewer: str | None, no_figures: bool, quiet: bool) -> None:
+    """Run the scenario CONFIG and write its log, summary, figures (and viewer)."""
+    from servoqp.sim.kinematic import RobotScenario
+    from servoqp.sim.runner import (
+        envelopes,
+        load_any,
+        paper_states,
+        run_robot_scenario,
+        run_scenario,
     )
-    if m["message"]:
-        click.echo(f"  {m['message']}")
-    click.echo(f"  outputs in {directory}/ (summary.json, log.csv, figures/)")
+
+    scenario = load_any(config)
+    name = scenario.config.name
+    directory = out if out is not None else Path("runs") / name
+    chosen = viewer if viewer is not None else scenario.config.outputs.viewer
+    figures = scenario.config.outputs.figures and not no_figures
+    paper = not isinstance(scenario, RobotScenario)
+    live = None
+    if chosen == "meshcat":
+        from servoqp.sim.viewer import LiveViewer
+
+        live = LiveViewer(scenario, envelopes(scenario) if paper else None)  # type: ignore[arg-type]
+        click.echo(f"meshcat viewer: {live.url}")
+        if sys.stdin.isatty():
+            click.echo("Waiting for a browser to open it (Ctrl-C to cancel)...")
+            live.vis.wait()
+    html = "html" if chosen == "html" else "none"
+    try:
+        if isinstance(scenario, RobotScenario):
+            result, summary = run_robot_scenario(
+                scenario, directory, progress=not quiet, figures=figures, viewer=html,
+                observer=live,
+            )  # fmt: skip
+            m = summary["metrics"]
+            errors = ", ".join(f"{k} {v:.2e}" for k, v in m["final_task_errors"].items())
+            click.echo(
+                f"{name}: {m['status']} after {m['simulated_time_s']:.1f} s simulated "
+                f"({m['wall_time_s']:.2f} s wall); final ||e||: {errors}; min joint-limit "
+                f"margin {_show(m['min_joint_limit_margin'])}"
+            )
+            states = np.vstack([result.q, result.final_q])
+            dt = scenario.config.simulation.dt
+        else:
+            output = run_scenario(
+                scenario, directory, progress=not quiet, figures=figures, viewer=html,
+                observer=live,
+            )  # fmt: skip
+            m = output.summary["metrics"]
+            click.echo(
+                f"{name}: {m['status']} after {m['simulated_time_s']:.1f} s simulated "
+                f"({m['wall_time_s']:.2f} s wall); min d {_show(m['min_distance'], ' m')}, final "
+                f"||s - s*|| {_show(m['final_feature_error'], '', 6)}, "
+                f"min |det J_T| {_show(m['min_abs_det_JT'])}"
+            )
+            states, dt = paper_states(output.result.log), scenario.params.dt
+        if m["message"]:
+            click.echo(f"  {m['message']}")
+        listing = "summary.json, log.csv" + (", figures/" if figures else "")
+        click.echo(f"  outputs in {directory}/ ({listing})")
+        if html == "html":
+            click.echo(f"  3-D viewer: {directory / 'viewer.html'} (open it in a browser)")
+        if live is not None:
+            live.replay(states, dt)
+            _wait_in_viewer(live.url)
+    finally:
+        if live is not None:
+            live.close()
+
+
+@cli.command()
+@click.argument("directory", type=click.Path(path_type=Path))
+@click.option(
+    "--html",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="Write the replay as one self-contained HTML file instead of serving it.",
+)
+def show(directory: Path, html: Path | None) -> None:
+    """Replay the finished run in DIRECTORY in meshcat (or write it as HTML)."""
+    from servoqp.config.loader import load_scenario
+    from servoqp.sim.kinematic import RobotScenario
+    from servoqp.sim.runner import OUTPUT_MARKER, build_any, envelopes, read_states
+
+    resolved = directory / "config.resolved.yaml"
+    if not (directory / OUTPUT_MARKER).is_file() or not resolved.is_file():
+        raise ServoqpError(
+            f"{directory}: not the output directory of a finished run (no {OUTPUT_MARKER} or "
+            "config.resolved.yaml)."
+        )
+    scenario = build_any(load_scenario(resolved), directory, resolved)
+    states, dt = read_states(directory, scenario)
+    bands = None if isinstance(scenario, RobotScenario) else envelopes(scenario)
+    if html is not None:
+        from servoqp.sim.viewer import write_viewer_html
+
+        write_viewer_html(scenario, states, dt, html, bands)
+        click.echo(f"{scenario.config.name}: {len(states)} steps written to {html}")
+        return
+    from servoqp.sim.viewer import scene_viewer
+    from servoqp.viz.meshcat_scene import open_visualizer
+
+    vis = open_visualizer()
+    try:
+        viewer = scene_viewer(vis, scenario, states, bands)
+        frames = viewer.animate(states, dt).frames
+        click.echo(f"{scenario.config.name}: {len(states)} steps, {frames} frames at {vis.url()}")
+        _wait_in_viewer(vis.url())
+    finally:
+        process = getattr(vis.window, "server_proc", None)
+        if process is not None:
+            process.kill()
 
 
 SCENARIOS_DIR = (Path(__file__).resolve().parent / "configs").resolve()
@@ -130,21 +246,28 @@ def check(configs: tuple[Path, ...]) -> None:
 
     Exit code 2, with every problem named by file and key path, if any is invalid.
     """
-    from servoqp.config.loader import load_scenario
-    from servoqp.sim.scenario import build_scenario
+    from servoqp.sim.kinematic import RobotScenario
+    from servoqp.sim.runner import load_any
 
     failures = []
     for path in configs:
         try:
-            config = load_scenario(path)
-            scenario = build_scenario(config, base_dir=path.parent, source=path)
+            scenario = load_any(path)
         except ServoqpError as exc:
             failures.append(f"{path}: invalid\n  {exc}")
             continue
-        click.echo(
-            f"{path}: ok ({config.controller.law}, {scenario.params.steps} steps of "
-            f"{scenario.params.dt} s, {len(scenario.scene.obstacles)} obstacles)"
-        )
+        if isinstance(scenario, RobotScenario):
+            sim = scenario.config.simulation
+            click.echo(
+                f"{path}: ok ({scenario.robot.name}, {len(scenario.controller.tasks)} tasks in "
+                f"{scenario.controller.mode} mode, {round(sim.duration / sim.dt)} steps of "
+                f"{sim.dt} s)"
+            )
+        else:
+            click.echo(
+                f"{path}: ok ({scenario.config.controller.law}, {scenario.params.steps} steps of "
+                f"{scenario.params.dt} s, {len(scenario.scene.obstacles)} obstacles)"
+            )
     if failures:
         for failure in failures:
             click.echo(failure, err=True)
@@ -168,13 +291,19 @@ def compare(configs: tuple[Path, ...], out: Path, no_figures: bool, quiet: bool)
     Writes compare.md, compare.csv, overlaid figures and each run's outputs. Every CONFIG is
     checked before anything runs.
     """
-    from servoqp.config.loader import load_scenario
     from servoqp.sim.compare import compare_scenarios
-    from servoqp.sim.scenario import build_scenario
+    from servoqp.sim.runner import load_any
+    from servoqp.sim.scenario import Scenario
 
-    scenarios = [
-        build_scenario(load_scenario(path), base_dir=path.parent, source=path) for path in configs
-    ]
+    scenarios = []
+    for path in configs:
+        scenario = load_any(path)
+        if not isinstance(scenario, Scenario):
+            raise ServoqpError(
+                f"{path}: compare takes scenarios of the paper's robot (its table compares "
+                "distances, image errors and the bounds); run this one with servoqp run."
+            )
+        scenarios.append(scenario)
     result = compare_scenarios(scenarios, out, figures=not no_figures, progress=not quiet)
     click.echo((out / "compare.md").read_text(encoding="utf-8").rstrip())
     click.echo(
@@ -211,9 +340,17 @@ def schema(out: Path | None) -> None:
     """The JSON schema of scenario files, for editors (YAML language servers, VS Code)."""
     import json
 
-    from servoqp.config.schema import ScenarioConfig
+    from pydantic import TypeAdapter
 
-    text = json.dumps(ScenarioConfig.model_json_schema(by_alias=True), indent=2)
+    from servoqp.config.schema import AnyScenarioConfig
+
+    document = TypeAdapter(AnyScenarioConfig).json_schema(by_alias=True)
+    document["title"] = "servoqp scenario"
+    document["description"] = (
+        "A scenario of the paper's robot (robot.type: paper, the default) or of any robot "
+        "(robot.type: urdf)."
+    )
+    text = json.dumps(document, indent=2)
     if out is None:
         click.echo(text)
     else:

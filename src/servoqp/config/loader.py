@@ -10,7 +10,7 @@ from typing import Annotated, Any, Literal, Union, get_args, get_origin
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from servoqp.config.schema import ScenarioConfig
+from servoqp.config.schema import AnyScenarioConfig, RobotScenarioConfig, ScenarioConfig
 from servoqp.exceptions import ConfigError, did_you_mean
 
 
@@ -132,23 +132,37 @@ def _describe(error: Mapping[str, Any], root: type[BaseModel]) -> str:
     return f"{path} = {value!r}: {error['msg']}.{field_doc}"
 
 
-def scenario_from_mapping(data: Any, source: str = "scenario") -> ScenarioConfig:
-    """Validate a parsed mapping.
+def scenario_from_mapping(data: Any, source: str = "scenario") -> AnyScenarioConfig:
+    """Validate a parsed mapping: a scenario of the paper's robot, or of any robot.
+
+    A scenario is of any robot when its ``robot.type`` is ``urdf``.
 
     Raises:
         ConfigError: listing every error as ``source: key.path: what is wrong``.
     """
     if not isinstance(data, Mapping):
         raise ConfigError(f"{source}: a scenario is a mapping of keys, got {type(data).__name__}.")
+    robot = data.get("robot")
+    kind = robot.get("type", "paper") if isinstance(robot, Mapping) else "paper"
+    if kind not in ("paper", "urdf"):
+        hint = did_you_mean(str(kind), ["paper", "urdf"])
+        raise ConfigError(
+            f"{source}: robot.type = {kind!r}: unknown robot type.{hint} Allowed: paper (the "
+            "paper's wheeled base and camera arm, the default), urdf (any robot)."
+        )
+    urdf = kind == "urdf"
+    root: type[ScenarioConfig] | type[RobotScenarioConfig] = (
+        RobotScenarioConfig if urdf else ScenarioConfig
+    )
     try:
-        return ScenarioConfig.model_validate(data)
+        return root.model_validate(data)
     except ValidationError as exc:
-        lines = [f"{source}: {_describe(e, ScenarioConfig)}" for e in exc.errors()]
+        lines = [f"{source}: {_describe(e, root)}" for e in exc.errors()]
         header = f"{source}: {len(lines)} error(s) in the scenario:"
         raise ConfigError("\n  ".join([header, *lines]), errors=lines) from None
 
 
-def load_scenario(path: str | Path) -> ScenarioConfig:
+def load_scenario(path: str | Path) -> AnyScenarioConfig:
     """Read and validate a scenario YAML file.
 
     Raises:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, model_validator
 
 from servoqp.config.stack import TaskStackConfig
 
@@ -22,8 +22,11 @@ class _Strict(BaseModel):
 
 
 class RobotConfig(_Strict):
-    """The robot description (default: the bundled ``robot_description/``)."""
+    """The paper's robot: its description (default: the bundled ``robot_description/``)."""
 
+    type: Literal["paper"] = Field(
+        "paper", description="paper: the wheeled base with the camera arm; urdf: any robot."
+    )
     urdf: str | None = Field(None, description="URDF file, relative to the scenario file.")
     planar_config: str | None = Field(
         None, description="Planar-configuration YAML, relative to the scenario file."
@@ -243,19 +246,147 @@ class SimulationConfig(_Strict):
         "clip", description="clip: each actuator at its bound; scale: the whole command."
     )
     stop_on_collision: bool = Field(True, description="End the run when the base touches.")
-    seed: int = Field(0, description="Seed of the laser noise.")
+    image_noise_px: NonNegativeFloat = Field(
+        0.0, description="Gaussian noise on each measured image coordinate, px."
+    )
+    seed: int = Field(0, description="Seed of the laser and image noise.")
+
+
+class OutputsConfig(_Strict):
+    """What a run writes (``servoqp run``'s options override these)."""
+
+    figures: bool = Field(True, description="Draw the figures (PNG) into figures/.")
+    viewer: Literal["none", "html"] = Field(
+        "none",
+        description="html: also write viewer.html, a self-contained 3-D animation of the run "
+        "(meshcat) that opens in a browser without a server.",
+    )
 
 
 class ScenarioConfig(_Strict):
-    """A whole scenario."""
+    """A scenario of the paper's robot."""
 
     name: str = Field(description="Short name, used in outputs.")
     description: str = Field("", description="What the scenario shows.")
-    robot: RobotConfig = Field(default_factory=RobotConfig)
-    camera: CameraConfig = Field(default_factory=CameraConfig)
-    laser: LaserConfig = Field(default_factory=LaserConfig)
-    scene: SceneConfig
-    initial_state: InitialStateConfig = Field(default_factory=InitialStateConfig)
-    controller: ControllerConfig
-    bounds: BoundsConfig = Field(default_factory=BoundsConfig)
-    simulation: SimulationConfig = Field(default_factory=SimulationConfig)
+    robot: RobotConfig = Field(
+        default_factory=RobotConfig, description="The robot's description files."
+    )
+    camera: CameraConfig = Field(
+        default_factory=CameraConfig, description="The camera: intrinsics, interaction matrix."
+    )
+    laser: LaserConfig = Field(
+        default_factory=LaserConfig, description="The laser: field of view, beams, range, noise."
+    )
+    scene: SceneConfig = Field(description="The target and the obstacles.")
+    initial_state: InitialStateConfig = Field(
+        default_factory=InitialStateConfig, description="q(0) = [x, y, theta, q1, q5]."
+    )
+    controller: ControllerConfig = Field(
+        description="The law: a paper law (method1, law15, law16), a QP mode, or qp (tasks)."
+    )
+    bounds: BoundsConfig = Field(
+        default_factory=BoundsConfig, description="Actuator velocity bounds."
+    )
+    simulation: SimulationConfig = Field(
+        default_factory=SimulationConfig, description="Period, duration, integrator, noise."
+    )
+    outputs: OutputsConfig = Field(
+        default_factory=OutputsConfig, description="Figures and the HTML viewer."
+    )
+
+
+# --------------------------------------------------------------------------- any robot
+class URDFRobotConfig(_Strict):
+    """Any robot: a URDF file, or a robot of the example-robot-data package."""
+
+    type: Literal["urdf"] = Field(description="urdf: any robot (paper: the paper's).")
+    urdf: str | None = Field(None, description="URDF file, relative to the scenario file.")
+    example_robot_data: str | None = Field(
+        None,
+        description="Instead of urdf: a robot of example-robot-data (panda, ur5, talos, ...).",
+    )
+    floating_base: bool = Field(
+        False, description="Put the URDF's tree on a free flyer (ignored for example-robot-data)."
+    )
+    srdf: str | None = Field(
+        None, description="SRDF whose postures (group_state) become named postures."
+    )
+    locked_joints: dict[str, float] = Field(
+        default_factory=dict,
+        description="Joints fixed at a position, by name: rad (revolute), m (prismatic).",
+    )
+    package_dirs: list[str] = Field(
+        default_factory=list,
+        description="Where package:// meshes are found (viewer only), relative to the scenario "
+        "file; the URDF's own ancestors are always searched.",
+    )
+
+    @model_validator(mode="after")
+    def _one_source(self) -> URDFRobotConfig:
+        if (self.urdf is None) == (self.example_robot_data is None):
+            raise ValueError("give exactly one of urdf and example_robot_data")
+        return self
+
+
+class InitialConfigurationConfig(_Strict):
+    """The initial configuration of any robot."""
+
+    posture: str = Field(
+        "neutral",
+        description="neutral (zero joint angles, the base at the origin) or a posture of the "
+        "SRDF (default, half_sitting, ...).",
+    )
+    joints: dict[str, float] = Field(
+        default_factory=dict,
+        description="Values replacing the posture's, by joint: rad (revolute), m (prismatic).",
+    )
+
+
+class RobotSceneConfig(_Strict):
+    """Obstacles around any robot (for obstacle_distance tasks and the viewer)."""
+
+    obstacles: list[ObstacleConfig] = Field(
+        default_factory=list,
+        description="Vertical circles and convex polygons, on the world's xy plane.",
+    )
+
+
+class RobotSimulationConfig(_Strict):
+    """How to run any robot: its configuration integrated at the commanded velocity."""
+
+    dt: PositiveFloat = Field(0.01, description="Control period, s.")
+    duration: PositiveFloat = Field(5.0, description="Simulated time, s.")
+    joint_noise_std: NonNegativeFloat = Field(
+        0.0,
+        description="Gaussian noise on the measured joint positions: rad (revolute), m "
+        "(prismatic).",
+    )
+    seed: int = Field(0, description="Seed of the noise.")
+    stop_on_failure: bool = Field(
+        True, description="End the run when the solver fails (else command zero and go on)."
+    )
+
+
+class RobotScenarioConfig(_Strict):
+    """A scenario of any robot: a URDF, your tasks and constraints."""
+
+    name: str = Field(description="Short name, used in outputs.")
+    description: str = Field("", description="What the scenario shows.")
+    robot: URDFRobotConfig = Field(description="The robot's description.")
+    initial: InitialConfigurationConfig = Field(
+        default_factory=InitialConfigurationConfig, description="The initial configuration."
+    )
+    scene: RobotSceneConfig = Field(
+        default_factory=RobotSceneConfig, description="What is around the robot."
+    )
+    controller: TaskStackConfig = Field(description="Tasks and constraints (law: qp).")
+    simulation: RobotSimulationConfig = Field(
+        default_factory=RobotSimulationConfig, description="Period, duration, noise."
+    )
+    outputs: OutputsConfig = Field(
+        default_factory=OutputsConfig, description="Figures and the HTML viewer."
+    )
+
+
+AnyScenarioConfig = ScenarioConfig | RobotScenarioConfig
+"""A scenario of the paper's robot (``robot.type: paper``, the default) or of any robot."""

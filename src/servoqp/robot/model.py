@@ -86,6 +86,10 @@ class RobotModel:
         self._posture_J.flags.writeable = False
         self._posture_index = index_or_slice(self._posture_iv)
         self._reference_checked: bytes | None = None
+        self.urdf_path: Path | None = None
+        """The URDF the model was read from (set by :meth:`from_urdf`), for the viewer."""
+        self.locked_joints: dict[str, float] = {}
+        """The joints fixed when it was read, by name."""
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -130,7 +134,10 @@ class RobotModel:
             }
         if locked_joints:
             model, references = _lock(model, dict(locked_joints), references, str(urdf))
-        return cls(model, name=name, source=str(urdf), reference_configurations=references)
+        robot = cls(model, name=name, source=str(urdf), reference_configurations=references)
+        robot.urdf_path = urdf
+        robot.locked_joints = dict(locked_joints or {})
+        return robot
 
     @classmethod
     def from_example_robot_data(

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import shutil
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,6 +27,8 @@ from servoqp.config.schema import (
     Law15Config,
     Law16Config,
     Method1Config,
+    RobotScenarioConfig,
+    ScenarioConfig,
 )
 from servoqp.config.stack import (
     BlendSpec,
@@ -37,7 +40,14 @@ from servoqp.config.stack import (
     TaskStackConfig,
 )
 from servoqp.exceptions import ConfigError
-from servoqp.sim.scenario import Scenario
+from servoqp.sim.kinematic import (
+    KinematicResult,
+    RobotScenario,
+    build_robot_scenario,
+    summarise_robot_run,
+    write_robot_outputs,
+)
+from servoqp.sim.scenario import Scenario, build_scenario
 from servoqp.sim.scene import Footprint
 from servoqp.sim.simulator import LOG_COLUMNS, PHASES, SimulationResult
 
@@ -259,6 +269,9 @@ def staged_directory(out: Path) -> Iterator[Path]:
     """
     out.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    staging.chmod(0o777 & ~umask)  # mkdtemp's 0700 would make the outputs private
     try:
         yield staging
         if out.exists():
@@ -279,8 +292,77 @@ def _prepare(out: Path) -> None:
         )
 
 
+def build_any(
+    config: ScenarioConfig | RobotScenarioConfig, base_dir: Path, source: Path | None = None
+) -> Scenario | RobotScenario:
+    """The scenario of either kind: the paper's robot, or any robot (``robot.type: urdf``)."""
+    if isinstance(config, RobotScenarioConfig):
+        return build_robot_scenario(config, base_dir=base_dir, source=source)
+    return build_scenario(config, base_dir=base_dir, source=source)
+
+
+def load_any(path: Path) -> Scenario | RobotScenario:
+    """Read, validate and build a scenario file of either kind."""
+    from servoqp.config.loader import load_scenario
+
+    return build_any(load_scenario(path), path.parent, path)
+
+
+def read_states(directory: Path, scenario: Scenario | RobotScenario) -> tuple[np.ndarray, float]:
+    """The states of a finished run (its ``log.csv``) and their period, s.
+
+    Raises:
+        ConfigError: if the directory holds no servoqp run or its log is unreadable.
+    """
+    log = directory / "log.csv"
+    if not log.is_file():
+        raise ConfigError(f"{directory}: no log.csv; is this the output directory of a run?")
+    with log.open(encoding="utf-8") as lines:
+        header = lines.readline().strip().split(",")
+        rows = [line.strip().split(",") for line in lines if line.strip()]
+    if isinstance(scenario, RobotScenario):
+        names = [f"q{i}" for i in range(scenario.robot.nq)]
+        dt = scenario.config.simulation.dt
+    else:
+        names = ["x", "y", "theta", "q1", "q5"]
+        dt = scenario.params.dt
+    missing = [n for n in names if n not in header]
+    if missing or not rows:
+        raise ConfigError(
+            f"{log}: not the log of this scenario (columns {', '.join(missing) or 'present'}, "
+            f"{len(rows)} rows)."
+        )
+    columns = [header.index(n) for n in names]
+    try:
+        states = np.array([[float(row[c]) for c in columns] for row in rows])
+    except (ValueError, IndexError) as exc:
+        raise ConfigError(f"{log}: unreadable row: {exc}.") from None
+    return states, dt
+
+
+def _simulate(name: str, steps: int, progress: bool, run: Callable[[Any], Any]) -> Any:
+    """``run(callback)`` under a progress bar (from one second on) when ``progress``."""
+    if not progress:
+        return run(None)
+    from tqdm import tqdm
+
+    with tqdm(total=steps, delay=1.0, unit="step", desc=name) as bar:
+        return run(lambda step, total: bar.update(step - bar.n))
+
+
+def paper_states(log: Any) -> np.ndarray:
+    """The states ``[x, y, theta, q1, q5]`` of a paper run's log, one row per step."""
+    return np.column_stack([log[c] for c in ("x", "y", "theta", "q1", "q5")])
+
+
 def run_scenario(
-    scenario: Scenario, out: Path | None = None, *, progress: bool = False, figures: bool = True
+    scenario: Scenario,
+    out: Path | None = None,
+    *,
+    progress: bool = False,
+    figures: bool = True,
+    viewer: str = "none",
+    observer: Callable[[float, np.ndarray], None] | None = None,
 ) -> RunOutput:
     """Simulate ``scenario``; with ``out``, write its outputs there.
 
@@ -289,24 +371,16 @@ def run_scenario(
         out: Output directory (replaced if it holds an earlier servoqp run).
         progress: Show a progress bar (from one second on).
         figures: Draw the paper's figures.
+        viewer: ``html``: also write ``viewer.html``, the run's 3-D animation in one file.
+        observer: Called as ``observer(t, q)`` at every step (a live viewer).
     """
     if out is not None:
         _prepare(out)
-    callback = None
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=scenario.params.steps, delay=1.0, unit="step", desc=scenario.config.name)
-
-        def callback(step: int, steps: int) -> None:
-            bar.update(step - bar.n)
-
-    try:
-        result = scenario.simulator().run(scenario.q0, progress=callback)
-    finally:
-        if bar is not None:
-            bar.close()
+    simulator = scenario.simulator()
+    result = _simulate(
+        scenario.config.name, scenario.params.steps, progress,
+        lambda callback: simulator.run(scenario.q0, progress=callback, observer=observer),
+    )  # fmt: skip
     summary = summarise(scenario, result)
     if out is None:
         return RunOutput(result, summary, None, [])
@@ -318,8 +392,50 @@ def run_scenario(
         written: list[Path] = []
         if figures:
             written = _draw(scenario, result, staging / "figures")
+        if viewer == "html" and len(result.log):
+            from servoqp.sim.viewer import VIEWER_FILE, write_viewer_html
+
+            write_viewer_html(
+                scenario, paper_states(result.log), scenario.params.dt, staging / VIEWER_FILE,
+                envelopes(scenario),
+            )  # fmt: skip
         (staging / OUTPUT_MARKER).write_text(json.dumps(summary, indent=2), encoding="utf-8")
     return RunOutput(result, summary, out, [out / "figures" / p.name for p in written])
+
+
+def run_robot_scenario(
+    scenario: RobotScenario,
+    out: Path | None = None,
+    *,
+    progress: bool = False,
+    figures: bool = True,
+    viewer: str = "none",
+    observer: Callable[[float, np.ndarray], None] | None = None,
+) -> tuple[KinematicResult, dict[str, Any]]:
+    """Simulate a scenario of any robot; with ``out``, write its outputs there (atomically).
+
+    Returns:
+        The result and the content of ``summary.json``.
+    """
+    if out is not None:
+        _prepare(out)
+    simulator = scenario.simulator()
+    result = _simulate(
+        scenario.config.name, simulator.steps, progress,
+        lambda callback: simulator.run(scenario.q0, progress=callback, observer=observer),
+    )  # fmt: skip
+    summary = summarise_robot_run(scenario, result)
+    if out is not None:
+        with staged_directory(out) as staging:
+            write_robot_outputs(scenario, result, staging, figures=figures)
+            if viewer == "html":
+                from servoqp.sim.viewer import VIEWER_FILE, write_viewer_html
+
+                states = np.vstack([result.q, result.final_q])
+                write_viewer_html(
+                    scenario, states, scenario.config.simulation.dt, staging / VIEWER_FILE
+                )
+    return result, summary
 
 
 def _draw(scenario: Scenario, result: SimulationResult, directory: Path) -> list[Path]:

@@ -222,7 +222,15 @@ def build_scenario(
             noise_std=laser.noise_std,
             seed=config.simulation.seed,
         )
-        sensors = SensorSuite(robot, scene, camera, scanner, window=laser.window)
+        sensors = SensorSuite(
+            robot,
+            scene,
+            camera,
+            scanner,
+            window=laser.window,
+            image_noise_px=config.simulation.image_noise_px,
+            seed=config.simulation.seed + 1,
+        )
         s0 = config.initial_state
         q0 = np.array(
             [

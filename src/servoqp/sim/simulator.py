@@ -176,6 +176,8 @@ class SensorSuite:
         camera: The camera (intrinsics).
         scanner: The laser scanner.
         window: Radius of the local fit of the obstacle extraction, m.
+        image_noise_px: Standard deviation of the Gaussian noise on each image coordinate, px.
+        seed: Seed of the image noise.
     """
 
     def __init__(
@@ -185,7 +187,16 @@ class SensorSuite:
         camera: Camera,
         scanner: LaserScanner,
         window: float = 0.25,
+        image_noise_px: float = 0.0,
+        seed: int = 0,
     ) -> None:
+        if not image_noise_px >= 0.0:
+            raise ConfigError(f"image noise must be >= 0 (px), got {image_noise_px}.")
+        intrinsics = camera.intrinsics
+        self._image_noise = (
+            image_noise_px / np.array([intrinsics.fx, intrinsics.fy]) if image_noise_px else None
+        )
+        self._rng = np.random.default_rng(seed)
         self.robot = robot
         self.scene = scene
         self.camera = camera
@@ -217,10 +228,14 @@ class SensorSuite:
             obstacle: ObstacleReading = everything[0] if everything else NoObstacle(scan.max_range)
         else:
             obstacle = self.extractor.measure(scan, point)
+        s = projection.s
+        if self._image_noise is not None:
+            noise = self._rng.normal(0.0, 1.0, size=(len(s) // 2, 2)) * self._image_noise
+            s = s + noise.reshape(-1)
         return Measurements(
             t=t,
             q=q,
-            s=projection.s,
+            s=s,
             depths=projection.depths,
             visible=projection.visible,
             obstacle=obstacle,
@@ -260,12 +275,18 @@ class Simulator:
             footprint = Footprint(np.array(robot.config.footprint))
         self.footprint: Footprint | None = footprint
 
-    def run(self, q0: Any, progress: Callable[[int, int], None] | None = None) -> SimulationResult:
+    def run(
+        self,
+        q0: Any,
+        progress: Callable[[int, int], None] | None = None,
+        observer: Callable[[float, FloatArray], None] | None = None,
+    ) -> SimulationResult:
         """Simulate from the state ``q0``.
 
         Args:
             q0: Initial state ``[x, y, theta, q1, q5]``.
             progress: Called as ``progress(step, steps)`` every 100 steps.
+            observer: Called as ``observer(t, q)`` at every step (a live viewer).
         """
         q = as_vector(q0, 5, "initial state q0 = [x, y, theta, q1, q5]")
         p = self.params
@@ -302,6 +323,8 @@ class Simulator:
                 status, message = "collided", f"t = {t:.2f} s: the base touches an obstacle."
                 break
             q = self._integrate(q, applied)
+            if observer is not None:
+                observer(t + p.dt, q)
             if progress is not None and k % 100 == 0:
                 progress(k, steps)
         wall = time.perf_counter() - start

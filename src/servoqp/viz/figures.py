@@ -11,6 +11,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -29,6 +30,9 @@ from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon, Obstacle
 from servoqp.sim.scene import Footprint, Scene
 from servoqp.sim.simulator import SimulationLog
+
+if TYPE_CHECKING:
+    from servoqp.sim.kinematic import KinematicResult, RobotScenario
 
 _BASE = "#4C72B0"
 _CAMERA = "#DD8452"
@@ -67,7 +71,7 @@ class FigureContext:
     robot: MobileManipulator
 
 
-def _offset_outline(obstacle: Obstacle, distance: float) -> FloatArray:
+def offset_outline(obstacle: Obstacle, distance: float) -> FloatArray:
     """Points at ``distance`` from an obstacle (an envelope ``xi``)."""
     if isinstance(obstacle, Circle):
         angles = np.linspace(0.0, 2.0 * math.pi, 181)
@@ -109,7 +113,7 @@ def _draw_obstacles(ax: Axes, ctx: FigureContext) -> None:
     draw_obstacles(ax, ctx.scene.obstacles)
     for obstacle in ctx.scene.obstacles:
         for distance, colour in zip(ctx.envelopes.values(), _ENVELOPES, strict=False):
-            outline = _offset_outline(obstacle, distance)
+            outline = offset_outline(obstacle, distance)
             ax.plot(outline[:, 0], outline[:, 1], "--", color=colour, lw=0.9, label=None)
     for (name, distance), colour in zip(ctx.envelopes.items(), _ENVELOPES, strict=False):
         ax.plot(
@@ -178,7 +182,7 @@ def _extent(log: SimulationLog, ctx: FigureContext) -> tuple[float, float, float
     ys = [log["y"], ctx.scene.target.points[:, 1]]
     reach = max(ctx.envelopes.values(), default=0.0)
     for obstacle in ctx.scene.obstacles:
-        outline = _offset_outline(obstacle, reach)
+        outline = offset_outline(obstacle, reach)
         xs.append(outline[:, 0])
         ys.append(outline[:, 1])
     x = np.concatenate(xs)
@@ -330,3 +334,43 @@ def save_figures(figures: dict[str, Figure], directory: Path) -> list[Path]:
         plt.close(fig)
         paths.append(path)
     return paths
+
+
+# --------------------------------------------------------------------------- any robot
+def robot_figures(scenario: RobotScenario, result: KinematicResult) -> dict[str, Figure]:
+    """A run of any robot: each task's ``||e||`` (log scale), and the joints against limits."""
+    figures: dict[str, Figure] = {}
+    title = scenario.config.name
+    fig, ax = plt.subplots(figsize=(7.0, 3.6), constrained_layout=True)
+    for label, values in result.errors.items():
+        ax.semilogy(result.t, np.maximum(values, 1e-12), lw=1.4, label=label)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("||e||")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    ax.set_title(f"Task errors ({title})")
+    figures["task_errors"] = fig
+
+    robot = scenario.robot
+    limits = robot.position_limits()
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7.0, 5.6), constrained_layout=True)
+    if len(limits.configuration_indices):
+        span = limits.upper - limits.lower
+        where = (result.q[:, limits.configuration_indices] - limits.lower) / span
+        top.plot(result.t, where, lw=1.0)
+        for edge in (0.0, 1.0):
+            top.axhline(edge, color="#C44E52", ls="--", lw=0.8)
+        top.set_ylabel("(q - q_min) / (q_max - q_min)")
+    top.set_title(f"Joints within their limits ({title})")
+    top.grid(alpha=0.3)
+    velocity = robot.velocity_limits()
+    finite = np.isfinite(velocity)
+    if finite.any():
+        bottom.plot(result.t, result.qdot[:, finite] / velocity[finite], lw=1.0)
+        for edge in (-1.0, 1.0):
+            bottom.axhline(edge, color="#C44E52", ls="--", lw=0.8)
+        bottom.set_ylabel("qdot / qdot_max")
+    bottom.set_xlabel("t (s)")
+    bottom.grid(alpha=0.3)
+    figures["joints"] = fig
+    return figures

@@ -1,0 +1,331 @@
+"""The 3-D scene of a run in meshcat: live, replayed, or as one self-contained HTML file.
+
+The robot comes from its URDF through Pinocchio's ``MeshcatVisualizer`` (the same locked joints
+as the controlled model); around it the obstacles, their envelopes, the target and its points,
+the camera's frustum and the trails of the base and the camera. An animation is a meshcat
+``Animation`` whose frames Pinocchio's own ``display`` fills, so the robot moves exactly as the
+model's forward kinematics place it. :func:`write_static_html` asks the meshcat server for the
+scene and writes it with the viewer's JavaScript in one file that opens without a server.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import math
+import warnings
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import meshcat
+import meshcat.geometry as g
+import meshcat.transformations as tf
+import numpy as np
+import pinocchio as pin
+from meshcat.animation import Animation
+from pinocchio.visualize import MeshcatVisualizer
+
+from servoqp._validation import FloatArray
+from servoqp.exceptions import RobotDescriptionError
+from servoqp.robot import MobileManipulator, RobotModel
+from servoqp.sensors.camera import CameraIntrinsics
+from servoqp.sensors.laser import Circle, ConvexPolygon
+from servoqp.viz.figures import offset_outline
+
+ROOT = "servoqp"
+"""The scene's root node; the robot is ``servoqp/robot``."""
+
+_OBSTACLE = 0x8C8C8C
+_TARGET = 0x2D2D2D
+_POINT = 0xC44E52
+_BASE_TRAIL = 0x4C72B0
+_CAMERA_TRAIL = 0xDD8452
+_ENVELOPES = {"d+": 0x55A868, "d0": 0xC44E52, "d-": 0x8172B3}
+MAX_FRAMES = 1500
+"""At most this many animation frames (longer runs are sampled more sparsely)."""
+
+
+@contextlib.contextmanager
+def quiet() -> Iterator[None]:
+    """Silence meshcat's "You can open the visualizer..." message."""
+    with contextlib.redirect_stdout(io.StringIO()):
+        yield
+
+
+def open_visualizer(zmq_url: str | None = None) -> meshcat.Visualizer:
+    """A meshcat visualizer: its own server (a subprocess), or an existing one at ``zmq_url``."""
+    with quiet():
+        return meshcat.Visualizer(zmq_url=zmq_url)
+
+
+@dataclass
+class RobotVisual:
+    """The robot's visual geometry, on a model with the controlled model's configuration.
+
+    Attributes:
+        model: Pinocchio model built with the geometry (same ``nq`` as the robot's).
+        visual_model: Its visual geometry.
+        configuration: Maps a state of the robot to ``model``'s configuration.
+    """
+
+    model: pin.Model
+    visual_model: pin.GeometryModel
+    configuration: Callable[[FloatArray], FloatArray]
+
+
+def robot_visual(
+    robot: MobileManipulator | RobotModel, package_dirs: Sequence[Path] = ()
+) -> RobotVisual:
+    """Read the robot's URDF again with its visual geometry (meshes from ``package_dirs``).
+
+    Raises:
+        RobotDescriptionError: the URDF is unknown or its meshes cannot be found.
+    """
+    if isinstance(robot, MobileManipulator):
+        urdf: Path | None = robot.urdf_path
+        root: Any = pin.JointModelPlanar()
+        locked = dict(robot.config.locked_joints)
+        configuration: Callable[[FloatArray], FloatArray] = robot.pinocchio_configuration
+    else:
+        urdf = robot.urdf_path
+        root = pin.JointModelFreeFlyer() if robot.floating_base else None
+        locked = robot.locked_joints
+        configuration = np.asarray
+    if urdf is None:
+        raise RobotDescriptionError("the robot has no URDF file to draw it from.")
+    dirs = [str(p) for p in [*package_dirs, *urdf.parents] if p.is_dir()]
+    try:
+        model = (
+            pin.buildModelFromUrdf(str(urdf))
+            if root is None
+            else pin.buildModelFromUrdf(str(urdf), root)
+        )
+        with warnings.catch_warnings():  # Pinocchio warns of package_dirs given twice
+            warnings.simplefilter("ignore", UserWarning)
+            visual = pin.buildGeomFromUrdf(model, str(urdf), pin.GeometryType.VISUAL, dirs)
+    except (RuntimeError, ValueError) as exc:
+        raise RobotDescriptionError(f"{urdf}: cannot read its visual geometry: {exc}") from exc
+    if locked:
+        q = pin.neutral(model)
+        ids = []
+        for name, value in locked.items():
+            joint_id = model.getJointId(name)
+            q[model.joints[joint_id].idx_q] = value
+            ids.append(joint_id)
+        model, visual = pin.buildReducedModel(model, visual, ids, q)
+    return RobotVisual(model, visual, configuration)
+
+
+def _prism(vertices: FloatArray, height: float) -> g.TriangularMeshGeometry:
+    """A vertical prism on a convex polygon, from the ground up to ``height``."""
+    n = len(vertices)
+    bottom = np.column_stack([vertices, np.zeros(n)])
+    top = np.column_stack([vertices, np.full(n, height)])
+    points = np.vstack([bottom, top])
+    faces = [[0, i + 1, i] for i in range(1, n - 1)]  # bottom, facing down
+    faces += [[n, n + i, n + i + 1] for i in range(1, n - 1)]  # top, facing up
+    for i in range(n):
+        j = (i + 1) % n
+        faces += [[i, j, n + j], [i, n + j, n + i]]
+    return g.TriangularMeshGeometry(points, np.array(faces))
+
+
+def _loop(points: FloatArray, color: int, width: float = 2.0) -> g.Line:
+    return g.Line(
+        g.PointsGeometry(np.ascontiguousarray(points.T, dtype=np.float32)),
+        g.LineBasicMaterial(color=color, linewidth=width),
+    )
+
+
+def _z_up(height: float) -> FloatArray:
+    """A turn making a meshcat cylinder (along y) stand on the ground, ``height`` tall."""
+    turn: FloatArray = tf.translation_matrix([0.0, 0.0, height / 2]) @ tf.rotation_matrix(
+        math.pi / 2, [1, 0, 0]
+    )
+    return turn
+
+
+@dataclass
+class Replay:
+    """An animation set in the viewer.
+
+    Attributes:
+        animation: The meshcat animation.
+        indices: The state shown at each frame, by index in the states given.
+        fps: Frames per second of playback (real time).
+    """
+
+    animation: Animation
+    indices: list[int]
+    fps: float
+
+    @property
+    def frames(self) -> int:
+        """Number of frames."""
+        return len(self.indices)
+
+
+class SceneViewer:
+    """A run's 3-D scene in a meshcat visualizer.
+
+    Args:
+        vis: The visualizer (:func:`open_visualizer`).
+        robot: The robot drawn.
+        package_dirs: Where its ``package://`` meshes are.
+    """
+
+    def __init__(
+        self,
+        vis: meshcat.Visualizer,
+        robot: MobileManipulator | RobotModel,
+        package_dirs: Sequence[Path] = (),
+    ) -> None:
+        self.vis = vis
+        self.robot = robot
+        self.visual = robot_visual(robot, package_dirs)
+        self.pin_viz = MeshcatVisualizer(self.visual.model, None, self.visual.visual_model)
+        with quiet():
+            self.pin_viz.initViewer(viewer=vis)
+        self.pin_viz.loadViewerModel(rootNodeName=f"{ROOT}/robot")
+        self.cameras: list[tuple[str, Callable[[FloatArray], FloatArray]]] = []
+
+    # ---------------------------------------------------------------- the static scene
+    def add_obstacles(
+        self,
+        obstacles: Sequence[Circle | ConvexPolygon],
+        heights: Sequence[float],
+        envelopes: dict[str, float] | None = None,
+    ) -> None:
+        """The obstacles, and each envelope (``d+``, ``d0``, ``d-``: m) as a loop on the ground."""
+        for index, (obstacle, height) in enumerate(zip(obstacles, heights, strict=True)):
+            node = self.vis[f"{ROOT}/obstacles/{index}"]
+            material = g.MeshLambertMaterial(color=_OBSTACLE, opacity=0.9)
+            if isinstance(obstacle, Circle):
+                node.set_object(g.Cylinder(height, obstacle.radius), material)
+                node.set_transform(tf.translation_matrix([*obstacle.center, 0.0]) @ _z_up(height))
+            else:
+                node.set_object(_prism(obstacle.vertices, height), material)
+            for name, distance in (envelopes or {}).items():
+                outline = offset_outline(obstacle, distance)
+                ring = np.column_stack([outline, np.full(len(outline), 0.01)])
+                self.vis[f"{ROOT}/envelopes/{name}/{index}"].set_object(
+                    _loop(ring, _ENVELOPES.get(name, 0x555555))
+                )
+
+    def add_points(self, points: FloatArray, name: str = "target", plate: bool = True) -> None:
+        """Target points (spheres), and the plate they lie on when there are four."""
+        for index, point in enumerate(points):
+            node = self.vis[f"{ROOT}/{name}/point{index}"]
+            node.set_object(g.Sphere(0.03), g.MeshLambertMaterial(color=_POINT))
+            node.set_transform(tf.translation_matrix(point))
+        if plate and len(points) == 4:
+            closed = np.vstack([points, points[:1]])
+            self.vis[f"{ROOT}/{name}/outline"].set_object(_loop(closed, _TARGET, 3.0))
+
+    def add_camera(
+        self,
+        name: str,
+        pose: Callable[[FloatArray], FloatArray],
+        intrinsics: CameraIntrinsics | None = None,
+        depth: float = 0.4,
+        x_sign: float = 1.0,
+    ) -> None:
+        """A camera's frustum, moved with the robot: ``pose(state)`` is ``T_world_camera``.
+
+        Args:
+            name: Its node name.
+            pose: ``T_world_camera`` (4x4) of a state.
+            intrinsics: Its image edges (default: a 60 by 45 degree view).
+            depth: Length of the frustum, m.
+            x_sign: ``-1`` for the paper's camera, whose ``x`` points left (DESIGN section 1).
+        """
+        if intrinsics is not None:
+            i = intrinsics
+            xs = (np.array([0.0, i.width]) - i.cx) / i.fx
+            ys = (np.array([0.0, i.height]) - i.cy) / i.fy
+        else:
+            xs, ys = np.array([-0.577, 0.577]), np.array([-0.414, 0.414])
+        corners = [np.array([x_sign * x, y, 1.0]) * depth for x in xs for y in ys]
+        corners = [corners[0], corners[1], corners[3], corners[2]]
+        segments = []
+        for k, corner in enumerate(corners):
+            segments += [np.zeros(3), corner, corner, corners[(k + 1) % 4]]
+        lines = np.array(segments, dtype=np.float32).T
+        self.vis[f"{ROOT}/{name}/frustum"].set_object(
+            g.LineSegments(g.PointsGeometry(lines), g.LineBasicMaterial(color=_CAMERA_TRAIL))
+        )
+        self.cameras.append((name, pose))
+
+    def add_trail(self, name: str, points: FloatArray, color: int = _BASE_TRAIL) -> None:
+        """A path as a line (``points``: n x 3, m)."""
+        if len(points) >= 2:
+            self.vis[f"{ROOT}/trails/{name}"].set_object(_loop(points, color, 2.0))
+
+    def add_pose(self, name: str, pose: FloatArray, scale: float = 0.15) -> None:
+        """A fixed frame (a target pose, the desired camera pose) as a triad."""
+        node = self.vis[f"{ROOT}/poses/{name}"]
+        node.set_object(g.triad(scale))
+        node.set_transform(np.asarray(pose))
+
+    def look_at(self, target: Sequence[float], eye: Sequence[float]) -> None:
+        """Look from ``eye`` at ``target`` (world, m).
+
+        meshcat's orbit controls turn about the viewer's origin: the scene's root is moved so
+        that ``target`` sits there, and the camera is placed at ``eye - target``.
+        """
+        target_ = np.asarray(target, dtype=float)
+        offset = np.asarray(eye, dtype=float) - target_
+        for node in (ROOT, "/Grid", "/Axes"):  # the ground grid stays under the scene
+            self.vis[node].set_transform(tf.translation_matrix(-target_))
+        # The camera node is y-up: world (x, y, z) is (x, z, -y) there.
+        self.vis["/Cameras/default/rotated/<object>"].set_property(
+            "position", [offset[0], offset[2], -offset[1]]
+        )
+
+    # ---------------------------------------------------------------- motion
+    def _place(self, target: Any, state: FloatArray) -> None:
+        self.pin_viz.viewer = target
+        self.pin_viz.display(self.visual.configuration(state))
+        for name, pose in self.cameras:
+            target[f"{ROOT}/{name}"].set_transform(np.asarray(pose(state)))
+
+    def display(self, state: FloatArray) -> None:
+        """Show one state now (live)."""
+        try:
+            self._place(self.vis, state)
+        finally:
+            self.pin_viz.viewer = self.vis
+
+    def animate(self, states: FloatArray, dt: float) -> Replay:
+        """Set the animation of ``states`` (one per ``dt`` s), played in real time.
+
+        At most 30 frames per simulated second and :data:`MAX_FRAMES` in all; the last state is
+        always the last frame.
+        """
+        step = max(1, round(1.0 / (30.0 * dt)), math.ceil(len(states) / MAX_FRAMES))
+        indices = list(range(0, len(states), step))
+        if indices[-1] != len(states) - 1:
+            indices.append(len(states) - 1)
+        fps = 1.0 / (step * dt)
+        animation = Animation(default_framerate=max(1, round(fps)))
+        try:
+            for frame_index, state_index in enumerate(indices):
+                with animation.at_frame(self.vis, frame_index) as frame:
+                    self._place(frame, states[state_index])
+        finally:
+            self.pin_viz.viewer = self.vis
+        self.display(states[0])
+        self.vis.set_animation(animation, play=True, repetitions=1)
+        return Replay(animation, indices, fps)
+
+    def static_html(self) -> str:
+        """The whole scene and its animation as one HTML page (no server needed to open it)."""
+        return str(self.vis.static_html())
+
+
+def write_static_html(viewer: SceneViewer, path: Path) -> Path:
+    """Write :meth:`SceneViewer.static_html` to ``path``."""
+    path.write_text(viewer.static_html(), encoding="utf-8")
+    return path

@@ -1,0 +1,147 @@
+"""Scenarios of any robot (``robot.type: urdf``): a URDF or an example-robot-data robot, a task
+stack from YAML, the configuration integrated at the command; outputs and errors."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from servoqp.config.loader import scenario_from_mapping
+from servoqp.exceptions import ServoqpError
+from servoqp.sim.runner import build_any, run_robot_scenario
+from test_run_outputs import servoqp
+
+from paper_runs import CONFIGS
+
+PANDA = CONFIGS / "panda_camera.yaml"
+PAPER_URDF = CONFIGS.parent / "robot_description" / "servoqp_mobile_manipulator.urdf"
+
+
+def panda(**changes):
+    data = yaml.safe_load(PANDA.read_text())
+    for key, value in changes.items():
+        data[key] = value
+    return data
+
+
+def build(data):
+    return build_any(scenario_from_mapping(data, "test.yaml"), CONFIGS)
+
+
+def errors_of(data):
+    with pytest.raises(ServoqpError) as info:
+        build(data)
+    return str(info.value)
+
+
+def test_the_bundled_camera_scenario_servoes_within_the_limits():
+    scenario = build(panda())
+    result, summary = run_robot_scenario(scenario)
+    m = summary["metrics"]
+    assert m["status"] == "completed"
+    camera = result.errors["camera_points"]
+    assert camera[0] > 1.0
+    assert camera[-1] < 1e-3 * camera[0]
+    # exponential decay at the gain (1/s) once the interaction matrix is accurate
+    late = np.log(camera[400] / camera[600]) / 2.0
+    assert late == pytest.approx(1.0, rel=0.1)
+    assert m["min_joint_limit_margin"] > 0.0
+    assert m["max_velocity_ratio"] <= 1.0 + 1e-9
+    assert np.all(np.isfinite(result.qdot))
+
+
+def test_any_urdf_file_with_a_frame_task():
+    """The paper robot's URDF read as any robot (a planar-free, fixed-base tree): a frame task."""
+    data = {
+        "name": "urdf_arm",
+        "robot": {"type": "urdf", "urdf": str(PAPER_URDF)},
+        "controller": {
+            "law": "qp",
+            "mode": "weighted",
+            "tasks": [
+                {"type": "frame", "frame": "camera_optical_frame", "axes": ["x", "y"], "gain": 2.0,
+                 "target": {"position": [0.4, 0.3, 0.0]}},
+                {"type": "posture", "weight": 1e-4},
+            ],
+            "constraints": [{"type": "joint_limits"}, {"type": "velocity_bounds"}],
+        },
+        "simulation": {"duration": 4.0},
+    }  # fmt: skip
+    scenario = build(data)
+    result, summary = run_robot_scenario(scenario)
+    assert summary["metrics"]["status"] == "completed"
+    assert result.errors["frame"][-1] < 1e-3 < result.errors["frame"][0]
+
+
+def test_noise_is_seeded():
+    noisy = panda(simulation={"duration": 1.0, "joint_noise_std": 0.01, "seed": 3})
+    a = run_robot_scenario(build(noisy))[0]
+    b = run_robot_scenario(build(noisy))[0]
+    clean = run_robot_scenario(build(panda(simulation={"duration": 1.0})))[0]
+    np.testing.assert_array_equal(a.qdot, b.qdot)
+    assert np.max(np.abs(a.qdot - clean.qdot)) > 1e-3
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        ({"robot": {"type": "urdff"}}, "robot.type = 'urdff': unknown robot type. Did you mean 'urdf'?"),
+        ({"robot": {"type": "urdf", "urdf": "a.urdf", "example_robot_data": "panda"}},
+         "give exactly one of urdf and example_robot_data"),
+        ({"robot": {"type": "urdf", "example_robot_data": "pandaa"}}, "Did you mean 'panda'?"),
+        ({"robot": {"type": "urdf", "example_robot_data": "panda",
+                    "locked_joints": {"panda_finger_joint": 0.0}}}, "no joint 'panda_finger_joint' to lock"),
+        ({"initial": {"joints": {"panda_joint44": 0.1}}}, "initial: "),
+        ({"initial": {"joints": {"panda_joint44": 0.1}}}, "Did you mean 'panda_joint4'?"),
+        ({"initial": {"posture": "home"}}, "initial: posture: no posture 'home'; known: neutral, default"),
+        ({"simulation": {"dtt": 0.01}}, "simulation.dtt: unknown key. Did you mean 'dt'?"),
+    ],
+)  # fmt: skip
+def test_errors_name_the_key(change, expected):
+    assert expected in errors_of(panda(**change))
+
+
+@pytest.mark.parametrize(
+    ("task_or_constraint", "expected"),
+    [
+        ({"type": "frame", "frame": "panda_hnd", "target": "initial"},
+         "controller.tasks[0] (frame): "),
+        ({"type": "frame", "frame": "panda_hnd", "target": "initial"}, "Did you mean 'panda_hand'?"),
+        ({"type": "camera_points", "frame": "panda_hand"}, "points: 'target' needs a scene target"),
+        ({"type": "visual_points"}, "needs the paper robot's camera and target"),
+        ({"constraint": {"type": "obstacle_damper", "d_influence": 0.7, "d_security": 0.6}},
+         "controller.constraints[0] (obstacle_damper): needs the paper robot's camera and laser"),
+    ],
+)  # fmt: skip
+def test_paper_only_parts_and_bad_names_on_any_robot(task_or_constraint, expected):
+    data = panda()
+    if "constraint" in task_or_constraint:
+        data["controller"]["constraints"] = [task_or_constraint["constraint"]]
+    else:
+        data["controller"]["tasks"] = [task_or_constraint]
+    assert expected in errors_of(data)
+
+
+def test_cli_run_writes_the_outputs_of_any_robot(tmp_path):
+    data = panda(simulation={"duration": 0.5})
+    config = tmp_path / "panda.yaml"
+    config.write_text(yaml.safe_dump(data))
+    result = servoqp("run", config, "--out", tmp_path / "run", "--quiet")
+    assert result.returncode == 0, result.stderr
+    assert "panda_camera: completed after 0.5 s simulated" in result.stdout
+    out = tmp_path / "run"
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary["metrics"]["final_task_errors"]) == {"camera_points", "posture"}
+    with (out / "log.csv").open() as log:
+        rows = list(csv.reader(log))
+    assert rows[0][:2] == ["t", "q0"]
+    assert rows[0][-2:] == ["e_camera_points", "e_posture"]
+    assert len(rows) == 51
+    assert sorted(p.name for p in (out / "figures").iterdir()) == ["joints.png", "task_errors.png"]
+    resolved = yaml.safe_load((out / "config.resolved.yaml").read_text())
+    assert resolved["robot"]["example_robot_data"] == "panda"
+    assert servoqp("check", out / "config.resolved.yaml").returncode == 0

@@ -1,0 +1,168 @@
+"""The 3-D viewer: the robot drawn where the model puts it, the HTML file rendered by a real
+browser (headless Chromium), ``run --viewer`` and ``show``.
+
+The browser test needs Debian's ``chromium`` (``.ci/run`` installs it); where it cannot be found
+the test is skipped with a message saying so.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import yaml
+from PIL import Image
+
+from servoqp.sim.runner import envelopes, load_any, paper_states, run_scenario
+from servoqp.sim.viewer import VIEWER_FILE, scene_viewer
+from servoqp.viz.meshcat_scene import ROOT, open_visualizer, robot_visual
+from test_run_outputs import servoqp
+
+from paper_runs import CONFIGS
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+@pytest.fixture(scope="module")
+def vis():
+    visualizer = open_visualizer()
+    yield visualizer
+    visualizer.window.server_proc.kill()
+
+
+def short(tmp_path, name, duration):
+    data = yaml.safe_load((CONFIGS / f"{name}.yaml").read_text())
+    data["simulation"]["duration"] = duration
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.mark.parametrize("name", ["paper_method2", "panda_camera"])
+def test_the_drawn_robot_is_the_controlled_model(name):
+    """Every frame of the viewer's model sits where the controlled model puts it."""
+    scenario = load_any(CONFIGS / f"{name}.yaml")
+    robot = scenario.robot
+    visual = robot_visual(robot, getattr(scenario, "package_dirs", ()))
+    data = visual.model.createData()
+    rng = np.random.default_rng(7)
+    assert len(visual.visual_model.geometryObjects) > 3
+    for _ in range(5):
+        q = scenario.q0 + (rng.normal(0, 0.2, len(scenario.q0)) if name == "paper_method2" else 0)
+        pin.framesForwardKinematics(visual.model, data, visual.configuration(q))
+        checked = 0
+        for frame in robot.model.frames:
+            if not visual.model.existFrame(frame.name):
+                continue
+            expected = robot.frame_placement(q, frame.name)
+            actual = data.oMf[visual.model.getFrameId(frame.name)]
+            np.testing.assert_allclose(actual.homogeneous, expected.homogeneous, atol=1e-12)
+            checked += 1
+        assert checked >= 5
+
+
+def test_the_animation_follows_the_run(vis, tmp_path):
+    """Frame k shows state k (sampled): the camera frustum at the camera pose, the robot's
+    bodies where Pinocchio places them."""
+    scenario = load_any(short(tmp_path, "paper_method2", 4.0))
+    states = paper_states(run_scenario(scenario).result.log)
+    viewer = scene_viewer(vis, scenario, states, envelopes(scenario))
+    replay = viewer.animate(states, scenario.params.dt)
+    assert replay.frames == 134  # 400 steps, one in 3 (30 frames/s): 0, 3, ..., 399
+    assert replay.indices[-1] == 399
+    assert replay.fps == pytest.approx(100 / 3)
+    clips = {"/".join(path.entries): clip for path, clip in replay.animation.clips.items()}
+    camera = clips[f"meshcat/{ROOT}/camera"].tracks["position"]
+    for frame, index in enumerate(replay.indices):
+        assert camera.frames[frame] == frame
+        np.testing.assert_allclose(
+            camera.values[frame], scenario.robot.camera_pose(states[index])[:3, 3], atol=1e-12
+        )
+    visual = viewer.visual
+    data = visual.model.createData()
+    geometry_data = pin.GeometryData(visual.visual_model)
+    bodies = [c for p, c in clips.items() if p.startswith(f"meshcat/{ROOT}/robot/visuals/")]
+    assert len(bodies) == len(visual.visual_model.geometryObjects)
+    frame = 100
+    pin.forwardKinematics(visual.model, data, visual.configuration(states[replay.indices[frame]]))
+    pin.updateGeometryPlacements(visual.model, data, visual.visual_model, geometry_data)
+    for index, geometry in enumerate(visual.visual_model.geometryObjects):
+        track = clips[f"meshcat/{ROOT}/robot/visuals/{geometry.name}"].tracks["position"]
+        expected = geometry_data.oMg[index].translation
+        np.testing.assert_allclose(track.values[frame], expected, atol=1e-12)
+    html = vis.static_html()
+    assert "MeshCat.Viewer" in html
+    assert html.count("handle_command_bytearray") > 20  # robot, scene, animation
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (.ci/run installs it)")
+def test_headless_chromium_draws_the_html_viewer(tmp_path):
+    """The self-contained HTML opens without a server and draws the scene (not a blank canvas).
+
+    The same page with an empty scene is the reference: the run's page must differ from it on a
+    large part of the canvas (the robot, the obstacle and its envelopes, the target, the trails).
+    """
+    config = short(tmp_path, "paper_method2", 10.0)
+    result = servoqp("run", config, "--out", tmp_path / "run", "--viewer", "html", "--quiet",
+                     "--no-figures")  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    page = tmp_path / "run" / VIEWER_FILE
+    assert f"3-D viewer: {page}" in result.stdout
+    text = page.read_text(encoding="utf-8")
+    assert "<script src=" not in text  # self-contained: the viewer's JavaScript is inline
+    empty_vis = open_visualizer()
+    try:
+        empty = tmp_path / "empty.html"
+        empty.write_text(empty_vis.static_html(), encoding="utf-8")
+    finally:
+        empty_vis.window.server_proc.kill()
+    drawn = screenshot(page, tmp_path / "run.png", tmp_path)
+    reference = screenshot(empty, tmp_path / "empty.png", tmp_path)
+    assert drawn.shape == reference.shape == (600, 800, 3)
+    assert reference.std() > 5  # WebGL worked: the background gradient and the grid
+    changed = np.any(np.abs(drawn.astype(int) - reference.astype(int)) > 30, axis=2)
+    assert changed.mean() > 0.01, f"only {changed.mean():.2%} of the canvas changed"
+
+
+def screenshot(page, png, tmp_path):
+    profile = tmp_path / f"profile-{png.stem}"
+    command = [
+        CHROMIUM, "--headless", "--no-sandbox", "--enable-unsafe-swiftshader",
+        "--use-angle=swiftshader", "--disable-background-networking", "--no-first-run",
+        "--disable-component-update", f"--user-data-dir={profile}", "--window-size=800,600",
+        "--virtual-time-budget=5000", f"--screenshot={png}", page.as_uri(),
+    ]  # fmt: skip
+    subprocess.run(command, capture_output=True, timeout=120, check=False)
+    assert png.is_file(), "chromium wrote no screenshot"
+    return np.asarray(Image.open(png).convert("RGB"))
+
+
+def test_show_replays_a_finished_run_as_html(tmp_path):
+    config = short(tmp_path, "panda_camera", 1.0)
+    run = servoqp("run", config, "--out", tmp_path / "run", "--quiet", "--no-figures")
+    assert run.returncode == 0, run.stderr
+    assert not (tmp_path / "run" / VIEWER_FILE).exists()  # outputs.viewer: none by default
+    result = servoqp("show", tmp_path / "run", "--html", tmp_path / "replay.html")
+    assert result.returncode == 0, result.stderr
+    assert "panda_camera: 100 steps written to" in result.stdout
+    assert (tmp_path / "replay.html").stat().st_size > 100_000
+
+
+def test_show_refuses_a_directory_that_is_not_a_run(tmp_path):
+    result = servoqp("show", tmp_path)
+    assert result.returncode == 2
+    assert "not the output directory of a finished run" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_run_with_the_live_viewer_prints_its_address_and_ends(tmp_path):
+    """Without a terminal it neither waits for a browser nor for Ctrl-C, and stops its server."""
+    config = short(tmp_path, "paper_method2", 2.0)
+    result = servoqp("run", config, "--out", tmp_path / "run", "--viewer", "meshcat", "--quiet",
+                     "--no-figures")  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert "meshcat viewer: http://127.0.0.1:" in result.stdout
+    assert (tmp_path / "run" / "summary.json").is_file()
