@@ -1,5 +1,6 @@
 # servoqp: the two commands of the README.
-#   make run   fresh machine -> .venv -> install -> the paper's method-2 scenario (runs/paper_method2/)
+#   make run   fresh machine -> .venv -> install -> the paper's method-2 scenario, its figures and
+#              its 3-D viewer (runs/paper_method2/, viewer.html)
 #   make test  fresh machine -> .venv -> install -> lint + test suite
 PYTHON ?= python3
 VENV   ?= .venv
@@ -18,7 +19,7 @@ $(STAMP): pyproject.toml
 
 run: $(STAMP)
 	$(VENV)/bin/servoqp info
-	$(VENV)/bin/servoqp run configs/paper_method2.yaml --out runs/paper_method2
+	$(VENV)/bin/servoqp run configs/paper_method2.yaml --out runs/paper_method2 --viewer html
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check src tests benchmarks scripts

@@ -172,3 +172,15 @@ def test_every_key_of_the_schema_has_a_description_with_its_unit():
             if not prop.get("description"):
                 missing.append(f"{name}.{key}")
     assert not missing, json.dumps(missing)
+
+
+def test_the_key_reference_page_is_the_schema():
+    """docs/configuration.md is generated from the schema: it must be current."""
+    import subprocess
+    import sys
+
+    script = CONFIGS.parent / "scripts" / "config_reference.py"
+    result = subprocess.run(
+        [sys.executable, str(script), "--check"], capture_output=True, text=True, check=False
+    )
+    assert result.returncode == 0, result.stderr

@@ -26,7 +26,7 @@ def _look_around(viewer: SceneViewer, points: FloatArray, minimum: float = 1.5) 
     low, high = points.min(axis=0), points.max(axis=0)
     centre = (low + high) / 2
     extent = max(minimum, float(np.linalg.norm(high - low)))
-    viewer.look_at(centre, centre + extent * np.array([-0.25, -0.75, 0.55]))
+    viewer.look_at(centre, centre + extent * np.array([-0.12, -0.5, 0.33]))
 
 
 def _leaf_tasks(tasks: list[Task]) -> list[Task]:
