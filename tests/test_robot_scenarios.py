@@ -13,6 +13,7 @@ import yaml
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ServoqpError
 from servoqp.sim.runner import build_any, run_robot_scenario
+from servoqp.tasks import ControlContext
 from test_run_outputs import servoqp
 
 from paper_runs import CONFIGS
@@ -145,3 +146,51 @@ def test_cli_run_writes_the_outputs_of_any_robot(tmp_path):
     resolved = yaml.safe_load((out / "config.resolved.yaml").read_text())
     assert resolved["robot"]["example_robot_data"] == "panda"
     assert servoqp("check", out / "config.resolved.yaml").returncode == 0
+
+
+ONE_JOINT = """<robot name="one_joint">
+  <link name="base"><visual><geometry>{base}</geometry></visual></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+  <link name="arm"/>
+  <joint name="tip_joint" type="fixed"><parent link="arm"/><child link="tip"/>
+    <origin xyz="0.5 0 0"/></joint>
+  <link name="tip"/>
+</robot>
+"""
+
+
+def one_joint(tmp_path, base="<box size='0.1 0.1 0.1'/>"):
+    (tmp_path / "one.urdf").write_text(ONE_JOINT.format(base=base))
+    return {
+        "name": "one_joint",
+        "robot": {"type": "urdf", "urdf": str(tmp_path / "one.urdf")},
+        "controller": {"law": "qp", "tasks": [
+            {"type": "frame", "frame": "tip", "axes": ["y"], "gain": 2.0,
+             "target": {"position": [0.0, 0.3, 0.0]}}]},
+        "simulation": {"duration": 3.0},
+    }  # fmt: skip
+
+
+def test_a_robot_of_one_joint(tmp_path):
+    """One input: Pinocchio's one-column Jacobians stay matrices (6 x 1), the hierarchy solves."""
+    scenario = build(one_joint(tmp_path))
+    assert scenario.robot.frame_jacobian(scenario.q0, "tip").shape == (6, 1)
+    result, summary = run_robot_scenario(scenario)
+    assert summary["metrics"]["status"] == "completed"
+    assert result.errors["frame"][-1] < 1e-2 * result.errors["frame"][0]
+    task = scenario.controller.tasks[0]
+    final = task.evaluate(ControlContext.at(scenario.robot, result.final_q)).e
+    assert abs(final[0]) < 1e-3  # the y of log6(T_target^-1 T_tip), in the tip's axes
+
+
+def test_a_missing_mesh_stops_an_html_run_before_it_starts(tmp_path):
+    data = one_joint(tmp_path, base="<mesh filename='package://nowhere/base.stl'/>")
+    config = tmp_path / "one.yaml"
+    config.write_text(yaml.safe_dump(data))
+    result = servoqp("run", config, "--out", tmp_path / "run", "--viewer", "html", "--quiet")
+    assert result.returncode == 2
+    assert "cannot read its visual geometry" in result.stderr
+    assert "robot.package_dirs" in result.stderr
+    assert not (tmp_path / "run").exists()
+    assert "Traceback" not in result.stderr

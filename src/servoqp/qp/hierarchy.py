@@ -147,11 +147,13 @@ def _solve_scalar(problem: qpsolvers.Problem) -> BackendSolution:
     Exact, whatever the backend: the unconstrained minimiser clipped to the interval that the
     rows (and bounds) leave; infeasible if that interval is empty (beyond 1e-12).
     """
-    p, q = float(problem.P[0, 0]), float(problem.q[0])
-    low = -math.inf if problem.lb is None else float(problem.lb[0])
-    high = math.inf if problem.ub is None else float(problem.ub[0])
+    # qpsolvers may hand back a one-variable problem's vectors as 0-d arrays: ravel them.
+    p, q = float(np.ravel(problem.P)[0]), float(np.ravel(problem.q)[0])
+    low = -math.inf if problem.lb is None else float(np.ravel(problem.lb)[0])
+    high = math.inf if problem.ub is None else float(np.ravel(problem.ub)[0])
     if problem.G is not None and problem.h is not None:
-        for g, h in zip(problem.G[:, 0].tolist(), problem.h.tolist(), strict=True):
+        G, h_all = np.reshape(problem.G, (-1, 1)), np.ravel(problem.h)
+        for g, h in zip(G[:, 0].tolist(), h_all.tolist(), strict=True):
             low, high = narrow_interval(low, high, g, h)
     if low > high + 1e-12:
         return BackendSolution(None, "the level's constraints are infeasible")

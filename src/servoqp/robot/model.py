@@ -317,9 +317,12 @@ class RobotModel:
         """
         frame_id = self.frame_id(frame)
         self._placements(q)
-        return self._oMf[frame_id], pin.getFrameJacobian(
-            self.model, self.data, frame_id, pin.LOCAL
-        )
+        return self._oMf[frame_id], self._frame_jacobian(frame_id, pin.LOCAL)
+
+    def _frame_jacobian(self, frame_id: int, reference: Any) -> FloatArray:
+        """Pinocchio's frame Jacobian as 6 x nv (eigenpy returns one column as a vector)."""
+        jacobian: FloatArray = pin.getFrameJacobian(self.model, self.data, frame_id, reference)
+        return jacobian.reshape(6, 1) if self.nv == 1 else jacobian
 
     def frame_jacobian(self, q: Any, frame: str, reference: str = "local") -> FloatArray:
         """6 x nu map from the inputs to the frame's twist ``(v, omega)``.
@@ -333,9 +336,7 @@ class RobotModel:
         """
         frame_id = self.frame_id(frame)
         self._placements(q)
-        return np.asarray(
-            pin.getFrameJacobian(self.model, self.data, frame_id, REFERENCE_FRAMES[reference])
-        )
+        return np.asarray(self._frame_jacobian(frame_id, REFERENCE_FRAMES[reference]))
 
     def point_position(self, q: Any, frame: str, point: Any = (0.0, 0.0, 0.0)) -> FloatArray:
         """World position (3,) of a point given by its coordinates ``point`` in ``frame``, m."""
@@ -352,7 +353,7 @@ class RobotModel:
         frame_id = self.frame_id(frame)
         offset = as_vector(point, 3, "point")
         self._placements(q)
-        local = pin.getFrameJacobian(self.model, self.data, frame_id, pin.LOCAL)
+        local = self._frame_jacobian(frame_id, pin.LOCAL)
         rotation = self._oMf[frame_id].rotation
         return np.asarray(rotation @ (local[:3] - pin.skew(offset) @ local[3:]))
 

@@ -376,6 +376,10 @@ def run_scenario(
     """
     if out is not None:
         _prepare(out)
+    if viewer == "html":
+        from servoqp.sim.viewer import check_viewer
+
+        check_viewer(scenario)
     simulator = scenario.simulator()
     result = _simulate(
         scenario.config.name, scenario.params.steps, progress,
@@ -419,6 +423,10 @@ def run_robot_scenario(
     """
     if out is not None:
         _prepare(out)
+    if viewer == "html":
+        from servoqp.sim.viewer import check_viewer
+
+        check_viewer(scenario)
     simulator = scenario.simulator()
     result = _simulate(
         scenario.config.name, simulator.steps, progress,

@@ -12,7 +12,7 @@ from servoqp._validation import FloatArray
 from servoqp.sim.kinematic import RobotScenario
 from servoqp.sim.scenario import Scenario
 from servoqp.tasks import CameraPointsTask, FrameTask, StackedTask, Task
-from servoqp.viz.meshcat_scene import SceneViewer, open_visualizer
+from servoqp.viz.meshcat_scene import SceneViewer, open_visualizer, robot_visual
 
 VIEWER_FILE = "viewer.html"
 """The name of the HTML viewer in a run's output directory."""
@@ -112,6 +112,16 @@ def scene_viewer(
     if isinstance(scenario, RobotScenario):
         return robot_viewer(vis, scenario, states)
     return paper_viewer(vis, scenario, envelopes or {}, states)
+
+
+def check_viewer(scenario: Scenario | RobotScenario) -> None:
+    """Read the robot's visual geometry now, so that a missing mesh stops a run before it starts.
+
+    Raises:
+        RobotDescriptionError: naming the URDF and what could not be read.
+    """
+    packages = scenario.package_dirs if isinstance(scenario, RobotScenario) else ()
+    robot_visual(scenario.robot, packages)
 
 
 def write_viewer_html(

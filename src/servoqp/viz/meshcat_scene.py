@@ -106,7 +106,10 @@ def robot_visual(
             warnings.simplefilter("ignore", UserWarning)
             visual = pin.buildGeomFromUrdf(model, str(urdf), pin.GeometryType.VISUAL, dirs)
     except (RuntimeError, ValueError) as exc:
-        raise RobotDescriptionError(f"{urdf}: cannot read its visual geometry: {exc}") from exc
+        raise RobotDescriptionError(
+            f"{urdf}: cannot read its visual geometry ({exc}); if a mesh it names is missing, "
+            "give the directory holding its package in robot.package_dirs."
+        ) from exc
     if locked:
         q = pin.neutral(model)
         ids = []
