@@ -11,7 +11,8 @@ import yaml
 
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.config.schema import ScenarioConfig
-from servoqp.config.stack import PYTHON_ONLY_TASKS, TASK_SPECS
+from servoqp.config.stack import CONSTRAINT_SPECS, PYTHON_ONLY_TASKS, TASK_SPECS
+from servoqp.constraints import CONSTRAINTS
 from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import build_scenario
 from servoqp.tasks import TASKS
@@ -64,9 +65,20 @@ def run(data, duration):
     return built.simulator().run(built.q0)
 
 
-def test_every_registered_task_has_a_yaml_form():
+def test_every_registered_task_and_constraint_has_a_yaml_form():
     assert set(TASK_SPECS) | PYTHON_ONLY_TASKS == set(TASKS.names())
     assert not set(TASK_SPECS) & PYTHON_ONLY_TASKS
+    assert set(CONSTRAINT_SPECS) == set(CONSTRAINTS.names())
+    for name, spec in CONSTRAINT_SPECS.items():
+        assert spec(type=name, **REQUIRED.get(name, {})).constraint_class() is CONSTRAINTS.get(
+            name
+        )
+
+
+REQUIRED = {
+    "obstacle_damper": {"d_influence": 0.7, "d_security": 0.6},
+    "acceleration_bounds": {"limits": [1.0]},
+}
 
 
 def test_law15_written_as_tasks_is_law15():

@@ -4,22 +4,25 @@ A spec names its type (``type: frame``), the task's ``gain`` (1/s), ``weight`` a
 (a level of the hierarchy, 0 the highest) and the type's parameters, each with its unit. The
 task types are those of :data:`servoqp.tasks.TASKS` (every registered type has a spec here but
 ``gradient``, whose gradient is a Python function); the constraint types those of
-:data:`CONSTRAINT_TYPES`. :meth:`TaskSpecBase.build` turns a spec into the task object, through
-the registry, with what the scene supplies (:class:`BuildEnvironment`).
+:data:`servoqp.constraints.CONSTRAINTS`. :meth:`TaskSpecBase.build` and
+:meth:`ConstraintSpecBase.build` turn a spec into the object, through the registry, with what
+the scene supplies (:class:`BuildEnvironment`).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 from pydantic import BaseModel, ConfigDict, Field, NonNegativeInt, PositiveFloat
 
 from servoqp._validation import FloatArray
+from servoqp.constraints import CONSTRAINTS
 from servoqp.exceptions import ConfigError
+from servoqp.qp.sources import BoundsSource, InequalitySource
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon
 from servoqp.sensors.visual import InteractionModel
@@ -61,6 +64,19 @@ class BuildEnvironment:
     desired_camera_pose: FloatArray | None = None
     velocity_limits: FloatArray | None = None
     dt: float = 0.01
+
+    def need_sensors(self) -> CameraIntrinsics:
+        """The camera's intrinsics of the paper robot (whose laser comes with it).
+
+        Raises:
+            ConfigError: on any other robot.
+        """
+        if self.intrinsics is None or self.interaction is None:
+            raise ConfigError(
+                "needs the paper robot's camera and laser; on another robot, keep away from "
+                "obstacles with an obstacle_distance task."
+            )
+        return self.intrinsics
 
     def need_interaction(self, what: str) -> InteractionModel:
         """The interaction model, or an error naming ``what`` needs it."""
@@ -338,10 +354,36 @@ TASK_SPECS: dict[str, type[TaskSpecBase]] = {
 
 
 # --------------------------------------------------------------------------- constraints
+class BuiltConstraint(NamedTuple):
+    """What a constraint spec gives the controller.
+
+    Attributes:
+        bounds: Hard bounds on the inputs, as a function of the context, or ``None``.
+        rows: Inequality rows, as a function of the context, or ``None``.
+        priority: ``None``: the rows are hard; ``k``: rows of level ``k``.
+        recorder: A constraint to tell of each command sent (acceleration bounds).
+        all_obstacles: Whether the laser must report every obstacle it sees.
+    """
+
+    bounds: BoundsSource | None = None
+    rows: InequalitySource | None = None
+    priority: int | None = None
+    recorder: Any = None
+    all_obstacles: bool = False
+
+
 class ConstraintSpecBase(_Strict):
     """What every constraint has."""
 
     type: str
+
+    def constraint_class(self) -> Any:
+        """The registered class (:data:`servoqp.constraints.CONSTRAINTS`)."""
+        return CONSTRAINTS.get(self.type)
+
+    def build(self, env: BuildEnvironment) -> BuiltConstraint:
+        """The constraint, through the registry."""
+        raise NotImplementedError  # pragma: no cover (every spec below implements it)
 
 
 class VelocityBoundsSpec(ConstraintSpecBase):
@@ -355,12 +397,30 @@ class VelocityBoundsSpec(ConstraintSpecBase):
     )
     scale: PositiveFloat = Field(1.0, description="Factor applied to the limits (unitless).")
 
+    def build(self, env: BuildEnvironment) -> BuiltConstraint:
+        """Bounds from ``limits``, the scenario's bounds, or the URDF's."""
+        cls = self.constraint_class()
+        limits = self.limits if self.limits is not None else env.velocity_limits
+        if limits is None:
+            source = cls.from_robot(env.robot, self.scale)
+        else:
+            source = cls(np.asarray(limits, dtype=np.float64) * self.scale)
+        if len(source.limits) != env.robot.nu:
+            raise ConfigError(f"limits: one per input ({env.robot.nu}), got {len(source.limits)}.")
+        return BuiltConstraint(bounds=source.bounds)
+
 
 class JointLimitsSpec(ConstraintSpecBase):
     """URDF position limits at velocity level: ``gain (q_min - q) <= qdot <= gain (q_max - q)``."""
 
     type: Literal["joint_limits"]
     gain: PositiveFloat = Field(1.0, description="How fast a limit may be approached, 1/s.")
+
+    def build(self, env: BuildEnvironment) -> BuiltConstraint:
+        """The robot's URDF limits."""
+        return BuiltConstraint(
+            bounds=self.constraint_class().from_robot(env.robot, self.gain).bounds
+        )
 
 
 class ObstacleDamperSpec(ConstraintSpecBase):
@@ -374,6 +434,12 @@ class ObstacleDamperSpec(ConstraintSpecBase):
         None, description="null: hard; k: rows of level k, met as well as possible."
     )
 
+    def build(self, env: BuildEnvironment) -> BuiltConstraint:
+        """One row per obstacle within ``d_influence``, from the laser."""
+        env.need_sensors()
+        damper = self.constraint_class()(self.d_influence, self.d_security, self.xi)
+        return BuiltConstraint(rows=damper.inequality, priority=self.priority, all_obstacles=True)
+
 
 class FieldOfViewSpec(ConstraintSpecBase):
     """Every target point ``margin_px`` inside the image (paper robot's camera)."""
@@ -384,6 +450,12 @@ class FieldOfViewSpec(ConstraintSpecBase):
     priority: NonNegativeInt | None = Field(
         None, description="null: hard; k: rows of level k, met as well as possible."
     )
+
+    def build(self, env: BuildEnvironment) -> BuiltConstraint:
+        """Two rows per image coordinate, from the camera."""
+        intrinsics = env.need_sensors()
+        view = self.constraint_class()(intrinsics, self.margin_px, self.gain)
+        return BuiltConstraint(rows=view.inequality, priority=self.priority)
 
 
 class AccelerationBoundsSpec(ConstraintSpecBase):
@@ -398,6 +470,21 @@ class AccelerationBoundsSpec(ConstraintSpecBase):
         None, description="null: hard bounds; k: rows of level k, met as well as possible."
     )
 
+    def build(self, env: BuildEnvironment) -> BuiltConstraint:
+        """Bounds (or rows) centred on the last command."""
+        nu = env.robot.nu
+        values = list(self.limits) * (nu if len(self.limits) == 1 else 1)
+        if len(values) != nu:
+            raise ConfigError(
+                f"limits: one per input ({nu}) or a single one, got {len(self.limits)}."
+            )
+        constraint = self.constraint_class()(values, env.dt)
+        if self.priority is None:
+            return BuiltConstraint(bounds=constraint.bounds, recorder=constraint)
+        return BuiltConstraint(
+            rows=constraint.inequality, priority=self.priority, recorder=constraint
+        )
+
 
 ConstraintSpec = Annotated[
     VelocityBoundsSpec
@@ -409,14 +496,12 @@ ConstraintSpec = Annotated[
 ]
 """A constraint in YAML: the ``type`` key picks the spec."""
 
-CONSTRAINT_TYPES: tuple[str, ...] = (
-    "velocity_bounds",
-    "joint_limits",
-    "obstacle_damper",
-    "field_of_view",
-    "acceleration_bounds",
-)
-"""The constraint types a scenario may name."""
+CONSTRAINT_SPECS: dict[str, type[ConstraintSpecBase]] = {
+    cls.model_fields["type"].annotation.__args__[0]: cls  # type: ignore[union-attr]
+    for cls in (VelocityBoundsSpec, JointLimitsSpec, ObstacleDamperSpec, FieldOfViewSpec,
+                AccelerationBoundsSpec)
+}  # fmt: skip
+"""The spec of each YAML constraint type, by its registry name."""
 
 
 class TaskStackConfig(_Strict):

@@ -2,7 +2,8 @@
 
 Every constraint implements ``bounds(context) -> Bounds | None`` or
 ``inequality(context) -> Inequality | None``; a constraint with nothing to say this step
-returns ``None``.
+returns ``None``. Importing this package registers every constraint type in
+:data:`CONSTRAINTS`, by the name scenario files use.
 """
 
 from servoqp.constraints.field_of_view import FieldOfView
@@ -13,8 +14,10 @@ from servoqp.constraints.limits import (
     combine_bounds,
 )
 from servoqp.constraints.obstacle import ObstacleDamper
+from servoqp.tasks.registry import CONSTRAINTS
 
 __all__ = [
+    "CONSTRAINTS",
     "AccelerationBounds",
     "FieldOfView",
     "JointPositionLimits",

@@ -9,8 +9,10 @@ from servoqp.qp.types import Inequality
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.visual import reduced_interaction_matrix
 from servoqp.tasks.base import ControlContext
+from servoqp.tasks.registry import CONSTRAINTS
 
 
+@CONSTRAINTS.register("field_of_view")
 class FieldOfView:
     """Every target point inside the image, ``margin`` pixels from its edges.
 

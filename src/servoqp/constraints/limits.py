@@ -11,6 +11,7 @@ from servoqp.exceptions import ConfigError
 from servoqp.qp.types import Bounds, Inequality
 from servoqp.robot.kinematics import Kinematics, PositionLimits
 from servoqp.tasks.base import ControlContext
+from servoqp.tasks.registry import CONSTRAINTS
 
 
 def combine_bounds(parts: Sequence[Bounds | None]) -> Bounds | None:
@@ -26,6 +27,7 @@ def combine_bounds(parts: Sequence[Bounds | None]) -> Bounds | None:
     return combined
 
 
+@CONSTRAINTS.register("velocity_bounds")
 class VelocityBounds:
     """``|u_i| <= limit_i`` on every input, m/s or rad/s (``v, omega, q1dot, q5dot`` here).
 
@@ -60,6 +62,7 @@ class VelocityBounds:
         return self._bounds
 
 
+@CONSTRAINTS.register("joint_limits")
 class JointPositionLimits:
     """``gain (q_min - q) <= qdot_j <= gain (q_max - q)`` for every joint with limits.
 
@@ -106,6 +109,7 @@ class JointPositionLimits:
         return Bounds(lb, ub)
 
 
+@CONSTRAINTS.register("acceleration_bounds")
 class AccelerationBounds:
     """``|u_i - u_i^prev| <= a_i dt``: each input changes by at most ``a_i dt`` per period.
 

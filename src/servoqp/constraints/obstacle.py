@@ -8,8 +8,10 @@ from servoqp.exceptions import ConfigError
 from servoqp.qp.types import Inequality
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.tasks.base import ControlContext
+from servoqp.tasks.registry import CONSTRAINTS
 
 
+@CONSTRAINTS.register("obstacle_damper")
 class ObstacleDamper:
     """``ddot >= -xi (d - d_s) / (d_i - d_s)`` while ``d < d_i`` (Faverjon and Tournassoud).
 

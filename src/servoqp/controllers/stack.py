@@ -14,28 +14,13 @@ from typing import Any
 import numpy as np
 
 from servoqp._validation import FloatArray
-from servoqp.config.stack import (
-    AccelerationBoundsSpec,
-    BuildEnvironment,
-    FieldOfViewSpec,
-    JointLimitsSpec,
-    ObstacleDamperSpec,
-    TaskStackConfig,
-    VelocityBoundsSpec,
-)
-from servoqp.constraints import (
-    AccelerationBounds,
-    FieldOfView,
-    JointPositionLimits,
-    ObstacleDamper,
-    VelocityBounds,
-)
+from servoqp.config.stack import BuildEnvironment, TaskStackConfig
+from servoqp.constraints import AccelerationBounds
 from servoqp.controllers.base import Command, DistanceReference, Measurements, blend_phase
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.qp.sources import BoundsSource, InequalitySource
 from servoqp.qp.weighted import WeightedQP
-from servoqp.robot import MobileManipulator
 from servoqp.tasks import BlendedTask, ControlContext, Task
 
 
@@ -141,7 +126,6 @@ def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> Ta
     Raises:
         ConfigError: naming the key path (``controller.tasks[2]...``) of what cannot be built.
     """
-    paper = isinstance(env.robot, MobileManipulator)
     tasks = []
     for index, spec in enumerate(config.tasks):
         where = f"controller.tasks[{index}]"
@@ -159,66 +143,28 @@ def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> Ta
     soft: dict[int, list[InequalitySource]] = {}
     acceleration: list[AccelerationBounds] = []
     all_obstacles = False
-    for index, c in enumerate(config.constraints):
-        where = f"controller.constraints[{index}] ({c.type})"
-        priority = getattr(c, "priority", None)
+    for index, constraint in enumerate(config.constraints):
+        priority = getattr(constraint, "priority", None)
         if priority is not None and config.mode == "weighted":
             raise ConfigError(
                 f"controller.constraints[{index}].priority: soft rows need mode: hierarchy; "
                 "in mode: weighted every constraint is hard (priority: null)."
             )
         try:
-            if isinstance(c, VelocityBoundsSpec):
-                limits = c.limits if c.limits is not None else env.velocity_limits
-                source = (
-                    VelocityBounds(np.asarray(limits, dtype=np.float64) * c.scale)
-                    if limits is not None
-                    else VelocityBounds.from_robot(env.robot, c.scale)
-                )
-                if len(source.limits) != env.robot.nu:
-                    raise ConfigError(
-                        f"limits: one per input ({env.robot.nu}), got {len(source.limits)}."
-                    )
-                bounds.append(source.bounds)
-                continue
-            if isinstance(c, JointLimitsSpec):
-                bounds.append(JointPositionLimits.from_robot(env.robot, c.gain).bounds)
-                continue
-            if isinstance(c, AccelerationBoundsSpec):
-                values = list(c.limits) * (env.robot.nu if len(c.limits) == 1 else 1)
-                if len(values) != env.robot.nu:
-                    raise ConfigError(
-                        f"limits: one per input ({env.robot.nu}) or a single one, got "
-                        f"{len(c.limits)}."
-                    )
-                constraint = AccelerationBounds(values, env.dt)
-                acceleration.append(constraint)
-                if c.priority is None:
-                    bounds.append(constraint.bounds)
-                else:
-                    soft.setdefault(c.priority, []).append(constraint.inequality)
-                continue
-            if not paper:
-                raise ConfigError(
-                    "needs the paper robot's camera and laser; on another robot, keep away from "
-                    "obstacles with an obstacle_distance task."
-                )
-            if isinstance(c, ObstacleDamperSpec):
-                rows: InequalitySource = ObstacleDamper(
-                    c.d_influence, c.d_security, c.xi
-                ).inequality
-                all_obstacles = True
-            else:
-                assert isinstance(c, FieldOfViewSpec)
-                if env.intrinsics is None:
-                    raise ConfigError("needs the camera's intrinsics.")
-                rows = FieldOfView(env.intrinsics, c.margin_px, c.gain).inequality
-            if c.priority is None:
-                hard.append(rows)
-            else:
-                soft.setdefault(c.priority, []).append(rows)
+            built = constraint.build(env)
         except ServoqpError as exc:
+            where = f"controller.constraints[{index}] ({constraint.type})"
             raise ConfigError(f"{where}: {exc}") from None
+        if built.bounds is not None:
+            bounds.append(built.bounds)
+        if built.rows is not None:
+            if built.priority is None:
+                hard.append(built.rows)
+            else:
+                soft.setdefault(built.priority, []).append(built.rows)
+        if built.recorder is not None:
+            acceleration.append(built.recorder)
+        all_obstacles = all_obstacles or built.all_obstacles
     try:
         return TaskStackController(
             env.robot, tasks, mode=config.mode, solver=config.solver, damping=config.damping,

@@ -59,3 +59,6 @@ class Registry:
 
 TASKS = Registry("task")
 """Every task type, by the name scenarios use."""
+
+CONSTRAINTS = Registry("constraint")
+"""Every constraint type, by the name scenarios use (filled by :mod:`servoqp.constraints`)."""
