@@ -194,3 +194,32 @@ def test_a_missing_mesh_stops_an_html_run_before_it_starts(tmp_path):
     assert "robot.package_dirs" in result.stderr
     assert not (tmp_path / "run").exists()
     assert "Traceback" not in result.stderr
+
+
+def test_compare_the_same_tasks_weighted_and_prioritised(tmp_path):
+    paths = []
+    for mode in ("hierarchy", "weighted"):
+        data = panda(name=mode, simulation={"duration": 2.0})
+        data["controller"]["mode"] = mode
+        if mode == "weighted":  # one level: the posture as a light cost
+            data["controller"]["tasks"][1].update(priority=0, weight=1e-4)
+        paths.append(tmp_path / f"{mode}.yaml")
+        paths[-1].write_text(yaml.safe_dump(data))
+    result = servoqp("compare", *paths, "--out", tmp_path / "cmp", "--quiet")
+    assert result.returncode == 0, result.stderr
+    with (tmp_path / "cmp" / "compare.csv").open() as table:
+        rows = {row["scenario"]: row for row in csv.DictReader(table)}
+    assert rows["hierarchy"]["law"] == "qp, hierarchy"
+    assert rows["weighted"]["law"] == "qp, weighted"
+    for row in rows.values():
+        assert row["status"] == "completed"
+        assert float(row["e_camera_points"]) < 0.2  # from 1.34, after 2 s at 1 /s
+    figures = sorted(p.name for p in (tmp_path / "cmp" / "figures").iterdir())
+    assert figures == ["error_camera_points.png", "error_posture.png"]
+
+
+def test_compare_refuses_a_mix_of_robots(tmp_path):
+    result = servoqp("compare", PANDA, CONFIGS / "paper_method2.yaml", "--out", tmp_path / "c")
+    assert result.returncode == 2
+    assert "must all be of the paper's robot or all of other robots" in result.stderr
+    assert not (tmp_path / "c").exists()

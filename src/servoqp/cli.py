@@ -291,20 +291,11 @@ def compare(configs: tuple[Path, ...], out: Path, no_figures: bool, quiet: bool)
     Writes compare.md, compare.csv, overlaid figures and each run's outputs. Every CONFIG is
     checked before anything runs.
     """
-    from servoqp.sim.compare import compare_scenarios
+    from servoqp.sim.compare import compare_any
     from servoqp.sim.runner import load_any
-    from servoqp.sim.scenario import Scenario
 
-    scenarios = []
-    for path in configs:
-        scenario = load_any(path)
-        if not isinstance(scenario, Scenario):
-            raise ServoqpError(
-                f"{path}: compare takes scenarios of the paper's robot (its table compares "
-                "distances, image errors and the bounds); run this one with servoqp run."
-            )
-        scenarios.append(scenario)
-    result = compare_scenarios(scenarios, out, figures=not no_figures, progress=not quiet)
+    scenarios = [load_any(path) for path in configs]
+    result = compare_any(scenarios, out, figures=not no_figures, progress=not quiet)
     click.echo((out / "compare.md").read_text(encoding="utf-8").rstrip())
     click.echo(
         f"\n{len(result.labels)} runs compared; outputs in {out}/ (compare.md, "
