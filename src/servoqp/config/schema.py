@@ -263,11 +263,19 @@ class OutputsConfig(_Strict):
     )
 
 
-class ScenarioConfig(_Strict):
-    """A scenario of the paper's robot."""
+class _ScenarioBase(_Strict):
+    """What every scenario has."""
 
     name: str = Field(description="Short name, used in outputs.")
     description: str = Field("", description="What the scenario shows.")
+    outputs: OutputsConfig = Field(
+        default_factory=OutputsConfig, description="Figures and the HTML viewer."
+    )
+
+
+class ScenarioConfig(_ScenarioBase):
+    """A scenario of the paper's robot."""
+
     robot: RobotConfig = Field(
         default_factory=RobotConfig, description="The robot's description files."
     )
@@ -289,9 +297,6 @@ class ScenarioConfig(_Strict):
     )
     simulation: SimulationConfig = Field(
         default_factory=SimulationConfig, description="Period, duration, integrator, noise."
-    )
-    outputs: OutputsConfig = Field(
-        default_factory=OutputsConfig, description="Figures and the HTML viewer."
     )
 
 
@@ -367,11 +372,9 @@ class RobotSimulationConfig(_Strict):
     )
 
 
-class RobotScenarioConfig(_Strict):
+class RobotScenarioConfig(_ScenarioBase):
     """A scenario of any robot: a URDF, your tasks and constraints."""
 
-    name: str = Field(description="Short name, used in outputs.")
-    description: str = Field("", description="What the scenario shows.")
     robot: URDFRobotConfig = Field(description="The robot's description.")
     initial: InitialConfigurationConfig = Field(
         default_factory=InitialConfigurationConfig, description="The initial configuration."
@@ -382,9 +385,6 @@ class RobotScenarioConfig(_Strict):
     controller: TaskStackConfig = Field(description="Tasks and constraints (law: qp).")
     simulation: RobotSimulationConfig = Field(
         default_factory=RobotSimulationConfig, description="Period, duration, noise."
-    )
-    outputs: OutputsConfig = Field(
-        default_factory=OutputsConfig, description="Figures and the HTML viewer."
     )
 
 

@@ -340,14 +340,35 @@ def read_states(directory: Path, scenario: Scenario | RobotScenario) -> tuple[np
     return states, dt
 
 
-def _simulate(name: str, steps: int, progress: bool, run: Callable[[Any], Any]) -> Any:
-    """``run(callback)`` under a progress bar (from one second on) when ``progress``."""
+def _simulate(
+    scenario: Scenario | RobotScenario,
+    out: Path | None,
+    viewer: str,
+    progress: bool,
+    observer: Callable[[float, np.ndarray], None] | None,
+) -> Any:
+    """Check that the outputs can be written, then run, under a progress bar when asked.
+
+    ``out`` must be new or an earlier servoqp run, and for an HTML viewer the robot's meshes
+    must be readable: both are checked before the first step, so that nothing is lost.
+    """
+    if out is not None:
+        _prepare(out)
+    if viewer == "html":
+        from servoqp.sim.viewer import check_viewer
+
+        check_viewer(scenario)
+    simulator = scenario.simulator()
     if not progress:
-        return run(None)
+        return simulator.run(scenario.q0, observer=observer)
     from tqdm import tqdm
 
-    with tqdm(total=steps, delay=1.0, unit="step", desc=name) as bar:
-        return run(lambda step, total: bar.update(step - bar.n))
+    with tqdm(total=simulator.steps, delay=1.0, unit="step", desc=scenario.config.name) as bar:
+
+        def advance(step: int, total: int) -> None:
+            bar.update(step - bar.n)
+
+        return simulator.run(scenario.q0, progress=advance, observer=observer)
 
 
 def paper_states(log: Any) -> np.ndarray:
@@ -374,17 +395,7 @@ def run_scenario(
         viewer: ``html``: also write ``viewer.html``, the run's 3-D animation in one file.
         observer: Called as ``observer(t, q)`` at every step (a live viewer).
     """
-    if out is not None:
-        _prepare(out)
-    if viewer == "html":
-        from servoqp.sim.viewer import check_viewer
-
-        check_viewer(scenario)
-    simulator = scenario.simulator()
-    result = _simulate(
-        scenario.config.name, scenario.params.steps, progress,
-        lambda callback: simulator.run(scenario.q0, progress=callback, observer=observer),
-    )  # fmt: skip
+    result = _simulate(scenario, out, viewer, progress, observer)
     summary = summarise(scenario, result)
     if out is None:
         return RunOutput(result, summary, None, [])
@@ -421,17 +432,7 @@ def run_robot_scenario(
     Returns:
         The result and the content of ``summary.json``.
     """
-    if out is not None:
-        _prepare(out)
-    if viewer == "html":
-        from servoqp.sim.viewer import check_viewer
-
-        check_viewer(scenario)
-    simulator = scenario.simulator()
-    result = _simulate(
-        scenario.config.name, simulator.steps, progress,
-        lambda callback: simulator.run(scenario.q0, progress=callback, observer=observer),
-    )  # fmt: skip
+    result = _simulate(scenario, out, viewer, progress, observer)
     summary = summarise_robot_run(scenario, result)
     if out is not None:
         with staged_directory(out) as staging:

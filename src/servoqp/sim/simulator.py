@@ -275,6 +275,11 @@ class Simulator:
             footprint = Footprint(np.array(robot.config.footprint))
         self.footprint: Footprint | None = footprint
 
+    @property
+    def steps(self) -> int:
+        """Number of control steps of a run."""
+        return self.params.steps
+
     def run(
         self,
         q0: Any,
