@@ -7,6 +7,7 @@ the test is skipped with a message saying so.
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 
@@ -166,3 +167,20 @@ def test_run_with_the_live_viewer_prints_its_address_and_ends(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "meshcat viewer: http://127.0.0.1:" in result.stdout
     assert (tmp_path / "run" / "summary.json").is_file()
+
+
+def test_the_live_viewer_can_follow_the_wall_clock(tmp_path):
+    """--realtime holds a 1.5 s run back to 1.5 s of wall time (it computes in about 0.1 s)."""
+    config = short(tmp_path, "paper_method2", 1.5)
+    result = servoqp("run", config, "--out", tmp_path / "run", "--viewer", "meshcat",
+                     "--realtime", "--quiet", "--no-figures")  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["metrics"]["wall_time_s"] >= 1.35
+
+
+def test_realtime_needs_the_live_viewer(tmp_path):
+    result = servoqp("run", CONFIGS / "paper_method2.yaml", "--realtime", "--out", tmp_path / "r")
+    assert result.returncode == 2
+    assert "--realtime paces the live viewer" in result.stderr
+    assert not (tmp_path / "r").exists()

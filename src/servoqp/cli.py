@@ -120,9 +120,21 @@ def _wait_in_viewer(url: str) -> None:
     "viewer.html (a self-contained 3-D animation); none. Default: the scenario's "
     "outputs.viewer.",
 )
+@click.option(
+    "--realtime",
+    is_flag=True,
+    help="With --viewer meshcat: run at the wall clock's pace, to watch it as it happens.",
+)
 @click.option("--no-figures", is_flag=True, help="Skip the figures.")
 @click.option("--quiet", is_flag=True, help="No progress bar, only the summary line.")
-def run(config: Path, out: Path | None, viewer: str | None, no_figures: bool, quiet: bool) -> None:
+def run(
+    config: Path,
+    out: Path | None,
+    viewer: str | None,
+    realtime: bool,
+    no_figures: bool,
+    quiet: bool,
+) -> None:
     """Run the scenario CONFIG and write its log, summary, figures (and viewer)."""
     from servoqp.sim.kinematic import RobotScenario
     from servoqp.sim.runner import (
@@ -137,13 +149,16 @@ def run(config: Path, out: Path | None, viewer: str | None, no_figures: bool, qu
     name = scenario.config.name
     directory = out if out is not None else Path("runs") / name
     chosen = viewer if viewer is not None else scenario.config.outputs.viewer
+    if realtime and chosen != "meshcat":
+        raise click.UsageError("--realtime paces the live viewer: give it with --viewer meshcat.")
     figures = scenario.config.outputs.figures and not no_figures
     paper = not isinstance(scenario, RobotScenario)
     live = None
     if chosen == "meshcat":
         from servoqp.sim.viewer import LiveViewer
 
-        live = LiveViewer(scenario, envelopes(scenario) if paper else None)  # type: ignore[arg-type]
+        bands = envelopes(scenario) if paper else None  # type: ignore[arg-type]
+        live = LiveViewer(scenario, bands, realtime=realtime)
         click.echo(f"meshcat viewer: {live.url}")
         if sys.stdin.isatty():
             click.echo("Waiting for a browser to open it (Ctrl-C to cancel)...")

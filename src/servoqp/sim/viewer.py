@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -11,7 +12,7 @@ import numpy as np
 from servoqp._validation import FloatArray
 from servoqp.sim.kinematic import RobotScenario
 from servoqp.sim.scenario import Scenario
-from servoqp.tasks import CameraPointsTask, FrameTask, StackedTask, Task
+from servoqp.tasks import CameraPointsTask, FrameTask, ObstacleDistanceTask, StackedTask, Task
 from servoqp.viz.meshcat_scene import SceneViewer, open_visualizer, robot_visual
 
 VIEWER_FILE = "viewer.html"
@@ -89,6 +90,8 @@ def robot_viewer(
             viewer.add_pose(f"desired{index}", task.desired_pose.homogeneous)
             spots.extend(task.points)
             tracked = tracked or frame
+        elif isinstance(task, ObstacleDistanceTask):
+            viewer.add_obstacles([task.obstacle], [0.0], {"d0": task.d0}, name=f"keep{index}")
         elif isinstance(task, FrameTask) and task.target is not None:
             viewer.add_pose(f"target{index}", task.target.homogeneous)
             spots.append(task.target.translation)
@@ -159,6 +162,8 @@ class LiveViewer:
         scenario: The scenario being run.
         envelopes: Its envelopes (paper scenarios).
         zmq_url: An existing meshcat server (default: start one).
+        realtime: Hold the run back to the wall clock (1 simulated second per second), so that
+            it can be watched as it happens; otherwise it goes as fast as it is computed.
     """
 
     def __init__(
@@ -166,7 +171,10 @@ class LiveViewer:
         scenario: Scenario | RobotScenario,
         envelopes: dict[str, float] | None = None,
         zmq_url: str | None = None,
+        realtime: bool = False,
     ) -> None:
+        self.realtime = realtime
+        self._start: float | None = None
         self.vis = open_visualizer(zmq_url)
         self.scenario = scenario
         self.viewer = scene_viewer(self.vis, scenario, None, envelopes)
@@ -180,10 +188,18 @@ class LiveViewer:
         return str(self.vis.url())
 
     def __call__(self, t: float, q: FloatArray) -> None:
-        """Show ``q`` every :data:`LIVE_PERIOD` simulated seconds."""
-        if t + 1e-9 >= self._next:
-            self.viewer.display(q)
-            self._next = t + LIVE_PERIOD
+        """Show ``q`` every :data:`LIVE_PERIOD` simulated seconds (in real time if asked)."""
+        if t + 1e-9 < self._next:
+            return
+        if self.realtime:
+            now = time.perf_counter()
+            if self._start is None:
+                self._start = now - t
+            ahead = t - (now - self._start)
+            if ahead > 0.0:
+                time.sleep(ahead)
+        self.viewer.display(q)
+        self._next = t + LIVE_PERIOD
 
     def replay(self, states: FloatArray, dt: float) -> None:
         """Once the run is over: the trails and the whole animation, to replay in the browser."""

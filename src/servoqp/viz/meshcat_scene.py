@@ -200,22 +200,28 @@ class SceneViewer:
         obstacles: Sequence[Circle | ConvexPolygon],
         heights: Sequence[float],
         envelopes: dict[str, float] | None = None,
+        name: str = "obstacles",
     ) -> None:
-        """The obstacles, and each envelope (``d+``, ``d0``, ``d-``: m) as a loop on the ground."""
+        """The obstacles, and each envelope (``d+``, ``d0``, ``d-``: m) as a loop on the ground.
+
+        An obstacle of height 0 is not drawn, only its envelopes.
+        """
         for index, (obstacle, height) in enumerate(zip(obstacles, heights, strict=True)):
-            node = self.vis[f"{ROOT}/obstacles/{index}"]
+            for key, distance in (envelopes or {}).items():
+                outline = offset_outline(obstacle, distance)
+                ring = np.column_stack([outline, np.full(len(outline), 0.01)])
+                self.vis[f"{ROOT}/envelopes/{name}/{key}/{index}"].set_object(
+                    _loop(ring, _ENVELOPES.get(key, 0x555555))
+                )
+            if height <= 0.0:
+                continue
+            node = self.vis[f"{ROOT}/{name}/{index}"]
             material = g.MeshLambertMaterial(color=_OBSTACLE, opacity=0.9)
             if isinstance(obstacle, Circle):
                 node.set_object(g.Cylinder(height, obstacle.radius), material)
                 node.set_transform(tf.translation_matrix([*obstacle.center, 0.0]) @ _z_up(height))
             else:
                 node.set_object(_prism(obstacle.vertices, height), material)
-            for name, distance in (envelopes or {}).items():
-                outline = offset_outline(obstacle, distance)
-                ring = np.column_stack([outline, np.full(len(outline), 0.01)])
-                self.vis[f"{ROOT}/envelopes/{name}/{index}"].set_object(
-                    _loop(ring, _ENVELOPES.get(name, 0x555555))
-                )
 
     def add_points(self, points: FloatArray, name: str = "target", plate: bool = True) -> None:
         """Target points (spheres), and the plate they lie on when there are four."""
