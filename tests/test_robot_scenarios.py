@@ -223,3 +223,31 @@ def test_compare_refuses_a_mix_of_robots(tmp_path):
     assert result.returncode == 2
     assert "must all be of the paper's robot or all of other robots" in result.stderr
     assert not (tmp_path / "c").exists()
+
+
+def test_an_initial_joint_beyond_its_limits_is_refused():
+    message = errors_of(panda(initial={"posture": "default", "joints": {"panda_joint4": 0.5}}))
+    assert (
+        "initial: joint 'panda_joint4' = 0.5 is outside its URDF limits [-3.072, -0.0698]"
+        in message
+    )
+
+
+@pytest.mark.parametrize("mode", ["hierarchy", "weighted"])
+def test_an_infeasible_step_commands_zero_and_says_why(mode):
+    """Bounds no command meets (lb > ub): zeros, never NaN, and the solver's reason."""
+    from servoqp.controllers.stack import TaskStackController
+    from servoqp.qp import Bounds
+    from servoqp.robot import RobotModel
+    from servoqp.tasks import PostureTask
+
+    arm = RobotModel.from_example_robot_data("ur5")
+    q = arm.neutral()
+    impossible = Bounds(np.full(arm.nu, 1.0), np.full(arm.nu, -1.0))
+    controller = TaskStackController(
+        arm, [PostureTask(q + 0.1)], mode=mode, bounds=[lambda context: impossible]
+    )
+    qdot, status = controller.solve(ControlContext.at(arm, q))
+    np.testing.assert_array_equal(qdot, np.zeros(arm.nu))
+    assert status.startswith("failed: ")
+    assert "infeasible: no command meets the hard constraints" in status

@@ -100,11 +100,18 @@ class TaskStackController:
         """The command and the solver's status at this step (zeros when it failed)."""
         result = self.qp.solve(context)
         qdot = np.asarray(result.qdot, dtype=np.float64)
-        if not result.ok:
-            qdot = np.zeros(context.nu)
+        ok = result.ok and bool(np.all(np.isfinite(qdot)))
+        if not ok:
+            qdot = np.zeros(context.nu)  # never a NaN as a command
         for constraint in self.acceleration:
             constraint.record(qdot)
-        return qdot, result.status if result.ok else f"failed: {result.status}"
+        if ok:
+            return qdot, "optimal"
+        if result.ok:
+            reason = "a non-finite solution"
+        else:  # a QPResult says why in its message, a HierarchyResult in its status
+            reason = getattr(result, "message", "") or result.status
+        return qdot, f"failed: {reason}"
 
     def step(self, measurements: Measurements) -> Command:
         """The command for this step (the paper robot's simulator)."""

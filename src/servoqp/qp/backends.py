@@ -72,6 +72,19 @@ def _usable(array: np.ndarray) -> bool:
     return bool(flags.c_contiguous and flags.writeable)
 
 
+DAQP_EXIT_FLAGS = {
+    -1: "infeasible: no command meets the hard constraints",
+    -2: "cycling",
+    -3: "unbounded",
+    -4: "iteration limit",
+    -5: "non-convex",
+    -6: "overdetermined initial working set",
+    -7: "time limit",
+    -8: "unsupported problem",
+}
+"""What DAQP's negative exit flags mean (``daqp.h``)."""
+
+
 def _solve_daqp(problem: qpsolvers.Problem, initvals: FloatArray | None) -> BackendSolution:
     """DAQP through its own interface: the bounds as DAQP's simple bounds, rows after them.
 
@@ -110,7 +123,8 @@ def _solve_daqp(problem: qpsolvers.Problem, initvals: FloatArray | None) -> Back
     else:
         x, _, exitflag, info = daqp.solve(P, q, G, upper, lower, sense, primal_start=initvals)
     if exitflag < 0:
-        return BackendSolution(None, f"daqp exit flag {exitflag}")
+        meaning = DAQP_EXIT_FLAGS.get(exitflag, "unknown failure")
+        return BackendSolution(None, f"daqp exit flag {exitflag} ({meaning})")
     if not all_finite(x) and not np.all(np.isfinite(x)):
         return BackendSolution(None, "daqp returned a non-finite solution")
     return BackendSolution(x, "", info["iterations"])

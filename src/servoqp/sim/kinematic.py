@@ -157,7 +157,18 @@ def _initial_configuration(config: RobotScenarioConfig, robot: RobotModel) -> Fl
     q = np.array(q, dtype=np.float64)
     for joint, value in initial.joints.items():
         q[robot.configuration_index(joint)] = value
-    return robot.prepare(q)
+    q = robot.prepare(q)
+    limits = robot.position_limits()
+    positions = q[limits.configuration_indices]
+    outside = np.flatnonzero((positions < limits.lower) | (positions > limits.upper))
+    if outside.size:
+        i = int(outside[0])
+        name = limits.names[i] if limits.names else f"q[{limits.configuration_indices[i]}]"
+        raise ConfigError(
+            f"joint '{name}' = {positions[i]:.4g} is outside its URDF limits "
+            f"[{limits.lower[i]:.4g}, {limits.upper[i]:.4g}] (rad or m)."
+        )
+    return q
 
 
 @dataclass(frozen=True)
