@@ -39,6 +39,8 @@ class TaskStackController:
         level_inequalities: Rows of a level, by priority.
         acceleration: Acceleration bounds to tell of each command sent.
         distance_reference: The base point of the laser distance (paper robot).
+        uses_all_obstacles: Ask the laser for every obstacle in view (the obstacle damper's
+            rows), not only the closest.
     """
 
     name = "qp"
