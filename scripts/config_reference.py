@@ -30,6 +30,16 @@ m, times in s, angles in degrees where the key ends in `_deg` and in rad elsewhe
 
 Tasks (`controller.tasks`, `law: qp`) and constraints (`controller.constraints`) are lists of
 mappings whose `type` picks the entry below; nested tasks (`stack`, `blend`) take the same forms.
+
+For completion and checking in an editor, export the schema and name it on the file's first
+line (YAML language server, as in VS Code's YAML extension):
+
+```yaml
+# yaml-language-server: $schema=servoqp.schema.json
+```
+
+with `servoqp schema --out servoqp.schema.json`; `servoqp check FILE` runs the same checks and
+the ones the schema cannot express (frames and joints of the robot, obstacle indices).
 """
 
 
