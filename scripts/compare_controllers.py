@@ -31,8 +31,21 @@ CONTROLLERS: dict[str, dict[str, Any]] = {
     "hqp": {"law": "hqp", "lambda": 0.1, "d_influence": 0.7, "d_security": 0.6},
     "hqp + field of view": {"law": "hqp", "lambda": 0.1, "d_influence": 0.7, "d_security": 0.6,
                             "field_of_view_margin_px": 20.0},
+    "qp (law 15 as tasks)": {"law": "qp", "mode": "weighted", "damping": 0.0, "tasks": [
+        {"type": "blend", "gain": 0.1, "d_start": 0.7, "d_end": 0.6,
+         "a": {"type": "stack", "tasks": [{"type": "visual_points"},
+                                          {"type": "joint", "joint": "q5", "target_deg": 0.0}]},
+         "b": {"type": "stack", "tasks": [{"type": "visual_points"},
+                                          {"type": "distance", "d0": 0.6}]}}]},
+    "qp (hqp as tasks)": {"law": "qp", "mode": "hierarchy", "tasks": [
+        {"type": "visual_points", "priority": 0, "gain": 0.1},
+        {"type": "joint", "joint": "q5", "target_deg": 0.0, "priority": 1, "gain": 0.5}],
+        "constraints": [{"type": "velocity_bounds"}, {"type": "joint_limits", "gain": 1.0},
+                        {"type": "obstacle_damper", "d_influence": 0.7, "d_security": 0.6,
+                         "xi": 0.05}]},
 }  # fmt: skip
-"""Each controller, with the paper's gains and envelopes (section 6) where it has them."""
+"""Each controller, with the paper's gains and envelopes (section 6) where it has them; the last
+two are law (15) and the hqp mode written as task stacks (``law: qp``)."""
 
 
 def variants(scene: str) -> list[Scenario]:

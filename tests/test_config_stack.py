@@ -88,7 +88,7 @@ def test_law15_written_as_tasks_is_law15():
     mine["controller"] = LAW15_AS_TASKS
     a, b = run(paper, 45.0), run(mine, 45.0)
     assert np.max(a.log["mu"]) > 0.9  # the avoidance is in the window
-    for column in ("v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd", "mu"):
+    for column in ("v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd", "mu", "det_JT"):
         np.testing.assert_allclose(b.log[column], a.log[column], atol=1e-9)
 
 

@@ -126,7 +126,16 @@ class TaskStackController:
             phase = blend_phase(mu)
         else:
             phase = "visual"
-        return Command(qdot=qdot, mu=mu, phase=phase)
+        return Command(qdot=qdot, mu=mu, det_JT=self._determinant(context), phase=phase)
+
+    def _determinant(self, context: ControlContext) -> float:
+        """``det J`` of a single task as square as the inputs (``J_T`` of law (15)), else NaN."""
+        if len(self.tasks) != 1:
+            return float("nan")
+        value = context.value_of(self.tasks[0])
+        if value.J.shape != (context.nu, context.nu):
+            return float("nan")
+        return float(np.linalg.det(value.J))
 
 
 def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> TaskStackController:
