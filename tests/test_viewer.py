@@ -184,3 +184,16 @@ def test_realtime_needs_the_live_viewer(tmp_path):
     assert result.returncode == 2
     assert "--realtime paces the live viewer" in result.stderr
     assert not (tmp_path / "r").exists()
+
+
+def test_a_long_run_is_sampled_within_the_frame_budget(vis):
+    """120 s at 100 Hz: at most MAX_FRAMES frames, evenly spaced, the last state included."""
+    from servoqp.viz.meshcat_scene import MAX_FRAMES
+
+    scenario = load_any(CONFIGS / "paper_method2.yaml")
+    states = np.tile(scenario.q0, (12000, 1))
+    replay = scene_viewer(vis, scenario, None, {}).animate(states, 0.01)
+    assert replay.frames <= MAX_FRAMES
+    assert replay.indices[-1] == 11999
+    assert len(set(np.diff(replay.indices[:-1]))) == 1
+    assert replay.fps == pytest.approx(1.0 / (0.01 * replay.indices[1]))

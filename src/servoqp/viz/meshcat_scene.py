@@ -313,7 +313,7 @@ class SceneViewer:
         At most 30 frames per simulated second and :data:`MAX_FRAMES` in all; the last state is
         always the last frame.
         """
-        step = max(1, round(1.0 / (30.0 * dt)), math.ceil(len(states) / MAX_FRAMES))
+        step = max(1, round(1.0 / (30.0 * dt)), math.ceil(len(states) / (MAX_FRAMES - 1)))
         indices = list(range(0, len(states), step))
         if indices[-1] != len(states) - 1:
             indices.append(len(states) - 1)
