@@ -346,21 +346,26 @@ def _simulate(
     viewer: str,
     progress: bool,
     observer: Callable[[float, np.ndarray], None] | None,
-) -> Any:
+) -> tuple[Any, Any]:
     """Check that the outputs can be written, then run, under a progress bar when asked.
 
     ``out`` must be new or an earlier servoqp run, and for an HTML viewer the robot's meshes
     must be readable: both are checked before the first step, so that nothing is lost.
+
+    Returns:
+        The simulation's result, and the robot's visual geometry for an HTML viewer (read
+        once, here) or ``None``.
     """
     if out is not None:
         _prepare(out)
+    visual = None
     if viewer == "html":
         from servoqp.sim.viewer import check_viewer
 
-        check_viewer(scenario)
+        visual = check_viewer(scenario)
     simulator = scenario.simulator()
     if not progress:
-        return simulator.run(scenario.q0, observer=observer)
+        return simulator.run(scenario.q0, observer=observer), visual
     from tqdm import tqdm
 
     with tqdm(total=simulator.steps, delay=1.0, unit="step", desc=scenario.config.name) as bar:
@@ -368,7 +373,7 @@ def _simulate(
         def advance(step: int, total: int) -> None:
             bar.update(step - bar.n)
 
-        return simulator.run(scenario.q0, progress=advance, observer=observer)
+        return simulator.run(scenario.q0, progress=advance, observer=observer), visual
 
 
 def paper_states(log: Any) -> np.ndarray:
@@ -395,7 +400,7 @@ def run_scenario(
         viewer: ``html``: also write ``viewer.html``, the run's 3-D animation in one file.
         observer: Called as ``observer(t, q)`` at every step (a live viewer).
     """
-    result = _simulate(scenario, out, viewer, progress, observer)
+    result, visual = _simulate(scenario, out, viewer, progress, observer)
     summary = summarise(scenario, result)
     if out is None:
         return RunOutput(result, summary, None, [])
@@ -412,7 +417,7 @@ def run_scenario(
 
             write_viewer_html(
                 scenario, paper_states(result.log), scenario.params.dt, staging / VIEWER_FILE,
-                envelopes(scenario),
+                envelopes(scenario), visual,
             )  # fmt: skip
         (staging / OUTPUT_MARKER).write_text(json.dumps(summary, indent=2), encoding="utf-8")
     return RunOutput(result, summary, out, [out / "figures" / p.name for p in written])
@@ -432,7 +437,7 @@ def run_robot_scenario(
     Returns:
         The result and the content of ``summary.json``.
     """
-    result = _simulate(scenario, out, viewer, progress, observer)
+    result, visual = _simulate(scenario, out, viewer, progress, observer)
     summary = summarise_robot_run(scenario, result)
     if out is not None:
         with staged_directory(out) as staging:
@@ -442,7 +447,11 @@ def run_robot_scenario(
 
                 states = np.vstack([result.q, result.final_q])
                 write_viewer_html(
-                    scenario, states, scenario.config.simulation.dt, staging / VIEWER_FILE
+                    scenario,
+                    states,
+                    scenario.config.simulation.dt,
+                    staging / VIEWER_FILE,
+                    visual=visual,
                 )
     return result, summary
 

@@ -12,8 +12,15 @@ import numpy as np
 from servoqp._validation import FloatArray
 from servoqp.sim.kinematic import RobotScenario
 from servoqp.sim.scenario import Scenario
-from servoqp.tasks import CameraPointsTask, FrameTask, ObstacleDistanceTask, StackedTask, Task
-from servoqp.viz.meshcat_scene import SceneViewer, open_visualizer, robot_visual
+from servoqp.tasks import (
+    BlendedTask,
+    CameraPointsTask,
+    FrameTask,
+    ObstacleDistanceTask,
+    StackedTask,
+    Task,
+)
+from servoqp.viz.meshcat_scene import RobotVisual, SceneViewer, open_visualizer, robot_visual
 
 VIEWER_FILE = "viewer.html"
 """The name of the HTML viewer in a run's output directory."""
@@ -22,24 +29,15 @@ LIVE_PERIOD = 0.1
 """Simulated seconds between two live updates of the viewer."""
 
 
-def _look_around(viewer: SceneViewer, points: FloatArray, minimum: float = 1.5) -> None:
-    """Look at the middle of ``points`` from behind and above, far enough to see them all."""
-    low, high = points.min(axis=0), points.max(axis=0)
-    centre = (low + high) / 2
-    extent = max(minimum, float(np.linalg.norm(high - low)))
-    viewer.look_at(centre, centre + extent * np.array([-0.12, -0.5, 0.33]))
-
-
 def _leaf_tasks(tasks: list[Task]) -> list[Task]:
+    """The tasks and every task they are made of (stacks, blends)."""
     found: list[Task] = []
     for task in tasks:
         found.append(task)
         if isinstance(task, StackedTask):
             found.extend(_leaf_tasks(task.tasks))
-        for attribute in ("task_a", "task_b"):
-            inner = getattr(task, attribute, None)
-            if isinstance(inner, Task):
-                found.extend(_leaf_tasks([inner]))
+        elif isinstance(task, BlendedTask):
+            found.extend(_leaf_tasks([task.task_a, task.task_b]))
     return found
 
 
@@ -50,59 +48,67 @@ def _frame_pose(robot: Any, frame: str) -> Callable[[FloatArray], FloatArray]:
     return pose
 
 
-def paper_viewer(
-    vis: Any, scenario: Scenario, envelopes: dict[str, float], states: FloatArray | None = None
-) -> SceneViewer:
-    """The scene of a paper scenario: robot, obstacles and envelopes, target, camera, trails."""
+def _paper_scene(
+    vis: Any, scenario: Scenario, envelopes: dict[str, float], visual: RobotVisual | None
+) -> tuple[SceneViewer, list[FloatArray]]:
+    """The paper scene's fixed objects, and the points the view must hold."""
     robot, scene = scenario.robot, scenario.scene
-    viewer = SceneViewer(vis, robot)
+    viewer = SceneViewer(vis, robot, visual=visual)
     viewer.add_obstacles(scene.obstacles, scene.obstacle_heights, envelopes)
     viewer.add_points(scene.target.points)
     viewer.add_camera("camera", robot.camera_pose, scenario.sensors.camera.intrinsics, x_sign=-1.0)
     viewer.add_pose("desired_camera", scene.desired_camera_pose())
     start = robot.camera_pose(scenario.q0)[:3, 3]
-    spots = [start, np.array([scenario.q0[0], scenario.q0[1], 0.0]), *scene.target.points]
-    if states is not None and len(states):
-        base = np.column_stack([states[:, 0], states[:, 1], np.full(len(states), 0.05)])
-        viewer.add_trail("base", base)
-        sampled = states[:: max(1, len(states) // 600)]
-        camera = np.array([robot.camera_pose(q)[:3, 3] for q in sampled])
-        viewer.add_trail("camera", camera, color=0xDD8452)
-        spots.extend([base.min(axis=0), base.max(axis=0)])
-    _look_around(viewer, np.array(spots))
-    return viewer
+    return viewer, [start, np.array([scenario.q0[0], scenario.q0[1], 0.0]), *scene.target.points]
 
 
-def robot_viewer(
-    vis: Any, scenario: RobotScenario, states: FloatArray | None = None
-) -> SceneViewer:
-    """The scene of any robot: the robot, obstacles, camera tasks' points, frame targets."""
+def _tracked_frame(scenario: RobotScenario) -> str | None:
+    """The frame whose trail is drawn: the first camera's, or the first frame task's."""
+    for task in _leaf_tasks(scenario.controller.tasks):
+        if isinstance(task, CameraPointsTask | FrameTask):
+            return task.frame
+    return None
+
+
+def _robot_scene(
+    vis: Any, scenario: RobotScenario, visual: RobotVisual | None
+) -> tuple[SceneViewer, list[FloatArray]]:
+    """Any robot's fixed objects (obstacles, cameras, targets), and the points to hold."""
     robot = scenario.robot
-    viewer = SceneViewer(vis, robot, scenario.package_dirs)
+    viewer = SceneViewer(vis, robot, scenario.package_dirs, visual=visual)
     viewer.add_obstacles(scenario.obstacles, scenario.obstacle_heights)
     spots = [robot.frame_pose(scenario.q0, robot.model.frames[1].name)[:3, 3]]
-    tracked: str | None = None
     for index, task in enumerate(_leaf_tasks(scenario.controller.tasks)):
         if isinstance(task, CameraPointsTask):
-            frame = task.frame
             viewer.add_points(task.points, name=f"points{index}")
-            viewer.add_camera(f"camera{index}", _frame_pose(robot, frame))
+            viewer.add_camera(f"camera{index}", _frame_pose(robot, task.frame))
             viewer.add_pose(f"desired{index}", task.desired_pose.homogeneous)
             spots.extend(task.points)
-            tracked = tracked or frame
         elif isinstance(task, ObstacleDistanceTask):
             viewer.add_obstacles([task.obstacle], [0.0], {"d0": task.d0}, name=f"keep{index}")
         elif isinstance(task, FrameTask) and task.target is not None:
             viewer.add_pose(f"target{index}", task.target.homogeneous)
             spots.append(task.target.translation)
-            tracked = tracked or task.frame
-    if states is not None and tracked is not None:
-        sampled = states[:: max(1, len(states) // 600)]
-        path = np.array([robot.frame_pose(q, tracked)[:3, 3] for q in sampled])
-        viewer.add_trail(tracked, path, color=0xDD8452)
-        spots.extend(path)
-    _look_around(viewer, np.array(spots), minimum=1.2)
-    return viewer
+    return viewer, spots
+
+
+def _trails(
+    viewer: SceneViewer, scenario: Scenario | RobotScenario, states: FloatArray
+) -> list[FloatArray]:
+    """Draw a run's trails (the base and the camera, or the tracked frame); their extent."""
+    sampled = states[:: max(1, len(states) // 600)]
+    if isinstance(scenario, RobotScenario):
+        frame = _tracked_frame(scenario)
+        if frame is None:
+            return []
+        path = np.array([scenario.robot.frame_pose(q, frame)[:3, 3] for q in sampled])
+        viewer.add_trail(frame, path, color=0xDD8452)
+        return list(path)
+    base = np.column_stack([states[:, 0], states[:, 1], np.full(len(states), 0.05)])
+    viewer.add_trail("base", base)
+    camera = np.array([scenario.robot.camera_pose(q)[:3, 3] for q in sampled])
+    viewer.add_trail("camera", camera, color=0xDD8452)
+    return [base.min(axis=0), base.max(axis=0)]
 
 
 def scene_viewer(
@@ -110,21 +116,46 @@ def scene_viewer(
     scenario: Scenario | RobotScenario,
     states: FloatArray | None = None,
     envelopes: dict[str, float] | None = None,
+    visual: RobotVisual | None = None,
 ) -> SceneViewer:
-    """The viewer of either kind of scenario."""
+    """The scene of either kind of scenario, with the trails of ``states`` if given.
+
+    The paper's: the robot, the obstacles and their envelopes, the target, the camera. Any
+    robot's: the robot, the obstacles, each camera task's points and frustum, each frame target,
+    each kept distance. ``visual`` is the robot's geometry when it has been read already.
+    """
     if isinstance(scenario, RobotScenario):
-        return robot_viewer(vis, scenario, states)
-    return paper_viewer(vis, scenario, envelopes or {}, states)
+        viewer, spots = _robot_scene(vis, scenario, visual)
+        minimum = 1.2
+    else:
+        viewer, spots = _paper_scene(vis, scenario, envelopes or {}, visual)
+        minimum = 1.5
+    viewer.held.extend(spots)
+    viewer.minimum_extent = minimum
+    if states is not None and len(states):
+        add_run(viewer, scenario, states)
+    else:
+        viewer.look_around()
+    return viewer
 
 
-def check_viewer(scenario: Scenario | RobotScenario) -> None:
+def add_run(viewer: SceneViewer, scenario: Scenario | RobotScenario, states: FloatArray) -> None:
+    """A run's trails, and a view that holds them too."""
+    viewer.held.extend(_trails(viewer, scenario, states))
+    viewer.look_around()
+
+
+def check_viewer(scenario: Scenario | RobotScenario) -> RobotVisual:
     """Read the robot's visual geometry now, so that a missing mesh stops a run before it starts.
+
+    Returns:
+        The geometry, for the viewer to use (its meshes are read once).
 
     Raises:
         RobotDescriptionError: naming the URDF and what could not be read.
     """
     packages = scenario.package_dirs if isinstance(scenario, RobotScenario) else ()
-    robot_visual(scenario.robot, packages)
+    return robot_visual(scenario.robot, packages)
 
 
 def write_viewer_html(
@@ -133,6 +164,7 @@ def write_viewer_html(
     dt: float,
     path: Path,
     envelopes: dict[str, float] | None = None,
+    visual: RobotVisual | None = None,
 ) -> Path:
     """Write the run's animation as one self-contained HTML file.
 
@@ -140,7 +172,7 @@ def write_viewer_html(
     """
     vis = open_visualizer()
     try:
-        viewer = scene_viewer(vis, scenario, states, envelopes)
+        viewer = scene_viewer(vis, scenario, states, envelopes, visual)
         viewer.animate(states, dt)
         path.write_text(viewer.static_html(), encoding="utf-8")
     finally:
@@ -178,7 +210,6 @@ class LiveViewer:
         self.vis = open_visualizer(zmq_url)
         self.scenario = scenario
         self.viewer = scene_viewer(self.vis, scenario, None, envelopes)
-        self.envelopes = envelopes
         self.viewer.display(scenario.q0)
         self._next = 0.0
 
@@ -203,7 +234,7 @@ class LiveViewer:
 
     def replay(self, states: FloatArray, dt: float) -> None:
         """Once the run is over: the trails and the whole animation, to replay in the browser."""
-        self.viewer = scene_viewer(self.vis, self.scenario, states, self.envelopes)
+        add_run(self.viewer, self.scenario, states)
         self.viewer.animate(states, dt)
 
     def close(self) -> None:

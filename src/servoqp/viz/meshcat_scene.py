@@ -62,10 +62,10 @@ def open_visualizer(zmq_url: str | None = None) -> meshcat.Visualizer:
 
 @dataclass
 class RobotVisual:
-    """The robot's visual geometry, on a model with the controlled model's configuration.
+    """The robot's visual geometry, on the controlled model.
 
     Attributes:
-        model: Pinocchio model built with the geometry (same ``nq`` as the robot's).
+        model: The controlled robot's Pinocchio model.
         visual_model: Its visual geometry.
         configuration: Maps a state of the robot to ``model``'s configuration.
     """
@@ -78,47 +78,32 @@ class RobotVisual:
 def robot_visual(
     robot: MobileManipulator | RobotModel, package_dirs: Sequence[Path] = ()
 ) -> RobotVisual:
-    """Read the robot's URDF again with its visual geometry (meshes from ``package_dirs``).
+    """The robot's visual geometry from its URDF, on the controlled model itself.
+
+    Pinocchio places each body by its link's frame, which the reduced model keeps for the locked
+    joints too, so the geometry follows the controlled model exactly (meshes from
+    ``package_dirs`` and the URDF's own ancestors).
 
     Raises:
         RobotDescriptionError: the URDF is unknown or its meshes cannot be found.
     """
-    if isinstance(robot, MobileManipulator):
-        urdf: Path | None = robot.urdf_path
-        root: Any = pin.JointModelPlanar()
-        locked = dict(robot.config.locked_joints)
-        configuration: Callable[[FloatArray], FloatArray] = robot.pinocchio_configuration
-    else:
-        urdf = robot.urdf_path
-        root = pin.JointModelFreeFlyer() if robot.floating_base else None
-        locked = robot.locked_joints
-        configuration = np.asarray
+    urdf = robot.urdf_path
     if urdf is None:
         raise RobotDescriptionError("the robot has no URDF file to draw it from.")
+    configuration: Callable[[FloatArray], FloatArray] = (
+        robot.pinocchio_configuration if isinstance(robot, MobileManipulator) else np.asarray
+    )
     dirs = [str(p) for p in [*package_dirs, *urdf.parents] if p.is_dir()]
     try:
-        model = (
-            pin.buildModelFromUrdf(str(urdf))
-            if root is None
-            else pin.buildModelFromUrdf(str(urdf), root)
-        )
         with warnings.catch_warnings():  # Pinocchio warns of package_dirs given twice
             warnings.simplefilter("ignore", UserWarning)
-            visual = pin.buildGeomFromUrdf(model, str(urdf), pin.GeometryType.VISUAL, dirs)
+            visual = pin.buildGeomFromUrdf(robot.model, str(urdf), pin.GeometryType.VISUAL, dirs)
     except (RuntimeError, ValueError) as exc:
         raise RobotDescriptionError(
             f"{urdf}: cannot read its visual geometry ({exc}); if a mesh it names is missing, "
             "give the directory holding its package in robot.package_dirs."
         ) from exc
-    if locked:
-        q = pin.neutral(model)
-        ids = []
-        for name, value in locked.items():
-            joint_id = model.getJointId(name)
-            q[model.joints[joint_id].idx_q] = value
-            ids.append(joint_id)
-        model, visual = pin.buildReducedModel(model, visual, ids, q)
-    return RobotVisual(model, visual, configuration)
+    return RobotVisual(robot.model, visual, configuration)
 
 
 def _prism(vertices: FloatArray, height: float) -> g.TriangularMeshGeometry:
@@ -177,6 +162,11 @@ class SceneViewer:
         vis: The visualizer (:func:`open_visualizer`).
         robot: The robot drawn.
         package_dirs: Where its ``package://`` meshes are.
+        visual: Its geometry, if already read (:func:`robot_visual`).
+
+    Attributes:
+        held: Points (world, m) the view keeps in sight (:meth:`look_around`).
+        minimum_extent: The smallest width of scene the view shows, m.
     """
 
     def __init__(
@@ -184,10 +174,13 @@ class SceneViewer:
         vis: meshcat.Visualizer,
         robot: MobileManipulator | RobotModel,
         package_dirs: Sequence[Path] = (),
+        visual: RobotVisual | None = None,
     ) -> None:
         self.vis = vis
         self.robot = robot
-        self.visual = robot_visual(robot, package_dirs)
+        self.visual = visual if visual is not None else robot_visual(robot, package_dirs)
+        self.held: list[FloatArray] = []
+        self.minimum_extent = 1.5
         self.pin_viz = MeshcatVisualizer(self.visual.model, None, self.visual.visual_model)
         with quiet():
             self.pin_viz.initViewer(viewer=vis)
@@ -292,6 +285,14 @@ class SceneViewer:
         self.vis["/Cameras/default/rotated/<object>"].set_property(
             "position", [offset[0], offset[2], -offset[1]]
         )
+
+    def look_around(self) -> None:
+        """Look at the middle of :attr:`held` from behind and above, holding all of it."""
+        points = np.array(self.held)
+        low, high = points.min(axis=0), points.max(axis=0)
+        centre = (low + high) / 2
+        extent = max(self.minimum_extent, float(np.linalg.norm(high - low)))
+        self.look_at(centre, centre + extent * np.array([-0.12, -0.5, 0.33]))
 
     # ---------------------------------------------------------------- motion
     def _place(self, target: Any, state: FloatArray) -> None:
