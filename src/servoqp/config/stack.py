@@ -386,6 +386,14 @@ class ConstraintSpecBase(_Strict):
         raise NotImplementedError  # pragma: no cover (every spec below implements it)
 
 
+class LevelConstraintSpecBase(ConstraintSpecBase):
+    """A constraint that is hard, or rows of a level of the hierarchy."""
+
+    priority: NonNegativeInt | None = Field(
+        None, description="null: hard; k: rows of level k, met as well as possible."
+    )
+
+
 class VelocityBoundsSpec(ConstraintSpecBase):
     """``|u_i| <= limit_i`` as hard bounds."""
 
@@ -423,16 +431,13 @@ class JointLimitsSpec(ConstraintSpecBase):
         )
 
 
-class ObstacleDamperSpec(ConstraintSpecBase):
+class ObstacleDamperSpec(LevelConstraintSpecBase):
     """The velocity damper on every obstacle the laser sees (paper robot)."""
 
     type: Literal["obstacle_damper"]
     d_influence: PositiveFloat = Field(description="The damper acts below this d, m.")
     d_security: PositiveFloat = Field(description="The distance never crossed, m.")
     xi: PositiveFloat = Field(0.05, description="Damper speed, m/s.")
-    priority: NonNegativeInt | None = Field(
-        None, description="null: hard; k: rows of level k, met as well as possible."
-    )
 
     def build(self, env: BuildEnvironment) -> BuiltConstraint:
         """One row per obstacle within ``d_influence``, from the laser."""
@@ -441,15 +446,12 @@ class ObstacleDamperSpec(ConstraintSpecBase):
         return BuiltConstraint(rows=damper.inequality, priority=self.priority, all_obstacles=True)
 
 
-class FieldOfViewSpec(ConstraintSpecBase):
+class FieldOfViewSpec(LevelConstraintSpecBase):
     """Every target point ``margin_px`` inside the image (paper robot's camera)."""
 
     type: Literal["field_of_view"]
     margin_px: NonNegativeFloat = Field(20.0, description="Margin to the image's edges, px.")
     gain: PositiveFloat = Field(1.0, description="How fast an edge may be approached, 1/s.")
-    priority: NonNegativeInt | None = Field(
-        None, description="null: hard; k: rows of level k, met as well as possible."
-    )
 
     def build(self, env: BuildEnvironment) -> BuiltConstraint:
         """Two rows per image coordinate, from the camera."""
@@ -458,16 +460,13 @@ class FieldOfViewSpec(ConstraintSpecBase):
         return BuiltConstraint(rows=view.inequality, priority=self.priority)
 
 
-class AccelerationBoundsSpec(ConstraintSpecBase):
+class AccelerationBoundsSpec(LevelConstraintSpecBase):
     """``|u_i - u_i_prev| <= a_i dt`` between two steps."""
 
     type: Literal["acceleration_bounds"]
     limits: list[PositiveFloat] = Field(
         min_length=1,
         description="One bound per input, m/s^2 or rad/s^2 (a single value: the same for all).",
-    )
-    priority: NonNegativeInt | None = Field(
-        None, description="null: hard bounds; k: rows of level k, met as well as possible."
     )
 
     def build(self, env: BuildEnvironment) -> BuiltConstraint:

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from servoqp._validation import FloatArray
-from servoqp.config.stack import BuildEnvironment, TaskStackConfig
+from servoqp.config.stack import BuildEnvironment, LevelConstraintSpecBase, TaskStackConfig
 from servoqp.constraints import AccelerationBounds
 from servoqp.controllers.base import Command, DistanceReference, Measurements, blend_phase
 from servoqp.exceptions import ConfigError, ServoqpError
@@ -162,8 +162,11 @@ def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> Ta
     acceleration: list[AccelerationBounds] = []
     all_obstacles = False
     for index, constraint in enumerate(config.constraints):
-        priority = getattr(constraint, "priority", None)
-        if priority is not None and config.mode == "weighted":
+        if (
+            isinstance(constraint, LevelConstraintSpecBase)
+            and constraint.priority is not None
+            and config.mode == "weighted"
+        ):
             raise ConfigError(
                 f"controller.constraints[{index}].priority: soft rows need mode: hierarchy; "
                 "in mode: weighted every constraint is hard (priority: null)."
