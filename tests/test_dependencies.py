@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import qpsolvers
 
-REQUIRED_SOLVERS = {"daqp", "proxqp", "osqp"}
+REQUIRED_SOLVERS = {"daqp", "proxqp", "osqp", "clarabel"}
 
 
 def test_required_qp_solvers_are_available():

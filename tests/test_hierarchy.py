@@ -79,7 +79,7 @@ def test_the_first_level_is_the_bounded_least_squares_optimum(make_context):
     for _ in range(20):
         task = Fixed(rng.normal(size=(4, 4)), 3.0 * rng.normal(size=4))
         bounds = Bounds(np.full(4, -0.5), np.full(4, 0.5))
-        hierarchy = HierarchicalQP([Level([task])], bounds=[lambda c, b=bounds: b], epsilon=1e-12)
+        hierarchy = HierarchicalQP([Level([task])], bounds=[lambda c, b=bounds: b])
         weighted = WeightedQP([task], bounds=bounds)
         x_h = hierarchy.solve(make_context()).qdot
         x_w = weighted.solve(make_context()).qdot
@@ -118,7 +118,9 @@ def test_infeasible_hard_constraints_stop_the_robot(context):
         [Level([Fixed(np.eye(4), np.ones(4))])], bounds=[lambda c: bounds]
     ).solve(context)
     assert not result.ok
-    assert result.status.startswith("failed at level 0")
+    assert result.status.startswith(
+        "infeasible: input 0 has a lower bound 1 above its upper bound"
+    )
     np.testing.assert_array_equal(result.qdot, np.zeros(4))
 
 
@@ -229,7 +231,9 @@ def test_hqp_keeps_the_target_in_the_image_with_a_hard_field_of_view():
 
 def test_the_hqp_kernel_is_the_generic_cascade_at_every_step(slalom):
     """The kernel (daqp, no field of view) against HierarchicalQP on the same measurements:
-    600 steps of the slalom, obstacles in and out of the damper's range."""
+    600 steps of the slalom, obstacles in and out of the damper's range. The kernel keeps a
+    regularisation ``1e-9 ||x||^2 / 2`` on its first level; the cascade is exact: measured
+    1.3e-8 apart in the command, 2.1e-9 in the visual residual."""
     built, result = slalom
     log = result.log
     controller = HQPController(built.robot, built.interaction, built.controller.params)
@@ -244,7 +248,7 @@ def test_the_hqp_kernel_is_the_generic_cascade_at_every_step(slalom):
         assert fast.ok
         assert generic.ok
         worst = max(worst, float(np.max(np.abs(fast.qdot - generic.qdot))))
-        assert fast.visual_residual == pytest.approx(generic.levels[0].task_residual, abs=1e-9)
+        assert fast.visual_residual == pytest.approx(generic.levels[0].task_residual, abs=5e-9)
         damped += any(o.d < controller.params.d_influence for o in m.obstacles)
-    assert worst < 1e-9
+    assert worst < 5e-8
     assert damped > 100  # the damper rows were exercised

@@ -250,4 +250,7 @@ def test_an_infeasible_step_commands_zero_and_says_why(mode):
     qdot, status = controller.solve(ControlContext.at(arm, q))
     np.testing.assert_array_equal(qdot, np.zeros(arm.nu))
     assert status.startswith("failed: ")
-    assert "infeasible: no command meets the hard constraints" in status
+    if mode == "hierarchy":  # the cascade names the bound
+        assert "infeasible: input 0 has a lower bound 1 above its upper bound -1" in status
+    else:
+        assert "infeasible: no command meets the hard constraints" in status

@@ -98,7 +98,6 @@ class HQPController:
             inequalities=[self.damper.inequality]
             + ([field_of_view.inequality] if field_of_view is not None else []),
             solver=solver,
-            polish=False,  # the regularised optimum (eps = 1e-9) is close enough, and cheaper
         )
         self._d_influence = params.d_influence
         self.kernel: PaperHQPKernel | None = None

@@ -62,7 +62,6 @@ class Paper16QPController:
                 Level([VisualPointsTask(interaction, gain=p.lambda_vs)], name="e"),
                 Level([GradientTask(g_vs, p.beta_vs, gain=p.lambda_vs)], name="g_VS"),
             ],
-            epsilon=1e-13,
             solver=solver,
         )
         self.av = HierarchicalQP(
@@ -70,7 +69,6 @@ class Paper16QPController:
                 Level([DistanceTask(p.d0, gain=p.lambda_av)], name="e_d"),
                 Level([GradientTask(g_av, p.beta_av, gain=p.lambda_av)], name="g_AV"),
             ],
-            epsilon=1e-13,
             solver=solver,
         )
 

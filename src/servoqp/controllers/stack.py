@@ -88,7 +88,7 @@ class TaskStackController:
             ]
             self.qp = HierarchicalQP(
                 levels, bounds=list(bounds), inequalities=inequalities, solver=solver,
-                epsilon=damping if damping > 0.0 else 1e-9, polish=False,
+                damping=damping,
             )  # fmt: skip
         else:
             raise ConfigError(f"qp controller: mode must be hierarchy or weighted, got {mode!r}.")

@@ -7,6 +7,8 @@ problem); every other backend goes through ``qpsolvers.solve_problem``.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from types import MappingProxyType
 from typing import Any, NamedTuple
 
 import daqp
@@ -21,9 +23,10 @@ SOLVER_SETTINGS: dict[str, dict[str, Any]] = {
     "proxqp": {"eps_abs": 1e-10, "eps_rel": 0.0},
     "osqp": {"eps_abs": 1e-10, "eps_rel": 1e-10, "polishing": True, "max_iter": 20000},
     "quadprog": {},
-    "clarabel": {},
+    "clarabel": {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10},
 }
-"""Per-backend settings: tight tolerances for the first-order solvers (proxqp, osqp)."""
+"""Per-backend settings: tight tolerances for the first-order solvers (proxqp, osqp) and for
+the interior-point one (clarabel)."""
 
 
 ACTIVE_SET_BACKENDS = frozenset({"daqp", "quadprog"})
@@ -85,11 +88,18 @@ DAQP_EXIT_FLAGS = {
 """What DAQP's negative exit flags mean (``daqp.h``)."""
 
 
-def _solve_daqp(problem: qpsolvers.Problem, initvals: FloatArray | None) -> BackendSolution:
+DAQP_SUCCESS = frozenset({1, 2})
+"""DAQP's exit flags for a solution found (optimal; optimal with soft rows relaxed)."""
+
+
+def _solve_daqp(
+    problem: qpsolvers.Problem, initvals: FloatArray | None, options: Mapping[str, Any]
+) -> BackendSolution:
     """DAQP through its own interface: the bounds as DAQP's simple bounds, rows after them.
 
     The same library qpsolvers calls, without its per-call conversions (a large share of a
-    small problem's time). ``initvals`` warm-starts the active set.
+    small problem's time). ``initvals`` warm-starts the active set; ``options`` are DAQP
+    settings (``primal_tol``, ...). Only exit flags 1 and 2 count as a solution.
     """
     P, q = problem.P, problem.q
     n = len(q)
@@ -118,12 +128,11 @@ def _solve_daqp(problem: qpsolvers.Problem, initvals: FloatArray | None) -> Back
     if not (q.flags.writeable and upper.flags.writeable and lower.flags.writeable):
         q, upper, lower = q.copy(), upper.copy(), lower.copy()
     sense = np.zeros(len(upper), dtype=np.intc)  # every row an inequality
-    if initvals is None:
-        x, _, exitflag, info = daqp.solve(P, q, G, upper, lower, sense)
-    else:
-        x, _, exitflag, info = daqp.solve(P, q, G, upper, lower, sense, primal_start=initvals)
-    if exitflag < 0:
-        meaning = DAQP_EXIT_FLAGS.get(exitflag, "unknown failure")
+    if initvals is not None:
+        options = {**options, "primal_start": initvals}
+    x, _, exitflag, info = daqp.solve(P, q, G, upper, lower, sense, **options)
+    if exitflag not in DAQP_SUCCESS:
+        meaning = DAQP_EXIT_FLAGS.get(exitflag, "not a solution servoqp accepts")
         return BackendSolution(None, f"daqp exit flag {exitflag} ({meaning})")
     if not all_finite(x) and not np.all(np.isfinite(x)):
         return BackendSolution(None, "daqp returned a non-finite solution")
@@ -131,7 +140,10 @@ def _solve_daqp(problem: qpsolvers.Problem, initvals: FloatArray | None) -> Back
 
 
 def solve_problem(
-    problem: qpsolvers.Problem, solver: str, initvals: FloatArray | None = None
+    problem: qpsolvers.Problem,
+    solver: str,
+    initvals: FloatArray | None = None,
+    daqp_options: Mapping[str, float] = MappingProxyType({}),
 ) -> BackendSolution:
     """Solve ``problem`` with the backend ``solver`` and servoqp's settings for it.
 
@@ -142,10 +154,11 @@ def solve_problem(
         problem: A dense problem (``daqp``), or one in the backend's format.
         solver: A backend name, checked by :func:`check_solver`.
         initvals: A warm start (the previous solution), for backends that use one.
+        daqp_options: DAQP settings for this call (e.g. ``primal_tol``), when it is daqp.
     """
     try:
         if solver == "daqp" and type(problem.P) is np.ndarray:
-            return _solve_daqp(problem, initvals)
+            return _solve_daqp(problem, initvals, daqp_options)
         solution = qpsolvers.solve_problem(
             problem, solver=solver, initvals=initvals, **settings(solver)
         )

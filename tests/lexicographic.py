@@ -1,0 +1,191 @@
+"""An independent lexicographic solver, random hierarchies, and how far a solution is from optimal.
+
+The reference shares nothing with :mod:`servoqp.qp.hierarchy`: no null space, no backend of
+servoqp's, no regularisation. It solves one QP per level over the full ``x`` (and the level's
+slacks) on Clarabel, an interior-point solver that takes semi-definite costs and equality rows:
+
+    level k:  minimise   ||A_k x + b_k||^2 / 2 + ||w_k||^2 / 2
+              subject to lb <= x <= ub,  G x <= h                      (hard)
+                         C_k x - w_k <= d_k,  w_k >= 0                   (this level's rows)
+                         |A_j x - A_j x_j| <= HOLD       for every j < k (residuals held)
+                         C_j x <= d_j + w_j + HOLD       for every j < k (slacks held)
+
+where ``x_j`` and ``w_j`` are its own solutions of the levels above, and ``HOLD`` (relative to
+each row's scale) leaves the held set an interior, which an interior-point method needs; where
+Clarabel still stops short, the level is solved again with a ten times looser ``HOLD``. Each
+level is then a little freer than in the exact lexicographic problem: the reference is, if
+anything, optimistic, which makes a comparison against it stricter, never looser. A level's objective is
+``||A x + b||^2 + ||max(C x - d, 0)||^2`` (the docs' definition, without the 1/2).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import clarabel
+import numpy as np
+from scipy import sparse
+
+from servoqp.qp.hierarchy import StackedHierarchy, StackedLevel
+from servoqp.qp.types import Inequality
+
+HOLD = 1e-9
+"""How much the reference lets an upper level's held rows give (relative to their scale)."""
+
+
+@dataclass(frozen=True)
+class Reference:
+    """The reference's answer: ``objectives[k]`` the least objective of level k, in order.
+
+    ``feasible`` is False when the hard constraints alone admit no ``x``.
+    """
+
+    feasible: bool
+    objectives: list[float]
+    x: np.ndarray
+
+
+def level_objective(level: StackedLevel, x: np.ndarray) -> float:
+    """``||A x + b||^2 + ||max(C x - d, 0)||^2``."""
+    residual = level.A @ x + level.b if len(level.b) else np.zeros(0)
+    slack = np.maximum(level.soft.G @ x - level.soft.h, 0.0) if len(level.soft.h) else np.zeros(0)
+    return float(residual @ residual + slack @ slack)
+
+
+def bound_excess(problem: StackedHierarchy, x: np.ndarray) -> float:
+    """How far ``x`` crosses a hard bound or hard row (0 if it crosses none)."""
+    excess = max(0.0, float(np.max(problem.lb - x)), float(np.max(x - problem.ub)))
+    if len(problem.hard.h):
+        excess = max(excess, float(np.max(problem.hard.G @ x - problem.hard.h)))
+    return excess
+
+
+def _clarabel(
+    P: np.ndarray, q: np.ndarray, eq: tuple[np.ndarray, np.ndarray], ineq: tuple
+) -> tuple[str, np.ndarray]:
+    A_eq, b_eq = eq
+    A_in, b_in = ineq
+    A = np.vstack((A_eq, A_in))
+    b = np.concatenate((b_eq, b_in))
+    cones = []
+    if len(b_eq):
+        cones.append(clarabel.ZeroConeT(len(b_eq)))
+    if len(b_in):
+        cones.append(clarabel.NonnegativeConeT(len(b_in)))
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.tol_gap_abs = settings.tol_gap_rel = 1e-11
+    settings.tol_feas = 1e-11
+    settings.max_iter = 400
+    solver = clarabel.DefaultSolver(
+        sparse.csc_matrix(np.triu(P)), q, sparse.csc_matrix(A), b, cones, settings
+    )
+    solution = solver.solve()
+    return str(solution.status), np.asarray(solution.x)
+
+
+def lexicographic_reference(problem: StackedHierarchy) -> Reference:
+    """Solve ``problem`` level by level (see the module docstring)."""
+    n = len(problem.lb)
+    rows: list[np.ndarray] = [problem.hard.G]
+    rhs: list[np.ndarray] = [problem.hard.h]
+    upper, lower = np.isfinite(problem.ub), np.isfinite(problem.lb)
+    rows += [np.eye(n)[upper], -np.eye(n)[lower]]
+    rhs += [problem.ub[upper], -problem.lb[lower]]
+    held: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []  # A, Ax, C, d + w
+    objectives: list[float] = []
+    status, x = _clarabel(
+        np.zeros((n, n)), np.zeros(n), (np.zeros((0, n)), np.zeros(0)),
+        (np.vstack(rows), np.concatenate(rhs)),
+    )  # fmt: skip
+    if "Infeasible" in status:
+        return Reference(False, [], np.zeros(n))
+    for level in problem.levels:
+        A, b, C, d = level.A, level.b, level.soft.G, level.soft.h
+        m = len(d)
+        P = np.zeros((n + m, n + m))
+        P[:n, :n] = A.T @ A
+        P[n:, n:] = np.eye(m)
+        q = np.concatenate((A.T @ b, np.zeros(m)))
+
+        def pad(M: np.ndarray, m: int = m) -> np.ndarray:
+            return np.hstack((M, np.zeros((M.shape[0], m))))
+
+        for give in (HOLD, 10 * HOLD, 100 * HOLD):
+            ineq_A = [pad(M) for M in rows]
+            ineq_b = list(rhs)
+            for A_j, Ax_j, C_j, dw_j in held:
+                tol = give * (1.0 + np.abs(Ax_j))
+                ineq_A += [pad(A_j), pad(-A_j), pad(C_j)]
+                ineq_b += [Ax_j + tol, -Ax_j + tol, dw_j + give * (1.0 + np.abs(dw_j))]
+            if m:
+                ineq_A += [np.hstack((C, -np.eye(m))), np.hstack((np.zeros((m, n)), -np.eye(m)))]
+                ineq_b += [d, np.zeros(m)]
+            status, z = _clarabel(
+                P, q, (np.zeros((0, n + m)), np.zeros(0)),
+                (np.vstack(ineq_A), np.concatenate(ineq_b)),
+            )  # fmt: skip
+            if status in ("Solved", "AlmostSolved"):
+                break
+        else:
+            raise RuntimeError(f"the reference failed at a level: Clarabel {status}")
+        x = z[:n]
+        objectives.append(level_objective(level, x))
+        held.append((A, A @ x, C, d + np.maximum(C @ x - d, 0.0)))
+    return Reference(True, objectives, x)
+
+
+def random_hierarchy(
+    rng: np.random.Generator, n: int, depth: int, decades: float = 1.5
+) -> StackedHierarchy:
+    """A hierarchy of the kinds a user meets, with a feasible hard set.
+
+    ``n`` variables, ``depth`` levels of 1 to ``n`` rows each, equalities and inequalities
+    mixed; levels feasible or not; hard bounds active or not, some infinite; rank-deficient
+    levels; rows duplicated within and across levels; rows of very different scales.
+    """
+    x0 = rng.normal(size=n)  # in the hard set
+    width = rng.uniform(0.05, 2.0, size=n)
+    lb = np.where(rng.random(n) < 0.7, x0 - width * rng.random(n), -np.inf)
+    ub = np.where(rng.random(n) < 0.7, x0 + width * rng.random(n), np.inf)
+    k_hard = int(rng.integers(0, 3))
+    G = rng.normal(size=(k_hard, n))
+    h = G @ x0 + rng.uniform(0.0, 1.0, size=k_hard)
+    seen: list[np.ndarray] = [G] if k_hard else []
+    levels = []
+    for index in range(depth):
+        rows = int(rng.integers(1, n + 1))
+        k = int(rng.integers(0, rows + 1))  # equality rows; the rest are inequalities
+        A = _rows(rng, k, n, seen, decades)
+        target = rng.normal(size=k) * 10.0 ** rng.uniform(-decades, decades)
+        if k and rng.random() < 0.4:  # reachable from the hard set
+            target = A @ (x0 + 0.1 * rng.normal(size=n))
+        C = _rows(rng, rows - k, n, seen, decades)
+        d = C @ x0 + rng.normal(size=rows - k) * 2.0
+        if rows - k >= 2 and rng.random() < 0.3:  # two rows that cannot both hold
+            C[1] = -C[0] * rng.uniform(0.5, 2.0)
+            d[1] = -d[0] * rng.uniform(0.5, 2.0) - 1.0
+        seen += [A, C]
+        levels.append(StackedLevel(f"level {index}", A, -target, Inequality(C, d)))
+    return StackedHierarchy(lb, ub, Inequality(G, h), levels)
+
+
+def _rows(
+    rng: np.random.Generator, count: int, n: int, seen: list[np.ndarray], decades: float
+) -> np.ndarray:
+    if count == 0:
+        return np.zeros((0, n))
+    rank = count if rng.random() < 0.6 else int(rng.integers(1, count + 1))
+    M = rng.normal(size=(count, rank)) @ rng.normal(size=(rank, n))
+    M *= (10.0 ** rng.uniform(-decades, decades, size=count))[:, None]
+    pool = [row for block in seen for row in block]
+    if pool and rng.random() < 0.3:  # a row of an upper level (or a hard row), rescaled
+        M[int(rng.integers(count))] = pool[int(rng.integers(len(pool)))] * rng.uniform(-3, 3)
+    if count >= 2 and rng.random() < 0.2:  # a row twice in this level
+        M[1] = M[0]
+    return M
+
+
+def excess(objective: float, reference: float) -> float:
+    """How much worse than the reference, relative to the level's scale (0 if not worse)."""
+    return max(0.0, objective - reference) / (1.0 + reference)
