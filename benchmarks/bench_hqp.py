@@ -77,7 +77,7 @@ def main() -> None:
                 start = time.perf_counter()
                 stacked = qp.stack(ControlContext(scenario.robot, m))
                 middle = time.perf_counter()
-                qp._solve_cascade(stacked)
+                qp.solve_stacked(stacked)
                 stack.append(middle - start)
                 cascade.append(time.perf_counter() - middle)
         rows.append((f"{label}generic: tasks and bounds", stack))

@@ -12,7 +12,8 @@ slacks) on Clarabel, an interior-point solver that takes semi-definite costs and
 
 where ``x_j`` and ``w_j`` are its own solutions of the levels above, and ``HOLD`` (relative to
 each row's scale) leaves the held set an interior, which an interior-point method needs; where
-Clarabel still stops short, the level is solved again with a ten times looser ``HOLD``. Each
+Clarabel still stops short, the level is solved again with a ten times looser ``HOLD`` (up to
+1e4 times). Each
 level is then a little freer than in the exact lexicographic problem: the reference is, if
 anything, optimistic, which makes a comparison against it stricter, never looser. A level's objective is
 ``||A x + b||^2 + ||max(C x - d, 0)||^2`` (the docs' definition, without the 1/2).
@@ -29,7 +30,7 @@ from scipy import sparse
 from servoqp.qp.hierarchy import StackedHierarchy, StackedLevel
 from servoqp.qp.types import Inequality
 
-HOLD = 1e-9
+HOLD = 1e-12
 """How much the reference lets an upper level's held rows give (relative to their scale)."""
 
 
@@ -84,55 +85,121 @@ def _clarabel(
     return str(solution.status), np.asarray(solution.x)
 
 
+def box(problem: StackedHierarchy) -> float:
+    """The contract's box, ``|x_i| <= 1e6 scale``, ``scale`` the largest target, soft or hard
+    right-hand side or finite bound, at least 1 (docs/qp.md)."""
+    parts = [1.0, float(np.max(np.abs(problem.hard.h), initial=0.0))]
+    for level in problem.levels:
+        parts += [float(np.max(np.abs(level.b), initial=0.0))]
+        parts += [float(np.max(np.abs(level.soft.h), initial=0.0))]
+    for bound in (problem.lb, problem.ub):
+        parts.append(float(np.max(np.abs(bound[np.isfinite(bound)]), initial=0.0)))
+    return 1e6 * max(parts)
+
+
+def _hard_rows(
+    problem: StackedHierarchy, boxed: bool = False
+) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """The hard rows and bounds (and the box, if ``boxed``) as rows."""
+    n = len(problem.lb)
+    lb, ub = problem.lb, problem.ub
+    if boxed:
+        reach = box(problem)
+        ub, lb = np.minimum(ub, reach), np.maximum(lb, -reach)
+    upper, lower = np.isfinite(ub), np.isfinite(lb)
+    rows = [problem.hard.G, np.eye(n)[upper], -np.eye(n)[lower]]
+    rhs = [problem.hard.h, ub[upper], -lb[lower]]
+    return rows, rhs
+
+
+def _least_objective(
+    problem: StackedHierarchy, level: StackedLevel, held: list[tuple[np.ndarray, ...]]
+) -> np.ndarray:
+    """The ``x`` of least ``f`` for ``level`` under the hard set and ``held`` upper levels.
+
+    ``held``: ``(A_j, A_j x_j, C_j, d_j + w_j)`` of each upper level.
+    """
+    x = _least_objective_in(problem, level, held, boxed=False)
+    if np.max(np.abs(x)) <= box(problem):
+        return x
+    return _least_objective_in(problem, level, held, boxed=True)
+
+
+def _least_objective_in(
+    problem: StackedHierarchy,
+    level: StackedLevel,
+    held: list[tuple[np.ndarray, ...]],
+    boxed: bool,
+) -> np.ndarray:
+    n = len(problem.lb)
+    rows, rhs = _hard_rows(problem, boxed)
+    A, b, C, d = level.A, level.b, level.soft.G, level.soft.h
+    m = len(d)
+    P = np.zeros((n + m, n + m))
+    P[:n, :n] = A.T @ A
+    P[n:, n:] = np.eye(m)
+    q = np.concatenate((A.T @ b, np.zeros(m)))
+
+    def pad(M: np.ndarray, m: int = m) -> np.ndarray:
+        return np.hstack((M, np.zeros((M.shape[0], m))))
+
+    status = "not run"
+    for give in (HOLD, 10 * HOLD, 100 * HOLD, 1e3 * HOLD, 1e4 * HOLD):
+        ineq_A = [pad(M) for M in rows]
+        ineq_b = list(rhs)
+        for A_j, Ax_j, C_j, dw_j in held:
+            tol = give * (1.0 + np.abs(Ax_j))
+            ineq_A += [pad(A_j), pad(-A_j), pad(C_j)]
+            ineq_b += [Ax_j + tol, -Ax_j + tol, dw_j + give * (1.0 + np.abs(dw_j))]
+        if m:
+            ineq_A += [np.hstack((C, -np.eye(m))), np.hstack((np.zeros((m, n)), -np.eye(m)))]
+            ineq_b += [d, np.zeros(m)]
+        status, z = _clarabel(
+            P, q, (np.zeros((0, n + m)), np.zeros(0)),
+            (np.vstack(ineq_A), np.concatenate(ineq_b)),
+        )  # fmt: skip
+        if status in ("Solved", "AlmostSolved"):
+            return np.asarray(z[:n])
+    raise RuntimeError(f"the reference failed at a level: Clarabel {status}")
+
+
+def _held(level: StackedLevel, x: np.ndarray) -> tuple[np.ndarray, ...]:
+    C, d = level.soft.G, level.soft.h
+    return (level.A, level.A @ x, C, d + np.maximum(C @ x - d, 0.0))
+
+
 def lexicographic_reference(problem: StackedHierarchy) -> Reference:
     """Solve ``problem`` level by level (see the module docstring)."""
     n = len(problem.lb)
-    rows: list[np.ndarray] = [problem.hard.G]
-    rhs: list[np.ndarray] = [problem.hard.h]
-    upper, lower = np.isfinite(problem.ub), np.isfinite(problem.lb)
-    rows += [np.eye(n)[upper], -np.eye(n)[lower]]
-    rhs += [problem.ub[upper], -problem.lb[lower]]
-    held: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []  # A, Ax, C, d + w
-    objectives: list[float] = []
-    status, x = _clarabel(
+    rows, rhs = _hard_rows(problem)
+    status, _ = _clarabel(
         np.zeros((n, n)), np.zeros(n), (np.zeros((0, n)), np.zeros(0)),
         (np.vstack(rows), np.concatenate(rhs)),
     )  # fmt: skip
     if "Infeasible" in status:
         return Reference(False, [], np.zeros(n))
+    held: list[tuple[np.ndarray, ...]] = []
+    objectives: list[float] = []
+    x = np.zeros(n)
     for level in problem.levels:
-        A, b, C, d = level.A, level.b, level.soft.G, level.soft.h
-        m = len(d)
-        P = np.zeros((n + m, n + m))
-        P[:n, :n] = A.T @ A
-        P[n:, n:] = np.eye(m)
-        q = np.concatenate((A.T @ b, np.zeros(m)))
-
-        def pad(M: np.ndarray, m: int = m) -> np.ndarray:
-            return np.hstack((M, np.zeros((M.shape[0], m))))
-
-        for give in (HOLD, 10 * HOLD, 100 * HOLD):
-            ineq_A = [pad(M) for M in rows]
-            ineq_b = list(rhs)
-            for A_j, Ax_j, C_j, dw_j in held:
-                tol = give * (1.0 + np.abs(Ax_j))
-                ineq_A += [pad(A_j), pad(-A_j), pad(C_j)]
-                ineq_b += [Ax_j + tol, -Ax_j + tol, dw_j + give * (1.0 + np.abs(dw_j))]
-            if m:
-                ineq_A += [np.hstack((C, -np.eye(m))), np.hstack((np.zeros((m, n)), -np.eye(m)))]
-                ineq_b += [d, np.zeros(m)]
-            status, z = _clarabel(
-                P, q, (np.zeros((0, n + m)), np.zeros(0)),
-                (np.vstack(ineq_A), np.concatenate(ineq_b)),
-            )  # fmt: skip
-            if status in ("Solved", "AlmostSolved"):
-                break
-        else:
-            raise RuntimeError(f"the reference failed at a level: Clarabel {status}")
-        x = z[:n]
+        x = _least_objective(problem, level, held)
         objectives.append(level_objective(level, x))
-        held.append((A, A @ x, C, d + np.maximum(C @ x - d, 0.0)))
+        held.append(_held(level, x))
     return Reference(True, objectives, x)
+
+
+def conditional_optima(problem: StackedHierarchy, x: np.ndarray) -> list[float]:
+    """For each level, its least objective with every upper level held where ``x`` has it.
+
+    ``x`` is lexicographically optimal when each of its levels' objectives equals this (the
+    sequential reference cannot judge a level below one whose optimum it reached less exactly
+    than ``x`` did: on an ill-conditioned hierarchy 1e-10 above can be worth 1e-4 below).
+    """
+    held = [_held(level, x) for level in problem.levels]
+    return [
+        level_objective(level, _least_objective(problem, level, held[:k]))
+        for k, level in enumerate(problem.levels)
+    ]
 
 
 def random_hierarchy(

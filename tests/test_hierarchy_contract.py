@@ -10,11 +10,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import qpsolvers
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, given, reject, settings
 from hypothesis import strategies as st
 
 from lexicographic import (
     bound_excess,
+    conditional_optima,
     excess,
     level_objective,
     lexicographic_reference,
@@ -134,10 +135,12 @@ def test_the_counterexamples_reach_every_level_s_optimum(name, solver):
     ):
         objective = level_objective(level, result.qdot)
         if name == "D_level_0_infeasible" and level.name == "L0":
-            # The two rows are not quite parallel: the least violation, 0, is reached at
-            # |x| ~ 2e10, beyond where the interior-point reference stops (3.875). The earlier
-            # cascade returned 1738.7; here the level is met.
-            assert objective <= 1e-9
+            # The two rows are not quite parallel: their violation falls towards 0 as |x| grows
+            # (0 at |x| ~ 2e10). Within the cascade's box (docs/qp.md) it is 3.698 at its edge,
+            # below the 3.875 where the interior-point reference stops; the earlier cascade
+            # returned 1738.7.
+            assert objective <= optimum
+            assert objective == pytest.approx(3.698, abs=1e-3)
             continue
         assert excess(objective, optimum) <= CASE_TOLERANCE, (level.name, objective, optimum)
         # What a level reports is what the command gives it (G: a slack of 1 reported as 0).
@@ -195,9 +198,12 @@ def test_levels_below_a_failure_are_reported_at_the_command():
 
 # Hypothesis draws the structure (size, depth, rows) and a seed for the numbers; derandomised so
 # that a run in CI is the run measured here. ``decades = 0.5``: rows and targets within half a
-# decade of 1 (docs/qp.md gives the figures at 1.5 decades too).
-PROPERTY_TOLERANCE = {"daqp": 1e-3, "proxqp": 1e-3, "osqp": 1e-3, "clarabel": 1e-3}
-"""Each level within this of its optimum (relative to ``1 + optimum``), per backend."""
+# decade of 1 (docs/qp.md gives the figures at 1.5 decades too). Each level is judged against
+# its least objective with the levels above held where the cascade put them
+# (``conditional_optima``): the lexicographic optimum, measured without the sequential
+# reference's sensitivity to its own round-off above.
+PROPERTY_TOLERANCE = {"daqp": 1e-6, "proxqp": 1e-6, "osqp": 1e-6, "clarabel": 1e-6}
+"""Each level within this of its least objective (relative to ``1 + optimum``), per backend."""
 
 
 @pytest.mark.parametrize("solver", SOLVERS)
@@ -205,20 +211,22 @@ PROPERTY_TOLERANCE = {"daqp": 1e-3, "proxqp": 1e-3, "osqp": 1e-3, "clarabel": 1e
     max_examples=40,
     derandomize=True,
     deadline=None,
-    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+    suppress_health_check=[
+        HealthCheck.function_scoped_fixture,
+        HealthCheck.too_slow,
+        HealthCheck.filter_too_much,
+    ],
 )
 @given(n=st.integers(4, 30), depth=st.integers(2, 5), seed=st.integers(0, 2**32 - 1))
 def test_random_hierarchies_reach_the_lexicographic_optimum(solver, n, depth, seed):
     problem = random_hierarchy(np.random.default_rng(seed), n, depth, decades=0.5)
-    try:
-        reference = lexicographic_reference(problem)
-    except RuntimeError:  # the reference itself stalled: nothing to compare with
-        return
     result = HierarchicalQP([], solver=solver).solve_stacked(problem)
-    assert result.ok, result.status
+    assert result.ok, result.status  # the generator's hard sets are feasible
     assert bound_excess(problem, result.qdot) <= 1e-9
-    for level, optimum in zip(problem.levels, reference.objectives, strict=True):
+    try:
+        optima = conditional_optima(problem, result.qdot)
+    except RuntimeError:  # the judge itself stalled: this example cannot be judged
+        reject()
+    for level, optimum in zip(problem.levels, optima, strict=True):
         objective = level_objective(level, result.qdot)
-        if objective < optimum - 1e-9 * (1.0 + optimum):
-            break  # better than the reference above: the levels below are not comparable
         assert excess(objective, optimum) <= PROPERTY_TOLERANCE[solver], level.name

@@ -2,9 +2,10 @@
 
 The hierarchy is fixed: hard bounds (actuator velocities, joint limits at velocity level) and
 hard damper rows, level 1 the visual task (3 rows over the 4 inputs), level 2 the ``q5`` task (1
-row). :class:`~servoqp.qp.hierarchy.HierarchicalQP` solves it as it solves any hierarchy; this
-kernel computes the same cascade (``eps = 1e-9``, no polish) with the structure known in
-advance, so that a control step costs a few dozen array operations:
+row). :class:`~servoqp.qp.hierarchy.HierarchicalQP` solves it as it solves any hierarchy, to
+the exact lexicographic optimum; this kernel computes the same cascade with a regularisation
+``eps = 1e-9`` on its first level and the structure known in advance, so that a control step
+costs a few dozen array operations:
 
 - level 1: ``min ||J x + lambda e||^2 / 2 + eps ||x||^2 / 2`` under the bounds and the damper
   rows, one daqp call;
@@ -12,8 +13,9 @@ advance, so that a control step costs a few dozen array operations:
 - level 2: ``x = x1 + n y`` with ``y`` the closed-form minimiser of the ``q5`` task on the
   interval the bounds and rows leave.
 
-It is tested equal to the generic cascade at every step of a closed-loop run (to 1e-9), and the
-controller falls back to the generic cascade where the kernel does not apply (a backend other
+It is tested against the exact generic cascade at every step of a closed-loop run (measured
+1.3e-8 apart in the command, 2.1e-9 in the visual residual: the regularisation's bias), and
+the controller falls back to the generic cascade where the kernel does not apply (a backend other
 than daqp, the field-of-view rows, a rank-deficient ``J``).
 """
 

@@ -21,11 +21,15 @@ the upper equalities leave free, so a lower level cannot move them and no equali
 a backend. The inequalities are kept as rows whose right-hand sides are computed from ``x_p``
 itself (``w = max(C x_p - d, 0)``), so ``y = 0`` always meets every held row exactly: round-off
 in an upper level can never make a lower level's QP infeasible.
+
+Each level's QP, a least-squares cost under rows, is solved to a certified minimiser by
+:mod:`servoqp.qp.least_squares`; every command stays in the box :data:`REACH`; a last
+safeguard keeps every hard bound and row within :data:`BOUND_TOLERANCE`. docs/qp.md states the
+contract, the statuses and what the cascade commands on each, and the measured figures.
 """
 
 from __future__ import annotations
 
-import functools
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -34,11 +38,15 @@ from types import MappingProxyType
 
 import numpy as np
 import qpsolvers
-from scipy import sparse
 
-from servoqp._validation import FloatArray, read_only
+from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError
 from servoqp.qp.backends import BackendSolution, check_solver, solve_problem
+from servoqp.qp.least_squares import (
+    RANK_TOLERANCE,
+    null_space,
+    solve_least_squares,
+)
 from servoqp.qp.sources import (
     BoundsSource,
     InequalitySource,
@@ -118,42 +126,14 @@ class HierarchyResult:
         return self.status == "optimal"
 
 
-RANK_TOLERANCE = 1e-10
-"""A direction is free below a level when its singular value is below this (times ``max(1,
-sigma_max)``)."""
+REACH = 1e6
+"""Every command stays in the box ``|x_i| <= REACH * scale`` (:func:`data_scale`), a hard bound
+of the cascade beside the given ones. A least violation reached only beyond it (two soft rows
+parallel but for round-off, met together at ``|x| ~ 1e15``) is taken at the box: a command of
+that size is none a robot can use."""
 
 BOUND_TOLERANCE = 1e-9
 """The most the returned command crosses a hard bound or hard row by (absolute)."""
-
-DAQP_OPTIONS = MappingProxyType({"primal_tol": 1e-9})
-"""DAQP's settings for the cascade: a primal tolerance at the contract's bound tolerance."""
-
-DAQP_LOOSE_OPTIONS = MappingProxyType({"primal_tol": 1e-6})
-"""DAQP's own primal tolerance: the second try where the tight one fails."""
-
-TIE_BREAK = 1e-8
-"""The regularisation of a level's first solve, relative to its cost's largest diagonal entry:
-it keeps the minimiser bounded (a semi-definite cost has a set of them) and the QP well
-conditioned; the polish then removes its bias."""
-
-ACTIVE_TOLERANCE = 1e-9
-"""A row is active at a backend's solution within this of its bound (times ``1 + |bound|``)."""
-
-FACE_TOLERANCE = 1e-9
-"""A backend's point is trusted when least squares on its face lowers the objective by less
-than this (times ``1 + objective``)."""
-
-LOOSE_FEASIBILITY = 1e-6
-"""A backend's point that crosses its rows by more than this (times ``1 + |bound|``) is no
-solution (DAQP's own primal tolerance)."""
-
-DRIFT = 1e6
-"""A backend's point is not trusted beyond this times the data's scale (a semi-definite cost
-lets it drift along a direction no cost or row sees)."""
-
-FALLBACK = "clarabel"
-"""The interior-point backend a level falls back to where the chosen one fails or stops short
-(semi-definite costs and degenerate faces are its strength)."""
 
 PROJECTION_OPTIONS = MappingProxyType({"primal_tol": 1e-12})
 """DAQP's settings for the projections on the hard set (``P = I``: exact active set)."""
@@ -161,45 +141,23 @@ PROJECTION_OPTIONS = MappingProxyType({"primal_tol": 1e-12})
 LEVEL, PROJECTION = "level", "projection"
 """The two kinds of stage: a level's QP (the chosen backend), a projection (always DAQP)."""
 
-POSITIVE_DEFINITE_ONLY = frozenset({"quadprog"})
-"""Backends that need a positive-definite cost: they get ``1e-12 I`` added (approximate)."""
-
 
 def _norm(vector: FloatArray) -> float:
     return math.sqrt(float(vector @ vector))
 
 
+def _zero_crosses(stacked: StackedHierarchy) -> bool:
+    """Whether the zero command crosses a hard bound or row."""
+    h = stacked.hard.h
+    return bool(stacked.lb.max() > 0.0 or stacked.ub.min() < 0.0 or (len(h) and h.min() < 0.0))
+
+
 def _crossing(stacked: StackedHierarchy, x: FloatArray) -> float:
     """How far ``x`` crosses a hard bound or hard row (0 if it meets them all)."""
-    excess = max(0.0, float(np.max(stacked.lb - x, initial=0.0)))
-    excess = max(excess, float(np.max(x - stacked.ub, initial=0.0)))
+    excess = max(0.0, float((stacked.lb - x).max()), float((x - stacked.ub).max()))
     if len(stacked.hard.h):
-        excess = max(excess, float(np.max(stacked.hard.G @ x - stacked.hard.h)))
+        excess = max(excess, float((stacked.hard.G @ x - stacked.hard.h).max()))
     return excess
-
-
-def _null_space(matrix: FloatArray, tol: float = 1e-10) -> FloatArray:
-    """An orthonormal basis (as columns) of the null space of ``matrix``.
-
-    A ``(r - 1) x r`` matrix of full rank (a task one row short of the free directions, as the
-    paper's visual task on the four inputs) has the vector of its signed maximal minors as its
-    null space, which is cheaper than an SVD; any other shape, or a rank-deficient one, takes the
-    SVD.
-    """
-    rows, cols = matrix.shape
-    if rows == 0:
-        return np.eye(cols)
-    if rows == cols - 1 and cols > 1:
-        minors = np.linalg.det(matrix[:, _deleted_columns(cols)].transpose(1, 0, 2))
-        vector = _alternating_signs(cols) * minors
-        size = math.sqrt(float(vector @ vector))
-        scale = float(np.max(np.abs(matrix)))
-        if size > tol * max(scale, 1.0) ** rows:
-            basis: FloatArray = (vector / size).reshape(cols, 1)
-            return basis
-    _, singular, vt = np.linalg.svd(matrix, full_matrices=True)
-    rank = int(np.sum(singular > tol * max(float(singular[0]), 1.0))) if singular.size else 0
-    return np.asarray(vt[rank:].T)
 
 
 def narrow_interval(low: float, high: float, slope: float, room: float) -> tuple[float, float]:
@@ -232,17 +190,6 @@ def _solve_scalar(problem: qpsolvers.Problem) -> BackendSolution:
         return BackendSolution(None, "the level's constraints are infeasible")
     unconstrained = -q / p if p > 0.0 else 0.0
     return BackendSolution(np.array([min(max(unconstrained, low), high)]))
-
-
-@functools.cache
-def _deleted_columns(cols: int) -> np.ndarray:
-    """``[[j for j != i] for i]`` (cols x cols - 1): the columns of each maximal minor."""
-    return read_only(np.array([[j for j in range(cols) if j != i] for i in range(cols)]))
-
-
-@functools.cache
-def _alternating_signs(cols: int) -> np.ndarray:
-    return read_only(np.array([(-1.0) ** i for i in range(cols)]))
 
 
 @dataclass(frozen=True)
@@ -279,140 +226,6 @@ class StackedHierarchy:
     levels: list[StackedLevel]
 
 
-def solve_semidefinite(problem: qpsolvers.Problem) -> BackendSolution:
-    """A convex QP whose cost may be only semi-definite, by DAQP.
-
-    DAQP regularises a singular cost itself (proximal iterations); where it fails at the
-    cascade's tight primal tolerance, its own (1e-6) is tried (the cascade's last check takes
-    back what that crosses).
-    """
-    solution = solve_problem(problem, "daqp", daqp_options=DAQP_OPTIONS)
-    if solution.x is None:
-        solution = solve_problem(problem, "daqp", daqp_options=DAQP_LOOSE_OPTIONS)
-    return solution
-
-
-def regularised(problem: qpsolvers.Problem) -> qpsolvers.Problem:
-    """``problem`` with ``TIE_BREAK * scale * I`` added to its cost.
-
-    ``scale`` is the cost's largest diagonal entry, at least 1: a bounded, well-conditioned
-    minimiser, biased by ``O(TIE_BREAK)``.
-    """
-    P = problem.P
-    scale = max(1.0, float(np.max(np.abs(np.diag(P)))))
-    return qpsolvers.Problem(
-        P + TIE_BREAK * scale * np.eye(P.shape[0]), problem.q, problem.G, problem.h, None, None,
-        problem.lb, problem.ub,
-    )  # fmt: skip
-
-
-def polish_on_active_set(
-    problem: qpsolvers.Problem, M: FloatArray, c: FloatArray, z: FloatArray
-) -> tuple[FloatArray, bool]:
-    """The exact minimiser of ``||M z + c||^2`` on the face of the feasible set ``z`` lies on.
-
-    A backend solves a level's QP through ``P = M^T M``, whose conditioning is ``M``'s squared,
-    and a proximal solve of a singular ``P`` stops short: either can leave the level's objective
-    far above its optimum when that optimum is small against the data (a residual that
-    cancels). The constraints active at ``z`` (rows within :data:`ACTIVE_TOLERANCE` of their
-    bound) are held as equalities, and ``||M z + c||`` is minimised on them by least squares
-    on ``M`` itself (a basis of their null space, then ``lstsq``). The result is kept only if it
-    meets every constraint and lowers the objective; otherwise ``z`` is returned unchanged.
-
-    Returns:
-        The polished point, and whether it is trusted: False when least squares on the face
-        does better than ``z`` by more than :data:`FACE_TOLERANCE` but leaves the feasible set
-        (``z`` then sits on the wrong face: the backend stopped short).
-    """
-    G, h = problem.G, problem.h
-    size = len(z)
-    lb = problem.lb if problem.lb is not None else np.full(size, -np.inf)
-    ub = problem.ub if problem.ub is not None else np.full(size, np.inf)
-    rows, values = [], []
-    if G is not None and h is not None:
-        active = G @ z >= h - ACTIVE_TOLERANCE * (1.0 + np.abs(h))
-        rows.append(G[active])
-        values.append(h[active])
-    with np.errstate(invalid="ignore"):  # an infinite bound is never active
-        at_lower = np.isfinite(lb) & (z <= lb + ACTIVE_TOLERANCE * (1.0 + np.abs(lb)))
-        at_upper = np.isfinite(ub) & (z >= ub - ACTIVE_TOLERANCE * (1.0 + np.abs(ub)))
-    fixed = at_lower | at_upper
-    rows.append(np.eye(size)[fixed])
-    values.append(np.where(at_lower, lb, ub)[fixed])
-    E, e = np.vstack(rows), np.concatenate(values)
-    if E.shape[0]:
-        z0 = np.linalg.lstsq(E, e, rcond=RANK_TOLERANCE)[0]
-        Z = _null_space(E, RANK_TOLERANCE)
-    else:
-        z0, Z = np.zeros(size), np.eye(size)
-    if Z.shape[1] == 0:
-        return z, True
-    # The cascade's rank tolerance, not machine precision: a direction the task barely sees
-    # is not worth a step that would move the levels above by its round-off.
-    t = np.linalg.lstsq(M @ Z, -(M @ z0 + c), rcond=RANK_TOLERANCE)[0]
-    candidate = z0 + Z @ t
-    r_before, r_after = M @ z + c, M @ candidate + c
-    before, after = float(r_before @ r_before), float(r_after @ r_after)
-    # No better than z (a tie: the least-norm point of the face is still preferred, a backend
-    # may drift along a direction no cost or row sees) or much better (z stopped short).
-    tie = after >= before - FACE_TOLERANCE * (1.0 + before)
-    if after > before + FACE_TOLERANCE * (1.0 + before):
-        return z, True
-    slack = 1e-12 * (1.0 + np.abs(candidate))
-    feasible = not (np.any(candidate < lb - slack) or np.any(candidate > ub + slack))
-    if feasible and G is not None and h is not None:
-        feasible = not np.any(G @ candidate > h + 1e-12 * (1.0 + np.abs(h)))
-    if not feasible:
-        return z, tie
-    return np.asarray(np.clip(candidate, lb, ub), dtype=np.float64), True
-
-
-def _crosses(problem: qpsolvers.Problem, z: FloatArray, tolerance: float) -> bool:
-    """Whether ``z`` crosses a row or bound of ``problem`` by more than ``tolerance``.
-
-    The tolerance is relative: times ``1 + |bound|``.
-    """
-    if problem.G is not None and problem.h is not None:
-        h = problem.h
-        if np.any(problem.G @ z > h + tolerance * (1.0 + np.abs(h))):
-            return True
-    with np.errstate(invalid="ignore"):
-        if problem.lb is not None and np.any(
-            z < problem.lb - tolerance * (1.0 + np.abs(problem.lb))
-        ):
-            return True
-        if problem.ub is not None and np.any(
-            z > problem.ub + tolerance * (1.0 + np.abs(problem.ub))
-        ):
-            return True
-    return False
-
-
-def _data_scale(problem: qpsolvers.Problem, c: FloatArray) -> float:
-    """The size of a level's data: its right-hand sides, finite bounds and residual."""
-    parts = [1.0, float(np.max(np.abs(c), initial=0.0))]
-    if problem.h is not None:
-        parts.append(float(np.max(np.abs(problem.h), initial=0.0)))
-    for bound in (problem.lb, problem.ub):
-        if bound is not None:
-            finite = bound[np.isfinite(bound)]
-            parts.append(float(np.max(np.abs(finite), initial=0.0)))
-    return max(parts)
-
-
-def _objective(M: FloatArray, c: FloatArray, z: FloatArray) -> float:
-    residual = M @ z + c
-    return float(residual @ residual)
-
-
-def _sparse(problem: qpsolvers.Problem) -> qpsolvers.Problem:
-    """``problem`` with its matrices in CSC form (what the sparse backends take)."""
-    G = None if problem.G is None else sparse.csc_matrix(problem.G)
-    return qpsolvers.Problem(
-        sparse.csc_matrix(problem.P), problem.q, G, problem.h, None, None, problem.lb, problem.ub
-    )
-
-
 def _least_squares_rows(AN: FloatArray, m: int, regularisation: float) -> FloatArray:
     """``M`` with a level's cost ``||M [y w] + c||^2``.
 
@@ -431,7 +244,32 @@ def _least_squares_rows(AN: FloatArray, m: int, regularisation: float) -> FloatA
 
 
 _Runner = Callable[..., BackendSolution]
+_NO_MATRIX = np.zeros((0, 0))
+_NO_VECTOR = np.zeros(0)
 """Solves one stage's problem (and keeps it and its time)."""
+
+
+def data_scale(stacked: StackedHierarchy) -> float:
+    """The size of a hierarchy's data: its targets, soft and hard bounds, finite bounds."""
+    parts = [1.0, float(np.max(np.abs(stacked.hard.h), initial=0.0))]
+    for level in stacked.levels:
+        parts.append(float(np.max(np.abs(level.b), initial=0.0)))
+        parts.append(float(np.max(np.abs(level.soft.h), initial=0.0)))
+    for bound in (stacked.lb, stacked.ub):
+        parts.append(float(np.max(np.abs(bound[np.isfinite(bound)]), initial=0.0)))
+    return max(parts)
+
+
+def _row_norms(matrix: FloatArray) -> FloatArray:
+    norms: FloatArray = np.sqrt(np.einsum("ij,ij->i", matrix, matrix))
+    return norms
+
+
+def _visible(reduced: FloatArray, original_norms: FloatArray) -> np.ndarray:
+    """Which reduced rows are more than round-off of their original norm."""
+    norms = _row_norms(reduced)
+    visible: np.ndarray = norms > RANK_TOLERANCE * np.maximum(1.0, original_norms)
+    return visible
 
 
 class _Stage:
@@ -443,6 +281,9 @@ class _Stage:
 
     def __init__(self, stacked: StackedHierarchy) -> None:
         self.lb, self.ub = stacked.lb, stacked.ub
+        if not (np.isfinite(self.lb).all() and np.isfinite(self.ub).all()):
+            reach = REACH * data_scale(stacked)  # the box every command stays in
+            self.lb, self.ub = np.maximum(self.lb, -reach), np.minimum(self.ub, reach)
         self.held_G, self.held_h = stacked.hard.G, stacked.hard.h
         self.N: FloatArray | None = None  # None: the identity
         self._finite: tuple[np.ndarray, np.ndarray] | None = None
@@ -475,9 +316,14 @@ class _Stage:
         r, m = P_y.shape[0], soft_G.shape[0]
         held_rows = self.reduce(self.held_G)
         held_room = np.maximum(self.held_h - self.held_G @ x_p, 0.0)
+        if self.N is not None and len(held_room):
+            # A row in the span of the equalities above reduces to round-off: its room is
+            # >= 0, so it holds at every y; passed on, it would be noise scaled up.
+            keep = _visible(held_rows, _row_norms(self.held_G))
+            held_rows, held_room = held_rows[keep], held_room[keep]
         G_parts, h_parts = [held_rows], [held_room]
-        z_lb: FloatArray | None
-        z_ub: FloatArray | None
+        z_lb: FloatArray
+        z_ub: FloatArray
         if self.N is None:
             z_lb = np.minimum(self.lb - x_p, 0.0)
             z_ub = np.maximum(self.ub - x_p, 0.0)
@@ -485,12 +331,14 @@ class _Stage:
             if self._finite is None:
                 self._finite = (np.isfinite(self.ub), np.isfinite(self.lb))
             finite_u, finite_l = self._finite
-            G_parts += [self.N[finite_u], -self.N[finite_l]]
+            moving = _visible(self.N, np.ones(len(self.N)))  # inputs the equalities leave free
+            upper, lower = finite_u & moving, finite_l & moving
+            G_parts += [self.N[upper], -self.N[lower]]
             h_parts += [
-                np.maximum((self.ub - x_p)[finite_u], 0.0),
-                np.maximum((x_p - self.lb)[finite_l], 0.0),
+                np.maximum((self.ub - x_p)[upper], 0.0),
+                np.maximum((x_p - self.lb)[lower], 0.0),
             ]
-            z_lb = z_ub = None
+            z_lb, z_ub = np.full(r, -np.inf), np.full(r, np.inf)
         if m:
             P = np.zeros((r + m, r + m))
             P[:r, :r] = P_y
@@ -499,10 +347,8 @@ class _Stage:
             G_parts = [np.hstack((part, np.zeros((part.shape[0], m)))) for part in G_parts]
             G_parts.append(np.hstack((soft_G, -np.eye(m))))
             h_parts.append(soft_h)
-            z_lb = np.concatenate((np.full(r, -np.inf) if z_lb is None else z_lb, np.zeros(m)))
-            z_ub = np.concatenate(
-                (np.full(r, np.inf) if z_ub is None else z_ub, np.full(m, np.inf))
-            )
+            z_lb = np.concatenate((z_lb, np.zeros(m)))
+            z_ub = np.concatenate((z_ub, np.full(m, np.inf)))
         else:
             P, q = P_y, q_y
         G = G_parts[0] if len(G_parts) == 1 else np.vstack(G_parts)
@@ -515,7 +361,7 @@ class _Stage:
     def hold(self, equalities: FloatArray, rows: FloatArray, room: FloatArray) -> None:
         """Hold a solved level below: ``equalities`` in the basis, ``rows x <= room`` as rows."""
         if equalities.shape[0]:
-            basis = _null_space(self.reduce(equalities), RANK_TOLERANCE)
+            basis = null_space(self.reduce(equalities), RANK_TOLERANCE)
             self.N = basis if self.N is None else self.N @ basis
         if rows.shape[0]:
             self.held_G = np.vstack((self.held_G, rows))
@@ -552,9 +398,7 @@ class HierarchicalQP:
         self.hard_sources = list(inequalities)
         self.damping = float(damping)
         self.solver = check_solver(solver)
-        self._regularisation = self.damping + (
-            1e-12 if self.solver in POSITIVE_DEFINITE_ONLY else 0.0
-        )
+        self._regularisation = self.damping
 
     def stack(self, context: ControlContext) -> StackedHierarchy:
         """Evaluate every task and constraint of this step."""
@@ -576,51 +420,21 @@ class HierarchicalQP:
         """Solve the hierarchy for this step."""
         return self.solve_stacked(self.stack(context))
 
-    def _first_try(self, problem: qpsolvers.Problem) -> BackendSolution:
-        if self.solver == "daqp":
-            return solve_semidefinite(problem)
-        return solve_problem(problem, self.solver, daqp_options=DAQP_OPTIONS)
-
     def _solve_level(
-        self, problem: qpsolvers.Problem, M: FloatArray, c: FloatArray
+        self,
+        problem: qpsolvers.Problem,
+        M: FloatArray,
+        c: FloatArray,
+        feasible: FloatArray | None = None,
     ) -> BackendSolution:
-        """One level's QP ``min ||M z + c||^2 / 2`` under its rows, solved exactly.
+        """One stage's QP ``min ||M z + c||^2 / 2`` under its rows, to a certified minimiser.
 
-        One free direction: in closed form. Otherwise candidates, each polished by
-        :func:`polish_on_active_set`: the chosen backend's solution, returned at once when the
-        polish trusts it and it stays within :data:`DRIFT` of the data's scale; else DAQP on
-        the :func:`regularised` problem and :data:`FALLBACK`. The candidate of least objective
-        is kept (of least norm among those within :data:`FACE_TOLERANCE` of it).
+        One free direction and no slack: in closed form; otherwise
+        :func:`~servoqp.qp.least_squares.solve_least_squares`.
         """
-        if problem.P.shape[0] == 1:  # one free direction and no slack: in closed form
+        if problem.P.shape[0] == 1:
             return _solve_scalar(problem)
-        first = self._first_try(problem)
-        if first.x is not None and _crosses(problem, first.x, LOOSE_FEASIBILITY):
-            first = BackendSolution(None, f"{self.solver} returned a point that crosses its rows")
-        scale = _data_scale(problem, c)
-        candidates: list[FloatArray] = []
-        if first.x is not None:
-            z, trusted = polish_on_active_set(problem, M, c, first.x)
-            if trusted and float(np.max(np.abs(z), initial=0.0)) <= DRIFT * scale:
-                return BackendSolution(z, "", first.iterations)
-            candidates.append(z)
-        for retry, solver, options in (
-            (regularised(problem), "daqp", DAQP_OPTIONS),
-            (_sparse(problem), FALLBACK, DAQP_OPTIONS),
-        ):
-            solution = solve_problem(retry, solver, daqp_options=options)
-            if solution.x is not None:
-                candidates.append(polish_on_active_set(problem, M, c, solution.x)[0])
-        if not candidates:
-            return first
-        objectives = [_objective(M, c, z) for z in candidates]
-        least = min(objectives)
-        near = [
-            z
-            for z, f in zip(candidates, objectives, strict=True)
-            if f <= least + FACE_TOLERANCE * (1.0 + least)
-        ]
-        return BackendSolution(min(near, key=lambda z: float(z @ z)))
+        return solve_least_squares(problem, M, c, self.solver, feasible)
 
     def solve_stacked(self, stacked: StackedHierarchy) -> HierarchyResult:
         """Solve a hierarchy already evaluated (from :meth:`stack`, or saved and replayed).
@@ -637,22 +451,21 @@ class HierarchicalQP:
         def run(
             problem: qpsolvers.Problem,
             kind: str = LEVEL,
-            M: FloatArray | None = None,
-            c: FloatArray | None = None,
+            M: FloatArray = _NO_MATRIX,
+            c: FloatArray = _NO_VECTOR,
+            feasible: FloatArray | None = None,
         ) -> BackendSolution:
             problems.append(problem)
             start = time.perf_counter()
             if kind == PROJECTION:
                 solution = solve_problem(problem, "daqp", daqp_options=PROJECTION_OPTIONS)
-            elif M is not None and c is not None:
-                solution = self._solve_level(problem, M, c)
             else:
-                solution = self._first_try(problem)
+                solution = self._solve_level(problem, M, c, feasible)
             clock[0] += time.perf_counter() - start
             return solution
 
         x_p = np.zeros(n)
-        if _crossing(stacked, x_p) > 0.0:  # zero is not a command the hard constraints allow
+        if _zero_crosses(stacked):  # zero is not a command the hard constraints allow
             start = self._hard_point(stacked, run)
             if start is None:
                 reason = self._why_infeasible(stacked, run)
@@ -674,22 +487,28 @@ class HierarchicalQP:
             AN = stage.reduce(A)
             if stage.N is not None and A.shape[0]:
                 # A row in the span of the equalities above cannot move: numerically zero.
-                seen = np.linalg.norm(AN, axis=1) > RANK_TOLERANCE * np.maximum(
-                    1.0, np.linalg.norm(A, axis=1)
-                )
+                seen = _visible(AN, _row_norms(A))
                 if not np.all(seen):
                     AN = AN * seen[:, None]
                 if not np.any(seen) and C.shape[0] == 0:  # fixed by the levels above
                     statuses.append("optimal")
                     continue
+            m = C.shape[0]
             residual = A @ x_p + b
             P_y = AN.T @ AN
             if self._regularisation:
                 P_y = P_y + self._regularisation * np.eye(r)
-            problem = stage.problem(x_p, P_y, AN.T @ residual, stage.reduce(C), d - C @ x_p)
-            M = _least_squares_rows(AN, C.shape[0], self._regularisation)
-            c = np.concatenate((residual, np.zeros(M.shape[0] - len(residual))))
-            solution = run(problem, LEVEL, M, c)
+            soft_room = d - C @ x_p if m else d
+            problem = stage.problem(x_p, P_y, AN.T @ residual, stage.reduce(C), soft_room)
+            M = _least_squares_rows(AN, m, self._regularisation)
+            c = (
+                residual
+                if len(residual) == M.shape[0]
+                else np.concatenate((residual, np.zeros(M.shape[0] - len(residual))))
+            )
+            # y = 0 with the slacks x_p gives the soft rows meets every row of this stage.
+            start = np.concatenate((np.zeros(r), np.maximum(-soft_room, 0.0))) if m else None
+            solution = run(problem, LEVEL, M, c, start if m else np.zeros(r))
             if solution.x is None:
                 statuses.append("failed")
                 status, failed = (
@@ -702,12 +521,13 @@ class HierarchicalQP:
             statuses.append("optimal")
             # Hold this level below: its task rows in the basis, its soft rows as rows at the
             # slack x_p itself gives them.
-            excess = C @ x_p - d
-            stage.hold(A, C, d + np.maximum(excess, 0.0))
+            if m:
+                stage.hold(A, C, d + np.maximum(C @ x_p - d, 0.0))
+            else:
+                stage.hold(A, C, d)
         if failed is None and stage.free:
             x_p = self._least_norm(stage, x_p, run)
-        x = self._safeguard(stacked, x_p, run)
-        crossing = _crossing(stacked, x)
+        x, crossing = self._safeguard(stacked, x_p, run)
         if crossing > BOUND_TOLERANCE and status == "optimal":
             status = f"failed: the command crosses a hard bound or row by {crossing:.3g}"
         statuses += ["not solved"] * (len(stacked.levels) - len(statuses))
@@ -718,7 +538,8 @@ class HierarchicalQP:
         r = stage.free
         N = stage.N
         q = x_p if N is None else N.T @ x_p
-        solution = run(stage.problem(x_p, np.eye(r), q, np.zeros((0, r)), np.zeros(0)))
+        problem = stage.problem(x_p, np.eye(r), q, np.zeros((0, r)), np.zeros(0))
+        solution = run(problem, LEVEL, np.eye(len(x_p)) if N is None else N, x_p, np.zeros(r))
         if solution.x is None:  # the minimiser found is kept: it is as optimal
             return x_p
         return x_p + (solution.x if N is None else N @ solution.x)
@@ -769,23 +590,31 @@ class HierarchicalQP:
             " in conflict); the command is zero"
         )
 
-    def _safeguard(self, stacked: StackedHierarchy, x: FloatArray, run: _Runner) -> FloatArray:
-        """``x``, or its projection on the hard set if it crosses it (a backend's tolerance).
+    def _safeguard(
+        self, stacked: StackedHierarchy, x: FloatArray, run: _Runner
+    ) -> tuple[FloatArray, float]:
+        """``x`` or its projection on the hard set, and how far the result crosses it.
+
+        A backend's tolerance can leave ``x`` across a bound or row.
 
         Bounds alone: clipped (each input moves by its own crossing, no more). Hard rows: the
         nearest point of the hard set, by DAQP (a strongly convex problem, solved exactly).
         """
+        crossing = _crossing(stacked, x)
+        if crossing == 0.0:
+            return x, crossing
         x = np.clip(x, stacked.lb, stacked.ub)
-        if _crossing(stacked, x) <= BOUND_TOLERANCE:
-            return x
+        crossing = _crossing(stacked, x)
+        if crossing <= BOUND_TOLERANCE:
+            return x, crossing
         n = len(x)
         problem = qpsolvers.Problem(
             np.eye(n), -x, stacked.hard.G, stacked.hard.h, None, None, stacked.lb, stacked.ub
         )
         solution = run(problem, PROJECTION)
-        if solution.x is None:
-            return np.clip(x, stacked.lb, stacked.ub)
-        return np.clip(solution.x, stacked.lb, stacked.ub)
+        if solution.x is not None:
+            x = np.clip(solution.x, stacked.lb, stacked.ub)
+        return x, _crossing(stacked, x)
 
     @staticmethod
     def _result(
