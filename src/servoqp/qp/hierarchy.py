@@ -260,15 +260,18 @@ def data_scale(stacked: StackedHierarchy) -> float:
     return max(parts)
 
 
-def _row_norms(matrix: FloatArray) -> FloatArray:
-    norms: FloatArray = np.sqrt(np.einsum("ij,ij->i", matrix, matrix))
-    return norms
+def _squared_norms(matrix: FloatArray) -> FloatArray:
+    """Each row's squared norm."""
+    squares: FloatArray = np.einsum("ij,ij->i", matrix, matrix)
+    return squares
 
 
-def _visible(reduced: FloatArray, original_norms: FloatArray) -> np.ndarray:
-    """Which reduced rows are more than round-off of their original norm."""
-    norms = _row_norms(reduced)
-    visible: np.ndarray = norms > RANK_TOLERANCE * np.maximum(1.0, original_norms)
+def _visible(reduced: FloatArray, original: FloatArray) -> np.ndarray:
+    """Which reduced rows are more than round-off of their original norm.
+
+    Round-off is :data:`RANK_TOLERANCE` times the original norm (``original``: squared norms).
+    """
+    visible: np.ndarray = _squared_norms(reduced) > RANK_TOLERANCE**2 * np.maximum(1.0, original)
     return visible
 
 
@@ -319,11 +322,11 @@ class _Stage:
         if self.N is not None and len(held_room):
             # A row in the span of the equalities above reduces to round-off: its room is
             # >= 0, so it holds at every y; passed on, it would be noise scaled up.
-            keep = _visible(held_rows, _row_norms(self.held_G))
+            keep = _visible(held_rows, _squared_norms(self.held_G))
             held_rows, held_room = held_rows[keep], held_room[keep]
         G_parts, h_parts = [held_rows], [held_room]
-        z_lb: FloatArray
-        z_ub: FloatArray
+        z_lb: FloatArray | None
+        z_ub: FloatArray | None
         if self.N is None:
             z_lb = np.minimum(self.lb - x_p, 0.0)
             z_ub = np.maximum(self.ub - x_p, 0.0)
@@ -331,14 +334,14 @@ class _Stage:
             if self._finite is None:
                 self._finite = (np.isfinite(self.ub), np.isfinite(self.lb))
             finite_u, finite_l = self._finite
-            moving = _visible(self.N, np.ones(len(self.N)))  # inputs the equalities leave free
+            moving = _squared_norms(self.N) > RANK_TOLERANCE**2  # inputs left free (rows of N)
             upper, lower = finite_u & moving, finite_l & moving
             G_parts += [self.N[upper], -self.N[lower]]
             h_parts += [
                 np.maximum((self.ub - x_p)[upper], 0.0),
                 np.maximum((x_p - self.lb)[lower], 0.0),
             ]
-            z_lb, z_ub = np.full(r, -np.inf), np.full(r, np.inf)
+            z_lb = z_ub = None  # the bounds are rows above
         if m:
             P = np.zeros((r + m, r + m))
             P[:r, :r] = P_y
@@ -347,8 +350,10 @@ class _Stage:
             G_parts = [np.hstack((part, np.zeros((part.shape[0], m)))) for part in G_parts]
             G_parts.append(np.hstack((soft_G, -np.eye(m))))
             h_parts.append(soft_h)
-            z_lb = np.concatenate((z_lb, np.zeros(m)))
-            z_ub = np.concatenate((z_ub, np.full(m, np.inf)))
+            z_lb = np.concatenate((np.full(r, -np.inf) if z_lb is None else z_lb, np.zeros(m)))
+            z_ub = np.concatenate(
+                (np.full(r, np.inf) if z_ub is None else z_ub, np.full(m, np.inf))
+            )
         else:
             P, q = P_y, q_y
         G = G_parts[0] if len(G_parts) == 1 else np.vstack(G_parts)
@@ -487,10 +492,10 @@ class HierarchicalQP:
             AN = stage.reduce(A)
             if stage.N is not None and A.shape[0]:
                 # A row in the span of the equalities above cannot move: numerically zero.
-                seen = _visible(AN, _row_norms(A))
-                if not np.all(seen):
+                seen = _visible(AN, _squared_norms(A))
+                if not seen.all():
                     AN = AN * seen[:, None]
-                if not np.any(seen) and C.shape[0] == 0:  # fixed by the levels above
+                if not seen.any() and C.shape[0] == 0:  # fixed by the levels above
                     statuses.append("optimal")
                     continue
             m = C.shape[0]

@@ -36,6 +36,9 @@ RANK_TOLERANCE = 1e-10
 ACTIVE_TOLERANCE = 1e-9
 """A row is active within this of its bound (times ``1 + |bound|``), rows of unit norm."""
 
+KKT_TOLERANCE = 1e-10
+"""A backend's point is certified by its KKT conditions within this (relative)."""
+
 MULTIPLIER_TOLERANCE = 1e-9
 """A multiplier above ``-MULTIPLIER_TOLERANCE (1 + |gradient|)`` counts as non-negative."""
 
@@ -116,17 +119,27 @@ def _alternating_signs(cols: int) -> np.ndarray:
 class _Face:
     """The working rows ``E`` of the active-set method: their null space and multipliers.
 
-    Independent rows (the usual case) take one QR of ``E^T``: the last columns of ``Q`` span the
-    null space, and ``R lambda = -Q_1^T g`` gives the multipliers. Dependent rows (a degenerate
-    face) take the SVD and least squares.
+    One row (of unit norm) takes a Householder reflection, whose other columns span its null
+    space, and its multiplier is ``-e^T g``. Independent rows take one QR of ``E^T``: the last
+    columns of ``Q`` span the null space, and ``R lambda = -Q_1^T g`` gives the multipliers.
+    Dependent rows (a degenerate face) take the SVD and least squares.
     """
 
     def __init__(self, E: FloatArray, size: int) -> None:
         self.E = E
         rows = E.shape[0]
         self._qr: tuple[FloatArray, FloatArray] | None = None
+        self._row: FloatArray | None = None
         if rows == 0:
             self.null_space = np.eye(size)
+            return
+        if rows == 1 and size > 1:  # one row of unit norm: a Householder reflection
+            e = E[0]
+            v = e.copy()
+            v[0] += 1.0 if e[0] >= 0.0 else -1.0
+            reflection = np.eye(size) - (2.0 / float(v @ v)) * np.outer(v, v)
+            self._row = e
+            self.null_space = reflection[:, 1:]
             return
         if rows <= size:
             Q, R = np.linalg.qr(E.T, mode="complete")
@@ -139,6 +152,8 @@ class _Face:
 
     def multipliers(self, gradient: FloatArray) -> FloatArray:
         """``lambda`` with ``E^T lambda = -gradient`` (least squares on a degenerate face)."""
+        if self._row is not None:  # a unit row: its multiplier is the gradient along it
+            return np.array([-float(self._row @ gradient)])
         if self._qr is not None:
             Q1, R = self._qr
             solved: FloatArray = np.linalg.solve(R, -(Q1.T @ gradient))
@@ -188,8 +203,10 @@ def active_set_refine(
     ``z`` crosses slightly count as active). Each step solves least squares on ``M`` over the
     working face (the minimum-norm step, by ``lstsq`` with :data:`RANK_TOLERANCE` as cut-off)
     and moves to it or to the first row it would cross, which joins the working set. At the
-    face's minimiser the working rows' multipliers are computed; the most negative leaves, or,
-    if none is negative, ``z`` is certified optimal. Rows of ``G`` must have unit norm
+    face's minimiser the working rows' multipliers are computed; the most negative leaves (after
+    more zero-length steps in a row than there are variables, the lowest-indexed negative one:
+    Bland's rule against cycling at a degenerate vertex), or, if none is negative, ``z`` is
+    certified optimal. Rows of ``G`` must have unit norm
     (:func:`as_rows`).
 
     Args:
@@ -211,13 +228,13 @@ def active_set_refine(
             break
         z = z - np.linalg.lstsq(G[working], crossing, rcond=RANK_TOLERANCE)[0]
         working = sorted(set(working) | {int(i) for i in np.flatnonzero(G @ z >= h - tolerance)})
+    stalls = 0  # steps of length zero in a row (a degenerate vertex)
     for iteration in range(max_iterations):
         face = _Face(G[working], size)
         Z = face.null_space
         residual = M @ z + c
         if Z.shape[1]:
-            t = np.linalg.lstsq(M @ Z, -residual, rcond=RANK_TOLERANCE)[0]
-            p = Z @ t
+            p = Z @ np.linalg.lstsq(M @ Z, -residual, rcond=RANK_TOLERANCE)[0]
         else:
             p = np.zeros(size)
         if float(np.max(np.abs(p), initial=0.0)) > 1e-14 * (1.0 + float(np.max(np.abs(z)))):
@@ -230,10 +247,11 @@ def active_set_refine(
             if np.any(blocking):
                 candidates = np.flatnonzero(blocking)
                 ratios = np.maximum(room[candidates], 0.0) / Gp[candidates]
-                first = int(np.argmin(ratios))
+                first = int(np.argmin(ratios))  # Bland's rule: the lowest index among ties
                 if ratios[first] < 1.0:
                     step, joins = float(ratios[first]), int(candidates[first])
             z = z + step * p
+            stalls = stalls + 1 if step == 0.0 else 0
             if joins >= 0:
                 working.append(joins)
                 continue
@@ -243,11 +261,15 @@ def active_set_refine(
             return Refinement(z, True, iteration + 1)
         gradient = M.T @ residual
         multipliers = face.multipliers(gradient)
-        most_negative = int(np.argmin(multipliers))
         scale = 1.0 + float(np.max(np.abs(gradient)))
-        if multipliers[most_negative] >= -MULTIPLIER_TOLERANCE * scale:
+        negative = np.flatnonzero(multipliers < -MULTIPLIER_TOLERANCE * scale)
+        if not negative.size:
             return Refinement(z, True, iteration + 1)
-        working.pop(most_negative)
+        if stalls > size:  # degenerate steps in a row: Bland's rule, the lowest row index
+            leaving = int(negative[np.argmin(np.asarray(working)[negative])])
+        else:  # the most negative multiplier
+            leaving = int(negative[np.argmin(multipliers[negative])])
+        working.pop(leaving)
     return Refinement(z, False, max_iterations)
 
 
@@ -314,16 +336,19 @@ def solve_least_squares(
         The certified minimiser, or no solution with the reason (no start, or none certified
         within the steps allowed: then the best point found is not passed off as optimal).
     """
-    unconstrained = np.asarray(np.linalg.lstsq(M, -c, rcond=RANK_TOLERANCE)[0], dtype=np.float64)
+    unconstrained = least_norm_point(M, c)
     if _meets(problem, unconstrained):  # the least-squares point is feasible: it is optimal
         return BackendSolution(unconstrained, "", 0)
     G, h = as_rows(problem)
     reason = "no backend gave a start"
     for backend, start, options in _starts(problem, solver):
-        solution = solve_problem(start(), backend, daqp_options=options)
+        candidate = start()
+        solution = solve_problem(candidate, backend, daqp_options=options)
         if solution.x is None:
             reason = solution.reason
             continue
+        if candidate is problem and kkt_certified(problem, M, c, solution):
+            return solution
         result = _refined(M, c, G, h, solution.x)
         if result is not None:
             return result
@@ -336,15 +361,84 @@ def solve_least_squares(
     return BackendSolution(None, reason)
 
 
+def least_norm_point(M: FloatArray, c: FloatArray) -> FloatArray:
+    """The least-norm minimiser of ``||M z + c||``.
+
+    With fewer rows than columns and ``M`` well conditioned, ``z = -M^T (M M^T)^{-1} c`` from
+    the small system, kept when it solves ``M z = -c`` to round-off (such a ``z`` in the range of
+    ``M^T`` is the least-norm solution) and is no larger than ``1e4 |c| / |M|`` (a larger one
+    means a singular value near the cut-off, where ``lstsq`` decides); otherwise ``lstsq`` (an
+    SVD, with :data:`RANK_TOLERANCE` as cut-off).
+    """
+    k, size = M.shape
+    if 0 < k <= size:
+        try:
+            z: FloatArray = -(M.T @ np.linalg.solve(M @ M.T, c))
+        except np.linalg.LinAlgError:
+            pass
+        else:
+            residual = M @ z + c
+            size_M, size_c = float(np.abs(M).max()), float(np.abs(c).max())
+            size_z = float(np.abs(z).max())
+            exact = float(np.abs(residual).max()) <= 1e-13 * (1.0 + size_c + size_M * size_z)
+            if exact and size_M * size_z <= 1e4 * size_c:
+                return z
+    least: FloatArray = np.asarray(
+        np.linalg.lstsq(M, -c, rcond=RANK_TOLERANCE)[0], dtype=np.float64
+    )
+    return least
+
+
 def _meets(problem: qpsolvers.Problem, z: FloatArray) -> bool:
-    """Whether ``z`` meets every row and bound of ``problem`` (to 1e-12, relative)."""
-    if problem.G is not None and problem.h is not None:
-        h = problem.h
-        if np.any(problem.G @ z > h + 1e-12 * (1.0 + np.abs(h))):
-            return False
-    if problem.lb is not None and np.any(z < problem.lb - 1e-12 * (1.0 + np.abs(problem.lb))):
+    """Whether ``z`` meets every row and bound of ``problem`` (to ``1e-12 (1 + |z|)``)."""
+    tolerance = 1e-12 * (1.0 + float(np.abs(z).max()))
+    G, h = problem.G, problem.h
+    if G is not None and h is not None and float((G @ z - h).max(initial=-np.inf)) > tolerance:
         return False
-    return problem.ub is None or not np.any(z > problem.ub + 1e-12 * (1.0 + np.abs(problem.ub)))
+    if problem.lb is not None and float((problem.lb - z).max()) > tolerance:
+        return False
+    return problem.ub is None or float((z - problem.ub).max()) <= tolerance
+
+
+def kkt_certified(
+    problem: qpsolvers.Problem, M: FloatArray, c: FloatArray, solution: BackendSolution
+) -> bool:
+    """Whether a backend's point and multipliers meet the KKT conditions of ``problem``.
+
+    Stationarity ``M^T (M z + c) + lambda_b + G^T lambda_r = 0`` with the gradient from ``M``
+    itself, multipliers of the right sign, complementarity and feasibility, each within
+    :data:`KKT_TOLERANCE` (relative to the gradient's and the bounds' size). A point that meets
+    them is a minimiser: no refinement is needed.
+    """
+    z, lam_b, lam_r = solution.x, solution.bound_multipliers, solution.row_multipliers
+    if z is None or lam_b is None or lam_r is None:
+        return False
+    gradient = M.T @ (M @ z + c)
+    scale = 1.0 + float(np.abs(gradient).max()) + float(np.abs(lam_b).max(initial=0.0))
+    stationarity = gradient + lam_b
+    G, h = problem.G, problem.h
+    if G is not None and h is not None and len(lam_r):
+        scale += float(np.abs(lam_r).max())
+        stationarity = stationarity + G.T @ lam_r
+        slack = h - G @ z
+        if float(lam_r.min()) < -KKT_TOLERANCE * scale:
+            return False
+        room = KKT_TOLERANCE * (1.0 + np.abs(h))
+        if np.any(slack < -room) or np.any((lam_r > KKT_TOLERANCE * scale) & (slack > room)):
+            return False
+    if float(np.abs(stationarity).max()) > KKT_TOLERANCE * scale:
+        return False
+    size = len(z)
+    lb = problem.lb if problem.lb is not None else np.full(size, -np.inf)
+    ub = problem.ub if problem.ub is not None else np.full(size, np.inf)
+    with np.errstate(invalid="ignore"):
+        near_lb = z - lb <= KKT_TOLERANCE * (1.0 + np.abs(lb))
+        near_ub = ub - z <= KKT_TOLERANCE * (1.0 + np.abs(ub))
+    active = KKT_TOLERANCE * scale
+    if np.any((lam_b > active) & ~near_ub) or np.any((lam_b < -active) & ~near_lb):
+        return False
+    tolerance = KKT_TOLERANCE * (1.0 + np.abs(z))
+    return not (np.any(z < lb - tolerance) or np.any(z > ub + tolerance))
 
 
 def _refined(
