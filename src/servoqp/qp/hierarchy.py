@@ -183,9 +183,15 @@ def _solve_scalar(problem: qpsolvers.Problem) -> BackendSolution:
     low = -math.inf if problem.lb is None else float(np.ravel(problem.lb)[0])
     high = math.inf if problem.ub is None else float(np.ravel(problem.ub)[0])
     if problem.G is not None and problem.h is not None:
-        G, h_all = np.reshape(problem.G, (-1, 1)), np.ravel(problem.h)
-        for g, h in zip(G[:, 0].tolist(), h_all.tolist(), strict=True):
-            low, high = narrow_interval(low, high, g, h)
+        g, h = np.ravel(problem.G), np.ravel(problem.h)
+        up, down = g > 0.0, g < 0.0  # g y <= h: y <= h / g, or y >= h / g
+        if up.any():
+            high = min(high, float((h[up] / g[up]).min()))
+        if down.any():
+            low = max(low, float((h[down] / g[down]).max()))
+        flat = ~(up | down)
+        if flat.any() and float(h[flat].min()) < -1e-12:
+            return BackendSolution(None, "the level's constraints are infeasible")
     if low > high + 1e-12:
         return BackendSolution(None, "the level's constraints are infeasible")
     unconstrained = -q / p if p > 0.0 else 0.0
