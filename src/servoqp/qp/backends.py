@@ -63,16 +63,11 @@ class BackendSolution(NamedTuple):
         x: The primal solution, finite, or ``None``.
         reason: Why there is none (empty when ``x`` is set).
         iterations: The backend's iteration count, where it reports one (else -1).
-        bound_multipliers: The bounds' multipliers, where the backend gives them (daqp): one
-            per variable, positive at an upper bound, negative at a lower one.
-        row_multipliers: The rows' multipliers ``G x <= h`` (daqp: non-negative), likewise.
     """
 
     x: FloatArray | None
     reason: str = ""
     iterations: int = -1
-    bound_multipliers: FloatArray | None = None
-    row_multipliers: FloatArray | None = None
 
 
 def _usable(array: np.ndarray) -> bool:
@@ -141,16 +136,7 @@ def _solve_daqp(
         return BackendSolution(None, f"daqp exit flag {exitflag} ({meaning})")
     if not all_finite(x) and not np.all(np.isfinite(x)):
         return BackendSolution(None, "daqp returned a non-finite solution")
-    lam = np.asarray(info["lam"])
-    simple = 0 if problem.lb is None and problem.ub is None else n
-    rows = 0 if problem.h is None else len(problem.h)
-    return BackendSolution(
-        x,
-        "",
-        info["iterations"],
-        lam[:simple] if simple else np.zeros(n),
-        lam[simple : simple + rows],
-    )
+    return BackendSolution(x, "", info["iterations"])
 
 
 def solve_problem(

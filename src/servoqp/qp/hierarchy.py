@@ -518,8 +518,10 @@ class HierarchicalQP:
                 else np.concatenate((residual, np.zeros(M.shape[0] - len(residual))))
             )
             # y = 0 with the slacks x_p gives the soft rows meets every row of this stage.
-            start = np.concatenate((np.zeros(r), np.maximum(-soft_room, 0.0))) if m else None
-            solution = run(problem, LEVEL, M, c, start if m else np.zeros(r))
+            start = (
+                np.concatenate((np.zeros(r), np.maximum(-soft_room, 0.0))) if m else np.zeros(r)
+            )
+            solution = run(problem, LEVEL, M, c, start)
             if solution.x is None:
                 statuses.append("failed")
                 status, failed = (

@@ -10,8 +10,8 @@ free directions, the usual case). Where the least-norm least-squares point meets
 is the answer. Otherwise a backend solves the problem through ``P = M^T M``, whose conditioning
 is ``M``'s squared, and may stop short on a singular ``P``; so a backend's point only *starts*
 :func:`active_set_refine`, a primal active-set method on ``M`` itself that ends with an
-optimality certificate (every multiplier of its working set non-negative), unless its own
-multipliers already meet the KKT conditions (:func:`kkt_certified`). Start points come from, in
+optimality certificate (every multiplier of its working set non-negative). Start points come
+from, in
 order (:func:`_starts`): the chosen backend, DAQP on a well-conditioned regularised QP (fast;
 the refinement removes its bias), DAQP on the problem as it is, Clarabel (an interior-point
 backend), and last a point known to be feasible; the first certified point is returned.
@@ -37,9 +37,6 @@ RANK_TOLERANCE = 1e-10
 
 ACTIVE_TOLERANCE = 1e-9
 """A row is active within this of its bound (times ``1 + |bound|``), rows of unit norm."""
-
-KKT_TOLERANCE = 1e-10
-"""A backend's point is certified by its KKT conditions within this (relative)."""
 
 MULTIPLIER_TOLERANCE = 1e-9
 """A multiplier above ``-MULTIPLIER_TOLERANCE (1 + |gradient|)`` counts as non-negative."""
@@ -344,13 +341,10 @@ def solve_least_squares(
     G, h = as_rows(problem)
     reason = "no backend gave a start"
     for backend, start, options in _starts(problem, solver):
-        candidate = start()
-        solution = solve_problem(candidate, backend, daqp_options=options)
+        solution = solve_problem(start(), backend, daqp_options=options)
         if solution.x is None:
             reason = solution.reason
             continue
-        if candidate is problem and kkt_certified(problem, M, c, solution):
-            return solution
         result = _refined(M, c, G, h, solution.x)
         if result is not None:
             return result
@@ -400,47 +394,6 @@ def _meets(problem: qpsolvers.Problem, z: FloatArray) -> bool:
     if problem.lb is not None and float((problem.lb - z).max()) > tolerance:
         return False
     return problem.ub is None or float((z - problem.ub).max()) <= tolerance
-
-
-def kkt_certified(
-    problem: qpsolvers.Problem, M: FloatArray, c: FloatArray, solution: BackendSolution
-) -> bool:
-    """Whether a backend's point and multipliers meet the KKT conditions of ``problem``.
-
-    Stationarity ``M^T (M z + c) + lambda_b + G^T lambda_r = 0`` with the gradient from ``M``
-    itself, multipliers of the right sign, complementarity and feasibility, each within
-    :data:`KKT_TOLERANCE` (relative to the gradient's and the bounds' size). A point that meets
-    them is a minimiser: no refinement is needed.
-    """
-    z, lam_b, lam_r = solution.x, solution.bound_multipliers, solution.row_multipliers
-    if z is None or lam_b is None or lam_r is None:
-        return False
-    gradient = M.T @ (M @ z + c)
-    scale = 1.0 + float(np.abs(gradient).max()) + float(np.abs(lam_b).max(initial=0.0))
-    stationarity = gradient + lam_b
-    G, h = problem.G, problem.h
-    if G is not None and h is not None and len(lam_r):
-        scale += float(np.abs(lam_r).max())
-        stationarity = stationarity + G.T @ lam_r
-        slack = h - G @ z
-        if float(lam_r.min()) < -KKT_TOLERANCE * scale:
-            return False
-        room = KKT_TOLERANCE * (1.0 + np.abs(h))
-        if np.any(slack < -room) or np.any((lam_r > KKT_TOLERANCE * scale) & (slack > room)):
-            return False
-    if float(np.abs(stationarity).max()) > KKT_TOLERANCE * scale:
-        return False
-    size = len(z)
-    lb = problem.lb if problem.lb is not None else np.full(size, -np.inf)
-    ub = problem.ub if problem.ub is not None else np.full(size, np.inf)
-    with np.errstate(invalid="ignore"):
-        near_lb = z - lb <= KKT_TOLERANCE * (1.0 + np.abs(lb))
-        near_ub = ub - z <= KKT_TOLERANCE * (1.0 + np.abs(ub))
-    active = KKT_TOLERANCE * scale
-    if np.any((lam_b > active) & ~near_ub) or np.any((lam_b < -active) & ~near_lb):
-        return False
-    tolerance = KKT_TOLERANCE * (1.0 + np.abs(z))
-    return not (np.any(z < lb - tolerance) or np.any(z > ub + tolerance))
 
 
 def _refined(
