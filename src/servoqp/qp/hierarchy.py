@@ -32,8 +32,8 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
@@ -44,7 +44,8 @@ from servoqp.exceptions import ConfigError
 from servoqp.qp.backends import BackendSolution, check_solver, solve_problem
 from servoqp.qp.least_squares import (
     RANK_TOLERANCE,
-    null_space,
+    LeastSquares,
+    SingularValues,
     solve_least_squares,
 )
 from servoqp.qp.sources import (
@@ -108,8 +109,7 @@ class HierarchyResult:
         status: ``optimal``; ``infeasible: ...`` (the hard bounds or rows, named, admit no
             command); ``failed at level k (name): ...`` (a backend's numerical failure).
         levels: Every level's result, in order, measured at :attr:`qdot`.
-        solve_time: Seconds in the backends, in all.
-        problems: The QP of each stage solved, to save and replay.
+        solve_time: Seconds in the levels' solvers and the projections, in all.
         failed_level: The index of the level that failed, if one did.
     """
 
@@ -117,7 +117,6 @@ class HierarchyResult:
     status: str
     levels: list[LevelResult]
     solve_time: float
-    problems: list[qpsolvers.Problem] = field(default_factory=list)
     failed_level: int | None = None
 
     @property
@@ -137,9 +136,6 @@ BOUND_TOLERANCE = 1e-9
 
 PROJECTION_OPTIONS = MappingProxyType({"primal_tol": 1e-12})
 """DAQP's settings for the projections on the hard set (``P = I``: exact active set)."""
-
-LEVEL, PROJECTION = "level", "projection"
-"""The two kinds of stage: a level's QP (the chosen backend), a projection (always DAQP)."""
 
 
 def _norm(vector: FloatArray) -> float:
@@ -169,33 +165,6 @@ def narrow_interval(low: float, high: float, slope: float, room: float) -> tuple
     if room < -1e-12:
         return math.inf, -math.inf
     return low, high
-
-
-def _solve_scalar(problem: qpsolvers.Problem) -> BackendSolution:
-    """A level with one free direction: ``min p y^2 / 2 + q y`` on an interval, in closed form.
-
-    Exact, whatever the backend: the unconstrained minimiser clipped to the interval that the
-    rows (and bounds) leave (with ``p = 0``, the point of the interval nearest 0); infeasible if
-    that interval is empty (beyond 1e-12).
-    """
-    # qpsolvers may hand back a one-variable problem's vectors as 0-d arrays: ravel them.
-    p, q = float(np.ravel(problem.P)[0]), float(np.ravel(problem.q)[0])
-    low = -math.inf if problem.lb is None else float(np.ravel(problem.lb)[0])
-    high = math.inf if problem.ub is None else float(np.ravel(problem.ub)[0])
-    if problem.G is not None and problem.h is not None:
-        g, h = np.ravel(problem.G), np.ravel(problem.h)
-        up, down = g > 0.0, g < 0.0  # g y <= h: y <= h / g, or y >= h / g
-        if up.any():
-            high = min(high, float((h[up] / g[up]).min()))
-        if down.any():
-            low = max(low, float((h[down] / g[down]).max()))
-        flat = ~(up | down)
-        if flat.any() and float(h[flat].min()) < -1e-12:
-            return BackendSolution(None, "the level's constraints are infeasible")
-    if low > high + 1e-12:
-        return BackendSolution(None, "the level's constraints are infeasible")
-    unconstrained = -q / p if p > 0.0 else 0.0
-    return BackendSolution(np.array([min(max(unconstrained, low), high)]))
 
 
 @dataclass(frozen=True)
@@ -232,27 +201,40 @@ class StackedHierarchy:
     levels: list[StackedLevel]
 
 
-def _least_squares_rows(AN: FloatArray, m: int, regularisation: float) -> FloatArray:
-    """``M`` with a level's cost ``||M [y w] + c||^2``.
+class _Clock:
+    """Solves a cascade's problems and keeps the time spent in them.
 
-    ``[[A N, 0], [0, I_m]]``, and ``sqrt(damping) [I_r, 0]`` below when damped.
+    A level's problem goes to :func:`~servoqp.qp.least_squares.solve_least_squares` with the
+    chosen backend; a projection on the hard set always to DAQP (``P = I``, an exact active
+    set, at :data:`PROJECTION_OPTIONS`).
     """
-    k, r = AN.shape
-    if m == 0 and regularisation == 0.0:
-        return AN
-    extra = r if regularisation else 0
-    M = np.zeros((k + m + extra, r + m))
-    M[:k, :r] = AN
-    M[k : k + m, r:] = np.eye(m)
-    if extra:
-        M[k + m :, :r] = math.sqrt(regularisation) * np.eye(r)
-    return M
 
+    def __init__(self, solver: str) -> None:
+        self.solver = solver
+        self.seconds = 0.0
 
-_Runner = Callable[..., BackendSolution]
-_NO_MATRIX = np.zeros((0, 0))
-_NO_VECTOR = np.zeros(0)
-"""Solves one stage's problem (and keeps it and its time)."""
+    def level(
+        self,
+        problem: LeastSquares,
+        feasible: FloatArray,
+        unconstrained: FloatArray | None = None,
+    ) -> BackendSolution:
+        """A level's minimiser, certified.
+
+        ``feasible`` meets every row of ``problem``; ``unconstrained`` is its least-norm
+        least-squares point, if known.
+        """
+        start = time.perf_counter()
+        solution = solve_least_squares(problem, self.solver, feasible, unconstrained)
+        self.seconds += time.perf_counter() - start
+        return solution
+
+    def project(self, problem: qpsolvers.Problem) -> BackendSolution:
+        """A projection's solution, by DAQP."""
+        start = time.perf_counter()
+        solution = solve_problem(problem, "daqp", daqp_options=PROJECTION_OPTIONS)
+        self.seconds += time.perf_counter() - start
+        return solution
 
 
 def data_scale(stacked: StackedHierarchy) -> float:
@@ -268,7 +250,7 @@ def data_scale(stacked: StackedHierarchy) -> float:
 
 def _squared_norms(matrix: FloatArray) -> FloatArray:
     """Each row's squared norm."""
-    squares: FloatArray = np.einsum("ij,ij->i", matrix, matrix)
+    squares: FloatArray = (matrix * matrix).sum(axis=1)
     return squares
 
 
@@ -295,7 +277,8 @@ class _Stage:
             self.lb, self.ub = np.maximum(self.lb, -reach), np.minimum(self.ub, reach)
         self.held_G, self.held_h = stacked.hard.G, stacked.hard.h
         self.N: FloatArray | None = None  # None: the identity
-        self._finite: tuple[np.ndarray, np.ndarray] | None = None
+        self._bound_rows: tuple[FloatArray, FloatArray, np.ndarray] | None = None
+        """For the current ``N``: it, ``[N; -N]`` on the inputs it moves, and which they are."""
 
     @property
     def free(self) -> int:
@@ -306,23 +289,26 @@ class _Stage:
         """``matrix N``: rows over ``x`` as rows over ``y``."""
         return matrix if self.N is None else matrix @ self.N
 
-    def problem(
+    def level(
         self,
         x_p: FloatArray,
-        P_y: FloatArray,
-        q_y: FloatArray,
+        AN: FloatArray,
+        residual: FloatArray,
         soft_G: FloatArray,
-        soft_h: FloatArray,
-    ) -> qpsolvers.Problem:
-        """``min [y w]^T blkdiag(P_y, I) [y w] / 2 + q_y^T y`` under every row of the stage.
+        soft_room: FloatArray,
+        damping: float = 0.0,
+    ) -> LeastSquares:
+        """A level's problem over ``z = [y w]``: ``min ||AN y + residual||^2 + ||w||^2``.
 
-        The rows: the hard and held rows, the bounds, ``soft_G y - w <= soft_h`` and ``w >= 0``.
+        (With ``damping ||y||^2`` added when damped.) The rows: the hard and held rows, the
+        bounds, ``soft_G y - w <= soft_room`` and ``w >= 0``.
 
         Every held row's room ``h - G x_p`` and every bound's ``ub - x_p``, ``x_p - lb`` is
         clipped at 0: ``y = 0`` meets them even where ``x_p`` crosses one by round-off (the
         final safeguard of the cascade takes that back).
         """
-        r, m = P_y.shape[0], soft_G.shape[0]
+        k, r = AN.shape
+        m = soft_G.shape[0]
         held_rows = self.reduce(self.held_G)
         held_room = np.maximum(self.held_h - self.held_G @ x_p, 0.0)
         if self.N is not None and len(held_room):
@@ -336,46 +322,49 @@ class _Stage:
         if self.N is None:
             z_lb = np.minimum(self.lb - x_p, 0.0)
             z_ub = np.maximum(self.ub - x_p, 0.0)
+        else:  # the bounds as rows on the inputs N moves
+            if self._bound_rows is None or self._bound_rows[0] is not self.N:
+                moving = _squared_norms(self.N) > RANK_TOLERANCE**2  # inputs N moves
+                rows = np.concatenate((self.N[moving], -self.N[moving]))
+                self._bound_rows = (self.N, rows, np.concatenate((moving, moving)))
+            _, rows, moving = self._bound_rows
+            G_parts.append(rows)
+            h_parts.append(np.maximum(np.concatenate((self.ub - x_p, x_p - self.lb))[moving], 0.0))
+            z_lb = z_ub = None
+        extra = r if damping else 0
+        if m or extra:
+            M = np.zeros((k + m + extra, r + m))
+            M[:k, :r] = AN
+            M[k : k + m, r:] = np.eye(m)
+            if extra:
+                M[k + m :, :r] = math.sqrt(damping) * np.eye(r)
+            c = np.concatenate((residual, np.zeros(m + extra)))
         else:
-            if self._finite is None:
-                self._finite = (np.isfinite(self.ub), np.isfinite(self.lb))
-            finite_u, finite_l = self._finite
-            moving = _squared_norms(self.N) > RANK_TOLERANCE**2  # inputs left free (rows of N)
-            upper, lower = finite_u & moving, finite_l & moving
-            G_parts += [self.N[upper], -self.N[lower]]
-            h_parts += [
-                np.maximum((self.ub - x_p)[upper], 0.0),
-                np.maximum((x_p - self.lb)[lower], 0.0),
-            ]
-            z_lb = z_ub = None  # the bounds are rows above
+            M, c = AN, residual
         if m:
-            P = np.zeros((r + m, r + m))
-            P[:r, :r] = P_y
-            P[r:, r:] = np.eye(m)
-            q = np.concatenate((q_y, np.zeros(m)))
-            G_parts = [np.hstack((part, np.zeros((part.shape[0], m)))) for part in G_parts]
-            G_parts.append(np.hstack((soft_G, -np.eye(m))))
-            h_parts.append(soft_h)
+            G_parts = [
+                np.concatenate((part, np.zeros((part.shape[0], m))), axis=1) for part in G_parts
+            ]
+            G_parts.append(np.concatenate((soft_G, -np.eye(m)), axis=1))
+            h_parts.append(soft_room)
             z_lb = np.concatenate((np.full(r, -np.inf) if z_lb is None else z_lb, np.zeros(m)))
             z_ub = np.concatenate(
                 (np.full(r, np.inf) if z_ub is None else z_ub, np.full(m, np.inf))
             )
-        else:
-            P, q = P_y, q_y
-        G = G_parts[0] if len(G_parts) == 1 else np.vstack(G_parts)
+        G = G_parts[0] if len(G_parts) == 1 else np.concatenate(G_parts)
         h = h_parts[0] if len(h_parts) == 1 else np.concatenate(h_parts)
-        has_rows = G.shape[0] > 0
-        return qpsolvers.Problem(
-            P, q, G if has_rows else None, h if has_rows else None, None, None, z_lb, z_ub
-        )
+        return LeastSquares(M, c, G, h, z_lb, z_ub)
 
-    def hold(self, equalities: FloatArray, rows: FloatArray, room: FloatArray) -> None:
-        """Hold a solved level below: ``equalities`` in the basis, ``rows x <= room`` as rows."""
-        if equalities.shape[0]:
-            basis = null_space(self.reduce(equalities), RANK_TOLERANCE)
+    def hold(self, tasks: SingularValues, rows: FloatArray, room: FloatArray) -> None:
+        """Hold a solved level below.
+
+        Its reduced task rows (``tasks``, their SVD) in the basis; ``rows x <= room`` as rows.
+        """
+        if tasks.rank:
+            basis = tasks.null_space()
             self.N = basis if self.N is None else self.N @ basis
         if rows.shape[0]:
-            self.held_G = np.vstack((self.held_G, rows))
+            self.held_G = np.concatenate((self.held_G, rows))
             self.held_h = np.concatenate((self.held_h, room))
 
 
@@ -431,22 +420,6 @@ class HierarchicalQP:
         """Solve the hierarchy for this step."""
         return self.solve_stacked(self.stack(context))
 
-    def _solve_level(
-        self,
-        problem: qpsolvers.Problem,
-        M: FloatArray,
-        c: FloatArray,
-        feasible: FloatArray | None = None,
-    ) -> BackendSolution:
-        """One stage's QP ``min ||M z + c||^2 / 2`` under its rows, to a certified minimiser.
-
-        One free direction and no slack: in closed form; otherwise
-        :func:`~servoqp.qp.least_squares.solve_least_squares`.
-        """
-        if problem.P.shape[0] == 1:
-            return _solve_scalar(problem)
-        return solve_least_squares(problem, M, c, self.solver, feasible)
-
     def solve_stacked(self, stacked: StackedHierarchy) -> HierarchyResult:
         """Solve a hierarchy already evaluated (from :meth:`stack`, or saved and replayed).
 
@@ -456,32 +429,14 @@ class HierarchicalQP:
         crossed by more than :data:`BOUND_TOLERANCE`.
         """
         n = len(stacked.lb)
-        problems: list[qpsolvers.Problem] = []
-        clock = [0.0]
-
-        def run(
-            problem: qpsolvers.Problem,
-            kind: str = LEVEL,
-            M: FloatArray = _NO_MATRIX,
-            c: FloatArray = _NO_VECTOR,
-            feasible: FloatArray | None = None,
-        ) -> BackendSolution:
-            problems.append(problem)
-            start = time.perf_counter()
-            if kind == PROJECTION:
-                solution = solve_problem(problem, "daqp", daqp_options=PROJECTION_OPTIONS)
-            else:
-                solution = self._solve_level(problem, M, c, feasible)
-            clock[0] += time.perf_counter() - start
-            return solution
-
+        clock = _Clock(self.solver)
         x_p = np.zeros(n)
         if _zero_crosses(stacked):  # zero is not a command the hard constraints allow
-            start = self._hard_point(stacked, run)
+            start = self._hard_point(stacked, clock)
             if start is None:
-                reason = self._why_infeasible(stacked, run)
-                return self._result(stacked, np.zeros(n), f"infeasible: {reason}", [], problems,
-                                    clock[0], None)  # fmt: skip
+                reason = self._why_infeasible(stacked, clock)
+                return self._result(stacked, np.zeros(n), f"infeasible: {reason}", [], clock,
+                                    None)  # fmt: skip
             x_p = start
         stage = _Stage(stacked)
         statuses: list[str] = []
@@ -505,23 +460,22 @@ class HierarchicalQP:
                     statuses.append("optimal")
                     continue
             m = C.shape[0]
-            residual = A @ x_p + b
-            P_y = AN.T @ AN
-            if self._regularisation:
-                P_y = P_y + self._regularisation * np.eye(r)
             soft_room = d - C @ x_p if m else d
-            problem = stage.problem(x_p, P_y, AN.T @ residual, stage.reduce(C), soft_room)
-            M = _least_squares_rows(AN, m, self._regularisation)
-            c = (
-                residual
-                if len(residual) == M.shape[0]
-                else np.concatenate((residual, np.zeros(M.shape[0] - len(residual))))
-            )
+            residual = A @ x_p + b
+            problem = stage.level(x_p, AN, residual, stage.reduce(C), soft_room, self.damping)
+            # One SVD of the level's rows: what it leaves free, and its least-norm point (which
+            # a level of one variable, solved in closed form, does not need).
+            svd = SingularValues(AN)
+            unconstrained = None
+            if r + m > 1:
+                unconstrained = svd.least_norm(residual, self.damping)
+                if m:
+                    unconstrained = np.concatenate((unconstrained, np.zeros(m)))
             # y = 0 with the slacks x_p gives the soft rows meets every row of this stage.
             start = (
                 np.concatenate((np.zeros(r), np.maximum(-soft_room, 0.0))) if m else np.zeros(r)
             )
-            solution = run(problem, LEVEL, M, c, start)
+            solution = clock.level(problem, start, unconstrained)
             if solution.x is None:
                 statuses.append("failed")
                 status, failed = (
@@ -534,30 +488,27 @@ class HierarchicalQP:
             statuses.append("optimal")
             # Hold this level below: its task rows in the basis, its soft rows as rows at the
             # slack x_p itself gives them.
-            if m:
-                stage.hold(A, C, d + np.maximum(C @ x_p - d, 0.0))
-            else:
-                stage.hold(A, C, d)
+            stage.hold(svd, C, d + np.maximum(C @ x_p - d, 0.0) if m else d)
         if failed is None and stage.free:
-            x_p = self._least_norm(stage, x_p, run)
-        x, crossing = self._safeguard(stacked, x_p, run)
+            x_p = self._least_norm(stage, x_p, clock)
+        x, crossing = self._safeguard(stacked, x_p, clock)
         if crossing > BOUND_TOLERANCE and status == "optimal":
             status = f"failed: the command crosses a hard bound or row by {crossing:.3g}"
         statuses += ["not solved"] * (len(stacked.levels) - len(statuses))
-        return self._result(stacked, x, status, statuses, problems, clock[0], failed)
+        return self._result(stacked, x, status, statuses, clock, failed)
 
-    def _least_norm(self, stage: _Stage, x_p: FloatArray, run: _Runner) -> FloatArray:
-        """The command of least norm among the last level's minimisers (``P = I``)."""
+    @staticmethod
+    def _least_norm(stage: _Stage, x_p: FloatArray, clock: _Clock) -> FloatArray:
+        """The command of least norm among the last level's minimisers: ``min ||x_p + N y||``."""
         r = stage.free
-        N = stage.N
-        q = x_p if N is None else N.T @ x_p
-        problem = stage.problem(x_p, np.eye(r), q, np.zeros((0, r)), np.zeros(0))
-        solution = run(problem, LEVEL, np.eye(len(x_p)) if N is None else N, x_p, np.zeros(r))
+        N = np.eye(r) if stage.N is None else stage.N
+        problem = stage.level(x_p, N, x_p, np.zeros((0, r)), np.zeros(0))
+        solution = clock.level(problem, np.zeros(r))
         if solution.x is None:  # the minimiser found is kept: it is as optimal
             return x_p
-        return x_p + (solution.x if N is None else N @ solution.x)
+        return x_p + N @ solution.x
 
-    def _hard_point(self, stacked: StackedHierarchy, run: _Runner) -> FloatArray | None:
+    def _hard_point(self, stacked: StackedHierarchy, clock: _Clock) -> FloatArray | None:
         """The command nearest zero that meets the hard bounds and rows (``None``: none does)."""
         n = len(stacked.lb)
         if np.any(stacked.lb > stacked.ub):
@@ -567,12 +518,12 @@ class HierarchicalQP:
         problem = qpsolvers.Problem(
             np.eye(n), np.zeros(n), G, h, None, None, stacked.lb, stacked.ub
         )
-        solution = run(problem, PROJECTION)
+        solution = clock.project(problem)
         if solution.x is None or _crossing(stacked, solution.x) > BOUND_TOLERANCE:
             return None
         return np.clip(solution.x, stacked.lb, stacked.ub)
 
-    def _why_infeasible(self, stacked: StackedHierarchy, run: _Runner) -> str:
+    def _why_infeasible(self, stacked: StackedHierarchy, clock: _Clock) -> str:
         """Which hard bound or row admits no command (for the status)."""
         lb, ub = stacked.lb, stacked.ub
         crossed = np.flatnonzero(lb > ub)
@@ -589,10 +540,10 @@ class HierarchicalQP:
         P = np.eye(n + m)
         P[:n, :n] *= 1e-6
         problem = qpsolvers.Problem(
-            P, np.zeros(n + m), np.hstack((G, -np.eye(m))), h, None, None,
+            P, np.zeros(n + m), np.concatenate((G, -np.eye(m)), axis=1), h, None, None,
             np.concatenate((lb, np.full(m, -np.inf))), np.concatenate((ub, np.full(m, np.inf))),
         )  # fmt: skip
-        solution = run(problem, PROJECTION)
+        solution = clock.project(problem)
         if solution.x is None:
             return "the hard bounds and rows admit no command; the command is zero"
         violation = G @ solution.x[:n] - h
@@ -604,7 +555,7 @@ class HierarchicalQP:
         )
 
     def _safeguard(
-        self, stacked: StackedHierarchy, x: FloatArray, run: _Runner
+        self, stacked: StackedHierarchy, x: FloatArray, clock: _Clock
     ) -> tuple[FloatArray, float]:
         """``x`` or its projection on the hard set, and how far the result crosses it.
 
@@ -624,7 +575,7 @@ class HierarchicalQP:
         problem = qpsolvers.Problem(
             np.eye(n), -x, stacked.hard.G, stacked.hard.h, None, None, stacked.lb, stacked.ub
         )
-        solution = run(problem, PROJECTION)
+        solution = clock.project(problem)
         if solution.x is not None:
             x = np.clip(solution.x, stacked.lb, stacked.ub)
         return x, _crossing(stacked, x)
@@ -635,8 +586,7 @@ class HierarchicalQP:
         x: FloatArray,
         status: str,
         statuses: list[str],
-        problems: list[qpsolvers.Problem],
-        solve_time: float,
+        clock: _Clock,
         failed: int | None,
     ) -> HierarchyResult:
         statuses = statuses or ["not solved"] * len(stacked.levels)
@@ -649,4 +599,4 @@ class HierarchicalQP:
                 else 0.0
             )
             levels.append(LevelResult(level.name, level_status, residual, slack))
-        return HierarchyResult(x, status, levels, solve_time, problems, failed)
+        return HierarchyResult(x, status, levels, clock.seconds, failed)

@@ -19,7 +19,6 @@ backend), and last a point known to be feasible; the first certified point is re
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
@@ -28,8 +27,9 @@ from types import MappingProxyType
 import numpy as np
 import qpsolvers
 from scipy import sparse
+from scipy.linalg import lapack
 
-from servoqp._validation import FloatArray, read_only
+from servoqp._validation import FloatArray
 from servoqp.qp.backends import BackendSolution, solve_problem
 
 RANK_TOLERANCE = 1e-10
@@ -77,115 +77,129 @@ class Refinement:
     iterations: int
 
 
-def null_space(matrix: FloatArray, tol: float = RANK_TOLERANCE) -> FloatArray:
-    """An orthonormal basis (as columns) of the null space of ``matrix``.
+@dataclass(frozen=True)
+class LeastSquares:
+    """``min ||M z + c||^2 / 2`` subject to ``G z <= h`` and ``lb <= z <= ub``.
 
-    One column: free or not, by its norm (its one singular value). A ``(r - 1) x r`` matrix of
-    full rank (a task one row short of the free directions, as the paper's visual task on the
-    four inputs) has the vector of its signed maximal minors as its null space, which is cheaper
-    than an SVD; any other shape, or a rank-deficient one, takes the SVD.
-    """
-    rows, cols = matrix.shape
-    if rows == 0:
-        return np.eye(cols)
-    if cols == 1:  # one direction: its singular value is the column's norm
-        sigma = math.sqrt(float(np.sum(matrix * matrix)))
-        return np.zeros((1, 0)) if sigma > tol * max(sigma, 1.0) else np.eye(1)
-    if rows == cols - 1:
-        minors = np.linalg.det(matrix[:, _deleted_columns(cols)].transpose(1, 0, 2))
-        vector = _alternating_signs(cols) * minors
-        size = math.sqrt(float(vector @ vector))
-        scale = float(np.max(np.abs(matrix)))
-        if size > tol * max(scale, 1.0) ** rows:
-            basis: FloatArray = (vector / size).reshape(cols, 1)
-            return basis
-    _, singular, vt = np.linalg.svd(matrix, full_matrices=True)
-    rank = int(np.sum(singular > tol * max(float(singular[0]), 1.0))) if singular.size else 0
-    return np.asarray(vt[rank:].T)
-
-
-@functools.cache
-def _deleted_columns(cols: int) -> np.ndarray:
-    """``[[j for j != i] for i]`` (cols x cols - 1): the columns of each maximal minor."""
-    return read_only(np.array([[j for j in range(cols) if j != i] for i in range(cols)]))
-
-
-@functools.cache
-def _alternating_signs(cols: int) -> np.ndarray:
-    return read_only(np.array([(-1.0) ** i for i in range(cols)]))
-
-
-class _Face:
-    """The working rows ``E`` of the active-set method: their null space and multipliers.
-
-    One row (of unit norm) takes a Householder reflection, whose other columns span its null
-    space, and its multiplier is ``-e^T g``. Independent rows take one QR of ``E^T``: the last
-    columns of ``Q`` span the null space, and ``R lambda = -Q_1^T g`` gives the multipliers.
-    Dependent rows (a degenerate face) take the SVD and least squares.
+    Attributes:
+        M: The cost's least-squares matrix (k x s), of any rank.
+        c: Its offset (k,).
+        G: Rows (p x s), ``p`` possibly 0.
+        h: Their bounds (p,).
+        lb: Lower bounds (s,), ``-inf`` where none; ``None``: no lower bound.
+        ub: Upper bounds (s,), ``inf`` where none; ``None``: no upper bound.
     """
 
-    def __init__(self, E: FloatArray, size: int) -> None:
-        self.E = E
-        rows = E.shape[0]
-        self._qr: tuple[FloatArray, FloatArray] | None = None
-        self._row: FloatArray | None = None
-        if rows == 0:
-            self.null_space = np.eye(size)
+    M: FloatArray
+    c: FloatArray
+    G: FloatArray
+    h: FloatArray
+    lb: FloatArray | None = None
+    ub: FloatArray | None = None
+
+    @property
+    def size(self) -> int:
+        """How many variables."""
+        return int(self.M.shape[1])
+
+    def qp(self) -> qpsolvers.Problem:
+        """The same problem as a backend takes it: ``P = M^T M``, ``q = M^T c``."""
+        has_rows = len(self.h) > 0
+        return qpsolvers.Problem(
+            self.M.T @ self.M, self.M.T @ self.c, self.G if has_rows else None,
+            self.h if has_rows else None, None, None, self.lb, self.ub,
+        )  # fmt: skip
+
+    def meets(self, z: FloatArray) -> bool:
+        """Whether ``z`` meets every row and bound (to ``1e-12 (1 + |z|)``)."""
+        tolerance = 1e-12 * (1.0 + float(np.abs(z).max()))
+        if len(self.h) and float((self.G @ z - self.h).max()) > tolerance:
+            return False
+        if self.lb is not None and float((self.lb - z).max()) > tolerance:
+            return False
+        return self.ub is None or float((z - self.ub).max()) <= tolerance
+
+    def unit_rows(self) -> tuple[FloatArray, FloatArray]:
+        """Every constraint as rows ``G z <= h`` of unit norm (bounds included).
+
+        Zero rows are dropped (they constrain nothing, or nothing can be done about them).
+        """
+        norms = np.sqrt((self.G * self.G).sum(axis=1))
+        keep = norms > 0.0
+        parts, rhs = [self.G[keep] / norms[keep, None]], [self.h[keep] / norms[keep]]
+        eye = np.eye(self.size)
+        if self.ub is not None:
+            finite = np.isfinite(self.ub)
+            parts.append(eye[finite])
+            rhs.append(self.ub[finite])
+        if self.lb is not None:
+            finite = np.isfinite(self.lb)
+            parts.append(-eye[finite])
+            rhs.append(-self.lb[finite])
+        return np.concatenate(parts), np.concatenate(rhs)
+
+
+_ONE = np.ones((1, 1))
+_ONE.flags.writeable = False
+
+
+class SingularValues:
+    """The singular value decomposition of a matrix, with its numerical rank.
+
+    A singular value counts when it is above :data:`RANK_TOLERANCE` ``* max(1, sigma_max)``.
+    One decomposition gives a task's null space (what the levels below may still move) and its
+    least-norm least-squares point. LAPACK's ``dgesdd`` is called directly: through
+    ``numpy.linalg`` its wrappers cost more than the decomposition of a small matrix.
+
+    Attributes:
+        u: Left singular vectors (as columns; at least the first ``rank``).
+        sigma: Singular values, in decreasing order.
+        vt: Right singular vectors (as rows, all of them).
+        rank: How many singular values count.
+    """
+
+    def __init__(self, matrix: FloatArray) -> None:
+        rows, cols = matrix.shape
+        if rows == 0 or cols == 0:
+            self.u, self.sigma, self.vt = np.eye(rows), np.zeros(0), np.eye(cols)
+            self.rank = 0
             return
-        if rows == 1 and size > 1:  # one row of unit norm: a Householder reflection
-            e = E[0]
-            v = e.copy()
-            v[0] += 1.0 if e[0] >= 0.0 else -1.0
-            reflection = np.eye(size) - (2.0 / float(v @ v)) * np.outer(v, v)
-            self._row = e
-            self.null_space = reflection[:, 1:]
+        if cols == 1:  # one column: its norm is its singular value (u: the first column only)
+            size = math.sqrt(float((matrix * matrix).sum()))
+            self.rank = int(size > RANK_TOLERANCE * max(1.0, size))
+            self.u = matrix / size if self.rank else np.zeros((rows, 0))
+            self.sigma, self.vt = np.full(1, size), _ONE
             return
-        if rows <= size:
-            Q, R = np.linalg.qr(E.T, mode="complete")
-            diagonal = np.abs(np.diag(R[:rows]))
-            if float(diagonal.min()) > RANK_TOLERANCE * max(float(diagonal.max()), 1.0):
-                self._qr = (Q[:, :rows], R[:rows])
-                self.null_space = np.asarray(Q[:, rows:])
-                return
-        self.null_space = null_space(E)
+        u, sigma, vt, info = lapack.dgesdd(matrix, compute_uv=1, full_matrices=1)
+        if info != 0:  # divide and conquer did not converge: NumPy's driver decides (or raises)
+            u, sigma, vt = np.linalg.svd(matrix, full_matrices=True)
+        self.u, self.sigma, self.vt = u, sigma, vt
+        cut = RANK_TOLERANCE * max(1.0, float(sigma[0]))
+        self.rank = sum(1 for value in sigma.tolist() if value > cut)
 
-    def multipliers(self, gradient: FloatArray) -> FloatArray:
-        """``lambda`` with ``E^T lambda = -gradient`` (least squares on a degenerate face)."""
-        if self._row is not None:  # a unit row: its multiplier is the gradient along it
-            return np.array([-float(self._row @ gradient)])
-        if self._qr is not None:
-            Q1, R = self._qr
-            solved: FloatArray = np.linalg.solve(R, -(Q1.T @ gradient))
-            return solved
-        least: FloatArray = np.linalg.lstsq(self.E.T, -gradient, rcond=RANK_TOLERANCE)[0]
-        return least
+    def null_space(self) -> FloatArray:
+        """An orthonormal basis (as columns) of the matrix's null space."""
+        basis: FloatArray = self.vt[self.rank :].T
+        return basis
+
+    def least_norm(self, c: FloatArray, damping: float = 0.0) -> FloatArray:
+        """The least-norm minimiser of ``||matrix z + c||^2 + damping ||z||^2``."""
+        r = self.rank
+        sigma = self.sigma[:r]
+        weights = sigma / (sigma * sigma + damping) if damping else 1.0 / sigma
+        z: FloatArray = -(self.vt[:r].T @ (weights * (self.u[:, :r].T @ c)))
+        return z
+
+    def least_norm_transposed(self, c: FloatArray) -> FloatArray:
+        """The least-norm minimiser of ``||matrix^T z + c||`` (the same decomposition)."""
+        r = self.rank
+        z: FloatArray = -(self.u[:, :r] @ ((self.vt[:r] @ c) / self.sigma[:r]))
+        return z
 
 
-def as_rows(problem: qpsolvers.Problem) -> tuple[FloatArray, FloatArray]:
-    """Every constraint of ``problem`` as rows ``G z <= h`` of unit norm (bounds included).
-
-    Zero rows are dropped (they constrain nothing, or nothing can be done about them).
-    """
-    size = len(problem.q)
-    parts, rhs = [], []
-    if problem.G is not None and problem.h is not None:
-        parts.append(np.asarray(problem.G))
-        rhs.append(np.asarray(problem.h))
-    eye = np.eye(size)
-    if problem.ub is not None:
-        finite = np.isfinite(problem.ub)
-        parts.append(eye[finite])
-        rhs.append(problem.ub[finite])
-    if problem.lb is not None:
-        finite = np.isfinite(problem.lb)
-        parts.append(-eye[finite])
-        rhs.append(-problem.lb[finite])
-    if not parts:
-        return np.zeros((0, size)), np.zeros(0)
-    G, h = np.vstack(parts), np.concatenate(rhs)
-    norms = np.linalg.norm(G, axis=1)
-    keep = norms > 0.0
-    return G[keep] / norms[keep, None], h[keep] / norms[keep]
+def null_space(matrix: FloatArray) -> FloatArray:
+    """An orthonormal basis (as columns) of the null space of ``matrix``."""
+    return SingularValues(matrix).null_space()
 
 
 def active_set_refine(
@@ -200,13 +214,13 @@ def active_set_refine(
 
     The working set starts as the rows active at ``z`` (within :data:`ACTIVE_TOLERANCE`; rows
     ``z`` crosses slightly count as active). Each step solves least squares on ``M`` over the
-    working face (the minimum-norm step, by ``lstsq`` with :data:`RANK_TOLERANCE` as cut-off)
+    working face (the minimum-norm step, :func:`least_norm_point`)
     and moves to it or to the first row it would cross, which joins the working set. At the
     face's minimiser the working rows' multipliers are computed; the most negative leaves (after
     more zero-length steps in a row than there are variables, the lowest-indexed negative one:
     Bland's rule against cycling at a degenerate vertex), or, if none is negative, ``z`` is
     certified optimal. Rows of ``G`` must have unit norm
-    (:func:`as_rows`).
+    (:meth:`LeastSquares.unit_rows`).
 
     Args:
         M: The cost's least-squares matrix (k x s).
@@ -220,33 +234,30 @@ def active_set_refine(
     if max_iterations is None:
         max_iterations = 4 * (size + len(h)) + 20
     tolerance = ACTIVE_TOLERANCE * (1.0 + np.abs(h))
-    working = [int(i) for i in np.flatnonzero(G @ z >= h - tolerance)]
+    working = (G @ z >= h - tolerance).nonzero()[0].tolist()
     for _ in range(3):  # a start slightly off its face (a backend's tolerance): onto it
         crossing = G[working] @ z - h[working]
-        if not np.any(crossing > 1e-12 * (1.0 + np.abs(h[working]))):
+        if not (crossing > 1e-12 * (1.0 + np.abs(h[working]))).any():
             break
-        z = z - np.linalg.lstsq(G[working], crossing, rcond=RANK_TOLERANCE)[0]
-        working = sorted(set(working) | {int(i) for i in np.flatnonzero(G @ z >= h - tolerance)})
+        z = z + least_norm_point(G[working], crossing)
+        working = sorted(set(working) | set((G @ z >= h - tolerance).nonzero()[0].tolist()))
     stalls = 0  # steps of length zero in a row (a degenerate vertex)
     for iteration in range(max_iterations):
-        face = _Face(G[working], size)
-        Z = face.null_space
+        face = SingularValues(G[working])  # its null space, and the working rows' multipliers
+        Z = face.null_space()
         residual = M @ z + c
-        if Z.shape[1]:
-            p = Z @ np.linalg.lstsq(M @ Z, -residual, rcond=RANK_TOLERANCE)[0]
-        else:
-            p = np.zeros(size)
-        if float(np.max(np.abs(p), initial=0.0)) > 1e-14 * (1.0 + float(np.max(np.abs(z)))):
+        p = Z @ least_norm_point(M @ Z, residual) if Z.shape[1] else np.zeros(size)
+        if float(np.abs(p).max()) > 1e-14 * (1.0 + float(np.abs(z).max())):
             Gp = G @ p
             room = h - G @ z
             blocking = Gp > 1e-14 * (1.0 + np.abs(room))
             if working:
                 blocking[working] = False
             step, joins = 1.0, -1
-            if np.any(blocking):
-                candidates = np.flatnonzero(blocking)
+            if blocking.any():
+                candidates = blocking.nonzero()[0]
                 ratios = np.maximum(room[candidates], 0.0) / Gp[candidates]
-                first = int(np.argmin(ratios))  # Bland's rule: the lowest index among ties
+                first = int(ratios.argmin())  # Bland's rule: the lowest index among ties
                 if ratios[first] < 1.0:
                     step, joins = float(ratios[first]), int(candidates[first])
             z = z + step * p
@@ -259,15 +270,15 @@ def active_set_refine(
         if not working:
             return Refinement(z, True, iteration + 1)
         gradient = M.T @ residual
-        multipliers = face.multipliers(gradient)
-        scale = 1.0 + float(np.max(np.abs(gradient)))
-        negative = np.flatnonzero(multipliers < -MULTIPLIER_TOLERANCE * scale)
+        multipliers = face.least_norm_transposed(gradient)  # E^T lambda = -gradient
+        scale = 1.0 + float(np.abs(gradient).max())
+        negative = (multipliers < -MULTIPLIER_TOLERANCE * scale).nonzero()[0]
         if not negative.size:
             return Refinement(z, True, iteration + 1)
         if stalls > size:  # degenerate steps in a row: Bland's rule, the lowest row index
-            leaving = int(negative[np.argmin(np.asarray(working)[negative])])
+            leaving = int(negative[np.asarray(working)[negative].argmin()])
         else:  # the most negative multiplier
-            leaving = int(negative[np.argmin(multipliers[negative])])
+            leaving = int(negative[multipliers[negative].argmin()])
         working.pop(leaving)
     return Refinement(z, False, max_iterations)
 
@@ -316,31 +327,36 @@ def _starts(problem: qpsolvers.Problem, solver: str) -> Iterator[_Start]:
 
 
 def solve_least_squares(
-    problem: qpsolvers.Problem,
-    M: FloatArray,
-    c: FloatArray,
+    problem: LeastSquares,
     solver: str,
     feasible: FloatArray | None = None,
+    unconstrained: FloatArray | None = None,
 ) -> BackendSolution:
-    """``min ||M z + c||^2 / 2`` under the rows and bounds of ``problem``, certified.
+    """The minimiser of ``problem``, certified.
 
-    ``problem`` is the same QP written for a backend (``P = M^T M``, ``q = M^T c``). Where the
-    least-norm least-squares point meets every row it is the minimiser, and no backend is
-    called (the usual case of a level whose rows are inactive). Otherwise each start
-    (see the module docstring) that meets its rows within :data:`LOOSE_FEASIBILITY` is refined,
-    and the first certified point is returned. ``feasible``, a point known to meet every row,
-    is the last start: the active-set method needs no backend from there.
+    One variable: in closed form (:func:`_solve_scalar`). Otherwise, where the least-norm
+    least-squares point meets every row it is the minimiser, and no backend is called (the
+    usual case of a level whose rows are inactive). Otherwise each start (see the module
+    docstring) that meets its rows within :data:`LOOSE_FEASIBILITY` is refined, and the first
+    certified point is returned. ``feasible``, a point known to meet every row, is the last
+    start: the active-set method needs no backend from there. ``unconstrained``, the least-norm
+    least-squares point, where the caller has it.
 
     Returns:
         The certified minimiser, or no solution with the reason (no start, or none certified
         within the steps allowed: then the best point found is not passed off as optimal).
     """
-    unconstrained = least_norm_point(M, c)
-    if _meets(problem, unconstrained):  # the least-squares point is feasible: it is optimal
+    if problem.size == 1:
+        return _solve_scalar(problem)
+    M, c = problem.M, problem.c
+    if unconstrained is None:
+        unconstrained = least_norm_point(M, c)
+    if problem.meets(unconstrained):  # the least-squares point is feasible: it is optimal
         return BackendSolution(unconstrained, "", 0)
-    G, h = as_rows(problem)
+    qp = problem.qp()
+    G, h = problem.unit_rows()
     reason = "no backend gave a start"
-    for backend, start, options in _starts(problem, solver):
+    for backend, start, options in _starts(qp, solver):
         solution = solve_problem(start(), backend, daqp_options=options)
         if solution.x is None:
             reason = solution.reason
@@ -357,43 +373,34 @@ def solve_least_squares(
     return BackendSolution(None, reason)
 
 
-def least_norm_point(M: FloatArray, c: FloatArray) -> FloatArray:
-    """The least-norm minimiser of ``||M z + c||``.
+def _solve_scalar(problem: LeastSquares) -> BackendSolution:
+    """One variable: ``min p z^2 / 2 + q z`` on an interval, in closed form.
 
-    With fewer rows than columns and ``M`` well conditioned, ``z = -M^T (M M^T)^{-1} c`` from
-    the small system, kept when it solves ``M z = -c`` to round-off (such a ``z`` in the range of
-    ``M^T`` is the least-norm solution) and is no larger than ``1e4 |c| / |M|`` (a larger one
-    means a singular value near the cut-off, where ``lstsq`` decides); otherwise ``lstsq`` (an
-    SVD, with :data:`RANK_TOLERANCE` as cut-off).
+    Exact, whatever the backend: the unconstrained minimiser clipped to the interval that the
+    rows and bounds leave (with ``p = 0``, the point of the interval nearest 0); infeasible if
+    that interval is empty (beyond 1e-12).
     """
-    k, size = M.shape
-    if 0 < k <= size:
-        try:
-            z: FloatArray = -(M.T @ np.linalg.solve(M @ M.T, c))
-        except np.linalg.LinAlgError:
-            pass
-        else:
-            residual = M @ z + c
-            size_M, size_c = float(np.abs(M).max()), float(np.abs(c).max())
-            size_z = float(np.abs(z).max())
-            exact = float(np.abs(residual).max()) <= 1e-13 * (1.0 + size_c + size_M * size_z)
-            if exact and size_M * size_z <= 1e4 * size_c:
-                return z
-    least: FloatArray = np.asarray(
-        np.linalg.lstsq(M, -c, rcond=RANK_TOLERANCE)[0], dtype=np.float64
-    )
-    return least
+    column = problem.M[:, 0]
+    p, q = float(column @ column), float(column @ problem.c)
+    low = -math.inf if problem.lb is None else float(problem.lb[0])
+    high = math.inf if problem.ub is None else float(problem.ub[0])
+    # g z <= h: z <= h / g, or z >= h / g (a row at a time: a level of one variable has few).
+    for g, h in zip(problem.G[:, 0].tolist(), problem.h.tolist(), strict=True):
+        if g > 0.0:
+            high = min(high, h / g)
+        elif g < 0.0:
+            low = max(low, h / g)
+        elif h < -1e-12:
+            return BackendSolution(None, "the level's constraints are infeasible")
+    if low > high + 1e-12:
+        return BackendSolution(None, "the level's constraints are infeasible")
+    unconstrained = -q / p if p > 0.0 else 0.0
+    return BackendSolution(np.array([min(max(unconstrained, low), high)]))
 
 
-def _meets(problem: qpsolvers.Problem, z: FloatArray) -> bool:
-    """Whether ``z`` meets every row and bound of ``problem`` (to ``1e-12 (1 + |z|)``)."""
-    tolerance = 1e-12 * (1.0 + float(np.abs(z).max()))
-    G, h = problem.G, problem.h
-    if G is not None and h is not None and float((G @ z - h).max(initial=-np.inf)) > tolerance:
-        return False
-    if problem.lb is not None and float((problem.lb - z).max()) > tolerance:
-        return False
-    return problem.ub is None or float((z - problem.ub).max()) <= tolerance
+def least_norm_point(M: FloatArray, c: FloatArray) -> FloatArray:
+    """The least-norm minimiser of ``||M z + c||`` (:class:`SingularValues`)."""
+    return SingularValues(M).least_norm(c)
 
 
 def _refined(
@@ -405,11 +412,11 @@ def _refined(
     max_iterations: int | None = None,
 ) -> BackendSolution | None:
     """The certified refinement of the start ``z``, or ``None``."""
-    if np.any(G @ z - h > LOOSE_FEASIBILITY * (1.0 + np.abs(h))):
+    if (G @ z - h > LOOSE_FEASIBILITY * (1.0 + np.abs(h))).any():
         return None
     refined = active_set_refine(M, c, G, h, z, max_iterations)
     if not refined.certified:
         return None
-    if np.any(G @ refined.z - h > LOOSE_FEASIBILITY * (1.0 + np.abs(h))):
+    if (G @ refined.z - h > LOOSE_FEASIBILITY * (1.0 + np.abs(h))).any():
         return None
     return BackendSolution(refined.z, "", refined.iterations)
