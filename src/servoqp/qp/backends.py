@@ -63,11 +63,15 @@ class BackendSolution(NamedTuple):
         x: The primal solution, finite, or ``None``.
         reason: Why there is none (empty when ``x`` is set).
         iterations: The backend's iteration count, where it reports one (else -1).
+        multipliers: DAQP's (only): one per bound of every variable, when the problem has
+            bounds, then one per row; positive where the upper side is active, negative where
+            the lower side is.
     """
 
     x: FloatArray | None
     reason: str = ""
     iterations: int = -1
+    multipliers: FloatArray | None = None
 
 
 def _usable(array: np.ndarray) -> bool:
@@ -92,51 +96,69 @@ DAQP_SUCCESS = frozenset({1, 2})
 """DAQP's exit flags for a solution found (optimal; optimal with soft rows relaxed)."""
 
 
-def _solve_daqp(
-    problem: qpsolvers.Problem, initvals: FloatArray | None, options: Mapping[str, Any]
-) -> BackendSolution:
-    """DAQP through its own interface: the bounds as DAQP's simple bounds, rows after them.
+class DaqpProblem:
+    """A problem in DAQP's own form, to be solved for one or more linear terms ``q``.
 
-    The same library qpsolvers calls, without its per-call conversions (a large share of a
-    small problem's time). ``initvals`` warm-starts the active set; ``options`` are DAQP
-    settings (``primal_tol``, ...). Only exit flags 1 and 2 count as a solution.
+    The bounds are DAQP's simple bounds, the rows after them; DAQP takes writeable
+    C-contiguous buffers (it does not write to them). Building this once and solving it for
+    several ``q`` (the proximal-point steps of :mod:`servoqp.qp.least_squares`) saves the
+    conversions, which are a large share of a small problem's time.
+
+    Attributes:
+        bounded: How many simple bounds lead the multipliers (``n``, or 0 without bounds).
     """
-    P, q = problem.P, problem.q
-    n = len(q)
-    if problem.G is None:
-        G, h = np.zeros((0, n)), None
-    else:
-        G, h = np.ascontiguousarray(problem.G), problem.h
-    if problem.lb is None and problem.ub is None:
-        if h is None:
-            G, upper, lower = np.zeros((1, n)), np.ones(1), np.full(1, -np.inf)  # DAQP needs a row
+
+    def __init__(self, problem: qpsolvers.Problem) -> None:
+        P = problem.P
+        n = P.shape[0]
+        if problem.G is None:
+            G, h = np.zeros((0, n)), None
         else:
-            upper, lower = h, np.full(len(h), -np.inf)
-    else:
-        lb = problem.lb if problem.lb is not None else np.full(n, -np.inf)
-        ub = problem.ub if problem.ub is not None else np.full(n, np.inf)
-        if h is None:
-            upper, lower = ub, lb
+            G, h = np.ascontiguousarray(problem.G), problem.h
+        self.bounded = n
+        if problem.lb is None and problem.ub is None:
+            self.bounded = 0
+            if h is None:
+                G, upper, lower = np.zeros((1, n)), np.ones(1), np.full(1, -np.inf)  # one row
+            else:
+                upper, lower = h, np.full(len(h), -np.inf)
         else:
-            upper = np.concatenate((ub, h))
-            lower = np.concatenate((lb, np.full(len(h), -np.inf)))
-    # DAQP takes writeable C-contiguous buffers (it does not write to them).
-    if not _usable(P):
-        P = np.array(P, order="C")
-    if not _usable(G):
-        G = np.array(G, order="C")
-    if not (q.flags.writeable and upper.flags.writeable and lower.flags.writeable):
-        q, upper, lower = q.copy(), upper.copy(), lower.copy()
-    sense = np.zeros(len(upper), dtype=np.intc)  # every row an inequality
-    if initvals is not None:
-        options = {**options, "primal_start": initvals}
-    x, _, exitflag, info = daqp.solve(P, q, G, upper, lower, sense, **options)
-    if exitflag not in DAQP_SUCCESS:
-        meaning = DAQP_EXIT_FLAGS.get(exitflag, "not a solution servoqp accepts")
-        return BackendSolution(None, f"daqp exit flag {exitflag} ({meaning})")
-    if not all_finite(x) and not np.all(np.isfinite(x)):
-        return BackendSolution(None, "daqp returned a non-finite solution")
-    return BackendSolution(x, "", info["iterations"])
+            lb = problem.lb if problem.lb is not None else np.full(n, -np.inf)
+            ub = problem.ub if problem.ub is not None else np.full(n, np.inf)
+            if h is None:
+                upper, lower = ub, lb
+            else:
+                upper = np.concatenate((ub, h))
+                lower = np.concatenate((lb, np.full(len(h), -np.inf)))
+        self.P = P if _usable(P) else np.array(P, order="C")
+        self.G = G if _usable(G) else np.array(G, order="C")
+        self.upper = upper if upper.flags.writeable else upper.copy()
+        self.lower = lower if lower.flags.writeable else lower.copy()
+        self.sense = np.zeros(len(upper), dtype=np.intc)  # every row an inequality
+
+    def solve(
+        self,
+        q: FloatArray,
+        options: Mapping[str, Any] = MappingProxyType({}),
+        initvals: FloatArray | None = None,
+    ) -> BackendSolution:
+        """``min x^T P x / 2 + q^T x`` under the rows; only exit flags 1 and 2 count.
+
+        ``options`` are DAQP settings (``primal_tol``, ...); ``initvals`` warm-starts it.
+        """
+        if not q.flags.writeable:
+            q = q.copy()
+        if initvals is not None:
+            options = {**options, "primal_start": initvals}
+        x, _, exitflag, info = daqp.solve(
+            self.P, q, self.G, self.upper, self.lower, self.sense, **options
+        )
+        if exitflag not in DAQP_SUCCESS:
+            meaning = DAQP_EXIT_FLAGS.get(exitflag, "not a solution servoqp accepts")
+            return BackendSolution(None, f"daqp exit flag {exitflag} ({meaning})")
+        if not all_finite(x) and not np.all(np.isfinite(x)):
+            return BackendSolution(None, "daqp returned a non-finite solution")
+        return BackendSolution(x, "", info["iterations"], info["lam"])
 
 
 def solve_problem(
@@ -147,7 +169,7 @@ def solve_problem(
 ) -> BackendSolution:
     """Solve ``problem`` with the backend ``solver`` and servoqp's settings for it.
 
-    ``daqp`` is called directly (see :func:`_solve_daqp`); every other backend goes through
+    ``daqp`` is called directly (see :class:`DaqpProblem`); every other backend goes through
     ``qpsolvers.solve_problem``. A backend's own exception becomes a reason, never a NaN.
 
     Args:
@@ -158,7 +180,7 @@ def solve_problem(
     """
     try:
         if solver == "daqp" and type(problem.P) is np.ndarray:
-            return _solve_daqp(problem, initvals, daqp_options)
+            return DaqpProblem(problem).solve(problem.q, daqp_options, initvals)
         solution = qpsolvers.solve_problem(
             problem, solver=solver, initvals=initvals, **settings(solver)
         )

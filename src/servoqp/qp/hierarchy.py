@@ -272,7 +272,7 @@ class _Stage:
 
     def __init__(self, stacked: StackedHierarchy) -> None:
         self.lb, self.ub = stacked.lb, stacked.ub
-        if not (np.isfinite(self.lb).all() and np.isfinite(self.ub).all()):
+        if not (math.isfinite(self.lb.sum()) and math.isfinite(self.ub.sum())):  # some inf
             reach = REACH * data_scale(stacked)  # the box every command stays in
             self.lb, self.ub = np.maximum(self.lb, -reach), np.minimum(self.ub, reach)
         self.held_G, self.held_h = stacked.hard.G, stacked.hard.h
@@ -309,8 +309,12 @@ class _Stage:
         """
         k, r = AN.shape
         m = soft_G.shape[0]
-        held_rows = self.reduce(self.held_G)
-        held_room = np.maximum(self.held_h - self.held_G @ x_p, 0.0)
+        held_G, held_h = self.held_G, self.held_h
+        if not len(held_h):
+            held_rows, held_room = np.zeros((0, r)), held_h
+        else:
+            held_rows = self.reduce(held_G)
+            held_room = np.maximum(held_h - held_G @ x_p, 0.0)
         if self.N is not None and len(held_room):
             # A row in the span of the equalities above reduces to round-off: its room is
             # >= 0, so it holds at every y; passed on, it would be noise scaled up.

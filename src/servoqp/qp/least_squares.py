@@ -23,6 +23,7 @@ import math
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
+from typing import NamedTuple
 
 import numpy as np
 import qpsolvers
@@ -30,7 +31,7 @@ from scipy import sparse
 from scipy.linalg import lapack
 
 from servoqp._validation import FloatArray
-from servoqp.qp.backends import BackendSolution, solve_problem
+from servoqp.qp.backends import BackendSolution, DaqpProblem, solve_problem
 
 RANK_TOLERANCE = 1e-10
 """A singular value below this (times ``max(1, sigma_max)``) counts as zero."""
@@ -53,6 +54,12 @@ DAQP_LOOSE_OPTIONS = MappingProxyType({"primal_tol": 1e-6})
 LOOSE_FEASIBILITY = 1e-4
 """A start that crosses its rows by more than this (times ``1 + |bound|``) is no start; less,
 and the refinement first moves it onto its face."""
+
+PROXIMAL_STEPS = 4
+"""At most this many proximal-point steps (DAQP calls) for the first start."""
+
+STATIONARITY_TOLERANCE = 1e-12
+"""The KKT certificate's bound on ``|grad f + A^T lambda|`` (times the gradient's scale)."""
 
 FALLBACK = "clarabel"
 """The interior-point backend that gives the last start."""
@@ -77,8 +84,7 @@ class Refinement:
     iterations: int
 
 
-@dataclass(frozen=True)
-class LeastSquares:
+class LeastSquares(NamedTuple):
     """``min ||M z + c||^2 / 2`` subject to ``G z <= h`` and ``lb <= z <= ub``.
 
     Attributes:
@@ -283,18 +289,92 @@ def active_set_refine(
     return Refinement(z, False, max_iterations)
 
 
-def regularised(problem: qpsolvers.Problem) -> qpsolvers.Problem:
-    """``problem`` with ``TIE_BREAK * scale * I`` added to its cost.
+def _tie_break(P: FloatArray) -> float:
+    """``TIE_BREAK`` times the cost's largest diagonal entry, at least 1."""
+    return TIE_BREAK * max(1.0, float(P.diagonal().max()))
 
-    ``scale`` is the cost's largest diagonal entry, at least 1: a bounded, well-conditioned
-    minimiser, biased by ``O(TIE_BREAK)`` (which the refinement removes).
+
+def regularised(problem: qpsolvers.Problem) -> qpsolvers.Problem:
+    """``problem`` with :func:`_tie_break` ``* I`` added to its cost.
+
+    A bounded, well-conditioned minimiser, biased by ``O(TIE_BREAK)`` (which the refinement
+    removes).
     """
     P = problem.P
-    scale = max(1.0, float(np.max(np.abs(np.diag(P)))))
     return qpsolvers.Problem(
-        P + TIE_BREAK * scale * np.eye(P.shape[0]), problem.q, problem.G, problem.h, None, None,
+        P + _tie_break(P) * np.eye(P.shape[0]), problem.q, problem.G, problem.h, None, None,
         problem.lb, problem.ub,
     )  # fmt: skip
+
+
+def proximal_point(problem: qpsolvers.Problem) -> tuple[BackendSolution, bool]:
+    """DAQP's proximal-point steps on ``problem``, certified by its KKT conditions.
+
+    Step ``k`` solves ``min f(z) + eps |z - z_k|^2 / 2`` (``z_0 = 0``, ``eps`` the
+    :func:`_tie_break`): a strictly convex QP, which DAQP solves exactly, with its active set
+    and multipliers. The steps converge to a minimiser of ``f`` itself (the proximal term moves
+    nothing along the directions ``f`` leaves flat, and contracts the others by ``eps /
+    (sigma^2 + eps)`` a step); they stop when the multipliers certify ``z`` for ``problem``
+    (:func:`kkt_certified`), after at most :data:`PROXIMAL_STEPS`.
+
+    Returns:
+        The last step's solution, and whether it is certified.
+    """
+    P, q = problem.P, problem.q
+    eps = _tie_break(P)
+    stepped = DaqpProblem(
+        qpsolvers.Problem(
+            P + eps * np.eye(P.shape[0]), q, problem.G, problem.h, None, None, problem.lb,
+            problem.ub,
+        )
+    )  # fmt: skip
+    solution = BackendSolution(None, "no proximal step")
+    z: FloatArray | None = None
+    for _ in range(PROXIMAL_STEPS):
+        solution = stepped.solve(q if z is None else q - eps * z, DAQP_OPTIONS)
+        if solution.x is None:
+            return solution, False
+        if kkt_certified(problem, stepped.bounded, solution):
+            return solution, True
+        z = solution.x
+    return solution, False
+
+
+def kkt_certified(problem: qpsolvers.Problem, bounded: int, solution: BackendSolution) -> bool:
+    """Whether DAQP's ``solution`` meets the KKT conditions of ``problem`` (a convex QP).
+
+    Stationarity ``P z + q + A^T lambda = 0`` within :data:`STATIONARITY_TOLERANCE` times
+    ``1 + |q| + |P z|``, and each non-zero multiplier's side (positive: the upper bound or row;
+    negative: the lower bound) finite and active within :data:`ACTIVE_TOLERANCE`. Feasibility
+    is DAQP's (``primal_tol``). ``bounded``: how many simple bounds lead the multipliers.
+    """
+    z, multipliers = solution.x, solution.multipliers
+    if z is None or multipliers is None:
+        return False
+    Pz = problem.P @ z
+    gradient = Pz + problem.q
+    G = problem.G
+    if bounded:
+        gradient = gradient + multipliers[:bounded]
+    if G is not None:
+        gradient = gradient + G.T @ multipliers[bounded:]
+    scale = 1.0 + float(np.abs(problem.q).max()) + float(np.abs(Pz).max())
+    if float(np.abs(gradient).max()) > STATIONARITY_TOLERANCE * scale:
+        return False
+    values = multipliers.tolist()
+    for i in multipliers.nonzero()[0].tolist():  # the active set: a few rows
+        if i < bounded:
+            value = float(z[i])
+            side = problem.ub if values[i] > 0.0 else problem.lb
+            bound = math.inf if side is None else float(side[i])
+        elif G is not None and problem.h is not None and values[i] > 0.0:
+            value, bound = float(G[i - bounded] @ z), float(problem.h[i - bounded])
+        else:  # a row's lower side: there is none
+            return False
+        tolerance = ACTIVE_TOLERANCE * (1.0 + abs(bound))
+        if not (math.isfinite(bound) and abs(value - bound) <= tolerance):
+            return False
+    return True
 
 
 def _sparse(problem: qpsolvers.Problem) -> qpsolvers.Problem:
@@ -305,25 +385,31 @@ def _sparse(problem: qpsolvers.Problem) -> qpsolvers.Problem:
     )
 
 
-_Start = tuple[str, Callable[[], qpsolvers.Problem], Mapping[str, float]]
-"""A start point to try: the backend, the problem it solves (built when tried), DAQP's options."""
+_Start = tuple[str, Callable[[], tuple[BackendSolution, bool]]]
+"""A start to try: its name, and what gives it (with whether it is already certified)."""
 
 
 def _starts(problem: qpsolvers.Problem, solver: str) -> Iterator[_Start]:
-    """The start points to try, in order (each problem is built only if it is tried).
+    """The starts to try, in order (each computed only if it is tried).
 
     The chosen backend first (on the regularised problem if it needs a positive-definite cost),
-    then DAQP (a required dependency) on the regularised problem and on the problem as it is, at
-    its tight and its own tolerance, then :data:`FALLBACK`.
+    then DAQP (a required dependency): its proximal-point steps (:func:`proximal_point`, which
+    certify themselves), then the problem as it is at its tight and its own tolerance, then
+    :data:`FALLBACK`.
     """
+
+    def backend(name: str, build: Callable[[], qpsolvers.Problem], options: Mapping[str, float]
+                ) -> Callable[[], tuple[BackendSolution, bool]]:  # fmt: skip
+        return lambda: (solve_problem(build(), name, daqp_options=options), False)
+
     if solver in POSITIVE_DEFINITE_ONLY:
-        yield solver, lambda: regularised(problem), {}
+        yield solver, backend(solver, lambda: regularised(problem), {})
     elif solver not in ("daqp", FALLBACK):
-        yield solver, lambda: problem, {}
-    yield "daqp", lambda: regularised(problem), DAQP_OPTIONS
-    yield "daqp", lambda: problem, DAQP_OPTIONS
-    yield "daqp", lambda: problem, DAQP_LOOSE_OPTIONS
-    yield FALLBACK, lambda: _sparse(problem), {}
+        yield solver, backend(solver, lambda: problem, {})
+    yield "daqp", lambda: proximal_point(problem)
+    yield "daqp", backend("daqp", lambda: problem, DAQP_OPTIONS)
+    yield "daqp", backend("daqp", lambda: problem, DAQP_LOOSE_OPTIONS)
+    yield FALLBACK, backend(FALLBACK, lambda: _sparse(problem), {})
 
 
 def solve_least_squares(
@@ -354,18 +440,24 @@ def solve_least_squares(
     if problem.meets(unconstrained):  # the least-squares point is feasible: it is optimal
         return BackendSolution(unconstrained, "", 0)
     qp = problem.qp()
-    G, h = problem.unit_rows()
+    rows: tuple[FloatArray, FloatArray] | None = None
     reason = "no backend gave a start"
-    for backend, start, options in _starts(qp, solver):
-        solution = solve_problem(start(), backend, daqp_options=options)
+    for backend, start in _starts(qp, solver):
+        solution, certified = start()
         if solution.x is None:
             reason = solution.reason
             continue
+        if certified:
+            return solution
+        if rows is None:
+            rows = problem.unit_rows()
+        G, h = rows
         result = _refined(M, c, G, h, solution.x)
         if result is not None:
             return result
         reason = f"{backend}'s start was not certified"
     if feasible is not None:
+        G, h = problem.unit_rows() if rows is None else rows
         result = _refined(M, c, G, h, feasible, max_iterations=20 * (len(feasible) + len(h)))
         if result is not None:
             return result
