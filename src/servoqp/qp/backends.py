@@ -108,23 +108,29 @@ class DaqpProblem:
         bounded: How many simple bounds lead the multipliers (``n``, or 0 without bounds).
     """
 
-    def __init__(self, problem: qpsolvers.Problem) -> None:
-        P = problem.P
+    def __init__(
+        self,
+        P: FloatArray,
+        G: FloatArray | None = None,
+        h: FloatArray | None = None,
+        lb: FloatArray | None = None,
+        ub: FloatArray | None = None,
+    ) -> None:
         n = P.shape[0]
-        if problem.G is None:
+        if G is None or h is None or not len(h):
             G, h = np.zeros((0, n)), None
         else:
-            G, h = np.ascontiguousarray(problem.G), problem.h
+            G = np.ascontiguousarray(G)
         self.bounded = n
-        if problem.lb is None and problem.ub is None:
+        if lb is None and ub is None:
             self.bounded = 0
             if h is None:
                 G, upper, lower = np.zeros((1, n)), np.ones(1), np.full(1, -np.inf)  # one row
             else:
                 upper, lower = h, np.full(len(h), -np.inf)
         else:
-            lb = problem.lb if problem.lb is not None else np.full(n, -np.inf)
-            ub = problem.ub if problem.ub is not None else np.full(n, np.inf)
+            lb = lb if lb is not None else np.full(n, -np.inf)
+            ub = ub if ub is not None else np.full(n, np.inf)
             if h is None:
                 upper, lower = ub, lb
             else:
@@ -180,7 +186,8 @@ def solve_problem(
     """
     try:
         if solver == "daqp" and type(problem.P) is np.ndarray:
-            return DaqpProblem(problem).solve(problem.q, daqp_options, initvals)
+            form = DaqpProblem(problem.P, problem.G, problem.h, problem.lb, problem.ub)
+            return form.solve(problem.q, daqp_options, initvals)
         solution = qpsolvers.solve_problem(
             problem, solver=solver, initvals=initvals, **settings(solver)
         )

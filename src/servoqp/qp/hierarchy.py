@@ -43,9 +43,11 @@ from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError
 from servoqp.qp.backends import BackendSolution, check_solver, solve_problem
 from servoqp.qp.least_squares import (
+    INFEASIBLE_INTERVAL,
     RANK_TOLERANCE,
     LeastSquares,
     SingularValues,
+    scalar_minimiser,
     solve_least_squares,
 )
 from servoqp.qp.sources import (
@@ -267,7 +269,8 @@ class _Stage:
     """One QP of the cascade in the reduced variables ``y`` (``x = x_p + N y``) and slacks ``w``.
 
     Holds what every stage shares: the hard bounds, the rows held so far and the basis ``N``;
-    :meth:`problem` writes a stage's ``qpsolvers.Problem`` from its cost and soft rows.
+    :meth:`level` writes a level's problem from its cost and soft rows, :meth:`one_direction`
+    solves a level that has one direction left to move.
     """
 
     def __init__(self, stacked: StackedHierarchy) -> None:
@@ -358,6 +361,53 @@ class _Stage:
         G = G_parts[0] if len(G_parts) == 1 else np.concatenate(G_parts)
         h = h_parts[0] if len(h_parts) == 1 else np.concatenate(h_parts)
         return LeastSquares(M, c, G, h, z_lb, z_ub)
+
+    def one_direction(
+        self, A: FloatArray, b: FloatArray, x_p: FloatArray, damping: float = 0.0
+    ) -> FloatArray | None:
+        """A level of task rows only, with one direction ``n`` left: solved, and held.
+
+        The same problem as :meth:`level` writes, in closed form on plain floats: the task's
+        rows along ``n`` (those smaller than round-off of their own norm zeroed, as for any
+        level), the bounds on the inputs ``n`` moves and the held rows along ``n`` (their
+        rooms clipped at 0), and :func:`~servoqp.qp.least_squares.scalar_minimiser`. Holding
+        it leaves no direction free unless the level cannot move along ``n``.
+
+        Returns:
+            ``x_p + n y``, or ``None`` where the bounds and rows leave no ``y`` (beyond 1e-12).
+        """
+        n_vector = np.ones(1) if self.N is None else self.N[:, 0]
+        along = A @ n_vector
+        residual = (A @ x_p + b).tolist()
+        tolerance = RANK_TOLERANCE**2
+        p = q = 0.0
+        norms = _squared_norms(A).tolist() if self.N is not None else None
+        for i, a in enumerate(along.tolist()):
+            if norms is None or a * a > tolerance * max(1.0, norms[i]):  # else round-off
+                p += a * a
+                q += a * residual[i]
+        slopes, rooms = [], []
+        for n_i, x_i, lo, up in zip(
+            n_vector.tolist(), x_p.tolist(), self.lb.tolist(), self.ub.tolist(), strict=True
+        ):
+            if n_i * n_i > tolerance:  # lo <= x_i + n_i y <= up, as rows of room >= 0
+                slopes += [n_i, -n_i]
+                rooms += [max(up - x_i, 0.0), max(x_i - lo, 0.0)]
+        if len(self.held_h):
+            G = self.held_G
+            g = (G @ n_vector).tolist()
+            room = np.maximum(self.held_h - G @ x_p, 0.0).tolist()
+            row_norms = _squared_norms(G).tolist()
+            for i, g_i in enumerate(g):
+                if self.N is None or g_i * g_i > tolerance * max(1.0, row_norms[i]):
+                    slopes.append(g_i)
+                    rooms.append(room[i])
+        y = scalar_minimiser(p + damping, q, -math.inf, math.inf, slopes, rooms)
+        if y is None:
+            return None
+        if math.sqrt(p) > RANK_TOLERANCE * max(1.0, math.sqrt(p)):  # the level moves along n
+            self.N = np.zeros((len(x_p), 0))
+        return x_p + y * n_vector
 
     def hold(self, tasks: SingularValues, rows: FloatArray, room: FloatArray) -> None:
         """Hold a solved level below.
@@ -452,6 +502,16 @@ class HierarchicalQP:
                 continue
             r = stage.free
             if r == 0:  # one command is left: it is this level's optimum
+                statuses.append("optimal")
+                continue
+            if r == 1 and C.shape[0] == 0:  # one direction left: in closed form
+                moved = stage.one_direction(A, b, x_p, self.damping)
+                if moved is None:
+                    statuses.append("failed")
+                    status = f"failed at level {index} ({level.name}): {INFEASIBLE_INTERVAL}"
+                    failed = index
+                    break
+                x_p = moved
                 statuses.append("optimal")
                 continue
             AN = stage.reduce(A)

@@ -322,21 +322,22 @@ def proximal_point(problem: qpsolvers.Problem) -> tuple[BackendSolution, bool]:
     """
     P, q = problem.P, problem.q
     eps = _tie_break(P)
-    stepped = DaqpProblem(
-        qpsolvers.Problem(
-            P + eps * np.eye(P.shape[0]), q, problem.G, problem.h, None, None, problem.lb,
-            problem.ub,
-        )
-    )  # fmt: skip
+    stepped = DaqpProblem(P + eps * np.eye(P.shape[0]), problem.G, problem.h, problem.lb,
+                          problem.ub)  # fmt: skip
+    tolerance = STATIONARITY_TOLERANCE * (1.0 + float(np.abs(q).max()))
     solution = BackendSolution(None, "no proximal step")
-    z: FloatArray | None = None
+    z = np.zeros(len(q))
     for _ in range(PROXIMAL_STEPS):
-        solution = stepped.solve(q if z is None else q - eps * z, DAQP_OPTIONS)
-        if solution.x is None:
+        solution = stepped.solve(q - eps * z, DAQP_OPTIONS)
+        x = solution.x
+        if x is None:
             return solution, False
-        if kkt_certified(problem, stepped.bounded, solution):
+        # Where the proximal term's own gradient is above the tolerance, no certificate.
+        if eps * float(np.abs(x - z).max()) <= tolerance and kkt_certified(
+            problem, stepped.bounded, solution
+        ):
             return solution, True
-        z = solution.x
+        z = x
     return solution, False
 
 
@@ -466,28 +467,45 @@ def solve_least_squares(
 
 
 def _solve_scalar(problem: LeastSquares) -> BackendSolution:
-    """One variable: ``min p z^2 / 2 + q z`` on an interval, in closed form.
-
-    Exact, whatever the backend: the unconstrained minimiser clipped to the interval that the
-    rows and bounds leave (with ``p = 0``, the point of the interval nearest 0); infeasible if
-    that interval is empty (beyond 1e-12).
-    """
+    """One variable: :func:`scalar_minimiser` of the problem's ``p``, ``q``, bounds and rows."""
     column = problem.M[:, 0]
-    p, q = float(column @ column), float(column @ problem.c)
-    low = -math.inf if problem.lb is None else float(problem.lb[0])
-    high = math.inf if problem.ub is None else float(problem.ub[0])
-    # g z <= h: z <= h / g, or z >= h / g (a row at a time: a level of one variable has few).
-    for g, h in zip(problem.G[:, 0].tolist(), problem.h.tolist(), strict=True):
+    y = scalar_minimiser(
+        float(column @ column),
+        float(column @ problem.c),
+        -math.inf if problem.lb is None else float(problem.lb[0]),
+        math.inf if problem.ub is None else float(problem.ub[0]),
+        problem.G[:, 0].tolist(),
+        problem.h.tolist(),
+    )
+    if y is None:
+        return BackendSolution(None, INFEASIBLE_INTERVAL)
+    return BackendSolution(np.full(1, y))
+
+
+INFEASIBLE_INTERVAL = "the level's constraints are infeasible"
+"""Why a level of one variable has no solution."""
+
+
+def scalar_minimiser(
+    p: float, q: float, low: float, high: float, slopes: list[float], rooms: list[float]
+) -> float | None:
+    """``min p y^2 / 2 + q y`` over ``low <= y <= high`` and every ``slope y <= room``.
+
+    Exact: the unconstrained minimiser clipped to the interval the rows leave (with ``p = 0``,
+    the point of the interval nearest 0); ``None`` where that interval is empty (beyond 1e-12).
+    A row at a time: a level of one variable has few.
+    """
+    for g, h in zip(slopes, rooms, strict=True):
         if g > 0.0:
             high = min(high, h / g)
         elif g < 0.0:
             low = max(low, h / g)
         elif h < -1e-12:
-            return BackendSolution(None, "the level's constraints are infeasible")
+            return None
     if low > high + 1e-12:
-        return BackendSolution(None, "the level's constraints are infeasible")
+        return None
     unconstrained = -q / p if p > 0.0 else 0.0
-    return BackendSolution(np.array([min(max(unconstrained, low), high)]))
+    return min(max(unconstrained, low), high)
 
 
 def least_norm_point(M: FloatArray, c: FloatArray) -> FloatArray:
