@@ -230,3 +230,30 @@ def test_random_hierarchies_reach_the_lexicographic_optimum(solver, n, depth, se
     for level, optimum in zip(problem.levels, optima, strict=True):
         objective = level_objective(level, result.qdot)
         assert excess(objective, optimum) <= PROPERTY_TOLERANCE[solver], level.name
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_a_level_with_one_direction_left_reaches_its_optimum(seed):
+    """The paper's shape: 3 task rows over 4 inputs, then a level along the one direction left
+    (solved in closed form), with bounds and hard rows that bind; judged as any level is."""
+    rng = np.random.default_rng(seed)
+    n = 4
+    G = rng.normal(size=(3, n))
+    problem = hierarchy(
+        n,
+        [
+            (rng.normal(size=(3, n)), 3.0 * rng.normal(size=3), np.zeros((0, n)), []),
+            (rng.normal(size=(1, n)), 3.0 * rng.normal(size=1), np.zeros((0, n)), []),
+            (np.eye(n), np.zeros(n), np.zeros((0, n)), []),  # nothing left: already optimal
+        ],
+        lb=np.full(n, -0.4),
+        ub=np.full(n, 0.4),
+        G=G,
+        h=rng.uniform(0.05, 0.3, size=3),
+    )
+    result = HierarchicalQP([]).solve_stacked(problem)
+    assert result.ok, result.status
+    assert bound_excess(problem, result.qdot) <= 1e-9
+    optima = conditional_optima(problem, result.qdot)
+    for level, optimum in zip(problem.levels, optima, strict=True):
+        assert excess(level_objective(level, result.qdot), optimum) <= 1e-6, level.name

@@ -6,15 +6,16 @@ The problem is
     subject to G z <= h,   lb <= z <= ub
 
 with ``M`` of any rank (a level's cost is only semi-definite when it has fewer task rows than
-free directions, the usual case). Where the least-norm least-squares point meets every row it
-is the answer. Otherwise a backend solves the problem through ``P = M^T M``, whose conditioning
-is ``M``'s squared, and may stop short on a singular ``P``; so a backend's point only *starts*
-:func:`active_set_refine`, a primal active-set method on ``M`` itself that ends with an
-optimality certificate (every multiplier of its working set non-negative). Start points come
-from, in
-order (:func:`_starts`): the chosen backend, DAQP on a well-conditioned regularised QP (fast;
-the refinement removes its bias), DAQP on the problem as it is, Clarabel (an interior-point
-backend), and last a point known to be feasible; the first certified point is returned.
+free directions, the usual case). Where the least-norm least-squares point
+(:class:`SingularValues`) meets every row it is the answer. Otherwise DAQP's proximal-point
+steps (:func:`proximal_point`), each a strictly convex QP solved exactly, converge to a
+minimiser and are certified by the problem's own KKT conditions (:func:`kkt_certified`). A
+backend's point that no certificate comes with only *starts* :func:`active_set_refine`, a
+primal active-set method on ``M`` itself (``P = M^T M`` squares its conditioning) that ends
+with an optimality certificate (every multiplier of its working set non-negative). The starts
+come in order (:func:`_starts`): the chosen backend, DAQP's proximal steps, DAQP on the
+problem as it is, Clarabel (an interior-point backend), and last a point known to be feasible;
+the first certified point is returned.
 """
 
 from __future__ import annotations
