@@ -320,6 +320,11 @@ class URDFRobotConfig(_Strict):
         default_factory=dict,
         description="Joints fixed at a position, by name: rad (revolute), m (prismatic).",
     )
+    equal_limits: Literal["unlimited", "locked"] = Field(
+        "unlimited",
+        description="A joint whose URDF limits are equal (lower = upper, as some wheels): "
+        "unlimited (no position limit) or locked (fixed there); a warning names them.",
+    )
     package_dirs: list[str] = Field(
         default_factory=list,
         description="Where package:// meshes are found (viewer only), relative to the scenario "

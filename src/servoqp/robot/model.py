@@ -12,21 +12,45 @@ from __future__ import annotations
 
 import importlib
 import math
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import pinocchio as pin
 
 from servoqp._validation import FloatArray, as_vector, index_or_slice
-from servoqp.exceptions import RobotDescriptionError, StateError, did_you_mean
+from servoqp.exceptions import RobotDescriptionError, ServoqpWarning, StateError, did_you_mean
 from servoqp.robot.kinematics import REFERENCE_FRAMES, PositionLimits
 
 _FLOAT64 = np.dtype(np.float64)
 
 _UNBOUNDED = 1e300
 """URDF importers write ``DBL_MAX`` for "no limit"; anything beyond this is infinite."""
+
+EqualLimits = Literal["unlimited", "locked"]
+"""What a joint whose URDF limits are equal (``lower == upper``) becomes."""
+
+
+class EqualLimitsWarning(ServoqpWarning):
+    """Joints of a URDF have equal lower and upper position limits (said once, at load)."""
+
+
+def _equal_limit_joints(model: pin.Model) -> dict[str, float]:
+    """The 1-dof joints whose finite URDF position limits are equal, with that position."""
+    lower = _finite_or_inf(model.lowerPositionLimit)
+    upper = _finite_or_inf(model.upperPositionLimit)
+    found = {}
+    for joint_id in range(1, model.njoints):
+        joint = model.joints[joint_id]
+        if (
+            joint.nq == 1
+            and math.isfinite(lower[joint.idx_q])
+            and lower[joint.idx_q] == upper[joint.idx_q]
+        ):
+            found[str(model.names[joint_id])] = float(lower[joint.idx_q])
+    return found
 
 
 def _finite_or_inf(values: Any) -> FloatArray:
@@ -101,6 +125,7 @@ class RobotModel:
         locked_joints: Mapping[str, float] | None = None,
         srdf: str | Path | None = None,
         name: str = "",
+        equal_limits: EqualLimits = "unlimited",
     ) -> RobotModel:
         """Load the kinematic tree of a URDF (no meshes are read).
 
@@ -111,11 +136,20 @@ class RobotModel:
                 gripper's fingers.
             srdf: An SRDF whose ``group_state`` entries become :attr:`reference_configurations`.
             name: A label (default: the URDF's robot name).
+            equal_limits: What a 1-dof joint whose URDF limits are equal becomes (a wheel
+                written ``lower = upper = 0``, as centauro's, or a pendulum's joints):
+                ``unlimited`` (no position limit, as Pink reads it) or ``locked`` (fixed at
+                that position). One :class:`EqualLimitsWarning` names them; a joint in
+                ``locked_joints`` is locked where it says, and not named.
 
         Raises:
-            RobotDescriptionError: if the file is missing or unreadable, or a locked joint is
-                not in it.
+            RobotDescriptionError: if the file is missing or unreadable, a locked joint is
+                not in it, or ``equal_limits`` is neither choice.
         """
+        if equal_limits not in ("unlimited", "locked"):
+            raise RobotDescriptionError(
+                f"equal_limits must be 'unlimited' or 'locked', got {equal_limits!r}."
+            )
         urdf = Path(path)
         if not urdf.is_file():
             raise RobotDescriptionError(f"{urdf}: no such URDF file.")
@@ -132,16 +166,35 @@ class RobotModel:
             references = {
                 entry.key(): np.array(entry.data()) for entry in model.referenceConfigurations
             }
-        if locked_joints:
-            model, references = _lock(model, dict(locked_joints), references, str(urdf))
+        locked = dict(locked_joints or {})
+        equal = {k: v for k, v in _equal_limit_joints(model).items() if k not in locked}
+        if equal:
+            names = ", ".join(f"{joint} ({position:g})" for joint, position in equal.items())
+            if equal_limits == "locked":
+                locked.update(equal)
+                what = "they are locked there"
+            else:
+                what = "they are treated as unlimited (equal_limits: locked fixes them there)"
+            warnings.warn(
+                f"{urdf}: {len(equal)} joint(s) with equal lower and upper position limits: "
+                f"{names}; {what}.",
+                EqualLimitsWarning,
+                stacklevel=2,
+            )
+        if locked:
+            model, references = _lock(model, locked, references, str(urdf))
         robot = cls(model, name=name, source=str(urdf), reference_configurations=references)
         robot.urdf_path = urdf
-        robot.locked_joints = dict(locked_joints or {})
+        robot.locked_joints = locked
         return robot
 
     @classmethod
     def from_example_robot_data(
-        cls, robot: str, *, locked_joints: Mapping[str, float] | None = None
+        cls,
+        robot: str,
+        *,
+        locked_joints: Mapping[str, float] | None = None,
+        equal_limits: EqualLimits = "unlimited",
     ) -> RobotModel:
         """Load a robot shipped by the ``example-robot-data`` package, from the installed files.
 
@@ -151,6 +204,8 @@ class RobotModel:
         Args:
             robot: The package's name for it: ``panda``, ``ur5``, ``talos``, ...
             locked_joints: Joints to fix, by name (see :meth:`from_urdf`).
+            equal_limits: Joints with equal URDF limits: ``unlimited`` or ``locked`` (see
+                :meth:`from_urdf`).
 
         Raises:
             RobotDescriptionError: if the package is not installed (with the install command)
@@ -182,6 +237,7 @@ class RobotModel:
             locked_joints=locked_joints,
             srdf=srdf if srdf is not None and srdf.is_file() else None,
             name=robot,
+            equal_limits=equal_limits,
         )
 
     # ------------------------------------------------------------------ configurations
@@ -418,7 +474,11 @@ class RobotModel:
         return full[self._posture_index], self._posture_J
 
     def position_limits(self) -> PositionLimits:
-        """The finite position limits of the URDF, per 1-dof joint (continuous ones have none)."""
+        """The finite position limits of the URDF, per 1-dof joint.
+
+        Continuous joints have none; nor have joints whose limits are equal (see
+        :meth:`from_urdf`: those not locked are unlimited).
+        """
         lower = _finite_or_inf(self.model.lowerPositionLimit)
         upper = _finite_or_inf(self.model.upperPositionLimit)
         rows = [
@@ -427,6 +487,7 @@ class RobotModel:
             if self.model.nqs[self.model.getJointId(name)] == 1
             and math.isfinite(lower[iq])
             and math.isfinite(upper[iq])
+            and lower[iq] != upper[iq]
         ]
         return PositionLimits(
             configuration_indices=np.array([iq for iq, _, _ in rows], dtype=int),

@@ -104,7 +104,7 @@ def build_robot_scenario(
     try:
         if r.example_robot_data is not None:
             robot = RobotModel.from_example_robot_data(
-                r.example_robot_data, locked_joints=r.locked_joints
+                r.example_robot_data, locked_joints=r.locked_joints, equal_limits=r.equal_limits
             )
         else:
             assert r.urdf is not None  # the schema asks for one of the two
@@ -113,6 +113,7 @@ def build_robot_scenario(
                 floating_base=r.floating_base,
                 locked_joints=r.locked_joints,
                 srdf=_resolve(r.srdf, base) if r.srdf is not None else None,
+                equal_limits=r.equal_limits,
             )
     except ServoqpError as exc:
         raise type(exc)(f"{where}: robot: {exc}") from None
