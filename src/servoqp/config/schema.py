@@ -310,8 +310,12 @@ class URDFRobotConfig(_Strict):
         None,
         description="Instead of urdf: a robot of example-robot-data (panda, ur5, talos, ...).",
     )
-    floating_base: bool = Field(
-        False, description="Put the URDF's tree on a free flyer (ignored for example-robot-data)."
+    base: Literal["fixed", "floating", "planar", "unicycle"] | None = Field(
+        None,
+        description="The tree's root: fixed (an arm), floating (a free flyer: a humanoid), "
+        "planar (x, y, theta), or unicycle (a wheeled base driven by v and omega: differential "
+        "drive; lock its wheel joints with locked_joints). Default: fixed for a URDF, the "
+        "package's own for example-robot-data (floating for talos).",
     )
     srdf: str | None = Field(
         None, description="SRDF whose postures (group_state) become named postures."
@@ -349,6 +353,11 @@ class InitialConfigurationConfig(_Strict):
     joints: dict[str, float] = Field(
         default_factory=dict,
         description="Values replacing the posture's, by joint: rad (revolute), m (prismatic).",
+    )
+    base_pose: tuple[float, float, float] | None = Field(
+        None,
+        description="[x, y, theta] of a planar or unicycle base, m and rad (default: the "
+        "origin, heading along x).",
     )
 
 

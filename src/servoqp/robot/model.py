@@ -1,8 +1,12 @@
 """Any robot Pinocchio can load: a fixed-base arm, a humanoid on a free flyer, ...
 
 :class:`RobotModel` is the generic kinematic model the tasks, constraints and QPs work on. Its
+base is chosen when it is read (:data:`Base`): fixed, a free flyer, a planar joint, or a
+unicycle (a planar joint driven by ``(v, omega)``: differential drive, no sideways motion). Its
 inputs are the model's generalised velocity (``nu = nv``; a free flyer's six velocities, in its
-LOCAL frame, first). The paper's wheeled robot, whose inputs go through the unicycle map, is
+LOCAL frame, first), but for a unicycle: ``v = S u`` with ``S`` the unicycle map on the base and
+the identity on the joints (``nu = nv - 1``), so that every Jacobian over the inputs is
+``J S``. The paper's wheeled robot, whose inputs go through the unicycle map, is
 :class:`~servoqp.robot.MobileManipulator`; both offer the same kinematic methods
 (:class:`~servoqp.robot.kinematics.Kinematics`), so one frame, posture or limit definition
 serves both.
@@ -23,11 +27,20 @@ import pinocchio as pin
 from servoqp._validation import FloatArray, as_vector, index_or_slice
 from servoqp.exceptions import RobotDescriptionError, ServoqpWarning, StateError, did_you_mean
 from servoqp.robot.kinematics import REFERENCE_FRAMES, PositionLimits
+from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP
 
 _FLOAT64 = np.dtype(np.float64)
 
 _UNBOUNDED = 1e300
 """URDF importers write ``DBL_MAX`` for "no limit"; anything beyond this is infinite."""
+
+Base = Literal["fixed", "floating", "planar", "unicycle"]
+"""The root of a URDF's tree: fixed to the world, a free flyer (6 velocities), a planar joint
+(``x, y, theta``; velocities ``vx, vy, omega`` in the base's axes), or a unicycle (the planar
+joint with inputs ``v, omega``: ``vy = 0``)."""
+
+_ROOT_JOINTS = {"floating": pin.JointModelFreeFlyer, "planar": pin.JointModelPlanar,
+                "unicycle": pin.JointModelPlanar}  # fmt: skip
 
 EqualLimits = Literal["unlimited", "locked"]
 """What a joint whose URDF limits are equal (``lower == upper``) becomes."""
@@ -84,6 +97,7 @@ class RobotModel:
         name: str = "",
         source: str = "",
         reference_configurations: Mapping[str, FloatArray] | None = None,
+        unicycle: bool = False,
     ) -> None:
         self.model = model
         self.data = model.createData()
@@ -92,7 +106,28 @@ class RobotModel:
         self.source = source or self.name
         self.nq = int(model.nq)
         self.nv = int(model.nv)
-        self.nu = self.nv
+        root = model.joints[1] if model.njoints > 1 else None
+        self.floating_base = root is not None and root.nv == 6 and root.nq == 7
+        planar = root is not None and root.shortname() == "JointModelPlanar"
+        if unicycle and not planar:
+            raise RobotDescriptionError(
+                f"{source or name}: a unicycle base needs a planar root joint (read the URDF "
+                "with base='unicycle')."
+            )
+        self.base: Base = (
+            "floating" if self.floating_base
+            else "unicycle" if unicycle else "planar" if planar else "fixed"
+        )  # fmt: skip
+        """The root (:data:`Base`)."""
+        self._input_columns: np.ndarray | None = None  # None: every velocity is an input
+        if unicycle:  # v and omega drive vx and omega; vy is none of the inputs
+            base_columns = [int(np.flatnonzero(column)[0]) for column in UNICYCLE_INPUT_MAP.T]
+            self._input_columns = np.array(base_columns + list(range(3, self.nv)), dtype=int)
+        self.nu = self.nv if self._input_columns is None else len(self._input_columns)
+        self._input_of_velocity = (
+            {v: v for v in range(self.nv)} if self._input_columns is None
+            else {int(v): i for i, v in enumerate(self._input_columns)}
+        )  # fmt: skip
         self._configuration_label = f"configuration of {self.name} (nq = {self.nq})"
         self._input_label = f"input of {self.name} (nu = {self.nu})"
         self.reference_configurations = {
@@ -101,12 +136,11 @@ class RobotModel:
         }
         self._placed: bytes | None = None
         self._frame_ids: dict[str, int] = {}
-        root = model.joints[1] if model.njoints > 1 else None
-        self.floating_base = root is not None and root.nv == 6 and root.nq == 7
         self._posture_v = self._joint_velocity_indices()
         self._posture_iv = np.array([v for _, v, _ in self._posture_v], dtype=int)
+        posture_inputs = [self._input_of_velocity[v] for _, v, _ in self._posture_v]
         self._posture_J = np.zeros((len(self._posture_iv), self.nu))
-        self._posture_J[np.arange(len(self._posture_iv)), self._posture_iv] = 1.0
+        self._posture_J[np.arange(len(self._posture_iv)), posture_inputs] = 1.0
         self._posture_J.flags.writeable = False
         self._posture_index = index_or_slice(self._posture_iv)
         self._reference_checked: bytes | None = None
@@ -121,7 +155,7 @@ class RobotModel:
         cls,
         path: str | Path,
         *,
-        floating_base: bool = False,
+        base: Base = "fixed",
         locked_joints: Mapping[str, float] | None = None,
         srdf: str | Path | None = None,
         name: str = "",
@@ -131,7 +165,10 @@ class RobotModel:
 
         Args:
             path: The URDF file.
-            floating_base: Put the tree on a free flyer (a humanoid, a quadruped).
+            base: The tree's root (:data:`Base`): ``fixed`` to the world (an arm), on a
+                ``floating`` free flyer (a humanoid, a quadruped), a ``planar`` joint, or a
+                ``unicycle`` (a wheeled base driven by ``v, omega``; lock or drop its wheel
+                joints with ``locked_joints``).
             locked_joints: Joints to fix, by name, at the given position (rad or m), e.g. a
                 gripper's fingers.
             srdf: An SRDF whose ``group_state`` entries become :attr:`reference_configurations`.
@@ -146,6 +183,10 @@ class RobotModel:
             RobotDescriptionError: if the file is missing or unreadable, a locked joint is
                 not in it, or ``equal_limits`` is neither choice.
         """
+        if base not in ("fixed", *_ROOT_JOINTS):
+            raise RobotDescriptionError(
+                f"base must be one of fixed, floating, planar, unicycle; got {base!r}."
+            )
         if equal_limits not in ("unlimited", "locked"):
             raise RobotDescriptionError(
                 f"equal_limits must be 'unlimited' or 'locked', got {equal_limits!r}."
@@ -154,8 +195,8 @@ class RobotModel:
         if not urdf.is_file():
             raise RobotDescriptionError(f"{urdf}: no such URDF file.")
         try:
-            if floating_base:
-                model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+            if base in _ROOT_JOINTS:
+                model = pin.buildModelFromUrdf(str(urdf), _ROOT_JOINTS[base]())
             else:
                 model = pin.buildModelFromUrdf(str(urdf))
         except (RuntimeError, ValueError) as exc:
@@ -183,7 +224,13 @@ class RobotModel:
             )
         if locked:
             model, references = _lock(model, locked, references, str(urdf))
-        robot = cls(model, name=name, source=str(urdf), reference_configurations=references)
+        robot = cls(
+            model,
+            name=name,
+            source=str(urdf),
+            reference_configurations=references,
+            unicycle=base == "unicycle",
+        )
         robot.urdf_path = urdf
         robot.locked_joints = locked
         return robot
@@ -195,6 +242,7 @@ class RobotModel:
         *,
         locked_joints: Mapping[str, float] | None = None,
         equal_limits: EqualLimits = "unlimited",
+        base: Base | None = None,
     ) -> RobotModel:
         """Load a robot shipped by the ``example-robot-data`` package, from the installed files.
 
@@ -206,6 +254,8 @@ class RobotModel:
             locked_joints: Joints to fix, by name (see :meth:`from_urdf`).
             equal_limits: Joints with equal URDF limits: ``unlimited`` or ``locked`` (see
                 :meth:`from_urdf`).
+            base: The root (see :meth:`from_urdf`); default the package's own (a free flyer
+                for talos, fixed for panda).
 
         Raises:
             RobotDescriptionError: if the package is not installed (with the install command)
@@ -233,7 +283,7 @@ class RobotModel:
             srdf = root / loader.path / loader.srdf_subpath / loader.srdf_filename
         return cls.from_urdf(
             root / relative,
-            floating_base=bool(loader.free_flyer),
+            base=base if base is not None else ("floating" if loader.free_flyer else "fixed"),
             locked_joints=locked_joints,
             srdf=srdf if srdf is not None and srdf.is_file() else None,
             name=robot,
@@ -279,8 +329,8 @@ class RobotModel:
     def random_configuration(self, rng: np.random.Generator, margin: float = 0.0) -> FloatArray:
         """A configuration drawn uniformly within the joint limits, ``margin`` inside them.
 
-        Unbounded coordinates (a free flyer's position) are drawn in ``[-1, 1]`` m; a free
-        flyer's orientation uniformly.
+        Unbounded coordinates (a free flyer's or a planar base's position) are drawn in
+        ``[-1, 1]`` m; a free flyer's orientation and a planar base's heading uniformly.
         """
         q = self.neutral()
         limits = self.position_limits()
@@ -292,21 +342,46 @@ class RobotModel:
             q[0:3] = rng.uniform(-1.0, 1.0, 3)
             quaternion = rng.normal(size=4)
             q[3:7] = quaternion / np.linalg.norm(quaternion)
+        elif self.base in ("planar", "unicycle"):
+            q[0:2] = rng.uniform(-1.0, 1.0, 2)
+            heading = rng.uniform(-math.pi, math.pi)
+            q[2:4] = math.cos(heading), math.sin(heading)
         return q
 
     def integrate(self, q: Any, u: Any, dt: float) -> FloatArray:
         """Configuration after ``dt`` s at constant input ``u``.
 
-        ``pin.integrate``: exact on the Lie group of every joint.
+        ``pin.integrate`` of ``S u dt``: exact on the Lie group of every joint (a unicycle's
+        arc of circle, on its planar joint).
         """
         q = self.check_configuration(q)
         u = self.check_input(u)
-        return np.asarray(pin.integrate(self.model, q, u * float(dt)))
+        return np.asarray(pin.integrate(self.model, q, self.velocity(u) * float(dt)))
+
+    def velocity(self, u: Any) -> FloatArray:
+        """The generalised velocity ``S u`` (``nv``,) of the inputs ``u`` (``nu``,)."""
+        checked = self.check_input(u)
+        if self._input_columns is None:
+            return checked
+        v: FloatArray = np.zeros(self.nv)
+        v[self._input_columns] = checked
+        return v
+
+    @property
+    def input_map(self) -> FloatArray:
+        """``S`` (``nv x nu``): the generalised velocity of the inputs.
+
+        The identity, but for a unicycle, whose base block is ``[[1, 0], [0, 0], [0, 1]]``.
+        """
+        if self._input_columns is None:
+            return np.eye(self.nv)
+        return np.eye(self.nv)[:, self._input_columns]
 
     def difference(self, q0: Any, q1: Any) -> FloatArray:
-        """``q1 - q0`` on the configuration manifold (``nv``,).
+        """``q1 - q0`` on the configuration manifold (``nv``,, a generalised velocity).
 
-        The constant input that takes ``q0`` to ``q1`` in 1 s.
+        The constant generalised velocity that takes ``q0`` to ``q1`` in 1 s (for a unicycle,
+        no input may: it cannot slide sideways).
         """
         return np.asarray(
             pin.difference(self.model, self.check_configuration(q0), self.check_configuration(q1))
@@ -376,9 +451,14 @@ class RobotModel:
         return self._oMf[frame_id], self._frame_jacobian(frame_id, pin.LOCAL)
 
     def _frame_jacobian(self, frame_id: int, reference: Any) -> FloatArray:
-        """Pinocchio's frame Jacobian as 6 x nv (eigenpy returns one column as a vector)."""
+        """Pinocchio's frame Jacobian over the inputs, ``J S`` (6 x nu).
+
+        (eigenpy returns one column as a vector.)
+        """
         jacobian: FloatArray = pin.getFrameJacobian(self.model, self.data, frame_id, reference)
-        return jacobian.reshape(6, 1) if self.nv == 1 else jacobian
+        if self.nv == 1:
+            return jacobian.reshape(6, 1)
+        return jacobian if self._input_columns is None else jacobian[:, self._input_columns]
 
     def frame_jacobian(self, q: Any, frame: str, reference: str = "local") -> FloatArray:
         """6 x nu map from the inputs to the frame's twist ``(v, omega)``.
@@ -420,7 +500,7 @@ class RobotModel:
         Revolute, prismatic and continuous joints; any other below the root is refused.
         """
         indices = []
-        first = 2 if self.floating_base else 1
+        first = 1 if self.base == "fixed" else 2  # below a free flyer or a planar root
         for joint_id in range(first, self.model.njoints):
             joint = self.model.joints[joint_id]
             if joint.nv == 0:
@@ -482,7 +562,7 @@ class RobotModel:
         lower = _finite_or_inf(self.model.lowerPositionLimit)
         upper = _finite_or_inf(self.model.upperPositionLimit)
         rows = [
-            (iq, iv, name)
+            (iq, self._input_of_velocity[iv], name)
             for iq, iv, name in self._posture_v
             if self.model.nqs[self.model.getJointId(name)] == 1
             and math.isfinite(lower[iq])
@@ -501,7 +581,7 @@ class RobotModel:
         """``|u_i| <=`` the URDF's velocity limit (``inf`` where none, e.g. a free flyer)."""
         limits = _finite_or_inf(self.model.velocityLimit)
         limits[limits <= 0.0] = np.inf  # a URDF without a limit tag gives 0
-        return limits
+        return limits if self._input_columns is None else limits[self._input_columns]
 
 
 def _lock(

@@ -9,6 +9,7 @@ command, each task's ``||e||``), ``summary.json`` and ``figures/``.
 from __future__ import annotations
 
 import json
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -104,13 +105,16 @@ def build_robot_scenario(
     try:
         if r.example_robot_data is not None:
             robot = RobotModel.from_example_robot_data(
-                r.example_robot_data, locked_joints=r.locked_joints, equal_limits=r.equal_limits
+                r.example_robot_data,
+                locked_joints=r.locked_joints,
+                equal_limits=r.equal_limits,
+                base=r.base,
             )
         else:
             assert r.urdf is not None  # the schema asks for one of the two
             robot = RobotModel.from_urdf(
                 _resolve(r.urdf, base),
-                floating_base=r.floating_base,
+                base=r.base or "fixed",
                 locked_joints=r.locked_joints,
                 srdf=_resolve(r.srdf, base) if r.srdf is not None else None,
                 equal_limits=r.equal_limits,
@@ -158,6 +162,14 @@ def _initial_configuration(config: RobotScenarioConfig, robot: RobotModel) -> Fl
     q = np.array(q, dtype=np.float64)
     for joint, value in initial.joints.items():
         q[robot.configuration_index(joint)] = value
+    if initial.base_pose is not None:
+        if robot.base not in ("planar", "unicycle"):
+            raise ConfigError(
+                f"base_pose: only a planar or unicycle base has one; this robot's base is "
+                f"{robot.base} (robot.base)."
+            )
+        x, y, theta = initial.base_pose
+        q[0:4] = x, y, math.cos(theta), math.sin(theta)
     q = robot.prepare(q)
     limits = robot.position_limits()
     positions = q[limits.configuration_indices]

@@ -1,0 +1,148 @@
+"""A unicycle base for any URDF (``RobotModel.from_urdf(..., base="unicycle")``).
+
+The paper robot's own URDF, read as any robot on a unicycle base with the paper's locked joints,
+must be the paper robot: the same camera Jacobian (hence eq. (1)), the same exact integration.
+Jacobians over the inputs are checked against finite differences of the integration.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from servoqp.config.loader import scenario_from_mapping
+from servoqp.exceptions import RobotDescriptionError, ServoqpError
+from servoqp.robot import DESCRIPTION_DIR, RobotModel, load_robot
+from servoqp.sim.runner import build_any, run_robot_scenario
+
+URDF = DESCRIPTION_DIR / "servoqp_mobile_manipulator.urdf"
+PAPER = load_robot()
+LOCKED = dict(PAPER.config.locked_joints)
+
+
+@pytest.fixture(scope="module")
+def unicycle():
+    return RobotModel.from_urdf(URDF, base="unicycle", locked_joints=LOCKED)
+
+
+def states(count, seed=3):
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        yield np.array([*rng.uniform(-2, 2, 2), rng.uniform(-math.pi, math.pi),
+                        rng.uniform(0.3, 2.8), rng.uniform(-1.2, 1.2)])  # fmt: skip
+
+
+def test_the_inputs_are_v_omega_and_the_joints(unicycle):
+    assert unicycle.base == "unicycle"
+    assert (unicycle.nq, unicycle.nv, unicycle.nu) == (6, 5, 4)
+    S = unicycle.input_map
+    np.testing.assert_array_equal(S[:3, :2], [[1, 0], [0, 0], [0, 1]])  # vy = 0
+    np.testing.assert_array_equal(S[3:, 2:], np.eye(2))
+    assert unicycle.joint_names == ["arm_joint_1", "arm_joint_5"]
+    limits = unicycle.position_limits()
+    np.testing.assert_array_equal(limits.input_indices, [2, 3])  # input columns, not nv's
+
+
+def test_the_paper_robot_is_a_urdf_on_a_unicycle_base(unicycle):
+    for state in states(20):
+        q = PAPER.pinocchio_configuration(state)
+        local = unicycle.frame_jacobian(q, PAPER.config.camera_frame, "local")
+        assert local.shape == (6, 4)
+        # rows vx, vz, wy of the camera twist: the paper's T_red = J_arm qdot, eq. (1)
+        np.testing.assert_allclose(local[[0, 2, 4]], PAPER.camera_jacobian(state), atol=1e-12)
+        np.testing.assert_allclose(local[[0, 2, 4]], PAPER.paper_jacobian(state), atol=1e-12)
+
+
+def test_integration_is_the_exact_unicycle_arc(unicycle):
+    u = np.array([0.4, 0.7, -0.3, 0.2])
+    for state in states(10):
+        q = PAPER.pinocchio_configuration(state)
+        for dt in (0.01, 0.5, 2.0):  # long steps: the arc, not a first-order step
+            expected = PAPER.pinocchio_configuration(PAPER.integrate(state, u, dt))
+            np.testing.assert_allclose(unicycle.integrate(q, u, dt), expected, atol=1e-12)
+
+
+def test_jacobians_over_the_inputs_match_finite_differences(unicycle):
+    frame = PAPER.config.camera_frame
+    h = 1e-6
+    for state in states(5, seed=11):
+        q = PAPER.pinocchio_configuration(state)
+        J = unicycle.frame_jacobian(q, frame, "local")
+        placement = unicycle.frame_placement(q, frame)
+        columns = []
+        for i in range(unicycle.nu):
+            step = np.zeros(unicycle.nu)
+            step[i] = h
+            moved = unicycle.frame_placement(unicycle.integrate(q, step, 1.0), frame)
+            columns.append(pin.log6(placement.actInv(moved)).vector / h)  # LOCAL twist
+        np.testing.assert_allclose(J, np.column_stack(columns), atol=1e-6)
+        P = unicycle.point_jacobian(q, frame, [0.1, 0.0, 0.2])
+        p0 = unicycle.point_position(q, frame, [0.1, 0.0, 0.2])
+        fd = [
+            (unicycle.point_position(unicycle.integrate(q, e * h, 1.0), frame, [0.1, 0.0, 0.2])
+             - p0) / h
+            for e in np.eye(unicycle.nu)
+        ]  # fmt: skip
+        np.testing.assert_allclose(P, np.column_stack(fd), atol=1e-6)
+
+
+def test_a_sideways_velocity_is_no_input(unicycle):
+    q = PAPER.pinocchio_configuration(np.array([0.0, 0.0, 0.3, 1.0, 0.0]))
+    J = unicycle.point_jacobian(q, "base_link")
+    heading = np.array([math.cos(0.3), math.sin(0.3), 0.0])
+    np.testing.assert_allclose(J[:, 0], heading, atol=1e-12)  # v moves the base forward only
+    np.testing.assert_allclose(J[:, 1], 0.0, atol=1e-12)  # omega turns it on the spot
+
+
+def test_the_planar_base_keeps_its_three_velocities():
+    planar = RobotModel.from_urdf(URDF, base="planar", locked_joints=LOCKED)
+    assert (planar.base, planar.nu) == ("planar", 5)
+    np.testing.assert_array_equal(planar.input_map, np.eye(5))
+
+
+def test_a_base_must_be_one_of_four():
+    with pytest.raises(RobotDescriptionError, match="fixed, floating, planar, unicycle"):
+        RobotModel.from_urdf(URDF, base="wheels")  # type: ignore[arg-type]
+
+
+def scenario(**initial):
+    return {
+        "name": "unicycle",
+        "robot": {"type": "urdf", "urdf": str(URDF), "base": "unicycle", "locked_joints": LOCKED},
+        "initial": {"joints": {"arm_joint_1": 1.5}, **initial},
+        "controller": {"law": "qp", "tasks": [
+            {"type": "frame", "frame": "base_link", "axes": ["x", "y"], "gain": 1.0,
+             "target": {"position": [1.5, 0.8, 0.0]}},
+            {"type": "posture", "weight": 1e-4}],
+            "constraints": [{"type": "velocity_bounds", "limits": [0.5, 1.0, 1.0, 1.0]}]},
+        "simulation": {"duration": 12.0},
+    }  # fmt: skip
+
+
+def test_a_scenario_drives_a_unicycle_base_to_a_point():
+    """YAML: robot.base unicycle and initial.base_pose; the base reaches a point to its side,
+    which it can only do by turning (it never slides), within its velocity bounds."""
+    built = build_any(
+        scenario_from_mapping(scenario(base_pose=[0.0, 0.0, 0.0]), "u.yaml"), Path.cwd()
+    )
+    result, summary = run_robot_scenario(built)
+    assert summary["metrics"]["status"] == "completed"
+    assert result.errors["frame"][-1] < 0.02 * result.errors["frame"][0]
+    assert np.max(np.abs(result.qdot[:, 0])) <= 0.5 + 1e-9
+    headings = np.unwrap(np.arctan2(result.q[:, 3], result.q[:, 2]))
+    assert np.ptp(headings) > 0.3  # it turned
+    steps = np.diff(result.q[:, :2], axis=0)
+    middle = 0.5 * (headings[:-1] + headings[1:])  # an arc's chord is along its mid-heading
+    sideways = -steps[:, 0] * np.sin(middle) + steps[:, 1] * np.cos(middle)
+    assert np.max(np.abs(sideways)) < 1e-12
+
+
+def test_a_base_pose_needs_a_planar_base():
+    data = scenario(base_pose=[0.0, 0.0, 0.0])
+    data["robot"]["base"] = "fixed"
+    with pytest.raises(ServoqpError, match="base_pose: only a planar or unicycle base"):
+        build_any(scenario_from_mapping(data, "u.yaml"), Path.cwd())
