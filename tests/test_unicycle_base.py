@@ -16,8 +16,8 @@ import pytest
 
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import RobotDescriptionError, ServoqpError
-from servoqp.robot import DESCRIPTION_DIR, RobotModel, load_robot
-from servoqp.sim.runner import build_any, run_robot_scenario
+from servoqp.robot import DESCRIPTION_DIR, RobotModel, Wheels, load_robot
+from servoqp.sim.runner import build_any, load_any, run_robot_scenario
 
 URDF = DESCRIPTION_DIR / "servoqp_mobile_manipulator.urdf"
 PAPER = load_robot()
@@ -146,3 +146,78 @@ def test_a_base_pose_needs_a_planar_base():
     data["robot"]["base"] = "fixed"
     with pytest.raises(ServoqpError, match="base_pose: only a planar or unicycle base"):
         build_any(scenario_from_mapping(data, "u.yaml"), Path.cwd())
+
+
+TIAGO_WHEELS = Wheels("wheel_left_joint", "wheel_right_joint", radius=0.0985, track=0.4044)
+
+
+@pytest.fixture(scope="module")
+def tiago():
+    pytest.importorskip("example_robot_data")
+    return RobotModel.from_example_robot_data(
+        "tiago_no_hand", base="unicycle", wheels=TIAGO_WHEELS
+    )
+
+
+def test_tiago_s_wheels_roll_without_slipping(tiago):
+    """The wheels turn with (v, omega): each wheel's contact point with the floor is still."""
+    assert tiago.nu == tiago.nv - 3  # vy and the two wheels are no inputs
+    assert "wheel_left_joint" not in tiago.joint_names
+    rng = np.random.default_rng(5)
+    for _ in range(5):
+        q = tiago.random_configuration(rng, margin=0.1)
+        for link in ("wheel_left_link", "wheel_right_link"):
+            centre = tiago.point_position(q, link)
+            assert centre[2] == pytest.approx(TIAGO_WHEELS.radius, abs=1e-4)  # on the floor
+            rotation = tiago.frame_placement(q, link).rotation
+            contact = rotation.T @ np.array([0.0, 0.0, -centre[2]])  # in the wheel's frame
+            J = tiago.point_jacobian(q, link, contact)
+            np.testing.assert_allclose(J[:, :2], 0.0, atol=1e-9)  # v and omega move it not
+            np.testing.assert_allclose(J[:, 2:], 0.0, atol=1e-12)  # nor do the arm's joints
+
+
+def test_tiago_s_wheel_angles_follow_the_base(tiago):
+    q = tiago.neutral()
+    u = np.zeros(tiago.nu)
+    u[:2] = 0.3, 0.5  # m/s, rad/s
+    moved = tiago.integrate(q, u, 0.5)  # each wheel turns less than pi: no wrap
+    turned = tiago.difference(q, moved) / 0.5  # the constant generalised velocity
+    left = tiago.model.joints[tiago.model.getJointId("wheel_left_joint")].idx_v
+    right = tiago.model.joints[tiago.model.getJointId("wheel_right_joint")].idx_v
+    half = TIAGO_WHEELS.track / 2
+    assert turned[left] == pytest.approx((0.3 - 0.5 * half) / TIAGO_WHEELS.radius, rel=1e-12)
+    assert turned[right] == pytest.approx((0.3 + 0.5 * half) / TIAGO_WHEELS.radius, rel=1e-12)
+
+
+def test_wheels_are_refused_without_a_unicycle_base():
+    with pytest.raises(RobotDescriptionError, match="wheels need a unicycle base"):
+        RobotModel.from_urdf(URDF, base="planar", wheels=TIAGO_WHEELS)
+    with pytest.raises(RobotDescriptionError, match="no joint 'wheel_left_joint'"):
+        RobotModel.from_urdf(URDF, base="unicycle", wheels=TIAGO_WHEELS)
+    with pytest.raises(RobotDescriptionError, match="radius must be > 0"):
+        Wheels("a", "b", radius=0.0, track=0.4)
+
+
+def test_the_bundled_tiago_scenario_servoes_with_its_wheeled_base():
+    """configs/tiago_camera.yaml: the head camera's error decays at about its gain (0.5 / s)
+    while the base drives and turns without sliding, within its bounds and the URDF limits."""
+    pytest.importorskip("example_robot_data")
+    config = Path(__file__).resolve().parents[1] / "configs" / "tiago_camera.yaml"
+    built = load_any(config)
+    assert built.robot.base == "unicycle"
+    result, summary = run_robot_scenario(built)
+    m = summary["metrics"]
+    assert m["status"] == "completed"
+    assert m["min_joint_limit_margin"] > 0.0
+    assert m["max_velocity_ratio"] <= 1.0 + 1e-9
+    camera = result.errors["camera_points"]
+    assert camera[-1] < 2e-3 * camera[0]
+    rate = np.log(camera[500] / camera[1400]) / 9.0
+    assert rate == pytest.approx(0.5, rel=0.15)
+    headings = np.unwrap(np.arctan2(result.q[:, 3], result.q[:, 2]))
+    assert np.ptp(headings) > 0.2  # it turned
+    assert np.ptp(result.q[:, 0]) > 0.5  # and drove
+    middle = 0.5 * (headings[:-1] + headings[1:])
+    steps = np.diff(result.q[:, :2], axis=0)
+    sideways = -steps[:, 0] * np.sin(middle) + steps[:, 1] * np.cos(middle)
+    assert np.max(np.abs(sideways)) < 1e-12

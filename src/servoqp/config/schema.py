@@ -301,6 +301,15 @@ class ScenarioConfig(_ScenarioBase):
 
 
 # --------------------------------------------------------------------------- any robot
+class WheelsConfig(_Strict):
+    """The drive wheels of a unicycle base, as joints of the URDF."""
+
+    left: str = Field(description="The left wheel's joint (turns forward about +axis).")
+    right: str = Field(description="The right wheel's joint.")
+    radius: float = Field(gt=0.0, description="Wheel radius, m.")
+    track: float = Field(gt=0.0, description="Distance between the wheels' contacts, m.")
+
+
 class URDFRobotConfig(_Strict):
     """Any robot: a URDF file, or a robot of the example-robot-data package."""
 
@@ -324,6 +333,11 @@ class URDFRobotConfig(_Strict):
         default_factory=dict,
         description="Joints fixed at a position, by name: rad (revolute), m (prismatic).",
     )
+    wheels: WheelsConfig | None = Field(
+        None,
+        description="With base unicycle: the drive wheels the base turns (rolling without "
+        "slipping; they are no inputs). Or lock them with locked_joints.",
+    )
     equal_limits: Literal["unlimited", "locked"] = Field(
         "unlimited",
         description="A joint whose URDF limits are equal (lower = upper, as some wheels): "
@@ -339,6 +353,8 @@ class URDFRobotConfig(_Strict):
     def _one_source(self) -> URDFRobotConfig:
         if (self.urdf is None) == (self.example_robot_data is None):
             raise ValueError("give exactly one of urdf and example_robot_data")
+        if self.wheels is not None and self.base != "unicycle":
+            raise ValueError("wheels need base: unicycle")
         return self
 
 

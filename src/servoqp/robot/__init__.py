@@ -20,7 +20,7 @@ from servoqp.robot.mobile_manipulator import (
     load_robot,
 )
 from servoqp.robot.model import EqualLimitsWarning, RobotModel
-from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP, integrate_unicycle
+from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP, Wheels, integrate_unicycle
 
 __all__ = [
     "DEFAULT_PLANAR_CONFIG",
@@ -37,6 +37,7 @@ __all__ = [
     "PlanarConfig",
     "PositionLimits",
     "RobotModel",
+    "Wheels",
     "integrate_unicycle",
     "load_planar_config",
     "load_robot",

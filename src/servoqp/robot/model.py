@@ -27,7 +27,7 @@ import pinocchio as pin
 from servoqp._validation import FloatArray, as_vector, index_or_slice
 from servoqp.exceptions import RobotDescriptionError, ServoqpWarning, StateError, did_you_mean
 from servoqp.robot.kinematics import REFERENCE_FRAMES, PositionLimits
-from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP
+from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP, Wheels
 
 _FLOAT64 = np.dtype(np.float64)
 
@@ -98,6 +98,7 @@ class RobotModel:
         source: str = "",
         reference_configurations: Mapping[str, FloatArray] | None = None,
         unicycle: bool = False,
+        wheels: Wheels | None = None,
     ) -> None:
         self.model = model
         self.data = model.createData()
@@ -119,15 +120,28 @@ class RobotModel:
             else "unicycle" if unicycle else "planar" if planar else "fixed"
         )  # fmt: skip
         """The root (:data:`Base`)."""
-        self._input_columns: np.ndarray | None = None  # None: every velocity is an input
+        if wheels is not None and not unicycle:
+            raise RobotDescriptionError(f"{source or name}: wheels need a unicycle base.")
+        self.wheels = wheels
+        """The drive wheels the base turns, if they are joints of the model."""
+        driven = self._driven_wheels(wheels) if wheels is not None else {}
+        # S, nv x nu: the generalised velocity of the inputs.
+        self._input_columns: np.ndarray | None = None  # S selects these velocities (or None)
+        self._input_matrix: FloatArray | None = None  # S where it mixes them (wheels)
+        self._input_of_velocity = {v: v for v in range(self.nv)}  # a velocity that is an input
         if unicycle:  # v and omega drive vx and omega; vy is none of the inputs
             base_columns = [int(np.flatnonzero(column)[0]) for column in UNICYCLE_INPUT_MAP.T]
-            self._input_columns = np.array(base_columns + list(range(3, self.nv)), dtype=int)
-        self.nu = self.nv if self._input_columns is None else len(self._input_columns)
-        self._input_of_velocity = (
-            {v: v for v in range(self.nv)} if self._input_columns is None
-            else {int(v): i for i, v in enumerate(self._input_columns)}
-        )  # fmt: skip
+            joints = [v for v in range(3, self.nv) if v not in driven]
+            columns = base_columns + joints
+            self._input_of_velocity = {v: i for i, v in enumerate(columns)}
+            if driven:
+                S = np.eye(self.nv)[:, columns]
+                for velocity, rates in driven.items():  # the wheels turn with (v, omega)
+                    S[velocity, :2] = rates
+                self._input_matrix = S
+            else:
+                self._input_columns = np.array(columns, dtype=int)
+        self.nu = self.nv - (1 + len(driven) if unicycle else 0)
         self._configuration_label = f"configuration of {self.name} (nq = {self.nq})"
         self._input_label = f"input of {self.name} (nu = {self.nu})"
         self.reference_configurations = {
@@ -160,6 +174,7 @@ class RobotModel:
         srdf: str | Path | None = None,
         name: str = "",
         equal_limits: EqualLimits = "unlimited",
+        wheels: Wheels | None = None,
     ) -> RobotModel:
         """Load the kinematic tree of a URDF (no meshes are read).
 
@@ -173,6 +188,8 @@ class RobotModel:
                 gripper's fingers.
             srdf: An SRDF whose ``group_state`` entries become :attr:`reference_configurations`.
             name: A label (default: the URDF's robot name).
+            wheels: A unicycle's drive wheels, joints of the URDF that the base then turns
+                (rolling without slipping; they are no inputs); or lock them.
             equal_limits: What a 1-dof joint whose URDF limits are equal becomes (a wheel
                 written ``lower = upper = 0``, as centauro's, or a pendulum's joints):
                 ``unlimited`` (no position limit, as Pink reads it) or ``locked`` (fixed at
@@ -230,6 +247,7 @@ class RobotModel:
             source=str(urdf),
             reference_configurations=references,
             unicycle=base == "unicycle",
+            wheels=wheels,
         )
         robot.urdf_path = urdf
         robot.locked_joints = locked
@@ -243,6 +261,7 @@ class RobotModel:
         locked_joints: Mapping[str, float] | None = None,
         equal_limits: EqualLimits = "unlimited",
         base: Base | None = None,
+        wheels: Wheels | None = None,
     ) -> RobotModel:
         """Load a robot shipped by the ``example-robot-data`` package, from the installed files.
 
@@ -256,6 +275,7 @@ class RobotModel:
                 :meth:`from_urdf`).
             base: The root (see :meth:`from_urdf`); default the package's own (a free flyer
                 for talos, fixed for panda).
+            wheels: A unicycle's drive wheels (see :meth:`from_urdf`).
 
         Raises:
             RobotDescriptionError: if the package is not installed (with the install command)
@@ -288,6 +308,7 @@ class RobotModel:
             srdf=srdf if srdf is not None and srdf.is_file() else None,
             name=robot,
             equal_limits=equal_limits,
+            wheels=wheels,
         )
 
     # ------------------------------------------------------------------ configurations
@@ -361,6 +382,9 @@ class RobotModel:
     def velocity(self, u: Any) -> FloatArray:
         """The generalised velocity ``S u`` (``nv``,) of the inputs ``u`` (``nu``,)."""
         checked = self.check_input(u)
+        if self._input_matrix is not None:
+            mixed: FloatArray = self._input_matrix @ checked
+            return mixed
         if self._input_columns is None:
             return checked
         v: FloatArray = np.zeros(self.nv)
@@ -371,8 +395,12 @@ class RobotModel:
     def input_map(self) -> FloatArray:
         """``S`` (``nv x nu``): the generalised velocity of the inputs.
 
-        The identity, but for a unicycle, whose base block is ``[[1, 0], [0, 0], [0, 1]]``.
+        The identity, but for a unicycle, whose base block is ``[[1, 0], [0, 0], [0, 1]]``
+        (and whose wheels' rows, if they are joints, are their rates: :class:`Wheels`).
         """
+        if self._input_matrix is not None:
+            copy: FloatArray = self._input_matrix.copy()
+            return copy
         if self._input_columns is None:
             return np.eye(self.nv)
         return np.eye(self.nv)[:, self._input_columns]
@@ -458,6 +486,9 @@ class RobotModel:
         jacobian: FloatArray = pin.getFrameJacobian(self.model, self.data, frame_id, reference)
         if self.nv == 1:
             return jacobian.reshape(6, 1)
+        if self._input_matrix is not None:
+            mixed: FloatArray = jacobian @ self._input_matrix
+            return mixed
         return jacobian if self._input_columns is None else jacobian[:, self._input_columns]
 
     def frame_jacobian(self, q: Any, frame: str, reference: str = "local") -> FloatArray:
@@ -503,8 +534,8 @@ class RobotModel:
         first = 1 if self.base == "fixed" else 2  # below a free flyer or a planar root
         for joint_id in range(first, self.model.njoints):
             joint = self.model.joints[joint_id]
-            if joint.nv == 0:
-                continue
+            if joint.nv == 0 or int(joint.idx_v) not in self._input_of_velocity:
+                continue  # no velocity, or a wheel the base turns
             if joint.nv != 1:
                 raise RobotDescriptionError(
                     f"{self.source}: joint '{self.model.names[joint_id]}' has {joint.nv} degrees "
@@ -513,6 +544,23 @@ class RobotModel:
                 )
             indices.append((int(joint.idx_q), int(joint.idx_v), str(self.model.names[joint_id])))
         return indices
+
+    def _driven_wheels(self, wheels: Wheels) -> dict[int, FloatArray]:
+        """The velocity index of each wheel joint, with its rates per ``(v, omega)``."""
+        driven = {}
+        for name, rates in zip((wheels.left, wheels.right), wheels.rates(), strict=True):
+            if not self.model.existJointName(name):
+                names = list(self.model.names)[1:]
+                raise RobotDescriptionError(
+                    f"{self.source}: wheels: no joint '{name}'.{did_you_mean(name, names)}"
+                )
+            joint = self.model.joints[self.model.getJointId(name)]
+            if joint.nv != 1:
+                raise RobotDescriptionError(
+                    f"{self.source}: wheels: '{name}' is not a 1-dof joint."
+                )
+            driven[int(joint.idx_v)] = rates
+        return driven
 
     @property
     def joint_names(self) -> list[str]:
@@ -581,7 +629,13 @@ class RobotModel:
         """``|u_i| <=`` the URDF's velocity limit (``inf`` where none, e.g. a free flyer)."""
         limits = _finite_or_inf(self.model.velocityLimit)
         limits[limits <= 0.0] = np.inf  # a URDF without a limit tag gives 0
-        return limits if self._input_columns is None else limits[self._input_columns]
+        if self._input_columns is None and self._input_matrix is None:
+            return limits
+        inputs = np.full(self.nu, np.inf)  # (v, omega): none of the URDF's
+        for velocity, index in self._input_of_velocity.items():
+            if index >= 2:
+                inputs[index] = limits[velocity]
+        return inputs
 
 
 def _lock(

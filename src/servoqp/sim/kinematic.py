@@ -24,7 +24,7 @@ from servoqp.config.schema import CircleConfig, RobotScenarioConfig
 from servoqp.config.stack import BuildEnvironment
 from servoqp.controllers.stack import TaskStackController, build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError
-from servoqp.robot import RobotModel
+from servoqp.robot import RobotModel, Wheels
 from servoqp.sensors.laser import Circle, ConvexPolygon
 from servoqp.tasks import ControlContext
 
@@ -102,6 +102,7 @@ def build_robot_scenario(
     where = str(source) if source is not None else "scenario"
     base = base_dir if base_dir is not None else Path.cwd()
     r = config.robot
+    wheels = None if r.wheels is None else Wheels(**r.wheels.model_dump())
     try:
         if r.example_robot_data is not None:
             robot = RobotModel.from_example_robot_data(
@@ -109,6 +110,7 @@ def build_robot_scenario(
                 locked_joints=r.locked_joints,
                 equal_limits=r.equal_limits,
                 base=r.base,
+                wheels=wheels,
             )
         else:
             assert r.urdf is not None  # the schema asks for one of the two
@@ -118,6 +120,7 @@ def build_robot_scenario(
                 locked_joints=r.locked_joints,
                 srdf=_resolve(r.srdf, base) if r.srdf is not None else None,
                 equal_limits=r.equal_limits,
+                wheels=wheels,
             )
     except ServoqpError as exc:
         raise type(exc)(f"{where}: robot: {exc}") from None
