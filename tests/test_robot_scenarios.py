@@ -115,7 +115,9 @@ def test_errors_name_the_key(change, expected):
         ({"type": "camera_points", "frame": "panda_hand"}, "points: 'target' needs a scene target"),
         ({"type": "visual_points"}, "needs the paper robot's camera and target"),
         ({"constraint": {"type": "obstacle_damper", "d_influence": 0.7, "d_security": 0.6}},
-         "controller.constraints[0] (obstacle_damper): needs the paper robot's camera and laser"),
+         "controller.constraints[0] (obstacle_damper): needs a laser: the paper robot's, or on "
+         "any robot sensors.laser"),
+        ({"type": "distance", "d0": 0.5}, "controller.tasks[0] (distance): needs a laser"),
     ],
 )  # fmt: skip
 def test_paper_only_parts_and_bad_names_on_any_robot(task_or_constraint, expected):

@@ -386,6 +386,25 @@ class RobotSceneConfig(_Strict):
     )
 
 
+class MountedLaserConfig(LaserConfig):
+    """A 2-D laser on a frame of any robot; it scans the frame's level xy plane."""
+
+    frame: str = Field(description="The laser's frame (its z axis up, x the centre beam).")
+    reference_point: tuple[float, float] = Field(
+        (0.0, 0.0), description="The point distances are measured from, (x, y) in the frame, m."
+    )
+
+
+class RobotSensorsConfig(_Strict):
+    """The sensors of any robot (each optional)."""
+
+    laser: MountedLaserConfig | None = Field(
+        None,
+        description="A 2-D laser on a frame: it measures every obstacle of the scene for the "
+        "distance task and the obstacle_damper constraint.",
+    )
+
+
 class RobotSimulationConfig(_Strict):
     """How to run any robot: its configuration integrated at the commanded velocity."""
 
@@ -411,6 +430,9 @@ class RobotScenarioConfig(_ScenarioBase):
     )
     scene: RobotSceneConfig = Field(
         default_factory=RobotSceneConfig, description="What is around the robot."
+    )
+    sensors: RobotSensorsConfig = Field(
+        default_factory=RobotSensorsConfig, description="A laser on a frame (optional)."
     )
     controller: TaskStackConfig = Field(description="Tasks and constraints (law: qp).")
     simulation: RobotSimulationConfig = Field(

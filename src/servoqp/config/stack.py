@@ -53,6 +53,8 @@ class BuildEnvironment:
         desired_camera_pose: ``T_world_camera`` at the desired image, if any.
         velocity_limits: The scenario's input bounds (``inf`` where none), if it sets some.
         dt: The control period, s.
+        laser: Whether a laser measures the obstacles (the paper robot's, or one on a frame
+            of any robot).
     """
 
     robot: Any
@@ -64,6 +66,7 @@ class BuildEnvironment:
     desired_camera_pose: FloatArray | None = None
     velocity_limits: FloatArray | None = None
     dt: float = 0.01
+    laser: bool = False
 
     def need_sensors(self) -> CameraIntrinsics:
         """The camera's intrinsics of the paper robot (whose laser comes with it).
@@ -77,6 +80,19 @@ class BuildEnvironment:
                 "obstacles with an obstacle_distance task."
             )
         return self.intrinsics
+
+    def need_laser(self) -> None:
+        """Refuse a part that reads the laser where there is none.
+
+        Raises:
+            ConfigError: saying how to add one.
+        """
+        if not self.laser and self.interaction is None:
+            raise ConfigError(
+                "needs a laser: the paper robot's, or on any robot sensors.laser (a frame of the "
+                "robot, its z axis up); or keep away from obstacles with an obstacle_distance "
+                "task."
+            )
 
     def need_interaction(self, what: str) -> InteractionModel:
         """The interaction model, or an error naming ``what`` needs it."""
@@ -159,13 +175,14 @@ class JointSpec(TaskSpecBase):
 
 
 class DistanceSpec(TaskSpecBase):
-    """``d - d0``, ``d`` the laser distance to the closest obstacle (paper robot)."""
+    """``d - d0``, ``d`` the laser distance to the closest obstacle (any robot with a laser)."""
 
     type: Literal["distance"]
     d0: PositiveFloat = Field(description="Distance to keep, m.")
 
     def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
         """The constructor arguments of this type."""
+        env.need_laser()
         return {"d0": self.d0}
 
 
@@ -432,7 +449,7 @@ class JointLimitsSpec(ConstraintSpecBase):
 
 
 class ObstacleDamperSpec(LevelConstraintSpecBase):
-    """The velocity damper on every obstacle the laser sees (paper robot)."""
+    """The velocity damper on every obstacle the laser sees (any robot with a laser)."""
 
     type: Literal["obstacle_damper"]
     d_influence: PositiveFloat = Field(description="The damper acts below this d, m.")
@@ -441,7 +458,7 @@ class ObstacleDamperSpec(LevelConstraintSpecBase):
 
     def build(self, env: BuildEnvironment) -> BuiltConstraint:
         """One row per obstacle within ``d_influence``, from the laser."""
-        env.need_sensors()
+        env.need_laser()
         damper = self.constraint_class()(self.d_influence, self.d_security, self.xi)
         return BuiltConstraint(rows=damper.inequality, priority=self.priority, all_obstacles=True)
 

@@ -1,4 +1,8 @@
-"""Sensors: the pinhole camera and its interaction matrices, the 2-D laser range finder."""
+"""Sensors: the pinhole camera and its interaction matrices, the 2-D laser range finder.
+
+The laser is the paper robot's, on its base, or one on a frame of any robot
+(:class:`MountedLaser`).
+"""
 
 from servoqp.sensors.camera import (
     Camera,
@@ -19,6 +23,7 @@ from servoqp.sensors.laser import (
     ObstacleMeasurement,
     ObstacleReading,
 )
+from servoqp.sensors.mounted import MountedLaser
 from servoqp.sensors.visual import (
     REDUCED_COLUMNS,
     InteractionMode,
@@ -37,6 +42,7 @@ __all__ = [
     "InteractionModel",
     "LaserScan",
     "LaserScanner",
+    "MountedLaser",
     "NoObstacle",
     "Obstacle",
     "ObstacleExtractor",

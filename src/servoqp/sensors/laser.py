@@ -320,6 +320,9 @@ class ObstacleMeasurement:
         tangent: ``tau`` in ``F_M``.
         reference_point: ``P`` in ``F_M``, m.
         n_points: Number of echoes the local fit used.
+        jacobian: ``J_d`` over the robot's inputs, where the sensing pipeline computed it (a
+            laser on any robot: :class:`~servoqp.sensors.MountedLaser`); ``None`` on the
+            paper robot, whose ``J_d`` is eq. (13)'s closed form.
     """
 
     d: float
@@ -331,15 +334,21 @@ class ObstacleMeasurement:
     tangent: FloatArray
     reference_point: FloatArray
     n_points: int
+    jacobian: FloatArray | None = None
     detected: Literal[True] = field(default=True, init=False)
 
     def distance_jacobian(self) -> FloatArray:
-        """``J_d`` (4,): ``ddot = J_d qdot`` over ``(v, omega, q1dot, q5dot)``.
+        """``J_d``: ``ddot = J_d qdot`` over the robot's inputs.
 
-        For ``P = (px, py)`` in ``F_M``, ``J_d = sigma [sin alpha, -px cos alpha - py sin alpha,
-        0, 0]``; for ``P = O0 = (Dx, 0)`` this is ``sigma [sin alpha, -Dx cos alpha, 0, 0]``,
-        the ``J_d`` of eq. (13).
+        ``J_d = n^T J_P``, ``n`` the unit normal from ``Q`` towards ``P`` and ``J_P`` the planar
+        velocity of ``P`` in the measurement's frame (the obstacle is still). Where the
+        pipeline computed it (:attr:`jacobian`), that; else the paper robot's, over
+        ``(v, omega, q1dot, q5dot)``: for ``P = (px, py)`` in ``F_M``,
+        ``J_d = sigma [sin alpha, -px cos alpha - py sin alpha, 0, 0]``; for ``P = O0 = (Dx, 0)``
+        this is ``sigma [sin alpha, -Dx cos alpha, 0, 0]``, the ``J_d`` of eq. (13).
         """
+        if self.jacobian is not None:
+            return self.jacobian
         px, py = self.reference_point.tolist()
         sa, ca = math.sin(self.alpha), math.cos(self.alpha)
         side = self.side

@@ -22,10 +22,12 @@ import yaml
 from servoqp._validation import FloatArray
 from servoqp.config.schema import CircleConfig, RobotScenarioConfig
 from servoqp.config.stack import BuildEnvironment
+from servoqp.controllers.base import Measurements
 from servoqp.controllers.stack import TaskStackController, build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.robot import RobotModel, Wheels
-from servoqp.sensors.laser import Circle, ConvexPolygon
+from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner
+from servoqp.sensors.mounted import MountedLaser
 from servoqp.tasks import ControlContext
 
 
@@ -43,6 +45,7 @@ class RobotScenario:
         obstacle_heights: Their heights, m (drawing only).
         package_dirs: Where the viewer looks for ``package://`` meshes.
         base_dir: The directory the scenario's relative paths are resolved against.
+        laser: The laser on a frame of the robot, if the scenario has one.
     """
 
     config: RobotScenarioConfig
@@ -54,6 +57,7 @@ class RobotScenario:
     obstacle_heights: list[float]
     package_dirs: list[Path]
     base_dir: Path
+    laser: MountedLaser | None = None
 
     @property
     def task_labels(self) -> list[str]:
@@ -72,6 +76,8 @@ class RobotScenario:
             seed=sim.seed,
             stop_on_failure=sim.stop_on_failure,
             labels=self.task_labels,
+            laser=self.laser,
+            obstacles=self.obstacles,
         )
 
 
@@ -134,10 +140,15 @@ def build_robot_scenario(
         else ConvexPolygon(np.array(o.vertices))
         for o in config.scene.obstacles
     ]
-    env = BuildEnvironment(robot=robot, q0=q0, obstacles=obstacles, dt=config.simulation.dt)
+    laser = None
+    if config.sensors.laser is not None:
+        laser = _mounted_laser(config, robot, q0)
+    env = BuildEnvironment(
+        robot=robot, q0=q0, obstacles=obstacles, dt=config.simulation.dt, laser=laser is not None
+    )
     try:
         controller = build_stack_controller(config.controller, env)
-        context = ControlContext.at(robot, q0)
+        context = sensed_context(robot, q0, 0.0, laser, obstacles)
         for index, task in enumerate(controller.tasks):  # every frame and joint name checked
             try:
                 task.evaluate(context)
@@ -149,8 +160,45 @@ def build_robot_scenario(
     packages = [_resolve(p, base) for p in r.package_dirs] + list(urdf.parents)
     return RobotScenario(
         config, source, robot, controller, q0, obstacles,
-        [o.height for o in config.scene.obstacles], packages, base,
+        [o.height for o in config.scene.obstacles], packages, base, laser,
     )  # fmt: skip
+
+
+def _mounted_laser(config: RobotScenarioConfig, robot: RobotModel, q0: FloatArray) -> MountedLaser:
+    """The scenario's laser on its frame, checked level at ``q0``.
+
+    Raises:
+        ConfigError: naming ``sensors.laser`` and what is wrong.
+    """
+    c = config.sensors.laser
+    assert c is not None
+    try:
+        scanner = LaserScanner(
+            fov=math.radians(c.fov_deg), resolution=math.radians(c.resolution_deg),
+            max_range=c.max_range, min_range=c.min_range, noise_std=c.noise_std,
+            seed=config.simulation.seed,
+        )  # fmt: skip
+        laser = MountedLaser(robot, c.frame, scanner, c.window, c.reference_point)
+        laser.check_upright(q0)
+    except ServoqpError as exc:
+        raise ConfigError(f"sensors.laser: {exc}") from None
+    return laser
+
+
+def sensed_context(
+    robot: RobotModel,
+    q: FloatArray,
+    t: float,
+    laser: MountedLaser | None,
+    obstacles: list[Circle | ConvexPolygon],
+) -> ControlContext:
+    """A control step's context: the configuration, and the laser's obstacles if it has one."""
+    if laser is None:
+        return ControlContext.at(robot, q, t)
+    q = robot.prepare(q)
+    closest, seen = laser.measure(q, obstacles)
+    empty = np.zeros(0)
+    return ControlContext(robot, Measurements(t, q, empty, empty, False, closest, seen))
 
 
 def _initial_configuration(config: RobotScenarioConfig, robot: RobotModel) -> FloatArray:
@@ -200,6 +248,8 @@ class KinematicResult:
         message: Why the run stopped early.
         wall_time: Wall time of the loop, s.
         final_q: The configuration after the last step.
+        laser_distance: The laser's ``d`` to the closest obstacle at each step, m (``inf``
+            where it sees none); ``None`` without a laser.
     """
 
     t: FloatArray
@@ -210,6 +260,7 @@ class KinematicResult:
     message: str
     wall_time: float
     final_q: FloatArray
+    laser_distance: FloatArray | None = None
 
 
 class KinematicSimulator:
@@ -237,8 +288,12 @@ class KinematicSimulator:
         seed: int = 0,
         stop_on_failure: bool = True,
         labels: list[str] | None = None,
+        laser: MountedLaser | None = None,
+        obstacles: list[Circle | ConvexPolygon] | None = None,
     ) -> None:
         self.robot = robot
+        self.laser = laser
+        self.obstacles = list(obstacles or [])
         self.controller = controller
         self.dt = float(dt)
         self.steps = max(1, round(duration / dt))
@@ -268,13 +323,15 @@ class KinematicSimulator:
         """
         self.controller.reset()
         q = self.robot.prepare(np.array(q0, dtype=np.float64))
-        ts, qs, qdots = [], [], []
+        ts, qs, qdots, distances = [], [], [], []
         errors: dict[str, list[float]] = {label: [] for label in self.labels}
         status, message = "completed", ""
         start = time.perf_counter()
         for step in range(self.steps):
             t = step * self.dt
-            context = ControlContext.at(self.robot, self._measured(q), t)
+            context = sensed_context(self.robot, self._measured(q), t, self.laser, self.obstacles)
+            if self.laser is not None:
+                distances.append(context.sensed.obstacle.d)
             qdot, solved = self.controller.solve(context)
             ts.append(t)
             qs.append(q)
@@ -295,6 +352,7 @@ class KinematicSimulator:
         return KinematicResult(
             np.array(ts), np.array(qs), np.array(qdots),
             {k: np.array(v) for k, v in errors.items()}, status, message, wall, q,
+            np.array(distances) if self.laser is not None else None,
         )  # fmt: skip
 
 
@@ -325,6 +383,11 @@ def summarise_robot_run(scenario: RobotScenario, result: KinematicResult) -> dic
         "min_joint_limit_margin": margin,
         "max_velocity_ratio": ratio,
         "max_abs_qdot": _max_or_none(np.abs(result.qdot)),
+        "min_laser_distance": (
+            None
+            if result.laser_distance is None or not len(result.laser_distance)
+            else float(np.min(result.laser_distance))
+        ),
         "steps": len(result.t),
         "simulated_time_s": float(len(result.t) * scenario.config.simulation.dt),
         "wall_time_s": result.wall_time,
@@ -349,6 +412,7 @@ def log_columns(scenario: RobotScenario) -> list[str]:
         + [f"q{i}" for i in range(robot.nq)]
         + [f"qdot{i}" for i in range(robot.nu)]
         + [f"e_{label}" for label in scenario.task_labels]
+        + (["laser_d"] if scenario.laser is not None else [])
     )
 
 
@@ -367,9 +431,11 @@ def write_robot_outputs(
     (staging / "config.resolved.yaml").write_text(
         yaml.safe_dump(data, sort_keys=False), encoding="utf-8"
     )
+    laser = [] if result.laser_distance is None else [result.laser_distance]
     table = np.column_stack(
-        [result.t, result.q, result.qdot, *[result.errors[k] for k in scenario.task_labels]]
-    )
+        [result.t, result.q, result.qdot, *[result.errors[k] for k in scenario.task_labels],
+         *laser]
+    )  # fmt: skip
     np.savetxt(
         staging / "log.csv", table, delimiter=",", fmt="%.10g",
         header=",".join(log_columns(scenario)), comments="",

@@ -1,0 +1,125 @@
+"""A laser on a frame of any robot (``MountedLaser``, YAML ``sensors.laser``).
+
+On the paper robot's own URDF read as any robot (a unicycle base, the paper's locked joints),
+a laser on its laser frame, measuring from ``O0``, must give what the paper robot's pipeline
+gives: the same ``d`` and the ``J_d`` of eq. (13). Its ``J_d`` is checked against finite
+differences of the measured distance, and the obstacle damper keeps any robot off an obstacle.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from servoqp.config.loader import scenario_from_mapping
+from servoqp.exceptions import ServoqpError
+from servoqp.robot import DESCRIPTION_DIR, RobotModel, load_robot
+from servoqp.sensors import Circle, LaserScanner, MountedLaser, ObstacleExtractor
+from servoqp.sim.runner import build_any, run_robot_scenario
+
+URDF = DESCRIPTION_DIR / "servoqp_mobile_manipulator.urdf"
+PAPER = load_robot()
+LOCKED = dict(PAPER.config.locked_joints)
+OBSTACLES = [Circle(np.array([1.6, 0.5]), 0.3), Circle(np.array([0.4, -1.4]), 0.25)]
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return RobotModel.from_urdf(URDF, base="unicycle", locked_joints=LOCKED)
+
+
+def o0_in_laser_frame():
+    """``O0 = (Dx, 0)`` of ``F_M`` in the laser's frame."""
+    lx, ly, yaw = PAPER.parameters.laser_mount
+    dx, dy = PAPER.parameters.Dx - lx, -ly
+    return (math.cos(yaw) * dx + math.sin(yaw) * dy, -math.sin(yaw) * dx + math.cos(yaw) * dy)
+
+
+def states(count, seed=2):
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        yield np.array([*rng.uniform(-0.3, 0.3, 2), rng.uniform(-math.pi, math.pi),
+                        rng.uniform(0.3, 2.8), rng.uniform(-1.2, 1.2)])  # fmt: skip
+
+
+def test_the_mounted_laser_is_the_paper_robot_s(robot):
+    scanner = LaserScanner(max_range=6.0)
+    mounted = MountedLaser(robot, PAPER.config.laser_frame, scanner, 0.25, o0_in_laser_frame())
+    paper = ObstacleExtractor(laser_mount=PAPER.parameters.laser_mount, window=0.25)
+    o0 = np.array([PAPER.parameters.Dx, 0.0])
+    for state in states(20):
+        q = PAPER.pinocchio_configuration(state)
+        closest, seen = mounted.measure(q, OBSTACLES)
+        expected = paper.measure_all(scanner.scan(PAPER.laser_pose(state), OBSTACLES), o0)
+        assert len(seen) == len(expected) > 0
+        for ours, theirs in zip(seen, expected, strict=True):
+            assert ours.d == pytest.approx(theirs.d, abs=1e-12)
+            assert theirs.jacobian is None  # eq. (13)'s closed form, over the same 4 inputs
+            np.testing.assert_allclose(
+                ours.distance_jacobian(), theirs.distance_jacobian(), atol=1e-12
+            )
+        assert closest is seen[0]
+
+
+def test_the_distance_jacobian_matches_finite_differences(robot):
+    scanner = LaserScanner(max_range=6.0, resolution=math.radians(0.05))  # dense: a smooth d
+    mounted = MountedLaser(robot, PAPER.config.laser_frame, scanner, 0.25, (0.1, 0.05))
+    h = 1e-5
+    for state in states(5, seed=8):
+        q = PAPER.pinocchio_configuration(state)
+        closest, _ = mounted.measure(q, OBSTACLES)
+        J = closest.distance_jacobian()
+        for i in range(robot.nu):
+            step = np.zeros(robot.nu)
+            step[i] = h
+            ahead, _ = mounted.measure(robot.integrate(q, step, 1.0), OBSTACLES)
+            behind, _ = mounted.measure(robot.integrate(q, -step, 1.0), OBSTACLES)
+            assert (ahead.d - behind.d) / (2 * h) == pytest.approx(J[i], abs=2e-4)
+
+
+def scenario(damper: bool):
+    constraints = [{"type": "velocity_bounds", "limits": [0.5, 1.0, 1.0, 1.0]}]
+    if damper:
+        constraints.append(
+            {"type": "obstacle_damper", "d_influence": 0.6, "d_security": 0.35, "xi": 0.1}
+        )
+    return {
+        "name": "laser",
+        "robot": {"type": "urdf", "urdf": str(URDF), "base": "unicycle", "locked_joints": LOCKED},
+        "initial": {"joints": {"arm_joint_1": 1.5}},
+        "scene": {"obstacles": [{"type": "circle", "center": [1.5, 0.05], "radius": 0.3}]},
+        "sensors": {"laser": {"frame": PAPER.config.laser_frame, "max_range": 4.0}},
+        "controller": {"law": "qp", "mode": "hierarchy", "tasks": [
+            {"type": "frame", "frame": "base_link", "axes": ["x", "y"], "gain": 0.5,
+             "target": {"position": [3.0, 0.0, 0.0]}, "priority": 0},
+            {"type": "posture", "priority": 1}],
+            "constraints": constraints},
+        "simulation": {"duration": 20.0},
+    }  # fmt: skip
+
+
+def test_the_obstacle_damper_keeps_any_robot_off_the_obstacle():
+    """Straight through a circle without the damper; with it, never closer than d_s."""
+    run = {}
+    for damper in (False, True):
+        built = build_any(scenario_from_mapping(scenario(damper), "laser.yaml"), Path.cwd())
+        result, summary = run_robot_scenario(built)
+        assert summary["metrics"]["status"] == "completed"
+        run[damper] = summary["metrics"]["min_laser_distance"]
+        assert result.laser_distance is not None
+        assert len(result.laser_distance) == len(result.t)
+    assert run[False] < 0.2  # the laser's reference point runs into the obstacle
+    assert run[True] >= 0.35 - 1e-3  # the damper: d_s is never crossed (to one step's drift)
+
+
+def test_a_laser_frame_must_be_level_and_exist():
+    data = scenario(True)
+    data["sensors"]["laser"]["frame"] = "camera_optical_frame"  # z forward, not up
+    with pytest.raises(ServoqpError, match=r"sensors.laser: laser frame 'camera_optical_frame'"):
+        build_any(scenario_from_mapping(data, "laser.yaml"), Path.cwd())
+    data["sensors"]["laser"]["frame"] = "laser_fram"
+    with pytest.raises(ServoqpError, match="Did you mean 'laser_frame'"):
+        build_any(scenario_from_mapping(data, "laser.yaml"), Path.cwd())
