@@ -15,10 +15,13 @@ def robot() -> MobileManipulator:
     return load_robot()
 
 
-def random_states(rng: np.random.Generator, count: int) -> np.ndarray:
-    """States [x, y, theta, q1, q5] over wide ranges (eq. (1) holds at any angle)."""
-    low = [-10.0, -10.0, -math.pi, -math.pi, -math.pi]
-    high = [10.0, 10.0, math.pi, 2 * math.pi, math.pi]
+def random_states(rng: np.random.Generator, count: int, position: float = 10.0) -> np.ndarray:
+    """States [x, y, theta, q1, q5] over wide ranges (eq. (1) holds at any angle).
+
+    ``x`` and ``y`` within ``position`` m of the origin.
+    """
+    low = [-position, -position, -math.pi, -math.pi, -math.pi]
+    high = [position, position, math.pi, 2 * math.pi, math.pi]
     return rng.uniform(low, high, size=(count, 5))
 
 

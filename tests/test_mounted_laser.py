@@ -20,6 +20,8 @@ from servoqp.robot import DESCRIPTION_DIR, RobotModel, load_robot
 from servoqp.sensors import Circle, LaserScanner, MountedLaser, ObstacleExtractor
 from servoqp.sim.runner import build_any, run_robot_scenario
 
+from conftest import random_states
+
 URDF = DESCRIPTION_DIR / "servoqp_mobile_manipulator.urdf"
 PAPER = load_robot()
 LOCKED = dict(PAPER.config.locked_joints)
@@ -38,11 +40,8 @@ def o0_in_laser_frame():
     return (math.cos(yaw) * dx + math.sin(yaw) * dy, -math.sin(yaw) * dx + math.cos(yaw) * dy)
 
 
-def states(count, seed=2):
-    rng = np.random.default_rng(seed)
-    for _ in range(count):
-        yield np.array([*rng.uniform(-0.3, 0.3, 2), rng.uniform(-math.pi, math.pi),
-                        rng.uniform(0.3, 2.8), rng.uniform(-1.2, 1.2)])  # fmt: skip
+def states(count, seed=3):
+    return random_states(np.random.default_rng(seed), count, position=0.3)
 
 
 def test_the_mounted_laser_is_the_paper_robot_s(robot):

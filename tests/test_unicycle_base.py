@@ -19,6 +19,8 @@ from servoqp.exceptions import RobotDescriptionError, ServoqpError
 from servoqp.robot import DESCRIPTION_DIR, RobotModel, Wheels, load_robot
 from servoqp.sim.runner import build_any, load_any, run_robot_scenario
 
+from conftest import random_states
+
 URDF = DESCRIPTION_DIR / "servoqp_mobile_manipulator.urdf"
 PAPER = load_robot()
 LOCKED = dict(PAPER.config.locked_joints)
@@ -30,10 +32,7 @@ def unicycle():
 
 
 def states(count, seed=3):
-    rng = np.random.default_rng(seed)
-    for _ in range(count):
-        yield np.array([*rng.uniform(-2, 2, 2), rng.uniform(-math.pi, math.pi),
-                        rng.uniform(0.3, 2.8), rng.uniform(-1.2, 1.2)])  # fmt: skip
+    return random_states(np.random.default_rng(seed), count, position=2.0)
 
 
 def test_the_inputs_are_v_omega_and_the_joints(unicycle):
