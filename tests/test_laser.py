@@ -338,3 +338,19 @@ class TestEveryObstacle:
             )
             == []
         )
+
+
+def test_no_obstacle_is_measured_nearer_than_any_obstacle_is():
+    """A regression (TIAGo's base laser among three cylinders): three echoes at a cylinder's
+    silhouette, split from it at grazing incidence, were fitted by a wide circle whose foot
+    point lay in free space next to the robot (d = 0.26 m, the nearest surface being 0.56 m
+    away). A foot point the laser sees through gives way to the nearest echo."""
+    obstacles = [Circle([1.6, 0.15], 0.25), Circle([2.6, 1.05], 0.2), Circle([2.7, -0.75], 0.25)]
+    centre = np.array([0.804, -0.001])
+    nearest = min(float(np.linalg.norm(centre - o.center)) - o.radius for o in obstacles)
+    scanner = LaserScanner(max_range=5.0)
+    for yaw in np.radians(np.linspace(0.0, 0.4, 9)):
+        laser = centre + 0.2 * np.array([math.cos(yaw), math.sin(yaw)])
+        scan = scanner.scan([*laser, yaw], obstacles)
+        found = ObstacleExtractor().measure_all(scan, (-0.2, 0.0))  # from the base's centre
+        assert min(m.d for m in found) >= nearest - 1e-9

@@ -18,7 +18,7 @@ from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ServoqpError
 from servoqp.robot import DESCRIPTION_DIR, RobotModel, load_robot
 from servoqp.sensors import Circle, LaserScanner, MountedLaser, ObstacleExtractor
-from servoqp.sim.runner import build_any, run_robot_scenario
+from servoqp.sim.runner import build_any, load_any, run_robot_scenario
 
 from conftest import random_states
 
@@ -122,3 +122,21 @@ def test_a_laser_frame_must_be_level_and_exist():
     data["sensors"]["laser"]["frame"] = "laser_fram"
     with pytest.raises(ServoqpError, match="Did you mean 'laser_frame'"):
         build_any(scenario_from_mapping(data, "laser.yaml"), Path.cwd())
+
+
+def test_the_bundled_tiago_scenario_keeps_its_laser_distance():
+    """configs/tiago_obstacles.yaml: TIAGo's base laser (a frame added in YAML) measures three
+    obstacles; the damper's rows act, d never goes below d_s, the camera task converges."""
+    pytest.importorskip("example_robot_data")
+    config = Path(__file__).resolve().parents[1] / "configs" / "tiago_obstacles.yaml"
+    built = load_any(config)
+    assert built.laser is not None
+    assert built.laser.frame == "base_laser"
+    result, summary = run_robot_scenario(built)
+    m = summary["metrics"]
+    assert m["status"] == "completed"
+    assert m["min_laser_distance"] >= 0.45 - 1e-6  # d_security
+    assert result.laser_distance is not None
+    assert np.mean(result.laser_distance < 0.8) > 0.2  # the damper's rows are in play
+    camera = result.errors["camera_points"]
+    assert camera[-1] < 2e-3 * camera[0]

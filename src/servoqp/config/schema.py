@@ -310,6 +310,20 @@ class WheelsConfig(_Strict):
     track: float = Field(gt=0.0, description="Distance between the wheels' contacts, m.")
 
 
+class AddedFrameConfig(_Strict):
+    """A frame added to the URDF's model, fixed to one of its frames."""
+
+    name: str = Field(description="The new frame's name.")
+    parent: str = Field(description="The frame it is fixed to (a link, a joint, a sensor).")
+    position: tuple[float, float, float] = Field(
+        (0.0, 0.0, 0.0), description="Its position in the parent frame, m."
+    )
+    rpy_deg: tuple[float, float, float] = Field(
+        (0.0, 0.0, 0.0),
+        description="Its roll, pitch, yaw in the parent frame (R = Rz Ry Rx), deg.",
+    )
+
+
 class URDFRobotConfig(_Strict):
     """Any robot: a URDF file, or a robot of the example-robot-data package."""
 
@@ -337,6 +351,11 @@ class URDFRobotConfig(_Strict):
         None,
         description="With base unicycle: the drive wheels the base turns (rolling without "
         "slipping; they are no inputs). Or lock them with locked_joints.",
+    )
+    frames: list[AddedFrameConfig] = Field(
+        default_factory=list,
+        description="Frames to add (a camera on a wrist, a laser on a base), each fixed to a "
+        "frame of the URDF.",
     )
     equal_limits: Literal["unlimited", "locked"] = Field(
         "unlimited",

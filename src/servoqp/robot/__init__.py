@@ -19,7 +19,7 @@ from servoqp.robot.mobile_manipulator import (
     PaperParameters,
     load_robot,
 )
-from servoqp.robot.model import EqualLimitsWarning, RobotModel
+from servoqp.robot.model import AddedFrame, EqualLimitsWarning, RobotModel
 from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP, Wheels, integrate_unicycle
 
 __all__ = [
@@ -29,6 +29,7 @@ __all__ = [
     "REFERENCE_FRAMES",
     "STATE_NAMES",
     "UNICYCLE_INPUT_MAP",
+    "AddedFrame",
     "EqualLimitsWarning",
     "JointLimits",
     "Kinematics",

@@ -17,7 +17,8 @@ from __future__ import annotations
 import importlib
 import math
 import warnings
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
@@ -44,6 +45,21 @@ _ROOT_JOINTS = {"floating": pin.JointModelFreeFlyer, "planar": pin.JointModelPla
 
 EqualLimits = Literal["unlimited", "locked"]
 """What a joint whose URDF limits are equal (``lower == upper``) becomes."""
+
+
+@dataclass(frozen=True)
+class AddedFrame:
+    """A frame added to a URDF's model: a camera or a laser mounted where the URDF has none.
+
+    Attributes:
+        name: The new frame's name (not one of the model's).
+        parent: The frame it is fixed to (any frame of the model: a link, a joint, a sensor).
+        placement: Its pose in ``parent`` (``T_parent_frame``).
+    """
+
+    name: str
+    parent: str
+    placement: pin.SE3
 
 
 class EqualLimitsWarning(ServoqpWarning):
@@ -175,6 +191,7 @@ class RobotModel:
         name: str = "",
         equal_limits: EqualLimits = "unlimited",
         wheels: Wheels | None = None,
+        frames: Sequence[AddedFrame] = (),
     ) -> RobotModel:
         """Load the kinematic tree of a URDF (no meshes are read).
 
@@ -190,6 +207,8 @@ class RobotModel:
             name: A label (default: the URDF's robot name).
             wheels: A unicycle's drive wheels, joints of the URDF that the base then turns
                 (rolling without slipping; they are no inputs); or lock them.
+            frames: Frames to add, each fixed to a frame of the model (a camera on a wrist, a
+                laser on a base the URDF has none on).
             equal_limits: What a 1-dof joint whose URDF limits are equal becomes (a wheel
                 written ``lower = upper = 0``, as centauro's, or a pendulum's joints):
                 ``unlimited`` (no position limit, as Pink reads it) or ``locked`` (fixed at
@@ -241,6 +260,8 @@ class RobotModel:
             )
         if locked:
             model, references = _lock(model, locked, references, str(urdf))
+        for frame in frames:
+            _add_frame(model, frame, str(urdf))
         robot = cls(
             model,
             name=name,
@@ -262,6 +283,7 @@ class RobotModel:
         equal_limits: EqualLimits = "unlimited",
         base: Base | None = None,
         wheels: Wheels | None = None,
+        frames: Sequence[AddedFrame] = (),
     ) -> RobotModel:
         """Load a robot shipped by the ``example-robot-data`` package, from the installed files.
 
@@ -276,6 +298,7 @@ class RobotModel:
             base: The root (see :meth:`from_urdf`); default the package's own (a free flyer
                 for talos, fixed for panda).
             wheels: A unicycle's drive wheels (see :meth:`from_urdf`).
+            frames: Frames to add (see :meth:`from_urdf`).
 
         Raises:
             RobotDescriptionError: if the package is not installed (with the install command)
@@ -309,6 +332,7 @@ class RobotModel:
             name=robot,
             equal_limits=equal_limits,
             wheels=wheels,
+            frames=frames,
         )
 
     # ------------------------------------------------------------------ configurations
@@ -636,6 +660,30 @@ class RobotModel:
             if index >= 2:
                 inputs[index] = limits[velocity]
         return inputs
+
+
+def _add_frame(model: pin.Model, frame: AddedFrame, source: str) -> None:
+    """Add ``frame`` to ``model`` (an operational frame on its parent's joint).
+
+    Raises:
+        RobotDescriptionError: for a name the model has, or a parent it has not.
+    """
+    names = [f.name for f in model.frames]
+    if model.existFrame(frame.name):
+        raise RobotDescriptionError(f"{source}: frames: '{frame.name}' is already a frame.")
+    if not model.existFrame(frame.parent):
+        raise RobotDescriptionError(
+            f"{source}: frames: {frame.name}: no parent frame '{frame.parent}'."
+            f"{did_you_mean(frame.parent, names)}"
+        )
+    parent_id = model.getFrameId(frame.parent)
+    parent = model.frames[parent_id]
+    model.addFrame(
+        pin.Frame(
+            frame.name, parent.parentJoint, parent_id, parent.placement * frame.placement,
+            pin.FrameType.OP_FRAME,
+        )
+    )  # fmt: skip
 
 
 def _lock(

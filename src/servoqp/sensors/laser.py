@@ -379,6 +379,41 @@ class _LocalFit:
     curvature: float
 
 
+def _seen_through(scan: LaserScan, point: FloatArray, margin: float) -> bool:
+    """Whether the beams towards ``point`` (laser frame) pass it by more than ``margin``.
+
+    The beam nearest to its direction and its two neighbours: if none returns an echo before
+    ``|point| + margin``, the laser sees through the point. A point outside the field of view
+    is not seen through.
+    """
+    angles = scan.angles
+    count = len(angles)
+    if count < 2:
+        return False
+    step = float(angles[1] - angles[0])
+    bearing = math.atan2(float(point[1]), float(point[0]))
+    offset = (bearing - float(angles[0])) % (2.0 * math.pi)
+    beam = round(offset / step)
+    if scan.full_circle:
+        beams = [(beam + k) % count for k in (-1, 0, 1)]
+    elif beam > count - 1 + 0.5 or offset > float(angles[-1] - angles[0]) + 0.5 * step:
+        return False
+    else:
+        beams = [b for b in (beam - 1, beam, beam + 1) if 0 <= b < count]
+    reach = math.hypot(float(point[0]), float(point[1])) + margin
+    return all(not scan.hit[b] or float(scan.ranges[b]) > reach for b in beams)
+
+
+def _nearest_echo(points: FloatArray, reference: FloatArray) -> _LocalFit:
+    """The echo nearest to ``reference`` as the closest point.
+
+    Its distance, the normal from it, no curvature (an edge).
+    """
+    offsets = reference - points
+    nearest = int(np.add.reduce(offsets * offsets, axis=1).argmin())
+    return _fit_local(points[nearest : nearest + 1], reference)
+
+
 def _fit_local(points: FloatArray, reference: FloatArray) -> _LocalFit:
     """Distance from ``reference`` to the curve through ``points``, normal at the foot, curvature.
 
@@ -552,6 +587,15 @@ class ObstacleExtractor:
         """``(d, alpha, chi)`` of the obstacle whose echo nearest to ``P`` is on ``beam``."""
         local = self._neighbourhood(scan, beam)
         fit = _fit_local(local, laser_ref)
+        # A fit whose foot point lies beyond its echoes, in space the laser sees as free (a few
+        # echoes at an obstacle's edge fitted by a wide circle), is false: the nearest echo
+        # decides. A foot in a closer obstacle's shadow (an edge continued) is kept.
+        nx, ny = fit.normal
+        foot = laser_ref - fit.distance * np.array([nx, ny])
+        offsets = local - foot
+        beyond = float(np.add.reduce(offsets * offsets, axis=1).min()) > self.window**2
+        if beyond and _seen_through(scan, foot, self.window):
+            fit = _nearest_echo(local, laser_ref)
         c, s = self._cos_yaw, self._sin_yaw
         nx, ny = fit.normal
         nx, ny = c * nx - s * ny, s * nx + c * ny  # into F_M

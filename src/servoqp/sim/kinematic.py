@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 import yaml
 
 from servoqp._validation import FloatArray
@@ -25,7 +26,7 @@ from servoqp.config.stack import BuildEnvironment
 from servoqp.controllers.base import Measurements
 from servoqp.controllers.stack import TaskStackController, build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError
-from servoqp.robot import RobotModel, Wheels
+from servoqp.robot import AddedFrame, RobotModel, Wheels
 from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner
 from servoqp.sensors.mounted import MountedLaser
 from servoqp.tasks import ControlContext
@@ -109,6 +110,13 @@ def build_robot_scenario(
     base = base_dir if base_dir is not None else Path.cwd()
     r = config.robot
     wheels = None if r.wheels is None else Wheels(**r.wheels.model_dump())
+    frames = [
+        AddedFrame(
+            f.name, f.parent,
+            pin.SE3(pin.rpy.rpyToMatrix(*np.radians(f.rpy_deg)), np.array(f.position)),
+        )
+        for f in r.frames
+    ]  # fmt: skip
     try:
         if r.example_robot_data is not None:
             robot = RobotModel.from_example_robot_data(
@@ -117,6 +125,7 @@ def build_robot_scenario(
                 equal_limits=r.equal_limits,
                 base=r.base,
                 wheels=wheels,
+                frames=frames,
             )
         else:
             assert r.urdf is not None  # the schema asks for one of the two
@@ -127,6 +136,7 @@ def build_robot_scenario(
                 srdf=_resolve(r.srdf, base) if r.srdf is not None else None,
                 equal_limits=r.equal_limits,
                 wheels=wheels,
+                frames=frames,
             )
     except ServoqpError as exc:
         raise type(exc)(f"{where}: robot: {exc}") from None
