@@ -169,7 +169,7 @@ def test_registry_errors():
 @pytest.mark.parametrize(
     ("factory", "message"),
     [
-        (lambda: JointTask("q3", 0.0), "joint must be one of"),
+        (lambda: JointTask("", 0.0), "joint must be a joint's name"),
         (lambda: DistanceTask(0.0), "d0 must be > 0"),
         (lambda: JointTask("q5", 0.0, gain=0.0), "gain must be > 0"),
         (lambda: JointTask("q5", 0.0, weight=-1.0), "weight must be > 0"),

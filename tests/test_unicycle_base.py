@@ -220,3 +220,23 @@ def test_the_bundled_tiago_scenario_servoes_with_its_wheeled_base():
     steps = np.diff(result.q[:, :2], axis=0)
     sideways = -steps[:, 0] * np.sin(middle) + steps[:, 1] * np.cos(middle)
     assert np.max(np.abs(sideways)) < 1e-12
+
+
+def test_a_joint_task_by_name_on_any_robot(tiago):
+    from servoqp.tasks import ControlContext, JointTask
+
+    q = tiago.neutral()
+    q[tiago.configuration_index("head_1_joint")] = 0.3
+    value = JointTask("head_1_joint", 0.1).evaluate(ControlContext.at(tiago, q))
+    assert value.e[0] == pytest.approx(0.2)
+    iq, iu = tiago.joint_input("head_1_joint")
+    assert iq == tiago.configuration_index("head_1_joint")
+    expected = np.zeros((1, tiago.nu))
+    expected[0, iu] = 1.0
+    np.testing.assert_array_equal(value.J, expected)
+    # the row is the joint's input: the task's rate is J u for any input
+    u = np.random.default_rng(1).normal(size=tiago.nu)
+    rate = (tiago.integrate(q, u, 1e-6)[iq] - q[iq]) / 1e-6
+    assert rate == pytest.approx(float((value.J @ u)[0]), rel=1e-6)
+    with pytest.raises(RobotDescriptionError, match="Did you mean 'head_1_joint'"):
+        JointTask("head_1_joynt", 0.0).evaluate(ControlContext.at(tiago, q))

@@ -21,7 +21,7 @@ from pydantic import BaseModel, ConfigDict, Field, NonNegativeInt, PositiveFloat
 
 from servoqp._validation import FloatArray
 from servoqp.constraints import CONSTRAINTS
-from servoqp.exceptions import ConfigError
+from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.qp.sources import BoundsSource, InequalitySource
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon
@@ -163,15 +163,23 @@ class PanCentringSpec(TaskSpecBase):
 
 
 class JointSpec(TaskSpecBase):
-    """One arm joint of the paper robot to a target angle."""
+    """One joint to a target: q1 or q5 on the paper robot, a URDF joint on any robot."""
 
     type: Literal["joint"]
-    joint: Literal["q1", "q5"] = Field(description="The joint.")
-    target_deg: float = Field(description="Target angle, deg.")
+    joint: str = Field(description="The joint: q1 or q5 (paper robot), else a URDF joint's name.")
+    target_deg: float | None = Field(None, description="Target angle of a revolute joint, deg.")
+    target: float | None = Field(None, description="Or the target in rad (revolute) or m.")
 
     def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
         """The constructor arguments of this type."""
-        return {"joint": self.joint, "target": math.radians(self.target_deg)}
+        if (self.target_deg is None) == (self.target is None):
+            raise ConfigError("give exactly one of target_deg and target.")
+        try:
+            env.robot.joint_input(self.joint)  # the robot has it (a "did you mean" otherwise)
+        except ServoqpError as exc:
+            raise ConfigError(str(exc)) from None
+        target = math.radians(self.target_deg) if self.target_deg is not None else self.target
+        return {"joint": self.joint, "target": target}
 
 
 class DistanceSpec(TaskSpecBase):
@@ -327,6 +335,7 @@ class BlendSpec(TaskSpecBase):
 
     def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
         """The constructor arguments of this type."""
+        env.need_laser()
         if not self.d_end < self.d_start:
             raise ConfigError(f"d_end ({self.d_end} m) must be < d_start ({self.d_start} m).")
         return {"task_a": _build_nested(self.a, env, "a"),

@@ -68,6 +68,9 @@ class Kinematics(Protocol):
     def posture_error(self, q: Any, q_ref: Any) -> tuple[FloatArray, FloatArray]:
         """``q ⊖ q_ref`` on the joints, and its Jacobian over the inputs."""
 
+    def joint_input(self, joint: str) -> tuple[int, int]:
+        """A joint's index in the configuration and in the inputs (a joint task's row)."""
+
     def configuration_index(self, joint: str) -> int:
         """Where a joint (by name) is in ``q``."""
 

@@ -371,6 +371,16 @@ class MobileManipulator:
         q_ref = self.check_state(q_ref)
         return q[3:5] - q_ref[3:5], _POSTURE_ROWS.copy()
 
+    def joint_input(self, joint: str) -> tuple[int, int]:
+        """``q1`` (or its URDF joint): (3, 2); ``q5``: (4, 3): its state and input indices.
+
+        Raises:
+            RobotDescriptionError: for any other name.
+        """
+        aliases = {self.config.q1_joint: "q1", self.config.q5_joint: "q5"}
+        index = self.configuration_index(aliases.get(joint, joint))
+        return index, index - 1
+
     def configuration_index(self, joint: str) -> int:
         """The index of ``q1`` (3) or ``q5`` (4) in the state.
 

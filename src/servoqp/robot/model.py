@@ -605,6 +605,26 @@ class RobotModel:
             f"{did_you_mean(joint, self.joint_names)}"
         )
 
+    def joint_input(self, joint: str) -> tuple[int, int]:
+        """A revolute or prismatic joint's index in ``q`` and in the inputs.
+
+        Raises:
+            RobotDescriptionError: for a joint that is not an input (a "did you mean"), or a
+                continuous one (its angle is a point on a circle: use a posture task).
+        """
+        for iq, iv, name in self._posture_v:
+            if name == joint:
+                if self.model.joints[self.model.getJointId(name)].nq != 1:
+                    raise RobotDescriptionError(
+                        f"{self.source}: '{joint}' is a continuous joint; a joint task needs "
+                        "a revolute or prismatic one (a posture task takes any)."
+                    )
+                return iq, self._input_of_velocity[iv]
+        raise RobotDescriptionError(
+            f"{self.source}: no joint '{joint}' among the inputs."
+            f"{did_you_mean(joint, self.joint_names)}"
+        )
+
     def posture_error(self, q: Any, q_ref: Any) -> tuple[FloatArray, FloatArray]:
         """``q ⊖ q_ref`` on the joints below the root, and its Jacobian over the inputs.
 

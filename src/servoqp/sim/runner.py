@@ -126,7 +126,13 @@ def stack_parameters(c: TaskStackConfig) -> dict[str, Any]:
         d0 = distance.d0
     return {
         "lambda": c.tasks[0].gain,
-        "q5_star": math.radians(q5.target_deg) if q5 is not None else 0.0,
+        "q5_star": (
+            0.0
+            if q5 is None
+            else math.radians(q5.target_deg)
+            if q5.target_deg is not None
+            else float(q5.target or 0.0)
+        ),
         "d0": d0,
         "d_plus": d_plus,
         "d_minus": None,
