@@ -44,3 +44,24 @@ def test_readme_yaml_is_valid(text):
 
 def test_there_are_yaml_examples():
     assert len(YAML_BLOCKS) >= 3
+
+
+def test_the_readme_s_own_robot_runs_as_it_says():
+    """The 29-line scenario of a URDF with a camera and a laser added in YAML servoes."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.runner import build_any, run_robot_scenario
+
+    (text,) = [t for t in YAML_BLOCKS if "my_camera" in t]
+    assert len(text.strip().splitlines()) < 30
+    scenario = build_any(
+        scenario_from_mapping(yaml.safe_load(text), "README.md"), ROOT / "configs"
+    )
+    result, summary = run_robot_scenario(scenario)
+    m = summary["metrics"]
+    assert m["status"] == "completed"
+    camera = result.errors["camera_points"]
+    assert camera[0] == pytest.approx(0.55, abs=0.01)
+    assert camera[-1] < 2.5e-4
+    assert 0.45 <= m["min_laser_distance"] < 0.7  # the damper acted, d_s kept
