@@ -240,3 +240,27 @@ def test_a_joint_task_by_name_on_any_robot(tiago):
     assert rate == pytest.approx(float((value.J @ u)[0]), rel=1e-6)
     with pytest.raises(RobotDescriptionError, match="Did you mean 'head_1_joint'"):
         JointTask("head_1_joynt", 0.0).evaluate(ControlContext.at(tiago, q))
+
+
+def test_frames_added_to_a_urdf():
+    import pinocchio as pin
+
+    from servoqp.robot import AddedFrame
+
+    offset = pin.SE3(pin.rpy.rpyToMatrix(0.1, 0.2, 0.3), np.array([0.1, -0.2, 0.3]))
+    robot = RobotModel.from_urdf(
+        URDF, base="unicycle", locked_joints=LOCKED,
+        frames=[AddedFrame("tool", "camera_optical_frame", offset)],
+    )  # fmt: skip
+    q = PAPER.pinocchio_configuration(np.array([0.3, -0.2, 0.4, 1.2, 0.3]))
+    expected = robot.frame_placement(q, "camera_optical_frame") * offset
+    np.testing.assert_allclose(robot.frame_pose(q, "tool"), expected.homogeneous, atol=1e-12)
+    # it moves with its parent: the same point Jacobian as the offset point of the parent
+    np.testing.assert_allclose(
+        robot.point_jacobian(q, "tool"),
+        robot.point_jacobian(q, "camera_optical_frame", offset.translation), atol=1e-12,
+    )  # fmt: skip
+    with pytest.raises(RobotDescriptionError, match="'base_link' is already a frame"):
+        RobotModel.from_urdf(URDF, frames=[AddedFrame("base_link", "base_link", offset)])
+    with pytest.raises(RobotDescriptionError, match="Did you mean 'arm_link_6'"):
+        RobotModel.from_urdf(URDF, frames=[AddedFrame("cam", "arm_link_7", offset)])
