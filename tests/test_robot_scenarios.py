@@ -141,7 +141,8 @@ def test_cli_run_writes_the_outputs_of_any_robot(tmp_path):
     assert set(summary["metrics"]["final_task_errors"]) == {"camera_points", "posture"}
     with (out / "log.csv").open() as log:
         rows = list(csv.reader(log))
-    assert rows[0][:2] == ["t", "q0"]
+    assert rows[0][:3] == ["t", "q_panda_joint1", "q_panda_joint2"]  # panda: a fixed base
+    assert "qdot_panda_joint7" in rows[0]
     assert rows[0][-2:] == ["e_camera_points", "e_posture"]
     assert len(rows) == 51
     assert sorted(p.name for p in (out / "figures").iterdir()) == ["joints.png", "task_errors.png"]

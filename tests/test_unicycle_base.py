@@ -264,3 +264,18 @@ def test_frames_added_to_a_urdf():
         RobotModel.from_urdf(URDF, frames=[AddedFrame("base_link", "base_link", offset)])
     with pytest.raises(RobotDescriptionError, match="Did you mean 'arm_link_6'"):
         RobotModel.from_urdf(URDF, frames=[AddedFrame("cam", "arm_link_7", offset)])
+
+
+def test_logs_name_the_base_and_the_joints(tiago):
+    assert len(tiago.configuration_names) == tiago.nq
+    assert len(tiago.input_names) == tiago.nu
+    assert tiago.configuration_names[:5] == [
+        "x",
+        "y",
+        "cos_theta",
+        "sin_theta",
+        "q_torso_lift_joint",
+    ]
+    assert tiago.input_names[:3] == ["v", "omega", "qdot_torso_lift_joint"]
+    assert "q_wheel_left_joint_cos" in tiago.configuration_names  # a continuous joint: 2 numbers
+    assert not any("wheel" in name for name in tiago.input_names)  # the base turns them

@@ -569,6 +569,37 @@ class RobotModel:
             indices.append((int(joint.idx_q), int(joint.idx_v), str(self.model.names[joint_id])))
         return indices
 
+    @property
+    def configuration_names(self) -> list[str]:
+        """A name per coordinate of ``q``, for logs: the base's, then ``q_<joint>``.
+
+        A free flyer: ``x y z qx qy qz qw``; a planar or unicycle base: ``x y cos_theta
+        sin_theta``; a continuous joint: ``q_<joint>_cos``, ``q_<joint>_sin``.
+        """
+        names = {
+            "fixed": [], "floating": ["x", "y", "z", "qx", "qy", "qz", "qw"],
+            "planar": ["x", "y", "cos_theta", "sin_theta"],
+            "unicycle": ["x", "y", "cos_theta", "sin_theta"],
+        }[self.base]  # fmt: skip
+        first = 1 if self.base == "fixed" else 2
+        for joint_id in range(first, self.model.njoints):
+            joint, name = self.model.joints[joint_id], str(self.model.names[joint_id])
+            names += [f"q_{name}"] if joint.nq == 1 else [f"q_{name}_cos", f"q_{name}_sin"]
+        return names
+
+    @property
+    def input_names(self) -> list[str]:
+        """A name per input, for logs: the base's, then ``qdot_<joint>``.
+
+        A free flyer: ``vx vy vz wx wy wz`` (LOCAL); planar: ``vx vy omega``; unicycle:
+        ``v omega`` (its driven wheels are no inputs).
+        """
+        names = {
+            "fixed": [], "floating": ["vx", "vy", "vz", "wx", "wy", "wz"],
+            "planar": ["vx", "vy", "omega"], "unicycle": ["v", "omega"],
+        }[self.base]  # fmt: skip
+        return names + [f"qdot_{name}" for _, _, name in self._posture_v]
+
     def _driven_wheels(self, wheels: Wheels) -> dict[int, FloatArray]:
         """The velocity index of each wheel joint, with its rates per ``(v, omega)``."""
         driven = {}

@@ -415,12 +415,16 @@ def summarise_robot_run(scenario: RobotScenario, result: KinematicResult) -> dic
 
 
 def log_columns(scenario: RobotScenario) -> list[str]:
-    """The columns of ``log.csv``: ``t``, ``q[i]``, ``qdot[i]``, ``e_<task>``."""
+    """The columns of ``log.csv``.
+
+    ``t``; the configuration's and the inputs' by name (``RobotModel.configuration_names``,
+    ``input_names``); ``e_<task>``; the laser's ``laser_d``, if there is one.
+    """
     robot = scenario.robot
     return (
         ["t"]
-        + [f"q{i}" for i in range(robot.nq)]
-        + [f"qdot{i}" for i in range(robot.nu)]
+        + robot.configuration_names
+        + robot.input_names
         + [f"e_{label}" for label in scenario.task_labels]
         + (["laser_d"] if scenario.laser is not None else [])
     )

@@ -327,7 +327,7 @@ def read_states(directory: Path, scenario: Scenario | RobotScenario) -> tuple[np
         header = lines.readline().strip().split(",")
         rows = [line.strip().split(",") for line in lines if line.strip()]
     if isinstance(scenario, RobotScenario):
-        names = [f"q{i}" for i in range(scenario.robot.nq)]
+        names = scenario.robot.configuration_names
         dt = scenario.config.simulation.dt
     else:
         names = ["x", "y", "theta", "q1", "q5"]
