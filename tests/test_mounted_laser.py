@@ -140,3 +140,8 @@ def test_the_bundled_tiago_scenario_keeps_its_laser_distance():
     assert np.mean(result.laser_distance < 0.8) > 0.2  # the damper's rows are in play
     camera = result.errors["camera_points"]
     assert camera[-1] < 2e-3 * camera[0]
+    from servoqp.viz.figures import robot_figures
+
+    figures = robot_figures(built, result)  # the base's path and the laser's d, drawn
+    assert set(figures) == {"task_errors", "joints", "base"}
+    assert len(figures["base"].axes) == 2

@@ -373,4 +373,45 @@ def robot_figures(scenario: RobotScenario, result: KinematicResult) -> dict[str,
     bottom.set_xlabel("t (s)")
     bottom.grid(alpha=0.3)
     figures["joints"] = fig
+    if robot.base in ("planar", "unicycle"):
+        figures["base"] = _base_figure(scenario, result)
     return figures
+
+
+def _base_figure(scenario: RobotScenario, result: KinematicResult) -> Figure:
+    """A planar base's path among the obstacles, and the laser's ``d``.
+
+    With the damper's distances, where there are a laser and a damper.
+    """
+    laser = result.laser_distance
+    fig, axes = plt.subplots(
+        1, 2 if laser is not None else 1, figsize=(10.0 if laser is not None else 5.6, 4.4),
+        constrained_layout=True, squeeze=False,
+    )  # fmt: skip
+    path = np.vstack([result.q[:, :2], result.final_q[None, :2]])
+    ax = axes[0, 0]
+    draw_obstacles(ax, scenario.obstacles)
+    ax.plot(path[:, 0], path[:, 1], color=_BASE, lw=1.4, label="base")
+    ax.plot(*path[0], "o", color=_BASE, ms=5, label="start")
+    ax.plot(*path[-1], "s", color=_BASE, ms=5, label="end")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"The base ({scenario.config.name})")
+    if laser is not None:
+        ax = axes[0, 1]
+        ax.plot(result.t, np.where(np.isfinite(laser), laser, np.nan), color=_BASE, lw=1.2)
+        for spec in scenario.config.controller.constraints:
+            for key, colour in (("d_influence", "#DD8452"), ("d_security", "#C44E52")):
+                value = getattr(spec, key, None)
+                if value is not None:
+                    ax.axhline(value, color=colour, ls="--", lw=0.9, label=key)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("d (m), from the laser")
+        ax.grid(alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
+        ax.set_title("The closest obstacle")
+    return fig
