@@ -145,3 +145,30 @@ def test_the_bundled_tiago_scenario_keeps_its_laser_distance():
     figures = robot_figures(built, result)  # the base's path and the laser's d, drawn
     assert set(figures) == {"task_errors", "joints", "base"}
     assert len(figures["base"].axes) == 2
+
+
+def test_the_blend_on_any_robot_is_the_paper_robot_s(robot):
+    """(1 - mu(d)) e_a + mu(d) e_b and its J_mu term from a mounted laser: the paper robot's
+    blend of the same tasks from its own laser, to 1e-12 (e and J), inside the blend region."""
+    from servoqp.controllers.base import Measurements
+    from servoqp.sim.kinematic import sensed_context
+    from servoqp.tasks import BlendedTask, ControlContext, DistanceTask, JointTask
+
+    scanner = LaserScanner(max_range=6.0)
+    mounted = MountedLaser(robot, PAPER.config.laser_frame, scanner, 0.25, o0_in_laser_frame())
+    paper = ObstacleExtractor(laser_mount=PAPER.parameters.laser_mount, window=0.25)
+    o0 = np.array([PAPER.parameters.Dx, 0.0])
+    ours = BlendedTask(JointTask("arm_joint_1", 1.0), DistanceTask(0.6), 2.0, 0.6)
+    theirs = BlendedTask(JointTask("q1", 1.0), DistanceTask(0.6), 2.0, 0.6)
+    blended = 0
+    for state in states(20):
+        q = PAPER.pinocchio_configuration(state)
+        mine = ours.evaluate(sensed_context(robot, q, 0.0, mounted, OBSTACLES))
+        closest = paper.measure(scanner.scan(PAPER.laser_pose(state), OBSTACLES), o0)
+        empty = np.zeros(0)
+        context = ControlContext(PAPER, Measurements(0.0, state, empty, empty, False, closest))
+        reference = theirs.evaluate(context)
+        np.testing.assert_allclose(mine.e, reference.e, atol=1e-12)
+        np.testing.assert_allclose(mine.J, reference.J, atol=1e-12)
+        blended += 0.0 < ours.mu(sensed_context(robot, q, 0.0, mounted, OBSTACLES)) < 1.0
+    assert blended >= 10  # most states inside the blend, where J_mu counts
