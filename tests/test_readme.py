@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -65,3 +66,34 @@ def test_the_readme_s_own_robot_runs_as_it_says():
     assert camera[0] == pytest.approx(0.55, abs=0.01)
     assert camera[-1] < 2.5e-4
     assert 0.45 <= m["min_laser_distance"] < 0.7  # the damper acted, d_s kept
+
+
+def test_the_readme_s_own_robot_keeps_its_points_in_view():
+    """The same scenario with a camera's intrinsics (sensors.camera) and the field of view as
+    hard rows: it still servoes, and every point stays 20 px inside the image."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.exceptions import ConfigError
+    from servoqp.sim.runner import build_any, run_robot_scenario
+    from servoqp.tasks import ControlContext
+
+    (text,) = [t for t in YAML_BLOCKS if "my_camera" in t]
+    data = yaml.safe_load(text)
+    points = data["controller"]["tasks"][0]["points"]
+    data["sensors"]["camera"] = {"frame": "my_camera", "axes": "paper"}  # x left, y up
+    data["controller"]["constraints"].append({"type": "field_of_view", "margin_px": 20.0})
+    with pytest.raises(ConfigError, match=r"constraints\[2\] \(field_of_view\): points"):
+        build_any(scenario_from_mapping(data, "README.md"), ROOT / "configs")
+    data["controller"]["constraints"][-1]["points"] = points
+    scenario = build_any(scenario_from_mapping(data, "README.md"), ROOT / "configs")
+    result, summary = run_robot_scenario(scenario)
+    assert summary["metrics"]["status"] == "completed"
+    assert result.errors["camera_points"][-1] < 2.5e-4
+    from servoqp.constraints.field_of_view import FrameFieldOfView
+    from servoqp.sensors import CameraIntrinsics
+
+    check = FrameFieldOfView(CameraIntrinsics(), "my_camera", np.array(points), 20.0, 1.0, "paper")
+    for q in result.q[::50]:
+        room = check.inequality(ControlContext.at(scenario.robot, q)).h  # gain (edge - s)
+        assert np.all(room >= -1e-9)  # every coordinate 20 px inside the image

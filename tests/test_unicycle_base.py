@@ -279,3 +279,42 @@ def test_logs_name_the_base_and_the_joints(tiago):
     assert tiago.input_names[:3] == ["v", "omega", "qdot_torso_lift_joint"]
     assert "q_wheel_left_joint_cos" in tiago.configuration_names  # a continuous joint: 2 numbers
     assert not any("wheel" in name for name in tiago.input_names)  # the base turns them
+
+
+def test_the_field_of_view_on_any_robot_is_the_paper_robot_s(unicycle):
+    """FrameFieldOfView (a camera on a frame, world points, the full L J_frame) on the paper
+    URDF read as any robot: the paper's field-of-view rows, to 1e-12 (the camera's twist has
+    only the three components of T_red in the planar configuration)."""
+    from servoqp.config.loader import load_scenario
+    from servoqp.constraints.field_of_view import FieldOfView, FrameFieldOfView
+    from servoqp.sim.scenario import build_scenario
+    from servoqp.tasks import ControlContext
+
+    scene = build_scenario(
+        load_scenario(Path(__file__).parents[1] / "configs" / "paper_method2.yaml")
+    )
+    intrinsics = scene.sensors.camera.intrinsics
+    theirs = FieldOfView(intrinsics, 20.0, 1.5)
+    ours = FrameFieldOfView(
+        intrinsics, PAPER.config.camera_frame, scene.scene.target.points, 20.0, 1.5, "paper"
+    )
+    for state in states(10, seed=4):
+        state[:3] = scene.q0[:3] + 0.1 * state[:3]  # near the start: the target ahead
+        expected = theirs.inequality(
+            ControlContext(PAPER, scene.sensors.measure(state, 0.0, "O0"))
+        )
+        got = ours.inequality(ControlContext.at(unicycle, PAPER.pinocchio_configuration(state)))
+        np.testing.assert_allclose(got.G, expected.G, atol=1e-12)
+        np.testing.assert_allclose(got.h, expected.h, atol=1e-12)
+
+
+def test_opencv_axes_put_the_image_edges_where_the_pixels_are():
+    from servoqp.constraints.field_of_view import FieldOfView
+    from servoqp.sensors import CameraIntrinsics
+
+    intrinsics = CameraIntrinsics(fx=500.0, fy=400.0, cx=300.0, cy=200.0, width=640, height=480)
+    view = FieldOfView(intrinsics, 10.0, axes="opencv")  # u = cx + fx X within [10, 630] px
+    assert 300.0 + 500.0 * np.array(view.x_range) == pytest.approx([10.0, 630.0])
+    assert 200.0 + 400.0 * np.array(view.y_range) == pytest.approx([10.0, 470.0])
+    paper = FieldOfView(intrinsics, 10.0)  # u = cx - fx X
+    assert 300.0 - 500.0 * np.array(paper.x_range) == pytest.approx([630.0, 10.0])

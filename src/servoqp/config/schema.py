@@ -414,9 +414,28 @@ class MountedLaserConfig(LaserConfig):
     )
 
 
+class MountedCameraConfig(_Strict):
+    """A pinhole camera on a frame of any robot (its z axis the optical axis)."""
+
+    frame: str = Field(description="The camera's frame, z forward.")
+    axes: Literal["opencv", "paper"] = Field(
+        "opencv",
+        description="The frame's x and y: opencv (x right, y down: u = cx + fx X) or paper "
+        "(x left, y up: u = cx - fx X).",
+    )
+    intrinsics: IntrinsicsConfig = Field(
+        default_factory=IntrinsicsConfig, description="Focal lengths, principal point, size."
+    )
+
+
 class RobotSensorsConfig(_Strict):
     """The sensors of any robot (each optional)."""
 
+    camera: MountedCameraConfig | None = Field(
+        None,
+        description="A pinhole camera on a frame: the field_of_view constraint keeps points "
+        "in its image.",
+    )
     laser: MountedLaserConfig | None = Field(
         None,
         description="A 2-D laser on a frame: it measures every obstacle of the scene for the "

@@ -21,6 +21,7 @@ from pydantic import BaseModel, ConfigDict, Field, NonNegativeInt, PositiveFloat
 
 from servoqp._validation import FloatArray
 from servoqp.constraints import CONSTRAINTS
+from servoqp.constraints.field_of_view import FieldOfView, FrameFieldOfView
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.qp.sources import BoundsSource, InequalitySource
 from servoqp.sensors.camera import CameraIntrinsics
@@ -55,6 +56,7 @@ class BuildEnvironment:
         dt: The control period, s.
         laser: Whether a laser measures the obstacles (the paper robot's, or one on a frame
             of any robot).
+        camera: A camera on a frame of any robot: its frame, intrinsics and axes.
     """
 
     robot: Any
@@ -67,6 +69,7 @@ class BuildEnvironment:
     velocity_limits: FloatArray | None = None
     dt: float = 0.01
     laser: bool = False
+    camera: tuple[str, CameraIntrinsics, str] | None = None
 
     def need_sensors(self) -> CameraIntrinsics:
         """The camera's intrinsics of the paper robot (whose laser comes with it).
@@ -473,16 +476,35 @@ class ObstacleDamperSpec(LevelConstraintSpecBase):
 
 
 class FieldOfViewSpec(LevelConstraintSpecBase):
-    """Every target point ``margin_px`` inside the image (paper robot's camera)."""
+    """Every target point ``margin_px`` inside the image.
+
+    The paper robot's camera, or ``sensors.camera`` on any robot.
+    """
 
     type: Literal["field_of_view"]
     margin_px: NonNegativeFloat = Field(20.0, description="Margin to the image's edges, px.")
     gain: PositiveFloat = Field(1.0, description="How fast an edge may be approached, 1/s.")
 
+    points: list[Point3] | None = Field(
+        None,
+        description="On any robot: the world points kept in view (those of its camera_points "
+        "task), m. The paper robot's are its target's.",
+    )
+
     def build(self, env: BuildEnvironment) -> BuiltConstraint:
         """Two rows per image coordinate, from the camera."""
-        intrinsics = env.need_sensors()
-        view = self.constraint_class()(intrinsics, self.margin_px, self.gain)
+        if env.camera is not None:
+            if not self.points:
+                raise ConfigError(
+                    "points: on any robot, the world points to keep in view (m), e.g. those of "
+                    "the camera_points task."
+                )
+            frame, intrinsics, axes = env.camera
+            view: FieldOfView = FrameFieldOfView(
+                intrinsics, frame, np.array(self.points), self.margin_px, self.gain, axes
+            )
+        else:
+            view = FieldOfView(env.need_sensors(), self.margin_px, self.gain)
         return BuiltConstraint(rows=view.inequality, priority=self.priority)
 
 

@@ -4,12 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError
 from servoqp.qp.types import Inequality
 from servoqp.sensors.camera import CameraIntrinsics
-from servoqp.sensors.visual import reduced_interaction_matrix
+from servoqp.sensors.visual import interaction_matrix, reduced_interaction_matrix
 from servoqp.tasks.base import ControlContext
+from servoqp.tasks.camera_points import project
 from servoqp.tasks.registry import CONSTRAINTS
+
+AXES = ("paper", "opencv")
+"""A camera frame's axes (``z`` forward in both): the paper's ``x`` left and ``y`` up
+(``u = cx - fx X``), or OpenCV's ``x`` right and ``y`` down (``u = cx + fx X``)."""
 
 
 @CONSTRAINTS.register("field_of_view")
@@ -33,7 +39,11 @@ class FieldOfView:
     """
 
     def __init__(
-        self, intrinsics: CameraIntrinsics, margin: float = 20.0, gain: float = 1.0
+        self,
+        intrinsics: CameraIntrinsics,
+        margin: float = 20.0,
+        gain: float = 1.0,
+        axes: str = "paper",
     ) -> None:
         if not 0.0 <= margin < 0.5 * min(intrinsics.width, intrinsics.height):
             raise ConfigError(
@@ -41,20 +51,34 @@ class FieldOfView:
             )
         if not gain > 0.0:
             raise ConfigError(f"field of view: gain must be > 0 (1/s), got {gain}.")
+        if axes not in AXES:
+            raise ConfigError(
+                f"field of view: axes must be one of {', '.join(AXES)}, got {axes!r}."
+            )
         self.gain = float(gain)
         i = intrinsics
-        self.x_range = ((i.cx - i.width + margin) / i.fx, (i.cx - margin) / i.fx)
-        self.y_range = ((i.cy - i.height + margin) / i.fy, (i.cy - margin) / i.fy)
+        if axes == "paper":  # u = cx - fx X, v = cy - fy Y
+            self.x_range = ((i.cx - i.width + margin) / i.fx, (i.cx - margin) / i.fx)
+            self.y_range = ((i.cy - i.height + margin) / i.fy, (i.cy - margin) / i.fy)
+        else:  # OpenCV: u = cx + fx X, v = cy + fy Y
+            self.x_range = ((margin - i.cx) / i.fx, (i.width - margin - i.cx) / i.fx)
+            self.y_range = ((margin - i.cy) / i.fy, (i.height - margin - i.cy) / i.fy)
         self._gain_limits: tuple[np.ndarray, np.ndarray] | None = None
 
     def inequality(self, context: ControlContext) -> Inequality:
         """Two rows per image coordinate (16 for four points)."""
         m = context.sensed
-        rows = reduced_interaction_matrix(m.s, m.depths) @ context.camera_jacobian()
-        gain_high, gain_low = self._limits(len(m.s))
-        gain_s = self.gain * m.s
+        return self._rows(
+            m.s, reduced_interaction_matrix(m.s, m.depths) @ context.camera_jacobian()
+        )
+
+    def _rows(self, s: FloatArray, rates: FloatArray) -> Inequality:
+        """``sdot = rates qdot`` kept from each edge: ``+-sdot <= gain (edge - s)``."""
+        gain_high, gain_low = self._limits(len(s))
+        gain_s = self.gain * s
         return Inequality(
-            np.concatenate((rows, -rows)), np.concatenate((gain_high - gain_s, gain_s - gain_low))
+            np.concatenate((rates, -rates)),
+            np.concatenate((gain_high - gain_s, gain_s - gain_low)),
         )
 
     def _limits(self, size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -64,3 +88,39 @@ class FieldOfView:
             low = np.tile([self.x_range[0], self.y_range[0]], size // 2)
             self._gain_limits = (self.gain * high, self.gain * low)
         return self._gain_limits
+
+
+class FrameFieldOfView(FieldOfView):
+    """:class:`FieldOfView` for a camera on a frame of any robot, seeing world points.
+
+    Each step the points are projected from the frame's placement (``x, y`` in its axes, ``z``
+    forward) and the rows are ``L(s, Z) J_frame`` (the full interaction matrix, 2n x 6, and
+    the frame's LOCAL Jacobian over the inputs).
+
+    Args:
+        intrinsics: The camera's.
+        frame: The camera's frame.
+        points: The world points to keep in view (n x 3), m.
+        margin: Pixels to keep from each edge, >= 0.
+        gain: 1/s, > 0.
+        axes: The frame's axes: ``opencv`` (``x`` right, ``y`` down) or ``paper``.
+    """
+
+    def __init__(
+        self,
+        intrinsics: CameraIntrinsics,
+        frame: str,
+        points: FloatArray,
+        margin: float = 20.0,
+        gain: float = 1.0,
+        axes: str = "opencv",
+    ) -> None:
+        super().__init__(intrinsics, margin, gain, axes)
+        self.frame = frame
+        self.points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+
+    def inequality(self, context: ControlContext) -> Inequality:
+        """Two rows per image coordinate."""
+        placement, jacobian = context.robot.frame_kinematics(context.q, self.frame)
+        s, depths = project(placement, self.points)
+        return self._rows(s, interaction_matrix(s, depths) @ jacobian)

@@ -27,6 +27,7 @@ from servoqp.controllers.base import Measurements
 from servoqp.controllers.stack import TaskStackController, build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.robot import AddedFrame, RobotModel, Wheels
+from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner
 from servoqp.sensors.mounted import MountedLaser
 from servoqp.tasks import ControlContext
@@ -153,9 +154,18 @@ def build_robot_scenario(
     laser = None
     if config.sensors.laser is not None:
         laser = _mounted_laser(config, robot, q0)
+    camera = None
+    if config.sensors.camera is not None:
+        c = config.sensors.camera
+        try:
+            robot.frame_id(c.frame)
+        except ServoqpError as exc:
+            raise ConfigError(f"{where}: sensors.camera: {exc}") from None
+        camera = (c.frame, CameraIntrinsics(**c.intrinsics.model_dump()), c.axes)
     env = BuildEnvironment(
-        robot=robot, q0=q0, obstacles=obstacles, dt=config.simulation.dt, laser=laser is not None
-    )
+        robot=robot, q0=q0, obstacles=obstacles, dt=config.simulation.dt,
+        laser=laser is not None, camera=camera,
+    )  # fmt: skip
     try:
         controller = build_stack_controller(config.controller, env)
         context = sensed_context(robot, q0, 0.0, laser, obstacles)
