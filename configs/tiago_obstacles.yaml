@@ -6,8 +6,9 @@ description: >
   The hqp strategy on a robot no one tailored servoqp to: TIAGo drives its unicycle base (its
   wheels turning with it) between three obstacles that its laser measures, never closer than
   d_security to any of them (the damper, a hard row per obstacle in range), while its head
-  camera brings four points 4.5 m ahead to their desired image (level 0) and a posture task
-  keeps the torso and the arm where they start (level 1).
+  camera brings four points 4.5 m ahead to their desired image (level 0), never losing them
+  (the field of view, hard rows: 20 px from the image's edges), and a posture task keeps the
+  torso and the arm where they start (level 1).
 
 robot:
   type: urdf
@@ -28,6 +29,10 @@ scene:
     - {type: circle, center: [2.9, 0.72], radius: 0.2}
 
 sensors:
+  camera:
+    frame: xtion_rgb_optical_frame
+    axes: opencv                   # x right, y down, z forward
+    intrinsics: {fx: 525.0, fy: 525.0, cx: 319.5, cy: 239.5, width: 640, height: 480}   # px
   laser:
     frame: base_laser
     fov_deg: 360.0                 # a full turn: no obstacle beside the base unseen
@@ -55,5 +60,8 @@ controller:
     - {type: velocity_bounds, limits: [0.5, 1.0, 0.07, 2.7, 3.66, 4.58, 4.58, 1.95, 1.76, 1.76, 3.0, 3.0]}
     - {type: joint_limits, gain: 5.0}   # 1/s
     - {type: obstacle_damper, d_influence: 0.8, d_security: 0.45, xi: 0.2}   # m, m, m/s: the base's radius is 0.27 m
+    - type: field_of_view          # the four points 20 px inside the image, hard rows
+      margin_px: 20.0
+      points: [[4.5, 0.15, 1.35], [4.5, -0.15, 1.35], [4.5, -0.15, 1.05], [4.5, 0.15, 1.05]]
 
 simulation: {dt: 0.01, duration: 30.0}

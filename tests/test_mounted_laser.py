@@ -145,6 +145,19 @@ def test_the_bundled_tiago_scenario_keeps_its_laser_distance():
     figures = robot_figures(built, result)  # the base's path and the laser's d, drawn
     assert set(figures) == {"task_errors", "joints", "base"}
     assert len(figures["base"].axes) == 2
+    from servoqp.constraints.field_of_view import FrameFieldOfView
+    from servoqp.sensors import CameraIntrinsics
+    from servoqp.tasks import ControlContext
+
+    camera = built.config.sensors.camera
+    assert camera is not None
+    spec = built.config.controller.constraints[-1]
+    view = FrameFieldOfView(
+        CameraIntrinsics(**camera.intrinsics.model_dump()), camera.frame,
+        np.array(spec.points), spec.margin_px, 1.0, camera.axes,
+    )  # fmt: skip
+    for q in result.q[::100]:  # every point 20 px inside the image throughout
+        assert np.all(view.inequality(ControlContext.at(built.robot, q)).h >= -1e-9)
 
 
 def test_the_blend_on_any_robot_is_the_paper_robot_s(robot):
