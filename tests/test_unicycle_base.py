@@ -318,3 +318,24 @@ def test_opencv_axes_put_the_image_edges_where_the_pixels_are():
     assert 200.0 + 400.0 * np.array(view.y_range) == pytest.approx([10.0, 470.0])
     paper = FieldOfView(intrinsics, 10.0)  # u = cx - fx X
     assert 300.0 - 500.0 * np.array(paper.x_range) == pytest.approx([630.0, 10.0])
+
+
+def test_the_bundled_pioneer_pan_scenario():
+    """configs/pioneer_pan.yaml, from its own URDF: the camera on a point ahead of the axle and
+    a pan joint, so its planar pose is fully actuated: the image error decays at the gain
+    (0.4 / s) once clear of the obstacle, which the laser's damper keeps beyond d_s."""
+    config = Path(__file__).resolve().parents[1] / "configs" / "pioneer_pan.yaml"
+    built = load_any(config)
+    assert built.robot.input_names == ["v", "omega", "qdot_pan_joint"]
+    camera = built.robot.frame_placement(built.q0, "camera_optical_frame").translation
+    np.testing.assert_allclose(camera, [0.103, 0.0, 0.335], atol=1e-12)  # 0.27 + 0.065 m up
+    result, summary = run_robot_scenario(built)
+    m = summary["metrics"]
+    assert m["status"] == "completed"
+    assert m["min_laser_distance"] >= 0.4 - 1e-6
+    assert result.laser_distance is not None
+    assert np.any(result.laser_distance < 0.7)  # the damper's rows were in play
+    error = result.errors["camera_points"]
+    assert error[-1] < 1e-4 * error[0]
+    rate = np.log(error[1200] / error[2700]) / 15.0
+    assert rate == pytest.approx(0.4, rel=0.05)
