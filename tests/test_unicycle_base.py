@@ -298,8 +298,8 @@ def test_the_field_of_view_on_any_robot_is_the_paper_robot_s(unicycle):
     ours = FrameFieldOfView(
         intrinsics, PAPER.config.camera_frame, scene.scene.target.points, 20.0, 1.5, "paper"
     )
-    for state in states(10, seed=4):
-        state[:3] = scene.q0[:3] + 0.1 * state[:3]  # near the start: the target ahead
+    for offset in states(10, seed=4):
+        state = scene.q0 + 0.05 * offset  # near the start: the target ahead
         expected = theirs.inequality(
             ControlContext(PAPER, scene.sensors.measure(state, 0.0, "O0"))
         )
@@ -339,3 +339,49 @@ def test_the_bundled_pioneer_pan_scenario():
     assert error[-1] < 1e-4 * error[0]
     rate = np.log(error[1200] / error[2700]) / 15.0
     assert rate == pytest.approx(0.4, rel=0.05)
+
+
+def test_pan_centring_on_any_robot_is_the_paper_robot_s(unicycle):
+    """Method 1's e1 = l^T (s - s*) from a camera task on the paper URDF read as any robot
+    (camera_points at the paper's target and desired pose, L at s*): the paper's e1 and its
+    row l^T L_red J_arm, to 1e-12."""
+    from servoqp.config.loader import load_scenario
+    from servoqp.sim.scenario import build_scenario
+    from servoqp.tasks import CameraPointsTask, ControlContext, PanCentringTask
+
+    scene = build_scenario(
+        load_scenario(Path(__file__).parents[1] / "configs" / "paper_method1.yaml")
+    )
+    camera = CameraPointsTask(
+        PAPER.config.camera_frame, scene.scene.target.points, scene.scene.desired_camera_pose(),
+        interaction="desired",
+    )  # fmt: skip
+    ours, theirs = PanCentringTask(camera=camera), PanCentringTask(scene.interaction)
+    for offset in states(10, seed=6):
+        state = scene.q0 + 0.05 * offset  # near the start: the target in view
+        expected = theirs.evaluate(ControlContext(PAPER, scene.sensors.measure(state, 0.0, "M")))
+        assert abs(expected.e[0]) > 1e-3
+        got = ours.evaluate(ControlContext.at(unicycle, PAPER.pinocchio_configuration(state)))
+        np.testing.assert_allclose(got.e, expected.e, atol=1e-12)
+        np.testing.assert_allclose(got.J, expected.J, atol=1e-12)
+
+
+def test_pan_centring_in_yaml_on_any_robot():
+    """``{type: pan_centring, of: {camera_points ...}}`` builds on any robot; without ``of`` it
+    needs the paper robot's camera."""
+    import yaml
+
+    config = Path(__file__).resolve().parents[1] / "configs" / "pioneer_pan.yaml"
+    data = yaml.safe_load(config.read_text())
+    camera = data["controller"]["tasks"][0]
+    data["controller"]["tasks"][1] = {"type": "pan_centring", "of": camera, "priority": 1}
+    built = build_any(scenario_from_mapping(data, "pioneer.yaml"), config.parent)
+    pan = built.controller.tasks[1]
+    from servoqp.tasks import ControlContext
+
+    context = ControlContext.at(built.robot, built.q0)
+    e = pan.evaluate(context).e[0]
+    assert e == pytest.approx(float(np.mean(built.controller.tasks[0].evaluate(context).e[0::2])))
+    data["controller"]["tasks"][1] = {"type": "pan_centring", "priority": 1}
+    with pytest.raises(ServoqpError, match=r"tasks\[1\] \(pan_centring\)"):
+        build_any(scenario_from_mapping(data, "pioneer.yaml"), config.parent)

@@ -156,12 +156,22 @@ class VisualPointsSpec(TaskSpecBase):
 
 
 class PanCentringSpec(TaskSpecBase):
-    """``e1`` of (3): the target's centre on the optical axis, by the pan joint (paper robot)."""
+    """``e1`` of (3): the target's centre on the optical axis.
+
+    The paper robot's target, or a camera task's points on any robot.
+    """
 
     type: Literal["pan_centring"]
+    of: CameraPointsSpec | None = Field(
+        None,
+        description="On any robot: the camera task whose points are centred. The paper robot's "
+        "are its target's.",
+    )
 
     def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
         """The constructor arguments of this type."""
+        if self.of is not None:
+            return {"camera": _build_nested(self.of, env, "of")}
         return {"interaction": env.need_interaction("pan_centring")}
 
 

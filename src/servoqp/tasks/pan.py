@@ -7,8 +7,10 @@ from typing import Any
 import numpy as np
 
 from servoqp.controllers.method1 import pan_selector
+from servoqp.exceptions import ConfigError
 from servoqp.sensors.visual import InteractionModel
 from servoqp.tasks.base import ControlContext, Task, TaskValue
+from servoqp.tasks.camera_points import CameraPointsTask
 from servoqp.tasks.registry import TASKS
 
 
@@ -21,18 +23,37 @@ class PanCentringTask(Task):
     columns are ``K2`` of method 1 (the pan platform, ``q5`` locked); the fourth is ``q5``'s.
     ``L_red`` is the interaction model's choice (the paper: ``L_red(s*)``).
 
+    On any robot, the same row of a camera task (:class:`CameraPointsTask`, the camera on a
+    frame): ``e1 = l^T (s - s*)``, ``J = l^T L J_frame`` over the robot's inputs.
+
     Args:
-        interaction: ``s*``, ``Z*`` and the interaction-matrix choice.
+        interaction: ``s*``, ``Z*`` and the interaction-matrix choice (the paper robot).
+        camera: Or the camera task whose points are centred (any robot).
         **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
     """
 
-    def __init__(self, interaction: InteractionModel, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        interaction: InteractionModel | None = None,
+        camera: CameraPointsTask | None = None,
+        **kwargs: Any,
+    ) -> None:
         super().__init__(**kwargs)
+        if (interaction is None) == (camera is None):
+            raise ConfigError("pan centring: give the interaction model or a camera task.")
         self.interaction = interaction
-        self.l_vec = pan_selector(len(interaction.Z_star))
+        self.camera = camera
+        count = len(interaction.Z_star) if interaction is not None else len(camera.points)  # type: ignore[union-attr]
+        self.l_vec = pan_selector(count)
 
     def evaluate(self, context: ControlContext) -> TaskValue:
-        """``l^T (s - s*)`` and ``l^T L_red J_arm``."""
+        """``l^T (s - s*)`` and ``l^T L_red J_arm`` (``l^T L J_frame`` on any robot)."""
+        if self.camera is not None:
+            value = context.value_of(self.camera)
+            return TaskValue(
+                np.array([self.l_vec @ value.e]), (self.l_vec @ value.J).reshape(1, -1)
+            )
+        assert self.interaction is not None
         m = context.sensed
         e1 = self.l_vec @ (m.s - self.interaction.s_star)
         row = self.l_vec @ self.interaction.L_red(m.s, m.depths) @ context.camera_jacobian()
