@@ -204,11 +204,6 @@ class SingularValues:
         return z
 
 
-def null_space(matrix: FloatArray) -> FloatArray:
-    """An orthonormal basis (as columns) of the null space of ``matrix``."""
-    return SingularValues(matrix).null_space()
-
-
 def active_set_refine(
     M: FloatArray,
     c: FloatArray,
