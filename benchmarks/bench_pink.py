@@ -13,7 +13,8 @@ the two velocities are compared (they solve the same QP: they must agree). Print
 and the 10th-90th percentiles, in microseconds, and the speed-up of the medians.
 
 Run: ``.venv/bin/python benchmarks/bench_pink.py [--steps N] [--rounds R]`` (needs the
-``bench`` extra: ``pip install 'servoqp[bench]'``, which ``make install`` includes).
+``bench`` extra, which ``make install`` includes; else ``pip install -e '.[bench]'`` from the
+repository).
 """
 
 from __future__ import annotations
@@ -37,7 +38,9 @@ try:
     from pink.tasks import FrameTask as PinkFrameTask
     from pink.tasks import PostureTask as PinkPostureTask
 except ImportError as exc:  # pragma: no cover - a benchmark-only dependency
-    raise SystemExit("Pink is not installed: pip install 'servoqp[bench]'") from exc
+    raise SystemExit(
+        "Pink is not installed: make install, or pip install -e '.[bench]' from the repository"
+    ) from exc
 
 DT = 0.01
 """Control period, s (Pink's tasks and limits are per step, servoqp's per second)."""

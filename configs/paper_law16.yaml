@@ -15,7 +15,7 @@ scene:
     side: 0.5                      # m
     desired_distance: 1.0          # m, Z*
   obstacles:
-    # Choice (DESIGN §4): a low cylinder 0.25 m from the straight path of O0 (y = 7 m), on its
+    # Choice (docs/reproduction.md, ambiguities): a low cylinder 0.25 m from the straight path of O0 (y = 7 m), on its
     # right, where it makes mu rise to 1, the arm compensate, and det(J_T) stay away from 0.
     # Its mirror image is paper_method2_mirror.yaml.
     - type: circle

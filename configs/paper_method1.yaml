@@ -8,7 +8,7 @@ description: >
 scene:
   target:
     # Choice: the paper does not place the target. 15 m beyond the obstacle, so that the
-    # straight line from the start to the target crosses the obstacle (DESIGN §4).
+    # straight line from the start to the target crosses the obstacle (docs/reproduction.md, ambiguities).
     center: [15.0, 0.0]            # m
     facing_deg: 180.0              # the target faces the robot (its normal points to -x)
     side: 0.5                      # m, choice: a 0.5 m square
@@ -36,10 +36,10 @@ controller:
   lambda2: 1.0                     # 1/s, choice: not given
   lambda_final: 0.5                # 1/s, choice: not given
   acceleration_time: 1.0           # s, choice: v = v_max (1 - exp(-t / 1 s))
-  phi_bar: bisector                # DESIGN §4: the text's "bisector" reading, (1 - exp(-t)/2) phi
+  phi_bar: bisector                # docs/reproduction.md, ambiguities: the text's "bisector" reading, (1 - exp(-t)/2) phi
   alpha_bar: bisector              # as printed for alpha_bar: alpha (1 - exp(-(t - t0))/2)
   phi_end_deg: 3.0                 # choice: the arm must have turned 3 deg before q1 = 90 deg ends it
-  final_switch_error: 0.67         # choice (DESIGN §4): ||C (s - s*)|| < 0.67, ~2 m from the goal
+  final_switch_error: 0.67         # choice (docs/reproduction.md, ambiguities): ||C (s - s*)|| < 0.67, ~2 m from the goal
 
 bounds:                            # "v_max = 0.9 m/s, omega_max = 1 rad/s, q1dot_max = 2 rad/s"
   v: 0.9

@@ -1,10 +1,10 @@
-# The mirror image of paper_method2.yaml (DESIGN §4): the obstacle on the left of the path.
+# The mirror image of paper_method2.yaml (docs/reproduction.md, the mirror image of method 2): the obstacle on the left of the path.
 # Values from the paper unless a comment says "choice"; units in each key's name or comment.
 name: paper_method2_mirror
 description: >
   Mirror image of paper_method2: the same law (15), the obstacle on the left of the path. There
   the arm becomes perpendicular to the envelope, J_T runs through a singularity and the
-  commanded velocities explode (DESIGN §4).
+  commanded velocities explode (docs/reproduction.md, the mirror image of method 2).
 
 scene:
   target:
@@ -15,7 +15,7 @@ scene:
     side: 0.5                      # m
     desired_distance: 1.0          # m, Z*
   obstacles:
-    # Choice (DESIGN §4): a low cylinder 0.25 m from the straight path of O0 (y = 7 m), on its
+    # Choice (docs/reproduction.md, ambiguities): a low cylinder 0.25 m from the straight path of O0 (y = 7 m), on its
     # left: law (15) runs through det(J_T) = 0 there (the singularity sin(q1 + alpha) = 0).
     # It is the mirror image, about y = 7 m, of the obstacle of paper_method2.yaml.
     - type: circle

@@ -1,5 +1,5 @@
 # The "planar configuration" of section 2: the 6-dof arm is locked so that it behaves as a planar
-# manipulator, joints 1 and 5 being the only controlled ones (DESIGN §1).
+# manipulator, joints 1 and 5 being the only controlled ones (docs/conventions.md).
 #
 # With joints 2 and 3 at zero the upper arm and the forearm are horizontal, along x1; with the wrist
 # roll (joint 4) at -pi/2 the joint-5 axis (y4) turns to the downward vertical, and with joint 6 at

@@ -3,7 +3,7 @@
   servoqp mobile manipulator: a differential-drive (unicycle) base, a 6-dof arm and a camera.
   Every geometric parameter is listed in README.md beside this file, with the element that holds it.
 
-  Frames (DESIGN §1 of the project):
+  Frames (docs/conventions.md):
     base_link            M, the middle of the drive-wheel axle, at ground level; x forward, z up.
     arm_joint_1          O0 = O1 = M + Dx x_M (at height 0.45 m); at q1 = 0 its frame is F0:
                          x0 = -y_M (right), y0 = x_M (forward), z0 up. x1 makes phi = q1 - pi/2 with x_M.

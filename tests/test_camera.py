@@ -119,7 +119,7 @@ def test_features_along_the_robot_motion_follow_l_red_times_j_arm(robot):
 
 
 def test_vertical_coordinates_of_a_centred_square_average_to_zero(robot):
-    """DESIGN §2: with the target centred at camera height, mean(Y_i) = 0 at any pose."""
+    """With the target centred at camera height, mean(Y_i) = 0 at any pose."""
     rng = np.random.default_rng(23)
     height = robot.paper_parameters()["camera_height"]
     target = PointTarget.square([6.0, 0.0, height], facing=math.pi, side=0.5)

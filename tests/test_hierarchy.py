@@ -125,7 +125,7 @@ def test_infeasible_hard_constraints_stop_the_robot(context):
 
 
 def test_hqp_passes_the_mirror_scene_where_law_15_goes_singular():
-    """DESIGN §4: no collision, bounded velocities, the damper's distance kept.
+    """The scene of docs/reproduction.md: no collision, bounded velocities, the damper's distance kept.
 
     The first 50 s hold the whole avoidance (the obstacle is met at about 20 s, left by 45 s).
     """

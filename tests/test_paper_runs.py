@@ -162,7 +162,10 @@ class TestMethod2:
 
 class TestMirrorOfMethod2:
     def test_law_15_runs_through_the_singularity(self):
-        """DESIGN §4: the mirror scene drives det(J_T) through 0 and the velocities explode."""
+        """The mirror scene drives det(J_T) through 0 and the velocities explode.
+
+        docs/reproduction.md, the mirror image of method 2.
+        """
         _, output = paper_run("paper_method2_mirror")
         metrics = output.summary["metrics"]
         assert metrics["min_abs_det_JT"] < 0.01

@@ -173,7 +173,7 @@ def test_integration_follows_the_unicycle_equations():
 
 
 class TestConventions:
-    """DESIGN §1, one assertion per sign convention."""
+    """The frame conventions of docs/conventions.md, one assertion per sign convention."""
 
     def test_home_camera_looks_forward_upright(self, robot):
         T = robot.camera_pose(robot.home_configuration())

@@ -19,7 +19,7 @@ class RobotDescriptionError(ServoqpError):
 
 
 class PlanarConfigError(ServoqpError):
-    """The locked "planar configuration" of the arm is invalid (DESIGN §1)."""
+    """The locked "planar configuration" of the arm is invalid (docs/conventions.md)."""
 
 
 class StateError(ServoqpError, ValueError):

@@ -2,7 +2,8 @@
 
 ``q5`` is locked at 0; the inputs are ``[v, omega, q1dot]``, ``v`` set outside the sensor loop.
 The vision task is the one-dimensional ``e1 = l^T (s - s*)`` (3), with ``l`` averaging the
-**horizontal** coordinates ``X_i`` (DESIGN §2: the vertical ones average to zero here).
+**horizontal** coordinates ``X_i`` (the vertical ones average to zero here: docs/conventions.md,
+image features).
 With ``K2 = l^T L_red J_p1`` and ``A`` of (5):
 
     (7)  qdot' = A^{-1} a1,  a1 = [-lambda2 e1 - K2_v v;  v / Dx tan(phi_bar)]
@@ -45,7 +46,10 @@ from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.visual import InteractionModel
 
 BarReading = Literal["bisector", "printed"]
-"""``bisector``: ``(1 - exp(-t)/2) x``; ``printed``: ``(1 - exp(-t)) x`` (DESIGN §4)."""
+"""``bisector``: ``(1 - exp(-t)/2) x``; ``printed``: ``(1 - exp(-t)) x``.
+
+The choice is discussed in docs/reproduction.md, ambiguities.
+"""
 
 _BAR_FACTOR = {"bisector": 0.5, "printed": 1.0}
 
@@ -70,7 +74,7 @@ class Method1Parameters:
         v_max: Free-space linear velocity, m/s.
         v_sec: Security velocity on ``xi_-``, m/s.
         acceleration_time: Time constant of the start-up ``v = v_max (1 - exp(-t/T))``, s.
-        phi_bar: Reading of ``phi_bar`` (DESIGN §4).
+        phi_bar: Reading of ``phi_bar`` (docs/reproduction.md, ambiguities).
         alpha_bar: Reading of ``alpha_bar``.
         phi_end: ``|phi|`` the arm must exceed before ``q1 = pi/2`` ends the avoidance, rad.
         final_switch_error: ``||C (s - s*)||`` below which task (2) takes over.

@@ -1,4 +1,4 @@
-"""Robot-description files: the URDF and the planar-configuration YAML (DESIGN §1).
+"""Robot-description files: the URDF and the planar-configuration YAML (docs/conventions.md).
 
 The planar configuration (``robot_description/planar_config.yaml``) names the URDF, the locked
 joints with their values, the two controlled joints ``q1`` and ``q5`` (and the elbow that splits

@@ -5,7 +5,7 @@ State ``q = [x, y, theta, q1, q5]`` (m, m, rad, rad, rad), input
 Pinocchio with a planar root joint; the arm's joints other than ``q1`` and ``q5`` are locked at
 the planar configuration (``pin.buildReducedModel``). Every Jacobian here comes from Pinocchio's
 frame Jacobians, except :meth:`MobileManipulator.paper_jacobian`, which evaluates eq. (1) of the
-paper on the model's geometry, as a reference. Conventions: ``docs/conventions.md`` and DESIGN §1.
+paper on the model's geometry, as a reference. Conventions: ``docs/conventions.md``.
 """
 
 from __future__ import annotations
@@ -291,7 +291,8 @@ class MobileManipulator:
         """``J_arm``, 3x4: ``T_red = [V_xc, V_zc, Omega_yc] = J_arm qdot``, from Pinocchio.
 
         Rows 0, 2, 4 of :meth:`camera_twist_jacobian`; columns ``v, omega, q1dot, q5dot``. Equal
-        to eq. (1) of the paper (:meth:`paper_jacobian`) under the conventions of DESIGN §1.
+        to eq. (1) of the paper (:meth:`paper_jacobian`) under the conventions of
+        docs/conventions.md.
         """
         self._placements(q, frames=False)
         local = pin.getFrameJacobian(self.model, self.data, self._camera_id, pin.LOCAL)
@@ -603,7 +604,10 @@ def _joint_axis_world(robot: MobileManipulator, joint_id: int, q: FloatArray) ->
 
 
 def _check_conventions(robot: MobileManipulator) -> None:
-    """Check DESIGN §1 on sample states; raise with what was measured and what is expected."""
+    """Check the frame conventions (docs/conventions.md) on sample states.
+
+    Raises with what was measured and what is expected.
+    """
     config = robot.config
     locked = ", ".join(f"{name} = {value:g}" for name, value in config.locked_joints.items())
     rng = np.random.default_rng(0)
@@ -625,7 +629,8 @@ def _check_conventions(robot: MobileManipulator) -> None:
                 f"{config.where}: with locked joints ({locked}) the joint-5 axis "
                 f"'{config.q5_joint}' is {np.round(axis5, 6).tolist()} in the world frame at "
                 f"q = {np.round(q, 3).tolist()}; it must be the downward vertical [0, 0, -1] "
-                "(DESIGN §1). Change the locked values so that joints 1 and 5 are vertical."
+                "(docs/conventions.md). Change the locked values so that joints 1 and 5 are "
+                "vertical."
             )
         pose = robot.camera_pose(q)
         y_c, z_c = pose[:3, 1], pose[:3, 2]
@@ -686,7 +691,8 @@ def load_robot(
 
     Raises:
         RobotDescriptionError: the URDF is missing or malformed, or lacks a required frame.
-        PlanarConfigError: the planar configuration is invalid or breaks DESIGN §1.
+        PlanarConfigError: the planar configuration is invalid or breaks the frame conventions
+            (docs/conventions.md).
     """
     if isinstance(planar_config, PlanarConfig):
         config = planar_config

@@ -309,8 +309,8 @@ class RobotModel:
             paths = importlib.import_module("example_robot_data.utils")
         except ImportError as exc:
             raise RobotDescriptionError(
-                "example-robot-data is not installed: pip install 'servoqp[robots]' "
-                "(or pip install example-robot-data-loaders)."
+                "example-robot-data is not installed: make install, or pip install -e '.[robots]' "
+                "from the repository (or pip install example-robot-data-loaders)."
             ) from exc
         known: dict[str, Any] = loaders.ROBOTS
         if robot not in known:

@@ -1,4 +1,4 @@
-"""The unicycle base: input map and exact integration (DESIGN §1).
+"""The unicycle base: input map and exact integration (docs/conventions.md).
 
 The base is a Pinocchio ``JointModelPlanar`` whose local velocity is ``(vx, vy, omega)``. A
 unicycle cannot slide sideways (``vy = 0``), so its inputs ``(v, omega)`` enter through the

@@ -1,9 +1,9 @@
 """Pinhole camera and point target (sec. 3 of the paper).
 
-Camera frame (DESIGN §1): ``z_c`` is the optical axis, ``y_c`` points up, ``x_c = y_c x z_c``
-points to the left of the optical axis. A point ``p_c = (x, y, z)`` in that frame has normalised
-image coordinates ``X = x / z``, ``Y = y / z`` and depth ``Z = z``. Pixel coordinates follow the
-usual image convention (``u`` to the right, ``v`` down):
+Camera frame (docs/conventions.md): ``z_c`` is the optical axis, ``y_c`` points up,
+``x_c = y_c x z_c`` points to the left of the optical axis. A point ``p_c = (x, y, z)`` in that
+frame has normalised image coordinates ``X = x / z``, ``Y = y / z`` and depth ``Z = z``. Pixel
+coordinates follow the usual image convention (``u`` to the right, ``v`` down):
 
     u = cx - fx X,    v = cy - fy Y.
 

@@ -20,7 +20,7 @@ def project(T_world_camera: pin.SE3, points: FloatArray) -> tuple[FloatArray, Fl
 
     The camera looks along its frame's ``z`` axis; ``(x, y)`` are a point's ``X/Z, Y/Z`` in the
     frame's axes (any right-handed frame with ``z`` forward: OpenCV's ``x`` right and ``y`` down,
-    or the paper's ``x`` left and ``y`` up, DESIGN section 1).
+    or the paper's ``x`` left and ``y`` up, docs/conventions.md).
     """
     in_camera = (points - T_world_camera.translation) @ T_world_camera.rotation
     depths = in_camera[:, 2]

@@ -18,8 +18,9 @@ from servoqp.tasks.registry import TASKS
 class PanCentringTask(Task):
     """``e1 = l^T (s - s*)`` (1 row), ``J = l^T L_red J_arm`` (1 x 4).
 
-    ``l`` averages the horizontal coordinates ``X_i`` of the points (DESIGN §2), so ``e1`` is
-    the mean horizontal offset of the target in the image from its desired one. Its first three
+    ``l`` averages the horizontal coordinates ``X_i`` of the points (docs/conventions.md, image
+    features), so ``e1`` is the mean horizontal offset of the target in the image from its
+    desired one. Its first three
     columns are ``K2`` of method 1 (the pan platform, ``q5`` locked); the fourth is ``q5``'s.
     ``L_red`` is the interaction model's choice (the paper: ``L_red(s*)``).
 

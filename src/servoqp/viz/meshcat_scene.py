@@ -241,7 +241,7 @@ class SceneViewer:
             pose: ``T_world_camera`` (4x4) of a state.
             intrinsics: Its image edges (default: a 60 by 45 degree view).
             depth: Length of the frustum, m.
-            x_sign: ``-1`` for the paper's camera, whose ``x`` points left (DESIGN section 1).
+            x_sign: ``-1`` for the paper's camera, whose ``x`` points left (docs/conventions.md).
         """
         if intrinsics is not None:
             i = intrinsics
