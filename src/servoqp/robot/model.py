@@ -706,10 +706,9 @@ class RobotModel:
         limits[limits <= 0.0] = np.inf  # a URDF without a limit tag gives 0
         if self._input_columns is None and self._input_matrix is None:
             return limits
-        inputs = np.full(self.nu, np.inf)  # (v, omega): none of the URDF's
-        for velocity, index in self._input_of_velocity.items():
-            if index >= 2:
-                inputs[index] = limits[velocity]
+        inputs = np.full(self.nu, np.inf)  # the unicycle's (v, omega): none of the URDF's
+        for _, velocity, _ in self._posture_v:  # each joint's input
+            inputs[self._input_of_velocity[velocity]] = limits[velocity]
         return inputs
 
 
