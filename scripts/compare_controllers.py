@@ -15,7 +15,7 @@ from typing import Any
 import yaml
 
 from servoqp.config.loader import scenario_from_mapping
-from servoqp.sim.compare import compare_scenarios
+from servoqp.runs.compare import compare_scenarios
 from servoqp.sim.scenario import Scenario, build_scenario
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -19,7 +19,7 @@ import numpy as np
 
 from servoqp.config.loader import load_scenario
 from servoqp.config.schema import BoundsConfig, CameraConfig
-from servoqp.sim.runner import run_scenario
+from servoqp.runs.runner import run_scenario
 from servoqp.sim.scenario import build_scenario
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -28,7 +28,7 @@ import numpy as np
 from scipy import sparse
 
 from servoqp.qp.hierarchy import StackedHierarchy, StackedLevel
-from servoqp.qp.types import Inequality
+from servoqp.terms import Inequality
 
 HOLD = 1e-12
 """How much the reference lets an upper level's held rows give (relative to their scale)."""

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from servoqp.config.loader import load_scenario
 from servoqp.config.schema import ScenarioConfig
-from servoqp.sim.runner import RunOutput, run_scenario
+from servoqp.runs.runner import RunOutput, run_scenario
 from servoqp.sim.scenario import Scenario, build_scenario
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"

@@ -12,7 +12,7 @@ from servoqp.config.loader import scenario_from_mapping
 from servoqp.constraints import JointPositionLimits
 from servoqp.exceptions import RobotDescriptionError
 from servoqp.robot import EqualLimitsWarning, RobotModel
-from servoqp.sim.runner import build_any, run_robot_scenario
+from servoqp.runs.runner import build_any, run_robot_scenario
 from servoqp.tasks import ControlContext
 
 pytest.importorskip("example_robot_data")

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from servoqp.config.schema import SimulationConfig
-from servoqp.controllers.base import Measurements
 from servoqp.controllers.hqp import HQPController, HQPParameters
 from servoqp.qp import Bounds, Inequality, WeightedQP
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.sensors.laser import NoObstacle
+from servoqp.sensors.measurements import Measurements
 from servoqp.sim.simulator import Simulator
 from servoqp.tasks import ControlContext, Task, TaskValue
 from test_dependencies import REQUIRED_SOLVERS

@@ -22,7 +22,7 @@ from lexicographic import (
     random_hierarchy,
 )
 from servoqp.qp.hierarchy import HierarchicalQP, StackedHierarchy, StackedLevel
-from servoqp.qp.types import Inequality
+from servoqp.terms import Inequality
 from test_dependencies import REQUIRED_SOLVERS
 
 SOLVERS = sorted(REQUIRED_SOLVERS & set(qpsolvers.available_solvers))

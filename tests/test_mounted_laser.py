@@ -17,8 +17,8 @@ import pytest
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ServoqpError
 from servoqp.robot import DESCRIPTION_DIR, RobotModel, load_robot
+from servoqp.runs.runner import build_any, load_any, run_robot_scenario
 from servoqp.sensors import Circle, LaserScanner, MountedLaser, ObstacleExtractor
-from servoqp.sim.runner import build_any, load_any, run_robot_scenario
 
 from conftest import random_states
 
@@ -163,7 +163,7 @@ def test_the_bundled_tiago_scenario_keeps_its_laser_distance():
 def test_the_blend_on_any_robot_is_the_paper_robot_s(robot):
     """(1 - mu(d)) e_a + mu(d) e_b and its J_mu term from a mounted laser: the paper robot's
     blend of the same tasks from its own laser, to 1e-12 (e and J), inside the blend region."""
-    from servoqp.controllers.base import Measurements
+    from servoqp.sensors.measurements import Measurements
     from servoqp.sim.kinematic import sensed_context
     from servoqp.tasks import BlendedTask, ControlContext, DistanceTask, JointTask
 

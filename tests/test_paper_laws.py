@@ -12,10 +12,9 @@ import numpy as np
 import pytest
 
 from servoqp.blending import Smoothstep
-from servoqp.controllers.base import Measurements
 from servoqp.controllers.law15 import Law15Parameters, MixedTaskController
 from servoqp.controllers.law16 import Law16Parameters, RedundancyController
-from servoqp.controllers.method1 import Method1Parameters, PanPlatformController, pan_selector
+from servoqp.controllers.method1 import Method1Parameters, PanPlatformController
 from servoqp.exceptions import ConfigError, ControlError
 from servoqp.sensors import (
     Camera,
@@ -26,7 +25,8 @@ from servoqp.sensors import (
     PointTarget,
     desired_camera_pose,
 )
-from servoqp.sensors.visual import InteractionModel
+from servoqp.sensors.measurements import Measurements
+from servoqp.sensors.visual import InteractionModel, pan_selector
 
 from equations import smoothstep
 

@@ -12,7 +12,7 @@ import pytest
 
 from servoqp.config.loader import load_scenario
 from servoqp.config.schema import BoundsConfig, CameraConfig, SimulationConfig
-from servoqp.sim.runner import run_scenario
+from servoqp.runs.runner import run_scenario
 
 from equations import interaction_rows, smoothstep
 from paper_runs import CONFIGS, paper_run, scenario

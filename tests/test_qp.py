@@ -13,7 +13,7 @@ from servoqp.config.loader import load_scenario
 from servoqp.controllers.qp_paper import Paper15QPController
 from servoqp.exceptions import ConfigError
 from servoqp.qp import Bounds, WeightedQP, check_solver
-from servoqp.sim.runner import run_scenario
+from servoqp.runs.runner import run_scenario
 from servoqp.sim.scenario import build_scenario
 from servoqp.tasks import ControlContext, DistanceTask, JointTask, VisualPointsTask
 from test_dependencies import REQUIRED_SOLVERS

@@ -35,7 +35,7 @@ def test_readme_yaml_is_valid(text):
     import yaml
 
     from servoqp.config.loader import scenario_from_mapping
-    from servoqp.sim.runner import build_any
+    from servoqp.runs.runner import build_any
 
     data = yaml.safe_load(text)
     if "name" not in data:  # a controller section alone: put it in the method-2 scene
@@ -52,7 +52,7 @@ def test_the_readme_s_own_robot_runs_as_it_says():
     import yaml
 
     from servoqp.config.loader import scenario_from_mapping
-    from servoqp.sim.runner import build_any, run_robot_scenario
+    from servoqp.runs.runner import build_any, run_robot_scenario
 
     (text,) = [t for t in YAML_BLOCKS if "my_camera" in t]
     assert len(text.strip().splitlines()) < 30
@@ -75,7 +75,7 @@ def test_the_readme_s_own_robot_keeps_its_points_in_view():
 
     from servoqp.config.loader import scenario_from_mapping
     from servoqp.exceptions import ConfigError
-    from servoqp.sim.runner import build_any, run_robot_scenario
+    from servoqp.runs.runner import build_any, run_robot_scenario
     from servoqp.tasks import ControlContext
 
     (text,) = [t for t in YAML_BLOCKS if "my_camera" in t]

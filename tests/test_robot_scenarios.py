@@ -12,7 +12,7 @@ import yaml
 
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ServoqpError
-from servoqp.sim.runner import build_any, run_robot_scenario
+from servoqp.runs.runner import build_any, run_robot_scenario
 from servoqp.tasks import ControlContext
 from test_run_outputs import servoqp
 

@@ -192,7 +192,7 @@ def test_the_context_cache_is_not_fooled_by_recycled_objects(world):
 
 def test_pan_centring_is_method_1s_e1_and_K2(world):
     """``e1`` and the first three columns of its Jacobian are (3) and ``K2`` of method 1."""
-    from servoqp.controllers.method1 import pan_selector
+    from servoqp.sensors.visual import pan_selector
 
     rng = np.random.default_rng(61)
     task = PanCentringTask(world.interaction)

@@ -17,7 +17,7 @@ import pytest
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import RobotDescriptionError, ServoqpError
 from servoqp.robot import DESCRIPTION_DIR, RobotModel, Wheels, load_robot
-from servoqp.sim.runner import build_any, load_any, run_robot_scenario
+from servoqp.runs.runner import build_any, load_any, run_robot_scenario
 
 from conftest import random_states
 

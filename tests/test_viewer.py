@@ -17,9 +17,9 @@ import pytest
 import yaml
 from PIL import Image
 
-from servoqp.sim.runner import envelopes, load_any, paper_states, run_scenario
-from servoqp.sim.viewer import VIEWER_FILE, scene_viewer
+from servoqp.runs.runner import envelopes, load_any, paper_states, run_scenario
 from servoqp.viz.meshcat_scene import ROOT, open_visualizer, robot_visual
+from servoqp.viz.viewer import VIEWER_FILE, scene_viewer
 from test_run_outputs import servoqp
 
 from paper_runs import CONFIGS

@@ -136,14 +136,14 @@ def run(
     quiet: bool,
 ) -> None:
     """Run the scenario CONFIG and write its log, summary, figures (and viewer)."""
-    from servoqp.sim.kinematic import RobotScenario
-    from servoqp.sim.runner import (
+    from servoqp.runs.runner import (
         envelopes,
         load_any,
         paper_states,
         run_robot_scenario,
         run_scenario,
     )
+    from servoqp.sim.kinematic import RobotScenario
 
     scenario = load_any(config)
     name = scenario.config.name
@@ -155,7 +155,7 @@ def run(
     paper = not isinstance(scenario, RobotScenario)
     live = None
     if chosen == "meshcat":
-        from servoqp.sim.viewer import LiveViewer
+        from servoqp.viz.viewer import LiveViewer
 
         bands = envelopes(scenario) if paper else None  # type: ignore[arg-type]
         live = LiveViewer(scenario, bands, realtime=realtime)
@@ -217,8 +217,8 @@ def run(
 def show(directory: Path, html: Path | None) -> None:
     """Replay the finished run in DIRECTORY in meshcat (or write it as HTML)."""
     from servoqp.config.loader import load_scenario
+    from servoqp.runs.runner import OUTPUT_MARKER, build_any, envelopes, read_states
     from servoqp.sim.kinematic import RobotScenario
-    from servoqp.sim.runner import OUTPUT_MARKER, build_any, envelopes, read_states
 
     resolved = directory / "config.resolved.yaml"
     if not (directory / OUTPUT_MARKER).is_file() or not resolved.is_file():
@@ -230,13 +230,13 @@ def show(directory: Path, html: Path | None) -> None:
     states, dt = read_states(directory, scenario)
     bands = None if isinstance(scenario, RobotScenario) else envelopes(scenario)
     if html is not None:
-        from servoqp.sim.viewer import write_viewer_html
+        from servoqp.viz.viewer import write_viewer_html
 
         write_viewer_html(scenario, states, dt, html, bands)
         click.echo(f"{scenario.config.name}: {len(states)} steps written to {html}")
         return
-    from servoqp.sim.viewer import scene_viewer
     from servoqp.viz.meshcat_scene import open_visualizer
+    from servoqp.viz.viewer import scene_viewer
 
     vis = open_visualizer()
     try:
@@ -261,8 +261,8 @@ def check(configs: tuple[Path, ...]) -> None:
 
     Exit code 2, with every problem named by file and key path, if any is invalid.
     """
+    from servoqp.runs.runner import load_any
     from servoqp.sim.kinematic import RobotScenario
-    from servoqp.sim.runner import load_any
 
     failures = []
     for path in configs:
@@ -306,8 +306,8 @@ def compare(configs: tuple[Path, ...], out: Path, no_figures: bool, quiet: bool)
     Writes compare.md, compare.csv, overlaid figures and each run's outputs. Every CONFIG is
     checked before anything runs.
     """
-    from servoqp.sim.compare import compare_any
-    from servoqp.sim.runner import load_any
+    from servoqp.runs.compare import compare_any
+    from servoqp.runs.runner import load_any
 
     scenarios = [load_any(path) for path in configs]
     result = compare_any(scenarios, out, figures=not no_figures, progress=not quiet)

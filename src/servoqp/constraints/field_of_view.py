@@ -6,12 +6,12 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError
-from servoqp.qp.types import Inequality
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.visual import interaction_matrix, reduced_interaction_matrix
 from servoqp.tasks.base import ControlContext
 from servoqp.tasks.camera_points import project
 from servoqp.tasks.registry import CONSTRAINTS
+from servoqp.terms import Inequality
 
 AXES = ("paper", "opencv")
 """A camera frame's axes (``z`` forward in both): the paper's ``x`` left and ``y`` up

@@ -8,10 +8,10 @@ import numpy as np
 
 from servoqp._validation import FloatArray, index_or_slice
 from servoqp.exceptions import ConfigError
-from servoqp.qp.types import Bounds, Inequality
 from servoqp.robot.kinematics import Kinematics, PositionLimits
 from servoqp.tasks.base import ControlContext
 from servoqp.tasks.registry import CONSTRAINTS
+from servoqp.terms import Bounds, Inequality
 
 
 def combine_bounds(parts: Sequence[Bounds | None]) -> Bounds | None:

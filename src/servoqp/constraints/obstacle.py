@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from servoqp.exceptions import ConfigError
-from servoqp.qp.types import Inequality
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.tasks.base import ControlContext
 from servoqp.tasks.registry import CONSTRAINTS
+from servoqp.terms import Inequality
 
 
 @CONSTRAINTS.register("obstacle_damper")

@@ -16,12 +16,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from servoqp.constraints import FieldOfView, JointPositionLimits, ObstacleDamper, VelocityBounds
-from servoqp.controllers.base import Command, DistanceReference, Measurements
+from servoqp.controllers.base import Command
 from servoqp.controllers.hqp_kernel import PaperHQPKernel
 from servoqp.exceptions import ConfigError
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement
+from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.sensors.visual import InteractionModel
 from servoqp.tasks import ControlContext, JointTask, VisualPointsTask
 

@@ -28,10 +28,10 @@ import daqp
 import numpy as np
 
 from servoqp._validation import FloatArray
-from servoqp.controllers.base import Measurements
 from servoqp.qp.hierarchy import narrow_interval
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement
+from servoqp.sensors.measurements import Measurements
 from servoqp.sensors.visual import InteractionMode, InteractionModel
 
 if TYPE_CHECKING:

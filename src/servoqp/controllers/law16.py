@@ -19,10 +19,11 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
-from servoqp.controllers.base import Command, DistanceReference, Measurements, blend_phase
+from servoqp.controllers.base import Command, blend_phase
 from servoqp.exceptions import ConfigError
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
+from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.sensors.visual import InteractionModel
 
 

@@ -39,11 +39,12 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
-from servoqp.controllers.base import Command, DistanceReference, Measurements, blend_phase
+from servoqp.controllers.base import Command, blend_phase
 from servoqp.exceptions import ConfigError, ControlError
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement
-from servoqp.sensors.visual import InteractionModel
+from servoqp.sensors.measurements import DistanceReference, Measurements
+from servoqp.sensors.visual import InteractionModel, pan_selector
 
 BarReading = Literal["bisector", "printed"]
 """``bisector``: ``(1 - exp(-t)/2) x``; ``printed``: ``(1 - exp(-t)) x``.
@@ -52,13 +53,6 @@ The choice is discussed in docs/reproduction.md, ambiguities.
 """
 
 _BAR_FACTOR = {"bisector": 0.5, "printed": 1.0}
-
-
-def pan_selector(n_points: int) -> FloatArray:
-    """``l`` of (3): the mean of the horizontal coordinates ``X_i`` of ``n_points`` points."""
-    l_vec = np.zeros(2 * n_points)
-    l_vec[0::2] = 1.0 / n_points
-    return l_vec
 
 
 @dataclass(frozen=True)

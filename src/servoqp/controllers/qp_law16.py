@@ -13,11 +13,12 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
-from servoqp.controllers.base import Command, DistanceReference, Measurements, blend_phase
+from servoqp.controllers.base import Command, blend_phase
 from servoqp.controllers.law16 import Law16Parameters
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement
+from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.sensors.visual import InteractionModel
 from servoqp.tasks import ControlContext, DistanceTask, GradientTask, VisualPointsTask
 

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from servoqp.controllers.base import Command, DistanceReference, Measurements, blend_phase
+from servoqp.controllers.base import Command, blend_phase
 from servoqp.controllers.law15 import Law15Parameters
 from servoqp.qp.weighted import WeightedQP
 from servoqp.robot import MobileManipulator
+from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.sensors.visual import InteractionModel
 from servoqp.tasks import (
     BlendedTask,

@@ -16,11 +16,12 @@ import numpy as np
 from servoqp._validation import FloatArray
 from servoqp.config.stack import BuildEnvironment, LevelConstraintSpecBase, TaskStackConfig
 from servoqp.constraints import AccelerationBounds
-from servoqp.controllers.base import Command, DistanceReference, Measurements, blend_phase
+from servoqp.controllers.base import Command, blend_phase
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.qp.sources import BoundsSource, InequalitySource
 from servoqp.qp.weighted import WeightedQP
+from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.tasks import BlendedTask, ControlContext, Task
 
 

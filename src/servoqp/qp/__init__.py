@@ -1,19 +1,15 @@
-"""The QP layer: value types, backends, the weighted QP and the strict hierarchy.
+"""The QP layer: backends, the weighted QP and the strict hierarchy.
 
-The value types and backends load eagerly; :class:`WeightedQP` and :class:`HierarchicalQP`,
-which depend on the task layer (itself built on the value types), load on first use.
+They speak the terms of :mod:`servoqp.terms` (re-exported here).
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
-
 from servoqp.qp.backends import check_solver
-from servoqp.qp.types import Bounds, Equality, Inequality, Objective, QPResult
-
-if TYPE_CHECKING:
-    from servoqp.qp.hierarchy import HierarchicalQP, Level
-    from servoqp.qp.weighted import WeightedQP
+from servoqp.qp.hierarchy import HierarchicalQP, Level
+from servoqp.qp.types import QPResult
+from servoqp.qp.weighted import WeightedQP
+from servoqp.terms import Bounds, Equality, Inequality, Objective
 
 __all__ = [
     "Bounds",
@@ -26,15 +22,3 @@ __all__ = [
     "WeightedQP",
     "check_solver",
 ]
-
-
-def __getattr__(name: str) -> Any:
-    if name == "WeightedQP":
-        from servoqp.qp.weighted import WeightedQP
-
-        return WeightedQP
-    if name in ("HierarchicalQP", "Level"):
-        from servoqp.qp import hierarchy
-
-        return getattr(hierarchy, name)
-    raise AttributeError(f"module 'servoqp.qp' has no attribute '{name}'")

@@ -58,8 +58,8 @@ from servoqp.qp.sources import (
     gather_rows,
     task_rows,
 )
-from servoqp.qp.types import Bounds, Inequality
 from servoqp.tasks.base import ControlContext, Task
+from servoqp.terms import Bounds, Inequality
 
 
 @dataclass

@@ -9,8 +9,8 @@ import numpy as np
 
 from servoqp._validation import FloatArray, read_only
 from servoqp.constraints.limits import combine_bounds
-from servoqp.qp.types import Bounds, Inequality
 from servoqp.tasks.base import ControlContext, Task
+from servoqp.terms import Bounds, Inequality
 
 BoundsSource = Callable[[ControlContext], Bounds | None]
 """``context -> Bounds`` (e.g. ``JointPositionLimits(...).bounds``), or ``None`` for none."""

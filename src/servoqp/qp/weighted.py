@@ -42,8 +42,9 @@ from servoqp.qp.sources import (
     gather_rows,
     task_rows,
 )
-from servoqp.qp.types import Bounds, Objective, QPResult
+from servoqp.qp.types import QPResult
 from servoqp.tasks.base import ControlContext, Task
+from servoqp.terms import Bounds, Objective
 
 
 class WeightedQP:

@@ -156,3 +156,10 @@ class InteractionModel:
     def task_error(self, s: FloatArray) -> FloatArray:
         """``e = C (s - s*)`` of eq. (2) (3,)."""
         return np.asarray(self.C @ (np.asarray(s, dtype=np.float64) - self.s_star))
+
+
+def pan_selector(n_points: int) -> FloatArray:
+    """``l`` of (3): the mean of the horizontal coordinates ``X_i`` of ``n_points`` points."""
+    l_vec = np.zeros(2 * n_points)
+    l_vec[0::2] = 1.0 / n_points
+    return l_vec

@@ -8,7 +8,6 @@ command, each task's ``||e||``), ``summary.json`` and ``figures/``.
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from collections.abc import Callable
@@ -18,17 +17,16 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
-import yaml
 
 from servoqp._validation import FloatArray
 from servoqp.config.schema import CircleConfig, RobotScenarioConfig
 from servoqp.config.stack import BuildEnvironment
-from servoqp.controllers.base import Measurements
 from servoqp.controllers.stack import TaskStackController, build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.robot import AddedFrame, RobotModel, Wheels
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner
+from servoqp.sensors.measurements import Measurements
 from servoqp.sensors.mounted import MountedLaser
 from servoqp.tasks import ControlContext
 
@@ -93,7 +91,8 @@ def unique_labels(names: list[str]) -> list[str]:
     return labels
 
 
-def _resolve(path: str, base: Path) -> Path:
+def resolve_path(path: str, base: Path) -> Path:
+    """``path``, relative to ``base`` unless it is absolute."""
     candidate = Path(path)
     return candidate if candidate.is_absolute() else base / candidate
 
@@ -131,10 +130,10 @@ def build_robot_scenario(
         else:
             assert r.urdf is not None  # the schema asks for one of the two
             robot = RobotModel.from_urdf(
-                _resolve(r.urdf, base),
+                resolve_path(r.urdf, base),
                 base=r.base or "fixed",
                 locked_joints=r.locked_joints,
-                srdf=_resolve(r.srdf, base) if r.srdf is not None else None,
+                srdf=resolve_path(r.srdf, base) if r.srdf is not None else None,
                 equal_limits=r.equal_limits,
                 wheels=wheels,
                 frames=frames,
@@ -177,7 +176,7 @@ def build_robot_scenario(
     except ServoqpError as exc:
         raise ConfigError(f"{where}: {exc}") from None
     urdf = Path(robot.source)
-    packages = [_resolve(p, base) for p in r.package_dirs] + list(urdf.parents)
+    packages = [resolve_path(p, base) for p in r.package_dirs] + list(urdf.parents)
     return RobotScenario(
         config, source, robot, controller, q0, obstacles,
         [o.height for o in config.scene.obstacles], packages, base, laser,
@@ -438,37 +437,3 @@ def log_columns(scenario: RobotScenario) -> list[str]:
         + [f"e_{label}" for label in scenario.task_labels]
         + (["laser_d"] if scenario.laser is not None else [])
     )
-
-
-def write_robot_outputs(
-    scenario: RobotScenario, result: KinematicResult, staging: Path, *, figures: bool
-) -> list[Path]:
-    """Write a finished run's files into ``staging`` (the caller moves it into place)."""
-    data = scenario.config.model_dump(by_alias=True, mode="json")
-    robot = data["robot"]
-    for key in ("urdf", "srdf"):
-        if robot[key] is not None:
-            robot[key] = str(_resolve(robot[key], scenario.base_dir).resolve())
-    robot["package_dirs"] = [
-        str(_resolve(p, scenario.base_dir).resolve()) for p in robot["package_dirs"]
-    ]
-    (staging / "config.resolved.yaml").write_text(
-        yaml.safe_dump(data, sort_keys=False), encoding="utf-8"
-    )
-    laser = [] if result.laser_distance is None else [result.laser_distance]
-    table = np.column_stack(
-        [result.t, result.q, result.qdot, *[result.errors[k] for k in scenario.task_labels],
-         *laser]
-    )  # fmt: skip
-    np.savetxt(
-        staging / "log.csv", table, delimiter=",", fmt="%.10g",
-        header=",".join(log_columns(scenario)), comments="",
-    )  # fmt: skip
-    written: list[Path] = []
-    if figures:
-        from servoqp.viz.figures import robot_figures, save_figures
-
-        written = save_figures(robot_figures(scenario, result), staging / "figures")
-    summary = summarise_robot_run(scenario, result)
-    (staging / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
-    return written

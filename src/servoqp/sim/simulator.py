@@ -18,7 +18,7 @@ from typing import Any, Literal
 import numpy as np
 
 from servoqp._validation import FloatArray, all_finite, as_vector
-from servoqp.controllers.base import Command, Controller, Measurements
+from servoqp.controllers.base import Command, Controller
 from servoqp.exceptions import ConfigError, ControlError
 from servoqp.robot import MobileManipulator, integrate_unicycle
 from servoqp.sensors.camera import Camera
@@ -29,6 +29,7 @@ from servoqp.sensors.laser import (
     ObstacleMeasurement,
     ObstacleReading,
 )
+from servoqp.sensors.measurements import Measurements
 from servoqp.sensors.visual import InteractionModel
 from servoqp.sim.scene import Footprint, Scene
 

@@ -20,10 +20,10 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from servoqp._validation import FloatArray
-from servoqp.controllers.base import Measurements
 from servoqp.exceptions import ConfigError, ControlError
-from servoqp.qp.types import Equality, Objective
 from servoqp.robot import MobileManipulator, RobotModel
+from servoqp.sensors.measurements import Measurements
+from servoqp.terms import Equality, Objective
 
 
 class ControlContext:

@@ -6,9 +6,8 @@ from typing import Any
 
 import numpy as np
 
-from servoqp.controllers.method1 import pan_selector
 from servoqp.exceptions import ConfigError
-from servoqp.sensors.visual import InteractionModel
+from servoqp.sensors.visual import InteractionModel, pan_selector
 from servoqp.tasks.base import ControlContext, Task, TaskValue
 from servoqp.tasks.camera_points import CameraPointsTask
 from servoqp.tasks.registry import TASKS

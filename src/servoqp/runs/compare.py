@@ -23,7 +23,7 @@ from typing import Any
 
 from servoqp.exceptions import ConfigError
 from servoqp.sim.kinematic import KinematicResult, RobotScenario
-from servoqp.sim.runner import (
+from servoqp.runs.runner import (
     OUTPUT_MARKER,
     RunOutput,
     _prepare,

@@ -44,8 +44,9 @@ from servoqp.sim.kinematic import (
     KinematicResult,
     RobotScenario,
     build_robot_scenario,
+    log_columns,
+    resolve_path,
     summarise_robot_run,
-    write_robot_outputs,
 )
 from servoqp.sim.scenario import Scenario, build_scenario
 from servoqp.sim.scene import Footprint
@@ -366,7 +367,7 @@ def _simulate(
         _prepare(out)
     visual = None
     if viewer == "html":
-        from servoqp.sim.viewer import check_viewer
+        from servoqp.viz.viewer import check_viewer
 
         visual = check_viewer(scenario)
     simulator = scenario.simulator()
@@ -419,7 +420,7 @@ def run_scenario(
         if figures:
             written = _draw(scenario, result, staging / "figures")
         if viewer == "html" and len(result.log):
-            from servoqp.sim.viewer import VIEWER_FILE, write_viewer_html
+            from servoqp.viz.viewer import VIEWER_FILE, write_viewer_html
 
             write_viewer_html(
                 scenario, paper_states(result.log), scenario.params.dt, staging / VIEWER_FILE,
@@ -449,7 +450,7 @@ def run_robot_scenario(
         with staged_directory(out) as staging:
             write_robot_outputs(scenario, result, staging, figures=figures)
             if viewer == "html":
-                from servoqp.sim.viewer import VIEWER_FILE, write_viewer_html
+                from servoqp.viz.viewer import VIEWER_FILE, write_viewer_html
 
                 states = np.vstack([result.q, result.final_q])
                 write_viewer_html(
@@ -480,3 +481,37 @@ def _draw(scenario: Scenario, result: SimulationResult, directory: Path) -> list
         robot=scenario.robot,
     )
     return save_figures(paper_figures(result.log, ctx), directory)
+
+
+def write_robot_outputs(
+    scenario: RobotScenario, result: KinematicResult, staging: Path, *, figures: bool
+) -> list[Path]:
+    """Write a finished run's files into ``staging`` (the caller moves it into place)."""
+    data = scenario.config.model_dump(by_alias=True, mode="json")
+    robot = data["robot"]
+    for key in ("urdf", "srdf"):
+        if robot[key] is not None:
+            robot[key] = str(resolve_path(robot[key], scenario.base_dir).resolve())
+    robot["package_dirs"] = [
+        str(resolve_path(p, scenario.base_dir).resolve()) for p in robot["package_dirs"]
+    ]
+    (staging / "config.resolved.yaml").write_text(
+        yaml.safe_dump(data, sort_keys=False), encoding="utf-8"
+    )
+    laser = [] if result.laser_distance is None else [result.laser_distance]
+    table = np.column_stack(
+        [result.t, result.q, result.qdot, *[result.errors[k] for k in scenario.task_labels],
+         *laser]
+    )  # fmt: skip
+    np.savetxt(
+        staging / "log.csv", table, delimiter=",", fmt="%.10g",
+        header=",".join(log_columns(scenario)), comments="",
+    )  # fmt: skip
+    written: list[Path] = []
+    if figures:
+        from servoqp.viz.figures import robot_figures, save_figures
+
+        written = save_figures(robot_figures(scenario, result), staging / "figures")
+    summary = summarise_robot_run(scenario, result)
+    (staging / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
+    return written

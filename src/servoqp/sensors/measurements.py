@@ -1,0 +1,38 @@
+"""What the sensors give a controller at one control step."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from servoqp._validation import FloatArray
+from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
+
+DistanceReference = Literal["M", "O0"]
+"""The base point ``d`` is measured from: ``M`` (sec. 4) or ``O0`` (sec. 5)."""
+
+
+@dataclass(frozen=True)
+class Measurements:
+    """What a controller knows at one control step.
+
+    Attributes:
+        t: Time since the start, s.
+        q: State ``[x, y, theta, q1, q5]``. The paper's laws read only ``q1`` and ``q5`` (joint
+            encoders); the base pose is there for the QP modes and for logging.
+        s: Image features ``(X1, Y1, ..., X4, Y4)``.
+        depths: Depths of the target points, m (true depths, for the CURRENT interaction matrix).
+        visible: Whether all target points are in the image.
+        obstacle: The closest obstacle from the laser, measured from the controller's
+            :attr:`Controller.distance_reference`.
+        obstacles: Every obstacle the laser sees, closest first, for controllers that set
+            ``uses_all_obstacles``; empty otherwise.
+    """
+
+    t: float
+    q: FloatArray
+    s: FloatArray
+    depths: FloatArray
+    visible: bool
+    obstacle: ObstacleReading
+    obstacles: tuple[ObstacleMeasurement, ...] = ()
