@@ -12,7 +12,8 @@ from servoqp.config.loader import scenario_from_mapping
 from servoqp.constraints import JointPositionLimits
 from servoqp.exceptions import RobotDescriptionError
 from servoqp.robot import EqualLimitsWarning, RobotModel
-from servoqp.runs.runner import build_any, run_robot_scenario
+from servoqp.runs.runner import run_scenario
+from servoqp.sim.scenario import build_scenario
 from servoqp.tasks import ControlContext
 
 pytest.importorskip("example_robot_data")
@@ -68,7 +69,8 @@ def test_a_scenario_runs_the_pendulum_with_its_joint_limits_constraint():
         "simulation": {"duration": 3.0},
     }  # fmt: skip
     with pytest.warns(EqualLimitsWarning, match="treated as unlimited"):
-        scenario = build_any(scenario_from_mapping(data, "pendulum.yaml"), Path.cwd())
-    result, summary = run_robot_scenario(scenario)
+        scenario = build_scenario(scenario_from_mapping(data, "pendulum.yaml"), Path.cwd())
+    output = run_scenario(scenario)
+    result, summary = output.result, output.summary
     assert summary["metrics"]["status"] == "completed"
-    assert result.errors["frame"][-1] < 0.01 * result.errors["frame"][0]  # e^-6 at gain 2
+    assert result.log["e_frame"][-1] < 0.01 * result.log["e_frame"][0]  # e^-6 at gain 2

@@ -17,8 +17,9 @@ import pytest
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ServoqpError
 from servoqp.robot import DESCRIPTION_DIR, RobotModel, load_robot
-from servoqp.runs.runner import build_any, load_any, run_robot_scenario
+from servoqp.runs.runner import load, run_scenario
 from servoqp.sensors import Circle, LaserScanner, MountedLaser, ObstacleExtractor
+from servoqp.sim.scenario import build_scenario
 
 from conftest import random_states
 
@@ -104,12 +105,12 @@ def test_the_obstacle_damper_keeps_any_robot_off_the_obstacle():
     """Straight through a circle without the damper; with it, never closer than d_s."""
     run = {}
     for damper in (False, True):
-        built = build_any(scenario_from_mapping(scenario(damper), "laser.yaml"), Path.cwd())
-        result, summary = run_robot_scenario(built)
+        built = build_scenario(scenario_from_mapping(scenario(damper), "laser.yaml"), Path.cwd())
+        output = run_scenario(built)
+        result, summary = output.result, output.summary
         assert summary["metrics"]["status"] == "completed"
-        run[damper] = summary["metrics"]["min_laser_distance"]
-        assert result.laser_distance is not None
-        assert len(result.laser_distance) == len(result.t)
+        run[damper] = summary["metrics"]["min_distance"]
+        assert len(result.log["d"]) == len(result.t)
     assert run[False] < 0.2  # the laser's reference point runs into the obstacle
     assert run[True] >= 0.35 - 1e-3  # the damper: d_s is never crossed (to one step's drift)
 
@@ -118,10 +119,10 @@ def test_a_laser_frame_must_be_level_and_exist():
     data = scenario(True)
     data["sensors"]["laser"]["frame"] = "camera_optical_frame"  # z forward, not up
     with pytest.raises(ServoqpError, match=r"sensors.laser: laser frame 'camera_optical_frame'"):
-        build_any(scenario_from_mapping(data, "laser.yaml"), Path.cwd())
+        build_scenario(scenario_from_mapping(data, "laser.yaml"), Path.cwd())
     data["sensors"]["laser"]["frame"] = "laser_fram"
     with pytest.raises(ServoqpError, match="Did you mean 'laser_frame'"):
-        build_any(scenario_from_mapping(data, "laser.yaml"), Path.cwd())
+        build_scenario(scenario_from_mapping(data, "laser.yaml"), Path.cwd())
 
 
 def test_the_bundled_tiago_scenario_keeps_its_laser_distance():
@@ -129,16 +130,16 @@ def test_the_bundled_tiago_scenario_keeps_its_laser_distance():
     obstacles; the damper's rows act, d never goes below d_s, the camera task converges."""
     pytest.importorskip("example_robot_data")
     config = Path(__file__).resolve().parents[1] / "configs" / "tiago_obstacles.yaml"
-    built = load_any(config)
-    assert built.laser is not None
-    assert built.laser.frame == "base_laser"
-    result, summary = run_robot_scenario(built)
+    built = load(config)
+    assert built.sensors.laser is not None
+    assert built.sensors.laser.frame == "base_laser"
+    output = run_scenario(built)
+    result, summary = output.result, output.summary
     m = summary["metrics"]
     assert m["status"] == "completed"
-    assert m["min_laser_distance"] >= 0.45 - 1e-6  # d_security
-    assert result.laser_distance is not None
-    assert np.mean(result.laser_distance < 0.8) > 0.2  # the damper's rows are in play
-    camera = result.errors["camera_points"]
+    assert m["min_distance"] >= 0.45 - 1e-6  # d_security
+    assert np.mean(result.log["d"] < 0.8) > 0.2  # the damper's rows are in play
+    camera = result.log["e_camera_points"]
     assert camera[-1] < 2e-3 * camera[0]
     from servoqp.viz.figures import robot_figures
 
@@ -164,7 +165,7 @@ def test_the_blend_on_any_robot_is_the_paper_robot_s(robot):
     """(1 - mu(d)) e_a + mu(d) e_b and its J_mu term from a mounted laser: the paper robot's
     blend of the same tasks from its own laser, to 1e-12 (e and J), inside the blend region."""
     from servoqp.sensors.measurements import Measurements
-    from servoqp.sim.kinematic import sensed_context
+    from servoqp.sim.simulator import SensorSuite
     from servoqp.tasks import BlendedTask, ControlContext, DistanceTask, JointTask
 
     scanner = LaserScanner(max_range=6.0)
@@ -173,15 +174,17 @@ def test_the_blend_on_any_robot_is_the_paper_robot_s(robot):
     o0 = np.array([PAPER.parameters.Dx, 0.0])
     ours = BlendedTask(JointTask("arm_joint_1", 1.0), DistanceTask(0.6), 2.0, 0.6)
     theirs = BlendedTask(JointTask("q1", 1.0), DistanceTask(0.6), 2.0, 0.6)
+    sensors = SensorSuite(robot, OBSTACLES, laser=mounted)
     blended = 0
     for state in states(20):
         q = PAPER.pinocchio_configuration(state)
-        mine = ours.evaluate(sensed_context(robot, q, 0.0, mounted, OBSTACLES))
+        sensed = ControlContext(robot, sensors.measure(q, 0.0, all_obstacles=True))
+        mine = ours.evaluate(sensed)
         closest = paper.measure(scanner.scan(PAPER.laser_pose(state), OBSTACLES), o0)
         empty = np.zeros(0)
         context = ControlContext(PAPER, Measurements(0.0, state, empty, empty, False, closest))
         reference = theirs.evaluate(context)
         np.testing.assert_allclose(mine.e, reference.e, atol=1e-12)
         np.testing.assert_allclose(mine.J, reference.J, atol=1e-12)
-        blended += 0.0 < ours.mu(sensed_context(robot, q, 0.0, mounted, OBSTACLES)) < 1.0
+        blended += 0.0 < ours.mu(sensed) < 1.0
     assert blended >= 10  # most states inside the blend, where J_mu counts

@@ -110,11 +110,9 @@ class TestMethod2:
         Dx = robot.parameters.Dx
         worst = 0.0
         for k in range(len(log)):
-            q = log.data[k, [log_index(c) for c in ("x", "y", "theta", "q1", "q5")]]
-            s = log.data[k, [log_index(f"s{i}") for i in range(8)]]
-            qdot = log.data[
-                k, [log_index(c) for c in ("v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd")]
-            ]
+            q = log.block(("x", "y", "theta", "q1", "q5"))[k]
+            s = log.block([f"s{i}" for i in range(8)])[k]
+            qdot = log.block(("v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd"))[k]
             CLJ = C @ L @ robot.paper_jacobian(q)
             e = C @ (s - s_star)
             e_VS = np.append(e, q[4])
@@ -148,14 +146,14 @@ class TestMethod2:
         )
         log = run_scenario(built).result.log
         assert np.all(log["mu"] == 0.0)
-        e = log.data[:, [log_index(c) for c in ("e0", "e1", "e2")]]
+        e = log.block(("e0", "e1", "e2"))
         predicted = e[0] * np.exp(-0.1 * log["t"])[:, None]
         assert np.max(np.abs(e - predicted)) < 1e-3 * np.linalg.norm(e[0])
 
     def test_with_the_constant_matrix_the_rate_far_from_the_target_is_slower(self, run):
         """The paper's L_red(s*): ||e|| decays several times slower than lambda at the start."""
         log = run[1].result.log
-        norm = np.linalg.norm(log.data[:, [log_index(c) for c in ("e0", "e1", "e2")]], axis=1)
+        norm = np.linalg.norm(log.block(("e0", "e1", "e2")), axis=1)
         early_rate = -math.log(norm[1000] / norm[0]) / log["t"][1000]
         assert early_rate < 0.1 / 2
 
@@ -191,9 +189,3 @@ class TestLaw16:
         blend = log["mu"] > 0.05
         before = (log["t"] > 5.0) & (log["t"] < log["t"][np.argmax(blend)])
         assert np.mean(np.abs(log["v"][blend])) < np.mean(np.abs(log["v"][before]))
-
-
-def log_index(column):
-    from servoqp.sim.simulator import LOG_COLUMNS
-
-    return LOG_COLUMNS.index(column)

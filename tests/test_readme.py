@@ -35,12 +35,12 @@ def test_readme_yaml_is_valid(text):
     import yaml
 
     from servoqp.config.loader import scenario_from_mapping
-    from servoqp.runs.runner import build_any
+    from servoqp.sim.scenario import build_scenario
 
     data = yaml.safe_load(text)
     if "name" not in data:  # a controller section alone: put it in the method-2 scene
         data = {**yaml.safe_load((ROOT / "configs" / "paper_method2.yaml").read_text()), **data}
-    build_any(scenario_from_mapping(data, "README.md"), ROOT / "configs")
+    build_scenario(scenario_from_mapping(data, "README.md"), ROOT / "configs")
 
 
 def test_there_are_yaml_examples():
@@ -52,20 +52,22 @@ def test_the_readme_s_own_robot_runs_as_it_says():
     import yaml
 
     from servoqp.config.loader import scenario_from_mapping
-    from servoqp.runs.runner import build_any, run_robot_scenario
+    from servoqp.runs.runner import run_scenario
+    from servoqp.sim.scenario import build_scenario
 
     (text,) = [t for t in YAML_BLOCKS if "my_camera" in t]
     assert len(text.strip().splitlines()) < 30
-    scenario = build_any(
+    scenario = build_scenario(
         scenario_from_mapping(yaml.safe_load(text), "README.md"), ROOT / "configs"
     )
-    result, summary = run_robot_scenario(scenario)
+    output = run_scenario(scenario)
+    result, summary = output.result, output.summary
     m = summary["metrics"]
     assert m["status"] == "completed"
-    camera = result.errors["camera_points"]
+    camera = result.log["e_camera_points"]
     assert camera[0] == pytest.approx(0.55, abs=0.01)
     assert camera[-1] < 2.5e-4
-    assert 0.45 <= m["min_laser_distance"] < 0.7  # the damper acted, d_s kept
+    assert 0.45 <= m["min_distance"] < 0.7  # the damper acted, d_s kept
 
 
 def test_the_readme_s_own_robot_keeps_its_points_in_view():
@@ -75,7 +77,8 @@ def test_the_readme_s_own_robot_keeps_its_points_in_view():
 
     from servoqp.config.loader import scenario_from_mapping
     from servoqp.exceptions import ConfigError
-    from servoqp.runs.runner import build_any, run_robot_scenario
+    from servoqp.runs.runner import run_scenario
+    from servoqp.sim.scenario import build_scenario
     from servoqp.tasks import ControlContext
 
     (text,) = [t for t in YAML_BLOCKS if "my_camera" in t]
@@ -84,12 +87,13 @@ def test_the_readme_s_own_robot_keeps_its_points_in_view():
     data["sensors"]["camera"] = {"frame": "my_camera", "axes": "paper"}  # x left, y up
     data["controller"]["constraints"].append({"type": "field_of_view", "margin_px": 20.0})
     with pytest.raises(ConfigError, match=r"constraints\[2\] \(field_of_view\): points"):
-        build_any(scenario_from_mapping(data, "README.md"), ROOT / "configs")
+        build_scenario(scenario_from_mapping(data, "README.md"), ROOT / "configs")
     data["controller"]["constraints"][-1]["points"] = points
-    scenario = build_any(scenario_from_mapping(data, "README.md"), ROOT / "configs")
-    result, summary = run_robot_scenario(scenario)
+    scenario = build_scenario(scenario_from_mapping(data, "README.md"), ROOT / "configs")
+    output = run_scenario(scenario)
+    result, summary = output.result, output.summary
     assert summary["metrics"]["status"] == "completed"
-    assert result.errors["camera_points"][-1] < 2.5e-4
+    assert result.log["e_camera_points"][-1] < 2.5e-4
     from servoqp.constraints.field_of_view import FrameFieldOfView
     from servoqp.sensors import CameraIntrinsics
 

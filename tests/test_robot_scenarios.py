@@ -12,7 +12,8 @@ import yaml
 
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ServoqpError
-from servoqp.runs.runner import build_any, run_robot_scenario
+from servoqp.runs.runner import run_scenario
+from servoqp.sim.scenario import build_scenario
 from servoqp.tasks import ControlContext
 from test_run_outputs import servoqp
 
@@ -30,7 +31,7 @@ def panda(**changes):
 
 
 def build(data):
-    return build_any(scenario_from_mapping(data, "test.yaml"), CONFIGS)
+    return build_scenario(scenario_from_mapping(data, "test.yaml"), CONFIGS)
 
 
 def errors_of(data):
@@ -41,10 +42,11 @@ def errors_of(data):
 
 def test_the_bundled_camera_scenario_servoes_within_the_limits():
     scenario = build(panda())
-    result, summary = run_robot_scenario(scenario)
+    output = run_scenario(scenario)
+    result, summary = output.result, output.summary
     m = summary["metrics"]
     assert m["status"] == "completed"
-    camera = result.errors["camera_points"]
+    camera = result.log["e_camera_points"]
     assert camera[0] > 1.0
     assert camera[-1] < 1e-3 * camera[0]
     # exponential decay at the gain (1/s) once the interaction matrix is accurate
@@ -73,16 +75,17 @@ def test_any_urdf_file_with_a_frame_task():
         "simulation": {"duration": 4.0},
     }  # fmt: skip
     scenario = build(data)
-    result, summary = run_robot_scenario(scenario)
+    output = run_scenario(scenario)
+    result, summary = output.result, output.summary
     assert summary["metrics"]["status"] == "completed"
-    assert result.errors["frame"][-1] < 1e-3 < result.errors["frame"][0]
+    assert result.log["e_frame"][-1] < 1e-3 < result.log["e_frame"][0]
 
 
 def test_noise_is_seeded():
     noisy = panda(simulation={"duration": 1.0, "joint_noise_std": 0.01, "seed": 3})
-    a = run_robot_scenario(build(noisy))[0]
-    b = run_robot_scenario(build(noisy))[0]
-    clean = run_robot_scenario(build(panda(simulation={"duration": 1.0})))[0]
+    a = run_scenario(build(noisy)).result
+    b = run_scenario(build(noisy)).result
+    clean = run_scenario(build(panda(simulation={"duration": 1.0}))).result
     np.testing.assert_array_equal(a.qdot, b.qdot)
     assert np.max(np.abs(a.qdot - clean.qdot)) > 1e-3
 
@@ -143,7 +146,7 @@ def test_cli_run_writes_the_outputs_of_any_robot(tmp_path):
         rows = list(csv.reader(log))
     assert rows[0][:3] == ["t", "q_panda_joint1", "q_panda_joint2"]  # panda: a fixed base
     assert "qdot_panda_joint7" in rows[0]
-    assert rows[0][-2:] == ["e_camera_points", "e_posture"]
+    assert rows[0][-3:] == ["e_camera_points", "e_posture", "phase"]
     assert len(rows) == 51
     assert sorted(p.name for p in (out / "figures").iterdir()) == ["joints.png", "task_errors.png"]
     resolved = yaml.safe_load((out / "config.resolved.yaml").read_text())
@@ -179,9 +182,10 @@ def test_a_robot_of_one_joint(tmp_path):
     """One input: Pinocchio's one-column Jacobians stay matrices (6 x 1), the hierarchy solves."""
     scenario = build(one_joint(tmp_path))
     assert scenario.robot.frame_jacobian(scenario.q0, "tip").shape == (6, 1)
-    result, summary = run_robot_scenario(scenario)
+    output = run_scenario(scenario)
+    result, summary = output.result, output.summary
     assert summary["metrics"]["status"] == "completed"
-    assert result.errors["frame"][-1] < 1e-2 * result.errors["frame"][0]
+    assert result.log["e_frame"][-1] < 1e-2 * result.log["e_frame"][0]
     task = scenario.controller.tasks[0]
     final = task.evaluate(ControlContext.at(scenario.robot, result.final_q)).e
     assert abs(final[0]) < 1e-3  # the y of log6(T_target^-1 T_tip), in the tip's axes
@@ -221,11 +225,27 @@ def test_compare_the_same_tasks_weighted_and_prioritised(tmp_path):
     assert figures == ["error_camera_points.png", "error_posture.png"]
 
 
-def test_compare_refuses_a_mix_of_robots(tmp_path):
-    result = servoqp("compare", PANDA, CONFIGS / "paper_method2.yaml", "--out", tmp_path / "c")
-    assert result.returncode == 2
-    assert "must all be of the paper's robot or all of other robots" in result.stderr
-    assert not (tmp_path / "c").exists()
+def test_compare_puts_any_robot_and_the_paper_s_in_one_table(tmp_path):
+    """A Panda run and a paper run side by side: the columns both have, n/a where one has not."""
+    arm = tmp_path / "arm.yaml"
+    arm.write_text(yaml.safe_dump(panda(simulation={"duration": 0.5})))
+    paper = yaml.safe_load((CONFIGS / "paper_method2.yaml").read_text())
+    paper["simulation"]["duration"] = 0.5
+    base = tmp_path / "paper.yaml"
+    base.write_text(yaml.safe_dump(paper))
+    result = servoqp("compare", arm, base, "--out", tmp_path / "c", "--quiet")
+    assert result.returncode == 0, result.stderr
+    with (tmp_path / "c" / "compare.csv").open() as table:
+        rows = {row["scenario"]: row for row in csv.DictReader(table)}
+    assert set(rows) == {"panda_camera", "paper_method2"}
+    assert rows["panda_camera"]["final_feature_error"] == ""  # no paper target: n/a
+    assert float(rows["paper_method2"]["final_feature_error"]) > 0.0
+    for row in rows.values():
+        assert row["status"] == "completed"
+        assert float(row["min_joint_limit_margin"]) > 0.0
+    table = (tmp_path / "c" / "compare.md").read_text()
+    assert "| panda_camera | `qp, hierarchy` |" in table
+    assert "| paper_method2 | `law15` |" in table
 
 
 def test_an_initial_joint_beyond_its_limits_is_refused():

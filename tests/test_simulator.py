@@ -9,7 +9,7 @@ import pytest
 
 from servoqp.config.schema import BoundsConfig, SimulationConfig
 from servoqp.controllers.base import Command
-from servoqp.sim.simulator import LOG_COLUMNS, Bounds, Simulator
+from servoqp.sim.simulator import Bounds, Simulator
 
 from paper_runs import scenario
 
@@ -78,9 +78,7 @@ def test_a_non_finite_command_stops_the_robot():
     assert result.status == "control_error"
     assert "non-finite command" in result.message
     assert len(result.log) == 1
-    assert np.all(
-        result.log.data[0, [LOG_COLUMNS.index(c) for c in ("v", "omega", "q1dot", "q5dot")]] == 0.0
-    )
+    assert np.all(result.log.block(("v", "omega", "q1dot", "q5dot"))[0] == 0.0)
 
 
 def test_a_collision_ends_the_run():
@@ -95,7 +93,8 @@ def test_a_collision_ends_the_run():
 def test_log_columns_and_non_applicable_values():
     built, sim = simulator_with(Constant([0.1, 0.0, 0.0, 0.0]))
     log = sim.run(built.q0).log
-    assert log.data.shape[1] == len(LOG_COLUMNS)
+    assert log.data.shape[1] == len(sim.columns)
+    assert sim.columns[:6] == ("t", "x", "y", "theta", "q1", "q5")
     assert np.all(np.isnan(log["det_JT"]))  # this controller has no J_T
     assert np.all(np.isfinite(log["d"]))  # the obstacle is within range
     np.testing.assert_allclose(log["d"], log["d_true_O0"], atol=1e-9)  # scan-based = truth

@@ -17,7 +17,8 @@ import pytest
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import RobotDescriptionError, ServoqpError
 from servoqp.robot import DESCRIPTION_DIR, RobotModel, Wheels, load_robot
-from servoqp.runs.runner import build_any, load_any, run_robot_scenario
+from servoqp.runs.runner import load, run_scenario
+from servoqp.sim.scenario import build_scenario
 
 from conftest import random_states
 
@@ -125,12 +126,13 @@ def scenario(**initial):
 def test_a_scenario_drives_a_unicycle_base_to_a_point():
     """YAML: robot.base unicycle and initial.base_pose; the base reaches a point to its side,
     which it can only do by turning (it never slides), within its velocity bounds."""
-    built = build_any(
+    built = build_scenario(
         scenario_from_mapping(scenario(base_pose=[0.0, 0.0, 0.0]), "u.yaml"), Path.cwd()
     )
-    result, summary = run_robot_scenario(built)
+    output = run_scenario(built)
+    result, summary = output.result, output.summary
     assert summary["metrics"]["status"] == "completed"
-    assert result.errors["frame"][-1] < 0.02 * result.errors["frame"][0]
+    assert result.log["e_frame"][-1] < 0.02 * result.log["e_frame"][0]
     assert np.max(np.abs(result.qdot[:, 0])) <= 0.5 + 1e-9
     headings = np.unwrap(np.arctan2(result.q[:, 3], result.q[:, 2]))
     assert np.ptp(headings) > 0.3  # it turned
@@ -144,7 +146,7 @@ def test_a_base_pose_needs_a_planar_base():
     data = scenario(base_pose=[0.0, 0.0, 0.0])
     data["robot"]["base"] = "fixed"
     with pytest.raises(ServoqpError, match="base_pose: only a planar or unicycle base"):
-        build_any(scenario_from_mapping(data, "u.yaml"), Path.cwd())
+        build_scenario(scenario_from_mapping(data, "u.yaml"), Path.cwd())
 
 
 TIAGO_WHEELS = Wheels("wheel_left_joint", "wheel_right_joint", radius=0.0985, track=0.4044)
@@ -202,14 +204,15 @@ def test_the_bundled_tiago_scenario_servoes_with_its_wheeled_base():
     while the base drives and turns without sliding, within its bounds and the URDF limits."""
     pytest.importorskip("example_robot_data")
     config = Path(__file__).resolve().parents[1] / "configs" / "tiago_camera.yaml"
-    built = load_any(config)
+    built = load(config)
     assert built.robot.base == "unicycle"
-    result, summary = run_robot_scenario(built)
+    output = run_scenario(built)
+    result, summary = output.result, output.summary
     m = summary["metrics"]
     assert m["status"] == "completed"
     assert m["min_joint_limit_margin"] > 0.0
     assert m["max_velocity_ratio"] <= 1.0 + 1e-9
-    camera = result.errors["camera_points"]
+    camera = result.log["e_camera_points"]
     assert camera[-1] < 2e-3 * camera[0]
     rate = np.log(camera[500] / camera[1400]) / 9.0
     assert rate == pytest.approx(0.5, rel=0.15)
@@ -325,17 +328,17 @@ def test_the_bundled_pioneer_pan_scenario():
     a pan joint, so its planar pose is fully actuated: the image error decays at the gain
     (0.4 / s) once clear of the obstacle, which the laser's damper keeps beyond d_s."""
     config = Path(__file__).resolve().parents[1] / "configs" / "pioneer_pan.yaml"
-    built = load_any(config)
+    built = load(config)
     assert built.robot.input_names == ["v", "omega", "qdot_pan_joint"]
     camera = built.robot.frame_placement(built.q0, "camera_optical_frame").translation
     np.testing.assert_allclose(camera, [0.103, 0.0, 0.335], atol=1e-12)  # 0.27 + 0.065 m up
-    result, summary = run_robot_scenario(built)
+    output = run_scenario(built)
+    result, summary = output.result, output.summary
     m = summary["metrics"]
     assert m["status"] == "completed"
-    assert m["min_laser_distance"] >= 0.4 - 1e-6
-    assert result.laser_distance is not None
-    assert np.any(result.laser_distance < 0.7)  # the damper's rows were in play
-    error = result.errors["camera_points"]
+    assert m["min_distance"] >= 0.4 - 1e-6
+    assert np.any(result.log["d"] < 0.7)  # the damper's rows were in play
+    error = result.log["e_camera_points"]
     assert error[-1] < 1e-4 * error[0]
     rate = np.log(error[1200] / error[2700]) / 15.0
     assert rate == pytest.approx(0.4, rel=0.05)
@@ -375,7 +378,7 @@ def test_pan_centring_in_yaml_on_any_robot():
     data = yaml.safe_load(config.read_text())
     camera = data["controller"]["tasks"][0]
     data["controller"]["tasks"][1] = {"type": "pan_centring", "of": camera, "priority": 1}
-    built = build_any(scenario_from_mapping(data, "pioneer.yaml"), config.parent)
+    built = build_scenario(scenario_from_mapping(data, "pioneer.yaml"), config.parent)
     pan = built.controller.tasks[1]
     from servoqp.tasks import ControlContext
 
@@ -384,4 +387,4 @@ def test_pan_centring_in_yaml_on_any_robot():
     assert e == pytest.approx(float(np.mean(built.controller.tasks[0].evaluate(context).e[0::2])))
     data["controller"]["tasks"][1] = {"type": "pan_centring", "priority": 1}
     with pytest.raises(ServoqpError, match=r"tasks\[1\] \(pan_centring\)"):
-        build_any(scenario_from_mapping(data, "pioneer.yaml"), config.parent)
+        build_scenario(scenario_from_mapping(data, "pioneer.yaml"), config.parent)

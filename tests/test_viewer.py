@@ -17,7 +17,8 @@ import pytest
 import yaml
 from PIL import Image
 
-from servoqp.runs.runner import envelopes, load_any, paper_states, run_scenario
+from servoqp.runs.runner import load, run_scenario
+from servoqp.sim.summary import envelopes
 from servoqp.viz.meshcat_scene import ROOT, open_visualizer, robot_visual
 from servoqp.viz.viewer import VIEWER_FILE, scene_viewer
 from test_run_outputs import servoqp
@@ -45,7 +46,7 @@ def short(tmp_path, name, duration):
 @pytest.mark.parametrize("name", ["paper_method2", "panda_camera"])
 def test_the_drawn_robot_is_the_controlled_model(name):
     """Every frame of the viewer's model sits where the controlled model puts it."""
-    scenario = load_any(CONFIGS / f"{name}.yaml")
+    scenario = load(CONFIGS / f"{name}.yaml")
     robot = scenario.robot
     visual = robot_visual(robot, getattr(scenario, "package_dirs", ()))
     data = visual.model.createData()
@@ -68,12 +69,13 @@ def test_the_drawn_robot_is_the_controlled_model(name):
 def test_the_animation_follows_the_run(vis, tmp_path):
     """Frame k shows state k (sampled): the camera frustum at the camera pose, the robot's
     bodies where Pinocchio places them."""
-    scenario = load_any(short(tmp_path, "paper_method2", 4.0))
-    states = paper_states(run_scenario(scenario).result.log)
+    scenario = load(short(tmp_path, "paper_method2", 4.0))
+    states = run_scenario(scenario).result.states
     viewer = scene_viewer(vis, scenario, states, envelopes(scenario))
     replay = viewer.animate(states, scenario.params.dt)
-    assert replay.frames == 134  # 400 steps, one in 3 (30 frames/s): 0, 3, ..., 399
-    assert replay.indices[-1] == 399
+    assert len(states) == 401  # 400 steps and the state after the last
+    assert replay.frames == 135  # one in 3 (30 frames/s): 0, 3, ..., 399, and the last
+    assert replay.indices[-1] == 400
     assert replay.fps == pytest.approx(100 / 3)
     clips = {"/".join(path.entries): clip for path, clip in replay.animation.clips.items()}
     camera = clips[f"meshcat/{ROOT}/camera"].tracks["position"]
@@ -190,7 +192,7 @@ def test_a_long_run_is_sampled_within_the_frame_budget(vis):
     """120 s at 100 Hz: at most MAX_FRAMES frames, evenly spaced, the last state included."""
     from servoqp.viz.meshcat_scene import MAX_FRAMES
 
-    scenario = load_any(CONFIGS / "paper_method2.yaml")
+    scenario = load(CONFIGS / "paper_method2.yaml")
     states = np.tile(scenario.q0, (12000, 1))
     replay = scene_viewer(vis, scenario, None, {}).animate(states, 0.01)
     assert replay.frames <= MAX_FRAMES

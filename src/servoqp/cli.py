@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 import sys
 from pathlib import Path
+from typing import Any
 
 import click
 import numpy as np
@@ -136,62 +137,32 @@ def run(
     quiet: bool,
 ) -> None:
     """Run the scenario CONFIG and write its log, summary, figures (and viewer)."""
-    from servoqp.runs.runner import (
-        envelopes,
-        load_any,
-        paper_states,
-        run_robot_scenario,
-        run_scenario,
-    )
-    from servoqp.sim.kinematic import RobotScenario
+    from servoqp.runs.runner import load, run_scenario
+    from servoqp.sim.summary import envelopes
 
-    scenario = load_any(config)
+    scenario = load(config)
     name = scenario.config.name
     directory = out if out is not None else Path("runs") / name
     chosen = viewer if viewer is not None else scenario.config.outputs.viewer
     if realtime and chosen != "meshcat":
         raise click.UsageError("--realtime paces the live viewer: give it with --viewer meshcat.")
     figures = scenario.config.outputs.figures and not no_figures
-    paper = not isinstance(scenario, RobotScenario)
     live = None
     if chosen == "meshcat":
         from servoqp.viz.viewer import LiveViewer
 
-        bands = envelopes(scenario) if paper else None  # type: ignore[arg-type]
-        live = LiveViewer(scenario, bands, realtime=realtime)
+        live = LiveViewer(scenario, envelopes(scenario), realtime=realtime)
         click.echo(f"meshcat viewer: {live.url}")
         if sys.stdin.isatty():
             click.echo("Waiting for a browser to open it (Ctrl-C to cancel)...")
             live.vis.wait()
     html = "html" if chosen == "html" else "none"
     try:
-        if isinstance(scenario, RobotScenario):
-            result, summary = run_robot_scenario(
-                scenario, directory, progress=not quiet, figures=figures, viewer=html,
-                observer=live,
-            )  # fmt: skip
-            m = summary["metrics"]
-            errors = ", ".join(f"{k} {v:.2e}" for k, v in m["final_task_errors"].items())
-            click.echo(
-                f"{name}: {m['status']} after {m['simulated_time_s']:.1f} s simulated "
-                f"({m['wall_time_s']:.2f} s wall); final ||e||: {errors}; min joint-limit "
-                f"margin {_show(m['min_joint_limit_margin'])}"
-            )
-            states = np.vstack([result.q, result.final_q])
-            dt = scenario.config.simulation.dt
-        else:
-            output = run_scenario(
-                scenario, directory, progress=not quiet, figures=figures, viewer=html,
-                observer=live,
-            )  # fmt: skip
-            m = output.summary["metrics"]
-            click.echo(
-                f"{name}: {m['status']} after {m['simulated_time_s']:.1f} s simulated "
-                f"({m['wall_time_s']:.2f} s wall); min d {_show(m['min_distance'], ' m')}, final "
-                f"||s - s*|| {_show(m['final_feature_error'], '', 6)}, "
-                f"min |det J_T| {_show(m['min_abs_det_JT'])}"
-            )
-            states, dt = paper_states(output.result.log), scenario.params.dt
+        output = run_scenario(
+            scenario, directory, progress=not quiet, figures=figures, viewer=html, observer=live
+        )
+        m = output.summary["metrics"]
+        click.echo(f"{name}: {_summary_line(m)}")
         if m["message"]:
             click.echo(f"  {m['message']}")
         listing = "summary.json, log.csv" + (", figures/" if figures else "")
@@ -199,11 +170,30 @@ def run(
         if html == "html":
             click.echo(f"  3-D viewer: {directory / 'viewer.html'} (open it in a browser)")
         if live is not None:
-            live.replay(states, dt)
+            live.replay(output.result.states, scenario.params.dt)
             _wait_in_viewer(live.url)
     finally:
         if live is not None:
             live.close()
+
+
+def _summary_line(m: dict[str, Any]) -> str:
+    """A run's status and the metrics it has, on one line."""
+    parts = []
+    if "min_distance" in m:
+        parts.append(f"min d {_show(m['min_distance'], ' m')}")
+    if "final_feature_error" in m:
+        parts.append(f"final ||s - s*|| {_show(m['final_feature_error'], '', 6)}")
+    if m.get("min_abs_det_JT") is not None:
+        parts.append(f"min |det J_T| {_show(m['min_abs_det_JT'])}")
+    if "final_task_errors" in m:
+        errors = ", ".join(f"{k} {v:.2e}" for k, v in m["final_task_errors"].items())
+        parts.append(f"final ||e||: {errors}")
+        parts.append(f"min joint-limit margin {_show(m['min_joint_limit_margin'])}")
+    return (
+        f"{m['status']} after {m['simulated_time_s']:.1f} s simulated "
+        f"({m['wall_time_s']:.2f} s wall); " + "; ".join(parts)
+    )
 
 
 @cli.command()
@@ -217,8 +207,9 @@ def run(
 def show(directory: Path, html: Path | None) -> None:
     """Replay the finished run in DIRECTORY in meshcat (or write it as HTML)."""
     from servoqp.config.loader import load_scenario
-    from servoqp.runs.runner import OUTPUT_MARKER, build_any, envelopes, read_states
-    from servoqp.sim.kinematic import RobotScenario
+    from servoqp.runs.runner import OUTPUT_MARKER, read_states
+    from servoqp.sim.scenario import build_scenario
+    from servoqp.sim.summary import envelopes
 
     resolved = directory / "config.resolved.yaml"
     if not (directory / OUTPUT_MARKER).is_file() or not resolved.is_file():
@@ -226,9 +217,9 @@ def show(directory: Path, html: Path | None) -> None:
             f"{directory}: not the output directory of a finished run (no {OUTPUT_MARKER} or "
             "config.resolved.yaml)."
         )
-    scenario = build_any(load_scenario(resolved), directory, resolved)
+    scenario = build_scenario(load_scenario(resolved), directory, resolved)
     states, dt = read_states(directory, scenario)
-    bands = None if isinstance(scenario, RobotScenario) else envelopes(scenario)
+    bands = envelopes(scenario)
     if html is not None:
         from servoqp.viz.viewer import write_viewer_html
 
@@ -261,28 +252,25 @@ def check(configs: tuple[Path, ...]) -> None:
 
     Exit code 2, with every problem named by file and key path, if any is invalid.
     """
-    from servoqp.runs.runner import load_any
-    from servoqp.sim.kinematic import RobotScenario
+    from servoqp.runs.runner import load
 
     failures = []
     for path in configs:
         try:
-            scenario = load_any(path)
+            scenario = load(path)
         except ServoqpError as exc:
             failures.append(f"{path}: invalid\n  {exc}")
             continue
-        if isinstance(scenario, RobotScenario):
-            sim = scenario.config.simulation
-            click.echo(
-                f"{path}: ok ({scenario.robot.name}, {len(scenario.controller.tasks)} tasks in "
-                f"{scenario.controller.mode} mode, {round(sim.duration / sim.dt)} steps of "
-                f"{sim.dt} s)"
-            )
-        else:
-            click.echo(
-                f"{path}: ok ({scenario.config.controller.law}, {scenario.params.steps} steps of "
-                f"{scenario.params.dt} s, {len(scenario.scene.obstacles)} obstacles)"
-            )
+        tasks = getattr(scenario.controller, "tasks", None)
+        law = (
+            scenario.config.controller.law
+            if tasks is None
+            else f"{len(tasks)} tasks in {scenario.controller.mode} mode"  # type: ignore[attr-defined]
+        )
+        click.echo(
+            f"{path}: ok ({scenario.robot.name}, {law}, {scenario.params.steps} steps of "
+            f"{scenario.params.dt} s, {len(scenario.scene.obstacles)} obstacles)"
+        )
     if failures:
         for failure in failures:
             click.echo(failure, err=True)
@@ -306,11 +294,11 @@ def compare(configs: tuple[Path, ...], out: Path, no_figures: bool, quiet: bool)
     Writes compare.md, compare.csv, overlaid figures and each run's outputs. Every CONFIG is
     checked before anything runs.
     """
-    from servoqp.runs.compare import compare_any
-    from servoqp.runs.runner import load_any
+    from servoqp.runs.compare import compare_scenarios
+    from servoqp.runs.runner import load
 
-    scenarios = [load_any(path) for path in configs]
-    result = compare_any(scenarios, out, figures=not no_figures, progress=not quiet)
+    scenarios = [load(path) for path in configs]
+    result = compare_scenarios(scenarios, out, figures=not no_figures, progress=not quiet)
     click.echo((out / "compare.md").read_text(encoding="utf-8").rstrip())
     click.echo(
         f"\n{len(result.labels)} runs compared; outputs in {out}/ (compare.md, "

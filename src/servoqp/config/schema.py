@@ -250,6 +250,11 @@ class SimulationConfig(_Strict):
         0.0, description="Gaussian noise on each measured image coordinate, px."
     )
     seed: int = Field(0, description="Seed of the laser and image noise.")
+    stop_on_failure: bool = Field(
+        True,
+        description="End the run when the controller fails (a failed solve); else command "
+        "zero and go on (the run still ends solver_failed).",
+    )
 
 
 class OutputsConfig(_Strict):
@@ -455,7 +460,9 @@ class RobotSimulationConfig(_Strict):
     )
     seed: int = Field(0, description="Seed of the noise.")
     stop_on_failure: bool = Field(
-        True, description="End the run when the solver fails (else command zero and go on)."
+        True,
+        description="End the run when the controller fails (a failed solve); else command "
+        "zero and go on (the run still ends solver_failed).",
     )
 
 

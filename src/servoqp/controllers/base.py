@@ -27,17 +27,21 @@ class _CommandFields(NamedTuple):
     det_JT: float = math.nan
     phase: str = ""
     diagnostics: Mapping[str, float] = MappingProxyType({})
+    failure: str = ""
 
 
 class Command(_CommandFields):
     """A controller's output for one step (an immutable record).
 
     Attributes:
-        qdot: Requested input ``[v, omega, q1dot, q5dot]`` (m/s, rad/s, rad/s, rad/s), finite.
+        qdot: Requested input, one value per input of the robot (the paper's robot: ``[v,
+            omega, q1dot, q5dot]``, m/s and rad/s), finite.
         mu: The blending value used, or NaN where the law has none.
         det_JT: ``det(J_T)`` for law (15), or NaN.
         phase: A short label of the law's phase (``"visual"``, ``"avoidance"``, ...).
-        diagnostics: Further named scalars to log.
+        diagnostics: Further named scalars; those of :attr:`Controller.logged` are logged.
+        failure: Why the controller could not compute this command (a failed solve; ``qdot``
+            is then zero), empty when it could.
     """
 
     __slots__ = ()
@@ -49,13 +53,15 @@ class Command(_CommandFields):
         det_JT: float = math.nan,
         phase: str = "",
         diagnostics: Mapping[str, float] | None = None,
+        failure: str = "",
     ) -> Command:
-        """Normalise ``qdot`` to a float vector of 4."""
-        if not (type(qdot) is np.ndarray and qdot.dtype is _FLOAT64 and qdot.shape == (4,)):
-            qdot = np.asarray(qdot, dtype=np.float64).reshape(4)
+        """Normalise ``qdot`` to a float vector."""
+        if not (type(qdot) is np.ndarray and qdot.dtype is _FLOAT64 and qdot.ndim == 1):
+            qdot = np.asarray(qdot, dtype=np.float64).reshape(-1)
         return super().__new__(
-            cls, qdot, mu, det_JT, phase, _NO_DIAGNOSTICS if diagnostics is None else diagnostics
-        )
+            cls, qdot, mu, det_JT, phase,
+            _NO_DIAGNOSTICS if diagnostics is None else diagnostics, failure,
+        )  # fmt: skip
 
 
 def blend_phase(mu: float) -> str:
@@ -72,7 +78,10 @@ class Controller(Protocol):
     """Law name, as in the scenario YAML (``method1``, ``law15``, ...)."""
 
     distance_reference: DistanceReference
-    """The base point the laser distance ``d`` is measured from."""
+    """The reference point of the laser the distance ``d`` is measured from, by name."""
+
+    logged: tuple[str, ...]
+    """The names of :attr:`Command.diagnostics` the simulator logs, a column each."""
 
     def reset(self) -> None:
         """Forget the state of a previous run (phase, avoidance start, passing side)."""

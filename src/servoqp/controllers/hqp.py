@@ -73,6 +73,7 @@ class HQPController:
 
     name = "hqp"
     distance_reference: DistanceReference = "O0"
+    logged: tuple[str, ...] = ()
     uses_all_obstacles = True
     """The damper needs a row for every obstacle in view."""
 

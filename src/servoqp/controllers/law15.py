@@ -168,6 +168,7 @@ class MixedTaskController:
 
     name = "law15"
     distance_reference: DistanceReference = "O0"
+    logged: tuple[str, ...] = ("e_av",)
 
     def __init__(
         self, robot: MobileManipulator, interaction: InteractionModel, params: Law15Parameters

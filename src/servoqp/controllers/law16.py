@@ -131,6 +131,7 @@ class RedundancyController:
 
     name = "law16"
     distance_reference: DistanceReference = "O0"
+    logged: tuple[str, ...] = ()
 
     def __init__(
         self, robot: MobileManipulator, interaction: InteractionModel, params: Law16Parameters

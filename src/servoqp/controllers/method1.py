@@ -153,6 +153,7 @@ class PanPlatformController:
 
     name = "method1"
     distance_reference: DistanceReference = "M"
+    logged: tuple[str, ...] = ("e_pan",)
 
     def __init__(
         self, robot: MobileManipulator, interaction: InteractionModel, params: Method1Parameters

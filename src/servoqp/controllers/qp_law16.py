@@ -35,6 +35,7 @@ class Paper16QPController:
 
     name = "paper16-qp"
     distance_reference: DistanceReference = "O0"
+    logged: tuple[str, ...] = ()
 
     def __init__(
         self,

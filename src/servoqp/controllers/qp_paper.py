@@ -47,6 +47,7 @@ class Paper15QPController:
 
     name = "paper15-qp"
     distance_reference: DistanceReference = "O0"
+    logged: tuple[str, ...] = ()
 
     def __init__(
         self,

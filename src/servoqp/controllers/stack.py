@@ -25,6 +25,16 @@ from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.tasks import BlendedTask, ControlContext, Task
 
 
+def unique_labels(names: list[str]) -> list[str]:
+    """``["frame", "frame", "posture"]`` -> ``["frame", "frame_2", "posture"]``."""
+    seen: dict[str, int] = {}
+    labels = []
+    for name in names:
+        seen[name] = seen.get(name, 0) + 1
+        labels.append(name if seen[name] == 1 else f"{name}_{seen[name]}")
+    return labels
+
+
 class TaskStackController:
     """Tasks and constraints, weighted or strictly prioritised (see the module docstring).
 
@@ -70,6 +80,8 @@ class TaskStackController:
         self.uses_all_obstacles = uses_all_obstacles
         self.acceleration = list(acceleration)
         self.blend = next((t for t in self.tasks if isinstance(t, BlendedTask)), None)
+        self.labels = unique_labels([task.name for task in self.tasks])
+        self.logged = tuple(f"e_{label}" for label in self.labels)
         soft = level_inequalities or {}
         if mode == "weighted":
             self.qp: WeightedQP | HierarchicalQP = WeightedQP(
@@ -117,7 +129,10 @@ class TaskStackController:
         return qdot, f"failed: {reason}"
 
     def step(self, measurements: Measurements) -> Command:
-        """The command for this step (the paper robot's simulator)."""
+        """The command for this step, each task's ``||e||`` (``e_<label>``) in its diagnostics.
+
+        A failed solve commands zero, with the solver's reason as the command's ``failure``.
+        """
         context = ControlContext(self.robot, measurements)
         qdot, status = self.solve(context)
         mu = self.blend.mu(context) if self.blend is not None else float("nan")
@@ -127,7 +142,14 @@ class TaskStackController:
             phase = blend_phase(mu)
         else:
             phase = "visual"
-        return Command(qdot=qdot, mu=mu, det_JT=self._determinant(context), phase=phase)
+        errors = {
+            name: float(np.linalg.norm(context.value_of(task).e))
+            for name, task in zip(self.logged, self.tasks, strict=True)
+        }
+        return Command(
+            qdot=qdot, mu=mu, det_JT=self._determinant(context), phase=phase,
+            diagnostics=errors, failure="" if status == "optimal" else status,
+        )  # fmt: skip
 
     def _determinant(self, context: ControlContext) -> float:
         """``det J`` of a single task as square as the inputs (``J_T`` of law (15)), else NaN."""

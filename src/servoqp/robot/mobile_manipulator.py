@@ -161,6 +161,14 @@ class MobileManipulator:
             )
         return int(self.model.getFrameId(name))
 
+    def frame_id(self, frame: str) -> int:
+        """The index of a frame, by name.
+
+        Raises:
+            RobotDescriptionError: with the model's frames.
+        """
+        return self._frame_id(frame, "frame")
+
     def check_state(self, q: Any) -> FloatArray:
         """Return ``q`` as a float vector after checking it.
 
@@ -184,6 +192,45 @@ class MobileManipulator:
         """
         configuration: FloatArray = self._configuration(self.check_state(q).tolist()).copy()
         return configuration
+
+    configuration_names = ("x", "y", "theta", "q1", "q5")
+    """A name per coordinate of the state, for logs."""
+    input_names = ("v", "omega", "q1dot", "q5dot")
+    """A name per input, for logs."""
+    base = "unicycle"
+    """The base: a unicycle, driven by ``(v, omega)``."""
+
+    @property
+    def name(self) -> str:
+        """The robot's name (the URDF's)."""
+        return str(self.full_model.name)
+
+    @property
+    def source(self) -> str:
+        """The URDF file."""
+        return str(self.urdf_path)
+
+    @property
+    def footprint(self) -> FloatArray | None:
+        """The base's outline in ``F_M`` (corners, m), or ``None``."""
+        corners = self.config.footprint
+        return None if corners is None else np.array(corners, dtype=np.float64)
+
+    def base_pose(self, q: Any) -> tuple[float, float, float]:
+        """``(x, y, theta)`` of ``M``, the base frame, in the world plane (m, m, rad)."""
+        return float(q[0]), float(q[1]), float(q[2])
+
+    def planar_pose(self, q: Any, frame: str) -> tuple[float, float, float]:
+        """``(x, y, yaw)`` of a frame in the world plane; the base frame's is the state's."""
+        if frame == self.config.base_frame:
+            return self.base_pose(self.check_state(q))
+        placement = self.frame_placement(q, frame)
+        rotation, position = placement.rotation, placement.translation
+        return (
+            float(position[0]),
+            float(position[1]),
+            math.atan2(float(rotation[1, 0]), float(rotation[0, 0])),
+        )
 
     def home_configuration(self) -> FloatArray:
         """``[0, 0, 0, pi/2, 0]``: base at the origin, arm and camera pointing forward."""
@@ -209,6 +256,20 @@ class MobileManipulator:
         qdot = self.check_input(qdot)
         x, y, theta = integrate_unicycle(q[0], q[1], q[2], qdot[0], qdot[1], float(dt))
         return np.array([x, y, theta, q[3] + dt * qdot[2], q[4] + dt * qdot[3]])
+
+    def integrate_euler(self, q: Any, qdot: Any, dt: float) -> FloatArray:
+        """:meth:`integrate` to first order (``theta`` held over ``dt``), for comparison."""
+        x, y, theta, q1, q5 = self.check_state(q).tolist()
+        v, omega, q1dot, q5dot = self.check_input(qdot).tolist()
+        return np.array(
+            [
+                x + dt * v * math.cos(theta),
+                y + dt * v * math.sin(theta),
+                theta + dt * omega,
+                q1 + dt * q1dot,
+                q5 + dt * q5dot,
+            ]
+        )
 
     # ------------------------------------------------------------------ kinematics
     def _placements(self, q: Any, frames: bool = True) -> None:

@@ -488,6 +488,27 @@ class RobotModel:
         self._placements(q)
         return pin.SE3(self.data.oMf[frame_id])
 
+    def planar_pose(self, q: Any, frame: str) -> tuple[float, float, float]:
+        """``(x, y, yaw)`` of a frame in the world plane (m, m, rad)."""
+        frame_id = self.frame_id(frame)
+        self._placements(q)
+        placement = self.data.oMf[frame_id]
+        rotation, position = placement.rotation, placement.translation
+        return (
+            float(position[0]),
+            float(position[1]),
+            math.atan2(float(rotation[1, 0]), float(rotation[0, 0])),
+        )
+
+    def base_pose(self, q: Any) -> tuple[float, float, float] | None:
+        """``(x, y, theta)`` of a planar or unicycle base, from ``q``; ``None`` for others."""
+        if self.base not in ("planar", "unicycle"):
+            return None
+        return float(q[0]), float(q[1]), math.atan2(float(q[3]), float(q[2]))
+
+    footprint: FloatArray | None = None
+    """The base's outline for collision checks (none is read from a URDF)."""
+
     def frame_pose(self, q: Any, frame: str) -> FloatArray:
         """``T_world_frame`` as a 4x4 homogeneous matrix."""
         return np.asarray(self.frame_placement(q, frame).homogeneous)

@@ -1,15 +1,18 @@
-"""Several scenarios side by side: a table (Markdown and CSV) and overlaid figures.
+"""Several scenarios side by side, of any robots: a table (Markdown and CSV) and overlaid figures.
 
 ``servoqp compare A.yaml B.yaml ... --out DIR`` writes, atomically (into a staging directory
 renamed at the end, so that a failed comparison leaves nothing that looks complete):
 
-- ``compare.md`` and ``compare.csv``: one row per scenario, the metrics of its ``summary.json``;
-- ``figures/``: for the paper's robot the feature error, the distance to the obstacles, the
-  commanded ``v`` and ``omega``, and the paths of the base; for any robot each task's error;
-  overlaid;
+- ``compare.md`` and ``compare.csv``: one row per scenario, the metrics of its ``summary.json``
+  (the CSV every metric of :data:`COLUMNS`, the Markdown those some run has);
+- ``figures/``: the feature error, the distance to the obstacles, the commanded ``v`` and
+  ``omega`` and the paths of the base, of the runs that have them; each task's error in the
+  runs that have the task; overlaid;
 - ``runs/<label>/``: each run's own outputs (``summary.json``, ``log.csv``).
 
-The scenarios compared are all of the paper's robot, or all of any robot.
+The paper's robot and any other robot can be compared in one table: a column a run does not
+have (a feature error without the paper's target, a clearance without a footprint) reads
+``n/a``.
 """
 
 from __future__ import annotations
@@ -21,17 +24,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from servoqp.exceptions import ConfigError
-from servoqp.sim.kinematic import KinematicResult, RobotScenario
-from servoqp.runs.runner import (
-    OUTPUT_MARKER,
-    RunOutput,
-    _prepare,
-    run_robot_scenario,
-    run_scenario,
-    staged_directory,
-)
+from servoqp.runs.runner import OUTPUT_MARKER, RunOutput, _prepare, run_scenario, staged_directory
 from servoqp.sim.scenario import Scenario
+from servoqp.sim.summary import distance_reference
 
 COLUMNS: tuple[tuple[str, str, str], ...] = (
     ("status", "status", "s"),
@@ -43,16 +38,10 @@ COLUMNS: tuple[tuple[str, str, str], ...] = (
     ("saturated_fraction", "saturated, fraction of steps", ".3f"),
     ("min_abs_det_JT", "min |det J_T|", ".3g"),
     ("target_always_visible", "target always in view", "s"),
+    ("min_joint_limit_margin", "min joint-limit margin, rad or m", ".3f"),
+    ("max_velocity_ratio", "max |u| / URDF limit", ".3f"),
 )
 """Metric key, column title (with unit), format."""
-
-ROBOT_COLUMNS: tuple[tuple[str, str, str], ...] = (
-    ("status", "status", "s"),
-    ("min_joint_limit_margin", "min joint-limit margin, rad or m", ".3f"),
-    ("max_velocity_ratio", "max |qdot| / URDF limit", ".3f"),
-    ("wall_time_s", "wall time, s", ".2f"),
-)
-"""The columns of a comparison of any robot, before each task's final ``||e||``."""
 
 
 @dataclass(frozen=True)
@@ -61,17 +50,16 @@ class Comparison:
 
     Attributes:
         labels: One label per scenario (its name, made unique).
-        outputs: Each scenario's run: a :class:`RunOutput` (paper's robot), or the result and
-            the summary (any robot).
+        outputs: Each scenario's run.
         directory: Where the outputs were written.
     """
 
     labels: list[str]
-    outputs: list[Any]
+    outputs: list[RunOutput]
     directory: Path
 
 
-def _labels(scenarios: Sequence[Scenario | RobotScenario]) -> list[str]:
+def _labels(scenarios: Sequence[Scenario]) -> list[str]:
     labels: list[str] = []
     for scenario in scenarios:
         name, k = scenario.config.name, 2
@@ -90,19 +78,27 @@ def _cell(value: Any, fmt: str) -> str:
     return format(value, fmt)
 
 
+def _law(scenario: Scenario) -> str:
+    """The law's name; a task stack's with its mode."""
+    mode = getattr(scenario.controller, "mode", None)
+    law = scenario.config.controller.law
+    return law if mode is None else f"{law}, {mode}"
+
+
 def _write_table(
     staging: Path, rows: list[dict[str, Any]], columns: Sequence[tuple[str, str, str]]
 ) -> None:
-    """``compare.csv`` (raw values) and ``compare.md`` (formatted) of ``rows``."""
+    """``compare.csv`` (raw values, every column) and ``compare.md`` (those some row has)."""
     with (staging / "compare.csv").open("w", newline="", encoding="utf-8") as handle:
         writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    head = ["scenario", "law", *(title.replace("|", "\\|") for _, title, _ in columns)]
+    shown = [c for c in columns if any(row[c[0]] is not None for row in rows)]
+    head = ["scenario", "law", *(title.replace("|", "\\|") for _, title, _ in shown)]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for row in rows:
         cells = [row["scenario"], f"`{row['law']}`"]
-        cells += [_cell(row[key], fmt) for key, _, fmt in columns]
+        cells += [_cell(row[key], fmt) for key, _, fmt in shown]
         lines.append("| " + " | ".join(cells) + " |")
     (staging / "compare.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
 
@@ -111,6 +107,9 @@ def compare_scenarios(
     scenarios: Sequence[Scenario], out: Path, *, figures: bool = True, progress: bool = False
 ) -> Comparison:
     """Run every scenario and write the comparison into ``out`` (replacing an earlier one).
+
+    Where every run is a task stack, the table also has each task's final ``||e||`` by its
+    label (``n/a`` where a run has no such task).
 
     Raises:
         ConfigError: if ``out`` holds something other than a servoqp comparison.
@@ -122,12 +121,20 @@ def compare_scenarios(
             run_scenario(s, staging / "runs" / label, progress=progress, figures=False)
             for s, label in zip(scenarios, labels, strict=True)
         ]
-        rows = [
-            {"scenario": label, "law": s.config.controller.law}
-            | {key: o.summary["metrics"].get(key) for key, _, _ in COLUMNS}
-            for label, s, o in zip(labels, scenarios, outputs, strict=True)
-        ]
-        _write_table(staging, rows, COLUMNS)
+        tasks: list[str] = []
+        if all(s.task_labels for s in scenarios):
+            for scenario in scenarios:
+                tasks += [t for t in scenario.task_labels if t not in tasks]
+        columns = [*COLUMNS, *((f"e_{t}", f"final ||e|| {t}", ".2e") for t in tasks)]
+        rows = []
+        for label, scenario, output in zip(labels, scenarios, outputs, strict=True):
+            metrics = output.summary["metrics"]
+            row = {"scenario": label, "law": _law(scenario)}
+            row |= {key: metrics.get(key) for key, _, _ in COLUMNS}
+            row |= {f"e_{t}": metrics.get("final_task_errors", {}).get(t) for t in tasks}
+            row["wall_time_s"] = metrics["wall_time_s"]
+            rows.append(row)
+        _write_table(staging, rows, columns)
         if figures:
             _overlay(labels, scenarios, outputs, staging / "figures")
         (staging / OUTPUT_MARKER).write_text(json.dumps({"compared": labels}), encoding="utf-8")
@@ -138,101 +145,13 @@ def compare_scenarios(
     return Comparison(labels, final, out)
 
 
-def compare_robot_scenarios(
-    scenarios: Sequence[RobotScenario],
-    out: Path,
-    *,
-    figures: bool = True,
-    progress: bool = False,
-) -> Comparison:
-    """Run scenarios of any robot (e.g. one task set, weighted and prioritised) side by side.
-
-    The table has, beside the status, limits and wall time, each task's final ``||e||`` by its
-    label (``n/a`` where a run has no such task).
-    """
-    _prepare(out)
-    labels = _labels(scenarios)
-    with staged_directory(out) as staging:
-        runs = [
-            run_robot_scenario(s, staging / "runs" / label, progress=progress, figures=False)
-            for s, label in zip(scenarios, labels, strict=True)
-        ]
-        tasks: list[str] = []
-        for scenario in scenarios:
-            tasks += [t for t in scenario.task_labels if t not in tasks]
-        columns = [*ROBOT_COLUMNS, *((f"e_{t}", f"final ||e|| {t}", ".2e") for t in tasks)]
-        rows = []
-        for label, scenario, (_, summary) in zip(labels, scenarios, runs, strict=True):
-            metrics = summary["metrics"]
-            row = {"scenario": label, "law": f"qp, {scenario.controller.mode}"}
-            row |= {key: metrics.get(key) for key, _, _ in ROBOT_COLUMNS}
-            row |= {f"e_{t}": metrics["final_task_errors"].get(t) for t in tasks}
-            rows.append(row)
-        _write_table(staging, rows, columns)
-        if figures:
-            _overlay_errors(labels, [result for result, _ in runs], staging / "figures")
-        (staging / OUTPUT_MARKER).write_text(json.dumps({"compared": labels}), encoding="utf-8")
-    return Comparison(labels, runs, out)
-
-
-def compare_any(
-    scenarios: Sequence[Scenario | RobotScenario],
-    out: Path,
-    *,
-    figures: bool = True,
-    progress: bool = False,
-) -> Comparison:
-    """:func:`compare_scenarios` or :func:`compare_robot_scenarios`, by the scenarios' kind.
-
-    Raises:
-        ConfigError: for a mix of the paper's robot and other robots.
-    """
-    robots = [s for s in scenarios if isinstance(s, RobotScenario)]
-    papers = [s for s in scenarios if isinstance(s, Scenario)]
-    if robots and papers:
-        raise ConfigError(
-            "compare: the scenarios must all be of the paper's robot or all of other robots "
-            f"(here {len(papers)} and {len(robots)}): their tables have different columns."
-        )
-    if robots:
-        return compare_robot_scenarios(robots, out, figures=figures, progress=progress)
-    return compare_scenarios(papers, out, figures=figures, progress=progress)
-
-
-def _overlay_errors(
-    labels: Sequence[str], results: Sequence[KinematicResult], directory: Path
-) -> None:
-    """One figure per task: its ``||e||`` in every run (log scale)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    directory.mkdir(parents=True)
-    tasks: list[str] = []
-    for result in results:
-        tasks += [t for t in result.errors if t not in tasks]
-    for task in tasks:
-        fig, ax = plt.subplots(figsize=(7, 3.5))
-        for label, result in zip(labels, results, strict=True):
-            if task in result.errors:
-                ax.semilogy(result.t, result.errors[task].clip(1e-12), label=label)
-        ax.set_xlabel("t, s")
-        ax.set_ylabel(f"||e|| {task}")
-        ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(directory / f"error_{task}.png", dpi=110)
-        plt.close(fig)
-
-
 def _overlay(
     labels: Sequence[str],
     scenarios: Sequence[Scenario],
     outputs: Sequence[RunOutput],
     directory: Path,
 ) -> None:
-    """Four figures, every run on each."""
+    """One figure per quantity some run has, every run that has it on it."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -241,29 +160,56 @@ def _overlay(
     from servoqp.viz.figures import draw_obstacles
 
     directory.mkdir(parents=True)
-    panels = (
-        ("feature_error", "||s - s*||", "feature_error.png"),
-        ("d_true_O0", "distance from O0 to the closest obstacle, m", "distance.png"),
-        ("v_cmd", "commanded v, m/s", "v_cmd.png"),
-        ("omega_cmd", "commanded omega, rad/s", "omega_cmd.png"),
-    )
-    for column, ylabel, name in panels:
+    runs = list(zip(labels, scenarios, outputs, strict=True))
+
+    def distance(scenario: Scenario) -> str | None:
+        reference = distance_reference(scenario)
+        return None if reference is None else f"d_true_{reference}"
+
+    panels: list[tuple[Any, str, str]] = [
+        (lambda s: "feature_error", "||s - s*||", "feature_error.png"),
+        (distance, "true distance to the closest obstacle, m", "distance.png"),
+        (lambda s: "v_cmd", "commanded v, m/s", "v_cmd.png"),
+        (lambda s: "omega_cmd", "commanded omega, rad/s", "omega_cmd.png"),
+    ]
+    tasks: list[str] = []
+    for scenario in scenarios:
+        tasks += [t for t in scenario.task_labels if t not in tasks]
+    for task in tasks:
+        panels.append((lambda s, t=task: f"e_{t}", f"||e|| {task}", f"error_{task}.png"))
+    for column_of, ylabel, name in panels:
+        drawn = [
+            (label, output.result.log, column)
+            for label, scenario, output in runs
+            if (column := column_of(scenario)) is not None and column in output.result.log
+        ]
+        if not drawn:
+            continue
         fig, ax = plt.subplots(figsize=(7, 3.5))
-        for label, output in zip(labels, outputs, strict=True):
-            log = output.result.log
-            ax.plot(log["t"], log[column], label=label)
+        for label, log, column in drawn:
+            if name.startswith("error_"):
+                ax.semilogy(log["t"], log[column].clip(1e-12), label=label)
+            else:
+                ax.plot(log["t"], log[column], label=label)
         ax.set_xlabel("t, s")
         ax.set_ylabel(ylabel)
-        ax.grid(alpha=0.3)
+        ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8)
         fig.tight_layout()
         fig.savefig(directory / name, dpi=110)
         plt.close(fig)
+    bases = [
+        (label, scenario, output)
+        for label, scenario, output in runs
+        if scenario.robot.base_pose(scenario.q0) is not None
+    ]
+    if not bases:
+        return
     fig, ax = plt.subplots(figsize=(7, 4))
-    for label, output in zip(labels, outputs, strict=True):
-        log = output.result.log
-        ax.plot(log["x"], log["y"], label=label)
-    draw_obstacles(ax, scenarios[0].scene.obstacles)
+    for label, scenario, output in bases:
+        path = [scenario.robot.base_pose(q)[:2] for q in output.result.states]
+        ax.plot([p[0] for p in path], [p[1] for p in path], label=label)
+    draw_obstacles(ax, bases[0][1].scene.obstacles)
     ax.set_aspect("equal")
     ax.set_xlabel("x, m")
     ax.set_ylabel("y, m")

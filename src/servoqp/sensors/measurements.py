@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 from servoqp._validation import FloatArray
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
 
-DistanceReference = Literal["M", "O0"]
-"""The base point ``d`` is measured from: ``M`` (sec. 4) or ``O0`` (sec. 5)."""
+DistanceReference = str
+"""The laser's reference point ``d`` is measured from, by name: on the paper's robot ``M``
+(sec. 4) or ``O0`` (sec. 5); a laser of a scenario has one, ``P``."""
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ model.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
@@ -35,15 +35,23 @@ UPRIGHT = 1e-6
 
 
 class MountedLaser:
-    """A laser fixed to a frame of any robot (:class:`~servoqp.robot.RobotModel`).
+    """A laser fixed to a frame of any robot (:class:`~servoqp.robot.RobotModel`, or the paper's).
 
     Args:
-        robot: The robot: ``frame_placement``, ``point_jacobian`` over its inputs.
-        frame: The laser's frame; it scans that frame's ``xy`` plane, ``x`` the centre beam.
+        robot: The robot: ``planar_pose``, ``frame_placement``, ``point_jacobian`` over its
+            inputs.
+        frame: The frame that carries the laser; it scans that frame's ``xy`` plane, and the
+            measurements (``alpha``, the reference points) are in its axes.
         scanner: Field of view, beams, range, noise.
         window: Radius of the echoes the closest-point fit uses, m.
         reference_point: ``P``, the point distances are measured from, ``(x, y)`` in ``frame``,
-            m (default: the laser's centre).
+            m (default: the frame's origin). Named ``P``.
+        mount: The scanner's planar pose ``(x, y, yaw)`` in ``frame`` (m, m, rad); the centre
+            beam is its ``x`` axis (default: the frame itself).
+        references: Further named reference points in ``frame``, m; a controller picks one by
+            name (:attr:`~servoqp.controllers.base.Controller.distance_reference`).
+        jacobians: Give each measurement its ``J_d = n^T J_P`` from the robot's point Jacobian.
+            The paper's robot has it in closed form (eq. (13)) and does not need it.
     """
 
     def __init__(
@@ -53,16 +61,33 @@ class MountedLaser:
         scanner: LaserScanner,
         window: float = 0.25,
         reference_point: Sequence[float] = (0.0, 0.0),
+        *,
+        mount: Sequence[float] = (0.0, 0.0, 0.0),
+        references: Mapping[str, Sequence[float]] | None = None,
+        jacobians: bool = True,
     ) -> None:
         self.robot = robot
         self.frame = frame
         robot.frame_id(frame)  # the frame exists (a "did you mean" otherwise)
         self.scanner = scanner
-        self.extractor = ObstacleExtractor(window=window)
-        self.reference = as_vector(
-            reference_point, 2, "laser reference_point", error=SensorConfigError
-        )
-        self._point = np.array([*self.reference.tolist(), 0.0])
+        self.mount = as_vector(mount, 3, "laser mount (x, y, yaw)", error=SensorConfigError)
+        self.extractor = ObstacleExtractor(laser_mount=self.mount, window=window)
+        named = {"P": reference_point} if references is None else dict(references)
+        self.references = {
+            name: as_vector(point, 2, f"laser reference point {name}", error=SensorConfigError)
+            for name, point in named.items()
+        }
+        self.default_reference = next(iter(self.references))
+        self.jacobians = jacobians
+
+    @property
+    def reference(self) -> FloatArray:
+        """The default reference point, in the frame, m."""
+        return self.references[self.default_reference]
+
+    def reference_point(self, name: str | None = None) -> FloatArray:
+        """A reference point by name (the default one for ``None`` or a name it lacks)."""
+        return self.references.get(name or self.default_reference, self.reference)
 
     def check_upright(self, q: FloatArray) -> None:
         """Refuse a laser whose frame is not level at ``q``.
@@ -78,19 +103,53 @@ class MountedLaser:
                 "2-D laser scans a level plane (choose a frame whose z axis points up)."
             )
 
-    def measure(
-        self, q: FloatArray, obstacles: Sequence[Obstacle]
-    ) -> tuple[ObstacleReading, tuple[ObstacleMeasurement, ...]]:
-        """The closest obstacle and every obstacle seen at ``q``, closest first."""
-        placement = self.robot.frame_placement(q, self.frame)
-        rotation, position = placement.rotation, placement.translation
-        yaw = math.atan2(float(rotation[1, 0]), float(rotation[0, 0]))
-        scan = self.scanner.scan((float(position[0]), float(position[1]), yaw), obstacles)
-        found = self.extractor.measure_all(scan, self.reference)
-        if not found:
-            return NoObstacle(self.scanner.max_range), ()
-        world = self.robot.point_jacobian(q, self.frame, self._point)[:2]  # 2 x nu
+    def scanner_pose(self, q: FloatArray) -> tuple[float, float, float]:
+        """The scanner's planar pose ``(x, y, yaw)`` in the world at ``q``."""
+        x, y, yaw = self.robot.planar_pose(q, self.frame)
+        lx, ly, lyaw = self.mount.tolist()
+        if lx == 0.0 and ly == 0.0 and lyaw == 0.0:
+            return x, y, yaw
         c, s = math.cos(yaw), math.sin(yaw)
-        in_laser = np.array([[c, s], [-s, c]]) @ world  # the planar velocity of P, laser axes
-        measured = tuple(replace(o, jacobian=o.normal @ in_laser) for o in found)
-        return measured[0], measured
+        return x + c * lx - s * ly, y + s * lx + c * ly, yaw + lyaw
+
+    def measure(
+        self,
+        q: FloatArray,
+        obstacles: Sequence[Obstacle],
+        reference: str | None = None,
+        every: bool = True,
+    ) -> tuple[ObstacleReading, tuple[ObstacleMeasurement, ...]]:
+        """The closest obstacle and (``every``) every obstacle seen at ``q``, closest first.
+
+        Args:
+            q: The configuration.
+            obstacles: The scene's obstacles.
+            reference: The reference point's name (default: :attr:`default_reference`).
+            every: Measure every obstacle in view; else only the closest (one fit).
+        """
+        scan = self.scanner.scan(self.scanner_pose(q), obstacles)
+        point = self.reference_point(reference)
+        if every:
+            found = tuple(self.extractor.measure_all(scan, point))
+            closest: ObstacleReading = found[0] if found else NoObstacle(scan.max_range)
+        else:
+            closest = self.extractor.measure(scan, point)
+            found = ()
+        if not self.jacobians or not closest.detected:
+            return closest, found
+        yaw = self.robot.planar_pose(q, self.frame)[2]
+        world = self.robot.point_jacobian(q, self.frame, np.array([*point.tolist(), 0.0]))[:2]
+        c, s = math.cos(yaw), math.sin(yaw)
+        in_frame = np.array([[c, s], [-s, c]]) @ world  # the planar velocity of P, frame axes
+        if every:
+            found = tuple(replace(o, jacobian=o.normal @ in_frame) for o in found)
+            return found[0], found
+        assert isinstance(closest, ObstacleMeasurement)
+        return replace(closest, jacobian=closest.normal @ in_frame), ()
+
+    def reference_in_world(self, q: FloatArray, name: str) -> tuple[float, float]:
+        """A reference point's world position ``(x, y)`` at ``q``, m."""
+        x, y, yaw = self.robot.planar_pose(q, self.frame)
+        px, py = self.references[name].tolist()
+        c, s = math.cos(yaw), math.sin(yaw)
+        return x + c * px - s * py, y + s * px + c * py

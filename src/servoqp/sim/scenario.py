@@ -1,12 +1,19 @@
-"""From a validated scenario config to the objects of a run: robot, scene, sensors, controller."""
+"""From a validated scenario config to the objects of a run: robot, scene, sensors, controller.
+
+One :class:`Scenario` for every robot: the paper's (its own schema, :class:`ScenarioConfig`)
+or any URDF (:class:`RobotScenarioConfig`, ``robot.type: urdf``). Both give the same pieces to
+the same :class:`~servoqp.sim.simulator.Simulator`.
+"""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from servoqp._validation import FloatArray
 from servoqp.config.schema import (
@@ -15,8 +22,10 @@ from servoqp.config.schema import (
     Law15Config,
     Law16Config,
     Method1Config,
+    ObstacleConfig,
     Paper15QPConfig,
     Paper16QPConfig,
+    RobotScenarioConfig,
     ScenarioConfig,
 )
 from servoqp.config.stack import BuildEnvironment, TaskStackConfig
@@ -30,50 +39,95 @@ from servoqp.controllers.qp_law16 import Paper16QPController
 from servoqp.controllers.qp_paper import Paper15QPController
 from servoqp.controllers.stack import build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError
-from servoqp.robot import MobileManipulator, load_robot
+from servoqp.robot import AddedFrame, MobileManipulator, RobotModel, Wheels, load_robot
 from servoqp.sensors.camera import Camera, CameraIntrinsics, PointTarget
 from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner, Obstacle
+from servoqp.sensors.mounted import MountedLaser
 from servoqp.sensors.visual import InteractionMode, InteractionModel
 from servoqp.sim.scene import Scene
-from servoqp.sim.simulator import Bounds, SensorSuite, SimulationParameters, Simulator
+from servoqp.sim.simulator import (
+    Bounds,
+    CameraSensor,
+    SensorSuite,
+    SimulationParameters,
+    Simulator,
+)
+from servoqp.tasks import ControlContext
 
 
 @dataclass
 class Scenario:
-    """Everything a run needs, built from a :class:`ScenarioConfig`.
+    """Everything a run needs, for any robot.
 
     Attributes:
         config: The validated configuration.
         source: The YAML file it came from, if any.
-        robot: The robot.
-        scene: Target and obstacles.
-        sensors: Camera and laser on the robot.
-        interaction: ``s*``, ``Z*``, the interaction matrix choice and ``C``.
-        controller: The law.
+        robot: The robot (:class:`~servoqp.robot.MobileManipulator` for the paper's,
+            :class:`~servoqp.robot.RobotModel` for any URDF).
+        scene: Obstacles and, for the paper's camera, the target.
+        sensors: The robot's sensors in the scene.
+        controller: The law or the task stack.
         params: Period, duration, bounds.
-        q0: Initial state ``[x, y, theta, q1, q5]``.
+        q0: The initial configuration.
+        interaction: ``s*``, ``Z*``, the interaction matrix choice and ``C`` of the target,
+            where the scene has one.
+        base_dir: The directory the scenario's relative paths are resolved against.
+        package_dirs: Where the viewer looks for ``package://`` meshes.
     """
 
-    config: ScenarioConfig
+    config: ScenarioConfig | RobotScenarioConfig
     source: Path | None
-    robot: MobileManipulator
+    robot: Any
     scene: Scene
     sensors: SensorSuite
-    interaction: InteractionModel
     controller: Controller
     params: SimulationParameters
     q0: FloatArray
+    interaction: InteractionModel | None = None
+    base_dir: Path = field(default_factory=Path.cwd)
+    package_dirs: list[Path] = field(default_factory=list)
+
+    @property
+    def name(self) -> str:
+        """The scenario's name."""
+        return self.config.name
+
+    @property
+    def task_labels(self) -> list[str]:
+        """One unique label per task of a task stack (none for a closed-form law)."""
+        return list(getattr(self.controller, "labels", []))
 
     def simulator(self) -> Simulator:
         """A simulator of this scenario."""
         return Simulator(self.robot, self.sensors, self.controller, self.params, self.interaction)
 
 
-def _resolve(path: str | None, base_dir: Path) -> Path | None:
-    if path is None:
-        return None
+def resolve_path(path: str, base: Path) -> Path:
+    """``path``, relative to ``base`` unless it is absolute."""
     candidate = Path(path)
-    return candidate if candidate.is_absolute() else base_dir / candidate
+    return candidate if candidate.is_absolute() else base / candidate
+
+
+def _obstacles(configs: list[ObstacleConfig]) -> list[Obstacle]:
+    return [
+        Circle(np.array(o.center), o.radius)
+        if isinstance(o, CircleConfig)
+        else ConvexPolygon(np.array(o.vertices))
+        for o in configs
+    ]
+
+
+def _scanner(c: Any, seed: int) -> LaserScanner:
+    """The scanner of a ``laser`` section."""
+    return LaserScanner(
+        fov=math.radians(c.fov_deg), resolution=math.radians(c.resolution_deg),
+        max_range=c.max_range, min_range=c.min_range, noise_std=c.noise_std, seed=seed,
+    )  # fmt: skip
+
+
+def _finite_bounds(config: ScenarioConfig) -> FloatArray:
+    b = config.bounds
+    return np.array([math.inf if v is None else v for v in (b.v, b.omega, b.q1dot, b.q5dot)])
 
 
 def build_controller(
@@ -83,12 +137,11 @@ def build_controller(
     scene: Scene | None = None,
     q0: FloatArray | None = None,
 ) -> Controller:
-    """The controller of ``config.controller`` (``scene`` and ``q0`` for ``law: qp``)."""
+    """The controller of a paper scenario's ``controller`` (``scene`` and ``q0`` for ``qp``)."""
     c = config.controller
     if isinstance(c, TaskStackConfig):
-        if scene is None or q0 is None:
+        if scene is None or q0 is None or scene.target is None:
             raise ConfigError("controller: law qp needs the scene and the initial state.")
-        b = config.bounds
         intrinsics = CameraIntrinsics(**config.camera.intrinsics.model_dump())
         env = BuildEnvironment(
             robot=robot,
@@ -98,9 +151,7 @@ def build_controller(
             intrinsics=intrinsics,
             target_points=scene.target.points,
             desired_camera_pose=scene.desired_camera_pose(),
-            velocity_limits=np.array(
-                [math.inf if v is None else v for v in (b.v, b.omega, b.q1dot, b.q5dot)]
-            ),
+            velocity_limits=_finite_bounds(config),
             dt=config.simulation.dt,
         )
         return build_stack_controller(c, env)
@@ -128,8 +179,7 @@ def build_controller(
             return Paper15QPController(robot, interaction, params15, solver=c.solver)
         return MixedTaskController(robot, interaction, params15)
     if isinstance(c, HQPConfig):
-        b = config.bounds
-        limits = [math.inf if v is None else v for v in (b.v, b.omega, b.q1dot, b.q5dot)]
+        limits = _finite_bounds(config).tolist()
         field_of_view = None
         if c.field_of_view_margin_px is not None:
             intrinsics = CameraIntrinsics(**config.camera.intrinsics.model_dump())
@@ -169,29 +219,48 @@ def build_controller(
 
 
 def build_scenario(
-    config: ScenarioConfig,
+    config: ScenarioConfig | RobotScenarioConfig,
     base_dir: Path | None = None,
     source: Path | None = None,
     robot: MobileManipulator | None = None,
 ) -> Scenario:
-    """Build the objects of a run.
+    """Build the objects of a run, of the paper's robot or of any robot.
 
     Args:
         config: A validated scenario.
         base_dir: Directory relative paths are resolved against (default: the current one).
         source: The YAML file, for error messages.
-        robot: A robot already loaded from the same description (saves loading it again).
+        robot: The paper's robot already loaded from the same description (saves loading it
+            again).
 
     Raises:
-        ConfigError: a value the schema accepts but the scene cannot use, with the file.
+        ConfigError: a value the schema accepts but the scene cannot use, with the file and
+            the key path.
+        RobotDescriptionError: the URDF cannot be read.
     """
     where = str(source) if source is not None else "scenario"
     base = base_dir if base_dir is not None else Path.cwd()
+    if isinstance(config, RobotScenarioConfig):
+        return _robot_scenario(config, base, source, where)
+    return _paper_scenario(config, base, source, where, robot)
+
+
+def _paper_scenario(
+    config: ScenarioConfig,
+    base: Path,
+    source: Path | None,
+    where: str,
+    robot: MobileManipulator | None,
+) -> Scenario:
+    """The paper's robot, its camera on the target, its laser on the base."""
     try:
         if robot is None:
+            r = config.robot
             robot = load_robot(
-                urdf=_resolve(config.robot.urdf, base),
-                planar_config=_resolve(config.robot.planar_config, base),
+                urdf=None if r.urdf is None else resolve_path(r.urdf, base),
+                planar_config=None
+                if r.planar_config is None
+                else resolve_path(r.planar_config, base),
             )
         intrinsics = CameraIntrinsics(**config.camera.intrinsics.model_dump())
         camera = Camera(intrinsics)
@@ -199,37 +268,34 @@ def build_scenario(
         height = t.height if t.height is not None else robot.parameters.camera_height
         facing = math.radians(t.facing_deg)
         target = PointTarget.square(np.array([t.center[0], t.center[1], height]), facing, t.side)
-        obstacles: list[Obstacle] = []
-        for o in config.scene.obstacles:
-            if isinstance(o, CircleConfig):
-                obstacles.append(Circle(np.array(o.center), o.radius))
-            else:
-                obstacles.append(ConvexPolygon(np.array(o.vertices)))
+        obstacles = _obstacles(list(config.scene.obstacles))
         scene = Scene(
+            obstacles=obstacles,
+            obstacle_heights=[o.height for o in config.scene.obstacles],
             target=target,
             target_facing=facing,
             desired_distance=t.desired_distance,
-            obstacles=obstacles,
-            obstacle_heights=[o.height for o in config.scene.obstacles],
         )
         interaction = scene.interaction_model(camera, InteractionMode(config.camera.interaction))
-        laser = config.laser
-        scanner = LaserScanner(
-            fov=math.radians(laser.fov_deg),
-            resolution=math.radians(laser.resolution_deg),
-            max_range=laser.max_range,
-            min_range=laser.min_range,
-            noise_std=laser.noise_std,
-            seed=config.simulation.seed,
-        )
+        sim = config.simulation
+        laser = MountedLaser(
+            robot, robot.config.base_frame, _scanner(config.laser, sim.seed), config.laser.window,
+            mount=robot.parameters.laser_mount,
+            references={"M": (0.0, 0.0), "O0": (robot.parameters.Dx, 0.0)},
+            jacobians=False,  # eq. (13) gives J_d in closed form
+        )  # fmt: skip
         sensors = SensorSuite(
             robot,
-            scene,
-            camera,
-            scanner,
-            window=laser.window,
-            image_noise_px=config.simulation.image_noise_px,
-            seed=config.simulation.seed + 1,
+            obstacles,
+            camera=CameraSensor(
+                robot,
+                robot.config.camera_frame,
+                camera,
+                target.points,
+                image_noise_px=sim.image_noise_px,
+                seed=sim.seed + 1,
+            ),
+            laser=laser,
         )
         s0 = config.initial_state
         q0 = np.array(
@@ -242,18 +308,14 @@ def build_scenario(
             ]
         )
         controller = build_controller(config, robot, interaction, scene, q0)
-        b = config.bounds
-        limits = [
-            math.inf if value is None else value for value in (b.v, b.omega, b.q1dot, b.q5dot)
-        ]
-        sim = config.simulation
         params = SimulationParameters(
             dt=sim.dt,
             duration=sim.duration,
-            bounds=Bounds(np.array(limits)),
+            bounds=Bounds(_finite_bounds(config)),
             saturation=sim.saturation,
             integrator=sim.integrator,
             stop_on_collision=sim.stop_on_collision,
+            stop_on_failure=sim.stop_on_failure,
         )
     except ConfigError as exc:
         raise ConfigError(f"{where}: {exc}") from None
@@ -261,4 +323,140 @@ def build_scenario(
         raise type(exc)(f"{where}: {exc}") from None
     if isinstance(controller, PanPlatformController) and q0[4] != 0.0:
         raise ConfigError(f"{where}: initial_state.q5_deg must be 0 for method 1 (q5 is locked).")
-    return Scenario(config, source, robot, scene, sensors, interaction, controller, params, q0)
+    return Scenario(
+        config, source, robot, scene, sensors, controller, params, q0, interaction, base
+    )
+
+
+def _robot_scenario(
+    config: RobotScenarioConfig, base: Path, source: Path | None, where: str
+) -> Scenario:
+    """Any URDF: its base, its laser (if any), the task stack."""
+    robot = _load_model(config, base, where)
+    try:
+        q0 = _initial_configuration(config, robot)
+    except ServoqpError as exc:
+        raise ConfigError(f"{where}: initial: {exc}") from None
+    obstacles = _obstacles(list(config.scene.obstacles))
+    sim = config.simulation
+    laser = None
+    if config.sensors.laser is not None:
+        mounted = config.sensors.laser
+        try:
+            laser = MountedLaser(
+                robot, mounted.frame, _scanner(mounted, sim.seed), mounted.window,
+                mounted.reference_point,
+            )  # fmt: skip
+            laser.check_upright(q0)
+        except ServoqpError as exc:
+            raise ConfigError(f"{where}: sensors.laser: {exc}") from None
+    camera = None
+    if config.sensors.camera is not None:
+        c = config.sensors.camera
+        try:
+            robot.frame_id(c.frame)
+        except ServoqpError as exc:
+            raise ConfigError(f"{where}: sensors.camera: {exc}") from None
+        camera = (c.frame, CameraIntrinsics(**c.intrinsics.model_dump()), c.axes)
+    sensors = SensorSuite(
+        robot, obstacles, laser=laser, joint_noise_std=sim.joint_noise_std,
+        noisy_coordinates=[robot.configuration_index(n) for n in robot.joint_names],
+        seed=sim.seed,
+    )  # fmt: skip
+    env = BuildEnvironment(
+        robot=robot, q0=q0, obstacles=obstacles, dt=sim.dt,
+        laser=laser is not None, camera=camera,
+    )  # fmt: skip
+    try:
+        controller = build_stack_controller(config.controller, env)
+        context = ControlContext(
+            robot,
+            SensorSuite(robot, obstacles, laser=laser).measure(
+                q0, 0.0, controller.distance_reference, all_obstacles=True
+            ),
+        )
+        for index, task in enumerate(controller.tasks):  # every frame and joint name checked
+            try:
+                task.evaluate(context)
+            except ServoqpError as exc:
+                raise ConfigError(f"controller.tasks[{index}] ({task.type_name}): {exc}") from None
+    except ServoqpError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+    params = SimulationParameters(
+        dt=sim.dt, duration=sim.duration, stop_on_failure=sim.stop_on_failure,
+        stop_on_collision=False,
+    )  # fmt: skip
+    scene = Scene(obstacles=obstacles, obstacle_heights=[o.height for o in config.scene.obstacles])
+    packages = [resolve_path(p, base) for p in config.robot.package_dirs]
+    packages += list(Path(robot.source).parents)
+    return Scenario(
+        config, source, robot, scene, sensors, controller, params, q0, None, base, packages
+    )
+
+
+def _load_model(config: RobotScenarioConfig, base: Path, where: str) -> RobotModel:
+    r = config.robot
+    wheels = None if r.wheels is None else Wheels(**r.wheels.model_dump())
+    frames = [
+        AddedFrame(
+            f.name, f.parent,
+            pin.SE3(pin.rpy.rpyToMatrix(*np.radians(f.rpy_deg)), np.array(f.position)),
+        )
+        for f in r.frames
+    ]  # fmt: skip
+    try:
+        if r.example_robot_data is not None:
+            return RobotModel.from_example_robot_data(
+                r.example_robot_data,
+                locked_joints=r.locked_joints,
+                equal_limits=r.equal_limits,
+                base=r.base,
+                wheels=wheels,
+                frames=frames,
+            )
+        assert r.urdf is not None  # the schema asks for one of the two
+        return RobotModel.from_urdf(
+            resolve_path(r.urdf, base),
+            base=r.base or "fixed",
+            locked_joints=r.locked_joints,
+            srdf=resolve_path(r.srdf, base) if r.srdf is not None else None,
+            equal_limits=r.equal_limits,
+            wheels=wheels,
+            frames=frames,
+        )
+    except ServoqpError as exc:
+        raise type(exc)(f"{where}: robot: {exc}") from None
+
+
+def _initial_configuration(config: RobotScenarioConfig, robot: RobotModel) -> FloatArray:
+    initial = config.initial
+    if initial.posture == "neutral":
+        q = robot.neutral()
+    else:
+        if initial.posture not in robot.reference_configurations:
+            known = ", ".join(["neutral", *sorted(robot.reference_configurations)])
+            raise ConfigError(f"posture: no posture '{initial.posture}'; known: {known}.")
+        q = robot.reference_configuration(initial.posture)
+    q = np.array(q, dtype=np.float64)
+    for joint, value in initial.joints.items():
+        q[robot.configuration_index(joint)] = value
+    if initial.base_pose is not None:
+        if robot.base not in ("planar", "unicycle"):
+            raise ConfigError(
+                f"base_pose: only a planar or unicycle base has one; this robot's base is "
+                f"{robot.base} (robot.base)."
+            )
+        x, y, theta = initial.base_pose
+        q[0:4] = x, y, math.cos(theta), math.sin(theta)
+    q = robot.prepare(q)
+    limits = robot.position_limits()
+    positions = q[limits.configuration_indices]
+    outside = np.flatnonzero((positions < limits.lower) | (positions > limits.upper))
+    if outside.size:
+        i = int(outside[0])
+        name = limits.names[i] if limits.names else f"q[{limits.configuration_indices[i]}]"
+        raise ConfigError(
+            f"joint '{name}' = {positions[i]:.4g} is outside its URDF limits "
+            f"[{limits.lower[i]:.4g}, {limits.upper[i]:.4g}] (rad or m)."
+        )
+    return q

@@ -16,31 +16,36 @@ from servoqp.sensors.visual import InteractionMode, InteractionModel
 
 @dataclass(frozen=True)
 class Scene:
-    """Target, desired camera pose and obstacles.
+    """What is around the robot: obstacles and, for a camera, a target and its desired view.
 
     Attributes:
-        target: The target points (world, m).
-        target_facing: Heading of the target's normal on the camera side, rad.
-        desired_distance: Distance from the target centre to the desired camera pose, m (``Z*``).
         obstacles: Circles and convex polygons (world, m).
         obstacle_heights: Height of each obstacle, m (drawing only; the laser sees them all).
+        target: The target points (world, m), if the scene has one.
+        target_facing: Heading of the target's normal on the camera side, rad.
+        desired_distance: Distance from the target centre to the desired camera pose, m (``Z*``).
     """
 
-    target: PointTarget
-    target_facing: float
-    desired_distance: float
     obstacles: Sequence[Obstacle]
     obstacle_heights: Sequence[float] = ()
+    target: PointTarget | None = None
+    target_facing: float = 0.0
+    desired_distance: float = 1.0
+
+    def _target(self) -> PointTarget:
+        if self.target is None:
+            raise ValueError("this scene has no target")
+        return self.target
 
     def desired_camera_pose(self) -> FloatArray:
         """The camera pose at which ``s = s*``."""
-        return desired_camera_pose(self.target, self.target_facing, self.desired_distance)
+        return desired_camera_pose(self._target(), self.target_facing, self.desired_distance)
 
     def interaction_model(
         self, camera: Camera, mode: InteractionMode = InteractionMode.DESIRED
     ) -> InteractionModel:
         """``s*``, ``Z*`` and ``C`` from the target seen at the desired pose."""
-        projection = camera.project(self.desired_camera_pose(), self.target.points)
+        projection = camera.project(self.desired_camera_pose(), self._target().points)
         return InteractionModel(projection.s, projection.depths, mode)
 
 

@@ -1,9 +1,11 @@
-"""Kinematic simulation with the sensors in the loop.
+"""One simulation loop for every robot: sensors -> controller -> saturation -> integration -> log.
 
-At each control period ``dt``: the camera projects the target from the robot's camera pose, the
-laser scans the obstacles and the closest one is extracted from the scan (from the point the
-controller asks for); the controller returns a command; each actuator saturates at its bound; the
-state moves by the exact unicycle arc for ``dt`` (zero-order hold). One log row per step.
+At each control period ``dt``: the sensors measure (the joint encoders, with optional noise; the
+camera, if the robot has one, projects the target; the laser, if it has one, scans the obstacles
+and the obstacles are extracted from the scan from the point the controller asks for); the
+controller returns a command of the robot's input size; each input saturates at its bound; the
+robot moves by its exact motion for ``dt`` at that command (zero-order hold: the unicycle arc,
+Pinocchio's exponential). One log row per step.
 """
 
 from __future__ import annotations
@@ -17,39 +19,20 @@ from typing import Any, Literal
 
 import numpy as np
 
-from servoqp._validation import FloatArray, all_finite, as_vector
+from servoqp._validation import FloatArray, all_finite
 from servoqp.controllers.base import Command, Controller
 from servoqp.exceptions import ConfigError, ControlError
-from servoqp.robot import MobileManipulator, integrate_unicycle
 from servoqp.sensors.camera import Camera
-from servoqp.sensors.laser import (
-    LaserScanner,
-    NoObstacle,
-    ObstacleExtractor,
-    ObstacleMeasurement,
-    ObstacleReading,
-)
+from servoqp.sensors.laser import NoObstacle, Obstacle, ObstacleMeasurement
 from servoqp.sensors.measurements import Measurements
+from servoqp.sensors.mounted import MountedLaser
 from servoqp.sensors.visual import InteractionModel
-from servoqp.sim.scene import Footprint, Scene
+from servoqp.sim.scene import Footprint
 
 logger = logging.getLogger(__name__)
 
 Saturation = Literal["clip", "scale"]
 """``clip``: each actuator at its own bound; ``scale``: the whole command shrunk uniformly."""
-
-LOG_COLUMNS: tuple[str, ...] = (
-    "t", "x", "y", "theta", "q1", "q5",
-    "v", "omega", "q1dot", "q5dot",
-    "v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd", "saturated",
-    "d", "alpha", "chi", "side", "d_true_M", "d_true_O0", "clearance",
-    "mu", "det_JT", "e0", "e1", "e2", "e_pan", "e_av", "feature_error",
-    "s0", "s1", "s2", "s3", "s4", "s5", "s6", "s7",
-    "Z0", "Z1", "Z2", "Z3", "visible", "phase",
-)  # fmt: skip
-"""Columns of ``log.csv``: applied and commanded inputs, laser and ground-truth distances,
-``e = C (s - s*)``, the pan error ``e_pan`` (method 1), ``e_av = d - d0`` (law (15)), ``s``,
-depths; NaN where a column does not apply. ``phase`` is an integer code (:data:`PHASES`)."""
 
 PHASES: tuple[str, ...] = (
     "",
@@ -63,20 +46,21 @@ PHASES: tuple[str, ...] = (
 """Codes of the ``phase`` column: its value is the index in this tuple (0 for other labels)."""
 
 _PHASE_CODES = {label: float(code) for code, label in enumerate(PHASES)}
+_EMPTY = np.zeros(0)
 
 
 @dataclass(frozen=True)
 class Bounds:
-    """Actuator velocity bounds ``|v|, |omega|, |q1dot|, |q5dot|`` (m/s, rad/s, rad/s, rad/s).
+    """Velocity bounds of the inputs, ``|u_i| <= limits_i`` (``inf`` where an input has none).
 
     Attributes:
-        limits: The four bounds, ``inf`` where an actuator has none.
+        limits: One bound per input (m/s or rad/s).
     """
 
     limits: FloatArray = field(default_factory=lambda: np.full(4, math.inf))
 
     def __post_init__(self) -> None:
-        limits = np.asarray(self.limits, dtype=np.float64).reshape(4)
+        limits = np.asarray(self.limits, dtype=np.float64).reshape(-1)
         if np.any(np.isnan(limits)) or np.any(limits <= 0.0):
             raise ConfigError(f"velocity bounds must be > 0 (or inf), got {limits.tolist()}.")
         object.__setattr__(self, "limits", limits)
@@ -96,18 +80,22 @@ class SimulationParameters:
     Attributes:
         dt: Control period, s.
         duration: Simulated time, s.
-        bounds: Actuator velocity bounds.
+        bounds: Velocity bounds of the inputs (none: unbounded).
         saturation: How commands beyond the bounds are brought back.
-        integrator: ``exact`` (the unicycle arc) or ``euler`` (first order, for comparison).
+        integrator: ``exact`` (the robot's exact motion) or ``euler`` (first order, for
+            comparison; the paper's robot only).
         stop_on_collision: End the run when the footprint touches an obstacle.
+        stop_on_failure: End the run at the first step whose controller fails (a failed solve);
+            else the robot is sent zero and the run goes on, and still ends ``solver_failed``.
     """
 
     dt: float = 0.01
     duration: float = 60.0
-    bounds: Bounds = field(default_factory=Bounds)
+    bounds: Bounds | None = None
     saturation: Saturation = "clip"
     integrator: Literal["exact", "euler"] = "exact"
     stop_on_collision: bool = True
+    stop_on_failure: bool = True
 
     def __post_init__(self) -> None:
         if not self.dt > 0.0 or not math.isfinite(self.dt):
@@ -126,25 +114,42 @@ class SimulationParameters:
     @property
     def steps(self) -> int:
         """Number of control steps."""
-        return round(self.duration / self.dt)
+        return max(1, round(self.duration / self.dt))
 
 
 @dataclass
 class SimulationLog:
-    """One row per control step; columns :data:`LOG_COLUMNS`.
+    """One row per control step, one column per name.
 
     Attributes:
-        data: ``(steps, len(LOG_COLUMNS))`` array.
+        columns: The column names (:meth:`Simulator.columns`).
+        data: ``(steps, len(columns))`` array; NaN where a value does not apply.
     """
 
+    columns: tuple[str, ...]
     data: FloatArray
 
     def __getitem__(self, column: str) -> FloatArray:
-        """A column by name."""
-        return np.asarray(self.data[:, LOG_COLUMNS.index(column)])
+        """A column by name.
+
+        Raises:
+            KeyError: naming the columns this log has.
+        """
+        try:
+            index = self.columns.index(column)
+        except ValueError:
+            raise KeyError(f"no column '{column}' in this log; it has {self.columns}") from None
+        return np.asarray(self.data[:, index])
+
+    def __contains__(self, column: object) -> bool:
+        return column in self.columns
 
     def __len__(self) -> int:
         return int(self.data.shape[0])
+
+    def block(self, names: Sequence[str]) -> FloatArray:
+        """Several columns as one ``(steps, len(names))`` array."""
+        return np.asarray(self.data[:, [self.columns.index(n) for n in names]])
 
     def phases(self) -> list[str]:
         """The ``phase`` column as labels."""
@@ -157,114 +162,172 @@ class SimulationResult:
 
     Attributes:
         log: The per-step log.
-        status: ``completed``, ``collided`` or ``control_error``.
-        message: Why the run ended, for the two last.
+        status: ``completed``, ``collided``, ``solver_failed`` or ``control_error``.
+        message: Why the run did not complete.
         wall_time: Wall time of the loop, s.
+        final_q: The configuration after the last step.
+        configuration_names: The log's configuration columns, in order.
+        input_names: The log's (applied) input columns, in order.
     """
 
     log: SimulationLog
     status: str
     message: str
     wall_time: float
+    final_q: FloatArray
+    configuration_names: tuple[str, ...]
+    input_names: tuple[str, ...]
+
+    @property
+    def t(self) -> FloatArray:
+        """Times, s (steps,)."""
+        return self.log["t"]
+
+    @property
+    def q(self) -> FloatArray:
+        """The configuration at the start of each step (steps x nq)."""
+        return self.log.block(self.configuration_names)
+
+    @property
+    def qdot(self) -> FloatArray:
+        """The applied inputs (steps x nu)."""
+        return self.log.block(self.input_names)
+
+    @property
+    def states(self) -> FloatArray:
+        """Every configuration of the run, the final one included ((steps + 1) x nq)."""
+        return np.vstack([self.q, self.final_q])
 
 
-class SensorSuite:
-    """The camera and the laser on the robot, and what they measure.
+class CameraSensor:
+    """A pinhole camera on a frame of the robot, looking at the target's points.
 
     Args:
-        robot: The robot carrying them.
-        scene: What they look at.
-        camera: The camera (intrinsics).
-        scanner: The laser scanner.
-        window: Radius of the local fit of the obstacle extraction, m.
+        robot: The robot carrying it (``frame_pose``).
+        frame: The camera's frame (its axes: docs/conventions.md).
+        camera: The intrinsics.
+        points: The target's points (world, m), n x 3.
         image_noise_px: Standard deviation of the Gaussian noise on each image coordinate, px.
         seed: Seed of the image noise.
     """
 
     def __init__(
         self,
-        robot: MobileManipulator,
-        scene: Scene,
+        robot: Any,
+        frame: str,
         camera: Camera,
-        scanner: LaserScanner,
-        window: float = 0.25,
+        points: FloatArray,
         image_noise_px: float = 0.0,
         seed: int = 0,
     ) -> None:
         if not image_noise_px >= 0.0:
             raise ConfigError(f"image noise must be >= 0 (px), got {image_noise_px}.")
         intrinsics = camera.intrinsics
-        self._image_noise = (
+        self._noise = (
             image_noise_px / np.array([intrinsics.fx, intrinsics.fy]) if image_noise_px else None
         )
         self._rng = np.random.default_rng(seed)
         self.robot = robot
-        self.scene = scene
+        self.frame = frame
         self.camera = camera
-        self.scanner = scanner
-        self.extractor = ObstacleExtractor(laser_mount=robot.parameters.laser_mount, window=window)
-        self._references = {"M": np.zeros(2), "O0": np.array([robot.parameters.Dx, 0.0])}
+        self.points = np.asarray(points, dtype=np.float64)
 
-    def reference_point(self, name: str) -> FloatArray:
-        """``M`` or ``O0`` in ``F_M``, m."""
-        return self._references[name]
+    @property
+    def intrinsics(self) -> Any:
+        """The camera's :class:`~servoqp.sensors.camera.CameraIntrinsics`."""
+        return self.camera.intrinsics
 
-    def measure(
-        self, q: FloatArray, t: float, reference: str, all_obstacles: bool = False
-    ) -> Measurements:
-        """Camera and laser measurements at state ``q``.
-
-        Args:
-            q: The state.
-            t: Time, s.
-            reference: ``M`` or ``O0``, the point distances are measured from.
-            all_obstacles: Also measure every obstacle in view (``Measurements.obstacles``).
-        """
-        projection = self.camera.project(self.robot.camera_pose(q), self.scene.target.points)
-        scan = self.scanner.scan(self.robot.laser_pose(q), self.scene.obstacles)
-        point = self._references[reference]
-        everything: tuple[ObstacleMeasurement, ...] = ()
-        if all_obstacles:
-            everything = tuple(self.extractor.measure_all(scan, point))
-            obstacle: ObstacleReading = everything[0] if everything else NoObstacle(scan.max_range)
-        else:
-            obstacle = self.extractor.measure(scan, point)
+    def measure(self, q: FloatArray) -> tuple[FloatArray, FloatArray, bool]:
+        """``s``, the depths and whether every point is in the image, at ``q``."""
+        projection = self.camera.project(self.robot.frame_pose(q, self.frame), self.points)
         s = projection.s
-        if self._image_noise is not None:
-            noise = self._rng.normal(0.0, 1.0, size=(len(s) // 2, 2)) * self._image_noise
+        if self._noise is not None:
+            noise = self._rng.normal(0.0, 1.0, size=(len(s) // 2, 2)) * self._noise
             s = s + noise.reshape(-1)
-        return Measurements(
-            t=t,
-            q=q,
-            s=s,
-            depths=projection.depths,
-            visible=projection.visible,
-            obstacle=obstacle,
-            obstacles=everything,
-        )
+        return s, projection.depths, projection.visible
 
 
-class Simulator:
-    """Runs a controller on the robot in a scene.
+class SensorSuite:
+    """What the robot senses: its joints (optional noise), a camera and a laser (each optional).
 
     Args:
-        robot: The robot.
-        sensors: Its sensors in the scene.
-        controller: Any :class:`~servoqp.controllers.base.Controller`.
-        params: Period, duration, bounds, saturation.
-        interaction: Defines the logged ``e = C (s - s*)`` (the same for every law on a scene).
-        footprint: The base outline for collision checks (default: the robot description's
-            ``footprint``; without one, the distances from ``M`` and ``O0`` are still logged
-            but no collision is detected).
+        robot: The robot carrying them.
+        obstacles: The scene's obstacles (the laser sees them).
+        camera: The camera on a frame, if any.
+        laser: The laser on a frame, if any.
+        joint_noise_std: Gaussian noise on the measured joint coordinates, rad or m.
+        noisy_coordinates: The coordinates of ``q`` that noise applies to (the joints').
+        seed: Seed of the joint noise.
     """
 
     def __init__(
         self,
-        robot: MobileManipulator,
+        robot: Any,
+        obstacles: Sequence[Obstacle] = (),
+        *,
+        camera: CameraSensor | None = None,
+        laser: MountedLaser | None = None,
+        joint_noise_std: float = 0.0,
+        noisy_coordinates: Sequence[int] = (),
+        seed: int = 0,
+    ) -> None:
+        if not joint_noise_std >= 0.0:
+            raise ConfigError(f"joint noise must be >= 0 (rad or m), got {joint_noise_std}.")
+        self.robot = robot
+        self.obstacles = list(obstacles)
+        self.camera = camera
+        self.laser = laser
+        self.joint_noise_std = float(joint_noise_std)
+        self._noisy = np.asarray(noisy_coordinates, dtype=int)
+        self._rng = np.random.default_rng(seed)
+
+    def measure(
+        self, q: FloatArray, t: float, reference: str | None = None, all_obstacles: bool = False
+    ) -> Measurements:
+        """Every sensor's measurement at the configuration ``q``.
+
+        Args:
+            q: The true configuration.
+            t: Time, s.
+            reference: The laser's reference point the controller asks for, by name.
+            all_obstacles: Also measure every obstacle in view (``Measurements.obstacles``).
+        """
+        if self.joint_noise_std > 0.0 and len(self._noisy):
+            q = q.copy()
+            q[self._noisy] += self._rng.normal(0.0, self.joint_noise_std, len(self._noisy))
+        q = self.robot.prepare(q)
+        s, depths, visible = (
+            self.camera.measure(q) if self.camera is not None else (_EMPTY, _EMPTY, False)
+        )
+        if self.laser is not None:
+            obstacle, everything = self.laser.measure(q, self.obstacles, reference, all_obstacles)
+        else:
+            obstacle, everything = NoObstacle(math.inf), ()
+        return Measurements(t, q, s, depths, visible, obstacle, everything)
+
+
+class Simulator:
+    """Runs a controller on a robot in a scene, with its sensors in the loop.
+
+    Args:
+        robot: The robot (:class:`~servoqp.robot.RobotModel` or the paper's
+            :class:`~servoqp.robot.MobileManipulator`): ``prepare``, ``integrate``, its
+            configuration's and inputs' names.
+        sensors: What it senses.
+        controller: Any :class:`~servoqp.controllers.base.Controller`.
+        params: Period, duration, bounds, saturation.
+        interaction: The target's ``s*`` and ``C``: with one, the log has ``e = C (s - s*)``
+            and ``||s - s*||`` (the same for every law on a scene).
+        footprint: The base outline for collision checks (default: the robot's, if it has one).
+    """
+
+    def __init__(
+        self,
+        robot: Any,
         sensors: SensorSuite,
         controller: Controller,
         params: SimulationParameters,
-        interaction: InteractionModel,
+        interaction: InteractionModel | None = None,
         footprint: Footprint | None = None,
     ) -> None:
         self.robot = robot
@@ -272,14 +335,47 @@ class Simulator:
         self.controller = controller
         self.params = params
         self.interaction = interaction
-        if footprint is None and robot.config.footprint is not None:
-            footprint = Footprint(np.array(robot.config.footprint))
-        self.footprint: Footprint | None = footprint
+        if footprint is None and getattr(robot, "footprint", None) is not None:
+            footprint = Footprint(robot.footprint)
+        self.footprint = footprint
+        if params.integrator == "euler" and not hasattr(robot, "integrate_euler"):
+            raise ConfigError("simulation.integrator: euler is for the paper's robot only.")
+        self._integrate: Callable[[FloatArray, FloatArray, float], FloatArray] = (
+            robot.integrate if params.integrator == "exact" else robot.integrate_euler
+        )
+        self.columns = self._columns()
 
     @property
     def steps(self) -> int:
         """Number of control steps of a run."""
         return self.params.steps
+
+    def _columns(self) -> tuple[str, ...]:
+        """The log's columns, in order.
+
+        ``t``; the configuration and the applied inputs by name, the commanded ones
+        (``<input>_cmd``), ``saturated``; with a laser, the closest obstacle's ``d, alpha,
+        chi, side``, the true distance from each reference point ``d_true_<name>`` and, with a
+        footprint, its ``clearance``; the law's ``mu``, ``det_JT`` and its own diagnostics
+        (``Controller.logged``); with a camera, ``e = C (s - s*)`` (with an interaction model),
+        ``feature_error``, ``s``, the depths ``Z`` and ``visible``; ``phase`` last.
+        """
+        inputs = list(self.robot.input_names)
+        names = ["t", *self.robot.configuration_names, *inputs]
+        names += [f"{n}_cmd" for n in inputs] + ["saturated"]
+        laser = self.sensors.laser
+        if laser is not None:
+            names += ["d", "alpha", "chi", "side", *[f"d_true_{r}" for r in laser.references]]
+            names += ["clearance"]
+        names += ["mu", "det_JT", *getattr(self.controller, "logged", ())]
+        camera = self.sensors.camera
+        if camera is not None:
+            n = len(camera.points)
+            if self.interaction is not None:
+                names += [f"e{i}" for i in range(self.interaction.C.shape[0])]
+            names += ["feature_error", *[f"s{i}" for i in range(2 * n)]]
+            names += [f"Z{i}" for i in range(n)] + ["visible"]
+        return (*names, "phase")
 
     def run(
         self,
@@ -287,24 +383,24 @@ class Simulator:
         progress: Callable[[int, int], None] | None = None,
         observer: Callable[[float, FloatArray], None] | None = None,
     ) -> SimulationResult:
-        """Simulate from the state ``q0``.
+        """Simulate from the configuration ``q0``.
 
         Args:
-            q0: Initial state ``[x, y, theta, q1, q5]``.
+            q0: The initial configuration.
             progress: Called as ``progress(step, steps)`` every 100 steps.
             observer: Called as ``observer(t, q)`` at every step (a live viewer).
         """
-        q = as_vector(q0, 5, "initial state q0 = [x, y, theta, q1, q5]")
+        q = self.robot.prepare(np.array(q0, dtype=np.float64))
         p = self.params
         steps = p.steps
-        data = np.full((steps, len(LOG_COLUMNS)), np.nan)
-        clearance_column = LOG_COLUMNS.index("clearance")
-        obstacles = self.sensors.scene.obstacles
-        Dx = self.robot.parameters.Dx
-        reference = self.controller.distance_reference
+        data = np.full((steps, len(self.columns)), np.nan)
+        laser = self.sensors.laser
+        reference = getattr(self.controller, "distance_reference", None)
         all_obstacles = bool(getattr(self.controller, "uses_all_obstacles", False))
+        frames = np.full((steps, 3), np.nan)  # the laser frame's planar pose, per step
+        nu = len(self.robot.input_names)
         self.controller.reset()
-        status, message = "completed", ""
+        status, message, failures = "completed", "", 0
         start = time.perf_counter()
         rows = 0
         for k in range(steps):
@@ -318,43 +414,43 @@ class Simulator:
                     )
             except ControlError as exc:
                 status, message = "control_error", f"t = {t:.2f} s: {exc}"
-                command = Command(qdot=np.zeros(4), phase="stopped")
-            applied = p.bounds.saturate(command.qdot, p.saturation)
-            row = data[k]
-            self._fill(row, t, q, measurements, command, applied, obstacles, Dx)
+                command = Command(qdot=np.zeros(nu), phase="stopped")
+            applied = (
+                command.qdot if p.bounds is None else p.bounds.saturate(command.qdot, p.saturation)
+            )
+            clearance = self._fill(data[k], t, q, measurements, command, applied)
+            if laser is not None:
+                frames[k] = laser.robot.planar_pose(q, laser.frame)
             rows = k + 1
+            if command.failure:
+                failures += 1
+                if failures == 1:
+                    message = f"t = {t:.2f} s: {command.failure}"
+                if p.stop_on_failure:
+                    status = "solver_failed"
             if status != "completed":
                 break
-            if p.stop_on_collision and row[clearance_column] <= 0.0:  # NaN: no footprint
+            if p.stop_on_collision and clearance <= 0.0:  # NaN: no footprint
                 status, message = "collided", f"t = {t:.2f} s: the base touches an obstacle."
                 break
-            q = self._integrate(q, applied)
+            q = self._integrate(q, applied, p.dt)
             if observer is not None:
                 observer(t + p.dt, q)
             if progress is not None and k % 100 == 0:
                 progress(k, steps)
         wall = time.perf_counter() - start
-        self._derive(data[:rows])
+        if failures and status == "completed":
+            status = "solver_failed"
+            message = f"{failures} failed steps (commanded zero), the first at {message}"
+        self._derive(data[:rows], frames[:rows])
         if progress is not None:
             progress(steps, steps)
         if status != "completed":
             logger.warning("simulation stopped: %s", message)
-        return SimulationResult(SimulationLog(data[:rows]), status, message, wall)
-
-    def _integrate(self, q: FloatArray, qdot: FloatArray) -> FloatArray:
-        """The next state, for a finite ``qdot`` held for ``dt``."""
-        dt = self.params.dt
-        x, y, theta, q1, q5 = q.tolist()
-        v, omega, q1dot, q5dot = qdot.tolist()
-        if self.params.integrator == "exact":
-            x, y, theta = integrate_unicycle(x, y, theta, v, omega, dt)
-        else:
-            x, y, theta = (
-                x + dt * v * math.cos(theta),
-                y + dt * v * math.sin(theta),
-                theta + dt * omega,
-            )
-        return np.array([x, y, theta, q1 + dt * q1dot, q5 + dt * q5dot])
+        return SimulationResult(
+            SimulationLog(self.columns, data[:rows]), status, message, wall, q,
+            tuple(self.robot.configuration_names), tuple(self.robot.input_names),
+        )  # fmt: skip
 
     def _fill(
         self,
@@ -364,48 +460,69 @@ class Simulator:
         measurements: Measurements,
         command: Command,
         applied: FloatArray,
-        obstacles: Sequence[Any],
-        Dx: float,
-    ) -> None:
-        """Write the measured and commanded part of a log row (order of :data:`LOG_COLUMNS`).
+    ) -> float:
+        """Write the measured and commanded part of a log row; returns the clearance.
 
         The columns derived from these (``e``, ``feature_error``, ``saturated`` and the
-        ground-truth distances) are filled for the whole log by :meth:`_derive`; the footprint's
+        true distances) are filled for the whole log by :meth:`_derive`; the footprint's
         clearance is computed here, since a collision ends the run.
         """
         nan = math.nan
-        obstacle = measurements.obstacle
-        if isinstance(obstacle, ObstacleMeasurement):
-            laser = [obstacle.d, obstacle.alpha, obstacle.chi, float(obstacle.side)]
-        else:
-            laser = [nan, nan, nan, nan]
+        values = [t, *q.tolist(), *applied.tolist(), *command.qdot.tolist(), nan]
         clearance = nan
-        if obstacles and self.footprint is not None:
-            x, y, theta = q[0], q[1], q[2]
-            clearance = min(self.footprint.clearance(x, y, theta, o) for o in obstacles)
+        laser = self.sensors.laser
+        if laser is not None:
+            obstacle = measurements.obstacle
+            if isinstance(obstacle, ObstacleMeasurement):
+                values += [obstacle.d, obstacle.alpha, obstacle.chi, float(obstacle.side)]
+            else:
+                values += [nan, nan, nan, nan]
+            obstacles = self.sensors.obstacles
+            if obstacles and self.footprint is not None:
+                x, y, theta = self.robot.base_pose(q)
+                clearance = min(self.footprint.clearance(x, y, theta, o) for o in obstacles)
+            values += [nan] * len(laser.references) + [clearance]
         diagnostics = command.diagnostics
-        row[:] = (
-            [t, *q.tolist(), *applied.tolist(), *command.qdot.tolist(), nan, *laser]
-            + [nan, nan, clearance, command.mu, command.det_JT, nan, nan, nan]
-            + [diagnostics.get("e_pan", nan), diagnostics.get("e_av", nan), nan]
-            + [*measurements.s[:8].tolist(), *measurements.depths[:4].tolist()]
-            + [float(measurements.visible), _PHASE_CODES.get(command.phase, 0.0)]
-        )
+        values += [command.mu, command.det_JT]
+        values += [diagnostics.get(name, nan) for name in getattr(self.controller, "logged", ())]
+        camera = self.sensors.camera
+        if camera is not None:
+            if self.interaction is not None:
+                values += [nan] * self.interaction.C.shape[0]
+            n = len(camera.points)
+            s = measurements.s if len(measurements.s) else np.full(2 * n, nan)
+            depths = measurements.depths if len(measurements.depths) else np.full(n, nan)
+            values += [nan, *s.tolist(), *depths.tolist(), float(measurements.visible)]
+        values.append(_PHASE_CODES.get(command.phase, 0.0))
+        row[:] = values
+        return clearance
 
-    def _derive(self, data: FloatArray) -> None:
+    def _derive(self, data: FloatArray, frames: FloatArray) -> None:
         """Fill the derived columns of the whole log in place."""
-        c = {name: i for i, name in enumerate(LOG_COLUMNS)}
-        applied = data[:, c["v"] : c["q5dot"] + 1]
-        commanded = data[:, c["v_cmd"] : c["q5dot_cmd"] + 1]
+        c = {name: i for i, name in enumerate(self.columns)}
+        inputs = list(self.robot.input_names)
+        applied = data[:, [c[n] for n in inputs]]
+        commanded = data[:, [c[f"{n}_cmd"] for n in inputs]]
         data[:, c["saturated"]] = np.any(applied != commanded, axis=1)
-        error = data[:, c["s0"] : c["s7"] + 1] - self.interaction.s_star
-        data[:, c["e0"] : c["e2"] + 1] = error @ self.interaction.C.T
-        data[:, c["feature_error"]] = np.linalg.norm(error, axis=1)
-        obstacles = self.sensors.scene.obstacles
-        if obstacles:
-            x, y, theta = data[:, c["x"]], data[:, c["y"]], data[:, c["theta"]]
-            Dx = self.robot.parameters.Dx
-            m = np.column_stack((x, y))
-            o0 = np.column_stack((x + Dx * np.cos(theta), y + Dx * np.sin(theta)))
-            data[:, c["d_true_M"]] = np.min([o.distances(m) for o in obstacles], axis=0)
-            data[:, c["d_true_O0"]] = np.min([o.distances(o0) for o in obstacles], axis=0)
+        camera = self.sensors.camera
+        if camera is not None and self.interaction is not None:
+            n = len(camera.points)
+            error = data[:, c["s0"] : c[f"s{2 * n - 1}"] + 1] - self.interaction.s_star
+            rows = self.interaction.C.shape[0]
+            data[:, c["e0"] : c[f"e{rows - 1}"] + 1] = error @ self.interaction.C.T
+            data[:, c["feature_error"]] = np.linalg.norm(error, axis=1)
+        laser = self.sensors.laser
+        obstacles = self.sensors.obstacles
+        if laser is not None and obstacles and len(data):
+            x, y, yaw = frames[:, 0], frames[:, 1], frames[:, 2]
+            for name, (px, py) in laser.references.items():
+                if px == 0.0 and py == 0.0:
+                    points = np.column_stack((x, y))
+                elif py == 0.0:
+                    points = np.column_stack((x + px * np.cos(yaw), y + px * np.sin(yaw)))
+                else:
+                    cos, sin = np.cos(yaw), np.sin(yaw)
+                    points = np.column_stack((x + cos * px - sin * py, y + sin * px + cos * py))
+                data[:, c[f"d_true_{name}"]] = np.min(
+                    [o.distances(points) for o in obstacles], axis=0
+                )

@@ -11,7 +11,6 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -28,11 +27,10 @@ from servoqp._validation import FloatArray
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon, Obstacle
+from servoqp.sim.scenario import Scenario
 from servoqp.sim.scene import Footprint, Scene
-from servoqp.sim.simulator import SimulationLog
-
-if TYPE_CHECKING:
-    from servoqp.sim.kinematic import KinematicResult, RobotScenario
+from servoqp.sim.simulator import SimulationLog, SimulationResult
+from servoqp.sim.summary import distance_reference, envelopes
 
 _BASE = "#4C72B0"
 _CAMERA = "#DD8452"
@@ -126,8 +124,13 @@ def _draw_obstacles(ax: Axes, ctx: FigureContext) -> None:
         )
 
 
+def _target_points(ctx: FigureContext) -> FloatArray:
+    assert ctx.scene.target is not None  # the paper's figures are of a scene with a target
+    return ctx.scene.target.points
+
+
 def _draw_target(ax: Axes, ctx: FigureContext) -> None:
-    points = ctx.scene.target.points
+    points = _target_points(ctx)
     ax.plot(points[:, 0], points[:, 1], "s", color="#2CA02C", ms=5, zorder=4, label="target")
     pose = ctx.scene.desired_camera_pose()
     ax.plot(pose[0, 3], pose[1, 3], "*", color="#2CA02C", ms=11, zorder=4, label="desired camera")
@@ -178,8 +181,8 @@ def trajectory_figure(log: SimulationLog, ctx: FigureContext, figure_number: int
 
 def _extent(log: SimulationLog, ctx: FigureContext) -> tuple[float, float, float, float]:
     """``(x_min, x_max, y_min, y_max)`` around the path, the target and the largest envelope."""
-    xs = [log["x"], ctx.scene.target.points[:, 0]]
-    ys = [log["y"], ctx.scene.target.points[:, 1]]
+    xs = [log["x"], _target_points(ctx)[:, 0]]
+    ys = [log["y"], _target_points(ctx)[:, 1]]
     reach = max(ctx.envelopes.values(), default=0.0)
     for obstacle in ctx.scene.obstacles:
         outline = offset_outline(obstacle, reach)
@@ -196,23 +199,16 @@ def _extent(log: SimulationLog, ctx: FigureContext) -> tuple[float, float, float
     )
 
 
-def log_index(column: str) -> int:
-    """Index of a log column."""
-    from servoqp.sim.simulator import LOG_COLUMNS
-
-    return LOG_COLUMNS.index(column)
-
-
 def _camera_track(log: SimulationLog, ctx: FigureContext) -> FloatArray:
     """Camera positions in the world plane at every logged state, m."""
-    states = log.data[:, [log_index(c) for c in ("x", "y", "theta", "q1", "q5")]]
+    states = log.block(("x", "y", "theta", "q1", "q5"))
     return np.array([ctx.robot.camera_pose(q)[:2, 3] for q in states])
 
 
 def features_figure(log: SimulationLog, ctx: FigureContext, figure_number: int) -> Figure:
     """The four points in the image (pixels) and their coordinates over time."""
     fig, (ax_image, ax_time) = plt.subplots(1, 2, figsize=(11.0, 4.4), constrained_layout=True)
-    s = log.data[:, [log_index(f"s{i}") for i in range(8)]]
+    s = log.block([f"s{i}" for i in range(8)])
     intr = ctx.intrinsics
     for i in range(4):
         uv = intr.to_pixels(s[:, 2 * i : 2 * i + 2].ravel())
@@ -337,13 +333,39 @@ def save_figures(figures: dict[str, Figure], directory: Path) -> list[Path]:
 
 
 # --------------------------------------------------------------------------- any robot
-def robot_figures(scenario: RobotScenario, result: KinematicResult) -> dict[str, Figure]:
-    """A run of any robot: each task's ``||e||`` (log scale), and the joints against limits."""
+def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figure]:
+    """A run's figures, by file stem.
+
+    A scene with the paper's target (its camera, ``s*``): the paper's figure set for the law
+    (:func:`paper_figures`). Any other: :func:`robot_figures`.
+    """
+    if scenario.interaction is None or scenario.sensors.camera is None:
+        return robot_figures(scenario, result)
+    robot = scenario.robot
+    limits = scenario.params.bounds.limits.tolist() if scenario.params.bounds else []
+    ctx = FigureContext(
+        law=scenario.config.controller.law,
+        scene=scenario.scene,
+        envelopes=envelopes(scenario),
+        distance_from=distance_reference(scenario) or "",
+        Dx=robot.parameters.Dx,
+        footprint=Footprint(robot.footprint) if robot.footprint is not None else None,
+        intrinsics=scenario.sensors.camera.intrinsics,
+        s_star=scenario.interaction.s_star,
+        bounds=dict(zip(robot.input_names, limits, strict=False)),
+        title=scenario.config.name,
+        robot=robot,
+    )
+    return paper_figures(result.log, ctx)
+
+
+def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figure]:
+    """Each task's ``||e||`` (log scale), the joints against their limits, a planar base's path."""
     figures: dict[str, Figure] = {}
     title = scenario.config.name
     fig, ax = plt.subplots(figsize=(7.0, 3.6), constrained_layout=True)
-    for label, values in result.errors.items():
-        ax.semilogy(result.t, np.maximum(values, 1e-12), lw=1.4, label=label)
+    for label in scenario.task_labels:
+        ax.semilogy(result.t, np.maximum(result.log[f"e_{label}"], 1e-12), lw=1.4, label=label)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("||e||")
     ax.grid(alpha=0.3, which="both")
@@ -378,19 +400,19 @@ def robot_figures(scenario: RobotScenario, result: KinematicResult) -> dict[str,
     return figures
 
 
-def _base_figure(scenario: RobotScenario, result: KinematicResult) -> Figure:
+def _base_figure(scenario: Scenario, result: SimulationResult) -> Figure:
     """A planar base's path among the obstacles, and the laser's ``d``.
 
     With the damper's distances, where there are a laser and a damper.
     """
-    laser = result.laser_distance
+    laser = result.log["d"] if scenario.sensors.laser is not None else None
     fig, axes = plt.subplots(
         1, 2 if laser is not None else 1, figsize=(10.0 if laser is not None else 5.6, 4.4),
         constrained_layout=True, squeeze=False,
     )  # fmt: skip
-    path = np.vstack([result.q[:, :2], result.final_q[None, :2]])
+    path = result.states[:, :2]
     ax = axes[0, 0]
-    draw_obstacles(ax, scenario.obstacles)
+    draw_obstacles(ax, scenario.scene.obstacles)
     ax.plot(path[:, 0], path[:, 1], color=_BASE, lw=1.4, label="base")
     ax.plot(*path[0], "o", color=_BASE, ms=5, label="start")
     ax.plot(*path[-1], "s", color=_BASE, ms=5, label="end")
@@ -403,7 +425,7 @@ def _base_figure(scenario: RobotScenario, result: KinematicResult) -> Figure:
     if laser is not None:
         ax = axes[0, 1]
         ax.plot(result.t, np.where(np.isfinite(laser), laser, np.nan), color=_BASE, lw=1.2)
-        for spec in scenario.config.controller.constraints:
+        for spec in getattr(scenario.config.controller, "constraints", []):
             for key, colour in (("d_influence", "#DD8452"), ("d_security", "#C44E52")):
                 value = getattr(spec, key, None)
                 if value is not None:

@@ -1,4 +1,4 @@
-"""A run's 3-D viewer: the meshcat scene of a paper scenario or of any robot, live or as HTML."""
+"""A run's 3-D viewer: the meshcat scene of any scenario, live or as HTML."""
 
 from __future__ import annotations
 
@@ -10,7 +10,6 @@ from typing import Any
 import numpy as np
 
 from servoqp._validation import FloatArray
-from servoqp.sim.kinematic import RobotScenario
 from servoqp.sim.scenario import Scenario
 from servoqp.tasks import (
     BlendedTask,
@@ -48,37 +47,41 @@ def _frame_pose(robot: Any, frame: str) -> Callable[[FloatArray], FloatArray]:
     return pose
 
 
-def _paper_scene(
-    vis: Any, scenario: Scenario, envelopes: dict[str, float], visual: RobotVisual | None
-) -> tuple[SceneViewer, list[FloatArray]]:
-    """The paper scene's fixed objects, and the points the view must hold."""
-    robot, scene = scenario.robot, scenario.scene
-    viewer = SceneViewer(vis, robot, visual=visual)
-    viewer.add_obstacles(scene.obstacles, scene.obstacle_heights, envelopes)
-    viewer.add_points(scene.target.points)
-    viewer.add_camera("camera", robot.camera_pose, scenario.sensors.camera.intrinsics, x_sign=-1.0)
-    viewer.add_pose("desired_camera", scene.desired_camera_pose())
-    start = robot.camera_pose(scenario.q0)[:3, 3]
-    return viewer, [start, np.array([scenario.q0[0], scenario.q0[1], 0.0]), *scene.target.points]
-
-
-def _tracked_frame(scenario: RobotScenario) -> str | None:
-    """The frame whose trail is drawn: the first camera's, or the first frame task's."""
-    for task in _leaf_tasks(scenario.controller.tasks):
+def _tracked_frame(scenario: Scenario) -> str | None:
+    """The frame whose trail is drawn: the camera's, or the first camera or frame task's."""
+    if scenario.sensors.camera is not None:
+        return scenario.sensors.camera.frame
+    for task in _leaf_tasks(list(getattr(scenario.controller, "tasks", []))):
         if isinstance(task, CameraPointsTask | FrameTask):
             return task.frame
     return None
 
 
-def _robot_scene(
-    vis: Any, scenario: RobotScenario, visual: RobotVisual | None
+def _fixed_scene(
+    vis: Any, scenario: Scenario, envelopes: dict[str, float], visual: RobotVisual | None
 ) -> tuple[SceneViewer, list[FloatArray]]:
-    """Any robot's fixed objects (obstacles, cameras, targets), and the points to hold."""
-    robot = scenario.robot
+    """The scene's fixed objects, and the points the view must hold.
+
+    The robot; the obstacles with the law's envelopes; the target, the camera and its desired
+    pose when the robot carries the scene's camera; each camera task's points, frustum and
+    desired pose, each frame target and each kept distance of a task stack.
+    """
+    robot, scene = scenario.robot, scenario.scene
     viewer = SceneViewer(vis, robot, scenario.package_dirs, visual=visual)
-    viewer.add_obstacles(scenario.obstacles, scenario.obstacle_heights)
+    viewer.add_obstacles(scene.obstacles, scene.obstacle_heights, envelopes)
+    base = robot.base_pose(scenario.q0)
     spots = [robot.frame_pose(scenario.q0, robot.model.frames[1].name)[:3, 3]]
-    for index, task in enumerate(_leaf_tasks(scenario.controller.tasks)):
+    if base is not None:
+        spots.append(np.array([base[0], base[1], 0.0]))
+    camera = scenario.sensors.camera
+    if camera is not None and scene.target is not None:
+        viewer.add_points(scene.target.points)
+        viewer.add_camera(
+            "camera", _frame_pose(robot, camera.frame), camera.intrinsics, x_sign=-1.0
+        )
+        viewer.add_pose("desired_camera", scene.desired_camera_pose())
+        spots += [robot.frame_pose(scenario.q0, camera.frame)[:3, 3], *scene.target.points]
+    for index, task in enumerate(_leaf_tasks(list(getattr(scenario.controller, "tasks", [])))):
         if isinstance(task, CameraPointsTask):
             viewer.add_points(task.points, name=f"points{index}")
             viewer.add_camera(f"camera{index}", _frame_pose(robot, task.frame))
@@ -92,46 +95,38 @@ def _robot_scene(
     return viewer, spots
 
 
-def _trails(
-    viewer: SceneViewer, scenario: Scenario | RobotScenario, states: FloatArray
-) -> list[FloatArray]:
-    """Draw a run's trails (the base and the camera, or the tracked frame); their extent."""
+def _trails(viewer: SceneViewer, scenario: Scenario, states: FloatArray) -> list[FloatArray]:
+    """Draw a run's trails (a planar base's, the tracked frame's); what the view must hold."""
     sampled = states[:: max(1, len(states) // 600)]
-    if isinstance(scenario, RobotScenario):
-        frame = _tracked_frame(scenario)
-        if frame is None:
-            return []
-        path = np.array([scenario.robot.frame_pose(q, frame)[:3, 3] for q in sampled])
+    held: list[FloatArray] = []
+    robot = scenario.robot
+    if robot.base_pose(states[0]) is not None:
+        poses = np.array([robot.base_pose(q)[:2] for q in states])
+        base = np.column_stack([poses, np.full(len(states), 0.05)])
+        viewer.add_trail("base", base)
+        held += [base.min(axis=0), base.max(axis=0)]
+    frame = _tracked_frame(scenario)
+    if frame is not None:
+        path = np.array([robot.frame_pose(q, frame)[:3, 3] for q in sampled])
         viewer.add_trail(frame, path, color=0xDD8452)
-        return list(path)
-    base = np.column_stack([states[:, 0], states[:, 1], np.full(len(states), 0.05)])
-    viewer.add_trail("base", base)
-    camera = np.array([scenario.robot.camera_pose(q)[:3, 3] for q in sampled])
-    viewer.add_trail("camera", camera, color=0xDD8452)
-    return [base.min(axis=0), base.max(axis=0)]
+        held += [path.min(axis=0), path.max(axis=0)]
+    return held
 
 
 def scene_viewer(
     vis: Any,
-    scenario: Scenario | RobotScenario,
+    scenario: Scenario,
     states: FloatArray | None = None,
     envelopes: dict[str, float] | None = None,
     visual: RobotVisual | None = None,
 ) -> SceneViewer:
-    """The scene of either kind of scenario, with the trails of ``states`` if given.
+    """A scenario's scene (:func:`_fixed_scene`), with the trails of ``states`` if given.
 
-    The paper's: the robot, the obstacles and their envelopes, the target, the camera. Any
-    robot's: the robot, the obstacles, each camera task's points and frustum, each frame target,
-    each kept distance. ``visual`` is the robot's geometry when it has been read already.
+    ``visual`` is the robot's geometry when it has been read already.
     """
-    if isinstance(scenario, RobotScenario):
-        viewer, spots = _robot_scene(vis, scenario, visual)
-        minimum = 1.2
-    else:
-        viewer, spots = _paper_scene(vis, scenario, envelopes or {}, visual)
-        minimum = 1.5
+    viewer, spots = _fixed_scene(vis, scenario, envelopes or {}, visual)
     viewer.held.extend(spots)
-    viewer.minimum_extent = minimum
+    viewer.minimum_extent = 1.5 if scenario.scene.target is not None else 1.2
     if states is not None and len(states):
         add_run(viewer, scenario, states)
     else:
@@ -139,13 +134,13 @@ def scene_viewer(
     return viewer
 
 
-def add_run(viewer: SceneViewer, scenario: Scenario | RobotScenario, states: FloatArray) -> None:
+def add_run(viewer: SceneViewer, scenario: Scenario, states: FloatArray) -> None:
     """A run's trails, and a view that holds them too."""
     viewer.held.extend(_trails(viewer, scenario, states))
     viewer.look_around()
 
 
-def check_viewer(scenario: Scenario | RobotScenario) -> RobotVisual:
+def check_viewer(scenario: Scenario) -> RobotVisual:
     """Read the robot's visual geometry now, so that a missing mesh stops a run before it starts.
 
     Returns:
@@ -154,12 +149,11 @@ def check_viewer(scenario: Scenario | RobotScenario) -> RobotVisual:
     Raises:
         RobotDescriptionError: naming the URDF and what could not be read.
     """
-    packages = scenario.package_dirs if isinstance(scenario, RobotScenario) else ()
-    return robot_visual(scenario.robot, packages)
+    return robot_visual(scenario.robot, scenario.package_dirs)
 
 
 def write_viewer_html(
-    scenario: Scenario | RobotScenario,
+    scenario: Scenario,
     states: FloatArray,
     dt: float,
     path: Path,
@@ -200,7 +194,7 @@ class LiveViewer:
 
     def __init__(
         self,
-        scenario: Scenario | RobotScenario,
+        scenario: Scenario,
         envelopes: dict[str, float] | None = None,
         zmq_url: str | None = None,
         realtime: bool = False,

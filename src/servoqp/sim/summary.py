@@ -1,0 +1,231 @@
+"""A run's ``summary.json``: the scenario's parameters and the metrics of its log, for any robot.
+
+Each metric comes from the log's columns where the run has them: the laser's distances, the
+camera's feature error, the law's ``mu`` and ``det(J_T)``, each task's ``||e||``; every run has
+its inputs' extremes, its joint-limit margin and its status.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from servoqp.config.schema import HQPConfig, Law15Config, Law16Config, Method1Config
+from servoqp.config.stack import (
+    BlendSpec,
+    DistanceSpec,
+    JointSpec,
+    ObstacleDamperSpec,
+    StackSpec,
+    TaskSpecBase,
+    TaskStackConfig,
+)
+from servoqp.sim.scenario import Scenario
+from servoqp.sim.simulator import SimulationResult
+
+
+def _finite(value: float) -> float | None:
+    """JSON has no NaN: NaN and infinities become null."""
+    return float(value) if math.isfinite(value) else None
+
+
+def _max_abs(values: np.ndarray) -> float | None:
+    finite = values[np.isfinite(values)]
+    return float(np.max(np.abs(finite))) if finite.size else None
+
+
+def _min(values: np.ndarray) -> float | None:
+    finite = values[np.isfinite(values)]
+    return float(np.min(finite)) if finite.size else None
+
+
+def _max(values: np.ndarray) -> float | None:
+    finite = values[np.isfinite(values)]
+    return float(np.max(finite)) if finite.size else None
+
+
+def _flatten(specs: list[TaskSpecBase]) -> list[TaskSpecBase]:
+    """Every task spec, nested ones included."""
+    found: list[TaskSpecBase] = []
+    for spec in specs:
+        found.append(spec)
+        if isinstance(spec, StackSpec):
+            found.extend(_flatten(list(spec.tasks)))
+        elif isinstance(spec, BlendSpec):
+            found.extend(_flatten([spec.a, spec.b]))
+    return found
+
+
+def stack_parameters(c: TaskStackConfig) -> dict[str, Any]:
+    """``lambda``, ``q5*`` and the envelopes of a task stack, for the summary and the figures.
+
+    ``lambda`` is the first task's gain; the envelopes come from the first blend (``d+`` its
+    ``d_start``, ``d0`` its ``d_end``), else the obstacle damper (``d_influence``,
+    ``d_security``), else a distance task (``d0``).
+    """
+    specs = _flatten(list(c.tasks))
+    q5 = next((s for s in specs if isinstance(s, JointSpec) and s.joint == "q5"), None)
+    blend = next((s for s in specs if isinstance(s, BlendSpec)), None)
+    damper = next((s for s in c.constraints if isinstance(s, ObstacleDamperSpec)), None)
+    distance = next((s for s in specs if isinstance(s, DistanceSpec)), None)
+    d0: float | None = None
+    d_plus: float | None = None
+    if blend is not None:
+        d0, d_plus = blend.d_end, blend.d_start
+    elif damper is not None:
+        d0, d_plus = damper.d_security, damper.d_influence
+    elif distance is not None:
+        d0 = distance.d0
+    return {
+        "lambda": c.tasks[0].gain,
+        "q5_star": (
+            0.0
+            if q5 is None
+            else math.radians(q5.target_deg)
+            if q5.target_deg is not None
+            else float(q5.target or 0.0)
+        ),
+        "d0": d0,
+        "d_plus": d_plus,
+        "d_minus": None,
+    }
+
+
+def law_parameters(scenario: Scenario) -> dict[str, Any]:
+    """The law's parameters with the names of the paper (``lambda``, ``d0``, ...)."""
+    c = scenario.config.controller
+    common: dict[str, Any] = {"law": c.law}
+    if isinstance(c, Method1Config):
+        common.update(
+            {"lambda": c.lambda2, "q5_star": 0.0, "d0": c.d0, "d_plus": c.d_plus,
+             "d_minus": c.d_minus}
+        )  # fmt: skip
+    elif isinstance(c, Law15Config):
+        common.update(
+            {"lambda": c.lam, "q5_star": math.radians(c.q5_star_deg), "d0": c.d0,
+             "d_plus": c.d_plus, "d_minus": None}
+        )  # fmt: skip
+    elif isinstance(c, HQPConfig):
+        common.update(
+            {"lambda": c.lam, "q5_star": math.radians(c.q5_star_deg), "d0": c.d_security,
+             "d_plus": c.d_influence, "d_minus": None}
+        )  # fmt: skip
+    elif isinstance(c, TaskStackConfig):
+        common.update(stack_parameters(c))
+    elif isinstance(c, Law16Config):
+        common.update(
+            {"lambda": c.lambda_vs, "q5_star": math.radians(c.q5_star_deg), "d0": c.d0,
+             "d_plus": None, "d_minus": c.d_minus}
+        )  # fmt: skip
+    common["controller"] = c.model_dump(by_alias=True, mode="json")
+    return common
+
+
+def envelopes(scenario: Scenario) -> dict[str, float]:
+    """The envelopes a law uses, by name (``d+``, ``d0``, ``d-``), m."""
+    p = law_parameters(scenario)
+    named = {"d+": p["d_plus"], "d0": p["d0"], "d-": p["d_minus"]}
+    return {name: value for name, value in named.items() if value is not None}
+
+
+def distance_reference(scenario: Scenario) -> str | None:
+    """The laser reference point the run's ``d`` is measured from (``None`` without a laser)."""
+    laser = scenario.sensors.laser
+    if laser is None:
+        return None
+    asked = getattr(scenario.controller, "distance_reference", None)
+    return asked if asked in laser.references else laser.default_reference
+
+
+def _limits(scenario: Scenario, result: SimulationResult) -> tuple[float | None, float | None]:
+    """The smallest joint-limit margin (rad or m) and the largest ``|u| / u_max`` of a run."""
+    robot = scenario.robot
+    limits = robot.position_limits()
+    margin = None
+    if len(limits.configuration_indices) and len(result.log):
+        positions = result.states[:, limits.configuration_indices]
+        margin = float(np.min(np.minimum(positions - limits.lower, limits.upper - positions)))
+    velocity = np.asarray(robot.velocity_limits())
+    finite = np.isfinite(velocity)
+    ratio = None
+    if finite.any() and len(result.log):
+        ratio = float(np.max(np.abs(result.qdot[:, finite]) / velocity[finite]))
+    return margin, ratio
+
+
+def summarise(scenario: Scenario, result: SimulationResult) -> dict[str, Any]:
+    """The content of ``summary.json``: parameters and metrics of a run."""
+    log = result.log
+    robot = scenario.robot
+    parameters = law_parameters(scenario)
+    parameters.update(
+        {
+            "robot": robot.name,
+            "urdf": robot.source,
+            "nq": len(robot.configuration_names),
+            "nu": len(robot.input_names),
+            "dt": scenario.params.dt,
+            "duration": scenario.params.duration,
+            "q0": scenario.q0.tolist(),
+        }
+    )
+    if hasattr(robot, "parameters"):  # the paper's robot: its eq. (1) geometry
+        parameters["Dx"] = robot.parameters.Dx
+    if scenario.interaction is not None:
+        parameters.update(
+            {
+                "s_star": scenario.interaction.s_star.tolist(),
+                "Z_star": scenario.interaction.Z_star.tolist(),
+                "interaction": scenario.interaction.mode.value,
+            }
+        )
+    reference = distance_reference(scenario)
+    if reference is not None:
+        parameters["distance_from"] = reference
+    if scenario.params.bounds is not None:
+        parameters["bounds"] = [_finite(b) for b in scenario.params.bounds.limits.tolist()]
+    metrics: dict[str, Any] = {"status": result.status, "message": result.message}
+    if reference is not None:
+        metrics.update(
+            {
+                "min_distance": _min(log["d"]),
+                "min_distance_true": _min(log[f"d_true_{reference}"]),
+                "min_clearance": _min(log["clearance"]),
+            }
+        )
+    if "feature_error" in log and len(log):
+        metrics["final_feature_error"] = _finite(float(log["feature_error"][-1]))
+    if "e0" in log and len(log):
+        rows = [log[f"e{i}"][-1] for i in range(scenario.interaction.C.shape[0])]  # type: ignore[union-attr]
+        metrics["final_task_error"] = _finite(float(np.linalg.norm(rows)))
+    labels = scenario.task_labels
+    if labels and len(log):
+        metrics["final_task_errors"] = {k: float(log[f"e_{k}"][-1]) for k in labels}
+        metrics["initial_task_errors"] = {k: float(log[f"e_{k}"][0]) for k in labels}
+    for name in robot.input_names:
+        metrics[f"max_abs_{name}"] = _max_abs(log[name])
+    for name in robot.input_names:
+        metrics[f"max_abs_{name}_cmd"] = _max_abs(log[f"{name}_cmd"])
+    margin, ratio = _limits(scenario, result)
+    metrics.update(
+        {
+            "saturated_fraction": float(np.mean(log["saturated"])) if len(log) else 0.0,
+            "min_joint_limit_margin": margin,
+            "max_velocity_ratio": ratio,
+            "max_mu": _max(log["mu"]),
+            "min_abs_det_JT": _min(np.abs(log["det_JT"])),
+        }
+    )
+    if "visible" in log:
+        metrics["target_always_visible"] = bool(np.all(log["visible"] == 1.0))
+    metrics.update(
+        {
+            "steps": len(log),
+            "simulated_time_s": float(log["t"][-1] + scenario.params.dt) if len(log) else 0.0,
+            "wall_time_s": result.wall_time,
+            "collided": result.status == "collided",
+        }
+    )
+    return {"scenario": scenario.config.name, "parameters": parameters, "metrics": metrics}
