@@ -18,7 +18,7 @@ scene:
     - {type: circle, center: [4.2, 7.65], radius: 0.2, height: 0.4}   # left, 1.26 m from the first
     - {type: circle, center: [5.4, 6.45], radius: 0.2, height: 0.4}   # right, 1.30 m from the second
 
-initial_state: {x: 0.7, y: 7.0, theta_deg: 0.0, q1_deg: 90.0, q5_deg: 0.0}
+initial: {x: 0.7, y: 7.0, theta_deg: 0.0, joints_deg: {q1: 90.0, q5: 0.0}}
 
 controller:
   law: hqp
@@ -33,10 +33,11 @@ controller:
 
 bounds: {v: 0.9, omega: 1.0, q1dot: 1.4, q5dot: 2.0}   # section 6, method 2
 
-laser:
-  fov_deg: 360.0
-  resolution_deg: 0.5
-  max_range: 10.0
+sensors:
+  laser:
+    fov_deg: 360.0
+    resolution_deg: 0.5
+    max_range: 10.0
 
 simulation:
   dt: 0.01                         # s

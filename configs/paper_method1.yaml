@@ -19,12 +19,13 @@ scene:
       radius: 1.0
       height: 0.4                  # m, below the arm (drawing only)
 
-initial_state:                     # "[-15 0 pi/4]"
+initial:                           # "[-15 0 pi/4]"
   x: -15.0
   y: 0.0
   theta_deg: 45.0
-  q1_deg: 45.0                     # choice: the camera looks at the target (theta + q1 - 90 = 0)
-  q5_deg: 0.0                      # locked at 0 in method 1
+  joints_deg:
+    q1: 45.0                       # choice: the camera looks at the target (theta + q1 - 90 = 0)
+    q5: 0.0                        # locked at 0 in method 1
 
 controller:
   law: method1
@@ -46,11 +47,12 @@ bounds:                            # "v_max = 0.9 m/s, omega_max = 1 rad/s, q1do
   omega: 1.0
   q1dot: 2.0
 
-laser:
-  fov_deg: 360.0                   # choice: a full turn, so the obstacle stays seen beside the base
-  resolution_deg: 0.5
-  max_range: 10.0                  # m, beyond d_plus
-  noise_std: 0.0
+sensors:
+  laser:
+    fov_deg: 360.0                 # choice: a full turn, so the obstacle stays seen beside the base
+    resolution_deg: 0.5
+    max_range: 10.0                # m, beyond d_plus
+    noise_std: 0.0
 
 simulation:
   dt: 0.01                         # s

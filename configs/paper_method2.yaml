@@ -23,12 +23,13 @@ scene:
       radius: 0.2
       height: 0.4                  # m, below the arm (drawing only)
 
-initial_state:                     # "q = [0.7 7 0 90 0]": x, y (m), theta, q1, q5 (deg)
+initial:                           # "q = [0.7 7 0 90 0]": x, y (m), theta, q1, q5 (deg)
   x: 0.7
   y: 7.0
   theta_deg: 0.0
-  q1_deg: 90.0
-  q5_deg: 0.0
+  joints_deg:
+    q1: 90.0
+    q5: 0.0
 
 controller:
   law: law15
@@ -43,11 +44,12 @@ bounds:                            # "v < 0.9 m/s, omega < 1 rad/s, q1dot < 1.4 
   q1dot: 1.4
   q5dot: 2.0
 
-laser:
-  fov_deg: 360.0                   # choice: a full turn
-  resolution_deg: 0.5
-  max_range: 10.0                  # m
-  noise_std: 0.0
+sensors:
+  laser:
+    fov_deg: 360.0                 # choice: a full turn
+    resolution_deg: 0.5
+    max_range: 10.0                # m
+    noise_std: 0.0
 
 simulation:
   dt: 0.01                         # s

@@ -17,7 +17,9 @@ robot:
   wheels: {left: left_wheel_joint, right: right_wheel_joint, radius: 0.0975, track: 0.33}   # m
 
 initial:
-  base_pose: [0.0, 0.0, 0.0]       # m, m, rad
+  x: 0.0                           # m
+  y: 0.0                           # m
+  theta_deg: 0.0                   # deg
 
 scene:
   obstacles:

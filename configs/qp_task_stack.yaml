@@ -14,7 +14,7 @@ scene:
     - {type: circle, center: [4.2, 7.65], radius: 0.2, height: 0.4}
     - {type: circle, center: [5.4, 6.45], radius: 0.2, height: 0.4}
 
-initial_state: {x: 0.7, y: 7.0, theta_deg: 0.0, q1_deg: 90.0, q5_deg: 0.0}
+initial: {x: 0.7, y: 7.0, theta_deg: 0.0, joints_deg: {q1: 90.0, q5: 0.0}}
 
 controller:
   law: qp

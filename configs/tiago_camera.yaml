@@ -15,7 +15,9 @@ robot:
   wheels: {left: wheel_left_joint, right: wheel_right_joint, radius: 0.0985, track: 0.4044}   # m
 
 initial:
-  base_pose: [0.0, 0.0, 0.0]       # m, m, rad
+  x: 0.0                           # m
+  y: 0.0                           # m
+  theta_deg: 0.0                   # deg
   joints: {torso_lift_joint: 0.15, arm_1_joint: 0.2, arm_2_joint: -1.0, arm_4_joint: 1.5}   # m, rad: arm tucked
 
 controller:

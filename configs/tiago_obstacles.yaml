@@ -19,7 +19,9 @@ robot:
     - {name: base_laser, parent: base_footprint, position: [0.2, 0.0, 0.1]}   # m, level
 
 initial:
-  base_pose: [0.0, 0.0, 0.0]       # m, m, rad
+  x: 0.0                           # m
+  y: 0.0                           # m
+  theta_deg: 0.0                   # deg
   joints: {torso_lift_joint: 0.15, arm_1_joint: 0.2, arm_2_joint: -1.0, arm_4_joint: 1.5}   # m, rad
 
 scene:

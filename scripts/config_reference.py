@@ -15,7 +15,7 @@ from typing import Any
 
 from pydantic import TypeAdapter
 
-from servoqp.config.schema import AnyScenarioConfig
+from servoqp.config.schema import ScenarioConfig
 
 ROOT = Path(__file__).resolve().parent.parent
 PAGE = ROOT / "docs" / "configuration.md"
@@ -23,9 +23,9 @@ PAGE = ROOT / "docs" / "configuration.md"
 HEADER = """# Scenario files: every key
 
 Generated from the schema by `scripts/config_reference.py`; `servoqp schema` exports the same
-schema as JSON for editors. A scenario is of the paper's robot (`robot.type: paper`, the default:
-`ScenarioConfig`) or of any robot (`robot.type: urdf`: `RobotScenarioConfig`). Unknown keys are
-errors; every error names the file and the key path (`controller.tasks[2].gain`). Lengths are in
+schema as JSON for editors. One schema, `ScenarioConfig`, for every robot: the paper's (`robot.type: paper`, the default)
+or any URDF (`robot.type: urdf`); a key that does not fit the robot is refused with its path
+(a paper law on a URDF robot, a frame for the paper's own camera). Unknown keys are errors; every error names the file and the key path (`controller.tasks[2].gain`). Lengths are in
 m, times in s, angles in degrees where the key ends in `_deg` and in rad elsewhere, gains in 1/s.
 
 Tasks (`controller.tasks`, `law: qp`) and constraints (`controller.constraints`) are lists of
@@ -87,7 +87,7 @@ def _default(prop: dict[str, Any], required: bool) -> str:
 
 def page() -> str:
     """The Markdown page."""
-    schema = TypeAdapter(AnyScenarioConfig).json_schema(by_alias=True)
+    schema = TypeAdapter(ScenarioConfig).json_schema(by_alias=True)
     lines = [HEADER]
     for name in sorted(schema["$defs"]):
         model = schema["$defs"][name]

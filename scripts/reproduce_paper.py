@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from servoqp.config.loader import load_scenario
-from servoqp.config.schema import BoundsConfig, CameraConfig
+from servoqp.config.schema import CameraConfig
 from servoqp.runs.runner import run_scenario
 from servoqp.sim.scenario import build_scenario
 
@@ -26,12 +26,19 @@ ROOT = Path(__file__).resolve().parent.parent
 CONFIGS = ROOT / "configs"
 
 
+def _current(file: str) -> dict[str, Any]:
+    """The update giving a scenario's camera the current interaction matrix ``L_red(s, Z)``."""
+    sensors = load_scenario(CONFIGS / f"{file}.yaml").sensors
+    camera = CameraConfig(interaction="current")
+    return {"sensors": sensors.model_copy(update={"camera": camera})}
+
+
 def variants() -> list[tuple[str, str, dict[str, Any]]]:
     """(run name, scenario file, updates of the config)."""
     method1 = load_scenario(CONFIGS / "paper_method1.yaml")
     return [
         ("paper_method1", "paper_method1", {}),
-        ("method1_current", "paper_method1", {"camera": CameraConfig(interaction="current")}),
+        ("method1_current", "paper_method1", _current("paper_method1")),
         (
             "method1_printed_bars",
             "paper_method1",
@@ -43,11 +50,11 @@ def variants() -> list[tuple[str, str, dict[str, Any]]]:
         ),
         ("paper_method2", "paper_method2", {}),
         ("paper_method2_mirror", "paper_method2_mirror", {}),
-        ("method2_current", "paper_method2", {"camera": CameraConfig(interaction="current")}),
+        ("method2_current", "paper_method2", _current("paper_method2")),
         (
             "method2_current_unbounded",
             "paper_method2",
-            {"camera": CameraConfig(interaction="current"), "bounds": BoundsConfig()},
+            {**_current("paper_method2"), "bounds": {}},
         ),
         ("paper_law16", "paper_law16", {}),
     ]

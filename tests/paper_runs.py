@@ -13,11 +13,17 @@ from servoqp.sim.scenario import Scenario, build_scenario
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 
 
+def updated(config: ScenarioConfig, **updates: object) -> ScenarioConfig:
+    """``config`` with sections replaced; ``camera=`` replaces ``sensors.camera``."""
+    if "camera" in updates:
+        sensors = config.sensors.model_copy(update={"camera": updates.pop("camera")})
+        updates["sensors"] = sensors
+    return config.model_copy(update=updates) if updates else config
+
+
 def scenario(name: str, **updates: object) -> Scenario:
     path = CONFIGS / f"{name}.yaml"
-    config: ScenarioConfig = load_scenario(path)
-    if updates:
-        config = config.model_copy(update=updates)
+    config = updated(load_scenario(path), **updates)
     return build_scenario(config, path.parent, path)
 
 

@@ -88,3 +88,76 @@ def test_file_errors(tmp_path):
     listed.write_text("- 1\n- 2\n")
     with pytest.raises(ConfigError, match="a scenario is a mapping of keys"):
         load_scenario(listed)
+
+
+# --------------------------------------------------------------------------- one schema
+def urdf_robot():
+    return yaml.safe_load((CONFIGS / "pioneer_pan.yaml").read_text())
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        (lambda d: d.update(initial_state={"x": 0.7}),
+         "test.yaml: initial_state: moved to initial (x, y, theta_deg, and joints_deg"),
+        (lambda d: d.update(camera={"interaction": "current"}),
+         "test.yaml: camera: moved to sensors.camera"),
+        (lambda d: d.update(laser={"fov_deg": 180.0}), "test.yaml: laser: moved to sensors.laser"),
+        (lambda d: d["sensors"].update(camera={"frame": "camera_optical_frame"}),
+         "test.yaml: sensors.camera.frame: the paper's robot carries its camera where its "
+         "description puts it"),
+        (lambda d: d["sensors"]["laser"].update(reference_point=[0.1, 0.0]),
+         "sensors.laser.reference_point: the paper's robot measures from M or O0"),
+        (lambda d: d["sensors"].update(camera={"axes": "opencv"}),
+         "sensors.camera.axes: the paper's robot's camera has the paper's axes"),
+        (lambda d: d["scene"].pop("target"), "scene.target: the paper's robot servoes on a target"),
+    ],
+)  # fmt: skip
+def test_a_paper_scenario_is_told_what_does_not_fit_its_robot(change, expected):
+    data = base()
+    change(data)
+    assert any(e.startswith(expected) or expected in e for e in errors_of(data)), errors_of(data)
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        (lambda d: d.update(controller={"law": "law15"}),
+         "controller.law: law15 is a law of the paper's robot (robot.type: paper); any robot runs "
+         "law: qp"),
+        (lambda d: d["sensors"]["laser"].pop("frame"),
+         "sensors.laser.frame: the laser's frame on the robot is needed"),
+        (lambda d: d["initial"].update(base_pose=[0.0, 0.0, 0.0]),
+         "initial.base_pose: moved to initial.x, initial.y, initial.theta_deg"),
+        (lambda d: d["simulation"].update(integrator="euler"),
+         "simulation.integrator: euler is for the paper's robot only"),
+    ],
+)  # fmt: skip
+def test_any_robot_s_scenario_is_told_what_does_not_fit_it(change, expected):
+    data = urdf_robot()
+    change(data)
+    assert any(expected in e for e in errors_of(data)), errors_of(data)
+
+
+def test_a_bound_names_an_input_of_the_robot():
+    from servoqp.sim.scenario import build_scenario
+
+    data = base()
+    data["bounds"]["q1_dot"] = 1.0
+    with pytest.raises(
+        ConfigError, match=r"bounds.q1_dot: no input 'q1_dot'. Did you mean 'q1dot'"
+    ):
+        build_scenario(scenario_from_mapping(data, "test.yaml"), CONFIGS)
+
+
+def test_one_schema_for_both_robots():
+    """The paper's robot without a robot section, and a URDF robot: the same class, the robot a
+    tagged union; the paper's robot carries both sensors by default."""
+    from servoqp.config.schema import PaperRobotConfig, ScenarioConfig, URDFRobotConfig
+
+    paper, other = scenario_from_mapping(base()), scenario_from_mapping(urdf_robot())
+    assert type(paper) is type(other) is ScenarioConfig
+    assert isinstance(paper.robot, PaperRobotConfig)
+    assert isinstance(other.robot, URDFRobotConfig)
+    assert paper.sensors.camera is not None
+    assert paper.sensors.laser is not None

@@ -208,7 +208,7 @@ def test_hqp_keeps_the_target_in_the_image_with_a_hard_field_of_view():
         config = scenario("hqp_three_obstacles").config
         built = scenario(
             "hqp_three_obstacles",
-            initial_state=config.initial_state.model_copy(update={"x": 6.2}),
+            initial=config.initial.model_copy(update={"x": 6.2}),
             simulation=SimulationConfig(dt=0.01, duration=40.0),
             controller=config.controller.model_copy(update={"field_of_view_margin_px": fov}),
         )

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from servoqp.config.loader import load_scenario
-from servoqp.config.schema import BoundsConfig, CameraConfig, SimulationConfig
+from servoqp.config.schema import CameraConfig, SimulationConfig
 from servoqp.runs.runner import run_scenario
 
 from equations import interaction_rows, smoothstep
@@ -138,7 +138,7 @@ class TestMethod2:
         built = scenario(
             "paper_method2",
             camera=CameraConfig(interaction="current"),
-            bounds=BoundsConfig(),
+            bounds={},
             scene=load_scenario(CONFIGS / "paper_method2.yaml").scene.model_copy(
                 update={"obstacles": []}
             ),

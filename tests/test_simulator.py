@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from servoqp.config.schema import BoundsConfig, SimulationConfig
+from servoqp.config.schema import SimulationConfig
 from servoqp.controllers.base import Command
 from servoqp.sim.simulator import Bounds, Simulator
 
@@ -33,7 +33,7 @@ class Constant:
 def simulator_with(controller, duration=2.0, **bounds):
     built = scenario(
         "paper_method2",
-        bounds=BoundsConfig(**bounds),
+        bounds=dict(bounds),
         simulation=SimulationConfig(dt=0.01, duration=duration),
     )
     return built, Simulator(

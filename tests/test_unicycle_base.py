@@ -124,10 +124,10 @@ def scenario(**initial):
 
 
 def test_a_scenario_drives_a_unicycle_base_to_a_point():
-    """YAML: robot.base unicycle and initial.base_pose; the base reaches a point to its side,
+    """YAML: robot.base unicycle and initial's x, y, theta_deg; the base reaches a point to its side,
     which it can only do by turning (it never slides), within its velocity bounds."""
     built = build_scenario(
-        scenario_from_mapping(scenario(base_pose=[0.0, 0.0, 0.0]), "u.yaml"), Path.cwd()
+        scenario_from_mapping(scenario(x=0.0, y=0.0, theta_deg=0.0), "u.yaml"), Path.cwd()
     )
     output = run_scenario(built)
     result, summary = output.result, output.summary
@@ -143,9 +143,9 @@ def test_a_scenario_drives_a_unicycle_base_to_a_point():
 
 
 def test_a_base_pose_needs_a_planar_base():
-    data = scenario(base_pose=[0.0, 0.0, 0.0])
+    data = scenario(x=0.0, y=0.0, theta_deg=0.0)
     data["robot"]["base"] = "fixed"
-    with pytest.raises(ServoqpError, match="base_pose: only a planar or unicycle base"):
+    with pytest.raises(ServoqpError, match="x, y, theta_deg: only a planar or unicycle base"):
         build_scenario(scenario_from_mapping(data, "u.yaml"), Path.cwd())
 
 

@@ -177,6 +177,11 @@ def run(
             live.close()
 
 
+def _count(n: int, noun: str) -> str:
+    """``1 obstacle``, ``3 obstacles``."""
+    return f"{n} {noun}" + ("" if n == 1 else "s")
+
+
 def _summary_line(m: dict[str, Any]) -> str:
     """A run's status and the metrics it has, on one line."""
     parts = []
@@ -269,7 +274,7 @@ def check(configs: tuple[Path, ...]) -> None:
         )
         click.echo(
             f"{path}: ok ({scenario.robot.name}, {law}, {scenario.params.steps} steps of "
-            f"{scenario.params.dt} s, {len(scenario.scene.obstacles)} obstacles)"
+            f"{scenario.params.dt} s, {_count(len(scenario.scene.obstacles), 'obstacle')})"
         )
     if failures:
         for failure in failures:
@@ -336,9 +341,9 @@ def schema(out: Path | None) -> None:
 
     from pydantic import TypeAdapter
 
-    from servoqp.config.schema import AnyScenarioConfig
+    from servoqp.config.schema import ScenarioConfig
 
-    document = TypeAdapter(AnyScenarioConfig).json_schema(by_alias=True)
+    document = TypeAdapter(ScenarioConfig).json_schema(by_alias=True)
     document["title"] = "servoqp scenario"
     document["description"] = (
         "A scenario of the paper's robot (robot.type: paper, the default) or of any robot "

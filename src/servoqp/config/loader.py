@@ -10,7 +10,7 @@ from typing import Annotated, Any, Literal, Union, get_args, get_origin
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from servoqp.config.schema import AnyScenarioConfig, RobotScenarioConfig, ScenarioConfig
+from servoqp.config.schema import ScenarioConfig
 from servoqp.exceptions import ConfigError, did_you_mean
 
 
@@ -98,6 +98,8 @@ def _allowed_keys(model: type[BaseModel]) -> list[str]:
 
 def _describe(error: Mapping[str, Any], root: type[BaseModel]) -> str:
     loc = tuple(error["loc"])
+    if error["type"] == "value_error" and not loc:  # a check across sections names its keys
+        return f"{str(error['msg']).removeprefix('Value error, ')}."
     path, _ = _walk(root, loc)
     kind = error["type"]
     value = error.get("input")
@@ -132,10 +134,28 @@ def _describe(error: Mapping[str, Any], root: type[BaseModel]) -> str:
     return f"{path} = {value!r}: {error['msg']}.{field_doc}"
 
 
-def scenario_from_mapping(data: Any, source: str = "scenario") -> AnyScenarioConfig:
-    """Validate a parsed mapping: a scenario of the paper's robot, or of any robot.
+MOVED: dict[tuple[str, ...], str] = {
+    ("camera",): "sensors.camera (frame, axes, intrinsics, interaction)",
+    ("laser",): "sensors.laser (frame, reference_point, fov_deg, ...)",
+    ("initial_state",): "initial (x, y, theta_deg, and joints_deg: {q1: ..., q5: ...})",
+    ("initial", "base_pose"): "initial.x, initial.y, initial.theta_deg (deg)",
+}
+"""Keys of earlier scenario files, and where they are now."""
 
-    A scenario is of any robot when its ``robot.type`` is ``urdf``.
+
+def _moved(data: Mapping[str, Any]) -> list[str]:
+    found = []
+    for path, now in MOVED.items():
+        node: Any = data
+        for key in path:
+            node = node.get(key) if isinstance(node, Mapping) else None
+        if node is not None:
+            found.append(f"{'.'.join(path)}: moved to {now}.")
+    return found
+
+
+def scenario_from_mapping(data: Any, source: str = "scenario") -> ScenarioConfig:
+    """Validate a parsed mapping: a scenario of the paper's robot, or of any robot.
 
     Raises:
         ConfigError: listing every error as ``source: key.path: what is wrong``.
@@ -150,19 +170,19 @@ def scenario_from_mapping(data: Any, source: str = "scenario") -> AnyScenarioCon
             f"{source}: robot.type = {kind!r}: unknown robot type.{hint} Allowed: paper (the "
             "paper's wheeled base and camera arm, the default), urdf (any robot)."
         )
-    urdf = kind == "urdf"
-    root: type[ScenarioConfig] | type[RobotScenarioConfig] = (
-        RobotScenarioConfig if urdf else ScenarioConfig
-    )
+    moved = [f"{source}: {line}" for line in _moved(data)]
+    if moved:
+        header = f"{source}: {len(moved)} error(s) in the scenario:"
+        raise ConfigError("\n  ".join([header, *moved]), errors=moved)
     try:
-        return root.model_validate(data)
+        return ScenarioConfig.model_validate(data)
     except ValidationError as exc:
-        lines = [f"{source}: {_describe(e, root)}" for e in exc.errors()]
+        lines = [f"{source}: {_describe(e, ScenarioConfig)}" for e in exc.errors()]
         header = f"{source}: {len(lines)} error(s) in the scenario:"
         raise ConfigError("\n  ".join([header, *lines]), errors=lines) from None
 
 
-def load_scenario(path: str | Path) -> AnyScenarioConfig:
+def load_scenario(path: str | Path) -> ScenarioConfig:
     """Read and validate a scenario YAML file.
 
     Raises:

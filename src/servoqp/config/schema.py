@@ -21,11 +21,12 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
 
-class RobotConfig(_Strict):
+class PaperRobotConfig(_Strict):
     """The paper's robot: its description (default: the bundled ``robot_description/``)."""
 
     type: Literal["paper"] = Field(
-        "paper", description="paper: the wheeled base with the camera arm; urdf: any robot."
+        "paper",
+        description="paper: the wheeled base with the camera arm (the default); urdf: any robot.",
     )
     urdf: str | None = Field(None, description="URDF file, relative to the scenario file.")
     planar_config: str | None = Field(
@@ -45,20 +46,42 @@ class IntrinsicsConfig(_Strict):
 
 
 class CameraConfig(_Strict):
-    """The camera on the arm."""
+    """A pinhole camera on a frame of the robot (its z axis the optical axis)."""
 
+    frame: str | None = Field(
+        None,
+        description="The camera's frame, z forward (any robot; the paper's robot carries its "
+        "own, on the arm).",
+    )
+    axes: Literal["opencv", "paper"] | None = Field(
+        None,
+        description="The frame's x and y: opencv (x right, y down: u = cx + fx X; the default "
+        "on any robot) or paper (x left, y up: u = cx - fx X; the paper's robot).",
+    )
     intrinsics: IntrinsicsConfig = Field(
         default_factory=IntrinsicsConfig,
         description="Focal lengths, principal point, image size, px.",
     )
     interaction: Literal["desired", "current", "mean"] = Field(
         "desired",
-        description="Interaction matrix: L_red(s*) (the paper), L_red(s, Z), or their mean.",
+        description="The paper's target: interaction matrix L_red(s*) (the paper), L_red(s, Z), "
+        "or their mean.",
     )
 
 
 class LaserConfig(_Strict):
-    """The 2-D laser range finder on the base."""
+    """A 2-D laser range finder on a frame of the robot; it scans the frame's level xy plane."""
+
+    frame: str | None = Field(
+        None,
+        description="The laser's frame, z up, x the centre beam (any robot; the paper's robot "
+        "carries its own, on the base).",
+    )
+    reference_point: tuple[float, float] | None = Field(
+        None,
+        description="The point distances are measured from, (x, y) in the frame, m (any robot; "
+        "default its origin). The paper's robot measures from M or O0, as its law asks.",
+    )
 
     fov_deg: Annotated[float, Field(gt=0.0, le=360.0)] = Field(
         360.0, description="Field of view, deg, centred on the laser's x axis."
@@ -109,22 +132,43 @@ ObstacleConfig = Annotated[CircleConfig | PolygonConfig, Field(discriminator="ty
 
 
 class SceneConfig(_Strict):
-    """What the sensors see."""
+    """What is around the robot: obstacles and, for the paper's camera, a target."""
 
-    target: TargetConfig = Field(description="The four-point target the camera servoes on.")
+    target: TargetConfig | None = Field(
+        None,
+        description="The four-point target the paper's camera servoes on (the paper's robot: "
+        "required).",
+    )
     obstacles: list[ObstacleConfig] = Field(
-        default_factory=list, description="Circles and convex polygons the laser sees."
+        default_factory=list,
+        description="Vertical circles and convex polygons on the world's xy plane; the laser "
+        "sees them.",
     )
 
 
-class InitialStateConfig(_Strict):
-    """Initial state q = [x, y, theta, q1, q5]."""
+class InitialConfig(_Strict):
+    """The initial configuration: a posture, the joints that differ, the base's pose."""
 
-    x: float = Field(0.0, description="Position of M, m.")
-    y: float = Field(0.0, description="Position of M, m.")
-    theta_deg: float = Field(0.0, description="Heading of the base, deg.")
-    q1_deg: float = Field(90.0, description="Joint 1, deg (90: arm forward).")
-    q5_deg: float = Field(0.0, description="Joint 5, deg.")
+    posture: str | None = Field(
+        None,
+        description="neutral (zero joint angles), a posture of the SRDF (default, "
+        "half_sitting, ...); default: neutral, and on the paper's robot its home (q1 = 90 deg, "
+        "the arm forward).",
+    )
+    x: float | None = Field(None, description="A planar or unicycle base's x, m (default 0).")
+    y: float | None = Field(None, description="A planar or unicycle base's y, m (default 0).")
+    theta_deg: float | None = Field(
+        None, description="A planar or unicycle base's heading, deg (default 0)."
+    )
+    joints: dict[str, float] = Field(
+        default_factory=dict,
+        description="Values replacing the posture's, by joint: rad (revolute), m (prismatic).",
+    )
+    joints_deg: dict[str, float] = Field(
+        default_factory=dict,
+        description="Values replacing the posture's, by revolute joint, deg (the paper's robot: "
+        "q1, q5).",
+    )
 
 
 class Method1Config(_Strict):
@@ -225,31 +269,31 @@ ControllerConfig = Annotated[
 ]
 
 
-class BoundsConfig(_Strict):
-    """Actuator velocity bounds; null for none."""
-
-    v: PositiveFloat | None = Field(None, description="|v| bound, m/s.")
-    omega: PositiveFloat | None = Field(None, description="|omega| bound, rad/s.")
-    q1dot: PositiveFloat | None = Field(None, description="|q1dot| bound, rad/s.")
-    q5dot: PositiveFloat | None = Field(None, description="|q5dot| bound, rad/s.")
-
-
 class SimulationConfig(_Strict):
     """How to run."""
 
     dt: PositiveFloat = Field(0.01, description="Control period, s.")
     duration: PositiveFloat = Field(60.0, description="Simulated time, s.")
     integrator: Literal["exact", "euler"] = Field(
-        "exact", description="exact: the unicycle arc; euler: first order."
+        "exact",
+        description="exact: the robot's exact motion at the command (the unicycle arc); euler: "
+        "first order (the paper's robot only).",
     )
     saturation: Literal["clip", "scale"] = Field(
-        "clip", description="clip: each actuator at its bound; scale: the whole command."
+        "clip", description="clip: each input at its bound; scale: the whole command."
     )
-    stop_on_collision: bool = Field(True, description="End the run when the base touches.")
+    stop_on_collision: bool = Field(
+        True, description="End the run when the base's footprint touches an obstacle."
+    )
     image_noise_px: NonNegativeFloat = Field(
         0.0, description="Gaussian noise on each measured image coordinate, px."
     )
-    seed: int = Field(0, description="Seed of the laser and image noise.")
+    joint_noise_std: NonNegativeFloat = Field(
+        0.0,
+        description="Gaussian noise on the measured joint positions of any robot: rad "
+        "(revolute), m (prismatic).",
+    )
+    seed: int = Field(0, description="Seed of the laser, image and joint noise.")
     stop_on_failure: bool = Field(
         True,
         description="End the run when the controller fails (a failed solve); else command "
@@ -265,43 +309,6 @@ class OutputsConfig(_Strict):
         "none",
         description="html: also write viewer.html, a self-contained 3-D animation of the run "
         "(meshcat) that opens in a browser without a server.",
-    )
-
-
-class _ScenarioBase(_Strict):
-    """What every scenario has."""
-
-    name: str = Field(description="Short name, used in outputs.")
-    description: str = Field("", description="What the scenario shows.")
-    outputs: OutputsConfig = Field(
-        default_factory=OutputsConfig, description="Figures and the HTML viewer."
-    )
-
-
-class ScenarioConfig(_ScenarioBase):
-    """A scenario of the paper's robot."""
-
-    robot: RobotConfig = Field(
-        default_factory=RobotConfig, description="The robot's description files."
-    )
-    camera: CameraConfig = Field(
-        default_factory=CameraConfig, description="The camera: intrinsics, interaction matrix."
-    )
-    laser: LaserConfig = Field(
-        default_factory=LaserConfig, description="The laser: field of view, beams, range, noise."
-    )
-    scene: SceneConfig = Field(description="The target and the obstacles.")
-    initial_state: InitialStateConfig = Field(
-        default_factory=InitialStateConfig, description="q(0) = [x, y, theta, q1, q5]."
-    )
-    controller: ControllerConfig = Field(
-        description="The law: a paper law (method1, law15, law16), a QP mode, or qp (tasks)."
-    )
-    bounds: BoundsConfig = Field(
-        default_factory=BoundsConfig, description="Actuator velocity bounds."
-    )
-    simulation: SimulationConfig = Field(
-        default_factory=SimulationConfig, description="Period, duration, integrator, noise."
     )
 
 
@@ -382,108 +389,118 @@ class URDFRobotConfig(_Strict):
         return self
 
 
-class InitialConfigurationConfig(_Strict):
-    """The initial configuration of any robot."""
+RobotSpec = Annotated[PaperRobotConfig | URDFRobotConfig, Field(discriminator="type")]
+"""The paper's robot (``type: paper``, the default) or any URDF (``type: urdf``)."""
 
-    posture: str = Field(
-        "neutral",
-        description="neutral (zero joint angles, the base at the origin) or a posture of the "
-        "SRDF (default, half_sitting, ...).",
-    )
-    joints: dict[str, float] = Field(
-        default_factory=dict,
-        description="Values replacing the posture's, by joint: rad (revolute), m (prismatic).",
-    )
-    base_pose: tuple[float, float, float] | None = Field(
+
+class SensorsConfig(_Strict):
+    """The robot's sensors, each optional (the paper's robot carries both)."""
+
+    camera: CameraConfig | None = Field(
         None,
-        description="[x, y, theta] of a planar or unicycle base, m and rad (default: the "
-        "origin, heading along x).",
+        description="A pinhole camera on a frame: camera tasks see through it, the "
+        "field_of_view constraint keeps points in its image (the paper's robot: its arm's).",
     )
-
-
-class RobotSceneConfig(_Strict):
-    """Obstacles around any robot (for obstacle_distance tasks and the viewer)."""
-
-    obstacles: list[ObstacleConfig] = Field(
-        default_factory=list,
-        description="Vertical circles and convex polygons, on the world's xy plane.",
-    )
-
-
-class MountedLaserConfig(LaserConfig):
-    """A 2-D laser on a frame of any robot; it scans the frame's level xy plane."""
-
-    frame: str = Field(description="The laser's frame (its z axis up, x the centre beam).")
-    reference_point: tuple[float, float] = Field(
-        (0.0, 0.0), description="The point distances are measured from, (x, y) in the frame, m."
-    )
-
-
-class MountedCameraConfig(_Strict):
-    """A pinhole camera on a frame of any robot (its z axis the optical axis)."""
-
-    frame: str = Field(description="The camera's frame, z forward.")
-    axes: Literal["opencv", "paper"] = Field(
-        "opencv",
-        description="The frame's x and y: opencv (x right, y down: u = cx + fx X) or paper "
-        "(x left, y up: u = cx - fx X).",
-    )
-    intrinsics: IntrinsicsConfig = Field(
-        default_factory=IntrinsicsConfig, description="Focal lengths, principal point, size."
-    )
-
-
-class RobotSensorsConfig(_Strict):
-    """The sensors of any robot (each optional)."""
-
-    camera: MountedCameraConfig | None = Field(
-        None,
-        description="A pinhole camera on a frame: the field_of_view constraint keeps points "
-        "in its image.",
-    )
-    laser: MountedLaserConfig | None = Field(
+    laser: LaserConfig | None = Field(
         None,
         description="A 2-D laser on a frame: it measures every obstacle of the scene for the "
-        "distance task and the obstacle_damper constraint.",
+        "distance task and the obstacle_damper constraint (the paper's robot: its base's).",
     )
 
 
-class RobotSimulationConfig(_Strict):
-    """How to run any robot: its configuration integrated at the commanded velocity."""
-
-    dt: PositiveFloat = Field(0.01, description="Control period, s.")
-    duration: PositiveFloat = Field(5.0, description="Simulated time, s.")
-    joint_noise_std: NonNegativeFloat = Field(
-        0.0,
-        description="Gaussian noise on the measured joint positions: rad (revolute), m "
-        "(prismatic).",
-    )
-    seed: int = Field(0, description="Seed of the noise.")
-    stop_on_failure: bool = Field(
-        True,
-        description="End the run when the controller fails (a failed solve); else command "
-        "zero and go on (the run still ends solver_failed).",
-    )
+PAPER_LAWS = ("method1", "law15", "law16", "paper15-qp", "paper16-qp", "hqp")
+"""The laws written for the paper's robot (eq. (1)); any robot runs ``law: qp``."""
 
 
-class RobotScenarioConfig(_ScenarioBase):
-    """A scenario of any robot: a URDF, your tasks and constraints."""
+class ScenarioConfig(_Strict):
+    """A scenario: a robot, its sensors, what is around it, where it starts, its controller."""
 
-    robot: URDFRobotConfig = Field(description="The robot's description.")
-    initial: InitialConfigurationConfig = Field(
-        default_factory=InitialConfigurationConfig, description="The initial configuration."
+    name: str = Field(description="Short name, used in outputs.")
+    description: str = Field("", description="What the scenario shows.")
+    outputs: OutputsConfig = Field(
+        default_factory=OutputsConfig, description="Figures and the HTML viewer."
     )
-    scene: RobotSceneConfig = Field(
-        default_factory=RobotSceneConfig, description="What is around the robot."
+    robot: RobotSpec = Field(
+        default_factory=PaperRobotConfig,
+        description="The paper's robot (type: paper, the default) or any URDF (type: urdf).",
     )
-    sensors: RobotSensorsConfig = Field(
-        default_factory=RobotSensorsConfig, description="A laser on a frame (optional)."
+    sensors: SensorsConfig = Field(
+        default_factory=SensorsConfig,
+        description="A camera and a laser on frames of the robot.",
     )
-    controller: TaskStackConfig = Field(description="Tasks and constraints (law: qp).")
-    simulation: RobotSimulationConfig = Field(
-        default_factory=RobotSimulationConfig, description="Period, duration, noise."
+    scene: SceneConfig = Field(
+        default_factory=SceneConfig, description="The obstacles and the paper's target."
+    )
+    initial: InitialConfig = Field(
+        default_factory=InitialConfig, description="The initial configuration."
+    )
+    controller: ControllerConfig = Field(
+        description="The law: a paper law (method1, law15, law16), a QP mode, or qp (tasks)."
+    )
+    bounds: dict[str, PositiveFloat] = Field(
+        default_factory=dict,
+        description="Velocity bounds of the inputs, by name (v, m/s; omega, rad/s; the paper's "
+        "q1dot, q5dot or any robot's qdot_<joint>, rad/s or m/s): each command saturates there. "
+        "Unnamed inputs are unbounded.",
+    )
+    simulation: SimulationConfig = Field(
+        default_factory=SimulationConfig, description="Period, duration, integrator, noise."
     )
 
+    @model_validator(mode="before")
+    @classmethod
+    def _robot_type(cls, data: object) -> object:
+        """A robot without a ``type`` is the paper's; the paper's robot carries both sensors."""
+        if not isinstance(data, dict):
+            return data
+        data = dict(data)
+        robot = data.get("robot")
+        if robot is None:
+            data["robot"] = {"type": "paper"}
+        elif isinstance(robot, dict) and "type" not in robot:
+            data["robot"] = {"type": "paper", **robot}
+        robot = data["robot"]
+        if isinstance(robot, dict) and robot.get("type") == "paper":
+            sensors = data.get("sensors")
+            sensors = dict(sensors) if isinstance(sensors, dict) else {}
+            for key in ("camera", "laser"):
+                if key not in sensors:
+                    sensors[key] = {}
+            data["sensors"] = sensors
+        return data
 
-AnyScenarioConfig = ScenarioConfig | RobotScenarioConfig
-"""A scenario of the paper's robot (``robot.type: paper``, the default) or of any robot."""
+    @model_validator(mode="after")
+    def _fits_the_robot(self) -> ScenarioConfig:
+        if isinstance(self.robot, PaperRobotConfig):
+            for key, sensor in (("camera", self.sensors.camera), ("laser", self.sensors.laser)):
+                if sensor is None:
+                    raise ValueError(f"sensors.{key}: the paper's robot carries its {key}")
+                if sensor.frame is not None:
+                    raise ValueError(
+                        f"sensors.{key}.frame: the paper's robot carries its {key} where its "
+                        "description puts it (give no frame)"
+                    )
+            if self.sensors.camera.axes not in (None, "paper"):  # type: ignore[union-attr]
+                raise ValueError(
+                    "sensors.camera.axes: the paper's robot's camera has the paper's axes "
+                    "(x left, y up)"
+                )
+            if self.sensors.laser.reference_point is not None:  # type: ignore[union-attr]
+                raise ValueError(
+                    "sensors.laser.reference_point: the paper's robot measures from M or O0, as "
+                    "its law asks (give none)"
+                )
+            if self.scene.target is None:
+                raise ValueError("scene.target: the paper's robot servoes on a target; give one")
+            return self
+        if self.controller.law in PAPER_LAWS:
+            raise ValueError(
+                f"controller.law: {self.controller.law} is a law of the paper's robot "
+                "(robot.type: paper); any robot runs law: qp, its tasks and constraints"
+            )
+        for key, sensor in (("camera", self.sensors.camera), ("laser", self.sensors.laser)):
+            if sensor is not None and sensor.frame is None:
+                raise ValueError(f"sensors.{key}.frame: the {key}'s frame on the robot is needed")
+        if self.simulation.integrator != "exact":
+            raise ValueError("simulation.integrator: euler is for the paper's robot only")
+        return self

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from servoqp.config.schema import RobotScenarioConfig
+from servoqp.config.schema import URDFRobotConfig
 from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import Scenario, build_scenario, resolve_path
 from servoqp.sim.simulator import PHASES, SimulationResult
@@ -65,7 +65,7 @@ def resolved_config(scenario: Scenario) -> dict[str, Any]:
     """The scenario with every default filled in and the robot files made absolute."""
     data = scenario.config.model_dump(by_alias=True, mode="json")
     robot = data["robot"]
-    if isinstance(scenario.config, RobotScenarioConfig):
+    if isinstance(scenario.config.robot, URDFRobotConfig):
         for key in ("urdf", "srdf"):
             if robot[key] is not None:
                 robot[key] = str(resolve_path(robot[key], scenario.base_dir).resolve())
@@ -75,6 +75,7 @@ def resolved_config(scenario: Scenario) -> dict[str, Any]:
     else:
         source = scenario.robot.config.source
         data["robot"] = {
+            "type": "paper",
             "urdf": str(scenario.robot.urdf_path),
             "planar_config": str(source) if source else None,
         }

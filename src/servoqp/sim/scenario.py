@@ -1,8 +1,8 @@
 """From a validated scenario config to the objects of a run: robot, scene, sensors, controller.
 
-One :class:`Scenario` for every robot: the paper's (its own schema, :class:`ScenarioConfig`)
-or any URDF (:class:`RobotScenarioConfig`, ``robot.type: urdf``). Both give the same pieces to
-the same :class:`~servoqp.sim.simulator.Simulator`.
+One schema (:class:`ScenarioConfig`) and one :class:`Scenario` for every robot: the paper's
+(``robot.type: paper``) or any URDF (``robot.type: urdf``). Both give the same pieces to the
+same :class:`~servoqp.sim.simulator.Simulator`.
 """
 
 from __future__ import annotations
@@ -25,8 +25,9 @@ from servoqp.config.schema import (
     ObstacleConfig,
     Paper15QPConfig,
     Paper16QPConfig,
-    RobotScenarioConfig,
+    PaperRobotConfig,
     ScenarioConfig,
+    URDFRobotConfig,
 )
 from servoqp.config.stack import BuildEnvironment, TaskStackConfig
 from servoqp.constraints import FieldOfView
@@ -38,7 +39,7 @@ from servoqp.controllers.method1 import Method1Parameters, PanPlatformController
 from servoqp.controllers.qp_law16 import Paper16QPController
 from servoqp.controllers.qp_paper import Paper15QPController
 from servoqp.controllers.stack import build_stack_controller
-from servoqp.exceptions import ConfigError, ServoqpError
+from servoqp.exceptions import ConfigError, ServoqpError, did_you_mean
 from servoqp.robot import AddedFrame, MobileManipulator, RobotModel, Wheels, load_robot
 from servoqp.sensors.camera import Camera, CameraIntrinsics, PointTarget
 from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner, Obstacle
@@ -75,7 +76,7 @@ class Scenario:
         package_dirs: Where the viewer looks for ``package://`` meshes.
     """
 
-    config: ScenarioConfig | RobotScenarioConfig
+    config: ScenarioConfig
     source: Path | None
     robot: Any
     scene: Scene
@@ -125,9 +126,22 @@ def _scanner(c: Any, seed: int) -> LaserScanner:
     )  # fmt: skip
 
 
-def _finite_bounds(config: ScenarioConfig) -> FloatArray:
-    b = config.bounds
-    return np.array([math.inf if v is None else v for v in (b.v, b.omega, b.q1dot, b.q5dot)])
+def input_bounds(config: ScenarioConfig, robot: Any) -> FloatArray:
+    """``bounds`` over the robot's inputs, in order (``inf`` where none is given).
+
+    Raises:
+        ConfigError: naming a key that is no input of the robot.
+    """
+    names = list(robot.input_names)
+    limits = np.full(len(names), math.inf)
+    for name, value in config.bounds.items():
+        if name not in names:
+            raise ConfigError(
+                f"bounds.{name}: no input '{name}'.{did_you_mean(name, names)} The robot's "
+                f"inputs: {', '.join(names)}."
+            )
+        limits[names.index(name)] = value
+    return limits
 
 
 def build_controller(
@@ -142,7 +156,7 @@ def build_controller(
     if isinstance(c, TaskStackConfig):
         if scene is None or q0 is None or scene.target is None:
             raise ConfigError("controller: law qp needs the scene and the initial state.")
-        intrinsics = CameraIntrinsics(**config.camera.intrinsics.model_dump())
+        intrinsics = CameraIntrinsics(**_camera(config).intrinsics.model_dump())
         env = BuildEnvironment(
             robot=robot,
             q0=q0,
@@ -151,7 +165,7 @@ def build_controller(
             intrinsics=intrinsics,
             target_points=scene.target.points,
             desired_camera_pose=scene.desired_camera_pose(),
-            velocity_limits=_finite_bounds(config),
+            velocity_limits=input_bounds(config, robot),
             dt=config.simulation.dt,
         )
         return build_stack_controller(c, env)
@@ -179,10 +193,10 @@ def build_controller(
             return Paper15QPController(robot, interaction, params15, solver=c.solver)
         return MixedTaskController(robot, interaction, params15)
     if isinstance(c, HQPConfig):
-        limits = _finite_bounds(config).tolist()
+        limits = input_bounds(config, robot).tolist()
         field_of_view = None
         if c.field_of_view_margin_px is not None:
-            intrinsics = CameraIntrinsics(**config.camera.intrinsics.model_dump())
+            intrinsics = CameraIntrinsics(**_camera(config).intrinsics.model_dump())
             field_of_view = FieldOfView(
                 intrinsics, c.field_of_view_margin_px, c.field_of_view_gain
             )
@@ -218,8 +232,14 @@ def build_controller(
     raise ConfigError(f"controller.law: unknown law {c!r}.")  # pragma: no cover (schema)
 
 
+def _camera(config: ScenarioConfig) -> Any:
+    camera = config.sensors.camera
+    assert camera is not None  # the schema gives the paper's robot its camera
+    return camera
+
+
 def build_scenario(
-    config: ScenarioConfig | RobotScenarioConfig,
+    config: ScenarioConfig,
     base_dir: Path | None = None,
     source: Path | None = None,
     robot: MobileManipulator | None = None,
@@ -240,7 +260,7 @@ def build_scenario(
     """
     where = str(source) if source is not None else "scenario"
     base = base_dir if base_dir is not None else Path.cwd()
-    if isinstance(config, RobotScenarioConfig):
+    if isinstance(config.robot, URDFRobotConfig):
         return _robot_scenario(config, base, source, where)
     return _paper_scenario(config, base, source, where, robot)
 
@@ -256,15 +276,17 @@ def _paper_scenario(
     try:
         if robot is None:
             r = config.robot
+            assert isinstance(r, PaperRobotConfig)
             robot = load_robot(
                 urdf=None if r.urdf is None else resolve_path(r.urdf, base),
                 planar_config=None
                 if r.planar_config is None
                 else resolve_path(r.planar_config, base),
             )
-        intrinsics = CameraIntrinsics(**config.camera.intrinsics.model_dump())
+        intrinsics = CameraIntrinsics(**_camera(config).intrinsics.model_dump())
         camera = Camera(intrinsics)
         t = config.scene.target
+        assert t is not None  # the schema asks the paper's robot for one
         height = t.height if t.height is not None else robot.parameters.camera_height
         facing = math.radians(t.facing_deg)
         target = PointTarget.square(np.array([t.center[0], t.center[1], height]), facing, t.side)
@@ -276,10 +298,12 @@ def _paper_scenario(
             target_facing=facing,
             desired_distance=t.desired_distance,
         )
-        interaction = scene.interaction_model(camera, InteractionMode(config.camera.interaction))
+        interaction = scene.interaction_model(camera, InteractionMode(_camera(config).interaction))
         sim = config.simulation
+        sensed = config.sensors.laser
+        assert sensed is not None  # the schema gives the paper's robot its laser
         laser = MountedLaser(
-            robot, robot.config.base_frame, _scanner(config.laser, sim.seed), config.laser.window,
+            robot, robot.config.base_frame, _scanner(sensed, sim.seed), sensed.window,
             mount=robot.parameters.laser_mount,
             references={"M": (0.0, 0.0), "O0": (robot.parameters.Dx, 0.0)},
             jacobians=False,  # eq. (13) gives J_d in closed form
@@ -297,21 +321,12 @@ def _paper_scenario(
             ),
             laser=laser,
         )
-        s0 = config.initial_state
-        q0 = np.array(
-            [
-                s0.x,
-                s0.y,
-                math.radians(s0.theta_deg),
-                math.radians(s0.q1_deg),
-                math.radians(s0.q5_deg),
-            ]
-        )
+        q0 = _paper_initial_state(config, robot)
         controller = build_controller(config, robot, interaction, scene, q0)
         params = SimulationParameters(
             dt=sim.dt,
             duration=sim.duration,
-            bounds=Bounds(_finite_bounds(config)),
+            bounds=Bounds(input_bounds(config, robot)),
             saturation=sim.saturation,
             integrator=sim.integrator,
             stop_on_collision=sim.stop_on_collision,
@@ -322,14 +337,40 @@ def _paper_scenario(
     except ServoqpError as exc:
         raise type(exc)(f"{where}: {exc}") from None
     if isinstance(controller, PanPlatformController) and q0[4] != 0.0:
-        raise ConfigError(f"{where}: initial_state.q5_deg must be 0 for method 1 (q5 is locked).")
+        raise ConfigError(f"{where}: initial.joints_deg.q5 must be 0 for method 1 (q5 is locked).")
     return Scenario(
         config, source, robot, scene, sensors, controller, params, q0, interaction, base
     )
 
 
+def _paper_initial_state(config: ScenarioConfig, robot: MobileManipulator) -> FloatArray:
+    """``[x, y, theta, q1, q5]`` from ``initial``: the robot's home, and what it changes.
+
+    Raises:
+        ConfigError: naming ``initial`` and the key that is wrong.
+    """
+    initial = config.initial
+    if initial.posture not in (None, "home"):
+        raise ConfigError(
+            f"initial.posture: the paper's robot has one posture, home (q1 = 90 deg); got "
+            f"'{initial.posture}'."
+        )
+    q0 = robot.home_configuration()
+    q0[0] = 0.0 if initial.x is None else initial.x
+    q0[1] = 0.0 if initial.y is None else initial.y
+    q0[2] = 0.0 if initial.theta_deg is None else math.radians(initial.theta_deg)
+    try:
+        for joint, value in initial.joints.items():
+            q0[robot.configuration_index(joint)] = value
+        for joint, value in initial.joints_deg.items():
+            q0[robot.configuration_index(joint)] = math.radians(value)
+    except ServoqpError as exc:
+        raise ConfigError(f"initial: {exc}") from None
+    return q0
+
+
 def _robot_scenario(
-    config: RobotScenarioConfig, base: Path, source: Path | None, where: str
+    config: ScenarioConfig, base: Path, source: Path | None, where: str
 ) -> Scenario:
     """Any URDF: its base, its laser (if any), the task stack."""
     robot = _load_model(config, base, where)
@@ -342,10 +383,11 @@ def _robot_scenario(
     laser = None
     if config.sensors.laser is not None:
         mounted = config.sensors.laser
+        assert mounted.frame is not None  # the schema asks any robot's laser for its frame
         try:
             laser = MountedLaser(
                 robot, mounted.frame, _scanner(mounted, sim.seed), mounted.window,
-                mounted.reference_point,
+                mounted.reference_point or (0.0, 0.0),
             )  # fmt: skip
             laser.check_upright(q0)
         except ServoqpError as exc:
@@ -353,11 +395,12 @@ def _robot_scenario(
     camera = None
     if config.sensors.camera is not None:
         c = config.sensors.camera
+        assert c.frame is not None  # the schema asks any robot's camera for its frame
         try:
             robot.frame_id(c.frame)
         except ServoqpError as exc:
             raise ConfigError(f"{where}: sensors.camera: {exc}") from None
-        camera = (c.frame, CameraIntrinsics(**c.intrinsics.model_dump()), c.axes)
+        camera = (c.frame, CameraIntrinsics(**c.intrinsics.model_dump()), c.axes or "opencv")
     sensors = SensorSuite(
         robot, obstacles, laser=laser, joint_noise_std=sim.joint_noise_std,
         noisy_coordinates=[robot.configuration_index(n) for n in robot.joint_names],
@@ -368,6 +411,7 @@ def _robot_scenario(
         laser=laser is not None, camera=camera,
     )  # fmt: skip
     try:
+        assert isinstance(config.controller, TaskStackConfig)  # the schema: law qp
         controller = build_stack_controller(config.controller, env)
         context = ControlContext(
             robot,
@@ -382,11 +426,17 @@ def _robot_scenario(
                 raise ConfigError(f"controller.tasks[{index}] ({task.type_name}): {exc}") from None
     except ServoqpError as exc:
         raise ConfigError(f"{where}: {exc}") from None
+    try:
+        limits = input_bounds(config, robot)
+    except ConfigError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
     params = SimulationParameters(
-        dt=sim.dt, duration=sim.duration, stop_on_failure=sim.stop_on_failure,
-        stop_on_collision=False,
+        dt=sim.dt, duration=sim.duration, saturation=sim.saturation,
+        bounds=Bounds(limits) if config.bounds else None,
+        stop_on_failure=sim.stop_on_failure, stop_on_collision=sim.stop_on_collision,
     )  # fmt: skip
     scene = Scene(obstacles=obstacles, obstacle_heights=[o.height for o in config.scene.obstacles])
+    assert isinstance(config.robot, URDFRobotConfig)
     packages = [resolve_path(p, base) for p in config.robot.package_dirs]
     packages += list(Path(robot.source).parents)
     return Scenario(
@@ -394,8 +444,9 @@ def _robot_scenario(
     )
 
 
-def _load_model(config: RobotScenarioConfig, base: Path, where: str) -> RobotModel:
+def _load_model(config: ScenarioConfig, base: Path, where: str) -> RobotModel:
     r = config.robot
+    assert isinstance(r, URDFRobotConfig)
     wheels = None if r.wheels is None else Wheels(**r.wheels.model_dump())
     frames = [
         AddedFrame(
@@ -428,25 +479,30 @@ def _load_model(config: RobotScenarioConfig, base: Path, where: str) -> RobotMod
         raise type(exc)(f"{where}: robot: {exc}") from None
 
 
-def _initial_configuration(config: RobotScenarioConfig, robot: RobotModel) -> FloatArray:
+def _initial_configuration(config: ScenarioConfig, robot: RobotModel) -> FloatArray:
     initial = config.initial
-    if initial.posture == "neutral":
+    posture = initial.posture or "neutral"
+    if posture == "neutral":
         q = robot.neutral()
     else:
-        if initial.posture not in robot.reference_configurations:
+        if posture not in robot.reference_configurations:
             known = ", ".join(["neutral", *sorted(robot.reference_configurations)])
-            raise ConfigError(f"posture: no posture '{initial.posture}'; known: {known}.")
-        q = robot.reference_configuration(initial.posture)
+            raise ConfigError(f"posture: no posture '{posture}'; known: {known}.")
+        q = robot.reference_configuration(posture)
     q = np.array(q, dtype=np.float64)
     for joint, value in initial.joints.items():
         q[robot.configuration_index(joint)] = value
-    if initial.base_pose is not None:
+    for joint, value in initial.joints_deg.items():
+        q[robot.configuration_index(joint)] = math.radians(value)
+    pose = (initial.x, initial.y, initial.theta_deg)
+    if any(value is not None for value in pose):
         if robot.base not in ("planar", "unicycle"):
             raise ConfigError(
-                f"base_pose: only a planar or unicycle base has one; this robot's base is "
-                f"{robot.base} (robot.base)."
+                f"x, y, theta_deg: only a planar or unicycle base has a pose; this robot's base "
+                f"is {robot.base} (robot.base)."
             )
-        x, y, theta = initial.base_pose
+        x, y, theta_deg = (0.0 if value is None else value for value in pose)
+        theta = math.radians(theta_deg)
         q[0:4] = x, y, math.cos(theta), math.sin(theta)
     q = robot.prepare(q)
     limits = robot.position_limits()
