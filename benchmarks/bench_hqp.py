@@ -91,8 +91,10 @@ def main() -> None:
     gaps: list[str] = []
     for label, field_of_view in (("", None), ("+ field of view: ", FieldOfView(intrinsics, 20.0))):
         controller = HQPController(
-            scenario.robot, scenario.interaction, params, args.solver, field_of_view
-        )
+            scenario.robot, scenario.interaction,
+            params.model_copy(update={"solver": args.solver}),
+            scenario.controller.bounds, field_of_view,
+        )  # fmt: skip
         path = "kernel" if controller.kernel is not None else "generic cascade"
         steps: list[float] = []
         for _ in range(args.rounds):  # a control loop: one step after the other

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from servoqp.config.schema import SimulationConfig
-from servoqp.controllers.hqp import HQPController, HQPParameters
+from servoqp.config.schema import HQPConfig, SimulationConfig
+from servoqp.controllers.hqp import HQPController
 from servoqp.qp import Bounds, Inequality, WeightedQP
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.sensors.laser import NoObstacle
@@ -130,7 +130,9 @@ def test_hqp_passes_the_mirror_scene_where_law_15_goes_singular():
     The first 50 s hold the whole avoidance (the obstacle is met at about 20 s, left by 45 s).
     """
     built = scenario("paper_method2_mirror", simulation=SimulationConfig(dt=0.01, duration=50.0))
-    controller = HQPController(built.robot, built.interaction, HQPParameters())
+    controller = HQPController(
+        built.robot, built.interaction, HQPConfig(), built.params.bounds.limits
+    )
     result = Simulator(
         built.robot, built.sensors, controller, built.params, built.interaction
     ).run(built.q0)

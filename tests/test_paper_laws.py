@@ -10,12 +10,14 @@ import math
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
 from servoqp.blending import Smoothstep
-from servoqp.controllers.law15 import Law15Parameters, MixedTaskController
-from servoqp.controllers.law16 import Law16Parameters, RedundancyController
-from servoqp.controllers.method1 import Method1Parameters, PanPlatformController
-from servoqp.exceptions import ConfigError, ControlError
+from servoqp.config.schema import Law15Config, Law16Config, Method1Config
+from servoqp.controllers.law15 import MixedTaskController
+from servoqp.controllers.law16 import RedundancyController
+from servoqp.controllers.method1 import PanPlatformController
+from servoqp.exceptions import ControlError
 from servoqp.sensors import (
     Camera,
     Circle,
@@ -53,7 +55,7 @@ def random_state(rng):
 
 
 class TestLaw15:
-    params = Law15Parameters(lam=0.1, q5_star=0.05, d0=0.6, d_plus=0.7)
+    params = Law15Config(lam=0.1, q5_star_deg=math.degrees(0.05), d0=0.6, d_plus=0.7)
 
     def test_against_the_printed_equations(self, robot, world):
         target, interaction = world
@@ -80,7 +82,7 @@ class TestLaw15:
                     0,
                 ]
             )
-            e_VS = np.append(e, q[4] - self.params.q5_star)
+            e_VS = np.append(e, q[4] - math.radians(self.params.q5_star_deg))
             e_AV = np.append(e, m.obstacle.d - self.params.d0)
             J_VS = np.vstack((CLJ, [0, 0, 0, 1]))
             J_AV = np.vstack((CLJ, J_d))
@@ -103,7 +105,10 @@ class TestLaw15:
         J_VS = np.vstack(
             (interaction.C @ interaction.L_star @ robot.paper_jacobian(q), [0, 0, 0, 1])
         )
-        e_VS = np.append(interaction.C @ (m.s - interaction.s_star), q[4] - self.params.q5_star)
+        e_VS = np.append(
+            interaction.C @ (m.s - interaction.s_star),
+            q[4] - math.radians(self.params.q5_star_deg),
+        )
         np.testing.assert_allclose(
             command.qdot, -self.params.lam * np.linalg.solve(J_VS, e_VS), atol=1e-12
         )
@@ -112,7 +117,7 @@ class TestLaw15:
     def test_fulfilled_task_gives_zero_velocity(self, robot, world):
         """At s = s* and q5 = q5*, far from obstacles: qdot = 0."""
         target, interaction = world
-        controller = MixedTaskController(robot, interaction, Law15Parameters(q5_star=0.0))
+        controller = MixedTaskController(robot, interaction, Law15Config(q5_star_deg=0.0))
         q = np.array([0.0, 0.0, 0.0, math.pi / 2, 0.0])
         goal = desired_camera_pose(target, math.pi, 1.0)
         q[0] += goal[0, 3] - robot.camera_pose(q)[0, 3]
@@ -152,16 +157,17 @@ class TestLaw15:
         )
 
     def test_bad_parameters(self):
-        with pytest.raises(ConfigError, match="0 < d0 < d_plus"):
-            Law15Parameters(d0=0.7, d_plus=0.6)
-        with pytest.raises(ConfigError, match="lambda must be > 0"):
-            Law15Parameters(lam=0.0)
+        with pytest.raises(ValidationError, match="the envelopes need d0 < d_plus"):
+            Law15Config(d0=0.7, d_plus=0.6)
+        with pytest.raises(ValidationError, match="greater than 0"):
+            Law15Config(lam=0.0)
 
 
 class TestLaw16:
-    params = Law16Parameters(
-        lambda_vs=0.2, lambda_av=1.5, beta_vs=0.7, beta_av=1.3, q_arm_star=(1.5, 0.1)
-    )
+    params = Law16Config(
+        lambda_vs=0.2, lambda_av=1.5, beta_vs=0.7, beta_av=1.3,
+        q1_star_deg=math.degrees(1.5), q5_star_deg=math.degrees(0.1),
+    )  # fmt: skip
 
     def test_against_the_printed_equations(self, robot, world):
         target, interaction = world
@@ -211,7 +217,7 @@ class TestLaw16:
 
 
 class TestMethod1:
-    params = Method1Parameters(lambda2=1.3)
+    params = Method1Config(lambda2=1.3)
 
     def test_e1_averages_the_horizontal_coordinates(self):
         l_vec = pan_selector(4)
@@ -256,9 +262,7 @@ class TestMethod1:
 
     def test_printed_reading_of_phi_bar(self, robot, world):
         target, interaction = world
-        controller = PanPlatformController(
-            robot, interaction, Method1Parameters(phi_bar="printed")
-        )
+        controller = PanPlatformController(robot, interaction, Method1Config(phi_bar="printed"))
         q = np.array([0.0, 0.0, 0.0, 1.2, 0.0])
         m = measure(robot, target, q, [], "M")
         m = Measurements(0.5, q, m.s, m.depths, m.visible, m.obstacle)
@@ -274,12 +278,12 @@ class TestMethod1:
             PanPlatformController(robot, interaction, self.params).step(m)
 
     def test_bad_parameters(self):
-        with pytest.raises(ConfigError, match="d_minus < d0 < d_plus"):
-            Method1Parameters(d_minus=3.0, d0=2.0)
-        with pytest.raises(ConfigError, match="must not exceed v_max"):
-            Method1Parameters(v_sec=1.0, v_max=0.9)
-        with pytest.raises(ConfigError, match="'bisector' or 'printed'"):
-            Method1Parameters(phi_bar="halfway")  # type: ignore[arg-type]
+        with pytest.raises(ValidationError, match="d_minus < d0 < d_plus"):
+            Method1Config(d_minus=3.0, d0=2.0)
+        with pytest.raises(ValidationError, match="must not exceed v_max"):
+            Method1Config(v_sec=1.0, v_max=0.9)
+        with pytest.raises(ValidationError, match="'bisector' or 'printed'"):
+            Method1Config(phi_bar="halfway")  # type: ignore[arg-type]
 
 
 def test_smoothstep_helper_matches_the_library():

@@ -10,6 +10,7 @@ import pytest
 import qpsolvers
 
 from servoqp.config.loader import load_scenario
+from servoqp.config.schema import Paper15QPConfig, Paper16QPConfig
 from servoqp.controllers.qp_paper import Paper15QPController
 from servoqp.exceptions import ConfigError
 from servoqp.qp import Bounds, WeightedQP, check_solver
@@ -91,7 +92,8 @@ def test_kkt_conditions_with_bounds(world, solver):
 
 
 def test_law_15_through_the_qp_equals_the_closed_form_on_1000_states(world):
-    qp_controller = Paper15QPController(world.robot, world.interaction, world.controller.params)
+    same = Paper15QPConfig(**world.controller.params.model_dump(exclude={"law"}))
+    qp_controller = Paper15QPController(world.robot, world.interaction, same)
     rng = np.random.default_rng(72)
     worst = 0.0
     blends = 0
@@ -152,7 +154,8 @@ def test_variant_16_through_two_hierarchies_equals_the_closed_form_on_1000_state
     from servoqp.controllers.qp_law16 import Paper16QPController
 
     world = scenario("paper_law16")
-    qp_controller = Paper16QPController(world.robot, world.interaction, world.controller.params)
+    same = Paper16QPConfig(**world.controller.params.model_dump(exclude={"law"}))
+    qp_controller = Paper16QPController(world.robot, world.interaction, same)
     rng = np.random.default_rng(73)
     worst = 0.0
     blends = 0

@@ -42,11 +42,8 @@ REQUIRED_COLUMNS = [
 ]
 REQUIRED_PARAMETERS = (
     "law",
-    "lambda",
-    "q5_star",
-    "d0",
-    "d_plus",
-    "d_minus",
+    "controller",
+    "envelopes",
     "Dx",
     "dt",
     "s_star",

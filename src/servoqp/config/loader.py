@@ -98,8 +98,10 @@ def _allowed_keys(model: type[BaseModel]) -> list[str]:
 
 def _describe(error: Mapping[str, Any], root: type[BaseModel]) -> str:
     loc = tuple(error["loc"])
-    if error["type"] == "value_error" and not loc:  # a check across sections names its keys
-        return f"{str(error['msg']).removeprefix('Value error, ')}."
+    if error["type"] == "value_error" and (not loc or isinstance(error.get("input"), Mapping)):
+        # a check across keys names them: no need to print the section back
+        message = str(error["msg"]).removeprefix("Value error, ")
+        return f"{message}." if not loc else f"{_walk(root, loc)[0]}: {message}."
     path, _ = _walk(root, loc)
     kind = error["type"]
     value = error.get("input")

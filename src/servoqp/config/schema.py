@@ -172,9 +172,13 @@ class InitialConfig(_Strict):
 
 
 class Method1Config(_Strict):
-    """Method 1 (sec. 4): pan platform, laws (7), (8) combined by (9)."""
+    """Method 1 (sec. 4): pan platform, laws (7), (8) combined by (9).
 
-    law: Literal["method1"]
+    The parameters of :class:`~servoqp.controllers.method1.PanPlatformController`, defined
+    here only (the law reads them).
+    """
+
+    law: Literal["method1"] = "method1"
     lambda2: PositiveFloat = Field(1.0, description="Gain of e1dot = -lambda2 e1, 1/s.")
     lambda_final: PositiveFloat = Field(0.5, description="Gain of the final task (2), 1/s.")
     d_plus: PositiveFloat = Field(5.0, description="Envelope xi_+ (slow-down starts), m.")
@@ -198,21 +202,48 @@ class Method1Config(_Strict):
         0.67, description="||C (s - s*)|| below which the full-rank task (2) takes over."
     )
 
+    @model_validator(mode="after")
+    def _envelopes(self) -> Method1Config:
+        if not self.d_minus < self.d0 < self.d_plus:
+            raise ValueError(
+                "the envelopes need d_minus < d0 < d_plus (m); got "
+                f"{self.d_minus}, {self.d0}, {self.d_plus}"
+            )
+        if self.v_sec > self.v_max:
+            raise ValueError(f"v_sec ({self.v_sec} m/s) must not exceed v_max ({self.v_max} m/s)")
+        return self
+
 
 class Law15Config(_Strict):
-    """Method 2 (sec. 5): mixed task function (14), law (15)."""
+    """Method 2 (sec. 5): mixed task function (14), law (15).
 
-    law: Literal["law15"]
+    The parameters of :class:`~servoqp.controllers.law15.MixedTaskController` and of
+    ``paper15-qp``, defined here only (the laws read them).
+    """
+
+    law: Literal["law15"] = "law15"
     lam: PositiveFloat = Field(0.1, alias="lambda", description="Gain of law (15), 1/s.")
     q5_star_deg: float = Field(0.0, description="q5*, the desired joint-5 angle, deg.")
     d0: PositiveFloat = Field(0.6, description="Envelope xi_0 (followed), m.")
     d_plus: PositiveFloat = Field(0.7, description="Envelope xi_+ (mu starts rising), m.")
 
+    @model_validator(mode="after")
+    def _envelopes(self) -> Law15Config:
+        if not self.d0 < self.d_plus:
+            raise ValueError(
+                f"the envelopes need d0 < d_plus (m); got d0 = {self.d0}, d_plus = {self.d_plus}"
+            )
+        return self
+
 
 class Law16Config(_Strict):
-    """The redundancy-formalism variant (16), combined by (9)."""
+    """The redundancy-formalism variant (16), combined by (9).
 
-    law: Literal["law16"]
+    The parameters of :class:`~servoqp.controllers.law16.RedundancyController` and of
+    ``paper16-qp``, defined here only (the laws read them).
+    """
+
+    law: Literal["law16"] = "law16"
     lambda_vs: PositiveFloat = Field(0.1, description="Gain of qdot_VS = -lambda_VS e_VS, 1/s.")
     lambda_av: PositiveFloat = Field(1.0, description="Gain of qdot_AV = -lambda_AV e_AV, 1/s.")
     beta_vs: PositiveFloat = Field(1.0, description="Weight of g_VS (joint centring).")
@@ -222,25 +253,38 @@ class Law16Config(_Strict):
     d0: PositiveFloat = Field(0.6, description="Envelope xi_0: e_d = d - d0, m.")
     d_minus: PositiveFloat = Field(0.5, description="Envelope xi_- (mu = 1), m.")
 
+    @model_validator(mode="after")
+    def _envelopes(self) -> Law16Config:
+        if not self.d_minus < self.d0:
+            raise ValueError(
+                f"the envelopes need d_minus < d0 (m); got d_minus = {self.d_minus}, "
+                f"d0 = {self.d0}"
+            )
+        return self
+
 
 class Paper15QPConfig(Law15Config):
     """Law (15) posed as a QP over servoqp's tasks (the same command, by a QP backend)."""
 
-    law: Literal["paper15-qp"]  # type: ignore[assignment]
+    law: Literal["paper15-qp"] = "paper15-qp"  # type: ignore[assignment]
     solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
 
 
 class Paper16QPConfig(Law16Config):
     """The variant (16) as two strict hierarchies blended by (9)."""
 
-    law: Literal["paper16-qp"]  # type: ignore[assignment]
+    law: Literal["paper16-qp"] = "paper16-qp"  # type: ignore[assignment]
     solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
 
 
 class HQPConfig(_Strict):
-    """The paper's task under a strict hierarchy with hard bounds and the obstacle damper."""
+    """The paper's task under a strict hierarchy with hard bounds and the obstacle damper.
 
-    law: Literal["hqp"]
+    The parameters of :class:`~servoqp.controllers.hqp.HQPController`, defined here only; its
+    velocity bounds are the scenario's ``bounds``.
+    """
+
+    law: Literal["hqp"] = "hqp"
     lam: PositiveFloat = Field(0.1, alias="lambda", description="Gain of the visual task, 1/s.")
     q5_star_deg: float = Field(0.0, description="Target of the joint-5 regularisation, deg.")
     q5_gain: PositiveFloat = Field(0.5, description="Gain of the joint-5 regularisation, 1/s.")
@@ -255,6 +299,15 @@ class HQPConfig(_Strict):
     )
     field_of_view_gain: PositiveFloat = Field(1.0, description="Field-of-view rows' gain, 1/s.")
     solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
+
+    @model_validator(mode="after")
+    def _envelopes(self) -> HQPConfig:
+        if not self.d_security < self.d_influence:
+            raise ValueError(
+                f"the damper needs d_security < d_influence (m); got {self.d_security}, "
+                f"{self.d_influence}"
+            )
+        return self
 
 
 ControllerConfig = Annotated[

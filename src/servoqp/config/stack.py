@@ -12,7 +12,9 @@ the scene supplies (:class:`BuildEnvironment`).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Annotated, Any, Literal, NamedTuple
 
 import numpy as np
@@ -402,6 +404,7 @@ class BuiltConstraint(NamedTuple):
         priority: ``None``: the rows are hard; ``k``: rows of level ``k``.
         recorder: A constraint to tell of each command sent (acceleration bounds).
         all_obstacles: Whether the laser must report every obstacle it sees.
+        envelopes: The distances to the obstacles it acts at, by name (``d+``, ``d0``), m.
     """
 
     bounds: BoundsSource | None = None
@@ -409,6 +412,7 @@ class BuiltConstraint(NamedTuple):
     priority: int | None = None
     recorder: Any = None
     all_obstacles: bool = False
+    envelopes: Mapping[str, float] = MappingProxyType({})
 
 
 class ConstraintSpecBase(_Strict):
@@ -482,7 +486,10 @@ class ObstacleDamperSpec(LevelConstraintSpecBase):
         """One row per obstacle within ``d_influence``, from the laser."""
         env.need_laser()
         damper = self.constraint_class()(self.d_influence, self.d_security, self.xi)
-        return BuiltConstraint(rows=damper.inequality, priority=self.priority, all_obstacles=True)
+        return BuiltConstraint(
+            rows=damper.inequality, priority=self.priority, all_obstacles=True,
+            envelopes={"d+": self.d_influence, "d0": self.d_security},
+        )  # fmt: skip
 
 
 class FieldOfViewSpec(LevelConstraintSpecBase):

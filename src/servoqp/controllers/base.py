@@ -83,6 +83,10 @@ class Controller(Protocol):
     logged: tuple[str, ...]
     """The names of :attr:`Command.diagnostics` the simulator logs, a column each."""
 
+    envelopes: dict[str, float]
+    """The distances to the obstacles the law acts at, by name (``d+``, ``d0``, ``d-``), m:
+    what the figures and the viewer draw round each obstacle."""
+
     def reset(self) -> None:
         """Forget the state of a previous run (phase, avoidance start, passing side)."""
 

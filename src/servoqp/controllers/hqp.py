@@ -11,14 +11,15 @@ bounded velocities.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Sequence
 
 import numpy as np
 
+from servoqp._validation import FloatArray
+from servoqp.config.schema import HQPConfig
 from servoqp.constraints import FieldOfView, JointPositionLimits, ObstacleDamper, VelocityBounds
 from servoqp.controllers.base import Command
 from servoqp.controllers.hqp_kernel import PaperHQPKernel
-from servoqp.exceptions import ConfigError
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement
@@ -27,43 +28,16 @@ from servoqp.sensors.visual import InteractionModel
 from servoqp.tasks import ControlContext, JointTask, VisualPointsTask
 
 
-@dataclass(frozen=True)
-class HQPParameters:
-    """Parameters of the ``hqp`` mode.
-
-    Attributes:
-        lam: Gain of the visual task, 1/s.
-        q5_star: Target of the joint-5 regularisation, rad.
-        q5_gain: Its gain, 1/s.
-        d_influence: Distance below which the damper acts, m.
-        d_security: Distance never crossed, m.
-        xi: Damper speed, m/s.
-        joint_limit_gain: Gain of the velocity-level joint limits, 1/s.
-        bounds: ``|v|, |omega|, |q1dot|, |q5dot|`` bounds.
-    """
-
-    lam: float = 0.1
-    q5_star: float = 0.0
-    q5_gain: float = 0.5
-    d_influence: float = 0.7
-    d_security: float = 0.6
-    xi: float = 0.05
-    joint_limit_gain: float = 1.0
-    bounds: tuple[float, float, float, float] = (0.9, 1.0, 1.4, 2.0)
-
-    def __post_init__(self) -> None:
-        if not self.lam > 0.0:
-            raise ConfigError(f"hqp: lambda must be > 0 (1/s), got {self.lam}.")
-
-
 class HQPController:
     """The paper's task under a strict hierarchy (see the module docstring).
 
     Args:
         robot: The robot.
         interaction: ``s*``, the interaction-matrix choice and ``C``.
-        params: Gains, damper, bounds.
-        solver: A qpsolvers backend.
+        params: Gains, damper, QP backend (the schema's, defined there with their defaults and
+            units; default: those defaults).
+        bounds: The inputs' velocity bounds ``|v|, |omega|, |q1dot|, |q5dot|`` (the scenario's
+            ``bounds``; ``inf`` where none; default: none).
         field_of_view: Keep the target in the image, as hard rows (``None``: not constrained).
 
     With daqp and no field of view, each step runs :class:`PaperHQPKernel`, the same cascade
@@ -81,20 +55,25 @@ class HQPController:
         self,
         robot: MobileManipulator,
         interaction: InteractionModel,
-        params: HQPParameters,
-        solver: str = "daqp",
+        params: HQPConfig | None = None,
+        bounds: Sequence[float] | FloatArray = (math.inf, math.inf, math.inf, math.inf),
         field_of_view: FieldOfView | None = None,
     ) -> None:
+        params = params if params is not None else HQPConfig()
+        solver = params.solver
         self.robot = robot
         self.interaction = interaction
         self.params = params
+        self.bounds = np.array(bounds, dtype=np.float64)
+        self.envelopes = {"d+": params.d_influence, "d0": params.d_security}
         self.damper = ObstacleDamper(params.d_influence, params.d_security, params.xi)
         self.visual = VisualPointsTask(interaction, gain=params.lam, name="visual")
-        self.posture = JointTask("q5", params.q5_star, gain=params.q5_gain, name="q5")
+        q5_star = math.radians(params.q5_star_deg)
+        self.posture = JointTask("q5", q5_star, gain=params.q5_gain, name="q5")
         self.qp = HierarchicalQP(
             [Level([self.visual], name="visual"), Level([self.posture], name="q5")],
             bounds=[
-                VelocityBounds(np.array(params.bounds)).bounds,
+                VelocityBounds(self.bounds).bounds,
                 JointPositionLimits.from_robot(robot, params.joint_limit_gain).bounds,
             ],
             inequalities=[self.damper.inequality]
@@ -104,7 +83,7 @@ class HQPController:
         self._d_influence = params.d_influence
         self.kernel: PaperHQPKernel | None = None
         if solver == "daqp" and field_of_view is None:
-            self.kernel = PaperHQPKernel(robot, interaction, params)
+            self.kernel = PaperHQPKernel(robot, interaction, params, self.bounds.tolist())
 
     def reset(self) -> None:
         """No state between steps."""
@@ -113,13 +92,15 @@ class HQPController:
         """Solve the cascade of this step (with the kernel where it applies)."""
         fast = self.kernel.solve(measurements) if self.kernel is not None else None
         if fast is not None:
-            qdot, solved, residual = fast.qdot, fast.ok, fast.visual_residual
+            qdot, solved, residual, reason = fast.qdot, fast.ok, fast.visual_residual, fast.reason
         else:
             result = self.qp.solve(ControlContext(self.robot, measurements))
             qdot = result.qdot
             solved = bool(result.levels) and result.levels[0].status == "optimal"
             residual = result.levels[0].task_residual if result.levels else math.nan
+            reason = result.status
         obstacle = measurements.obstacle
         near = isinstance(obstacle, ObstacleMeasurement) and obstacle.d < self._d_influence
         phase = "stopped" if not solved else ("avoidance" if near else "visual")
-        return Command(qdot, math.nan, math.nan, phase, {"visual_residual": residual})
+        failure = "" if solved else f"failed: {reason}"
+        return Command(qdot, math.nan, math.nan, phase, {"visual_residual": residual}, failure)

@@ -22,6 +22,7 @@ than daqp, the field-of-view rows, a rank-deficient ``J``).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple
 
 import daqp
@@ -35,7 +36,7 @@ from servoqp.sensors.measurements import Measurements
 from servoqp.sensors.visual import InteractionMode, InteractionModel
 
 if TYPE_CHECKING:
-    from servoqp.controllers.hqp import HQPParameters
+    from servoqp.config.schema import HQPConfig
 
 EPSILON = 1e-9
 """The cascade's regularisation, as :class:`~servoqp.qp.hierarchy.HierarchicalQP`'s default."""
@@ -63,17 +64,22 @@ class PaperHQPKernel:
     Args:
         robot: The paper robot.
         interaction: ``s*``, ``C`` and the interaction-matrix choice.
-        params: The ``hqp`` gains, bounds and damper (those of the generic hierarchy).
+        params: The ``hqp`` gains and damper (those of the generic hierarchy).
+        bounds: ``|v|, |omega|, |q1dot|, |q5dot|`` bounds (``inf`` where none).
     """
 
     def __init__(
-        self, robot: MobileManipulator, interaction: InteractionModel, params: HQPParameters
+        self,
+        robot: MobileManipulator,
+        interaction: InteractionModel,
+        params: HQPConfig,
+        bounds: Sequence[float],
     ) -> None:
         self.robot = robot
         self.interaction = interaction
-        self.q5_star = params.q5_star
+        self.q5_star = math.radians(params.q5_star_deg)
         self.q5_gain = params.q5_gain
-        self.velocity = [float(v) for v in params.bounds]
+        self.velocity = [float(v) for v in bounds]
         gain = self.joint_limit_gain = params.joint_limit_gain
         limits = robot.position_limits()
         self.joint_lower = [gain * float(v) for v in limits.lower]

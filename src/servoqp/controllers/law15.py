@@ -18,8 +18,9 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
+from servoqp.config.schema import Law15Config
 from servoqp.controllers.base import Command, blend_phase
-from servoqp.exceptions import ConfigError, ControlError
+from servoqp.exceptions import ControlError
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
 from servoqp.sensors.measurements import DistanceReference, Measurements
@@ -27,32 +28,6 @@ from servoqp.sensors.visual import InteractionModel
 
 J_Q5 = np.array([0.0, 0.0, 0.0, 1.0])
 """``J_q5`` of eq. (11)."""
-
-
-@dataclass(frozen=True)
-class Law15Parameters:
-    """Parameters of law (15) (section 6, method 2).
-
-    Attributes:
-        lam: ``lambda``, the gain of the exponential decrease of ``e'``, 1/s.
-        q5_star: ``q5*``, the desired joint-5 angle of (10), rad.
-        d0: Distance of the security envelope ``xi_0``, m.
-        d_plus: Distance of ``xi_+``, where ``mu`` starts rising, m (``d+ = d0 + epsilon``).
-    """
-
-    lam: float = 0.1
-    q5_star: float = 0.0
-    d0: float = 0.6
-    d_plus: float = 0.7
-
-    def __post_init__(self) -> None:
-        if not self.lam > 0.0:
-            raise ConfigError(f"law (15): lambda must be > 0 (1/s), got {self.lam}.")
-        if not 0.0 < self.d0 < self.d_plus:
-            raise ConfigError(
-                f"law (15): the envelopes need 0 < d0 < d_plus (m); got d0 = {self.d0}, "
-                f"d_plus = {self.d_plus}."
-            )
 
 
 @dataclass(frozen=True)
@@ -114,7 +89,7 @@ def law15_terms(
     CLJ: FloatArray,
     q5: float,
     obstacle: ObstacleReading,
-    params: Law15Parameters,
+    params: Law15Config,
     mu_of_d: Smoothstep,
 ) -> Law15Terms:
     """Evaluate (10)-(15).
@@ -124,13 +99,13 @@ def law15_terms(
         CLJ: ``C L_red J_arm`` (3x4).
         q5: Joint-5 angle, rad.
         obstacle: The closest obstacle measured from ``O0`` (or :class:`NoObstacle`).
-        params: Gains and envelopes.
+        params: Gains and envelopes (``q5_star_deg`` in deg).
         mu_of_d: ``mu(d)``, 0 on ``xi_+``, 1 on ``xi_0``.
 
     Raises:
         ControlError: if ``J_T`` is singular.
     """
-    e_vs_last = q5 - params.q5_star
+    e_vs_last = q5 - math.radians(params.q5_star_deg)
     J_T = np.empty((4, 4))
     J_T[:3] = CLJ
     e_prime = np.empty(4)
@@ -163,7 +138,8 @@ class MixedTaskController:
     Args:
         robot: The robot (its ``camera_jacobian`` gives ``J_arm``).
         interaction: ``s*``, the interaction matrix choice and ``C``.
-        params: Gains and envelopes.
+        params: Gains and envelopes (the schema's, defined there with their defaults and units;
+            default: those defaults).
     """
 
     name = "law15"
@@ -171,11 +147,16 @@ class MixedTaskController:
     logged: tuple[str, ...] = ("e_av",)
 
     def __init__(
-        self, robot: MobileManipulator, interaction: InteractionModel, params: Law15Parameters
+        self,
+        robot: MobileManipulator,
+        interaction: InteractionModel,
+        params: Law15Config | None = None,
     ) -> None:
+        params = params if params is not None else Law15Config()
         self.robot = robot
         self.interaction = interaction
         self.params = params
+        self.envelopes = {"d+": params.d_plus, "d0": params.d0}
         self.mu_of_d = Smoothstep(params.d_plus, params.d0)
 
     def reset(self) -> None:

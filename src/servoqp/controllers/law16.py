@@ -13,51 +13,24 @@ blended by (9) with ``mu`` from 0 on ``xi_0`` to 1 on ``xi_-``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
+from servoqp.config.schema import Law16Config
 from servoqp.controllers.base import Command, blend_phase
-from servoqp.exceptions import ConfigError
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
 from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.sensors.visual import InteractionModel
 
 
-@dataclass(frozen=True)
-class Law16Parameters:
-    """Parameters of the variant (16). The paper gives none but the envelopes; see the YAML.
-
-    Attributes:
-        lambda_vs: Gain of ``qdot_VS = -lambda_VS e_VS``, 1/s.
-        lambda_av: Gain of ``qdot_AV = -lambda_AV e_AV``, 1/s ("a large gain", sec. 5).
-        beta_vs: Weight of the joint-centring gradient ``g_VS``, > 0.
-        beta_av: Weight of the image-error gradient ``g_AV``, > 0.
-        q_arm_star: ``(q1*, q5*)``, rad.
-        d0: Distance of ``xi_0``, m; ``e_d = d - d0``.
-        d_minus: Distance of ``xi_-``, where ``mu`` reaches 1, m.
-    """
-
-    lambda_vs: float = 0.1
-    lambda_av: float = 1.0
-    beta_vs: float = 1.0
-    beta_av: float = 1.0
-    q_arm_star: tuple[float, float] = (1.5707963267948966, 0.0)
-    d0: float = 0.6
-    d_minus: float = 0.5
-
-    def __post_init__(self) -> None:
-        for name in ("lambda_vs", "lambda_av", "beta_vs", "beta_av"):
-            if not getattr(self, name) > 0.0:
-                raise ConfigError(f"law (16): {name} must be > 0, got {getattr(self, name)}.")
-        if not 0.0 < self.d_minus < self.d0:
-            raise ConfigError(
-                f"law (16): the envelopes need 0 < d_minus < d0 (m); got d_minus = "
-                f"{self.d_minus}, d0 = {self.d0}."
-            )
+def arm_target(params: Law16Config) -> tuple[float, float]:
+    """``(q1*, q5*)`` of ``h_VS``, rad."""
+    return math.radians(params.q1_star_deg), math.radians(params.q5_star_deg)
 
 
 @dataclass(frozen=True)
@@ -88,7 +61,7 @@ def law16_terms(
     g_AV: FloatArray,
     q_arm: FloatArray,
     obstacle: ObstacleReading,
-    params: Law16Parameters,
+    params: Law16Config,
     mu_of_d: Smoothstep,
 ) -> Law16Terms:
     """Evaluate (16) and (9).
@@ -104,7 +77,7 @@ def law16_terms(
     """
     eye = np.eye(4)
     W_VS_pinv = np.linalg.pinv(W_VS)
-    g_VS = np.concatenate(([0.0, 0.0], np.asarray(q_arm) - np.asarray(params.q_arm_star)))
+    g_VS = np.concatenate(([0.0, 0.0], np.asarray(q_arm) - np.asarray(arm_target(params))))
     e_VS = W_VS_pinv @ e + params.beta_vs * (eye - W_VS_pinv @ W_VS) @ g_VS
     qdot_VS = -params.lambda_vs * e_VS
     if isinstance(obstacle, ObstacleMeasurement):
@@ -126,7 +99,8 @@ class RedundancyController:
     Args:
         robot: The robot.
         interaction: ``s*``, the interaction matrix choice and ``C``.
-        params: Gains, weights and envelopes.
+        params: Gains, weights and envelopes (the schema's, defined there with their defaults
+            and units; default: those defaults).
     """
 
     name = "law16"
@@ -134,11 +108,16 @@ class RedundancyController:
     logged: tuple[str, ...] = ()
 
     def __init__(
-        self, robot: MobileManipulator, interaction: InteractionModel, params: Law16Parameters
+        self,
+        robot: MobileManipulator,
+        interaction: InteractionModel,
+        params: Law16Config | None = None,
     ) -> None:
+        params = params if params is not None else Law16Config()
         self.robot = robot
         self.interaction = interaction
         self.params = params
+        self.envelopes = {"d0": params.d0, "d-": params.d_minus}
         self.mu_of_d = Smoothstep(params.d0, params.d_minus)
 
     def reset(self) -> None:

@@ -33,79 +33,22 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
+from servoqp.config.schema import Method1Config
 from servoqp.controllers.base import Command, blend_phase
-from servoqp.exceptions import ConfigError, ControlError
+from servoqp.exceptions import ControlError
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.sensors.visual import InteractionModel, pan_selector
 
-BarReading = Literal["bisector", "printed"]
-"""``bisector``: ``(1 - exp(-t)/2) x``; ``printed``: ``(1 - exp(-t)) x``.
-
-The choice is discussed in docs/reproduction.md, ambiguities.
-"""
-
 _BAR_FACTOR = {"bisector": 0.5, "printed": 1.0}
-
-
-@dataclass(frozen=True)
-class Method1Parameters:
-    """Parameters of method 1 (section 6, first simulation).
-
-    Attributes:
-        lambda2: Gain of ``e1dot = -lambda2 e1``, 1/s (not given by the paper).
-        lambda_final: Gain of the final full-rank task (2), 1/s (not given by the paper).
-        d_plus: ``xi_+``, where ``v`` starts decreasing and the passing side is chosen, m.
-        d0: ``xi_0``, where ``mu`` starts rising, m.
-        d_minus: ``xi_-``, where ``mu = 1`` and ``v = v_sec``, m.
-        v_max: Free-space linear velocity, m/s.
-        v_sec: Security velocity on ``xi_-``, m/s.
-        acceleration_time: Time constant of the start-up ``v = v_max (1 - exp(-t/T))``, s.
-        phi_bar: Reading of ``phi_bar`` (docs/reproduction.md, ambiguities).
-        alpha_bar: Reading of ``alpha_bar``.
-        phi_end: ``|phi|`` the arm must exceed before ``q1 = pi/2`` ends the avoidance, rad.
-        final_switch_error: ``||C (s - s*)||`` below which task (2) takes over.
-    """
-
-    lambda2: float = 1.0
-    lambda_final: float = 0.5
-    d_plus: float = 5.0
-    d0: float = 3.0
-    d_minus: float = 2.0
-    v_max: float = 0.9
-    v_sec: float = 0.5
-    acceleration_time: float = 1.0
-    phi_bar: BarReading = "bisector"
-    alpha_bar: BarReading = "bisector"
-    phi_end: float = 0.05
-    final_switch_error: float = 0.67
-
-    def __post_init__(self) -> None:
-        for name in ("lambda2", "lambda_final", "v_max", "v_sec", "acceleration_time"):
-            if not getattr(self, name) > 0.0:
-                raise ConfigError(f"method 1: {name} must be > 0, got {getattr(self, name)}.")
-        if not 0.0 < self.d_minus < self.d0 < self.d_plus:
-            raise ConfigError(
-                "method 1: the envelopes need 0 < d_minus < d0 < d_plus (m); got "
-                f"{self.d_minus}, {self.d0}, {self.d_plus}."
-            )
-        if self.v_sec > self.v_max:
-            raise ConfigError(
-                f"method 1: v_sec ({self.v_sec} m/s) must not exceed v_max ({self.v_max} m/s)."
-            )
-        for name in ("phi_bar", "alpha_bar"):
-            if getattr(self, name) not in _BAR_FACTOR:
-                value = getattr(self, name)
-                raise ConfigError(
-                    f"method 1: {name} must be 'bisector' or 'printed', got {value!r}."
-                )
+"""The readings of ``phi_bar`` and ``alpha_bar``: ``bisector``, ``(1 - exp(-t)/2) x``;
+``printed``, ``(1 - exp(-t)) x``. The choice is discussed in docs/reproduction.md, ambiguities."""
 
 
 @dataclass(frozen=True)
@@ -148,7 +91,8 @@ class PanPlatformController:
     Args:
         robot: The robot; ``q5`` stays at 0.
         interaction: ``s*``, the interaction matrix choice and ``C``.
-        params: Gains, envelopes, velocities and readings.
+        params: Gains, envelopes, velocities and readings (the schema's, defined there with
+            their defaults and units; default: those defaults).
     """
 
     name = "method1"
@@ -156,11 +100,17 @@ class PanPlatformController:
     logged: tuple[str, ...] = ("e_pan",)
 
     def __init__(
-        self, robot: MobileManipulator, interaction: InteractionModel, params: Method1Parameters
+        self,
+        robot: MobileManipulator,
+        interaction: InteractionModel,
+        params: Method1Config | None = None,
     ) -> None:
+        params = params if params is not None else Method1Config()
         self.robot = robot
         self.interaction = interaction
         self.params = params
+        self.envelopes = {"d+": params.d_plus, "d0": params.d0, "d-": params.d_minus}
+        self._phi_end = math.radians(params.phi_end_deg)
         self.Dx = robot.parameters.Dx
         self.l_vec = pan_selector(len(interaction.Z_star))
         self.mu_of_d = Smoothstep(params.d0, params.d_minus)
@@ -232,7 +182,7 @@ class PanPlatformController:
             avoid = pan_law(e1=e1, K2=K2, v=v, direction=alpha_bar, lambda2=p.lambda2, Dx=self.Dx)
             qdot_reduced = (1.0 - mu) * visual.qdot_reduced + mu * avoid.qdot_reduced
             phase = blend_phase(mu)
-            if self._phi_sign == 0.0 and abs(phi) > p.phi_end:
+            if self._phi_sign == 0.0 and abs(phi) > self._phi_end:
                 self._phi_sign = math.copysign(1.0, phi)
             elif self._phi_sign != 0.0 and phi * self._phi_sign <= 0.0:
                 # q1 is back at pi/2: the camera axis is tangent to the envelope; avoidance ends.

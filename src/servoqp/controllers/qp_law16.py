@@ -13,8 +13,9 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
+from servoqp.config.schema import Paper16QPConfig
 from servoqp.controllers.base import Command, blend_phase
-from servoqp.controllers.law16 import Law16Parameters
+from servoqp.controllers.law16 import arm_target
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.laser import ObstacleMeasurement
@@ -29,8 +30,7 @@ class Paper16QPController:
     Args:
         robot: The robot.
         interaction: ``s*``, the interaction-matrix choice and ``C``.
-        params: Gains, weights and envelopes of (16).
-        solver: A qpsolvers backend.
+        params: Gains, weights, envelopes and the QP backend of (16) (the schema's).
     """
 
     name = "paper16-qp"
@@ -41,14 +41,16 @@ class Paper16QPController:
         self,
         robot: MobileManipulator,
         interaction: InteractionModel,
-        params: Law16Parameters,
-        solver: str = "daqp",
+        params: Paper16QPConfig | None = None,
     ) -> None:
+        params = params if params is not None else Paper16QPConfig()
+        solver = params.solver
         self.robot = robot
         self.interaction = interaction
         self.params = params
+        self.envelopes = {"d0": params.d0, "d-": params.d_minus}
         self.mu_of_d = Smoothstep(params.d0, params.d_minus)
-        q_star = np.array(params.q_arm_star)
+        q_star = np.array(arm_target(params))
 
         def g_vs(context: ControlContext) -> FloatArray:
             return np.concatenate(([0.0, 0.0], context.q[3:5] - q_star))
@@ -80,10 +82,14 @@ class Paper16QPController:
     def step(self, measurements: Measurements) -> Command:
         """(9) of the two cascades' solutions."""
         context = ControlContext(self.robot, measurements)
-        qdot_vs = self.vs.solve(context).qdot
+        vs = self.vs.solve(context)
         obstacle = measurements.obstacle
         mu = self.mu_of_d(obstacle.d) if isinstance(obstacle, ObstacleMeasurement) else 0.0
-        qdot = qdot_vs
+        qdot, failure = vs.qdot, "" if vs.ok else f"the visual cascade: {vs.status}"
         if mu > 0.0:
-            qdot = (1.0 - mu) * qdot_vs + mu * self.av.solve(context).qdot
+            av = self.av.solve(context)
+            qdot = (1.0 - mu) * vs.qdot + mu * av.qdot
+            failure = failure or ("" if av.ok else f"the avoidance cascade: {av.status}")
+        if failure:
+            return Command(qdot=np.zeros(4), mu=mu, phase="stopped", failure=failure)
         return Command(qdot=qdot, mu=mu, phase=blend_phase(mu))

@@ -9,10 +9,12 @@ law (15), solved by a QP backend.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from servoqp.config.schema import Law15Config, Paper15QPConfig
 from servoqp.controllers.base import Command, blend_phase
-from servoqp.controllers.law15 import Law15Parameters
 from servoqp.qp.weighted import WeightedQP
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.measurements import DistanceReference, Measurements
@@ -27,10 +29,11 @@ from servoqp.tasks import (
 )
 
 
-def law15_task(interaction: InteractionModel, params: Law15Parameters) -> BlendedTask:
+def law15_task(interaction: InteractionModel, params: Law15Config) -> BlendedTask:
     """The task whose regulation is law (15): ``e'`` of (14), Jacobian ``J_T``, gain ``lambda``."""
     visual = VisualPointsTask(interaction)
-    e_vs = StackedTask([visual, JointTask("q5", params.q5_star)], name="e_VS")
+    q5_star = math.radians(params.q5_star_deg)
+    e_vs = StackedTask([visual, JointTask("q5", q5_star)], name="e_VS")
     e_av = StackedTask([visual, DistanceTask(params.d0)], name="e_AV")
     return BlendedTask(e_vs, e_av, params.d_plus, params.d0, gain=params.lam, name="e_prime")
 
@@ -41,8 +44,7 @@ class Paper15QPController:
     Args:
         robot: The robot.
         interaction: ``s*``, the interaction-matrix choice and ``C``.
-        params: Gains and envelopes of law (15).
-        solver: A qpsolvers backend.
+        params: Gains, envelopes and the QP backend of law (15) (the schema's).
     """
 
     name = "paper15-qp"
@@ -53,14 +55,15 @@ class Paper15QPController:
         self,
         robot: MobileManipulator,
         interaction: InteractionModel,
-        params: Law15Parameters,
-        solver: str = "daqp",
+        params: Paper15QPConfig | None = None,
     ) -> None:
+        params = params if params is not None else Paper15QPConfig()
         self.robot = robot
         self.interaction = interaction
         self.params = params
+        self.envelopes = {"d+": params.d_plus, "d0": params.d0}
         self.task = law15_task(interaction, params)
-        self.qp = WeightedQP([self.task], solver=solver, refine=True)
+        self.qp = WeightedQP([self.task], solver=params.solver, refine=True)
 
     def reset(self) -> None:
         """No state between steps."""
@@ -77,4 +80,5 @@ class Paper15QPController:
             det_JT=float(np.linalg.det(value.J)),
             phase=blend_phase(mu) if result.ok else "stopped",
             diagnostics={"solve_time": result.solve_time},
+            failure="" if result.ok else f"failed: {result.message or result.status}",
         )

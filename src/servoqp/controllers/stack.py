@@ -52,6 +52,8 @@ class TaskStackController:
         distance_reference: The base point of the laser distance (paper robot).
         uses_all_obstacles: Ask the laser for every obstacle in view (the obstacle damper's
             rows), not only the closest.
+        envelopes: The constraints' distances to the obstacles (``d+``, ``d0``), m; the tasks'
+            own come first (:attr:`envelopes`).
     """
 
     name = "qp"
@@ -70,6 +72,7 @@ class TaskStackController:
         acceleration: Sequence[AccelerationBounds] = (),
         distance_reference: DistanceReference = "O0",
         uses_all_obstacles: bool = False,
+        envelopes: dict[str, float] | None = None,
     ) -> None:
         if not tasks:
             raise ConfigError("qp controller: needs at least one task.")
@@ -81,6 +84,11 @@ class TaskStackController:
         self.acceleration = list(acceleration)
         self.blend = next((t for t in self.tasks if isinstance(t, BlendedTask)), None)
         self.labels = unique_labels([task.name for task in self.tasks])
+        found = dict(envelopes or {})
+        for task in reversed(self.tasks):
+            found |= task.envelopes
+        self.envelopes = found
+        """The distances to the obstacles the controller acts at, by name, m."""
         self.logged = tuple(f"e_{label}" for label in self.labels)
         soft = level_inequalities or {}
         if mode == "weighted":
@@ -184,6 +192,7 @@ def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> Ta
     soft: dict[int, list[InequalitySource]] = {}
     acceleration: list[AccelerationBounds] = []
     all_obstacles = False
+    envelopes: dict[str, float] = {}
     for index, constraint in enumerate(config.constraints):
         if (
             isinstance(constraint, LevelConstraintSpecBase)
@@ -209,11 +218,13 @@ def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> Ta
         if built.recorder is not None:
             acceleration.append(built.recorder)
         all_obstacles = all_obstacles or built.all_obstacles
+        envelopes = dict(built.envelopes) | envelopes
     try:
         return TaskStackController(
             env.robot, tasks, mode=config.mode, solver=config.solver, damping=config.damping,
             bounds=bounds, inequalities=hard, level_inequalities=soft, acceleration=acceleration,
             distance_reference=config.distance_from, uses_all_obstacles=all_obstacles,
+            envelopes=envelopes,
         )  # fmt: skip
     except ServoqpError as exc:
         raise ConfigError(f"controller: {exc}") from None

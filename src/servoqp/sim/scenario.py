@@ -32,10 +32,10 @@ from servoqp.config.schema import (
 from servoqp.config.stack import BuildEnvironment, TaskStackConfig
 from servoqp.constraints import FieldOfView
 from servoqp.controllers.base import Controller
-from servoqp.controllers.hqp import HQPController, HQPParameters
-from servoqp.controllers.law15 import Law15Parameters, MixedTaskController
-from servoqp.controllers.law16 import Law16Parameters, RedundancyController
-from servoqp.controllers.method1 import Method1Parameters, PanPlatformController
+from servoqp.controllers.hqp import HQPController
+from servoqp.controllers.law15 import MixedTaskController
+from servoqp.controllers.law16 import RedundancyController
+from servoqp.controllers.method1 import PanPlatformController
 from servoqp.controllers.qp_law16 import Paper16QPController
 from servoqp.controllers.qp_paper import Paper15QPController
 from servoqp.controllers.stack import build_stack_controller
@@ -170,65 +170,23 @@ def build_controller(
         )
         return build_stack_controller(c, env)
     if isinstance(c, Method1Config):
-        params = Method1Parameters(
-            lambda2=c.lambda2,
-            lambda_final=c.lambda_final,
-            d_plus=c.d_plus,
-            d0=c.d0,
-            d_minus=c.d_minus,
-            v_max=c.v_max,
-            v_sec=c.v_sec,
-            acceleration_time=c.acceleration_time,
-            phi_bar=c.phi_bar,
-            alpha_bar=c.alpha_bar,
-            phi_end=math.radians(c.phi_end_deg),
-            final_switch_error=c.final_switch_error,
-        )
-        return PanPlatformController(robot, interaction, params)
-    if isinstance(c, Law15Config):  # law (15), closed form or as a QP
-        params15 = Law15Parameters(
-            lam=c.lam, q5_star=math.radians(c.q5_star_deg), d0=c.d0, d_plus=c.d_plus
-        )
-        if isinstance(c, Paper15QPConfig):
-            return Paper15QPController(robot, interaction, params15, solver=c.solver)
-        return MixedTaskController(robot, interaction, params15)
+        return PanPlatformController(robot, interaction, c)
+    if isinstance(c, Paper15QPConfig):  # law (15) as a QP (before law (15): a subclass)
+        return Paper15QPController(robot, interaction, c)
+    if isinstance(c, Law15Config):
+        return MixedTaskController(robot, interaction, c)
     if isinstance(c, HQPConfig):
-        limits = input_bounds(config, robot).tolist()
         field_of_view = None
         if c.field_of_view_margin_px is not None:
             intrinsics = CameraIntrinsics(**_camera(config).intrinsics.model_dump())
             field_of_view = FieldOfView(
                 intrinsics, c.field_of_view_margin_px, c.field_of_view_gain
             )
-        return HQPController(
-            robot,
-            interaction,
-            HQPParameters(
-                lam=c.lam,
-                q5_star=math.radians(c.q5_star_deg),
-                q5_gain=c.q5_gain,
-                d_influence=c.d_influence,
-                d_security=c.d_security,
-                xi=c.xi,
-                joint_limit_gain=c.joint_limit_gain,
-                bounds=(limits[0], limits[1], limits[2], limits[3]),
-            ),
-            solver=c.solver,
-            field_of_view=field_of_view,
-        )
-    if isinstance(c, Law16Config):  # the variant (16), closed form or as QPs
-        params16 = Law16Parameters(
-            lambda_vs=c.lambda_vs,
-            lambda_av=c.lambda_av,
-            beta_vs=c.beta_vs,
-            beta_av=c.beta_av,
-            q_arm_star=(math.radians(c.q1_star_deg), math.radians(c.q5_star_deg)),
-            d0=c.d0,
-            d_minus=c.d_minus,
-        )
-        if isinstance(c, Paper16QPConfig):
-            return Paper16QPController(robot, interaction, params16, solver=c.solver)
-        return RedundancyController(robot, interaction, params16)
+        return HQPController(robot, interaction, c, input_bounds(config, robot), field_of_view)
+    if isinstance(c, Paper16QPConfig):  # the variant (16) as QPs
+        return Paper16QPController(robot, interaction, c)
+    if isinstance(c, Law16Config):
+        return RedundancyController(robot, interaction, c)
     raise ConfigError(f"controller.law: unknown law {c!r}.")  # pragma: no cover (schema)
 
 

@@ -12,16 +12,6 @@ from typing import Any
 
 import numpy as np
 
-from servoqp.config.schema import HQPConfig, Law15Config, Law16Config, Method1Config
-from servoqp.config.stack import (
-    BlendSpec,
-    DistanceSpec,
-    JointSpec,
-    ObstacleDamperSpec,
-    StackSpec,
-    TaskSpecBase,
-    TaskStackConfig,
-)
 from servoqp.sim.scenario import Scenario
 from servoqp.sim.simulator import SimulationResult
 
@@ -46,88 +36,17 @@ def _max(values: np.ndarray) -> float | None:
     return float(np.max(finite)) if finite.size else None
 
 
-def _flatten(specs: list[TaskSpecBase]) -> list[TaskSpecBase]:
-    """Every task spec, nested ones included."""
-    found: list[TaskSpecBase] = []
-    for spec in specs:
-        found.append(spec)
-        if isinstance(spec, StackSpec):
-            found.extend(_flatten(list(spec.tasks)))
-        elif isinstance(spec, BlendSpec):
-            found.extend(_flatten([spec.a, spec.b]))
-    return found
-
-
-def stack_parameters(c: TaskStackConfig) -> dict[str, Any]:
-    """``lambda``, ``q5*`` and the envelopes of a task stack, for the summary and the figures.
-
-    ``lambda`` is the first task's gain; the envelopes come from the first blend (``d+`` its
-    ``d_start``, ``d0`` its ``d_end``), else the obstacle damper (``d_influence``,
-    ``d_security``), else a distance task (``d0``).
-    """
-    specs = _flatten(list(c.tasks))
-    q5 = next((s for s in specs if isinstance(s, JointSpec) and s.joint == "q5"), None)
-    blend = next((s for s in specs if isinstance(s, BlendSpec)), None)
-    damper = next((s for s in c.constraints if isinstance(s, ObstacleDamperSpec)), None)
-    distance = next((s for s in specs if isinstance(s, DistanceSpec)), None)
-    d0: float | None = None
-    d_plus: float | None = None
-    if blend is not None:
-        d0, d_plus = blend.d_end, blend.d_start
-    elif damper is not None:
-        d0, d_plus = damper.d_security, damper.d_influence
-    elif distance is not None:
-        d0 = distance.d0
-    return {
-        "lambda": c.tasks[0].gain,
-        "q5_star": (
-            0.0
-            if q5 is None
-            else math.radians(q5.target_deg)
-            if q5.target_deg is not None
-            else float(q5.target or 0.0)
-        ),
-        "d0": d0,
-        "d_plus": d_plus,
-        "d_minus": None,
-    }
-
-
-def law_parameters(scenario: Scenario) -> dict[str, Any]:
-    """The law's parameters with the names of the paper (``lambda``, ``d0``, ...)."""
-    c = scenario.config.controller
-    common: dict[str, Any] = {"law": c.law}
-    if isinstance(c, Method1Config):
-        common.update(
-            {"lambda": c.lambda2, "q5_star": 0.0, "d0": c.d0, "d_plus": c.d_plus,
-             "d_minus": c.d_minus}
-        )  # fmt: skip
-    elif isinstance(c, Law15Config):
-        common.update(
-            {"lambda": c.lam, "q5_star": math.radians(c.q5_star_deg), "d0": c.d0,
-             "d_plus": c.d_plus, "d_minus": None}
-        )  # fmt: skip
-    elif isinstance(c, HQPConfig):
-        common.update(
-            {"lambda": c.lam, "q5_star": math.radians(c.q5_star_deg), "d0": c.d_security,
-             "d_plus": c.d_influence, "d_minus": None}
-        )  # fmt: skip
-    elif isinstance(c, TaskStackConfig):
-        common.update(stack_parameters(c))
-    elif isinstance(c, Law16Config):
-        common.update(
-            {"lambda": c.lambda_vs, "q5_star": math.radians(c.q5_star_deg), "d0": c.d0,
-             "d_plus": None, "d_minus": c.d_minus}
-        )  # fmt: skip
-    common["controller"] = c.model_dump(by_alias=True, mode="json")
-    return common
+ENVELOPES = ("d+", "d0", "d-")
+"""The envelopes' names, outermost first: ``xi_+``, ``xi_0``, ``xi_-`` of the paper."""
 
 
 def envelopes(scenario: Scenario) -> dict[str, float]:
-    """The envelopes a law uses, by name (``d+``, ``d0``, ``d-``), m."""
-    p = law_parameters(scenario)
-    named = {"d+": p["d_plus"], "d0": p["d0"], "d-": p["d_minus"]}
-    return {name: value for name, value in named.items() if value is not None}
+    """The distances to the obstacles the controller acts at, outermost first, m.
+
+    By name (``d+``, ``d0``, ``d-``): what the law itself declares (``Controller.envelopes``).
+    """
+    declared = getattr(scenario.controller, "envelopes", {})
+    return {name: declared[name] for name in ENVELOPES if name in declared}
 
 
 def distance_reference(scenario: Scenario) -> str | None:
@@ -159,7 +78,12 @@ def summarise(scenario: Scenario, result: SimulationResult) -> dict[str, Any]:
     """The content of ``summary.json``: parameters and metrics of a run."""
     log = result.log
     robot = scenario.robot
-    parameters = law_parameters(scenario)
+    controller = scenario.config.controller
+    parameters: dict[str, Any] = {
+        "law": controller.law,
+        "controller": controller.model_dump(by_alias=True, mode="json"),
+        "envelopes": envelopes(scenario),
+    }
     parameters.update(
         {
             "robot": robot.name,

@@ -191,6 +191,11 @@ class Task(ABC):
         self.name = name if name is not None else self.type_name
         self._scaled: tuple[FloatArray, FloatArray] | None = None
 
+    @property
+    def envelopes(self) -> dict[str, float]:
+        """The distances to the obstacles the task acts at, by name (``d+``, ``d0``), m."""
+        return {}
+
     @abstractmethod
     def evaluate(self, context: ControlContext) -> TaskValue:
         """The error, Jacobian and feedforward at this step."""

@@ -32,6 +32,14 @@ class StackedTask(Task):
             raise ConfigError("stack task: needs at least one task.")
         self.tasks = list(tasks)
 
+    @property
+    def envelopes(self) -> dict[str, float]:
+        """Its tasks' envelopes (the first task's where two name the same)."""
+        found: dict[str, float] = {}
+        for task in self.tasks:
+            found = task.envelopes | found
+        return found
+
     def evaluate(self, context: ControlContext) -> TaskValue:
         """The stacked values."""
         values = [task.evaluate(context) for task in self.tasks]
@@ -69,6 +77,14 @@ class BlendedTask(Task):
         super().__init__(**kwargs)
         self.task_a, self.task_b = task_a, task_b
         self.mu_of_d = Smoothstep(d_start, d_end)
+        self.d_start, self.d_end = float(d_start), float(d_end)
+
+    @property
+    def envelopes(self) -> dict[str, float]:
+        """``d+`` where ``mu`` starts rising, ``d0`` where it reaches 1, and its tasks' others."""
+        return (
+            self.task_b.envelopes | self.task_a.envelopes | {"d+": self.d_start, "d0": self.d_end}
+        )
 
     def mu(self, context: ControlContext) -> float:
         """``mu(d)`` at this step (0 with no obstacle)."""

@@ -28,6 +28,11 @@ class DistanceTask(Task):
             raise ConfigError(f"distance task: d0 must be > 0 (m), got {d0}.")
         self.d0 = float(d0)
 
+    @property
+    def envelopes(self) -> dict[str, float]:
+        """``d0``, the distance it regulates to."""
+        return {"d0": self.d0}
+
     def evaluate(self, context: ControlContext) -> TaskValue:
         """``d - d0`` and ``J_d``, or an inactive value with no obstacle."""
         obstacle = context.sensed.obstacle
