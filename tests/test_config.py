@@ -131,6 +131,9 @@ def test_a_paper_scenario_is_told_what_does_not_fit_its_robot(change, expected):
          "initial.base_pose: moved to initial.x, initial.y, initial.theta_deg"),
         (lambda d: d["simulation"].update(integrator="euler"),
          "simulation.integrator: euler is for the paper's robot only"),
+        (lambda d: (d["sensors"].pop("camera"),
+                    d["scene"].update(target={"center": [3.0, 0.0], "facing_deg": 180.0})),
+         "scene.target: a camera sees it: give sensors.camera (its frame)"),
     ],
 )  # fmt: skip
 def test_any_robot_s_scenario_is_told_what_does_not_fit_it(change, expected):

@@ -116,7 +116,8 @@ def test_errors_name_the_key(change, expected):
          "controller.tasks[0] (frame): "),
         ({"type": "frame", "frame": "panda_hnd", "target": "initial"}, "Did you mean 'panda_hand'?"),
         ({"type": "camera_points", "frame": "panda_hand"}, "points: 'target' needs a scene target"),
-        ({"type": "visual_points"}, "needs the paper robot's camera and target"),
+        ({"type": "visual_points"}, "visual_points needs a camera and a target: the paper robot's, or on "
+         "any robot sensors.camera and scene.target"),
         ({"constraint": {"type": "obstacle_damper", "d_influence": 0.7, "d_security": 0.6}},
          "controller.constraints[0] (obstacle_damper): needs a laser: the paper robot's, or on "
          "any robot sensors.laser"),

@@ -388,3 +388,77 @@ def test_pan_centring_in_yaml_on_any_robot():
     data["controller"]["tasks"][1] = {"type": "pan_centring", "priority": 1}
     with pytest.raises(ServoqpError, match=r"tasks\[1\] \(pan_centring\)"):
         build_scenario(scenario_from_mapping(data, "pioneer.yaml"), config.parent)
+
+
+def _as_any_robot(paper: dict, camera: dict, frames: list) -> dict:
+    """The paper's scene on the paper's own URDF read as any robot (unicycle base)."""
+    return {
+        "name": "any",
+        "robot": {"type": "urdf", "urdf": str(URDF), "base": "unicycle", "locked_joints": LOCKED,
+                  "frames": frames},
+        "sensors": {"camera": camera,
+                    "laser": {**paper["sensors"]["laser"], "frame": PAPER.config.laser_frame,
+                              "reference_point": o0_in_laser()}},
+        "scene": paper["scene"],
+        "initial": {"x": paper["initial"]["x"], "y": paper["initial"]["y"],
+                    "theta_deg": paper["initial"]["theta_deg"],
+                    "joints_deg": {PAPER.config.q1_joint: 90.0, PAPER.config.q5_joint: 0.0}},
+        "bounds": {},
+        "simulation": paper["simulation"],
+    }  # fmt: skip
+
+
+def o0_in_laser() -> list[float]:
+    """``O0`` in the laser's frame (the laser is level, on the base)."""
+    lx, ly, lyaw = PAPER.parameters.laser_mount
+    c, s = math.cos(lyaw), math.sin(lyaw)
+    dx, dy = PAPER.parameters.Dx - lx, -ly
+    return [c * dx + s * dy, -s * dx + c * dy]
+
+
+@pytest.mark.parametrize(
+    ("camera", "frames"),
+    [
+        ({"frame": PAPER.config.camera_frame, "axes": "paper"}, []),
+        ({"frame": "opencv_camera", "axes": "opencv"},  # the same camera, x right and y down
+         [{"name": "opencv_camera", "parent": PAPER.config.camera_frame,
+           "rpy_deg": [0.0, 0.0, 180.0]}]),
+    ],
+    ids=["paper axes", "opencv axes"],
+)  # fmt: skip
+def test_the_paper_s_visual_task_on_any_robot_is_the_paper_robot_s(camera, frames):
+    """visual_points and the blend of law (15) on the paper URDF read as any robot, its camera
+    and its laser on frames, seeing the scene's target: in closed loop, the paper robot's image
+    features and commands (5 s of law (15) as tasks, mu rising to 0.8, det(J_T) >= 0.2), with
+    either axes."""
+    import yaml
+
+    paper = yaml.safe_load(
+        (Path(__file__).parents[1] / "configs" / "paper_method2.yaml").read_text()
+    )
+    q5 = PAPER.config.q5_joint
+    blend = lambda joint: {  # noqa: E731
+        "type": "blend", "d_start": 0.7, "d_end": 0.6, "gain": 0.1,
+        "a": {"type": "stack", "tasks": [{"type": "visual_points"},
+                                          {"type": "joint", "joint": joint, "target_deg": 0.0}]},
+        "b": {"type": "stack", "tasks": [{"type": "visual_points"},
+                                          {"type": "distance", "d0": 0.6}]},
+    }  # fmt: skip
+    o0_x = paper["initial"]["x"] + PAPER.parameters.Dx
+    paper["scene"]["obstacles"][0]["center"] = [o0_x + 1.0, 6.5]  # ahead on the right
+    paper["simulation"]["duration"] = 5.0
+    paper["bounds"] = {}
+    paper["controller"] = {"law": "qp", "mode": "weighted", "tasks": [blend("q5")]}
+    other = _as_any_robot(paper, camera, frames)
+    other["controller"] = {"law": "qp", "mode": "weighted", "tasks": [blend(q5)]}
+    configs = Path(__file__).parents[1] / "configs"
+    theirs = run_scenario(build_scenario(scenario_from_mapping(paper), configs)).result.log
+    ours = run_scenario(build_scenario(scenario_from_mapping(other), configs)).result.log
+    assert np.nanmax(theirs["mu"]) > 0.5  # the blend is in play
+    features = [f"s{i}" for i in range(8)]
+    np.testing.assert_allclose(ours.block(features), theirs.block(features), rtol=0, atol=1e-11)
+    commands = ["v_cmd", "omega_cmd", f"qdot_{PAPER.config.q1_joint}_cmd", f"qdot_{q5}_cmd"]
+    np.testing.assert_allclose(
+        ours.block(commands), theirs.block(["v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd"]),
+        rtol=0, atol=1e-11,
+    )  # fmt: skip

@@ -100,7 +100,7 @@ class TargetConfig(_Strict):
 
     center: Point2 = Field(description="Centre of the square in the world plane (x, y), m.")
     height: float | None = Field(
-        None, description="Height of the centre, m; default: the camera's height."
+        None, description="Height of the centre, m; default: the camera's height (at the start)."
     )
     facing_deg: float = Field(
         description="Heading of the square's normal, on the side the camera looks from, deg."
@@ -136,8 +136,8 @@ class SceneConfig(_Strict):
 
     target: TargetConfig | None = Field(
         None,
-        description="The four-point target the paper's camera servoes on (the paper's robot: "
-        "required).",
+        description="The four-point target the camera servoes on (visual_points, pan_centring; "
+        "the paper's robot: required; any robot: with sensors.camera).",
     )
     obstacles: list[ObstacleConfig] = Field(
         default_factory=list,
@@ -554,6 +554,8 @@ class ScenarioConfig(_Strict):
         for key, sensor in (("camera", self.sensors.camera), ("laser", self.sensors.laser)):
             if sensor is not None and sensor.frame is None:
                 raise ValueError(f"sensors.{key}.frame: the {key}'s frame on the robot is needed")
+        if self.scene.target is not None and self.sensors.camera is None:
+            raise ValueError("scene.target: a camera sees it: give sensors.camera (its frame)")
         if self.simulation.integrator != "exact":
             raise ValueError("simulation.integrator: euler is for the paper's robot only")
         return self

@@ -59,6 +59,8 @@ class BuildEnvironment:
         laser: Whether a laser measures the obstacles (the paper robot's, or one on a frame
             of any robot).
         camera: A camera on a frame of any robot: its frame, intrinsics and axes.
+        target_camera: On any robot with a camera and a scene target: the camera's frame and
+            its axes, which the visual tasks read.
     """
 
     robot: Any
@@ -72,6 +74,7 @@ class BuildEnvironment:
     dt: float = 0.01
     laser: bool = False
     camera: tuple[str, CameraIntrinsics, str] | None = None
+    target_camera: tuple[str, str] | None = None
 
     def need_sensors(self) -> CameraIntrinsics:
         """The camera's intrinsics of the paper robot (whose laser comes with it).
@@ -102,7 +105,10 @@ class BuildEnvironment:
     def need_interaction(self, what: str) -> InteractionModel:
         """The interaction model, or an error naming ``what`` needs it."""
         if self.interaction is None:
-            raise ConfigError(f"{what} needs the paper robot's camera and target (scene.target).")
+            raise ConfigError(
+                f"{what} needs a camera and a target: the paper robot's, or on any robot "
+                "sensors.camera and scene.target."
+            )
         return self.interaction
 
 
@@ -154,7 +160,8 @@ class VisualPointsSpec(TaskSpecBase):
 
     def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
         """The constructor arguments of this type."""
-        return {"interaction": env.need_interaction("visual_points")}
+        frame, axes = env.target_camera or (None, "paper")
+        return {"interaction": env.need_interaction("visual_points"), "frame": frame, "axes": axes}
 
 
 class PanCentringSpec(TaskSpecBase):
@@ -174,7 +181,8 @@ class PanCentringSpec(TaskSpecBase):
         """The constructor arguments of this type."""
         if self.of is not None:
             return {"camera": _build_nested(self.of, env, "of")}
-        return {"interaction": env.need_interaction("pan_centring")}
+        frame, axes = env.target_camera or (None, "paper")
+        return {"interaction": env.need_interaction("pan_centring"), "frame": frame, "axes": axes}
 
 
 class JointSpec(TaskSpecBase):

@@ -241,21 +241,11 @@ def _paper_scenario(
                 if r.planar_config is None
                 else resolve_path(r.planar_config, base),
             )
-        intrinsics = CameraIntrinsics(**_camera(config).intrinsics.model_dump())
-        camera = Camera(intrinsics)
-        t = config.scene.target
-        assert t is not None  # the schema asks the paper's robot for one
-        height = t.height if t.height is not None else robot.parameters.camera_height
-        facing = math.radians(t.facing_deg)
-        target = PointTarget.square(np.array([t.center[0], t.center[1], height]), facing, t.side)
-        obstacles = _obstacles(list(config.scene.obstacles))
-        scene = Scene(
-            obstacles=obstacles,
-            obstacle_heights=[o.height for o in config.scene.obstacles],
-            target=target,
-            target_facing=facing,
-            desired_distance=t.desired_distance,
-        )
+        camera = Camera(CameraIntrinsics(**_camera(config).intrinsics.model_dump()))
+        scene = _scene(config, robot.parameters.camera_height)
+        obstacles = list(scene.obstacles)
+        target = scene.target
+        assert target is not None  # the schema asks the paper's robot for one
         interaction = scene.interaction_model(camera, InteractionMode(_camera(config).interaction))
         sim = config.simulation
         sensed = config.sensors.laser
@@ -301,6 +291,22 @@ def _paper_scenario(
     )
 
 
+def _scene(config: ScenarioConfig, camera_height: float) -> Scene:
+    """The obstacles and the target, if the scenario has one (at the camera's height)."""
+    obstacles = _obstacles(list(config.scene.obstacles))
+    heights = [o.height for o in config.scene.obstacles]
+    t = config.scene.target
+    if t is None:
+        return Scene(obstacles=obstacles, obstacle_heights=heights)
+    height = t.height if t.height is not None else camera_height
+    facing = math.radians(t.facing_deg)
+    target = PointTarget.square(np.array([t.center[0], t.center[1], height]), facing, t.side)
+    return Scene(
+        obstacles=obstacles, obstacle_heights=heights, target=target, target_facing=facing,
+        desired_distance=t.desired_distance,
+    )  # fmt: skip
+
+
 def _paper_initial_state(config: ScenarioConfig, robot: MobileManipulator) -> FloatArray:
     """``[x, y, theta, q1, q5]`` from ``initial``: the robot's home, and what it changes.
 
@@ -336,8 +342,32 @@ def _robot_scenario(
         q0 = _initial_configuration(config, robot)
     except ServoqpError as exc:
         raise ConfigError(f"{where}: initial: {exc}") from None
-    obstacles = _obstacles(list(config.scene.obstacles))
     sim = config.simulation
+    camera = None
+    if config.sensors.camera is not None:
+        c = config.sensors.camera
+        assert c.frame is not None  # the schema asks any robot's camera for its frame
+        try:
+            robot.frame_id(c.frame)
+        except ServoqpError as exc:
+            raise ConfigError(f"{where}: sensors.camera: {exc}") from None
+        camera = (c.frame, CameraIntrinsics(**c.intrinsics.model_dump()), c.axes or "opencv")
+    height = 0.0 if camera is None else float(robot.frame_pose(q0, camera[0])[2, 3])
+    scene = _scene(config, height)
+    obstacles = list(scene.obstacles)
+    interaction = None
+    seen = None
+    if camera is not None and scene.target is not None:
+        pinhole = Camera(camera[1])
+        mode = InteractionMode(_camera(config).interaction)
+        try:
+            interaction = scene.interaction_model(pinhole, mode)
+        except ServoqpError as exc:
+            raise ConfigError(f"{where}: scene.target: {exc}") from None
+        seen = CameraSensor(
+            robot, camera[0], pinhole, scene.target.points,
+            image_noise_px=sim.image_noise_px, seed=sim.seed + 1, axes=camera[2],
+        )  # fmt: skip
     laser = None
     if config.sensors.laser is not None:
         mounted = config.sensors.laser
@@ -350,30 +380,25 @@ def _robot_scenario(
             laser.check_upright(q0)
         except ServoqpError as exc:
             raise ConfigError(f"{where}: sensors.laser: {exc}") from None
-    camera = None
-    if config.sensors.camera is not None:
-        c = config.sensors.camera
-        assert c.frame is not None  # the schema asks any robot's camera for its frame
-        try:
-            robot.frame_id(c.frame)
-        except ServoqpError as exc:
-            raise ConfigError(f"{where}: sensors.camera: {exc}") from None
-        camera = (c.frame, CameraIntrinsics(**c.intrinsics.model_dump()), c.axes or "opencv")
     sensors = SensorSuite(
-        robot, obstacles, laser=laser, joint_noise_std=sim.joint_noise_std,
+        robot, obstacles, camera=seen, laser=laser, joint_noise_std=sim.joint_noise_std,
         noisy_coordinates=[robot.configuration_index(n) for n in robot.joint_names],
         seed=sim.seed,
     )  # fmt: skip
     env = BuildEnvironment(
         robot=robot, q0=q0, obstacles=obstacles, dt=sim.dt,
-        laser=laser is not None, camera=camera,
+        laser=laser is not None, camera=camera, interaction=interaction,
+        intrinsics=None if camera is None else camera[1],
+        target_points=None if scene.target is None else scene.target.points,
+        desired_camera_pose=None if interaction is None else scene.desired_camera_pose(),
+        target_camera=None if interaction is None else (camera[0], camera[2]),  # type: ignore[index]
     )  # fmt: skip
     try:
         assert isinstance(config.controller, TaskStackConfig)  # the schema: law qp
         controller = build_stack_controller(config.controller, env)
         context = ControlContext(
             robot,
-            SensorSuite(robot, obstacles, laser=laser).measure(
+            SensorSuite(robot, obstacles, camera=seen, laser=laser).measure(
                 q0, 0.0, controller.distance_reference, all_obstacles=True
             ),
         )
@@ -393,13 +418,13 @@ def _robot_scenario(
         bounds=Bounds(limits) if config.bounds else None,
         stop_on_failure=sim.stop_on_failure, stop_on_collision=sim.stop_on_collision,
     )  # fmt: skip
-    scene = Scene(obstacles=obstacles, obstacle_heights=[o.height for o in config.scene.obstacles])
     assert isinstance(config.robot, URDFRobotConfig)
     packages = [resolve_path(p, base) for p in config.robot.package_dirs]
     packages += list(Path(robot.source).parents)
     return Scenario(
-        config, source, robot, scene, sensors, controller, params, q0, None, base, packages
-    )
+        config, source, robot, scene, sensors, controller, params, q0, interaction, base,
+        packages,
+    )  # fmt: skip
 
 
 def _load_model(config: ScenarioConfig, base: Path, where: str) -> RobotModel:

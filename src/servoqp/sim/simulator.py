@@ -22,7 +22,7 @@ import numpy as np
 from servoqp._validation import FloatArray, all_finite
 from servoqp.controllers.base import Command, Controller
 from servoqp.exceptions import ConfigError, ControlError
-from servoqp.sensors.camera import Camera
+from servoqp.sensors.camera import Camera, in_paper_axes
 from servoqp.sensors.laser import NoObstacle, Obstacle, ObstacleMeasurement
 from servoqp.sensors.measurements import Measurements
 from servoqp.sensors.mounted import MountedLaser
@@ -209,6 +209,8 @@ class CameraSensor:
         points: The target's points (world, m), n x 3.
         image_noise_px: Standard deviation of the Gaussian noise on each image coordinate, px.
         seed: Seed of the image noise.
+        axes: The frame's axes, ``paper`` (x left, y up) or ``opencv`` (x right, y down); the
+            image features are in the paper's in both.
     """
 
     def __init__(
@@ -219,6 +221,7 @@ class CameraSensor:
         points: FloatArray,
         image_noise_px: float = 0.0,
         seed: int = 0,
+        axes: str = "paper",
     ) -> None:
         if not image_noise_px >= 0.0:
             raise ConfigError(f"image noise must be >= 0 (px), got {image_noise_px}.")
@@ -231,15 +234,20 @@ class CameraSensor:
         self.frame = frame
         self.camera = camera
         self.points = np.asarray(points, dtype=np.float64)
+        self.axes = axes
 
     @property
     def intrinsics(self) -> Any:
         """The camera's :class:`~servoqp.sensors.camera.CameraIntrinsics`."""
         return self.camera.intrinsics
 
+    def pose(self, q: FloatArray) -> FloatArray:
+        """``T_world_camera`` (4x4) at ``q``, in the paper's camera axes (x left, y up)."""
+        return in_paper_axes(self.robot.frame_pose(q, self.frame), self.axes)
+
     def measure(self, q: FloatArray) -> tuple[FloatArray, FloatArray, bool]:
-        """``s``, the depths and whether every point is in the image, at ``q``."""
-        projection = self.camera.project(self.robot.frame_pose(q, self.frame), self.points)
+        """``s`` (in the paper's axes), the depths and whether every point is in the image."""
+        projection = self.camera.project(self.pose(q), self.points)
         s = projection.s
         if self._noise is not None:
             noise = self._rng.normal(0.0, 1.0, size=(len(s) // 2, 2)) * self._noise

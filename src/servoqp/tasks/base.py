@@ -22,6 +22,8 @@ import numpy as np
 from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError, ControlError
 from servoqp.robot import MobileManipulator, RobotModel
+from servoqp.robot.mobile_manipulator import REDUCED_TWIST_ROWS
+from servoqp.sensors.camera import REDUCED_SIGNS
 from servoqp.sensors.measurements import Measurements
 from servoqp.terms import Equality, Objective
 
@@ -117,11 +119,23 @@ class ControlContext:
             )
         return self.robot
 
-    def camera_jacobian(self) -> FloatArray:
-        """``J_arm`` (3 x 4) at the measured state, computed once per step."""
-        if "J_arm" not in self._cache:
-            self._cache["J_arm"] = self.paper_robot().camera_jacobian(self.q)
-        return np.asarray(self._cache["J_arm"])
+    def camera_jacobian(self, frame: str | None = None, axes: str = "paper") -> FloatArray:
+        """``J_arm`` (3 x nu) at the measured state, computed once per step.
+
+        The rows ``V_x, V_z, Omega_y`` of the camera's twist in the paper's camera axes (x left,
+        y up, z forward: ``T_red`` of the paper) over the inputs: of the paper robot's camera
+        (``frame=None``), or of a camera ``frame`` of any robot whose own axes are ``axes``
+        (``paper`` or ``opencv``).
+        """
+        key = ("J_arm", frame, axes)
+        if key not in self._cache:
+            if frame is None:
+                self._cache[key] = self.paper_robot().camera_jacobian(self.q)
+            else:
+                local = self.robot.frame_jacobian(self.q, frame, "local")
+                reduced = local[list(REDUCED_TWIST_ROWS)]
+                self._cache[key] = REDUCED_SIGNS[axes][:, None] * reduced
+        return np.asarray(self._cache[key])
 
 
 class TaskValue(NamedTuple):

@@ -27,8 +27,11 @@ class PanCentringTask(Task):
     frame): ``e1 = l^T (s - s*)``, ``J = l^T L J_frame`` over the robot's inputs.
 
     Args:
-        interaction: ``s*``, ``Z*`` and the interaction-matrix choice (the paper robot).
+        interaction: ``s*``, ``Z*`` and the interaction-matrix choice of the scene's target.
         camera: Or the camera task whose points are centred (any robot).
+        frame: With ``interaction`` on any robot: the camera's frame (``None``: the paper
+            robot's camera).
+        axes: That frame's axes, ``paper`` or ``opencv``.
         **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
     """
 
@@ -36,9 +39,13 @@ class PanCentringTask(Task):
         self,
         interaction: InteractionModel | None = None,
         camera: CameraPointsTask | None = None,
+        frame: str | None = None,
+        axes: str = "paper",
         **kwargs: Any,
     ) -> None:
         super().__init__(**kwargs)
+        self.frame = frame
+        self.axes = axes
         if (interaction is None) == (camera is None):
             raise ConfigError("pan centring: give the interaction model or a camera task.")
         self.interaction = interaction
@@ -56,5 +63,6 @@ class PanCentringTask(Task):
         assert self.interaction is not None
         m = context.sensed
         e1 = self.l_vec @ (m.s - self.interaction.s_star)
-        row = self.l_vec @ self.interaction.L_red(m.s, m.depths) @ context.camera_jacobian()
-        return TaskValue(np.array([e1]), row.reshape(1, 4))
+        L_red = self.interaction.L_red(m.s, m.depths)
+        row = self.l_vec @ L_red @ context.camera_jacobian(self.frame, self.axes)
+        return TaskValue(np.array([e1]), row.reshape(1, -1))

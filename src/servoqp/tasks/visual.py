@@ -16,17 +16,34 @@ class VisualPointsTask(Task):
     ``e = C (s - s*)`` (3,), with ``C = pinv(L_red(s*))``, and ``J = C L_red J_arm`` (3 x 4), with
     ``L_red`` chosen by the interaction model (DESIRED: the paper's constant ``L_red(s*)``).
 
+    On any robot, the camera on ``frame`` (its axes ``axes``; ``s`` and ``L`` in the paper's:
+    x left, y up, z forward) sees the scene's target: ``J = C L_red J_red``, ``J_red`` the rows
+    ``V_x, V_z, Omega_y`` of the frame's twist over the robot's inputs. The reduction is the
+    paper's: it fits a camera whose motion is planar (a level camera on a wheeled base, its
+    pan), as the paper's.
+
     Args:
         interaction: ``s*``, ``Z*``, the interaction-matrix choice and ``C``.
+        frame: The camera's frame on any robot (``None``: the paper robot's camera).
+        axes: That frame's axes, ``paper`` or ``opencv``.
         **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
     """
 
-    def __init__(self, interaction: InteractionModel, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        interaction: InteractionModel,
+        frame: str | None = None,
+        axes: str = "paper",
+        **kwargs: Any,
+    ) -> None:
         super().__init__(**kwargs)
         self.interaction = interaction
+        self.frame = frame
+        self.axes = axes
 
     def evaluate(self, context: ControlContext) -> TaskValue:
         """``C (s - s*)`` and ``C L_red J_arm``."""
         m = context.sensed
         CL = self.interaction.CL(m.s, m.depths)
-        return TaskValue.of(self.interaction.task_error(m.s), CL @ context.camera_jacobian())
+        J = CL @ context.camera_jacobian(self.frame, self.axes)
+        return TaskValue.of(self.interaction.task_error(m.s), J)

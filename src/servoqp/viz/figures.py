@@ -205,16 +205,22 @@ def _camera_track(log: SimulationLog, ctx: FigureContext) -> FloatArray:
     return np.array([ctx.robot.camera_pose(q)[:2, 3] for q in states])
 
 
-def features_figure(log: SimulationLog, ctx: FigureContext, figure_number: int) -> Figure:
-    """The four points in the image (pixels) and their coordinates over time."""
+def features_figure(
+    log: SimulationLog,
+    intr: CameraIntrinsics,
+    s_star: FloatArray,
+    title: str,
+    figure_number: int | None = None,
+) -> Figure:
+    """The target's points in the image (pixels) and their coordinates over time."""
     fig, (ax_image, ax_time) = plt.subplots(1, 2, figsize=(11.0, 4.4), constrained_layout=True)
-    s = log.block([f"s{i}" for i in range(8)])
-    intr = ctx.intrinsics
-    for i in range(4):
+    n = len(s_star) // 2
+    s = log.block([f"s{i}" for i in range(2 * n)])
+    for i in range(n):
         uv = intr.to_pixels(s[:, 2 * i : 2 * i + 2].ravel())
         ax_image.plot(uv[:, 0], uv[:, 1], lw=1.0, label=f"point {i + 1}")
         ax_image.plot(uv[0, 0], uv[0, 1], "o", color="k", ms=3)
-    star = intr.to_pixels(ctx.s_star)
+    star = intr.to_pixels(s_star)
     ax_image.plot(star[:, 0], star[:, 1], "x", color="#C44E52", ms=8, mew=2, label="s*")
     ax_image.set_xlim(0, intr.width)
     ax_image.set_ylim(intr.height, 0)
@@ -224,13 +230,14 @@ def features_figure(log: SimulationLog, ctx: FigureContext, figure_number: int) 
     ax_image.set_title("image plane (o: start, x: desired)")
     ax_image.legend(fontsize=7, loc="lower right")
     t = log["t"]
-    for i in range(8):
-        ax_time.plot(t, s[:, i] - ctx.s_star[i], lw=0.9, label=f"{'XY'[i % 2]}{i // 2 + 1}")
+    for i in range(2 * n):
+        ax_time.plot(t, s[:, i] - s_star[i], lw=0.9, label=f"{'XY'[i % 2]}{i // 2 + 1}")
     ax_time.set_xlabel("t (s)")
     ax_time.set_ylabel("$s - s^*$ (normalised)")
     ax_time.grid(alpha=0.3)
     ax_time.legend(ncol=4, fontsize=7)
-    fig.suptitle(f"Fig. {figure_number}: image features ({ctx.title})")
+    prefix = f"Fig. {figure_number}: " if figure_number is not None else ""
+    fig.suptitle(f"{prefix}image features ({title})")
     return fig
 
 
@@ -294,7 +301,7 @@ def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
         return {
             "distance": distance_figure(log, ctx),
             "fig04_trajectory": trajectory_figure(log, ctx, 4),
-            "fig05_features": features_figure(log, ctx, 5),
+            "fig05_features": features_figure(log, ctx.intrinsics, ctx.s_star, ctx.title, 5),
             "fig06_v": _time_figure(
                 log, ctx, "v", "v (m/s)", 6, bound=b.get("v"), commanded="v_cmd"
             ),
@@ -307,7 +314,7 @@ def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
         }
     return {
         "fig09_trajectory": trajectory_figure(log, ctx, 9),
-        "fig10_features": features_figure(log, ctx, 10),
+        "fig10_features": features_figure(log, ctx.intrinsics, ctx.s_star, ctx.title, 10),
         "fig11_mu": _time_figure(log, ctx, "mu", "mu", 11),
         "fig12_det_JT": _time_figure(log, ctx, "det_JT", "det(J_T)", 12, lines=[(0.0, "0")]),
         "fig13_v": _time_figure(log, ctx, "v", "v (m/s)", 13, bound=b.get("v"), commanded="v_cmd"),
@@ -336,11 +343,13 @@ def save_figures(figures: dict[str, Figure], directory: Path) -> list[Path]:
 def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figure]:
     """A run's figures, by file stem.
 
-    A scene with the paper's target (its camera, ``s*``): the paper's figure set for the law
-    (:func:`paper_figures`). Any other: :func:`robot_figures`.
+    The paper's robot: the paper's figure set for the law (:func:`paper_figures`). Any other
+    robot: :func:`robot_figures`.
     """
-    if scenario.interaction is None or scenario.sensors.camera is None:
+    if not isinstance(scenario.robot, MobileManipulator):
         return robot_figures(scenario, result)
+    assert scenario.interaction is not None  # the paper's robot sees its target
+    assert scenario.sensors.camera is not None
     robot = scenario.robot
     limits = scenario.params.bounds.limits.tolist() if scenario.params.bounds else []
     ctx = FigureContext(
@@ -360,8 +369,16 @@ def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figur
 
 
 def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figure]:
-    """Each task's ``||e||`` (log scale), the joints against their limits, a planar base's path."""
+    """Each task's ``||e||``, the joints against their limits, a base's path, the image.
+
+    The image features where the scene has a target; the path of a planar or unicycle base.
+    """
     figures: dict[str, Figure] = {}
+    camera = scenario.sensors.camera
+    if scenario.interaction is not None and camera is not None:
+        figures["features"] = features_figure(
+            result.log, camera.intrinsics, scenario.interaction.s_star, scenario.config.name
+        )
     title = scenario.config.name
     fig, ax = plt.subplots(figsize=(7.0, 3.6), constrained_layout=True)
     for label in scenario.task_labels:

@@ -76,9 +76,7 @@ def _fixed_scene(
     camera = scenario.sensors.camera
     if camera is not None and scene.target is not None:
         viewer.add_points(scene.target.points)
-        viewer.add_camera(
-            "camera", _frame_pose(robot, camera.frame), camera.intrinsics, x_sign=-1.0
-        )
+        viewer.add_camera("camera", camera.pose, camera.intrinsics, x_sign=-1.0)  # paper axes
         viewer.add_pose("desired_camera", scene.desired_camera_pose())
         spots += [robot.frame_pose(scenario.q0, camera.frame)[:3, 3], *scene.target.points]
     for index, task in enumerate(_leaf_tasks(list(getattr(scenario.controller, "tasks", [])))):
