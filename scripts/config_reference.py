@@ -16,6 +16,9 @@ from typing import Any
 from pydantic import TypeAdapter
 
 from servoqp.config.schema import ScenarioConfig
+from servoqp.constraints import CONSTRAINTS
+from servoqp.tasks import TASKS
+from servoqp.tasks.registry import NEEDS
 
 ROOT = Path(__file__).resolve().parent.parent
 PAGE = ROOT / "docs" / "configuration.md"
@@ -85,6 +88,17 @@ def _default(prop: dict[str, Any], required: bool) -> str:
     return f"`{json.dumps(prop['default'])}`".replace("|", "\\|")
 
 
+def _needs(model: dict[str, Any]) -> str:
+    """What a task or constraint type needs from the scenario (the registry's declaration)."""
+    kind = model.get("properties", {}).get("type", {}).get("const")
+    if kind is None:
+        return ""
+    for registry in (TASKS, CONSTRAINTS):
+        if kind in registry:
+            return "; ".join(NEEDS[need] for need in registry.needs(kind))
+    return ""
+
+
 def page() -> str:
     """The Markdown page."""
     schema = TypeAdapter(ScenarioConfig).json_schema(by_alias=True)
@@ -93,6 +107,9 @@ def page() -> str:
         model = schema["$defs"][name]
         lines.append(f"## {name}\n")
         lines.append(model.get("description", "").strip() + "\n")
+        needs = _needs(model)
+        if needs:
+            lines.append(f"Needs {needs}.\n")
         lines.append("| key | type | default | meaning |")
         lines.append("|---|---|---|---|")
         required = set(model.get("required", []))

@@ -116,8 +116,8 @@ def test_errors_name_the_key(change, expected):
          "controller.tasks[0] (frame): "),
         ({"type": "frame", "frame": "panda_hnd", "target": "initial"}, "Did you mean 'panda_hand'?"),
         ({"type": "camera_points", "frame": "panda_hand"}, "points: 'target' needs a scene target"),
-        ({"type": "visual_points"}, "visual_points needs a camera and a target: the paper robot's, or on "
-         "any robot sensors.camera and scene.target"),
+        ({"type": "visual_points"}, "controller.tasks[0] (visual_points): needs a camera and a "
+         "target: the paper robot's, or on any robot sensors.camera and scene.target"),
         ({"constraint": {"type": "obstacle_damper", "d_influence": 0.7, "d_security": 0.6}},
          "controller.constraints[0] (obstacle_damper): needs a laser: the paper robot's, or on "
          "any robot sensors.laser"),
@@ -278,3 +278,42 @@ def test_an_infeasible_step_commands_zero_and_says_why(mode):
         assert "infeasible: input 0 has a lower bound 1 above its upper bound -1" in status
     else:
         assert "infeasible: no command meets the hard constraints" in status
+
+
+MINIMAL = {
+    "distance": {"d0": 0.5},
+    "blend": {"a": {"type": "posture"}, "b": {"type": "posture"}, "d_start": 0.7, "d_end": 0.6},
+    "visual_points": {},
+    "pan_centring": {},
+    "obstacle_damper": {"d_influence": 0.7, "d_security": 0.6},
+    "field_of_view": {},
+}
+"""A spec of each type that needs a sensor, with what it needs besides."""
+
+
+def test_every_sensor_a_type_declares_is_asked_of_the_scenario():
+    """The registry declares what each type needs; on a robot without a laser or a camera
+    (panda), each type that needs one is refused at load, with its key path and the need."""
+    from servoqp.constraints import CONSTRAINTS
+    from servoqp.tasks import TASKS
+    from servoqp.tasks.registry import NEEDS
+
+    sensing = {"laser", "target", "camera"}
+    declared = {
+        name: set(registry.needs(name)) & sensing
+        for registry in (TASKS, CONSTRAINTS)
+        for name in registry
+        if set(registry.needs(name)) & sensing
+    }
+    assert set(declared) == set(MINIMAL)  # a new type that needs a sensor gets a case here
+    for name, needs in declared.items():
+        data = panda()
+        spec = {"type": name, **MINIMAL[name]}
+        if name in CONSTRAINTS:
+            data["controller"]["constraints"] = [spec]
+            where = f"controller.constraints[0] ({name})"
+        else:
+            data["controller"]["tasks"] = [spec]
+            where = f"controller.tasks[0] ({name})"
+        (need,) = needs
+        assert f"{where}: needs {NEEDS[need]}." in errors_of(data)

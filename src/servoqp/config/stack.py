@@ -30,6 +30,7 @@ from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon
 from servoqp.sensors.visual import InteractionModel
 from servoqp.tasks import TASKS, Task
+from servoqp.tasks.registry import NEEDS
 
 NonNegativeFloat = Annotated[float, Field(ge=0.0)]
 Point3 = tuple[float, float, float]
@@ -89,18 +90,37 @@ class BuildEnvironment:
             )
         return self.intrinsics
 
-    def need_laser(self) -> None:
-        """Refuse a part that reads the laser where there is none.
+    def provides(self, need: str) -> bool:
+        """Whether the scenario has what ``need`` names (a key of :data:`NEEDS`)."""
+        if need == "laser":
+            return self.laser
+        if need == "target":
+            return self.interaction is not None
+        if need == "camera":
+            return self.camera is not None or self.intrinsics is not None
+        raise ConfigError(f"unknown need '{need}'.")  # pragma: no cover (the registry checks)
+
+    def check(self, needs: tuple[str, ...], spec: Any) -> None:
+        """Refuse a spec whose needs the scenario does not meet.
+
+        ``frame`` and ``joint`` are the spec's own keys, checked against the robot's frames and
+        joints; the others are the scenario's sensors.
 
         Raises:
-            ConfigError: saying how to add one.
+            ConfigError: naming the key or what is missing and how to give it.
         """
-        if not self.laser and self.interaction is None:
-            raise ConfigError(
-                "needs a laser: the paper robot's, or on any robot sensors.laser (a frame of the "
-                "robot, its z axis up); or keep away from obstacles with an obstacle_distance "
-                "task."
-            )
+        for need in needs:
+            if need in ("frame", "joint"):
+                name = getattr(spec, need)
+                try:
+                    if need == "frame":
+                        self.robot.frame_id(name)
+                    else:
+                        self.robot.joint_input(name)
+                except ServoqpError as exc:
+                    raise ConfigError(f"{need}: {exc}") from None
+            elif not self.provides(need):
+                raise ConfigError(f"needs {NEEDS[need]}.")
 
     def need_interaction(self, what: str) -> InteractionModel:
         """The interaction model, or an error naming ``what`` needs it."""
@@ -146,8 +166,13 @@ class TaskSpecBase(_Strict):
         """The type's own constructor arguments."""
         return {}
 
+    def needs(self) -> tuple[str, ...]:
+        """What this task needs from the scenario: its type's (the registry's)."""
+        return TASKS.needs(self.type)
+
     def build(self, env: BuildEnvironment) -> Task:
-        """The task, through the registry."""
+        """The task, through the registry, once the scenario is checked to meet its needs."""
+        env.check(self.needs(), self)
         cls = TASKS.get(self.type)
         task: Task = cls(**self.parameters(env), **self.common())
         return task
@@ -177,6 +202,10 @@ class PanCentringSpec(TaskSpecBase):
         "are its target's.",
     )
 
+    def needs(self) -> tuple[str, ...]:
+        """The scene's target, unless it centres a camera task's points (``of``)."""
+        return () if self.of is not None else TASKS.needs(self.type)
+
     def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
         """The constructor arguments of this type."""
         if self.of is not None:
@@ -197,10 +226,6 @@ class JointSpec(TaskSpecBase):
         """The constructor arguments of this type."""
         if (self.target_deg is None) == (self.target is None):
             raise ConfigError("give exactly one of target_deg and target.")
-        try:
-            env.robot.joint_input(self.joint)  # the robot has it (a "did you mean" otherwise)
-        except ServoqpError as exc:
-            raise ConfigError(str(exc)) from None
         target = math.radians(self.target_deg) if self.target_deg is not None else self.target
         return {"joint": self.joint, "target": target}
 
@@ -213,7 +238,6 @@ class DistanceSpec(TaskSpecBase):
 
     def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
         """The constructor arguments of this type."""
-        env.need_laser()
         return {"d0": self.d0}
 
 
@@ -358,7 +382,6 @@ class BlendSpec(TaskSpecBase):
 
     def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
         """The constructor arguments of this type."""
-        env.need_laser()
         if not self.d_end < self.d_start:
             raise ConfigError(f"d_end ({self.d_end} m) must be < d_start ({self.d_start} m).")
         return {"task_a": _build_nested(self.a, env, "a"),
@@ -432,6 +455,10 @@ class ConstraintSpecBase(_Strict):
         """The registered class (:data:`servoqp.constraints.CONSTRAINTS`)."""
         return CONSTRAINTS.get(self.type)
 
+    def needs(self) -> tuple[str, ...]:
+        """What this constraint needs from the scenario: its type's (the registry's)."""
+        return CONSTRAINTS.needs(self.type)
+
     def build(self, env: BuildEnvironment) -> BuiltConstraint:
         """The constraint, through the registry."""
         raise NotImplementedError  # pragma: no cover (every spec below implements it)
@@ -492,7 +519,6 @@ class ObstacleDamperSpec(LevelConstraintSpecBase):
 
     def build(self, env: BuildEnvironment) -> BuiltConstraint:
         """One row per obstacle within ``d_influence``, from the laser."""
-        env.need_laser()
         damper = self.constraint_class()(self.d_influence, self.d_security, self.xi)
         return BuiltConstraint(
             rows=damper.inequality, priority=self.priority, all_obstacles=True,
@@ -519,14 +545,15 @@ class FieldOfViewSpec(LevelConstraintSpecBase):
     def build(self, env: BuildEnvironment) -> BuiltConstraint:
         """Two rows per image coordinate, from the camera."""
         if env.camera is not None:
-            if not self.points:
+            points = self.points if self.points else env.target_points
+            if points is None or not len(points):
                 raise ConfigError(
                     "points: on any robot, the world points to keep in view (m), e.g. those of "
-                    "the camera_points task."
+                    "the camera_points task (default: the scene's target)."
                 )
             frame, intrinsics, axes = env.camera
             view: FieldOfView = FrameFieldOfView(
-                intrinsics, frame, np.array(self.points), self.margin_px, self.gain, axes
+                intrinsics, frame, np.array(points), self.margin_px, self.gain, axes
             )
         else:
             view = FieldOfView(env.need_sensors(), self.margin_px, self.gain)

@@ -18,7 +18,7 @@ AXES = ("paper", "opencv")
 (``u = cx - fx X``), or OpenCV's ``x`` right and ``y`` down (``u = cx + fx X``)."""
 
 
-@CONSTRAINTS.register("field_of_view")
+@CONSTRAINTS.register("field_of_view", needs=("camera",))
 class FieldOfView:
     """Every target point inside the image, ``margin`` pixels from its edges.
 

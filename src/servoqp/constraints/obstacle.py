@@ -11,7 +11,7 @@ from servoqp.tasks.registry import CONSTRAINTS
 from servoqp.terms import Inequality
 
 
-@CONSTRAINTS.register("obstacle_damper")
+@CONSTRAINTS.register("obstacle_damper", needs=("laser",))
 class ObstacleDamper:
     """``ddot >= -xi (d - d_s) / (d_i - d_s)`` while ``d < d_i`` (Faverjon and Tournassoud).
 

@@ -204,6 +204,7 @@ def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> Ta
                 "in mode: weighted every constraint is hard (priority: null)."
             )
         try:
+            env.check(constraint.needs(), constraint)
             built = constraint.build(env)
         except ServoqpError as exc:
             where = f"controller.constraints[{index}] ({constraint.type})"

@@ -77,8 +77,13 @@ class InteractionMode(str, Enum):
     """Which interaction matrix the control laws use.
 
     ``DESIRED``: constant ``L_red(s*, Z*)`` (the paper, sec. 3; the default).
-    ``CURRENT``: ``L_red(s, Z)`` at the current features and depths.
+    ``CURRENT``: ``L_red(s, Z)`` at the current features and depths (ViSP's
+    ``vpServo::CURRENT``).
     ``MEAN``: ``(L_red(s, Z) + L_red(s*, Z*)) / 2``.
+
+    The paper's task ``e = C (s - s*)`` keeps its own ``C = pinv(L_red(s*))`` in every mode, so
+    its CURRENT law is ``-lambda (C L_red(s, Z) J)^-1 C (s - s*)``, not ViSP's ``pinv(L(s))``;
+    ``camera_points`` regulates ``s - s*`` itself (docs/conventions.md).
     """
 
     DESIRED = "desired"

@@ -167,6 +167,7 @@ def build_controller(
             desired_camera_pose=scene.desired_camera_pose(),
             velocity_limits=input_bounds(config, robot),
             dt=config.simulation.dt,
+            laser=True,
         )
         return build_stack_controller(c, env)
     if isinstance(c, Method1Config):

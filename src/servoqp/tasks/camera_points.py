@@ -28,7 +28,7 @@ def project(T_world_camera: pin.SE3, points: FloatArray) -> tuple[FloatArray, Fl
     return s, depths
 
 
-@TASKS.register("camera_points")
+@TASKS.register("camera_points", needs=("frame",))
 class CameraPointsTask(Task):
     """``e = s - s*`` of points seen by a camera on ``frame``, ``J = L J_frame``.
 

@@ -55,7 +55,7 @@ class StackedTask(Task):
         return stacked
 
 
-@TASKS.register("blend")
+@TASKS.register("blend", needs=("laser",))
 class BlendedTask(Task):
     """``e = (1 - mu(d)) e_a + mu(d) e_b`` and its exact Jacobian (eq. (14) and (15)).
 

@@ -10,7 +10,7 @@ from servoqp.tasks.base import ControlContext, Task, TaskValue
 from servoqp.tasks.registry import TASKS
 
 
-@TASKS.register("distance")
+@TASKS.register("distance", needs=("laser",))
 class DistanceTask(Task):
     """``e = d - d0`` (m) to the closest obstacle seen by the laser, ``J = J_d`` (1 x 4).
 

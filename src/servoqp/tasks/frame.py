@@ -42,7 +42,7 @@ def _axes_mask(axes: str | Sequence[str], where: str) -> np.ndarray:
     return np.array([AXES.index(name) for name in AXES if name in names])
 
 
-@TASKS.register("frame")
+@TASKS.register("frame", needs=("frame",))
 class FrameTask(Task):
     """``e = log6(T_world_target^-1 T_world_frame)`` on the selected axes.
 

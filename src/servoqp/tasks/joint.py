@@ -11,7 +11,7 @@ from servoqp.tasks.base import ControlContext, Task, TaskValue
 from servoqp.tasks.registry import TASKS
 
 
-@TASKS.register("joint")
+@TASKS.register("joint", needs=("joint",))
 class JointTask(Task):
     """``e = q_j - target`` (rad or m), ``J`` the unit row of ``q_j``'s input (``J_q5`` of (11)).
 

@@ -13,7 +13,7 @@ from servoqp.tasks.base import ControlContext, Task, TaskValue
 from servoqp.tasks.registry import TASKS
 
 
-@TASKS.register("obstacle_distance")
+@TASKS.register("obstacle_distance", needs=("frame",))
 class ObstacleDistanceTask(Task):
     """``e = d(p) - d0`` (m), ``d`` the planar distance from a robot point to a known obstacle.
 

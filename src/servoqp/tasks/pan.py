@@ -13,7 +13,7 @@ from servoqp.tasks.camera_points import CameraPointsTask
 from servoqp.tasks.registry import TASKS
 
 
-@TASKS.register("pan_centring")
+@TASKS.register("pan_centring", needs=("target",))
 class PanCentringTask(Task):
     """``e1 = l^T (s - s*)`` (1 row), ``J = l^T L_red J_arm`` (1 x 4).
 

@@ -9,7 +9,7 @@ from servoqp.tasks.base import ControlContext, Task, TaskValue
 from servoqp.tasks.registry import TASKS
 
 
-@TASKS.register("visual_points")
+@TASKS.register("visual_points", needs=("target",))
 class VisualPointsTask(Task):
     """Task (2) on image points.
 
