@@ -188,3 +188,25 @@ def test_the_blend_on_any_robot_is_the_paper_robot_s(robot):
         np.testing.assert_allclose(mine.J, reference.J, atol=1e-12)
         blended += 0.0 < ours.mu(sensed) < 1.0
     assert blended >= 10  # most states inside the blend, where J_mu counts
+
+
+def test_the_bundled_tiago_pan_camera_scenario():
+    """configs/tiago_pan_camera.yaml: TIAGo's head pan as method 1's pan platform (inputs v,
+    omega and the pan), its head camera on the scene's target (visual_points, pan_centring on
+    any robot), its base laser's damper binding on the approach of three obstacles (hqp)."""
+    pytest.importorskip("example_robot_data")
+    config = Path(__file__).resolve().parents[1] / "configs" / "tiago_pan_camera.yaml"
+    built = load(config)
+    assert built.robot.input_names == ["v", "omega", "qdot_head_1_joint"]
+    output = run_scenario(built)
+    log, m = output.result.log, output.summary["metrics"]
+    assert m["status"] == "completed"
+    assert m["target_always_visible"]
+    assert m["min_distance"] >= 0.45 - 1e-6  # d_security
+    d = log["d"]
+    rate, bound = np.diff(d) / 0.01, -0.2 * (d[:-1] - 0.45) / (0.8 - 0.45)
+    assert np.sum((d[:-1] < 0.8) & (rate - bound < 1e-3)) > 100  # the damper binds
+    assert np.max(log["e_pan_centring"]) < 5e-3  # the pan keeps the target centred throughout
+    assert m["final_task_errors"]["pan_centring"] < 1e-9
+    assert m["final_feature_error"] < 1e-3 < log["feature_error"][0]
+    assert np.max(np.abs(np.diff(log["omega"]))) < 0.01  # no chattering: the levels damped
