@@ -227,26 +227,37 @@ def test_compare_the_same_tasks_weighted_and_prioritised(tmp_path):
 
 
 def test_compare_puts_any_robot_and_the_paper_s_in_one_table(tmp_path):
-    """A Panda run and a paper run side by side: the columns both have, n/a where one has not."""
-    arm = tmp_path / "arm.yaml"
-    arm.write_text(yaml.safe_dump(panda(simulation={"duration": 0.5})))
-    paper = yaml.safe_load((CONFIGS / "paper_method2.yaml").read_text())
-    paper["simulation"]["duration"] = 0.5
-    base = tmp_path / "paper.yaml"
-    base.write_text(yaml.safe_dump(paper))
-    result = servoqp("compare", arm, base, "--out", tmp_path / "c", "--quiet")
+    """A TIAGo run, a Panda run and a paper run side by side: the columns they have, n/a where
+    one has not (Panda has no laser and no target)."""
+    pytest.importorskip("example_robot_data")
+    paths = []
+    for name, data in (
+        ("tiago", yaml.safe_load((CONFIGS / "tiago_pan_camera.yaml").read_text())),
+        ("arm", panda()),
+        ("paper", yaml.safe_load((CONFIGS / "paper_method2.yaml").read_text())),
+    ):
+        data["simulation"]["duration"] = 0.5
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(yaml.safe_dump(data))
+        paths.append(path)
+    result = servoqp("compare", *paths, "--out", tmp_path / "c", "--quiet")
     assert result.returncode == 0, result.stderr
     with (tmp_path / "c" / "compare.csv").open() as table:
         rows = {row["scenario"]: row for row in csv.DictReader(table)}
-    assert set(rows) == {"panda_camera", "paper_method2"}
-    assert rows["panda_camera"]["final_feature_error"] == ""  # no paper target: n/a
-    assert float(rows["paper_method2"]["final_feature_error"]) > 0.0
+    assert set(rows) == {"tiago_pan_camera", "panda_camera", "paper_method2"}
+    assert rows["panda_camera"]["final_feature_error"] == ""  # no target: n/a
+    assert rows["panda_camera"]["min_distance_true"] == ""  # no laser: n/a
+    for name in ("tiago_pan_camera", "paper_method2"):
+        assert float(rows[name]["final_feature_error"]) > 0.0
+        assert float(rows[name]["min_distance_true"]) > 0.45
     for row in rows.values():
         assert row["status"] == "completed"
         assert float(row["min_joint_limit_margin"]) > 0.0
     table = (tmp_path / "c" / "compare.md").read_text()
+    assert "| tiago_pan_camera | `qp, hierarchy` |" in table
     assert "| panda_camera | `qp, hierarchy` |" in table
     assert "| paper_method2 | `law15` |" in table
+    assert "| n/a |" in table
 
 
 def test_an_initial_joint_beyond_its_limits_is_refused():
