@@ -210,3 +210,50 @@ def test_the_bundled_tiago_pan_camera_scenario():
     assert m["final_task_errors"]["pan_centring"] < 1e-9
     assert m["final_feature_error"] < 1e-3 < log["feature_error"][0]
     assert np.max(np.abs(np.diff(log["omega"]))) < 0.01  # no chattering: the levels damped
+
+
+def _eye_in_hand_hqp(data: dict) -> dict:
+    """configs/tiago_eye_in_hand.yaml's scene under hqp: its camera task at level 0, the posture
+    at level 1, the damper's rows hard (d_security = the blend's d0)."""
+    camera = data["controller"]["tasks"][0]["a"]["tasks"][0]
+    constraints = data["controller"]["constraints"]
+    return {
+        **data,
+        "name": "tiago_eye_in_hand_hqp",
+        "controller": {
+            "law": "qp", "mode": "hierarchy", "damping": 1e-3,
+            "tasks": [{**camera, "gain": 0.3, "priority": 0}, {"type": "posture", "priority": 1}],
+            "constraints": [*constraints, {"type": "obstacle_damper", "d_influence": 0.8,
+                                           "d_security": 0.6, "xi": 0.1}],
+        },
+    }  # fmt: skip
+
+
+def test_the_bundled_tiago_eye_in_hand_scenario_against_hqp(tmp_path):
+    """configs/tiago_eye_in_hand.yaml: law (15)'s strategy as a task stack, a camera on TIAGo's
+    wrist, the torso and the arm redundant: the blend takes the base past the obstacle (mu up to
+    0.9, d kept above d0) and the camera to its desired image. hqp on the same scene holds
+    d_security as a hard row but stops in front of the obstacle: a unicycle whose straight path
+    the envelope crosses, with nothing in the hierarchy to turn it away."""
+    pytest.importorskip("example_robot_data")
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.runs.compare import compare_scenarios
+
+    config = Path(__file__).resolve().parents[1] / "configs" / "tiago_eye_in_hand.yaml"
+    data = yaml.safe_load(config.read_text())
+    blend = load(config)
+    assert blend.robot.input_names[:3] == ["v", "omega", "qdot_torso_lift_joint"]
+    hqp = build_scenario(scenario_from_mapping(_eye_in_hand_hqp(data)), config.parent)
+    comparison = compare_scenarios([blend, hqp], tmp_path / "cmp", figures=False)
+    law15, hierarchy = (o.summary["metrics"] for o in comparison.outputs)
+    assert law15["status"] == hierarchy["status"] == "completed"
+    assert law15["max_mu"] > 0.9
+    assert law15["min_distance"] > 0.6  # the distance regulated to d0 from above
+    assert law15["final_feature_error"] < 2e-3
+    assert hierarchy["min_distance"] >= 0.6 - 1e-6  # the hard row
+    assert hierarchy["final_feature_error"] > 0.1  # stopped at the envelope
+    table = (tmp_path / "cmp" / "compare.md").read_text()
+    assert "| tiago_eye_in_hand |" in table
+    assert "| tiago_eye_in_hand_hqp |" in table

@@ -26,7 +26,7 @@ from servoqp.constraints import CONSTRAINTS
 from servoqp.constraints.field_of_view import FieldOfView, FrameFieldOfView
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.qp.sources import BoundsSource, InequalitySource
-from servoqp.sensors.camera import CameraIntrinsics
+from servoqp.sensors.camera import CameraIntrinsics, in_paper_axes
 from servoqp.sensors.laser import Circle, ConvexPolygon
 from servoqp.sensors.visual import InteractionModel
 from servoqp.tasks import TASKS, Task
@@ -335,7 +335,7 @@ class CameraPointsSpec(TaskSpecBase):
     desired_pose: PoseConfig | Literal["target"] = Field(
         "target",
         description="T_world_camera at the desired image, or 'target': the scene's desired "
-        "camera pose.",
+        "camera pose (in the axes of sensors.camera when this is its frame).",
     )
     interaction: Literal["desired", "current", "mean"] = Field(
         "desired", description="Interaction matrix: L(s*, Z*), L(s, Z), or their mean."
@@ -352,7 +352,9 @@ class CameraPointsSpec(TaskSpecBase):
         if self.desired_pose == "target":
             if env.desired_camera_pose is None:
                 raise ConfigError("desired_pose: 'target' needs a scene target.")
-            desired: Any = env.desired_camera_pose
+            desired: Any = env.desired_camera_pose  # in the paper's axes (x left, y up)
+            if env.camera is not None and env.camera[0] == self.frame:
+                desired = in_paper_axes(desired, env.camera[2])  # the camera's own axes
         else:
             desired = self.desired_pose.placement()
         return {"frame": self.frame, "points": points, "desired_pose": desired,
