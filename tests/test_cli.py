@@ -113,6 +113,7 @@ def test_compare_writes_a_table_figures_and_each_run(tmp_path):
         "v_cmd.png",
         "omega_cmd.png",
         "paths.png",
+        "error_e_prime.png",  # paper15-qp is a task stack: its task e' of (14)
     }
 
 

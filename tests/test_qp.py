@@ -11,7 +11,7 @@ import qpsolvers
 
 from servoqp.config.loader import load_scenario
 from servoqp.config.schema import Paper15QPConfig, Paper16QPConfig
-from servoqp.controllers.qp_paper import Paper15QPController
+from servoqp.controllers.qp_paper import paper15_qp
 from servoqp.exceptions import ConfigError
 from servoqp.qp import Bounds, WeightedQP, check_solver
 from servoqp.runs.runner import run_scenario
@@ -93,7 +93,7 @@ def test_kkt_conditions_with_bounds(world, solver):
 
 def test_law_15_through_the_qp_equals_the_closed_form_on_1000_states(world):
     same = Paper15QPConfig(**world.controller.params.model_dump(exclude={"law"}))
-    qp_controller = Paper15QPController(world.robot, world.interaction, same)
+    qp_controller = paper15_qp(world.robot, world.interaction, same)
     rng = np.random.default_rng(72)
     worst = 0.0
     blends = 0

@@ -45,6 +45,8 @@ class TaskStackController:
         solver: A qpsolvers backend.
         damping: ``weighted``: weight of ``||qdot||^2 / 2``; ``hierarchy``: each level's
             regularisation ``eps``.
+        refine: ``weighted``: polish the backend's solution (exact active bounds, a
+            Gauss-Newton step); default: for the backends that are not active-set ones.
         bounds: Hard bounds on the inputs, as functions of the context.
         inequalities: Hard rows.
         level_inequalities: Rows of a level, by priority.
@@ -73,6 +75,7 @@ class TaskStackController:
         distance_reference: DistanceReference = "O0",
         uses_all_obstacles: bool = False,
         envelopes: dict[str, float] | None = None,
+        refine: bool | None = None,
     ) -> None:
         if not tasks:
             raise ConfigError("qp controller: needs at least one task.")
@@ -94,7 +97,7 @@ class TaskStackController:
         if mode == "weighted":
             self.qp: WeightedQP | HierarchicalQP = WeightedQP(
                 self.tasks, inequalities=inequalities, bounds=list(bounds), damping=damping,
-                solver=solver,
+                solver=solver, refine=refine,
             )  # fmt: skip
             self.levels: list[int] = [0]
         elif mode == "hierarchy":

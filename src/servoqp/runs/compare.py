@@ -79,10 +79,10 @@ def _cell(value: Any, fmt: str) -> str:
 
 
 def _law(scenario: Scenario) -> str:
-    """The law's name; a task stack's with its mode."""
-    mode = getattr(scenario.controller, "mode", None)
+    """The law's name; a task stack of the scenario's (``law: qp``) with its mode."""
     law = scenario.config.controller.law
-    return law if mode is None else f"{law}, {mode}"
+    mode = getattr(scenario.controller, "mode", None)
+    return f"{law}, {mode}" if law == "qp" and mode is not None else law
 
 
 def _write_table(

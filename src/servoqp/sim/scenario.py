@@ -37,7 +37,7 @@ from servoqp.controllers.law15 import MixedTaskController
 from servoqp.controllers.law16 import RedundancyController
 from servoqp.controllers.method1 import PanPlatformController
 from servoqp.controllers.qp_law16 import Paper16QPController
-from servoqp.controllers.qp_paper import Paper15QPController
+from servoqp.controllers.qp_paper import paper15_qp
 from servoqp.controllers.stack import build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError, did_you_mean
 from servoqp.robot import AddedFrame, MobileManipulator, RobotModel, Wheels, load_robot
@@ -173,7 +173,7 @@ def build_controller(
     if isinstance(c, Method1Config):
         return PanPlatformController(robot, interaction, c)
     if isinstance(c, Paper15QPConfig):  # law (15) as a QP (before law (15): a subclass)
-        return Paper15QPController(robot, interaction, c)
+        return paper15_qp(robot, interaction, c)
     if isinstance(c, Law15Config):
         return MixedTaskController(robot, interaction, c)
     if isinstance(c, HQPConfig):
