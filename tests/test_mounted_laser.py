@@ -248,7 +248,10 @@ def test_the_bundled_tiago_eye_in_hand_scenario_against_hqp(tmp_path):
     hqp = build_scenario(scenario_from_mapping(_eye_in_hand_hqp(data)), config.parent)
     comparison = compare_scenarios([blend, hqp], tmp_path / "cmp", figures=False)
     law15, hierarchy = (o.summary["metrics"] for o in comparison.outputs)
-    assert law15["status"] == hierarchy["status"] == "completed"
+    assert law15["status"] == "completed"
+    stuck = comparison.outputs[1].result.log
+    last = stuck["t"] > stuck["t"][-1] - 10.0
+    assert np.ptp(stuck["x"][last]) < 0.01  # the base has stopped, 10 s before the end
     assert law15["max_mu"] > 0.9
     assert law15["min_distance"] > 0.6  # the distance regulated to d0 from above
     assert law15["final_feature_error"] < 2e-3
