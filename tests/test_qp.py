@@ -151,11 +151,11 @@ def test_unknown_solver():
 
 
 def test_variant_16_through_two_hierarchies_equals_the_closed_form_on_1000_states():
-    from servoqp.controllers.qp_law16 import Paper16QPController
+    from servoqp.controllers.qp_law16 import paper16_qp
 
     world = scenario("paper_law16")
     same = Paper16QPConfig(**world.controller.params.model_dump(exclude={"law"}))
-    qp_controller = Paper16QPController(world.robot, world.interaction, same)
+    qp_controller = paper16_qp(world.robot, world.interaction, same)
     rng = np.random.default_rng(73)
     worst = 0.0
     blends = 0

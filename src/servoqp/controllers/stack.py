@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from servoqp._validation import FloatArray
+from servoqp.blending import Smoothstep
 from servoqp.config.stack import BuildEnvironment, LevelConstraintSpecBase, TaskStackConfig
 from servoqp.constraints import AccelerationBounds
 from servoqp.controllers.base import Command, blend_phase
@@ -21,6 +22,7 @@ from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.qp.sources import BoundsSource, InequalitySource
 from servoqp.qp.weighted import WeightedQP
+from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.tasks import BlendedTask, ControlContext, Task
 
@@ -170,6 +172,59 @@ class TaskStackController:
         if value.J.shape != (context.nu, context.nu):
             return float("nan")
         return float(np.linalg.det(value.J))
+
+
+class CommandBlend:
+    """(9): ``u = (1 - mu(d)) u_a + mu(d) u_b``, two controllers' commands blended by the laser.
+
+    ``mu`` rises from 0 at ``d_start`` to 1 at ``d_end`` (:class:`~servoqp.blending.Smoothstep`);
+    ``b`` is asked only where ``mu > 0``. A failure of either is the blend's (zero commanded).
+
+    Args:
+        a: The controller far from obstacles.
+        b: The controller near them.
+        d_start: ``mu = 0`` beyond this distance, m.
+        d_end: ``mu = 1`` below it, m.
+        envelopes: The envelopes to draw, by name (default ``d_start`` as ``d0`` and ``d_end``
+            as ``d-``, the names of (16)).
+    """
+
+    name = "blend"
+    logged: tuple[str, ...] = ()
+
+    def __init__(
+        self,
+        a: TaskStackController,
+        b: TaskStackController,
+        d_start: float,
+        d_end: float,
+        *,
+        envelopes: dict[str, float] | None = None,
+    ) -> None:
+        self.a, self.b = a, b
+        self.mu_of_d = Smoothstep(d_start, d_end)
+        self.distance_reference = a.distance_reference
+        self.uses_all_obstacles = a.uses_all_obstacles or b.uses_all_obstacles
+        self.envelopes = envelopes if envelopes is not None else {"d0": d_start, "d-": d_end}
+
+    def reset(self) -> None:
+        """Reset both controllers."""
+        self.a.reset()
+        self.b.reset()
+
+    def step(self, measurements: Measurements) -> Command:
+        """(9) of the two commands."""
+        first = self.a.step(measurements)
+        obstacle = measurements.obstacle
+        mu = self.mu_of_d(obstacle.d) if isinstance(obstacle, ObstacleMeasurement) else 0.0
+        qdot, failure = first.qdot, first.failure
+        if mu > 0.0:
+            second = self.b.step(measurements)
+            qdot = (1.0 - mu) * first.qdot + mu * second.qdot
+            failure = failure or second.failure
+        if failure:
+            return Command(qdot=np.zeros(len(qdot)), mu=mu, phase="stopped", failure=failure)
+        return Command(qdot=qdot, mu=mu, phase=blend_phase(mu))
 
 
 def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> TaskStackController:

@@ -36,7 +36,7 @@ from servoqp.controllers.hqp import HQPController
 from servoqp.controllers.law15 import MixedTaskController
 from servoqp.controllers.law16 import RedundancyController
 from servoqp.controllers.method1 import PanPlatformController
-from servoqp.controllers.qp_law16 import Paper16QPController
+from servoqp.controllers.qp_law16 import paper16_qp
 from servoqp.controllers.qp_paper import paper15_qp
 from servoqp.controllers.stack import build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError, did_you_mean
@@ -185,7 +185,7 @@ def build_controller(
             )
         return HQPController(robot, interaction, c, input_bounds(config, robot), field_of_view)
     if isinstance(c, Paper16QPConfig):  # the variant (16) as QPs
-        return Paper16QPController(robot, interaction, c)
+        return paper16_qp(robot, interaction, c)
     if isinstance(c, Law16Config):
         return RedundancyController(robot, interaction, c)
     raise ConfigError(f"controller.law: unknown law {c!r}.")  # pragma: no cover (schema)
