@@ -462,3 +462,19 @@ def test_the_paper_s_visual_task_on_any_robot_is_the_paper_robot_s(camera, frame
         ours.block(commands), theirs.block(["v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd"]),
         rtol=0, atol=1e-11,
     )  # fmt: skip
+
+
+def test_the_paper_robot_is_a_preset_of_any_robot_s_model():
+    """``load_robot()``'s model is RobotModel's reading of its URDF (base unicycle, the planar
+    configuration's locked joints): the same Pinocchio model, so the same placements and camera
+    Jacobian, bit for bit, at every state; the paper's class adds its state chart and eq. (1)."""
+    generic = PAPER.robot_model
+    assert isinstance(generic, RobotModel)
+    assert generic.base == "unicycle"
+    assert PAPER.model is generic.model
+    for state in states(10, seed=8):
+        q = PAPER.pinocchio_configuration(state)
+        for frame in (PAPER.config.camera_frame, PAPER.config.laser_frame):
+            assert np.array_equal(PAPER.frame_pose(state, frame), generic.frame_pose(q, frame))
+        local = generic.frame_jacobian(q, PAPER.config.camera_frame, "local")
+        assert np.array_equal(PAPER.camera_jacobian(state), local[[0, 2, 4]])

@@ -29,6 +29,7 @@ from servoqp.robot.description import (
     planar_config_from_mapping,
 )
 from servoqp.robot.kinematics import REFERENCE_FRAMES, PositionLimits
+from servoqp.robot.model import RobotModel
 from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP, integrate_unicycle
 
 STATE_NAMES = ("x", "y", "theta", "q1", "q5")
@@ -96,14 +97,18 @@ def _rot2(angle: float) -> FloatArray:
 
 
 class MobileManipulator:
-    """Kinematic model of the paper's robot (section 2), built on a reduced Pinocchio model.
+    """Kinematic model of the paper's robot (section 2): a preset of any robot's model.
 
-    Use :func:`load_robot` to build one. The object keeps one ``pin.Data``; it is not meant to be
-    shared between threads.
+    Its Pinocchio model is :class:`~servoqp.robot.RobotModel`'s reading of its URDF with
+    ``base="unicycle"`` and its planar configuration's locked joints (:attr:`robot_model`);
+    on top of it, the paper's state ``[x, y, theta, q1, q5]``, its sensors' frames and the
+    closed forms of eq. (1). Use :func:`load_robot` to build one. The object keeps one
+    ``pin.Data``; it is not meant to be shared between threads.
 
     Attributes:
-        model: Reduced Pinocchio model (planar root joint, ``q1``, ``q5``).
-        data: Its ``pin.Data``.
+        robot_model: The robot as any robot (Pinocchio's configuration, the same model).
+        model: Its reduced Pinocchio model (planar root joint, ``q1``, ``q5``).
+        data: Its ``pin.Data`` (this object's own).
         full_model: The unreduced model (all six arm joints).
         config: The planar configuration the model was built with.
         urdf_path: The URDF file.
@@ -118,7 +123,12 @@ class MobileManipulator:
         self.full_model = full_model
         self.config = config
         self.urdf_path = config.urdf
-        self.model = _reduce(full_model, config)
+        _check_planar(full_model, config)
+        self.robot_model = RobotModel.from_urdf(
+            config.urdf, base="unicycle", locked_joints=dict(config.locked_joints)
+        )
+        self.model = self.robot_model.model
+        _check_order(self.model, config)
         self.data = self.model.createData()
         self._camera_id = self._frame_id(config.camera_frame, "frames.camera")
         self._base_id = self._frame_id(config.base_frame, "frames.base")
@@ -582,12 +592,14 @@ class MobileManipulator:
         )
 
 
-def _reduce(full_model: pin.Model, config: PlanarConfig) -> pin.Model:
-    """Lock every arm joint of ``config.locked_joints`` and check that only q1, q5 remain."""
+def _check_planar(full_model: pin.Model, config: PlanarConfig) -> None:
+    """Check that the planar configuration locks every arm joint but q1 and q5, within limits.
+
+    Raises:
+        PlanarConfigError: naming the configuration's key and what is wrong.
+    """
     where = config.where
     names = list(full_model.names)
-    q_ref = pin.neutral(full_model)
-    lock_ids = []
     for joint, value in config.locked_joints.items():
         if not full_model.existJointName(joint):
             raise PlanarConfigError(
@@ -608,8 +620,6 @@ def _reduce(full_model: pin.Model, config: PlanarConfig) -> pin.Model:
                 f"{where}: locked_joints.{joint} = {value} rad is outside the joint's limits "
                 f"[{lower}, {upper}] rad in {config.urdf}."
             )
-        q_ref[joint_model.idx_q] = value
-        lock_ids.append(joint_id)
 
     for key, joint in (("q1", config.q1_joint), ("q5", config.q5_joint)):
         if not full_model.existJointName(joint):
@@ -644,14 +654,16 @@ def _reduce(full_model: pin.Model, config: PlanarConfig) -> pin.Model:
             f"{where}: joints {', '.join(free)} are neither locked nor controlled; add them to "
             "locked_joints (the paper's robot is controlled through q1 and q5 only)."
         )
-    reduced = pin.buildReducedModel(full_model, lock_ids, q_ref)
+
+
+def _check_order(reduced: pin.Model, config: PlanarConfig) -> None:
+    """q1 before q5 in the chain (the columns of eq. (1))."""
     order = [reduced.getJointId(config.q1_joint), reduced.getJointId(config.q5_joint)]
     if order[0] > order[1]:
         raise PlanarConfigError(
-            f"{where}: joint q1 = '{config.q1_joint}' must come before q5 = '{config.q5_joint}' "
-            "in the kinematic chain."
+            f"{config.where}: joint q1 = '{config.q1_joint}' must come before q5 = "
+            f"'{config.q5_joint}' in the kinematic chain."
         )
-    return reduced
 
 
 def _joint_axis_world(robot: MobileManipulator, joint_id: int, q: FloatArray) -> FloatArray:
