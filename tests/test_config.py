@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 import yaml
 
@@ -164,3 +166,18 @@ def test_one_schema_for_both_robots():
     assert isinstance(other.robot, URDFRobotConfig)
     assert paper.sensors.camera is not None
     assert paper.sensors.laser is not None
+
+
+def test_the_paper_robot_s_joints_by_their_urdf_names():
+    """``initial.joints_deg`` names q1 and q5, or their URDF joints: the same state."""
+    from servoqp.robot import load_robot
+    from servoqp.sim.scenario import build_scenario
+
+    robot = load_robot()
+    data = base()
+    data["initial"]["joints_deg"] = {robot.config.q1_joint: 80.0, robot.config.q5_joint: 5.0}
+    by_urdf = build_scenario(scenario_from_mapping(data), CONFIGS, robot=robot).q0
+    data["initial"]["joints_deg"] = {"q1": 80.0, "q5": 5.0}
+    by_paper = build_scenario(scenario_from_mapping(data), CONFIGS, robot=robot).q0
+    assert by_urdf.tolist() == by_paper.tolist()
+    assert by_paper[3] == pytest.approx(math.radians(80.0))

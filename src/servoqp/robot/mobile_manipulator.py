@@ -449,21 +449,20 @@ class MobileManipulator:
         Raises:
             RobotDescriptionError: for any other name.
         """
-        aliases = {self.config.q1_joint: "q1", self.config.q5_joint: "q5"}
-        index = self.configuration_index(aliases.get(joint, joint))
+        index = self.configuration_index(joint)
         return index, index - 1
 
     def configuration_index(self, joint: str) -> int:
-        """The index of ``q1`` (3) or ``q5`` (4) in the state.
+        """The index of ``q1`` (3) or ``q5`` (4) in the state (or of their URDF joints).
 
         Raises:
             RobotDescriptionError: for any other name.
         """
-        indices = {"q1": 3, "q5": 4}
+        indices = {"q1": 3, "q5": 4, self.config.q1_joint: 3, self.config.q5_joint: 4}
         if joint not in indices:
             raise RobotDescriptionError(
-                f"no joint '{joint}' in the state; the joints are q1 and q5."
-                f"{did_you_mean(joint, indices)}"
+                f"no joint '{joint}' in the state; the joints are q1 and q5 "
+                f"({self.config.q1_joint}, {self.config.q5_joint}).{did_you_mean(joint, indices)}"
             )
         return indices[joint]
 
