@@ -44,12 +44,18 @@ ROOT = Path(__file__).resolve().parents[1]
 SCENARIO = ROOT / "configs" / "hqp_three_obstacles.yaml"
 
 
+MOVED = {"from servoqp.qp.types import": "from servoqp.terms import"}
+"""Imports of an earlier ``qp/hierarchy.py`` and where their names are today."""
+
+
 def hierarchy_at(revision: str) -> ModuleType:
     """``servoqp.qp.hierarchy`` as it was at ``revision`` (it imports today's other modules)."""
     source = subprocess.run(
         ["git", "show", f"{revision}:src/servoqp/qp/hierarchy.py"],
         cwd=ROOT, check=True, capture_output=True, text=True,
     ).stdout  # fmt: skip
+    for then, now in MOVED.items():  # what has moved since, imported from where it is
+        source = source.replace(then, now)
     path = Path(tempfile.mkdtemp()) / "hierarchy_then.py"
     path.write_text(source)
     spec = importlib.util.spec_from_file_location("hierarchy_then", path)
