@@ -620,7 +620,9 @@ class TaskStackConfig(_Strict):
         "Hierarchy: the regularisation of each level.",
     )
     distance_from: Literal["O0", "M"] = Field(
-        "O0", description="The base point the laser distance is measured from (paper robot)."
+        "O0",
+        description="The base point the laser distance is measured from, on the paper robot; "
+        "a laser on any robot measures from its own reference_point.",
     )
     tasks: list[TaskSpec] = Field(min_length=1, description="The tasks.")
     constraints: list[ConstraintSpec] = Field(
