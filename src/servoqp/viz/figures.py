@@ -420,7 +420,7 @@ def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Fig
 def _base_figure(scenario: Scenario, result: SimulationResult) -> Figure:
     """A planar base's path among the obstacles, and the laser's ``d``.
 
-    With the damper's distances, where there are a laser and a damper.
+    With the envelopes the controller acts at (a blend's, a damper's), where it has a laser.
     """
     laser = result.log["d"] if scenario.sensors.laser is not None else None
     fig, axes = plt.subplots(
@@ -442,11 +442,8 @@ def _base_figure(scenario: Scenario, result: SimulationResult) -> Figure:
     if laser is not None:
         ax = axes[0, 1]
         ax.plot(result.t, np.where(np.isfinite(laser), laser, np.nan), color=_BASE, lw=1.2)
-        for spec in getattr(scenario.config.controller, "constraints", []):
-            for key, colour in (("d_influence", "#DD8452"), ("d_security", "#C44E52")):
-                value = getattr(spec, key, None)
-                if value is not None:
-                    ax.axhline(value, color=colour, ls="--", lw=0.9, label=key)
+        for (name, value), colour in zip(envelopes(scenario).items(), _ENVELOPES, strict=False):
+            ax.axhline(value, color=colour, ls="--", lw=0.9, label=f"{name} = {value:g} m")
         ax.set_xlabel("t (s)")
         ax.set_ylabel("d (m), from the laser")
         ax.grid(alpha=0.3)
