@@ -77,19 +77,6 @@ class BuildEnvironment:
     camera: tuple[str, CameraIntrinsics, str] | None = None
     target_camera: tuple[str, str] | None = None
 
-    def need_sensors(self) -> CameraIntrinsics:
-        """The camera's intrinsics of the paper robot (whose laser comes with it).
-
-        Raises:
-            ConfigError: on any other robot.
-        """
-        if self.intrinsics is None or self.interaction is None:
-            raise ConfigError(
-                "needs the paper robot's camera and laser; on another robot, keep away from "
-                "obstacles with an obstacle_distance task."
-            )
-        return self.intrinsics
-
     def provides(self, need: str) -> bool:
         """Whether the scenario has what ``need`` names (a key of :data:`NEEDS`)."""
         if need == "laser":
@@ -121,15 +108,6 @@ class BuildEnvironment:
                     raise ConfigError(f"{need}: {exc}") from None
             elif not self.provides(need):
                 raise ConfigError(f"needs {NEEDS[need]}.")
-
-    def need_interaction(self, what: str) -> InteractionModel:
-        """The interaction model, or an error naming ``what`` needs it."""
-        if self.interaction is None:
-            raise ConfigError(
-                f"{what} needs a camera and a target: the paper robot's, or on any robot "
-                "sensors.camera and scene.target."
-            )
-        return self.interaction
 
 
 class PoseConfig(_Strict):
@@ -186,7 +164,7 @@ class VisualPointsSpec(TaskSpecBase):
     def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
         """The constructor arguments of this type."""
         frame, axes = env.target_camera or (None, "paper")
-        return {"interaction": env.need_interaction("visual_points"), "frame": frame, "axes": axes}
+        return {"interaction": env.interaction, "frame": frame, "axes": axes}  # its need: a target
 
 
 class PanCentringSpec(TaskSpecBase):
@@ -211,7 +189,7 @@ class PanCentringSpec(TaskSpecBase):
         if self.of is not None:
             return {"camera": _build_nested(self.of, env, "of")}
         frame, axes = env.target_camera or (None, "paper")
-        return {"interaction": env.need_interaction("pan_centring"), "frame": frame, "axes": axes}
+        return {"interaction": env.interaction, "frame": frame, "axes": axes}  # its need: a target
 
 
 class JointSpec(TaskSpecBase):
@@ -558,7 +536,8 @@ class FieldOfViewSpec(LevelConstraintSpecBase):
                 intrinsics, frame, np.array(points), self.margin_px, self.gain, axes
             )
         else:
-            view = FieldOfView(env.need_sensors(), self.margin_px, self.gain)
+            assert env.intrinsics is not None  # its need: a camera (the paper robot's)
+            view = FieldOfView(env.intrinsics, self.margin_px, self.gain)
         return BuiltConstraint(rows=view.inequality, priority=self.priority)
 
 

@@ -80,14 +80,12 @@ class MountedLaser:
         self.default_reference = next(iter(self.references))
         self.jacobians = jacobians
 
-    @property
-    def reference(self) -> FloatArray:
-        """The default reference point, in the frame, m."""
-        return self.references[self.default_reference]
+    def reference_name(self, name: str | None = None) -> str:
+        """The reference point a controller's ``name`` picks.
 
-    def reference_point(self, name: str | None = None) -> FloatArray:
-        """A reference point by name (the default one for ``None`` or a name it lacks)."""
-        return self.references.get(name or self.default_reference, self.reference)
+        That one, or the default one for ``None`` or a name this laser has not.
+        """
+        return name if name in self.references else self.default_reference
 
     def check_upright(self, q: FloatArray) -> None:
         """Refuse a laser whose frame is not level at ``q``.
@@ -103,9 +101,8 @@ class MountedLaser:
                 "2-D laser scans a level plane (choose a frame whose z axis points up)."
             )
 
-    def scanner_pose(self, q: FloatArray) -> tuple[float, float, float]:
-        """The scanner's planar pose ``(x, y, yaw)`` in the world at ``q``."""
-        x, y, yaw = self.robot.planar_pose(q, self.frame)
+    def _scanner_pose(self, x: float, y: float, yaw: float) -> tuple[float, float, float]:
+        """The scanner's planar pose in the world, from its frame's ``(x, y, yaw)``."""
         lx, ly, lyaw = self.mount.tolist()
         if lx == 0.0 and ly == 0.0 and lyaw == 0.0:
             return x, y, yaw
@@ -127,8 +124,9 @@ class MountedLaser:
             reference: The reference point's name (default: :attr:`default_reference`).
             every: Measure every obstacle in view; else only the closest (one fit).
         """
-        scan = self.scanner.scan(self.scanner_pose(q), obstacles)
-        point = self.reference_point(reference)
+        x, y, yaw = self.robot.planar_pose(q, self.frame)
+        scan = self.scanner.scan(self._scanner_pose(x, y, yaw), obstacles)
+        point = self.references[self.reference_name(reference)]
         if every:
             found = tuple(self.extractor.measure_all(scan, point))
             closest: ObstacleReading = found[0] if found else NoObstacle(scan.max_range)
@@ -137,7 +135,6 @@ class MountedLaser:
             found = ()
         if not self.jacobians or not closest.detected:
             return closest, found
-        yaw = self.robot.planar_pose(q, self.frame)[2]
         world = self.robot.point_jacobian(q, self.frame, np.array([*point.tolist(), 0.0]))[:2]
         c, s = math.cos(yaw), math.sin(yaw)
         in_frame = np.array([[c, s], [-s, c]]) @ world  # the planar velocity of P, frame axes
@@ -146,10 +143,3 @@ class MountedLaser:
             return found[0], found
         assert isinstance(closest, ObstacleMeasurement)
         return replace(closest, jacobian=closest.normal @ in_frame), ()
-
-    def reference_in_world(self, q: FloatArray, name: str) -> tuple[float, float]:
-        """A reference point's world position ``(x, y)`` at ``q``, m."""
-        x, y, yaw = self.robot.planar_pose(q, self.frame)
-        px, py = self.references[name].tolist()
-        c, s = math.cos(yaw), math.sin(yaw)
-        return x + c * px - s * py, y + s * px + c * py

@@ -351,6 +351,7 @@ class Simulator:
         self._integrate: Callable[[FloatArray, FloatArray, float], FloatArray] = (
             robot.integrate if params.integrator == "exact" else robot.integrate_euler
         )
+        self._logged = tuple(getattr(controller, "logged", ()))
         self.columns = self._columns()
 
     @property
@@ -375,7 +376,7 @@ class Simulator:
         if laser is not None:
             names += ["d", "alpha", "chi", "side", *[f"d_true_{r}" for r in laser.references]]
             names += ["clearance"]
-        names += ["mu", "det_JT", *getattr(self.controller, "logged", ())]
+        names += ["mu", "det_JT", *self._logged]
         camera = self.sensors.camera
         if camera is not None:
             n = len(camera.points)
@@ -492,7 +493,7 @@ class Simulator:
             values += [nan] * len(laser.references) + [clearance]
         diagnostics = command.diagnostics
         values += [command.mu, command.det_JT]
-        values += [diagnostics.get(name, nan) for name in getattr(self.controller, "logged", ())]
+        values += [diagnostics.get(name, nan) for name in self._logged]
         camera = self.sensors.camera
         if camera is not None:
             if self.interaction is not None:

@@ -54,8 +54,7 @@ def distance_reference(scenario: Scenario) -> str | None:
     laser = scenario.sensors.laser
     if laser is None:
         return None
-    asked = getattr(scenario.controller, "distance_reference", None)
-    return asked if asked in laser.references else laser.default_reference
+    return laser.reference_name(getattr(scenario.controller, "distance_reference", None))
 
 
 def _limits(scenario: Scenario, result: SimulationResult) -> tuple[float | None, float | None]:
