@@ -524,14 +524,9 @@ class Simulator:
         obstacles = self.sensors.obstacles
         if laser is not None and obstacles and len(data):
             x, y, yaw = frames[:, 0], frames[:, 1], frames[:, 2]
+            cos, sin = np.cos(yaw), np.sin(yaw)
             for name, (px, py) in laser.references.items():
-                if px == 0.0 and py == 0.0:
-                    points = np.column_stack((x, y))
-                elif py == 0.0:
-                    points = np.column_stack((x + px * np.cos(yaw), y + px * np.sin(yaw)))
-                else:
-                    cos, sin = np.cos(yaw), np.sin(yaw)
-                    points = np.column_stack((x + cos * px - sin * py, y + sin * px + cos * py))
+                points = np.column_stack((x + cos * px - sin * py, y + sin * px + cos * py))
                 data[:, c[f"d_true_{name}"]] = np.min(
                     [o.distances(points) for o in obstacles], axis=0
                 )
