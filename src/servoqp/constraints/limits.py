@@ -90,6 +90,8 @@ class JointPositionLimits:
         self._gain_upper = self.gain * limits.upper
         self._q_index = index_or_slice(limits.configuration_indices)
         self._u_index = index_or_slice(limits.input_indices)
+        self._free: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
+        """``-inf`` and ``inf`` on every input, copied for each step's bounds."""
 
     @classmethod
     def from_robot(cls, robot: Kinematics, gain: float = 1.0) -> JointPositionLimits:
@@ -102,8 +104,9 @@ class JointPositionLimits:
         gain_q = self.gain * context.q[self._q_index]
         if len(self._gain_lower) == context.nu:  # every input is a limited joint
             return Bounds(self._gain_lower - gain_q, self._gain_upper - gain_q)
-        lb = np.full(context.nu, -np.inf)
-        ub = np.full(context.nu, np.inf)
+        if len(self._free[0]) != context.nu:
+            self._free = (np.full(context.nu, -np.inf), np.full(context.nu, np.inf))
+        lb, ub = self._free[0].copy(), self._free[1].copy()
         lb[self._u_index] = self._gain_lower - gain_q
         ub[self._u_index] = self._gain_upper - gain_q
         return Bounds(lb, ub)

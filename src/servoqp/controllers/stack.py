@@ -8,12 +8,13 @@ level when they have a priority, met there as well as possible.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
-from servoqp._validation import FloatArray
+from servoqp._validation import FloatArray, all_finite
 from servoqp.blending import Smoothstep
 from servoqp.config.stack import BuildEnvironment, LevelConstraintSpecBase, TaskStackConfig
 from servoqp.constraints import AccelerationBounds
@@ -25,6 +26,11 @@ from servoqp.qp.weighted import WeightedQP
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.tasks import BlendedTask, ControlContext, Task
+
+
+def _length(e: FloatArray) -> float:
+    """``||e||``, as ``numpy.linalg.norm`` computes it (``sqrt(e . e)``), for less."""
+    return math.sqrt(float(e.dot(e)))
 
 
 def unique_labels(names: list[str]) -> list[str]:
@@ -128,7 +134,7 @@ class TaskStackController:
         """The command and the solver's status at this step (zeros when it failed)."""
         result = self.qp.solve(context)
         qdot = np.asarray(result.qdot, dtype=np.float64)
-        ok = result.ok and bool(np.all(np.isfinite(qdot)))
+        ok = result.ok and all_finite(qdot)
         if not ok:
             qdot = np.zeros(context.nu)  # never a NaN as a command
         for constraint in self.acceleration:
@@ -156,7 +162,7 @@ class TaskStackController:
         else:
             phase = "visual"
         errors = {
-            name: float(np.linalg.norm(context.value_of(task).e))
+            name: _length(context.value_of(task).e)
             for name, task in zip(self.logged, self.tasks, strict=True)
         }
         return Command(

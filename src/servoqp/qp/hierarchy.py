@@ -31,15 +31,17 @@ contract, the statuses and what the cascade commands on each, and the measured f
 from __future__ import annotations
 
 import math
+import operator
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
+from typing import NamedTuple
 
 import numpy as np
 import qpsolvers
 
-from servoqp._validation import FloatArray
+from servoqp._validation import FloatArray, all_finite
 from servoqp.exceptions import ConfigError
 from servoqp.qp.backends import BackendSolution, check_solver, solve_problem
 from servoqp.qp.least_squares import (
@@ -100,7 +102,6 @@ class LevelResult:
         return self.task_residual**2 + self.slack**2
 
 
-@dataclass(frozen=True)
 class HierarchyResult:
     """The outcome of a cascade.
 
@@ -110,21 +111,51 @@ class HierarchyResult:
             (it meets the hard constraints) otherwise.
         status: ``optimal``; ``infeasible: ...`` (the hard bounds or rows, named, admit no
             command); ``failed at level k (name): ...`` (a backend's numerical failure).
-        levels: Every level's result, in order, measured at :attr:`qdot`.
         solve_time: Seconds in the levels' solvers and the projections, in all.
         failed_level: The index of the level that failed, if one did.
     """
 
-    qdot: FloatArray
-    status: str
-    levels: list[LevelResult]
-    solve_time: float
-    failed_level: int | None = None
+    __slots__ = ("_levels", "_stacked", "_statuses", "failed_level", "qdot", "solve_time",
+                 "status")  # fmt: skip
+
+    def __init__(
+        self,
+        stacked: StackedHierarchy,
+        qdot: FloatArray,
+        status: str,
+        statuses: list[str],
+        solve_time: float,
+        failed_level: int | None = None,
+    ) -> None:
+        self.qdot = qdot
+        self.status = status
+        self.solve_time = solve_time
+        self.failed_level = failed_level
+        self._stacked = stacked
+        self._statuses = statuses or ["not solved"] * len(stacked.levels)
+        self._levels: list[LevelResult] | None = None
 
     @property
     def ok(self) -> bool:
         """Whether every level was solved to its lexicographic optimum."""
         return self.status == "optimal"
+
+    @property
+    def levels(self) -> list[LevelResult]:
+        """Every level's result, in order, measured at :attr:`qdot` (when first asked)."""
+        if self._levels is None:
+            x = self.qdot
+            levels = []
+            for level, level_status in zip(self._stacked.levels, self._statuses, strict=True):
+                residual = _norm(level.A @ x + level.b) if len(level.b) else 0.0
+                slack = (
+                    _norm(np.maximum(level.soft.G @ x - level.soft.h, 0.0))
+                    if len(level.soft.h)
+                    else 0.0
+                )
+                levels.append(LevelResult(level.name, level_status, residual, slack))
+            self._levels = levels
+        return self._levels
 
 
 REACH = 1e6
@@ -147,15 +178,28 @@ def _norm(vector: FloatArray) -> float:
 def _zero_crosses(stacked: StackedHierarchy) -> bool:
     """Whether the zero command crosses a hard bound or row."""
     h = stacked.hard.h
-    return bool(stacked.lb.max() > 0.0 or stacked.ub.min() < 0.0 or (len(h) and h.min() < 0.0))
+    return (
+        max(stacked.lb.tolist()) > 0.0
+        or min(stacked.ub.tolist()) < 0.0
+        or (len(h) > 0 and min(h.tolist()) < 0.0)
+    )
 
 
 def _crossing(stacked: StackedHierarchy, x: FloatArray) -> float:
-    """How far ``x`` crosses a hard bound or hard row (0 if it meets them all)."""
-    excess = max(0.0, float((stacked.lb - x).max()), float((x - stacked.ub).max()))
+    """How far ``x`` crosses a hard bound or hard row (0 if it meets them all; inf if NaN)."""
+    values = x.tolist()
+    if not math.isfinite(sum(values)):
+        return math.inf
+    excess = 0.0
+    for x_i, lo, up in zip(values, stacked.lb.tolist(), stacked.ub.tolist(), strict=True):
+        excess = max(excess, lo - x_i, x_i - up)
     if len(stacked.hard.h):
-        excess = max(excess, float((stacked.hard.G @ x - stacked.hard.h).max()))
+        excess = max(excess, max((stacked.hard.G @ x - stacked.hard.h).tolist()))
     return excess
+
+
+_ONE_VECTOR = np.ones(1)
+_ONE_VECTOR.flags.writeable = False
 
 
 def narrow_interval(low: float, high: float, slope: float, room: float) -> tuple[float, float]:
@@ -169,8 +213,7 @@ def narrow_interval(low: float, high: float, slope: float, room: float) -> tuple
     return low, high
 
 
-@dataclass(frozen=True)
-class StackedLevel:
+class StackedLevel(NamedTuple):
     """One level's rows at one step: tasks ``||A x + b||^2 / 2`` and soft rows ``G x <= h``.
 
     Attributes:
@@ -186,8 +229,7 @@ class StackedLevel:
     soft: Inequality
 
 
-@dataclass(frozen=True)
-class StackedHierarchy:
+class StackedHierarchy(NamedTuple):
     """The hierarchy's data at one step, before any solver sees it (save it to replay a step).
 
     Attributes:
@@ -256,6 +298,39 @@ def _squared_norms(matrix: FloatArray) -> FloatArray:
     return squares
 
 
+def _squared_row_norms(matrix: FloatArray) -> list[float]:
+    """Each row's squared norm, as floats.
+
+    Summed in Python below 32 entries, as :func:`~servoqp._validation.all_finite`: a numpy
+    reduction costs more than the whole sum on such sizes.
+    """
+    if matrix.size < 32:
+        return [sum(v * v for v in row) for row in matrix.tolist()]
+    norms: list[float] = _squared_norms(matrix).tolist()
+    return norms
+
+
+def _row_products(
+    matrix: FloatArray, u: list[float], v: list[float], *, norms: bool
+) -> tuple[list[float], list[float], list[float] | None]:
+    """``matrix u``, ``matrix v`` and (if ``norms``) each row's squared norm, as floats.
+
+    In Python below 32 entries (:func:`_squared_row_norms`), by numpy above.
+    """
+    if matrix.size < 32:
+        rows = matrix.tolist()
+        return (
+            [sum(map(operator.mul, row, u)) for row in rows],
+            [sum(map(operator.mul, row, v)) for row in rows],
+            [sum(map(operator.mul, row, row)) for row in rows] if norms else None,
+        )
+    return (
+        (matrix @ np.array(u)).tolist(),
+        (matrix @ np.array(v)).tolist(),
+        _squared_norms(matrix).tolist() if norms else None,
+    )
+
+
 def _visible(reduced: FloatArray, original: FloatArray) -> np.ndarray:
     """Which reduced rows are more than round-off of their original norm.
 
@@ -275,13 +350,14 @@ class _Stage:
 
     def __init__(self, stacked: StackedHierarchy) -> None:
         self.lb, self.ub = stacked.lb, stacked.ub
-        if not (math.isfinite(self.lb.sum()) and math.isfinite(self.ub.sum())):  # some inf
+        if not (all_finite(self.lb) and all_finite(self.ub)):  # some inf
             reach = REACH * data_scale(stacked)  # the box every command stays in
             self.lb, self.ub = np.maximum(self.lb, -reach), np.minimum(self.ub, reach)
         self.held_G, self.held_h = stacked.hard.G, stacked.hard.h
         self.N: FloatArray | None = None  # None: the identity
         self._bound_rows: tuple[FloatArray, FloatArray, np.ndarray] | None = None
         """For the current ``N``: it, ``[N; -N]`` on the inputs it moves, and which they are."""
+        self._held_norm_cache: tuple[FloatArray, list[float]] | None = None
 
     @property
     def free(self) -> int:
@@ -362,6 +438,25 @@ class _Stage:
         h = h_parts[0] if len(h_parts) == 1 else np.concatenate(h_parts)
         return LeastSquares(M, c, G, h, z_lb, z_ub)
 
+    def admits(self, x_p: FloatArray, y: FloatArray) -> bool:
+        """Whether ``y`` meets every row of a first level without soft rows (``N`` the identity).
+
+        The test :meth:`~servoqp.qp.least_squares.LeastSquares.meets` makes of the problem
+        :meth:`level` writes, without writing it: the bounds, and the held rows with their
+        rooms clipped at 0.
+        """
+        values = y.tolist()
+        tolerance = 1e-12 * (1.0 + max(max(values), -min(values)))
+        for y_i, x_i, lo, up in zip(values, x_p.tolist(), self.lb.tolist(), self.ub.tolist(),
+                                    strict=True):  # fmt: skip
+            if min(lo - x_i, 0.0) - y_i > tolerance or y_i - max(up - x_i, 0.0) > tolerance:
+                return False
+        if not len(self.held_h):
+            return True
+        G = self.held_G
+        room = np.maximum(self.held_h - G @ x_p, 0.0)
+        return bool(max((G @ y - room).tolist()) <= tolerance)
+
     def one_direction(
         self, A: FloatArray, b: FloatArray, x_p: FloatArray, damping: float = 0.0
     ) -> FloatArray | None:
@@ -370,44 +465,57 @@ class _Stage:
         The same problem as :meth:`level` writes, in closed form on plain floats: the task's
         rows along ``n`` (those smaller than round-off of their own norm zeroed, as for any
         level), the bounds on the inputs ``n`` moves and the held rows along ``n`` (their
-        rooms clipped at 0), and :func:`~servoqp.qp.least_squares.scalar_minimiser`. Holding
-        it leaves no direction free unless the level cannot move along ``n``.
+        rooms clipped at 0), and the minimiser of :func:`~servoqp.qp.least_squares.
+        scalar_minimiser` on the interval they leave. Holding it leaves no direction free
+        unless the level cannot move along ``n``.
 
         Returns:
             ``x_p + n y``, or ``None`` where the bounds and rows leave no ``y`` (beyond 1e-12).
         """
-        n_vector = np.ones(1) if self.N is None else self.N[:, 0]
-        along = A @ n_vector
-        residual = (A @ x_p + b).tolist()
+        reduced = self.N is not None
+        n_vector = self.N[:, 0] if self.N is not None else _ONE_VECTOR
+        n_list, x_list = n_vector.tolist(), x_p.tolist()
         tolerance = RANK_TOLERANCE**2
         p = q = 0.0
-        norms = _squared_norms(A).tolist() if self.N is not None else None
-        for i, a in enumerate(along.tolist()):
-            if norms is None or a * a > tolerance * max(1.0, norms[i]):  # else round-off
+        along, at_x, norms = _row_products(A, n_list, x_list, norms=reduced)
+        for a, ax, b_i, norm in zip(along, at_x, b.tolist(), norms or along, strict=True):
+            if not reduced or a * a > tolerance * max(1.0, norm):  # else round-off
                 p += a * a
-                q += a * residual[i]
-        slopes, rooms = [], []
-        for n_i, x_i, lo, up in zip(
-            n_vector.tolist(), x_p.tolist(), self.lb.tolist(), self.ub.tolist(), strict=True
-        ):
+                q += a * (ax + b_i)
+        # The interval of y that the bounds and the held rows leave, each row ``g y <= room``
+        # as scalar_minimiser takes it.
+        low, high = -math.inf, math.inf
+        for n_i, x_i, lo, up in zip(n_list, x_list, self.lb.tolist(), self.ub.tolist(),
+                                    strict=True):  # fmt: skip
             if n_i * n_i > tolerance:  # lo <= x_i + n_i y <= up, as rows of room >= 0
-                slopes += [n_i, -n_i]
-                rooms += [max(up - x_i, 0.0), max(x_i - lo, 0.0)]
+                room_up, room_lo = max(up - x_i, 0.0), max(x_i - lo, 0.0)
+                if n_i > 0.0:
+                    high, low = min(high, room_up / n_i), max(low, room_lo / -n_i)
+                else:
+                    low, high = max(low, room_up / n_i), min(high, room_lo / -n_i)
         if len(self.held_h):
-            G = self.held_G
-            g = (G @ n_vector).tolist()
-            room = np.maximum(self.held_h - G @ x_p, 0.0).tolist()
-            row_norms = _squared_norms(G).tolist()
-            for i, g_i in enumerate(g):
-                if self.N is None or g_i * g_i > tolerance * max(1.0, row_norms[i]):
-                    slopes.append(g_i)
-                    rooms.append(room[i])
-        y = scalar_minimiser(p + damping, q, -math.inf, math.inf, slopes, rooms)
+            g_list, gx_list, _ = _row_products(self.held_G, n_list, x_list, norms=False)
+            row_norms = self._held_norms() if reduced else g_list
+            for g_i, gx_i, h_i, norm in zip(g_list, gx_list, self.held_h.tolist(), row_norms,
+                                            strict=True):  # fmt: skip
+                if not reduced or g_i * g_i > tolerance * max(1.0, norm):
+                    room = max(h_i - gx_i, 0.0)
+                    if g_i > 0.0:
+                        high = min(high, room / g_i)
+                    elif g_i < 0.0:
+                        low = max(low, room / g_i)
+        y = scalar_minimiser(p + damping, q, low, high, [], [])
         if y is None:
             return None
         if math.sqrt(p) > RANK_TOLERANCE * max(1.0, math.sqrt(p)):  # the level moves along n
-            self.N = np.zeros((len(x_p), 0))
+            self.N = np.zeros((len(x_list), 0))
         return x_p + y * n_vector
+
+    def _held_norms(self) -> list[float]:
+        """The held rows' squared norms (kept while the held rows are the same)."""
+        if self._held_norm_cache is None or self._held_norm_cache[0] is not self.held_G:
+            self._held_norm_cache = (self.held_G, _squared_row_norms(self.held_G))
+        return self._held_norm_cache[1]
 
     def hold(self, tasks: SingularValues, rows: FloatArray, room: FloatArray) -> None:
         """Hold a solved level below.
@@ -448,6 +556,7 @@ class HierarchicalQP:
         if not (math.isfinite(damping) and damping >= 0.0):
             raise ConfigError(f"hierarchy: damping must be >= 0 and finite, got {damping}.")
         self.levels = list(levels)
+        self._names = [level.name or f"level {index}" for index, level in enumerate(self.levels)]
         self.bound_sources = as_bound_sources(bounds)
         self.hard_sources = list(inequalities)
         self.damping = float(damping)
@@ -460,14 +569,12 @@ class HierarchicalQP:
         hard_bounds = gather_bounds(self.bound_sources, context)
         lb = hard_bounds.lb if hard_bounds is not None else np.full(n, -np.inf)
         ub = hard_bounds.ub if hard_bounds is not None else np.full(n, np.inf)
+        if len(self._names) != len(self.levels):  # levels added since
+            self._names = [level.name or f"level {i}" for i, level in enumerate(self.levels)]
         levels = []
-        for index, level in enumerate(self.levels):
+        for name, level in zip(self._names, self.levels, strict=True):
             A, b = task_rows(level.tasks, context)
-            levels.append(
-                StackedLevel(
-                    level.name or f"level {index}", A, b, gather_rows(level.inequalities, context)
-                )
-            )
+            levels.append(StackedLevel(name, A, b, gather_rows(level.inequalities, context)))
         return StackedHierarchy(lb, ub, gather_rows(self.hard_sources, context), levels)
 
     def solve(self, context: ControlContext) -> HierarchyResult:
@@ -526,28 +633,38 @@ class HierarchicalQP:
             m = C.shape[0]
             soft_room = d - C @ x_p if m else d
             residual = A @ x_p + b
-            problem = stage.level(x_p, AN, residual, stage.reduce(C), soft_room, self.damping)
             # One SVD of the level's rows: what it leaves free, and its least-norm point (which
             # a level of one variable, solved in closed form, does not need).
             svd = SingularValues(AN)
             unconstrained = None
             if r + m > 1:
                 unconstrained = svd.least_norm(residual, self.damping)
-                if m:
+            if (
+                unconstrained is not None
+                and m == 0
+                and stage.N is None
+                and stage.admits(x_p, unconstrained)
+            ):
+                y = unconstrained  # it meets every row: the level's minimiser, no QP to solve
+            else:
+                problem = stage.level(x_p, AN, residual, stage.reduce(C), soft_room, self.damping)
+                if unconstrained is not None and m:
                     unconstrained = np.concatenate((unconstrained, np.zeros(m)))
-            # y = 0 with the slacks x_p gives the soft rows meets every row of this stage.
-            start = (
-                np.concatenate((np.zeros(r), np.maximum(-soft_room, 0.0))) if m else np.zeros(r)
-            )
-            solution = clock.level(problem, start, unconstrained)
-            if solution.x is None:
-                statuses.append("failed")
-                status, failed = (
-                    f"failed at level {index} ({level.name}): {solution.reason}",
-                    index,
+                # y = 0 with the slacks x_p gives the soft rows meets every row of this stage.
+                start = (
+                    np.concatenate((np.zeros(r), np.maximum(-soft_room, 0.0)))
+                    if m
+                    else np.zeros(r)
                 )
-                break
-            y = solution.x[:r]
+                solution = clock.level(problem, start, unconstrained)
+                if solution.x is None:
+                    statuses.append("failed")
+                    status, failed = (
+                        f"failed at level {index} ({level.name}): {solution.reason}",
+                        index,
+                    )
+                    break
+                y = solution.x[:r]
             x_p = x_p + (y if stage.N is None else stage.N @ y)
             statuses.append("optimal")
             # Hold this level below: its task rows in the basis, its soft rows as rows at the
@@ -653,14 +770,4 @@ class HierarchicalQP:
         clock: _Clock,
         failed: int | None,
     ) -> HierarchyResult:
-        statuses = statuses or ["not solved"] * len(stacked.levels)
-        levels = []
-        for level, level_status in zip(stacked.levels, statuses, strict=True):
-            residual = _norm(level.A @ x + level.b) if len(level.b) else 0.0
-            slack = (
-                _norm(np.maximum(level.soft.G @ x - level.soft.h, 0.0))
-                if len(level.soft.h)
-                else 0.0
-            )
-            levels.append(LevelResult(level.name, level_status, residual, slack))
-        return HierarchyResult(x, status, levels, clock.seconds, failed)
+        return HierarchyResult(stacked, x, status, statuses, clock.seconds, failed)

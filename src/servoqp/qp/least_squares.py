@@ -181,8 +181,12 @@ class SingularValues:
         if info != 0:  # divide and conquer did not converge: NumPy's driver decides (or raises)
             u, sigma, vt = np.linalg.svd(matrix, full_matrices=True)
         self.u, self.sigma, self.vt = u, sigma, vt
-        cut = RANK_TOLERANCE * max(1.0, float(sigma[0]))
-        self.rank = sum(1 for value in sigma.tolist() if value > cut)
+        values = sigma.tolist()  # in decreasing order
+        cut = RANK_TOLERANCE * max(1.0, values[0])
+        rank = len(values)
+        while rank and values[rank - 1] <= cut:
+            rank -= 1
+        self.rank = rank
 
     def null_space(self) -> FloatArray:
         """An orthonormal basis (as columns) of the matrix's null space."""
@@ -193,8 +197,8 @@ class SingularValues:
         """The least-norm minimiser of ``||matrix z + c||^2 + damping ||z||^2``."""
         r = self.rank
         sigma = self.sigma[:r]
-        weights = sigma / (sigma * sigma + damping) if damping else 1.0 / sigma
-        z: FloatArray = -(self.vt[:r].T @ (weights * (self.u[:, :r].T @ c)))
+        weights = sigma / -(sigma * sigma + damping) if damping else -1.0 / sigma
+        z: FloatArray = (weights * (c @ self.u[:, :r])) @ self.vt[:r]
         return z
 
     def least_norm_transposed(self, c: FloatArray) -> FloatArray:

@@ -46,6 +46,8 @@ def gather_bounds(sources: Sequence[BoundsSource], context: ControlContext) -> B
 
 def gather_rows(sources: Sequence[InequalitySource], context: ControlContext) -> Inequality:
     """Every source's rows at this step, stacked (an empty set if there are none)."""
+    if not sources:
+        return no_rows(context.nu)
     found = [row for row in (source(context) for source in sources) if row is not None]
     if not found:
         return no_rows(context.nu)

@@ -46,4 +46,4 @@ class VisualPointsTask(Task):
         m = context.sensed
         CL = self.interaction.CL(m.s, m.depths)
         J = CL @ context.camera_jacobian(self.frame, self.axes)
-        return TaskValue.of(self.interaction.task_error(m.s), J)
+        return TaskValue(self.interaction.task_error(m.s), J)
