@@ -20,6 +20,7 @@ controller:
   law: qp
   mode: hierarchy                  # each priority its own level, 0 the highest
   solver: daqp
+  damping: 0.0                     # each level's exact optimum, as hqp
   tasks:
     - {type: visual_points, priority: 0, gain: 0.1}                   # C (s - s*), 1/s
     - {type: joint, joint: q5, target_deg: 0.0, priority: 1, gain: 0.5}

@@ -98,8 +98,8 @@ def test_the_bundled_task_stack_is_the_hqp_mode():
     hqp["controller"]["field_of_view_margin_px"] = None
     a, b = run(hqp, 30.0), run(load("qp_task_stack"), 30.0)
     assert np.sum(a.log["d"] < 0.7) > 50  # the damper rows were active
-    for column in ("v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd"):
-        np.testing.assert_allclose(b.log[column], a.log[column], atol=1e-9)
+    for column in ("v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd", "phase"):
+        np.testing.assert_array_equal(b.log[column], a.log[column])  # the same cascade
 
 
 def stack(*tasks, constraints=(), mode="hierarchy"):

@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
+from lexicographic import bound_excess, conditional_optima, level_objective
 from servoqp.config.schema import HQPConfig, SimulationConfig
-from servoqp.controllers.hqp import HQPController
+from servoqp.controllers.hqp import hqp
 from servoqp.qp import Bounds, Inequality, WeightedQP
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.sensors.laser import NoObstacle
@@ -124,15 +125,24 @@ def test_infeasible_hard_constraints_stop_the_robot(context):
     np.testing.assert_array_equal(result.qdot, np.zeros(4))
 
 
+@pytest.mark.parametrize("bounded", [False, True])
+def test_a_task_that_evaluates_to_nan_is_no_optimal_command(context, bounded):
+    """A NaN in a task's error reaches the command: the status says so; it is not optimal."""
+    bounds = Bounds(np.full(4, -1.0), np.full(4, 1.0)) if bounded else None
+    qp = HierarchicalQP([Level([Fixed(np.eye(4)[:3], [0.1, np.nan, 0.0])])], bounds=bounds)
+    result = qp.solve(context)
+    assert not result.ok
+    assert result.status == "failed: level 0's targets hold NaN or inf; the command is zero"
+    np.testing.assert_array_equal(result.qdot, np.zeros(4))
+
+
 def test_hqp_passes_the_mirror_scene_where_law_15_goes_singular():
     """The scene of docs/reproduction.md: no collision, bounded velocities, the damper's distance kept.
 
     The first 50 s hold the whole avoidance (the obstacle is met at about 20 s, left by 45 s).
     """
     built = scenario("paper_method2_mirror", simulation=SimulationConfig(dt=0.01, duration=50.0))
-    controller = HQPController(
-        built.robot, built.interaction, HQPConfig(), built.params.bounds.limits
-    )
+    controller = hqp(built.robot, built.interaction, HQPConfig(), built.params.bounds.limits)
     result = Simulator(
         built.robot, built.sensors, controller, built.params, built.interaction
     ).run(built.q0)
@@ -231,26 +241,28 @@ def test_hqp_keeps_the_target_in_the_image_with_a_hard_field_of_view():
     assert log["feature_error"][-1] < 0.2 * log["feature_error"][0]
 
 
-def test_the_hqp_kernel_is_the_generic_cascade_at_every_step(slalom):
-    """The kernel (daqp, no field of view) against HierarchicalQP on the same measurements:
-    600 steps of the slalom, obstacles in and out of the damper's range. The kernel keeps a
-    regularisation ``1e-9 ||x||^2 / 2`` on its first level; the cascade is exact: measured
-    1.3e-8 apart in the command, 2.1e-9 in the visual residual."""
+def test_the_hqp_command_is_the_lexicographic_optimum_at_every_step(slalom):
+    """The preset's cascade at 100 steps of the slalom, obstacles in and out of the damper's
+    range, the field of view's 16 rows hard at every one: each level's objective the least its
+    upper levels leave (measured by the independent reference, tests/lexicographic.py), no hard
+    bound or row crossed by 1e-9."""
     built, result = slalom
     log = result.log
-    controller = HQPController(built.robot, built.interaction, built.controller.params)
-    assert controller.kernel is not None
-    states = np.column_stack([log[c] for c in ("x", "y", "theta", "q1", "q5")])[::12]
-    worst, damped = 0.0, 0
-    for q, t in zip(states, log["t"][::12], strict=True):
+    controller = built.controller
+    qp = controller.qp
+    assert isinstance(qp, HierarchicalQP)
+    states = np.column_stack([log[c] for c in ("x", "y", "theta", "q1", "q5")])[::72]
+    damped = 0
+    for q, t in zip(states, log["t"][::72], strict=True):
         m = built.sensors.measure(q, float(t), "O0", all_obstacles=True)
-        fast = controller.kernel.solve(m)
-        generic = controller.qp.solve(ControlContext(built.robot, m))
-        assert fast is not None
-        assert fast.ok
-        assert generic.ok
-        worst = max(worst, float(np.max(np.abs(fast.qdot - generic.qdot))))
-        assert fast.visual_residual == pytest.approx(generic.levels[0].task_residual, abs=5e-9)
-        damped += any(o.d < controller.params.d_influence for o in m.obstacles)
-    assert worst < 5e-8
-    assert damped > 100  # the damper rows were exercised
+        stacked = qp.stack(ControlContext(built.robot, m))
+        solved = qp.solve_stacked(stacked)
+        assert solved.ok, solved.status
+        x = solved.qdot
+        assert bound_excess(stacked, x) <= 1e-9
+        optima = conditional_optima(stacked, x)
+        for level, least in zip(stacked.levels, optima, strict=True):
+            assert level_objective(level, x) <= least + 1e-6 * (1.0 + least)
+        damped += any(o.d < controller.envelopes["d+"] for o in m.obstacles)
+        np.testing.assert_array_equal(controller.step(m).qdot, x)  # the step is this cascade
+    assert damped > 50  # the damper rows were exercised (76 of the 100 steps)

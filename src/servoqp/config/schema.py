@@ -280,7 +280,7 @@ class Paper16QPConfig(Law16Config):
 class HQPConfig(_Strict):
     """The paper's task under a strict hierarchy with hard bounds and the obstacle damper.
 
-    The parameters of :class:`~servoqp.controllers.hqp.HQPController`, defined here only; its
+    The parameters of the preset :func:`~servoqp.controllers.hqp.hqp`, defined here only; its
     velocity bounds are the scenario's ``bounds``.
     """
 

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
 
-from servoqp._validation import FloatArray, index_or_slice
+from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError
 from servoqp.robot.kinematics import Kinematics, PositionLimits
 from servoqp.tasks.base import ControlContext
@@ -88,10 +89,13 @@ class JointPositionLimits:
         self.gain = float(gain)
         self._gain_lower = self.gain * limits.lower
         self._gain_upper = self.gain * limits.upper
-        self._q_index = index_or_slice(limits.configuration_indices)
-        self._u_index = index_or_slice(limits.input_indices)
-        self._free: tuple[FloatArray, FloatArray] = (np.zeros(0), np.zeros(0))
-        """``-inf`` and ``inf`` on every input, copied for each step's bounds."""
+        self._joints = list(
+            zip(
+                limits.input_indices.tolist(), limits.configuration_indices.tolist(),
+                self._gain_lower.tolist(), self._gain_upper.tolist(), strict=True,
+            )
+        )  # fmt: skip
+        """``(input, configuration index, gain q_min, gain q_max)`` of each limited joint."""
 
     @classmethod
     def from_robot(cls, robot: Kinematics, gain: float = 1.0) -> JointPositionLimits:
@@ -99,17 +103,20 @@ class JointPositionLimits:
         return cls(robot.position_limits(), gain)
 
     def bounds(self, context: ControlContext) -> Bounds:
-        """Bounds on the limited joints' velocities; every other input is free."""
+        """Bounds on the limited joints' velocities; every other input is free.
+
+        On plain floats: a few joints' bounds cost less so than as numpy operations.
+        """
         # lb < ub always (q_min < q_max); outside a limit both point back inside.
-        gain_q = self.gain * context.q[self._q_index]
-        if len(self._gain_lower) == context.nu:  # every input is a limited joint
-            return Bounds(self._gain_lower - gain_q, self._gain_upper - gain_q)
-        if len(self._free[0]) != context.nu:
-            self._free = (np.full(context.nu, -np.inf), np.full(context.nu, np.inf))
-        lb, ub = self._free[0].copy(), self._free[1].copy()
-        lb[self._u_index] = self._gain_lower - gain_q
-        ub[self._u_index] = self._gain_upper - gain_q
-        return Bounds(lb, ub)
+        q = context.q.tolist()
+        gain = self.gain
+        lb = [-math.inf] * context.nu
+        ub = [math.inf] * context.nu
+        for u, j, gain_lower, gain_upper in self._joints:
+            gain_q = gain * q[j]
+            lb[u] = gain_lower - gain_q
+            ub[u] = gain_upper - gain_q
+        return Bounds(np.array(lb), np.array(ub))
 
 
 @CONSTRAINTS.register("acceleration_bounds")

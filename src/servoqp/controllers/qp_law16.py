@@ -61,4 +61,6 @@ def paper16_qp(
             GradientTask(g_av, p.beta_av, gain=p.lambda_av, priority=1, name="g_AV"),
         ]
     )
-    return CommandBlend(vs, av, p.d0, p.d_minus, envelopes={"d0": p.d0, "d-": p.d_minus})
+    return CommandBlend(
+        vs, av, p.d0, p.d_minus, envelopes={"d0": p.d0, "d-": p.d_minus}, name="paper16-qp"
+    )

@@ -51,5 +51,5 @@ def paper15_qp(
     params = params if params is not None else Paper15QPConfig()
     return TaskStackController(
         robot, [law15_task(interaction, params)], mode="weighted", solver=params.solver,
-        damping=0.0, refine=True,
+        damping=0.0, refine=True, name="paper15-qp",
     )  # fmt: skip

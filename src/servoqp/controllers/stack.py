@@ -63,10 +63,10 @@ class TaskStackController:
         uses_all_obstacles: Ask the laser for every obstacle in view (the obstacle damper's
             rows), not only the closest.
         envelopes: The constraints' distances to the obstacles (``d+``, ``d0``), m; the tasks'
-            own come first (:attr:`envelopes`).
+            own come first (:attr:`envelopes`). Without a blended task, the phase is
+            ``avoidance`` while the measured obstacle is within ``d+``.
+        name: The controller's name (a preset's: ``hqp``, ``paper15-qp``).
     """
-
-    name = "qp"
 
     def __init__(
         self,
@@ -84,9 +84,11 @@ class TaskStackController:
         uses_all_obstacles: bool = False,
         envelopes: dict[str, float] | None = None,
         refine: bool | None = None,
+        name: str = "qp",
     ) -> None:
         if not tasks:
             raise ConfigError("qp controller: needs at least one task.")
+        self.name = name
         self.robot = robot
         self.tasks = list(tasks)
         self.mode = mode
@@ -100,7 +102,9 @@ class TaskStackController:
             found |= task.envelopes
         self.envelopes = found
         """The distances to the obstacles the controller acts at, by name, m."""
+        self._influence = found.get("d+", -math.inf) if self.blend is None else -math.inf
         self.logged = tuple(f"e_{label}" for label in self.labels)
+        self._logged_tasks = list(zip(self.logged, self.tasks, strict=True))
         soft = level_inequalities or {}
         if mode == "weighted":
             self.qp: WeightedQP | HierarchicalQP = WeightedQP(
@@ -160,15 +164,13 @@ class TaskStackController:
         elif self.blend is not None:
             phase = blend_phase(mu)
         else:
-            phase = "visual"
-        errors = {
-            name: _length(context.value_of(task).e)
-            for name, task in zip(self.logged, self.tasks, strict=True)
-        }
-        return Command(
-            qdot=qdot, mu=mu, det_JT=self._determinant(context), phase=phase,
-            diagnostics=errors, failure="" if status == "optimal" else status,
-        )  # fmt: skip
+            obstacle = measurements.obstacle
+            near = isinstance(obstacle, ObstacleMeasurement) and obstacle.d < self._influence
+            phase = "avoidance" if near else "visual"
+        values = context.value_of
+        errors = {name: _length(values(task).e) for name, task in self._logged_tasks}
+        failure = "" if status == "optimal" else status
+        return Command(qdot, mu, self._determinant(context), phase, errors, failure)
 
     def _determinant(self, context: ControlContext) -> float:
         """``det J`` of a single task as square as the inputs (``J_T`` of law (15)), else NaN."""
@@ -193,9 +195,9 @@ class CommandBlend:
         d_end: ``mu = 1`` below it, m.
         envelopes: The envelopes to draw, by name (default ``d_start`` as ``d0`` and ``d_end``
             as ``d-``, the names of (16)).
+        name: The controller's name (a preset's: ``paper16-qp``).
     """
 
-    name = "blend"
     logged: tuple[str, ...] = ()
 
     def __init__(
@@ -206,7 +208,9 @@ class CommandBlend:
         d_end: float,
         *,
         envelopes: dict[str, float] | None = None,
+        name: str = "blend",
     ) -> None:
+        self.name = name
         self.a, self.b = a, b
         self.mu_of_d = Smoothstep(d_start, d_end)
         self.distance_reference = a.distance_reference

@@ -30,6 +30,7 @@ contract, the statuses and what the cascade commands on each, and the measured f
 
 from __future__ import annotations
 
+import itertools
 import math
 import operator
 import time
@@ -190,16 +191,36 @@ def _crossing(stacked: StackedHierarchy, x: FloatArray) -> float:
     values = x.tolist()
     if not math.isfinite(sum(values)):
         return math.inf
-    excess = 0.0
-    for x_i, lo, up in zip(values, stacked.lb.tolist(), stacked.ub.tolist(), strict=True):
-        excess = max(excess, lo - x_i, x_i - up)
+    sub = operator.sub
+    excess: float = max(
+        0.0, max(map(sub, stacked.lb.tolist(), values)), max(map(sub, values, stacked.ub.tolist()))
+    )
     if len(stacked.hard.h):
-        excess = max(excess, max((stacked.hard.G @ x - stacked.hard.h).tolist()))
+        at_x = _row_products(stacked.hard.G, values, values, norms=False)[0]
+        excess = max(excess, max(map(sub, at_x, stacked.hard.h.tolist())))
     return excess
 
 
 _ONE_VECTOR = np.ones(1)
 _ONE_VECTOR.flags.writeable = False
+
+
+def _not_finite(stacked: StackedHierarchy) -> str:
+    """Which of a hierarchy's data holds NaN or inf (for a status)."""
+    for level in stacked.levels:
+        for what, values in (("rows", level.A), ("targets", level.b), ("soft rows", level.soft.G),
+                             ("soft bounds", level.soft.h)):  # fmt: skip
+            if not np.all(np.isfinite(values)):
+                return f"{level.name}'s {what} hold NaN or inf"
+    for what, values in (
+        ("hard rows", stacked.hard.G),
+        ("hard bounds of the rows", stacked.hard.h),
+    ):
+        if not np.all(np.isfinite(values)):
+            return f"the {what} hold NaN or inf"
+    if np.any(np.isnan(stacked.lb)) or np.any(np.isnan(stacked.ub)):
+        return "the hard bounds hold NaN"
+    return "the cascade's command is not finite"
 
 
 def narrow_interval(low: float, high: float, slope: float, room: float) -> tuple[float, float]:
@@ -445,17 +466,20 @@ class _Stage:
         :meth:`level` writes, without writing it: the bounds, and the held rows with their
         rooms clipped at 0.
         """
-        values = y.tolist()
+        values: list[float] = y.tolist()
+        x_list: list[float] = x_p.tolist()
         tolerance = 1e-12 * (1.0 + max(max(values), -min(values)))
-        for y_i, x_i, lo, up in zip(values, x_p.tolist(), self.lb.tolist(), self.ub.tolist(),
-                                    strict=True):  # fmt: skip
-            if min(lo - x_i, 0.0) - y_i > tolerance or y_i - max(up - x_i, 0.0) > tolerance:
-                return False
+        sub, zeros = operator.sub, itertools.repeat(0.0)
+        below: float = max(map(sub, map(min, map(sub, self.lb.tolist(), x_list), zeros), values))
+        above: float = max(map(sub, values, map(max, map(sub, self.ub.tolist(), x_list), zeros)))
+        if below > tolerance or above > tolerance:
+            return False
         if not len(self.held_h):
             return True
-        G = self.held_G
-        room = np.maximum(self.held_h - G @ x_p, 0.0)
-        return bool(max((G @ y - room).tolist()) <= tolerance)
+        at_y, at_x, _ = _row_products(self.held_G, values, x_list, norms=False)
+        rooms = map(max, map(sub, self.held_h.tolist(), at_x), zeros)
+        worst: float = max(map(sub, at_y, rooms))
+        return worst <= tolerance
 
     def one_direction(
         self, A: FloatArray, b: FloatArray, x_p: FloatArray, damping: float = 0.0
@@ -673,7 +697,9 @@ class HierarchicalQP:
         if failed is None and stage.free:
             x_p = self._least_norm(stage, x_p, clock)
         x, crossing = self._safeguard(stacked, x_p, clock)
-        if crossing > BOUND_TOLERANCE and status == "optimal":
+        if not all_finite(x):  # never a NaN as a command
+            x, status = np.zeros(n), f"failed: {_not_finite(stacked)}; the command is zero"
+        elif crossing > BOUND_TOLERANCE and status == "optimal":
             status = f"failed: the command crosses a hard bound or row by {crossing:.3g}"
         statuses += ["not solved"] * (len(stacked.levels) - len(statuses))
         return self._result(stacked, x, status, statuses, clock, failed)

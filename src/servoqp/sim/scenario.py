@@ -32,7 +32,7 @@ from servoqp.config.schema import (
 from servoqp.config.stack import BuildEnvironment, TaskStackConfig
 from servoqp.constraints import FieldOfView
 from servoqp.controllers.base import Controller
-from servoqp.controllers.hqp import HQPController
+from servoqp.controllers.hqp import hqp
 from servoqp.controllers.law15 import MixedTaskController
 from servoqp.controllers.law16 import RedundancyController
 from servoqp.controllers.method1 import PanPlatformController
@@ -183,7 +183,7 @@ def build_controller(
             field_of_view = FieldOfView(
                 intrinsics, c.field_of_view_margin_px, c.field_of_view_gain
             )
-        return HQPController(robot, interaction, c, input_bounds(config, robot), field_of_view)
+        return hqp(robot, interaction, c, input_bounds(config, robot), field_of_view)
     if isinstance(c, Paper16QPConfig):  # the variant (16) as QPs
         return paper16_qp(robot, interaction, c)
     if isinstance(c, Law16Config):
