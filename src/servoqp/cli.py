@@ -264,7 +264,11 @@ def check(configs: tuple[Path, ...]) -> None:
         try:
             scenario = load(path)
         except ServoqpError as exc:
-            failures.append(f"{path}: invalid\n  {exc}")
+            message = str(exc)
+            if "\n" in message:  # every error of the file, one a line
+                failures.append(f"{path}: invalid\n  {message}")
+            else:
+                failures.append(f"{path}: invalid: {message.removeprefix(f'{path}: ')}")
             continue
         tasks = getattr(scenario.controller, "tasks", None)
         law = (

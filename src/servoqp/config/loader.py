@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import codecs
 from collections.abc import Mapping
 from pathlib import Path
 from types import UnionType
@@ -133,7 +134,13 @@ def _describe(error: Mapping[str, Any], root: type[BaseModel]) -> str:
             field = next((f for f in parent.model_fields.values() if f.alias == loc[-1]), None)
         if field is not None and field.description:
             field_doc = f" [{field.description}]"
-    return f"{path} = {value!r}: {error['msg']}.{field_doc}"
+    return f"{path} = {_short(value)}: {error['msg']}.{field_doc}"
+
+
+def _short(value: Any, limit: int = 60) -> str:
+    """``repr(value)``, cut to ``limit`` characters (a value can be a 400-digit number)."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[: limit - 15]}... ({len(text)} characters)"
 
 
 MOVED: dict[tuple[str, ...], str] = {
@@ -180,12 +187,94 @@ def scenario_from_mapping(data: Any, source: str = "scenario") -> ScenarioConfig
         return ScenarioConfig.model_validate(data)
     except ValidationError as exc:
         lines = [f"{source}: {_describe(e, ScenarioConfig)}" for e in exc.errors()]
+        if len(lines) == 1:
+            raise ConfigError(lines[0], errors=lines) from None
         header = f"{source}: {len(lines)} error(s) in the scenario:"
         raise ConfigError("\n  ".join([header, *lines]), errors=lines) from None
 
 
+MAX_FILE_BYTES = 1 << 20
+"""The largest scenario file read, bytes (a scenario is a few KiB)."""
+
+MAX_DEPTH = 64
+"""The deepest nesting of lists and mappings a scenario file may have."""
+
+MAX_VALUES = 100_000
+"""The most values a scenario file may hold once its YAML aliases are expanded."""
+
+_WIDE_BOMS = {
+    codecs.BOM_UTF32_LE: "UTF-32", codecs.BOM_UTF32_BE: "UTF-32",
+    codecs.BOM_UTF16_LE: "UTF-16", codecs.BOM_UTF16_BE: "UTF-16",
+}  # fmt: skip
+
+
+def _text(file: Path) -> str:
+    """A scenario file's text: UTF-8 (a BOM allowed), of a scenario's size, not binary."""
+    size = file.stat().st_size
+    if size > MAX_FILE_BYTES:
+        raise ConfigError(
+            f"{file}: {size} bytes; a scenario file is at most {MAX_FILE_BYTES} bytes (1 MiB)."
+        )
+    raw = file.read_bytes()
+    for bom, encoding in _WIDE_BOMS.items():  # UTF-32 first: its LE BOM begins as UTF-16's
+        if raw.startswith(bom):
+            raise ConfigError(f"{file}: the file is encoded in {encoding}; save it as UTF-8.")
+    if b"\x00" in raw:
+        raise ConfigError(f"{file}: a binary file (it holds NUL bytes), not a YAML scenario.")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            f"{file}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset {exc.start}); a "
+            "scenario is a UTF-8 YAML file."
+        ) from None
+
+
+def _check_size(text: str, file: Path) -> None:
+    """Refuse YAML too deep or too large, from the parser's events alone (nothing built).
+
+    Nested deeper than :data:`MAX_DEPTH`, or of more than :data:`MAX_VALUES` values with its
+    aliases expanded (an alias bomb: each alias counts as the values of its anchor).
+    """
+    depth = 0
+    anchors: dict[str, int] = {}
+    opened: list[tuple[str | None, int]] = []  # each open collection: its anchor, values before it
+    values = 0
+    for event in yaml.parse(text, Loader=yaml.SafeLoader):
+        if isinstance(event, yaml.CollectionStartEvent):
+            depth += 1
+            if depth > MAX_DEPTH:
+                line = event.start_mark.line + 1 if event.start_mark else 0
+                raise ConfigError(
+                    f"{file}: nested deeper than {MAX_DEPTH} levels (at line {line}); a "
+                    "scenario is a few levels of keys and lists."
+                )
+            opened.append((event.anchor, values))
+            values += 1
+        elif isinstance(event, yaml.CollectionEndEvent):
+            depth -= 1
+            anchor, before = opened.pop()
+            if anchor is not None:
+                anchors[anchor] = values - before
+        elif isinstance(event, yaml.ScalarEvent):
+            values += 1
+            if event.anchor is not None:
+                anchors[event.anchor] = 1
+        elif isinstance(event, yaml.AliasEvent):
+            values += anchors.get(event.anchor or "", 1)
+        if values > MAX_VALUES:
+            raise ConfigError(
+                f"{file}: more than {MAX_VALUES} values once its YAML aliases are expanded; a "
+                "scenario holds a few hundred."
+            )
+
+
 def load_scenario(path: str | Path) -> ScenarioConfig:
     """Read and validate a scenario YAML file.
+
+    The file is refused, with what was wrong, when it is larger than :data:`MAX_FILE_BYTES`,
+    not UTF-8 text, nested deeper than :data:`MAX_DEPTH` or of more than :data:`MAX_VALUES`
+    values once its aliases are expanded.
 
     Raises:
         ConfigError: the file is missing, is not YAML, or does not match the schema.
@@ -193,8 +282,10 @@ def load_scenario(path: str | Path) -> ScenarioConfig:
     file = Path(path)
     if not file.is_file():
         raise ConfigError(f"Scenario file not found: {file}.")
+    text = _text(file)
     try:
-        data = yaml.safe_load(file.read_text(encoding="utf-8"))
+        _check_size(text, file)
+        data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

@@ -18,7 +18,9 @@ Point2 = tuple[float, float]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, populate_by_name=True, allow_inf_nan=False
+    )
 
 
 class PaperRobotConfig(_Strict):
@@ -34,6 +36,16 @@ class PaperRobotConfig(_Strict):
     )
 
 
+MAX_IMAGE_SIDE = 100_000
+"""The widest and tallest image a camera may have, px."""
+
+MAX_BEAMS = 100_000
+"""The most beams a laser scan may have (field of view / resolution)."""
+
+MAX_STEPS = 10_000_000
+"""The most control steps a run may have (duration / dt: 27.8 h at 100 Hz)."""
+
+
 class IntrinsicsConfig(_Strict):
     """Pinhole intrinsics, px."""
 
@@ -41,8 +53,12 @@ class IntrinsicsConfig(_Strict):
     fy: PositiveFloat = Field(600.0, description="Vertical focal length, px.")
     cx: float = Field(320.0, description="Principal point, horizontal, px.")
     cy: float = Field(240.0, description="Principal point, vertical, px.")
-    width: Annotated[int, Field(gt=0)] = Field(640, description="Image width, px.")
-    height: Annotated[int, Field(gt=0)] = Field(480, description="Image height, px.")
+    width: Annotated[int, Field(gt=0, le=MAX_IMAGE_SIDE)] = Field(
+        640, description="Image width, px."
+    )
+    height: Annotated[int, Field(gt=0, le=MAX_IMAGE_SIDE)] = Field(
+        480, description="Image height, px."
+    )
 
 
 class CameraConfig(_Strict):
@@ -93,6 +109,21 @@ class LaserConfig(_Strict):
     window: PositiveFloat = Field(
         0.25, description="Radius of the echoes used to fit the closest obstacle, m."
     )
+
+    @model_validator(mode="after")
+    def _beams(self) -> LaserConfig:
+        if self.resolution_deg > self.fov_deg:
+            raise ValueError(
+                f"the resolution ({self.resolution_deg} deg) is wider than the field of view "
+                f"({self.fov_deg} deg): a scan needs at least one beam"
+            )
+        beams = self.fov_deg / self.resolution_deg
+        if beams > MAX_BEAMS:
+            raise ValueError(
+                f"{self.fov_deg} deg at {self.resolution_deg} deg is {beams:.3g} beams; at most "
+                f"{MAX_BEAMS} (a resolution of at least {self.fov_deg / MAX_BEAMS:.3g} deg)"
+            )
+        return self
 
 
 class TargetConfig(_Strict):
@@ -346,12 +377,28 @@ class SimulationConfig(_Strict):
         description="Gaussian noise on the measured joint positions of any robot: rad "
         "(revolute), m (prismatic).",
     )
-    seed: int = Field(0, description="Seed of the laser, image and joint noise.")
+    seed: Annotated[int, Field(ge=0, lt=2**64)] = Field(
+        0, description="Seed of the laser, image and joint noise (0 to 2^64 - 1)."
+    )
     stop_on_failure: bool = Field(
         True,
         description="End the run when the controller fails (a failed solve); else command "
         "zero and go on (the run still ends solver_failed).",
     )
+
+    @model_validator(mode="after")
+    def _steps(self) -> SimulationConfig:
+        if self.duration < self.dt:
+            raise ValueError(
+                f"the duration ({self.duration} s) is shorter than one step (dt = {self.dt} s)"
+            )
+        steps = self.duration / self.dt
+        if steps > MAX_STEPS:
+            raise ValueError(
+                f"{self.duration} s at dt = {self.dt} s is {steps:.3g} steps; at most "
+                f"{MAX_STEPS} (a longer dt, or a shorter duration)"
+            )
+        return self
 
 
 class OutputsConfig(_Strict):

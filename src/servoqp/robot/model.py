@@ -239,7 +239,14 @@ class RobotModel:
             raise RobotDescriptionError(f"{urdf}: Pinocchio cannot read it: {exc}") from exc
         references: dict[str, FloatArray] = {}
         if srdf is not None:
-            pin.loadReferenceConfigurations(model, str(srdf), False)
+            if not Path(srdf).is_file():
+                raise RobotDescriptionError(f"SRDF not found: {srdf}.")
+            try:
+                pin.loadReferenceConfigurations(model, str(srdf), False)
+            except (RuntimeError, ValueError) as exc:
+                raise RobotDescriptionError(
+                    f"{srdf}: not an SRDF Pinocchio can read: {str(exc).strip()}."
+                ) from None
             references = {
                 entry.key(): np.array(entry.data()) for entry in model.referenceConfigurations
             }

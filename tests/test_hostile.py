@@ -1,0 +1,90 @@
+"""Hostile scenario files (``tests/hostile/``): each refused in one line with exit code 2.
+
+No traceback, no hang (every command has a time limit), nothing written: ``servoqp run`` leaves
+no output directory behind. Each file says in its first line what it is; the table below, what
+the refusal must say.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+HOSTILE = Path(__file__).parent / "hostile"
+
+REFUSALS = {
+    "alias_bomb_description.yaml": "more than 100000 values once its YAML aliases are expanded",
+    "alias_bomb_obstacles.yaml": "more than 100000 values once its YAML aliases are expanded",
+    "binary.yaml": "a binary file (it holds NUL bytes)",
+    "utf16_bom.yaml": "encoded in UTF-16; save it as UTF-8",
+    "nested_lists.yaml": "nested deeper than 64 levels",
+    "nested_maps.yaml": "nested deeper than 64 levels",
+    "huge_width.yaml": "sensors.camera.intrinsics.width = 1000000",
+    "negative_seed.yaml": "simulation.seed = -1: Input should be greater than or equal to 0",
+    "dt_above_duration.yaml": "the duration (0.5 s) is shorter than one step (dt = 1.0 s)",
+    "tiny_duration.yaml": "the duration (1e-06 s) is shorter than one step",
+    "tiny_dt.yaml": "is 1.2e+11 steps; at most 10000000",
+    "huge_duration.yaml": "is 1e+11 steps; at most 10000000",
+    "huge_duration_urdf.yaml": "is 1e+11 steps; at most 10000000",
+    "laser_resolution_huge.yaml": "the resolution (1000.0 deg) is wider than the field of view",
+    "laser_resolution_tiny.yaml": "is 3.6e+07 beams; at most 100000",
+    "urdf_missing_srdf.yaml": "SRDF not found:",
+    "urdf_garbage_srdf.yaml": "garbage.srdf: not an SRDF Pinocchio can read",
+}
+"""Every file of the corpus, and what its refusal says."""
+
+TIME_LIMIT = 60.0
+"""Seconds any one command may take (a hang fails the test instead of the suite)."""
+
+
+def servoqp(*args: object) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "servoqp", *map(str, args)],
+        capture_output=True, text=True, check=False, timeout=TIME_LIMIT,
+    )  # fmt: skip
+
+
+def test_the_corpus_is_the_table():
+    assert sorted(p.name for p in HOSTILE.glob("*.yaml")) == sorted(REFUSALS)
+
+
+def test_check_refuses_each_file_in_one_line():
+    files = sorted(HOSTILE.glob("*.yaml"))
+    result = servoqp("check", *files)
+    assert result.returncode == 2
+    assert "Traceback" not in result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == len(files)  # one line a file
+    for file, line in zip(files, lines, strict=True):
+        assert line.startswith(f"{file}: invalid: "), line
+        assert REFUSALS[file.name] in line, line
+
+
+@pytest.mark.parametrize("name", sorted(REFUSALS))
+def test_run_refuses_it_and_writes_nothing(name, tmp_path):
+    out = tmp_path / "out"
+    result = servoqp("run", HOSTILE / name, "--out", out, "--quiet")
+    assert result.returncode == 2
+    assert "Traceback" not in result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("error: ")
+    assert REFUSALS[name] in lines[0]
+    assert not out.exists()
+
+
+def test_a_scenario_with_a_utf8_bom_and_aliases_loads(tmp_path):
+    """What the limits leave: a UTF-8 BOM, anchors and aliases, a few levels of nesting."""
+    from servoqp.config.loader import load_scenario
+
+    text = (Path(__file__).parents[1] / "configs" / "hqp_three_obstacles.yaml").read_text()
+    text = text.replace("  obstacles:\n", "  obstacles: &obstacles\n", 1) + "x_copy: *obstacles\n"
+    file = tmp_path / "bom.yaml"
+    file.write_bytes(b"\xef\xbb\xbf" + text.replace("x_copy: *obstacles\n", "").encode())
+    assert len(load_scenario(file).scene.obstacles) == 3
+    file.write_bytes(text.encode())  # an alias where a key is unknown: the schema says so
+    with pytest.raises(Exception, match="x_copy: unknown key"):
+        load_scenario(file)
