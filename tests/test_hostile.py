@@ -33,6 +33,8 @@ REFUSALS = {
     "laser_resolution_tiny.yaml": "is 3.6e+07 beams; at most 100000",
     "urdf_missing_srdf.yaml": "SRDF not found:",
     "urdf_garbage_srdf.yaml": "garbage.srdf: not an SRDF Pinocchio can read",
+    "infinite_duration.yaml": "simulation.duration = inf: Input should be a finite number",
+    "nan_obstacle.yaml": "scene.obstacles[0].center[0] = nan: Input should be a finite number",
 }
 """Every file of the corpus, and what its refusal says."""
 

@@ -126,3 +126,25 @@ def test_run_refuses_to_overwrite_a_foreign_directory(short_config, tmp_path):
     assert result.returncode == 2
     assert "does not hold a servoqp run" in result.stderr
     assert (foreign / "notes.txt").read_text() == "keep me"
+
+
+def test_the_same_scenario_and_seed_give_the_same_log_bytes(tmp_path):
+    """Two processes, one noisy scenario (image, laser and joint noise), one seed: one log.csv."""
+    data = yaml.safe_load((CONFIGS / "hqp_three_obstacles.yaml").read_text())
+    data["simulation"].update(
+        {"duration": 8.0, "image_noise_px": 0.5, "joint_noise_std": 1e-4, "seed": 7}
+    )
+    data.setdefault("sensors", {}).setdefault("laser", {})["noise_std"] = 0.01
+    config = tmp_path / "noisy.yaml"
+    config.write_text(yaml.safe_dump(data))
+    logs = []
+    for run in ("a", "b"):
+        result = servoqp("run", config, "--out", tmp_path / run, "--quiet", "--no-figures")
+        assert result.returncode == 0, result.stderr
+        logs.append((tmp_path / run / "log.csv").read_bytes())
+    assert logs[0] == logs[1]
+    data["simulation"]["seed"] = 8  # another seed: other noise
+    config.write_text(yaml.safe_dump(data))
+    result = servoqp("run", config, "--out", tmp_path / "c", "--quiet", "--no-figures")
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "c" / "log.csv").read_bytes() != logs[0]

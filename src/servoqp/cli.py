@@ -361,6 +361,65 @@ def schema(out: Path | None) -> None:
         click.echo(f"schema written to {out}")
 
 
+@cli.command()
+@click.argument("spec_file", metavar="SPEC", type=click.Path(path_type=Path))
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path),
+    required=True,
+    help="The campaign's directory: campaign.sqlite, report.md, figures/, reproducers/.",
+)
+@click.option("--resume", is_flag=True, help="Go on with the campaign already in --out.")
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Processes of the local pool, or of a local Dask or Ray cluster (default: "
+    "the machine's cores).",
+)
+@click.option(
+    "--engine",
+    type=click.Choice(["local", "dask", "ray"]),
+    default="local",
+    show_default=True,
+    help="Where the runs go: a local process pool, Dask, Ray.",
+)
+@click.option(
+    "--address",
+    default=None,
+    help="The cluster's address (dask: tcp://HOST:PORT; ray: HOST:PORT); default: a "
+    "local cluster of --workers processes.",
+)
+@click.option("--quiet", is_flag=True, help="No progress bar.")
+def campaign(
+    spec_file: Path, out: Path, resume: bool, workers: int | None, engine: str,
+    address: str | None, quiet: bool,
+) -> None:  # fmt: skip
+    """Run the campaign SPEC: random scenes under each controller, a row per run, a report.
+
+    Rows are committed to OUT/campaign.sqlite as runs finish: a campaign killed at any moment
+    goes on with --resume, losing and repeating nothing. Exit code 0 when every run could be
+    run (whatever its success), 2 on a mistake in SPEC.
+    """
+    from servoqp.campaigns.campaign import default_workers, run_campaign
+    from servoqp.campaigns.report import write_report
+    from servoqp.campaigns.spec import load_campaign
+
+    spec, base_dir = load_campaign(spec_file)
+    store = run_campaign(
+        spec, base_dir, out, resume=resume, workers=workers or default_workers(),
+        engine=engine, address=address, quiet=quiet,
+    )  # fmt: skip
+    rows = store.rows()
+    store.close()
+    report = write_report(spec, base_dir, rows, out)
+    errors = [r for r in rows if r["status"] == "error"]
+    click.echo(f"{len(rows)} runs in {out / 'campaign.sqlite'}; report: {report}")
+    if errors:
+        click.echo(f"{len(errors)} run(s) raised an error: {errors[0]['reason']}", err=True)
+        sys.exit(1)
+
+
 def main() -> None:
     """Entry point: run the CLI, turning servoqp errors into a message and exit code 2."""
     try:

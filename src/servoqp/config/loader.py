@@ -186,11 +186,20 @@ def scenario_from_mapping(data: Any, source: str = "scenario") -> ScenarioConfig
     try:
         return ScenarioConfig.model_validate(data)
     except ValidationError as exc:
-        lines = [f"{source}: {_describe(e, ScenarioConfig)}" for e in exc.errors()]
-        if len(lines) == 1:
-            raise ConfigError(lines[0], errors=lines) from None
-        header = f"{source}: {len(lines)} error(s) in the scenario:"
-        raise ConfigError("\n  ".join([header, *lines]), errors=lines) from None
+        raise validation_error(exc, ScenarioConfig, source) from None
+
+
+def validation_error(exc: ValidationError, root: type[BaseModel], source: str) -> ConfigError:
+    """A schema's errors as one :class:`ConfigError`: ``source: key.path: what is wrong``.
+
+    One error: one line. Several: a header, then one line each.
+    """
+    lines = [f"{source}: {_describe(e, root)}" for e in exc.errors()]
+    if len(lines) == 1:
+        return ConfigError(lines[0], errors=lines)
+    what = {"ScenarioConfig": "scenario", "CampaignSpec": "campaign"}.get(root.__name__, "file")
+    header = f"{source}: {len(lines)} error(s) in the {what}:"
+    return ConfigError("\n  ".join([header, *lines]), errors=lines)
 
 
 MAX_FILE_BYTES = 1 << 20
@@ -282,13 +291,25 @@ def load_scenario(path: str | Path) -> ScenarioConfig:
     file = Path(path)
     if not file.is_file():
         raise ConfigError(f"Scenario file not found: {file}.")
+    data = load_yaml(file)
+    return scenario_from_mapping(data if data is not None else {}, str(file))
+
+
+def load_yaml(file: Path) -> Any:
+    """A YAML file's content, read within the limits of :func:`load_scenario`.
+
+    Raises:
+        ConfigError: the file is missing, too large, not UTF-8, too deep, an alias bomb, or
+            not YAML.
+    """
+    if not file.is_file():
+        raise ConfigError(f"File not found: {file}.")
     text = _text(file)
     try:
         _check_size(text, file)
-        data = yaml.safe_load(text)
+        return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc)
         raise ConfigError(f"{file}: not valid YAML{where}: {problem}.") from None
-    return scenario_from_mapping(data if data is not None else {}, str(file))

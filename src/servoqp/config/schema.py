@@ -9,21 +9,16 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, model_validator
+from pydantic import Field, PositiveFloat, model_validator
 
+from servoqp.config.base import StrictModel
 from servoqp.config.stack import TaskStackConfig
 
 NonNegativeFloat = Annotated[float, Field(ge=0.0)]
 Point2 = tuple[float, float]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(
-        extra="forbid", frozen=True, populate_by_name=True, allow_inf_nan=False
-    )
-
-
-class PaperRobotConfig(_Strict):
+class PaperRobotConfig(StrictModel):
     """The paper's robot: its description (default: the bundled ``robot_description/``)."""
 
     type: Literal["paper"] = Field(
@@ -46,7 +41,7 @@ MAX_STEPS = 10_000_000
 """The most control steps a run may have (duration / dt: 27.8 h at 100 Hz)."""
 
 
-class IntrinsicsConfig(_Strict):
+class IntrinsicsConfig(StrictModel):
     """Pinhole intrinsics, px."""
 
     fx: PositiveFloat = Field(600.0, description="Horizontal focal length, px.")
@@ -61,7 +56,7 @@ class IntrinsicsConfig(_Strict):
     )
 
 
-class CameraConfig(_Strict):
+class CameraConfig(StrictModel):
     """A pinhole camera on a frame of the robot (its z axis the optical axis)."""
 
     frame: str | None = Field(
@@ -85,7 +80,7 @@ class CameraConfig(_Strict):
     )
 
 
-class LaserConfig(_Strict):
+class LaserConfig(StrictModel):
     """A 2-D laser range finder on a frame of the robot; it scans the frame's level xy plane."""
 
     frame: str | None = Field(
@@ -126,7 +121,7 @@ class LaserConfig(_Strict):
         return self
 
 
-class TargetConfig(_Strict):
+class TargetConfig(StrictModel):
     """A vertical square of four points, seen straight on at the desired pose."""
 
     center: Point2 = Field(description="Centre of the square in the world plane (x, y), m.")
@@ -142,7 +137,7 @@ class TargetConfig(_Strict):
     )
 
 
-class CircleConfig(_Strict):
+class CircleConfig(StrictModel):
     """A vertical cylinder."""
 
     type: Literal["circle"]
@@ -151,7 +146,7 @@ class CircleConfig(_Strict):
     height: PositiveFloat = Field(0.35, description="Height, m (drawing only).")
 
 
-class PolygonConfig(_Strict):
+class PolygonConfig(StrictModel):
     """A vertical prism on a convex polygon."""
 
     type: Literal["polygon"]
@@ -162,7 +157,7 @@ class PolygonConfig(_Strict):
 ObstacleConfig = Annotated[CircleConfig | PolygonConfig, Field(discriminator="type")]
 
 
-class SceneConfig(_Strict):
+class SceneConfig(StrictModel):
     """What is around the robot: obstacles and, for the paper's camera, a target."""
 
     target: TargetConfig | None = Field(
@@ -177,7 +172,7 @@ class SceneConfig(_Strict):
     )
 
 
-class InitialConfig(_Strict):
+class InitialConfig(StrictModel):
     """The initial configuration: a posture, the joints that differ, the base's pose."""
 
     posture: str | None = Field(
@@ -202,7 +197,7 @@ class InitialConfig(_Strict):
     )
 
 
-class Method1Config(_Strict):
+class Method1Config(StrictModel):
     """Method 1 (sec. 4): pan platform, laws (7), (8) combined by (9).
 
     The parameters of :class:`~servoqp.controllers.method1.PanPlatformController`, defined
@@ -245,7 +240,7 @@ class Method1Config(_Strict):
         return self
 
 
-class Law15Config(_Strict):
+class Law15Config(StrictModel):
     """Method 2 (sec. 5): mixed task function (14), law (15).
 
     The parameters of :class:`~servoqp.controllers.law15.MixedTaskController` and of
@@ -267,7 +262,7 @@ class Law15Config(_Strict):
         return self
 
 
-class Law16Config(_Strict):
+class Law16Config(StrictModel):
     """The redundancy-formalism variant (16), combined by (9).
 
     The parameters of :class:`~servoqp.controllers.law16.RedundancyController` and of
@@ -308,7 +303,7 @@ class Paper16QPConfig(Law16Config):
     solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
 
 
-class HQPConfig(_Strict):
+class HQPConfig(StrictModel):
     """The paper's task under a strict hierarchy with hard bounds and the obstacle damper.
 
     The parameters of the preset :func:`~servoqp.controllers.hqp.hqp`, defined here only; its
@@ -353,7 +348,7 @@ ControllerConfig = Annotated[
 ]
 
 
-class SimulationConfig(_Strict):
+class SimulationConfig(StrictModel):
     """How to run."""
 
     dt: PositiveFloat = Field(0.01, description="Control period, s.")
@@ -401,7 +396,7 @@ class SimulationConfig(_Strict):
         return self
 
 
-class OutputsConfig(_Strict):
+class OutputsConfig(StrictModel):
     """What a run writes (``servoqp run``'s options override these)."""
 
     figures: bool = Field(True, description="Draw the figures (PNG) into figures/.")
@@ -413,7 +408,7 @@ class OutputsConfig(_Strict):
 
 
 # --------------------------------------------------------------------------- any robot
-class WheelsConfig(_Strict):
+class WheelsConfig(StrictModel):
     """The drive wheels of a unicycle base, as joints of the URDF."""
 
     left: str = Field(description="The left wheel's joint (turns forward about +axis).")
@@ -422,7 +417,7 @@ class WheelsConfig(_Strict):
     track: float = Field(gt=0.0, description="Distance between the wheels' contacts, m.")
 
 
-class AddedFrameConfig(_Strict):
+class AddedFrameConfig(StrictModel):
     """A frame added to the URDF's model, fixed to one of its frames."""
 
     name: str = Field(description="The new frame's name.")
@@ -436,7 +431,7 @@ class AddedFrameConfig(_Strict):
     )
 
 
-class URDFRobotConfig(_Strict):
+class URDFRobotConfig(StrictModel):
     """Any robot: a URDF file, or a robot of the example-robot-data package."""
 
     type: Literal["urdf"] = Field(description="urdf: any robot (paper: the paper's).")
@@ -493,7 +488,7 @@ RobotSpec = Annotated[PaperRobotConfig | URDFRobotConfig, Field(discriminator="t
 """The paper's robot (``type: paper``, the default) or any URDF (``type: urdf``)."""
 
 
-class SensorsConfig(_Strict):
+class SensorsConfig(StrictModel):
     """The robot's sensors, each optional (the paper's robot carries both)."""
 
     camera: CameraConfig | None = Field(
@@ -512,7 +507,7 @@ PAPER_LAWS = ("method1", "law15", "law16", "paper15-qp", "paper16-qp", "hqp")
 """The laws written for the paper's robot (eq. (1)); any robot runs ``law: qp``."""
 
 
-class ScenarioConfig(_Strict):
+class ScenarioConfig(StrictModel):
     """A scenario: a robot, its sensors, what is around it, where it starts, its controller."""
 
     name: str = Field(description="Short name, used in outputs.")

@@ -19,9 +19,10 @@ from typing import Annotated, Any, Literal, NamedTuple
 
 import numpy as np
 import pinocchio as pin
-from pydantic import BaseModel, ConfigDict, Field, NonNegativeInt, PositiveFloat
+from pydantic import Field, NonNegativeInt, PositiveFloat
 
 from servoqp._validation import FloatArray
+from servoqp.config.base import StrictModel
 from servoqp.constraints import CONSTRAINTS
 from servoqp.constraints.field_of_view import FieldOfView, FrameFieldOfView
 from servoqp.exceptions import ConfigError, ServoqpError
@@ -37,12 +38,6 @@ Point3 = tuple[float, float, float]
 
 PYTHON_ONLY_TASKS = frozenset({"gradient"})
 """Registered task types that take a Python function and so have no YAML form."""
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(
-        extra="forbid", frozen=True, populate_by_name=True, allow_inf_nan=False
-    )
 
 
 @dataclass
@@ -112,7 +107,7 @@ class BuildEnvironment:
                 raise ConfigError(f"needs {NEEDS[need]}.")
 
 
-class PoseConfig(_Strict):
+class PoseConfig(StrictModel):
     """A pose in the world: position, then roll-pitch-yaw (``R = Rz(yaw) Ry(pitch) Rx(roll)``)."""
 
     position: Point3 = Field(description="Position (x, y, z) in the world, m.")
@@ -126,7 +121,7 @@ class PoseConfig(_Strict):
         return pin.SE3(rotation, np.array(self.position))
 
 
-class TaskSpecBase(_Strict):
+class TaskSpecBase(StrictModel):
     """What every task has."""
 
     type: str
@@ -428,7 +423,7 @@ class BuiltConstraint(NamedTuple):
     envelopes: Mapping[str, float] = MappingProxyType({})
 
 
-class ConstraintSpecBase(_Strict):
+class ConstraintSpecBase(StrictModel):
     """What every constraint has."""
 
     type: str
@@ -586,7 +581,7 @@ CONSTRAINT_SPECS: dict[str, type[ConstraintSpecBase]] = {
 """The spec of each YAML constraint type, by its registry name."""
 
 
-class TaskStackConfig(_Strict):
+class TaskStackConfig(StrictModel):
     """Your own controller: tasks and constraints of the registry, weighted or prioritised."""
 
     law: Literal["qp"]

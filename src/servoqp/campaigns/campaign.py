@@ -1,0 +1,247 @@
+"""Run a campaign: its jobs on a local process pool, a Dask cluster or a Ray cluster.
+
+Each (scene, controller) run is a :class:`~servoqp.campaigns.runs.Job`, complete in itself;
+the engine only distributes :func:`~servoqp.campaigns.runs.run_job` (no scheduler of ours).
+Rows come back as runs finish and are committed one by one by this process, the store's only
+writer, so a campaign killed at any moment resumes (``resume=True``) where it stopped, with
+no row lost or written twice, and gives the same rows on any engine.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import os
+import traceback
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from servoqp.campaigns.runs import Job, run_job
+from servoqp.campaigns.scenes import SceneSampler
+from servoqp.campaigns.spec import CampaignSpec
+from servoqp.campaigns.store import CampaignStore
+from servoqp.config.loader import scenario_from_mapping
+from servoqp.exceptions import ConfigError, ServoqpError
+from servoqp.sim.scenario import build_scenario
+
+ENGINES = ("local", "dask", "ray")
+
+
+def jobs(spec: CampaignSpec, base_dir: Path) -> list[Job]:
+    """Every run of the campaign, scene by scene, controller by controller.
+
+    Raises:
+        ConfigError: if a controller section is not one the base scenario's robot takes
+            (checked on the first scene, before anything runs).
+    """
+    sampler = SceneSampler(spec, base_dir)
+    found: list[Job] = []
+    where = str(sampler.base_file.parent)
+    for index in range(spec.scenes):
+        scene = sampler.draw(index)
+        for name, section in spec.controllers.items():
+            variants = [False, True] if spec.obstacle_free else [False]
+            for free in variants:
+                mapping = copy.deepcopy(scene.mapping)
+                mapping["controller"] = copy.deepcopy(section)
+                mapping["name"] = f"{scene.mapping['name']}-{name}" + ("-free" if free else "")
+                if free:
+                    mapping["scene"]["obstacles"] = []
+                if index == 0 and not free:
+                    _check(mapping, name, sampler.base_file)
+                job = Job(
+                    index, name, free, mapping, where, scene.distance, scene.obstacles,
+                    spec.success,
+                )  # fmt: skip
+                found.append(job)
+    return found
+
+
+def _check(mapping: dict[str, Any], name: str, base_file: Path) -> None:
+    try:
+        build_scenario(scenario_from_mapping(mapping, f"controllers.{name}"), base_file.parent)
+    except ServoqpError as exc:
+        raise ConfigError(f"controllers.{name}: {exc}") from None
+
+
+def _safe(job: Job) -> dict[str, Any]:
+    """:func:`run_job`, with an unexpected error made the row's reason (the campaign goes on)."""
+    try:
+        return run_job(job)
+    except Exception as exc:  # a row says what went wrong, and the campaign goes on
+        last = traceback.extract_tb(exc.__traceback__)[-1]
+        where = f"{Path(last.filename).name}:{last.lineno}"
+        return {
+            "scene": job.scene, "controller": job.controller,
+            "obstacle_free": int(job.obstacle_free), "distance": job.distance,
+            "obstacles": 0 if job.obstacle_free else job.obstacles, "success": 0,
+            "reason": f"error: {type(exc).__name__}: {exc} ({where})", "status": "error",
+            "path": [],
+        }  # fmt: skip
+
+
+def _local(todo: list[Job], workers: int, _: str | None) -> Iterator[dict[str, Any]]:
+    if workers <= 1:
+        for job in todo:
+            yield _safe(job)
+        return
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = [pool.submit(_safe, job) for job in todo]
+        for future in as_completed(futures):
+            yield future.result()
+
+
+def _dask(todo: list[Job], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
+    try:
+        from distributed import Client, LocalCluster
+        from distributed import as_completed as dask_completed
+    except ImportError:
+        raise ConfigError(
+            "--engine dask needs Dask distributed: pip install 'servoqp[cluster]'."
+        ) from None
+    cluster = None
+    if address is None:  # a local cluster of `workers` processes
+        cluster = LocalCluster(  # type: ignore[no-untyped-call]
+            n_workers=max(1, workers), threads_per_worker=1, processes=True,
+            dashboard_address=None,
+        )  # fmt: skip
+    client = Client(address if address is not None else cluster)  # type: ignore[no-untyped-call]
+    try:
+        futures = client.map(_safe, todo, pure=False)
+        for future in dask_completed(futures):  # type: ignore[no-untyped-call]
+            yield future.result()
+    finally:
+        client.close()  # type: ignore[no-untyped-call]
+        if cluster is not None:
+            cluster.close()
+
+
+def _ray(todo: list[Job], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError("--engine ray needs Ray: pip install 'servoqp[cluster]'.") from None
+    started = not ray.is_initialized()
+    if started:
+        options: dict[str, Any] = {"log_to_driver": False, "include_dashboard": False}
+        if address is None:
+            options["num_cpus"] = max(1, workers)
+        ray.init(address=address, **options)
+    try:
+        remote = ray.remote(_safe)
+        pending = [remote.remote(job) for job in todo]
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            yield ray.get(done[0])
+    finally:
+        if started:
+            ray.shutdown()
+
+
+ENGINE: dict[str, Callable[[list[Job], int, str | None], Iterator[dict[str, Any]]]] = {
+    "local": _local, "dask": _dask, "ray": _ray,
+}  # fmt: skip
+
+
+@dataclass
+class Progress:
+    """Success so far, by controller (with obstacles only)."""
+
+    done: int = 0
+    succeeded: dict[str, int] | None = None
+    runs: dict[str, int] | None = None
+
+    def add(self, row: dict[str, Any]) -> None:
+        """Count a finished run."""
+        self.done += 1
+        if row["obstacle_free"]:
+            return
+        self.succeeded = self.succeeded or {}
+        self.runs = self.runs or {}
+        name = row["controller"]
+        self.runs[name] = self.runs.get(name, 0) + 1
+        self.succeeded[name] = self.succeeded.get(name, 0) + int(row["success"])
+
+    def rates(self) -> str:
+        """The success rate so far of each controller, for the progress bar."""
+        if not self.runs:
+            return ""
+        succeeded = self.succeeded or {}
+        return " ".join(
+            f"{name} {100.0 * succeeded.get(name, 0) / n:.0f}%" for name, n in self.runs.items()
+        )
+
+
+def run_campaign(
+    spec: CampaignSpec,
+    base_dir: Path,
+    out: Path,
+    *,
+    resume: bool = False,
+    workers: int = 1,
+    engine: str = "local",
+    address: str | None = None,
+    quiet: bool = False,
+) -> CampaignStore:
+    """Run what the campaign has not run yet into ``out/campaign.sqlite``.
+
+    Raises:
+        ConfigError: ``out`` holds a campaign and ``resume`` is not set, or another campaign;
+            an unknown engine; a controller the robot does not take.
+    """
+    if engine not in ENGINES:
+        raise ConfigError(f"--engine {engine!r}: one of {', '.join(ENGINES)}.")
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out}: a file, not a directory.")
+    db = out / "campaign.sqlite"
+    if db.exists() and not resume:
+        raise ConfigError(
+            f"{out} holds a campaign already: --resume to go on with it, or another --out."
+        )
+    todo = jobs(spec, base_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        store = CampaignStore(db, spec.digest())
+    except ValueError as exc:
+        raise ConfigError(f"--resume: {exc}; give another --out.") from None
+    done = store.keys()
+    todo = [job for job in todo if job.key not in done]
+    progress = Progress()
+    total = len(todo)
+    # disable=None: no bar where stderr is no terminal (a log is not filled with its redraws)
+    bar = tqdm(
+        total=total, desc=spec.name, unit="run", disable=True if quiet or not total else None,
+        dynamic_ncols=True, mininterval=1.0,
+    )  # fmt: skip
+    for row in ENGINE[engine](todo, workers, address):
+        store.add(row)
+        progress.add(row)
+        bar.update(1)
+        bar.set_postfix_str(progress.rates(), refresh=False)
+    bar.close()
+    return store
+
+
+def default_workers() -> int:
+    """The local pool's default size: the machine's cores."""
+    return max(1, os.cpu_count() or 1)
+
+
+def wilson(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """The 95 % Wilson score interval of a success rate (``(nan, nan)`` for no runs)."""
+    if n == 0:
+        return math.nan, math.nan
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def unique(values: Iterable[str]) -> list[str]:
+    """The values in first-seen order, once each."""
+    return list(dict.fromkeys(values))

@@ -1,0 +1,228 @@
+"""A campaign's report: ``report.md``, its figures and one reproducer YAML per failure.
+
+Per controller, on the scenes with their obstacles: the success rate with its 95 % Wilson
+interval, collisions, the reasons of the failures, and the distributions of the least
+clearance, the time to converge and the path length; the same scenes without obstacles (the
+check that the budget is enough); a gallery of the worst runs (their paths among their
+obstacles); and for each failed run ``reproducers/<scene>-<controller>.yaml``, the scenario
+that ``servoqp run`` replays to the same numbers.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Circle as CirclePatch
+
+from servoqp.campaigns.campaign import jobs, unique, wilson
+from servoqp.campaigns.runs import Job
+from servoqp.campaigns.spec import CampaignSpec, dump
+
+GALLERY = 6
+"""How many of the worst runs the gallery draws."""
+
+
+def _rate(rows: list[dict[str, Any]]) -> tuple[int, int, float, float, float]:
+    n = len(rows)
+    k = sum(int(r["success"]) for r in rows)
+    low, high = wilson(k, n)
+    return k, n, (k / n if n else math.nan), low, high
+
+
+def _quantiles(values: list[float]) -> str:
+    finite = np.array([v for v in values if math.isfinite(v)])
+    if not len(finite):
+        return "n/a"
+    p10, p50, p90 = np.percentile(finite, [10, 50, 90])
+    return f"{p50:.3g} ({p10:.3g}-{p90:.3g})"
+
+
+def _badness(row: dict[str, Any]) -> tuple[int, float]:
+    """Failures first (collisions before all), then the least clearance."""
+    order = {"collided": 0, "": 9}
+    clearance = row["min_clearance"]
+    return (order.get(row["reason"], 1), clearance if math.isfinite(clearance) else math.inf)
+
+
+def write_report(
+    spec: CampaignSpec, base_dir: Path, rows: list[dict[str, Any]], out: Path
+) -> Path:
+    """Write ``out/report.md``, ``out/figures/`` and ``out/reproducers/``; the report's path."""
+    figures = out / "figures"
+    figures.mkdir(parents=True, exist_ok=True)
+    by_key = {job.key: job for job in jobs(spec, base_dir)}
+    names = unique([*spec.controllers, *(r["controller"] for r in rows)])
+    cluttered = {
+        n: [r for r in rows if r["controller"] == n and not r["obstacle_free"]] for n in names
+    }
+    free = {n: [r for r in rows if r["controller"] == n and r["obstacle_free"]] for n in names}
+    lines = [
+        f"# Campaign {spec.name}",
+        "",
+        spec.description.strip(),
+        "",
+        f"{spec.scenes} scenes (seed {spec.seed}) drawn on `{spec.base}`; {len(rows)} runs in the "
+        "store. Success: the run ends `completed` (no collision of the robot's outline, no "
+        "failed solve), the target in view throughout, "
+        f"`||s - s*|| < {spec.success.feature_error}` at the end of the budget "
+        f"({spec.success.budget_s:g} s + {spec.success.budget_per_m_s:g} s per metre of "
+        "target distance), not stuck, not "
+        "chattering (docs/campaigns.md).",
+        "",
+        "| controller | success | 95 % interval | collisions | failures by reason "
+        "| min clearance, m | time to converge, s | path length, m | obstacle-free success |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name in names:
+        rs = cluttered[name]
+        k, n, rate, low, high = _rate(rs)
+        reasons = Counter(r["reason"] for r in rs if r["reason"])
+        listed = ", ".join(f"{why} {count}" for why, count in reasons.most_common()) or "none"
+        fk, fn, _, _, _ = _rate(free[name])
+        lines.append(
+            f"| {name} | {k}/{n} ({100 * rate:.1f} %) | {100 * low:.1f}-{100 * high:.1f} % | "
+            f"{reasons.get('collided', 0)} | {listed} | "
+            f"{_quantiles([r['min_clearance'] for r in rs])} | "
+            f"{_quantiles([r['time_to_converge'] for r in rs])} | "
+            f"{_quantiles([r['path_length'] for r in rs])} | "
+            + (f"{fk}/{fn}" if fn else "not run")
+            + " |"
+        )
+    lines += ["", "Distributions: median (10th-90th percentile).", ""]
+    _rates_figure(names, cluttered, figures / "success.png")
+    for column, label in (
+        ("min_clearance", "least clearance of the robot's outline, m"),
+        ("time_to_converge", "time to converge, s"),
+        ("path_length", "path length of the base, m"),
+    ):
+        _histogram(names, cluttered, column, label, figures / f"{column}.png")
+    worst = sorted((r for r in rows if not r["obstacle_free"]), key=_badness)[:GALLERY]
+    if worst:
+        _gallery(worst, by_key, figures / "gallery.png")
+    lines += [
+        "![success](figures/success.png)",
+        "",
+        "![least clearance](figures/min_clearance.png)",
+        "![time to converge](figures/time_to_converge.png)",
+        "![path length](figures/path_length.png)",
+        "",
+        "## The worst runs",
+        "",
+        "| scene | controller | reason | min clearance, m | final error | reproducer |",
+        "|---|---|---|---|---|---|",
+    ]
+    reproducers = out / "reproducers"
+    failed = [r for r in rows if not r["success"]]
+    if failed:
+        reproducers.mkdir(exist_ok=True)
+    for row in failed:
+        job = by_key.get((row["scene"], row["controller"], row["obstacle_free"]))
+        if job is not None:
+            (reproducers / _reproducer_name(job)).write_text(reproducer(job))
+    for row in worst:
+        job = by_key.get((row["scene"], row["controller"], row["obstacle_free"]))
+        link = f"[yaml](reproducers/{_reproducer_name(job)})" if job and not row["success"] else ""
+        lines.append(
+            f"| {row['scene']} | {row['controller']} | {row['reason'] or 'success'} | "
+            f"{row['min_clearance']:.3f} | {row['final_error']:.3g} | {link} |"
+        )
+    if worst:
+        lines += ["", "![the worst runs](figures/gallery.png)"]
+    lines += [
+        "",
+        f"{len(failed)} failed run(s), each with its scenario in `reproducers/`: "
+        "`servoqp run reproducers/<file>.yaml` replays it to the same numbers.",
+        "",
+    ]
+    report = out / "report.md"
+    report.write_text("\n".join(lines))
+    return report
+
+
+def _reproducer_name(job: Job | None) -> str:
+    if job is None:
+        return ""
+    suffix = "-free" if job.obstacle_free else ""
+    return f"scene{job.scene:05d}-{job.controller}{suffix}.yaml"
+
+
+def reproducer(job: Job) -> str:
+    """The YAML of a job's scenario, with where it comes from."""
+    header = (
+        f"# Reproducer: scene {job.scene} of the campaign, controller {job.controller}"
+        f"{' (without its obstacles)' if job.obstacle_free else ''}.\n"
+        "# servoqp run this-file.yaml replays the run to the same numbers.\n"
+    )
+    return header + dump(job.mapping)
+
+
+def _rates_figure(names: list[str], rows: dict[str, list[dict[str, Any]]], path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(5.5, 3.2), layout="constrained")
+    for i, name in enumerate(names):
+        k, n, rate, low, high = _rate(rows[name])
+        if not n:
+            continue
+        ax.bar(i, 100 * rate, color="#4C72B0")
+        ax.errorbar(i, 100 * rate, yerr=[[100 * (rate - low)], [100 * (high - rate)]],
+                    color="black", capsize=4)  # fmt: skip
+        ax.text(i, 2, f"{k}/{n}", ha="center", color="white")
+    ax.set_xticks(range(len(names)), names)
+    ax.set_ylim(0, 105)
+    ax.set_ylabel("success, % (95 % interval)")
+    ax.set_title("Success on the scenes with obstacles")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _histogram(
+    names: list[str], rows: dict[str, list[dict[str, Any]]], column: str, label: str, path: Path
+) -> None:
+    fig, ax = plt.subplots(figsize=(5.5, 3.2), layout="constrained")
+    values = {n: [r[column] for r in rows[n] if math.isfinite(r[column])] for n in names}
+    everything = [v for vs in values.values() for v in vs]
+    if everything:
+        bins = np.linspace(min(everything), max(everything) + 1e-9, 25).tolist()
+        for name in names:
+            if values[name]:
+                ax.hist(values[name], bins=bins, histtype="step", linewidth=1.5, label=name)
+        ax.legend()
+    ax.set_xlabel(label)
+    ax.set_ylabel("runs")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _gallery(worst: list[dict[str, Any]], jobs_by_key: dict[Any, Job], path: Path) -> None:
+    columns = min(3, len(worst))
+    rows = math.ceil(len(worst) / columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.2 * rows),
+                             layout="constrained", squeeze=False)  # fmt: skip
+    for ax, row in zip(axes.flat, worst, strict=False):
+        job = jobs_by_key.get((row["scene"], row["controller"], row["obstacle_free"]))
+        if job is not None:
+            scene = job.mapping["scene"]
+            for o in scene["obstacles"]:
+                ax.add_patch(CirclePatch(o["center"], o["radius"], color="#55555F"))
+            tx, ty = scene["target"]["center"]
+            ax.plot([tx, tx], [ty - 0.25, ty + 0.25], color="#C44E52", linewidth=3)
+        path_xy = np.array(row["path"]) if row["path"] else np.zeros((0, 2))
+        if len(path_xy):
+            ax.plot(path_xy[:, 0], path_xy[:, 1], color="#4C72B0")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x, m", fontsize=8)
+        ax.set_ylabel("y, m", fontsize=8)
+        ax.set_title(f"scene {row['scene']}, {row['controller']}: {row['reason'] or 'success'}",
+                     fontsize=9)  # fmt: skip
+    for ax in list(axes.flat)[len(worst) :]:
+        ax.axis("off")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

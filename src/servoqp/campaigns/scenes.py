@@ -1,0 +1,166 @@
+"""Random scenes of a campaign: each a complete scenario mapping, drawn from its own seed.
+
+The paper's robot starts at the origin, its base turned ``heading`` from the camera's line of
+sight and its arm's first joint pointing the camera along ``+x``; the target faces it
+``target_distance`` m ahead of the camera; the obstacles are circles about the straight line
+from the base to the target, none closer than the distribution's clearances to the robot's
+start, to the base's place at the goal, to the target or to each other.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from servoqp.campaigns.spec import CampaignSpec
+from servoqp.config.loader import load_yaml, scenario_from_mapping
+from servoqp.exceptions import ConfigError
+from servoqp.sim.scenario import build_scenario
+
+BASE_RADIUS = 0.51
+"""The radius of a circle about the paper robot's footprint (0.62 x 0.58 m about its axle), m."""
+
+TRIES = 200
+"""Draws of one obstacle before the scene keeps fewer."""
+
+
+@dataclass(frozen=True)
+class Scene:
+    """One drawn scene.
+
+    Attributes:
+        index: Its number in the campaign.
+        mapping: The scenario (without its controller), as YAML would give it.
+        distance: The target's distance from the camera at the start, m.
+        obstacles: How many obstacles it has.
+    """
+
+    index: int
+    mapping: dict[str, Any]
+    distance: float
+    obstacles: int
+
+
+class SceneSampler:
+    """Draws the scenes of a campaign (see the module docstring).
+
+    Args:
+        spec: The campaign.
+        base_dir: The directory the campaign's paths are relative to.
+
+    Raises:
+        ConfigError: if the base scenario is not the paper robot's, or cannot be read.
+    """
+
+    def __init__(self, spec: CampaignSpec, base_dir: Path) -> None:
+        self.spec = spec
+        base_file = (base_dir / spec.base).resolve()
+        data = load_yaml(base_file)
+        config = scenario_from_mapping(data, str(base_file))
+        if config.robot.type != "paper" or config.scene.target is None:
+            raise ConfigError(
+                f"{base_file}: a campaign's base is a scenario of the paper's robot with a "
+                "target (its robot, sensors, bounds and period are kept)."
+            )
+        self.base = dict(data)
+        self.base_file = base_file
+        self._scenario = build_scenario(config, base_file.parent, base_file)
+        target = config.scene.target
+        self.side = target.side
+        self.desired_distance = target.desired_distance
+
+    def camera(self, theta: float, q1: float) -> tuple[float, float]:
+        """The camera's position in the plane at the start, m."""
+        q = np.array([0.0, 0.0, theta, q1, 0.0])
+        pose = self._scenario.sensors.camera.pose(q)  # type: ignore[union-attr]
+        return float(pose[0, 3]), float(pose[1, 3])
+
+    def draw(self, index: int) -> Scene:
+        """Scene ``index`` (the same for the same campaign seed, whatever else is drawn)."""
+        spec, d = self.spec, self.spec.distribution
+        rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(index,)))
+        distance = float(rng.uniform(*d.target_distance))
+        heading = math.radians(float(rng.uniform(*d.heading_deg)))
+        q1 = math.pi / 2.0 - heading  # the camera's yaw is theta + q1 - pi/2: along +x
+        cx, cy = self.camera(heading, q1)
+        target = (cx + distance, cy)
+        goal = (target[0] - self.desired_distance - (cx - 0.0), target[1] - cy)
+        obstacles = self._obstacles(rng, target, goal)
+        image_noise = float(rng.uniform(*d.image_noise_px))
+        laser_noise = float(rng.uniform(*d.laser_noise_std))
+        noise_seed = int(rng.integers(0, 2**31 - 1))
+        mapping = copy.deepcopy(self.base)
+        mapping.pop("controller", None)
+        mapping.pop("description", None)
+        mapping["name"] = f"{spec.name}-{index:05d}"
+        mapping["description"] = (
+            f"Scene {index} of campaign {spec.name} (seed {spec.seed}): the target "
+            f"{distance:.2f} m ahead of the camera, the base turned {math.degrees(heading):.1f} "
+            f"deg from it, {len(obstacles)} obstacle(s)."
+        )
+        mapping["scene"] = {
+            "target": {
+                "center": [round(target[0], 6), round(target[1], 6)],
+                "facing_deg": 180.0,
+                "side": self.side,
+                "desired_distance": self.desired_distance,
+            },
+            "obstacles": obstacles,
+        }
+        mapping["initial"] = {
+            "x": 0.0,
+            "y": 0.0,
+            "theta_deg": round(math.degrees(heading), 9),
+            "joints_deg": {"q1": round(math.degrees(q1), 9), "q5": 0.0},
+        }
+        simulation = dict(mapping.get("simulation") or {})
+        dt = float(simulation.get("dt", 0.01))
+        budget = spec.success.budget(distance)
+        simulation.update(
+            {
+                "duration": round(math.ceil(budget / dt) * dt, 9),
+                "image_noise_px": round(image_noise, 9),
+                "seed": noise_seed,
+            }
+        )
+        mapping["simulation"] = simulation
+        sensors = dict(mapping.get("sensors") or {})
+        laser = dict(sensors.get("laser") or {})
+        laser["noise_std"] = round(laser_noise, 9)
+        sensors["laser"] = laser
+        mapping["sensors"] = sensors
+        return Scene(index, mapping, distance, len(obstacles))
+
+    def _obstacles(
+        self, rng: np.random.Generator, target: tuple[float, float], goal: tuple[float, float]
+    ) -> list[dict[str, Any]]:
+        """Circles about the line from the base (the origin) to the target."""
+        o = self.spec.distribution.obstacles
+        count = int(rng.integers(o.count[0], o.count[1] + 1))
+        length = math.hypot(*target)
+        ux, uy = target[0] / length, target[1] / length
+        placed: list[tuple[float, float, float]] = []
+        for _ in range(count):
+            for _ in range(TRIES):
+                r = float(rng.uniform(*o.radius))
+                s = float(rng.uniform(*o.along)) * length
+                w = float(rng.uniform(*o.lateral))
+                x, y = s * ux - w * uy, s * uy + w * ux
+                keep = (
+                    math.hypot(x, y) >= r + BASE_RADIUS + o.start_clearance
+                    and math.hypot(x - goal[0], y - goal[1]) >= r + BASE_RADIUS + o.start_clearance
+                    and math.hypot(x - target[0], y - target[1]) >= r + o.target_clearance
+                    and all(math.hypot(x - a, y - b) >= r + c + o.gap for a, b, c in placed)
+                )
+                if keep:
+                    placed.append((x, y, r))
+                    break
+        return [
+            {"type": "circle", "center": [round(x, 6), round(y, 6)], "radius": round(r, 6)}
+            for x, y, r in placed
+        ]

@@ -1,0 +1,192 @@
+"""A campaign's YAML: the scene distribution, its seed, the controllers, what success is.
+
+A campaign draws ``scenes`` random scenes of the paper's robot from :class:`SceneDistribution`
+and runs each under every controller of ``controllers``. Scene ``i`` is drawn from its own
+generator (``numpy.random.SeedSequence(seed).spawn``), so that it is the same whatever the
+number of scenes, the workers or the engine. docs/campaigns.md describes the keys.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Annotated, Any
+
+import yaml
+from pydantic import (
+    Field,
+    NonNegativeFloat,
+    PositiveFloat,
+    ValidationError,
+    model_validator,
+)
+
+from servoqp.config.base import StrictModel
+from servoqp.config.loader import load_yaml, validation_error
+from servoqp.exceptions import ConfigError
+
+MAX_SCENES = 1_000_000
+"""The most scenes a campaign may draw."""
+
+
+Interval = tuple[float, float]
+
+
+def _ordered(name: str, interval: tuple[float, float]) -> None:
+    if interval[0] > interval[1]:
+        raise ValueError(f"{name}: [low, high] with low <= high, got {list(interval)}")
+
+
+class ObstacleDistribution(StrictModel):
+    """Circular obstacles about the straight line from the base to the target."""
+
+    count: tuple[Annotated[int, Field(ge=0, le=50)], Annotated[int, Field(ge=0, le=50)]] = Field(
+        (1, 5), description="How many obstacles, [least, most] (uniform)."
+    )
+    radius: tuple[PositiveFloat, PositiveFloat] = Field(
+        (0.1, 0.4), description="Radius, [least, most], m (uniform)."
+    )
+    along: tuple[
+        Annotated[float, Field(ge=0.0, le=1.0)], Annotated[float, Field(ge=0.0, le=1.0)]
+    ] = Field(
+        (0.15, 0.8),
+        description="Where along the line from the base to the target, as a fraction of its "
+        "length, [least, most] (uniform).",
+    )
+    lateral: Interval = Field(
+        (-0.8, 0.8), description="Offset of the centre from the line, [least, most], m (uniform)."
+    )
+    gap: NonNegativeFloat = Field(
+        0.1, description="Least free space between two obstacles, m (an obstacle closer is drawn "
+        "again)."
+    )  # fmt: skip
+    start_clearance: NonNegativeFloat = Field(
+        0.5, description="Least free space between an obstacle and the robot's start, m."
+    )
+    target_clearance: NonNegativeFloat = Field(
+        1.5, description="Least distance from an obstacle's surface to the target, m."
+    )
+
+    @model_validator(mode="after")
+    def _intervals(self) -> ObstacleDistribution:
+        for name in ("count", "radius", "along", "lateral"):
+            _ordered(name, getattr(self, name))
+        return self
+
+
+class SceneDistribution(StrictModel):
+    """The scenes: the target ahead of the camera, the base's heading, obstacles, noise."""
+
+    target_distance: tuple[PositiveFloat, PositiveFloat] = Field(
+        (6.0, 14.0),
+        description="The target's distance from the camera at the start, along its optical "
+        "axis, [least, most], m (uniform).",
+    )
+    heading_deg: Interval = Field(
+        (-45.0, 45.0),
+        description="The base's heading from the camera's line of sight, [least, most], deg "
+        "(uniform); the arm's first joint points the camera at the target.",
+    )
+    obstacles: ObstacleDistribution = Field(default_factory=ObstacleDistribution)
+    image_noise_px: tuple[NonNegativeFloat, NonNegativeFloat] = Field(
+        (0.0, 0.0), description="Image noise, px, [least, most] (uniform)."
+    )
+    laser_noise_std: tuple[NonNegativeFloat, NonNegativeFloat] = Field(
+        (0.0, 0.0), description="Laser range noise, m, [least, most] (uniform)."
+    )
+
+    @model_validator(mode="after")
+    def _intervals(self) -> SceneDistribution:
+        for name in ("target_distance", "heading_deg", "image_noise_px", "laser_noise_std"):
+            _ordered(name, getattr(self, name))
+        if not (self.heading_deg[0] > -90.0 and self.heading_deg[1] < 90.0):
+            raise ValueError("heading_deg: within (-90, 90) deg, where the arm can aim")
+        return self
+
+
+class SuccessConfig(StrictModel):
+    """What a run must do to succeed (docs/campaigns.md, "Success")."""
+
+    feature_error: PositiveFloat = Field(
+        0.05, description="||s - s*|| (normalised coordinates) to reach and keep."
+    )
+    budget_s: PositiveFloat = Field(60.0, description="The time budget's constant part, s.")
+    budget_per_m_s: NonNegativeFloat = Field(
+        12.0, description="The time budget's part per metre of target distance, s/m."
+    )
+    stuck_window_s: PositiveFloat = Field(
+        20.0, description="A run is stuck if its base moves less than stuck_distance_m in the "
+        "last stuck_window_s without having converged, s."
+    )  # fmt: skip
+    stuck_distance_m: PositiveFloat = Field(0.01, description="See stuck_window_s, m.")
+    chatter_window_s: PositiveFloat = Field(
+        10.0, description="The window of the last seconds in which chattering is counted, s."
+    )
+    chatter_per_s: PositiveFloat = Field(
+        5.0, description="A run chatters above this many sign changes of v or omega per second "
+        "(among commands above 1e-3 in size) in the last chatter_window_s."
+    )  # fmt: skip
+
+    def budget(self, distance: float) -> float:
+        """The time budget of a scene whose target is ``distance`` m away, s."""
+        return self.budget_s + self.budget_per_m_s * distance
+
+
+class CampaignSpec(StrictModel):
+    """A campaign (see the module docstring)."""
+
+    name: str = Field(description="The campaign's name.")
+    description: str = Field("", description="What it measures.")
+    base: str = Field(
+        description="A paper-robot scenario file (robot, sensors, bounds, simulation's dt) the "
+        "scenes are drawn on, relative to this file."
+    )
+    seed: Annotated[int, Field(ge=0, lt=2**63)] = Field(0, description="The campaign's seed.")
+    scenes: Annotated[int, Field(ge=1, le=MAX_SCENES)] = Field(100, description="How many scenes.")
+    distribution: SceneDistribution = Field(default_factory=SceneDistribution)
+    success: SuccessConfig = Field(default_factory=SuccessConfig)
+    controllers: dict[str, dict[str, Any]] = Field(
+        description="The controllers to compare, by name: each a scenario's controller section."
+    )
+    obstacle_free: bool = Field(
+        True,
+        description="Also run every controller on each scene without its obstacles (the "
+        "success definition's check that the budget is enough).",
+    )
+
+    @model_validator(mode="after")
+    def _controllers(self) -> CampaignSpec:
+        if not self.controllers:
+            raise ValueError("controllers: name at least one controller")
+        for name, section in self.controllers.items():
+            if not isinstance(section, dict) or "law" not in section:
+                raise ValueError(f"controllers.{name}: a controller section with its law")
+        return self
+
+    def digest(self) -> str:
+        """A hash of the campaign's content: a resumed campaign must be the same one."""
+        text = json.dumps(self.model_dump(mode="json"), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def load_campaign(path: str | Path) -> tuple[CampaignSpec, Path]:
+    """A campaign file, validated, and the directory its paths are relative to.
+
+    Raises:
+        ConfigError: naming the file and the key path of what is wrong.
+    """
+    file = Path(path)
+    data = load_yaml(file)
+    if not isinstance(data, dict):
+        raise ConfigError(f"{file}: a campaign is a mapping of keys.")
+    try:
+        spec = CampaignSpec.model_validate(data)
+    except ValidationError as exc:
+        raise validation_error(exc, CampaignSpec, str(file)) from None
+    return spec, file.resolve().parent
+
+
+def dump(data: Any) -> str:
+    """YAML of plain data, in the order given."""
+    return yaml.safe_dump(data, sort_keys=False, allow_unicode=True)

@@ -1,0 +1,251 @@
+"""Campaigns: scenes drawn from their own seeds, rows committed as runs finish, a kill resumed
+with nothing lost or repeated, the same rows on a process pool, Dask and Ray, reproducers that
+replay, and success judged by the definition of docs/campaigns.md."""
+
+from __future__ import annotations
+
+import json
+import math
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from servoqp.campaigns.campaign import jobs, run_campaign, wilson
+from servoqp.campaigns.runs import evaluate, sign_changes_per_second
+from servoqp.campaigns.scenes import BASE_RADIUS, SceneSampler
+from servoqp.campaigns.spec import CampaignSpec, SuccessConfig, load_campaign
+from servoqp.campaigns.store import without_paths
+from servoqp.exceptions import ConfigError
+
+ROOT = Path(__file__).resolve().parents[1]
+
+TINY = {
+    "name": "tiny",
+    "base": str(ROOT / "configs" / "paper_method2.yaml"),
+    "seed": 3,
+    "scenes": 2,
+    "distribution": {
+        "target_distance": [4.0, 5.0],
+        "heading_deg": [-20.0, 20.0],
+        "obstacles": {"count": [1, 2], "radius": [0.1, 0.2], "lateral": [-0.3, 0.3]},
+    },
+    "success": {"budget_s": 25.0, "budget_per_m_s": 8.0},
+    "controllers": {"hqp": {"law": "hqp"}, "law15": {"law": "law15"}},
+    "obstacle_free": False,
+}
+
+
+def write(tmp_path: Path, **changes) -> Path:
+    data = json.loads(json.dumps(TINY)) | changes
+    file = tmp_path / "campaign.yaml"
+    file.write_text(yaml.safe_dump(data))
+    return file
+
+
+def comparable(rows):
+    return [{k: v for k, v in row.items() if k != "wall_time"} for row in rows]
+
+
+def servoqp(*args, **kwargs):
+    return subprocess.run(
+        [sys.executable, "-m", "servoqp", *map(str, args)], capture_output=True, text=True,
+        check=False, timeout=300, **kwargs,
+    )  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """The tiny campaign on one process: its rows."""
+    tmp = tmp_path_factory.mktemp("reference")
+    spec, base = load_campaign(write(tmp))
+    store = run_campaign(spec, base, tmp / "out", workers=1, quiet=True)
+    rows = store.rows()
+    store.close()
+    return rows
+
+
+def test_a_spec_names_its_mistakes(tmp_path):
+    with pytest.raises(
+        ConfigError,
+        match=r"distribution\.obstacles: count: \[low, high\] with low <= high, got \[4, 1\]",
+    ):
+        load_campaign(write(tmp_path, distribution={"obstacles": {"count": [4, 1]}}))
+    with pytest.raises(ConfigError, match=r"controllers\.hqp: a controller section with its law"):
+        load_campaign(write(tmp_path, controllers={"hqp": {"lambda": 0.1}}))
+    with pytest.raises(ConfigError, match=r"scenes = 0: Input should be greater than or equal"):
+        load_campaign(write(tmp_path, scenes=0))
+    spec, base = load_campaign(write(tmp_path, controllers={"x": {"law": "hqp", "lamda": 1}}))
+    with pytest.raises(ConfigError, match=r"controllers\.x: .*controller\.lamda: unknown key"):
+        jobs(spec, base)
+
+
+def test_each_scene_is_its_own_seed_and_keeps_its_clearances(tmp_path):
+    spec, base = load_campaign(write(tmp_path, scenes=40, distribution={
+        "obstacles": {"count": [3, 5], "radius": [0.1, 0.4]}}))  # fmt: skip
+    sampler = SceneSampler(spec, base)
+    scenes = [sampler.draw(i) for i in range(40)]
+    assert sampler.draw(17) == scenes[17]  # drawn again, alone: the same
+    fewer = SceneSampler(spec.model_copy(update={"scenes": 3}), base)
+    assert fewer.draw(2) == scenes[2]  # the number of scenes changes nothing
+    o = spec.distribution.obstacles
+    for scene in scenes:
+        target = np.array(scene.mapping["scene"]["target"]["center"])
+        circles = [
+            (np.array(c["center"]), c["radius"]) for c in scene.mapping["scene"]["obstacles"]
+        ]
+        for i, (centre, r) in enumerate(circles):
+            assert np.linalg.norm(centre) >= r + BASE_RADIUS + o.start_clearance - 1e-6
+            assert np.linalg.norm(centre - target) >= r + o.target_clearance - 1e-6
+            for other, s in circles[:i]:
+                assert np.linalg.norm(centre - other) >= r + s + o.gap - 1e-6
+        assert 6.0 <= scene.distance <= 14.0
+        assert scene.mapping["simulation"]["duration"] >= spec.success.budget(scene.distance)
+    assert len({s.obstacles for s in scenes}) > 1
+
+
+def log_of(t, x, v, omega, error, visible=None):
+    n = len(t)
+    return {
+        "t": t, "x": x, "y": np.zeros(n), "v_cmd": v, "omega_cmd": omega,
+        "feature_error": error, "visible": np.ones(n) if visible is None else visible,
+        "clearance": np.full(n, 0.3), "d": np.full(n, 0.8),
+    }  # fmt: skip
+
+
+def test_success_and_each_reason_of_failure():
+    """The definition, on logs made for it: converged; stuck; chattering; lost; not converged."""
+    dt, success = 0.01, SuccessConfig(feature_error=0.05)
+    t = np.arange(0.0, 60.0, dt)
+    smooth = np.exp(-0.1 * t)
+    x = 3.0 * (1.0 - smooth)
+    good = evaluate(log_of(t, x, 0.3 * smooth, 0.0 * t, smooth * 0.5), "completed", dt, success)
+    assert good["success"] == 1
+    assert good["time_to_converge"] == pytest.approx(-10.0 * math.log(0.1), abs=0.02)
+    assert good["chatter_per_s"] == 0.0
+    held = np.where(t < 30.0, x, x[int(30 / dt)])  # the base stops at 30 s, far from the goal
+    stuck = evaluate(log_of(t, held, 0 * t, 0 * t, 0.3 + 0 * t), "completed", dt, success)
+    assert stuck["reason"] == "stuck"
+    sign = np.where(np.arange(len(t)) % 2 == 0, 0.05, -0.05)  # v changes sign at every step
+    chatter = evaluate(log_of(t, x, sign, 0 * t, smooth * 0.5), "completed", dt, success)
+    assert chatter["reason"] == "chattering"
+    assert chatter["chatter_per_s"] == pytest.approx(100.0, rel=0.01)
+    lost = evaluate(log_of(t, x, 0.3 * smooth, 0 * t, smooth * 0.5, visible=(t < 50).astype(float)),
+                    "completed", dt, success)  # fmt: skip
+    assert lost["reason"] == "target_lost"
+    slow = evaluate(log_of(t, x, 0.3 * smooth, 0 * t, 0.2 + 0 * t), "completed", dt, success)
+    assert slow["reason"] == "not_converged"
+    crash = evaluate(log_of(t, x, 0.3 * smooth, 0 * t, smooth), "collided", dt, success)
+    assert crash["reason"] == "collided"
+    assert sign_changes_per_second(np.full(100, 1e-4) * (-1) ** np.arange(100), dt) == 0.0
+
+
+def test_the_wilson_interval():
+    low, high = wilson(95, 100)
+    assert (round(low, 4), round(high, 4)) == (0.8882, 0.9785)  # the textbook's numbers
+    assert wilson(0, 10)[0] == 0.0
+    assert math.isnan(wilson(0, 0)[0])
+
+
+def test_a_process_pool_gives_the_rows_of_one_process(reference, tmp_path):
+    spec, base = load_campaign(write(tmp_path))
+    store = run_campaign(spec, base, tmp_path / "out", workers=2, quiet=True)
+    assert comparable(store.rows()) == comparable(reference)
+    assert len(reference) == 4
+    assert all(r["status"] == "completed" for r in reference)
+
+
+def test_a_killed_campaign_resumes_with_nothing_lost_or_repeated(reference, tmp_path):
+    spec_file = write(tmp_path)
+    out = tmp_path / "out"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "servoqp", "campaign", str(spec_file), "--out", str(out),
+         "--workers", "1", "--quiet"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    )  # fmt: skip
+    db = out / "campaign.sqlite"
+    deadline = time.monotonic() + 120.0
+    while time.monotonic() < deadline:
+        if db.exists():
+            with sqlite3.connect(db) as connection:
+                if connection.execute("SELECT COUNT(*) FROM runs").fetchone()[0] >= 2:
+                    break
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait(timeout=30)
+    with sqlite3.connect(db) as connection:
+        written = connection.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+    assert 2 <= written < 4  # killed in the middle
+    again = servoqp("campaign", spec_file, "--out", out)
+    assert again.returncode == 2
+    assert "holds a campaign already: --resume" in again.stderr
+    resumed = servoqp("campaign", spec_file, "--out", out, "--resume", "--quiet", "--workers", "1")
+    assert resumed.returncode == 0, resumed.stderr
+    spec, _ = load_campaign(spec_file)
+    from servoqp.campaigns.store import CampaignStore
+
+    store = CampaignStore(db, spec.digest())
+    assert comparable(store.rows()) == comparable(reference)  # in key order, once each
+    changed = write(tmp_path, seed=4)
+    other = servoqp("campaign", changed, "--out", out, "--resume")
+    assert other.returncode == 2
+    assert "holds another campaign" in other.stderr
+
+
+def test_dask_gives_the_rows_of_one_process(reference, tmp_path):
+    pytest.importorskip("distributed")
+    from distributed import LocalCluster
+
+    spec, base = load_campaign(write(tmp_path))
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:  # fmt: skip
+        store = run_campaign(spec, base, tmp_path / "out", engine="dask",
+                             address=cluster.scheduler_address, quiet=True)  # fmt: skip
+        assert comparable(store.rows()) == comparable(reference)
+
+
+def test_ray_gives_the_rows_of_one_process(reference, tmp_path):
+    pytest.importorskip("ray")
+    spec, base = load_campaign(write(tmp_path))
+    store = run_campaign(spec, base, tmp_path / "out", engine="ray", workers=2, quiet=True)
+    assert comparable(store.rows()) == comparable(reference)
+
+
+def test_the_report_and_a_reproducer_that_replays_the_numbers(tmp_path):
+    """A threshold no run meets: every run fails (not_converged) and has its reproducer."""
+    spec_file = write(tmp_path, scenes=1, success={"feature_error": 1e-6, "budget_s": 20.0,
+                                                    "budget_per_m_s": 2.0})  # fmt: skip
+    out = tmp_path / "out"
+    result = servoqp("campaign", spec_file, "--out", out, "--quiet", "--workers", "2")
+    assert result.returncode == 0, result.stderr
+    report = (out / "report.md").read_text()
+    assert "| hqp | 0/1 (0.0 %) |" in report
+    assert "not_converged 1" in report
+    for figure in ("success", "min_clearance", "time_to_converge", "path_length", "gallery"):
+        assert (out / "figures" / f"{figure}.png").stat().st_size > 1000
+    spec, _ = load_campaign(spec_file)
+    from servoqp.campaigns.store import CampaignStore
+
+    rows = {
+        r["controller"]: r for r in CampaignStore(out / "campaign.sqlite", spec.digest()).rows()
+    }
+    reproducer = out / "reproducers" / "scene00000-law15.yaml"
+    replay = servoqp("run", reproducer, "--out", tmp_path / "replay", "--quiet", "--no-figures")
+    assert replay.returncode == 0, replay.stderr
+    metrics = json.loads((tmp_path / "replay" / "summary.json").read_text())["metrics"]
+    assert metrics["final_feature_error"] == rows["law15"]["final_error"]
+    assert metrics["min_clearance"] == rows["law15"]["min_clearance"]
+    assert without_paths([rows["law15"]])[0]["reason"] == "not_converged"
+
+
+def test_the_bundled_campaign_is_valid():
+    spec, base = load_campaign(ROOT / "configs" / "campaigns" / "clutter.yaml")
+    assert isinstance(spec, CampaignSpec)
+    first = jobs(spec.model_copy(update={"scenes": 1}), base)
+    assert {job.controller for job in first} == set(spec.controllers)
