@@ -102,7 +102,8 @@ def _dask(todo: list[Job], workers: int, address: str | None) -> Iterator[dict[s
         from distributed import as_completed as dask_completed
     except ImportError:
         raise ConfigError(
-            "--engine dask needs Dask distributed: pip install 'servoqp[cluster]'."
+            "--engine dask needs Dask distributed (servoqp's cluster extra): pip install "
+            "'dask[distributed]'."
         ) from None
     cluster = None
     if address is None:  # a local cluster of `workers` processes
@@ -125,7 +126,9 @@ def _ray(todo: list[Job], workers: int, address: str | None) -> Iterator[dict[st
     try:
         import ray
     except ImportError:
-        raise ConfigError("--engine ray needs Ray: pip install 'servoqp[cluster]'.") from None
+        raise ConfigError(
+            "--engine ray needs Ray (servoqp's cluster extra): pip install ray."
+        ) from None
     started = not ray.is_initialized()
     if started:
         options: dict[str, Any] = {"log_to_driver": False, "include_dashboard": False}

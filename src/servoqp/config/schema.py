@@ -73,6 +73,14 @@ class CameraConfig(StrictModel):
         default_factory=IntrinsicsConfig,
         description="Focal lengths, principal point, image size, px.",
     )
+    dropout: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
+        0.0, description="Probability that a frame is lost (no features that step; a fault)."
+    )
+    lose_points_outside: bool = Field(
+        False,
+        description="A frame with a target point outside the image is lost, as a detector "
+        "loses it (a fault); false: every point is measured, as a simulation can.",
+    )
     interaction: Literal["desired", "current", "mean"] = Field(
         "desired",
         description="The paper's target: interaction matrix L_red(s*) (the paper), L_red(s, Z), "
@@ -103,6 +111,14 @@ class LaserConfig(StrictModel):
     noise_std: NonNegativeFloat = Field(0.0, description="Gaussian range noise, m.")
     window: PositiveFloat = Field(
         0.25, description="Radius of the echoes used to fit the closest obstacle, m."
+    )
+    dropout: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
+        0.0, description="Probability that a beam returns no echo (each beam, each scan)."
+    )
+    spurious: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
+        0.0,
+        description="Probability that a beam returns a spurious echo, its range uniform in "
+        "[min_range, max_range] (each beam, each scan).",
     )
 
     @model_validator(mode="after")
@@ -379,6 +395,19 @@ class SimulationConfig(StrictModel):
         True,
         description="End the run when the controller fails (a failed solve); else command "
         "zero and go on (the run still ends solver_failed).",
+    )
+    latency_steps: Annotated[int, Field(ge=0, le=1000)] = Field(
+        0, description="The controller sees the measurements of this many steps before."
+    )
+    rate_limits: dict[str, PositiveFloat] = Field(
+        default_factory=dict,
+        description="Actuator rate limits by input name, (m/s)/s or (rad/s)/s: each applied "
+        "input changes by at most limit * dt a step (from rest at the start).",
+    )
+    hold_time_constant_s: PositiveFloat = Field(
+        0.5,
+        description="On a lost or non-finite measurement the controller is not asked: the "
+        "applied command decays to zero with this time constant, s, until the data returns.",
     )
 
     @model_validator(mode="after")

@@ -216,6 +216,9 @@ class LaserScanner:
         min_range: Minimum range, m; nearer surfaces give no echo.
         noise_std: Standard deviation of the Gaussian range noise, m.
         seed: Seed of the noise generator (the same seed gives the same scans).
+        dropout: Probability that a beam returns no echo (a fault), each beam of each scan.
+        spurious: Probability that a beam returns a spurious echo, its range uniform in
+            ``[min_range, max_range]`` (a fault), each beam of each scan.
     """
 
     def __init__(
@@ -226,7 +229,14 @@ class LaserScanner:
         min_range: float = 0.02,
         noise_std: float = 0.0,
         seed: int | None = 0,
+        dropout: float = 0.0,
+        spurious: float = 0.0,
     ) -> None:
+        for name, value in (("dropout", dropout), ("spurious", spurious)):
+            if not 0.0 <= value <= 1.0:
+                raise SensorConfigError(f"LaserScanner.{name} is a probability, got {value}.")
+        self.dropout = float(dropout)
+        self.spurious = float(spurious)
         self.fov = positive(fov, "LaserScanner.fov", "rad")
         if self.fov > 2.0 * math.pi + 1e-12:
             raise SensorConfigError(f"LaserScanner.fov must be at most 2 pi rad, got {fov} rad.")
@@ -300,6 +310,14 @@ class LaserScanner:
         if self.noise_std > 0.0:
             noisy = ranges + self._rng.normal(0.0, self.noise_std, size=ranges.shape)
             ranges = np.where(hit, np.maximum(noisy, self.min_range), ranges)
+        if self.dropout > 0.0:  # echoes lost
+            hit = hit & (self._rng.random(len(hit)) >= self.dropout)
+        if self.spurious > 0.0:  # echoes from nothing
+            ghost = self._rng.random(len(hit)) < self.spurious
+            ranges = np.where(
+                ghost, self._rng.uniform(self.min_range, self.max_range, len(hit)), ranges
+            )
+            hit = hit | ghost
         ranges = np.asarray(np.where(hit, ranges, self.max_range), dtype=np.float64)
         return LaserScan(
             self.angles, ranges, hit, self.max_range, self.full_circle, self._directions

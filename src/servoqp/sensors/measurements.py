@@ -27,6 +27,9 @@ class Measurements:
             :attr:`Controller.distance_reference`.
         obstacles: Every obstacle the laser sees, closest first, for controllers that set
             ``uses_all_obstacles``; empty otherwise.
+        fault: Why this step's measurements are missing (a lost camera frame, the target
+            out of the image), empty when they are all there: the simulator then asks no
+            controller (the command holds and decays).
     """
 
     t: float
@@ -36,3 +39,4 @@ class Measurements:
     visible: bool
     obstacle: ObstacleReading
     obstacles: tuple[ObstacleMeasurement, ...] = ()
+    fault: str = ""

@@ -123,7 +123,38 @@ def _scanner(c: Any, seed: int) -> LaserScanner:
     return LaserScanner(
         fov=math.radians(c.fov_deg), resolution=math.radians(c.resolution_deg),
         max_range=c.max_range, min_range=c.min_range, noise_std=c.noise_std, seed=seed,
+        dropout=c.dropout, spurious=c.spurious,
     )  # fmt: skip
+
+
+def _camera_faults(config: ScenarioConfig) -> dict[str, Any]:
+    """The sensor suite's faults: the camera's lost frames, the simulation's latency."""
+    camera = config.sensors.camera
+    return {
+        "camera_dropout": camera.dropout if camera is not None else 0.0,
+        "lose_points_outside": camera.lose_points_outside if camera is not None else False,
+        "latency_steps": config.simulation.latency_steps,
+    }
+
+
+def _fault_parameters(config: ScenarioConfig, robot: Any) -> dict[str, Any]:
+    """The simulation's rate limits (by input, ``inf`` where none) and hold time constant.
+
+    Raises:
+        ConfigError: naming a key that is no input of the robot.
+    """
+    sim = config.simulation
+    limits = None
+    if sim.rate_limits:
+        names = list(robot.input_names)
+        for name in sim.rate_limits:
+            if name not in names:
+                raise ConfigError(
+                    f"simulation.rate_limits.{name}: no input of this robot has that name."
+                    f"{did_you_mean(name, names)} Inputs: {', '.join(names)}."
+                )
+        limits = np.array([sim.rate_limits.get(n, math.inf) for n in names])
+    return {"rate_limits": limits, "hold_time_constant": sim.hold_time_constant_s}
 
 
 def input_bounds(config: ScenarioConfig, robot: Any) -> FloatArray:
@@ -269,6 +300,8 @@ def _paper_scenario(
                 seed=sim.seed + 1,
             ),
             laser=laser,
+            seed=sim.seed,
+            **_camera_faults(config),
         )
         q0 = _paper_initial_state(config, robot)
         controller = build_controller(config, robot, interaction, scene, q0)
@@ -280,6 +313,7 @@ def _paper_scenario(
             integrator=sim.integrator,
             stop_on_collision=sim.stop_on_collision,
             stop_on_failure=sim.stop_on_failure,
+            **_fault_parameters(config, robot),
         )
     except ConfigError as exc:
         raise ConfigError(f"{where}: {exc}") from None
@@ -384,7 +418,7 @@ def _robot_scenario(
     sensors = SensorSuite(
         robot, obstacles, camera=seen, laser=laser, joint_noise_std=sim.joint_noise_std,
         noisy_coordinates=[robot.configuration_index(n) for n in robot.joint_names],
-        seed=sim.seed,
+        seed=sim.seed, **_camera_faults(config),
     )  # fmt: skip
     env = BuildEnvironment(
         robot=robot, q0=q0, obstacles=obstacles, dt=sim.dt,
@@ -418,6 +452,7 @@ def _robot_scenario(
         dt=sim.dt, duration=sim.duration, saturation=sim.saturation,
         bounds=Bounds(limits) if config.bounds else None,
         stop_on_failure=sim.stop_on_failure, stop_on_collision=sim.stop_on_collision,
+        **_fault_parameters(config, robot),
     )  # fmt: skip
     assert isinstance(config.robot, URDFRobotConfig)
     packages = [resolve_path(p, base) for p in config.robot.package_dirs]

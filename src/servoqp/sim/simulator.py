@@ -13,8 +13,9 @@ from __future__ import annotations
 import logging
 import math
 import time
+from collections import deque
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -42,8 +43,21 @@ PHASES: tuple[str, ...] = (
     "after_avoidance",
     "final",
     "stopped",
+    "fault",
 )
 """Codes of the ``phase`` column: its value is the index in this tuple (0 for other labels)."""
+
+LOST_FRAME = "camera frame lost"
+OUT_OF_IMAGE = "target out of the image"
+NOT_FINITE = "non-finite measurement"
+FAULTS: tuple[str, ...] = ("", LOST_FRAME, OUT_OF_IMAGE, NOT_FINITE)
+"""Codes of the ``fault`` column: why a step's measurements were missing (0: none)."""
+
+_FAULT_CODES = {label: float(code) for code, label in enumerate(FAULTS)}
+
+STOPPED_FOR = 5.0
+"""A run whose data is missing for its last ``STOPPED_FOR`` hold time constants (its command
+decayed below 1 %: the robot stopped for want of data) ends ``sensor_fault``."""
 
 _PHASE_CODES = {label: float(code) for code, label in enumerate(PHASES)}
 _EMPTY = np.zeros(0)
@@ -87,6 +101,10 @@ class SimulationParameters:
         stop_on_collision: End the run when the footprint touches an obstacle.
         stop_on_failure: End the run at the first step whose controller fails (a failed solve);
             else the robot is sent zero and the run goes on, and still ends ``solver_failed``.
+        rate_limits: Per input, the most the applied input changes in a second (``inf`` where
+            none; none: no limit).
+        hold_time_constant: On a step without data, the applied command decays to zero with
+            this time constant, s.
     """
 
     dt: float = 0.01
@@ -96,8 +114,14 @@ class SimulationParameters:
     integrator: Literal["exact", "euler"] = "exact"
     stop_on_collision: bool = True
     stop_on_failure: bool = True
+    rate_limits: FloatArray | None = None
+    hold_time_constant: float = 0.5
 
     def __post_init__(self) -> None:
+        if not self.hold_time_constant > 0.0:
+            raise ConfigError(
+                f"simulation.hold_time_constant_s must be > 0 s, got {self.hold_time_constant}."
+            )
         if not self.dt > 0.0 or not math.isfinite(self.dt):
             raise ConfigError(f"simulation.dt must be > 0 s, got {self.dt}.")
         if not self.duration > 0.0 or not math.isfinite(self.duration):
@@ -265,7 +289,10 @@ class SensorSuite:
         laser: The laser on a frame, if any.
         joint_noise_std: Gaussian noise on the measured joint coordinates, rad or m.
         noisy_coordinates: The coordinates of ``q`` that noise applies to (the joints').
-        seed: Seed of the joint noise.
+        seed: Seed of the joint noise (and, apart, of the camera's lost frames).
+        camera_dropout: Probability that a camera frame is lost (a fault).
+        lose_points_outside: A frame with a target point outside the image is lost.
+        latency_steps: The measurements given are those of this many steps before.
     """
 
     def __init__(
@@ -278,9 +305,16 @@ class SensorSuite:
         joint_noise_std: float = 0.0,
         noisy_coordinates: Sequence[int] = (),
         seed: int = 0,
+        camera_dropout: float = 0.0,
+        lose_points_outside: bool = False,
+        latency_steps: int = 0,
     ) -> None:
         if not joint_noise_std >= 0.0:
             raise ConfigError(f"joint noise must be >= 0 (rad or m), got {joint_noise_std}.")
+        if not 0.0 <= camera_dropout <= 1.0:
+            raise ConfigError(f"camera dropout is a probability, got {camera_dropout}.")
+        if int(latency_steps) != latency_steps or latency_steps < 0:
+            raise ConfigError(f"latency is a number of steps >= 0, got {latency_steps}.")
         self.robot = robot
         self.obstacles = list(obstacles)
         self.camera = camera
@@ -288,6 +322,15 @@ class SensorSuite:
         self.joint_noise_std = float(joint_noise_std)
         self._noisy = np.asarray(noisy_coordinates, dtype=int)
         self._rng = np.random.default_rng(seed)
+        self.camera_dropout = float(camera_dropout)
+        self.lose_points_outside = bool(lose_points_outside)
+        self._frames = np.random.default_rng([seed, 2])  # the lost frames, apart from the noise
+        self.latency_steps = int(latency_steps)
+        self._delayed: deque[Measurements] = deque(maxlen=self.latency_steps + 1)
+
+    def reset(self) -> None:
+        """Forget the measurements held back by the latency (a new run)."""
+        self._delayed.clear()
 
     def measure(
         self, q: FloatArray, t: float, reference: str | None = None, all_obstacles: bool = False
@@ -311,7 +354,23 @@ class SensorSuite:
             obstacle, everything = self.laser.measure(q, self.obstacles, reference, all_obstacles)
         else:
             obstacle, everything = NoObstacle(math.inf), ()
-        return Measurements(t, q, s, depths, visible, obstacle, everything)
+        fault = ""
+        if self.camera is not None:
+            if self.camera_dropout > 0.0 and self._frames.random() < self.camera_dropout:
+                fault = LOST_FRAME
+            elif self.lose_points_outside and not visible:
+                fault = OUT_OF_IMAGE
+            if fault:
+                s, depths, visible = (
+                    np.full(len(s), math.nan),
+                    np.full(len(depths), math.nan),
+                    False,
+                )
+        measured = Measurements(t, q, s, depths, visible, obstacle, everything, fault)
+        if not self.latency_steps:
+            return measured
+        self._delayed.append(measured)
+        return self._delayed[0]  # k steps before (the first, for the first k steps)
 
 
 class Simulator:
@@ -384,7 +443,7 @@ class Simulator:
                 names += [f"e{i}" for i in range(self.interaction.C.shape[0])]
             names += ["feature_error", *[f"s{i}" for i in range(2 * n)]]
             names += [f"Z{i}" for i in range(n)] + ["visible"]
-        return (*names, "phase")
+        return (*names, "fault", "phase")
 
     def run(
         self,
@@ -409,24 +468,42 @@ class Simulator:
         frames = np.full((steps, 3), np.nan)  # the laser frame's planar pose, per step
         nu = len(self.robot.input_names)
         self.controller.reset()
+        self.sensors.reset()
         status, message, failures = "completed", "", 0
+        hold = math.exp(-p.dt / p.hold_time_constant)
+        previous = np.zeros(nu)  # the applied command of the step before (at rest at first)
+        faults: dict[str, int] = {}
+        fault, missing = "", 0  # the last step's fault, and how many steps in a row
         start = time.perf_counter()
         rows = 0
         for k in range(steps):
             t = k * p.dt
             measurements = self.sensors.measure(q, t, reference, all_obstacles)
-            try:
-                command = self.controller.step(measurements)
-                if not all_finite(command.qdot):
-                    raise ControlError(
-                        f"{self.controller.name}: non-finite command {command.qdot}."
-                    )
-            except ControlError as exc:
-                status, message = "control_error", f"t = {t:.2f} s: {exc}"
-                command = Command(qdot=np.zeros(nu), phase="stopped")
+            fault = measurements.fault or self._not_finite(measurements)
+            if fault:  # no data: the controller is not asked; the command holds and decays
+                if fault != measurements.fault:
+                    measurements = replace(measurements, fault=fault)
+                faults[fault] = faults.get(fault, 0) + 1
+                missing = missing + 1
+                command = Command(qdot=previous * hold, phase="fault")
+            else:
+                missing = 0
+                try:
+                    command = self.controller.step(measurements)
+                    if not all_finite(command.qdot):
+                        raise ControlError(
+                            f"{self.controller.name}: non-finite command {command.qdot}."
+                        )
+                except ControlError as exc:
+                    status, message = "control_error", f"t = {t:.2f} s: {exc}"
+                    command = Command(qdot=np.zeros(nu), phase="stopped")
             applied = (
                 command.qdot if p.bounds is None else p.bounds.saturate(command.qdot, p.saturation)
             )
+            if p.rate_limits is not None:  # each input moves at most limit * dt from the last
+                step = p.rate_limits * p.dt
+                applied = np.clip(applied, previous - step, previous + step)
+            previous = applied
             clearance = self._fill(data[k], t, q, measurements, command, applied)
             if laser is not None:
                 frames[k] = laser.robot.planar_pose(q, laser.frame)
@@ -451,6 +528,17 @@ class Simulator:
         if failures and status == "completed":
             status = "solver_failed"
             message = f"{failures} failed steps (commanded zero), the first at {message}"
+        if faults:
+            kinds = ", ".join(f"{kind}: {n}" for kind, n in faults.items())
+            total = sum(faults.values())
+            held = f"{total} steps without data ({kinds}): the command held and decayed"
+            stopped = missing * p.dt >= STOPPED_FOR * p.hold_time_constant
+            if stopped and status == "completed":  # the data had not returned at the end
+                status = "sensor_fault"
+                since = (rows - missing) * p.dt
+                message = f"t = {since:.2f} s: {fault}, to the end; {held}"
+            else:
+                message = f"{message}; {held}" if message else held
         self._derive(data[:rows], frames[:rows])
         if progress is not None:
             progress(steps, steps)
@@ -460,6 +548,14 @@ class Simulator:
             SimulationLog(self.columns, data[:rows]), status, message, wall, q,
             tuple(self.robot.configuration_names), tuple(self.robot.input_names),
         )  # fmt: skip
+
+    def _not_finite(self, measurements: Measurements) -> str:
+        """:data:`NOT_FINITE` where the configuration or the image features hold NaN or inf."""
+        if not all_finite(measurements.q):
+            return NOT_FINITE
+        if self.sensors.camera is not None and not all_finite(measurements.s):
+            return NOT_FINITE
+        return ""
 
     def _fill(
         self,
@@ -502,6 +598,7 @@ class Simulator:
             s = measurements.s if len(measurements.s) else np.full(2 * n, nan)
             depths = measurements.depths if len(measurements.depths) else np.full(n, nan)
             values += [nan, *s.tolist(), *depths.tolist(), float(measurements.visible)]
+        values.append(_FAULT_CODES.get(measurements.fault, 0.0))
         values.append(_PHASE_CODES.get(command.phase, 0.0))
         row[:] = values
         return clearance

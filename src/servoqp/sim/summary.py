@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from servoqp.sim.scenario import Scenario
-from servoqp.sim.simulator import SimulationResult
+from servoqp.sim.simulator import FAULTS, SimulationResult
 
 
 def _finite(value: float) -> float | None:
@@ -143,6 +143,13 @@ def summarise(scenario: Scenario, result: SimulationResult) -> dict[str, Any]:
     )
     if "visible" in log:
         metrics["target_always_visible"] = bool(np.all(log["visible"] == 1.0))
+    codes = log["fault"] if "fault" in log else np.zeros(0)
+    metrics["fault_steps"] = int(np.count_nonzero(codes))
+    if metrics["fault_steps"]:
+        metrics["faults"] = {
+            FAULTS[code]: int(np.count_nonzero(codes == code))
+            for code in sorted({int(c) for c in codes if c})
+        }
     metrics.update(
         {
             "steps": len(log),

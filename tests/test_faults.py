@@ -1,0 +1,143 @@
+"""Sensor faults and actuator limits as scenario options, and what the loop does on each.
+
+On a step without data (a lost camera frame, the target out of the image with
+``lose_points_outside``, a non-finite measurement) the controller is not asked: the applied
+command decays to zero with ``hold_time_constant_s`` (it holds within its bounds), the ``fault``
+column and the summary say why, and the controller is asked again when the data returns. A run
+whose data is missing for its last 5 hold time constants (its command decayed below 1 %) is
+``sensor_fault`` (exit code 3), not ``completed``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+from servoqp.config.loader import scenario_from_mapping
+from servoqp.sim.scenario import build_scenario
+from servoqp.sim.simulator import FAULTS, LOST_FRAME, OUT_OF_IMAGE, PHASES
+from servoqp.sim.summary import summarise
+
+from paper_runs import CONFIGS
+
+
+def run(name: str, duration: float, **sections):
+    data = yaml.safe_load((CONFIGS / f"{name}.yaml").read_text())
+    data["simulation"]["duration"] = duration
+    for section, values in sections.items():
+        where = data
+        for key in section.split("."):
+            where = where.setdefault(key, {})
+        where.update(values)
+    scenario = build_scenario(scenario_from_mapping(data), CONFIGS)
+    return scenario, scenario.simulator().run(scenario.q0)
+
+
+def inputs(scenario, log, suffix=""):
+    return np.column_stack([log[f"{n}{suffix}"] for n in scenario.robot.input_names])
+
+
+def test_lost_frames_hold_and_decay_the_command_then_the_controller_resumes():
+    scenario, result = run("paper_method2", 40.0, **{"sensors.camera": {"dropout": 0.3}})
+    log = result.log
+    assert result.status == "completed"
+    lost = log["fault"] == FAULTS.index(LOST_FRAME)
+    assert abs(lost.mean() - 0.3) < 0.03  # 4,000 steps: 4.6 standard deviations
+    applied, commanded = inputs(scenario, log), inputs(scenario, log, "_cmd")
+    assert np.all(np.isfinite(applied))
+    assert np.all(np.isnan(log["s0"][lost]))  # nothing measured
+    hold = math.exp(-scenario.params.dt / 0.5)
+    k = np.flatnonzero(lost[1:]) + 1  # a lost frame after a step: the command before, decayed
+    np.testing.assert_array_equal(commanded[k], applied[k - 1] * hold)
+    phases = np.array(log.phases())
+    assert set(phases[lost]) == {"fault"}
+    assert "fault" not in set(phases[~lost])  # with data, the controller is asked again
+    error = log["feature_error"][~lost]
+    clean = run("paper_method2", 40.0)[1].log["feature_error"]
+    assert error[-1] < error[0]  # the task goes on, as far as without faults (0.5223, 0.5210)
+    assert error[-1] == pytest.approx(clean[-1], rel=0.01)
+    summary = summarise(scenario, result)["metrics"]
+    assert summary["fault_steps"] == int(lost.sum())
+    assert summary["faults"] == {LOST_FRAME: int(lost.sum())}
+    assert f"steps without data ({LOST_FRAME}: {int(lost.sum())})" in result.message
+
+
+def test_the_same_run_without_faults_has_none():
+    scenario, result = run("paper_method2", 5.0)
+    assert not np.any(result.log["fault"])
+    assert summarise(scenario, result)["metrics"]["fault_steps"] == 0
+    assert "fault" not in PHASES[1:-1]  # the label is the last of the codes
+
+
+def test_laser_dropouts_and_spurious_echoes_never_give_a_non_finite_command():
+    scenario, result = run(
+        "hqp_three_obstacles", 40.0, **{"sensors.laser": {"dropout": 0.3, "spurious": 0.001}}
+    )
+    log = result.log
+    assert result.status in ("completed", "solver_failed")
+    assert np.all(np.isfinite(inputs(scenario, log)))
+    assert np.nanmin(log["clearance"]) > 0.0  # never touches an obstacle
+    clean = run("hqp_three_obstacles", 40.0)[1].log
+    assert not np.array_equal(log["d"], clean["d"])  # the faults reached the measurement
+
+
+def test_a_latency_of_k_steps_gives_the_controller_the_measurements_of_k_steps_before():
+    scenario, result = run("paper_method2", 10.0, simulation={"latency_steps": 5})
+    log = result.log
+    camera = scenario.sensors.camera
+    q = np.column_stack([log[n] for n in scenario.robot.configuration_names])
+    for k in (0, 3, 5, 100, len(log) - 1):
+        s, _, _ = camera.measure(q[max(k - 5, 0)])
+        np.testing.assert_array_equal([log[f"s{i}"][k] for i in range(8)], s)
+    assert result.status == "completed"
+
+
+def test_rate_limits_bound_each_step_of_the_applied_inputs():
+    scenario, result = run(
+        "paper_method2", 20.0, simulation={"rate_limits": {"v": 0.2, "omega": 0.5}}
+    )
+    applied = inputs(scenario, result.log)
+    steps = np.diff(np.vstack([np.zeros(4), applied]), axis=0)
+    dt = scenario.params.dt
+    assert np.all(np.abs(steps[:, 0]) <= 0.2 * dt + 1e-12)
+    assert np.all(np.abs(steps[:, 1]) <= 0.5 * dt + 1e-12)
+    assert np.max(np.abs(steps[:, 0])) == pytest.approx(0.2 * dt)  # the limit binds
+    assert result.log["saturated"].any()
+
+
+def test_a_rate_limit_on_an_unknown_input_is_refused():
+    from servoqp.exceptions import ConfigError
+
+    with pytest.raises(
+        ConfigError, match=r"simulation\.rate_limits\.vx: no input .*Did you mean 'v'"
+    ):
+        run("paper_method2", 1.0, simulation={"rate_limits": {"vx": 1.0}})
+
+
+def test_a_target_that_leaves_the_image_is_a_fault_to_the_end(tmp_path):
+    """The camera turned 40 deg away: with lose_points_outside no frame is measured; the robot
+    does not move; the run ends sensor_fault, in the summary and the exit code."""
+    data = yaml.safe_load((CONFIGS / "paper_method2.yaml").read_text())
+    data["simulation"]["duration"] = 4.0  # more than 5 hold time constants (2.5 s)
+    data["initial"]["joints_deg"]["q1"] = 130.0
+    data.setdefault("sensors", {})["camera"] = {"lose_points_outside": True}
+    config = tmp_path / "away.yaml"
+    config.write_text(yaml.safe_dump(data))
+    result = subprocess.run(
+        [sys.executable, "-m", "servoqp", "run", str(config), "--out", str(tmp_path / "out"),
+         "--quiet", "--no-figures"],
+        capture_output=True, text=True, check=False, timeout=120,
+    )  # fmt: skip
+    assert result.returncode == 3, result.stderr
+    assert "sensor_fault" in result.stdout
+    metrics = json.loads((tmp_path / "out" / "summary.json").read_text())["metrics"]
+    assert metrics["status"] == "sensor_fault"
+    assert metrics["faults"] == {OUT_OF_IMAGE: metrics["steps"]}
+    assert f"t = 0.00 s: {OUT_OF_IMAGE}, to the end" in metrics["message"]
+    assert metrics["max_abs_v"] == 0.0  # it held still
