@@ -45,7 +45,7 @@ TINY = {
 def write(tmp_path: Path, **changes) -> Path:
     data = json.loads(json.dumps(TINY)) | changes
     file = tmp_path / "campaign.yaml"
-    file.write_text(yaml.safe_dump(data))
+    file.write_text(yaml.safe_dump(data, sort_keys=False))  # the levels in their order
     return file
 
 
@@ -249,3 +249,32 @@ def test_the_bundled_campaign_is_valid():
     assert isinstance(spec, CampaignSpec)
     first = jobs(spec.model_copy(update={"scenes": 1}), base)
     assert {job.controller for job in first} == set(spec.controllers)
+
+
+def test_fault_levels_each_run_every_scene_and_the_report_has_their_table(tmp_path):
+    levels = {"none": {}, "frames": {"sensors": {"camera": {"dropout": 0.2}}}}
+    spec_file = write(tmp_path, scenes=1, controllers={"hqp": {"law": "hqp"}}, fault_levels=levels)
+    out = tmp_path / "out"
+    result = servoqp("campaign", spec_file, "--out", out, "--quiet", "--workers", "2")
+    assert result.returncode == 0, result.stderr
+    spec, _ = load_campaign(spec_file)
+    from servoqp.campaigns.store import CampaignStore
+
+    rows = {
+        r["fault_level"]: r for r in CampaignStore(out / "campaign.sqlite", spec.digest()).rows()
+    }
+    assert set(rows) == {"none", "frames"}
+    assert rows["none"]["fault_fraction"] == 0.0
+    assert abs(rows["frames"]["fault_fraction"] - 0.2) < 0.05
+    assert math.isfinite(rows["frames"]["final_error"])  # judged on the measured steps
+    report = (out / "report.md").read_text()
+    table = report.split("## Success by fault level")[1]
+    assert "| controller | `none` | `frames` |" in table
+    none, frames = (
+        f"{rows[level]['success']}/1 ({100 * rows[level]['success']} %"
+        for level in ("none", "frames")
+    )
+    assert f"| hqp | {none}" in table
+    assert f" | {frames}" in table
+    with pytest.raises(ConfigError, match=r"fault_levels\.bad: controller: a level sets sensors"):
+        load_campaign(write(tmp_path, fault_levels={"bad": {"controller": {}}}))

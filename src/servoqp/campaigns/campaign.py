@@ -42,24 +42,43 @@ def jobs(spec: CampaignSpec, base_dir: Path) -> list[Job]:
     sampler = SceneSampler(spec, base_dir)
     found: list[Job] = []
     where = str(sampler.base_file.parent)
+    levels = list(spec.fault_levels.items())
     for index in range(spec.scenes):
         scene = sampler.draw(index)
         for name, section in spec.controllers.items():
-            variants = [False, True] if spec.obstacle_free else [False]
-            for free in variants:
-                mapping = copy.deepcopy(scene.mapping)
+            variants = [(False, level) for level in levels]
+            if spec.obstacle_free:
+                variants.append((True, levels[0]))
+            for free, (level, overrides) in variants:
+                mapping = merged(scene.mapping, overrides)
                 mapping["controller"] = copy.deepcopy(section)
-                mapping["name"] = f"{scene.mapping['name']}-{name}" + ("-free" if free else "")
+                mapping["name"] = (
+                    f"{scene.mapping['name']}-{name}"
+                    + (f"-{level}" if len(levels) > 1 else "")
+                    + ("-free" if free else "")
+                )
                 if free:
                     mapping["scene"]["obstacles"] = []
                 if index == 0 and not free:
-                    _check(mapping, name, sampler.base_file)
+                    _check(mapping, f"{name} ({level})" if len(levels) > 1 else name,
+                           sampler.base_file)  # fmt: skip
                 job = Job(
-                    index, name, free, mapping, where, scene.distance, scene.obstacles,
+                    index, name, free, level, mapping, where, scene.distance, scene.obstacles,
                     spec.success,
                 )  # fmt: skip
                 found.append(job)
     return found
+
+
+def merged(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``overrides`` merged in, mapping by mapping (a copy)."""
+    result = copy.deepcopy(base)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(result.get(key), dict):
+            result[key] = merged(result[key], value)
+        else:
+            result[key] = copy.deepcopy(value)
+    return result
 
 
 def _check(mapping: dict[str, Any], name: str, base_file: Path) -> None:
@@ -78,7 +97,8 @@ def _safe(job: Job) -> dict[str, Any]:
         where = f"{Path(last.filename).name}:{last.lineno}"
         return {
             "scene": job.scene, "controller": job.controller,
-            "obstacle_free": int(job.obstacle_free), "distance": job.distance,
+            "obstacle_free": int(job.obstacle_free), "fault_level": job.fault_level,
+            "distance": job.distance,
             "obstacles": 0 if job.obstacle_free else job.obstacles, "success": 0,
             "reason": f"error: {type(exc).__name__}: {exc} ({where})", "status": "error",
             "path": [],

@@ -61,6 +61,10 @@ def write_report(
     figures.mkdir(parents=True, exist_ok=True)
     by_key = {job.key: job for job in jobs(spec, base_dir)}
     names = unique([*spec.controllers, *(r["controller"] for r in rows)])
+    levels = list(spec.fault_levels)
+    first = levels[0]
+    every_level = rows
+    rows = [r for r in rows if r["fault_level"] == first]  # the main table: the first level
     cluttered = {
         n: [r for r in rows if r["controller"] == n and not r["obstacle_free"]] for n in names
     }
@@ -98,6 +102,32 @@ def write_report(
             + " |"
         )
     lines += ["", "Distributions: median (10th-90th percentile).", ""]
+    if len(levels) > 1:
+        lines += [
+            "## Success by fault level",
+            "",
+            "The same scenes with their obstacles under each level of `fault_levels` (the table "
+            f"above: `{first}`).",
+            "",
+            "| controller | " + " | ".join(f"`{level}`" for level in levels) + " |",
+            "|---|" + "---|" * len(levels),
+        ]
+        for name in names:
+            cells = []
+            for level in levels:
+                at = [
+                    r for r in every_level
+                    if r["controller"] == name and r["fault_level"] == level
+                    and not r["obstacle_free"]
+                ]  # fmt: skip
+                k, n, rate, low, high = _rate(at)
+                cells.append(
+                    f"{k}/{n} ({100 * rate:.0f} %, {100 * low:.0f}-{100 * high:.0f} %)"
+                    if n
+                    else "not run"
+                )
+            lines.append(f"| {name} | " + " | ".join(cells) + " |")
+        lines.append("")
     _rates_figure(names, cluttered, figures / "success.png")
     for column, label in (
         ("min_clearance", "least clearance of the robot's outline, m"),
@@ -121,15 +151,15 @@ def write_report(
         "|---|---|---|---|---|---|",
     ]
     reproducers = out / "reproducers"
-    failed = [r for r in rows if not r["success"]]
+    failed = [r for r in every_level if not r["success"]]
     if failed:
         reproducers.mkdir(exist_ok=True)
     for row in failed:
-        job = by_key.get((row["scene"], row["controller"], row["obstacle_free"]))
+        job = by_key.get(_key(row))
         if job is not None:
             (reproducers / _reproducer_name(job)).write_text(reproducer(job))
     for row in worst:
-        job = by_key.get((row["scene"], row["controller"], row["obstacle_free"]))
+        job = by_key.get(_key(row))
         link = f"[yaml](reproducers/{_reproducer_name(job)})" if job and not row["success"] else ""
         lines.append(
             f"| {row['scene']} | {row['controller']} | {row['reason'] or 'success'} | "
@@ -148,11 +178,16 @@ def write_report(
     return report
 
 
+def _key(row: dict[str, Any]) -> tuple[int, str, int, str]:
+    return (row["scene"], row["controller"], row["obstacle_free"], row["fault_level"])
+
+
 def _reproducer_name(job: Job | None) -> str:
     if job is None:
         return ""
+    level = "" if job.fault_level == "none" else f"-{job.fault_level}"
     suffix = "-free" if job.obstacle_free else ""
-    return f"scene{job.scene:05d}-{job.controller}{suffix}.yaml"
+    return f"scene{job.scene:05d}-{job.controller}{level}{suffix}.yaml"
 
 
 def reproducer(job: Job) -> str:
@@ -207,7 +242,7 @@ def _gallery(worst: list[dict[str, Any]], jobs_by_key: dict[Any, Job], path: Pat
     fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.2 * rows),
                              layout="constrained", squeeze=False)  # fmt: skip
     for ax, row in zip(axes.flat, worst, strict=False):
-        job = jobs_by_key.get((row["scene"], row["controller"], row["obstacle_free"]))
+        job = jobs_by_key.get(_key(row))
         if job is not None:
             scene = job.mapping["scene"]
             for o in scene["obstacles"]:

@@ -7,7 +7,8 @@ duration) after having come below it for good at ``time_to_converge``. A run tha
 given its first reason in this order: ``collided``, ``solver_failed`` (or another status),
 ``target_lost``, ``stuck`` (its base moved less than ``stuck_distance_m`` in the last
 ``stuck_window_s``), ``chattering`` (more sign changes of ``v`` or ``omega`` per second than
-``chatter_per_s`` in the last ``chatter_window_s``), ``not_converged``.
+``chatter_per_s`` in the last ``chatter_window_s``), ``not_converged``. The error is judged on
+the steps that measured it (a step without data, a sensor fault, has none).
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ class Job:
         scene: The scene's index.
         controller: The controller's name in the campaign.
         obstacle_free: Whether the scene's obstacles were taken away.
+        fault_level: The name of the sensor faults it runs under (the campaign's levels).
         mapping: The scenario, controller included.
         base_dir: The directory its paths are relative to.
         distance: The target's distance from the camera at the start, m.
@@ -51,6 +53,7 @@ class Job:
     scene: int
     controller: str
     obstacle_free: bool
+    fault_level: str
     mapping: dict[str, Any]
     base_dir: str
     distance: float
@@ -58,9 +61,9 @@ class Job:
     success: SuccessConfig
 
     @property
-    def key(self) -> tuple[int, str, int]:
+    def key(self) -> tuple[int, str, int, str]:
         """The row's key in the store."""
-        return (self.scene, self.controller, int(self.obstacle_free))
+        return (self.scene, self.controller, int(self.obstacle_free), self.fault_level)
 
 
 def sign_changes_per_second(values: FloatArray, dt: float) -> float:
@@ -80,12 +83,13 @@ def _window(t: FloatArray, seconds: float) -> np.ndarray:
 def evaluate(log: Any, status: str, dt: float, success: SuccessConfig) -> dict[str, Any]:
     """The row's measures of a finished run's log (see the module docstring)."""
     t = log["t"]
-    error = log["feature_error"]
+    measured = np.isfinite(log["feature_error"])  # not on the steps without data (faults)
+    times, error = t[measured], log["feature_error"][measured]
     below = error < success.feature_error
-    converged = bool(len(t) and below[-1])
+    converged = bool(len(error) and below[-1])
     if converged:
         above = np.flatnonzero(~below)
-        time_to_converge = float(t[above[-1] + 1]) if len(above) else float(t[0])
+        time_to_converge = float(times[above[-1] + 1]) if len(above) else float(times[0])
     else:
         time_to_converge = math.nan
     x, y = log["x"], log["y"]
@@ -122,7 +126,8 @@ def evaluate(log: Any, status: str, dt: float, success: SuccessConfig) -> dict[s
         "success": int(reason == ""),
         "reason": reason,
         "status": status,
-        "final_error": float(error[-1]),
+        "final_error": float(error[-1]) if len(error) else math.nan,
+        "fault_fraction": float(np.mean(log["fault"] > 0)) if "fault" in log else 0.0,
         "time_to_converge": time_to_converge,
         "min_clearance": float(np.nanmin(clearance))
         if np.any(np.isfinite(clearance))
@@ -155,6 +160,7 @@ def run_job(job: Job) -> dict[str, Any]:
         "scene": job.scene,
         "controller": job.controller,
         "obstacle_free": int(job.obstacle_free),
+        "fault_level": job.fault_level,
         "distance": job.distance,
         "obstacles": 0 if job.obstacle_free else job.obstacles,
     }

@@ -133,6 +133,10 @@ class SuccessConfig(StrictModel):
         return self.budget_s + self.budget_per_m_s * distance
 
 
+def _no_faults() -> dict[str, dict[str, Any]]:
+    return {"none": {}}
+
+
 class CampaignSpec(StrictModel):
     """A campaign (see the module docstring)."""
 
@@ -154,6 +158,12 @@ class CampaignSpec(StrictModel):
         description="Also run every controller on each scene without its obstacles (the "
         "success definition's check that the budget is enough).",
     )
+    fault_levels: dict[str, dict[str, Any]] = Field(
+        default_factory=_no_faults,
+        description="Sensor faults to run each scene under, by name: each a mapping merged "
+        "into the scenario (e.g. {sensors: {camera: {dropout: 0.1}}}); the obstacle-free runs "
+        "use the first.",
+    )
 
     @model_validator(mode="after")
     def _controllers(self) -> CampaignSpec:
@@ -162,6 +172,15 @@ class CampaignSpec(StrictModel):
         for name, section in self.controllers.items():
             if not isinstance(section, dict) or "law" not in section:
                 raise ValueError(f"controllers.{name}: a controller section with its law")
+        if not self.fault_levels:
+            raise ValueError("fault_levels: name at least one level ({none: {}} for none)")
+        for name, level in self.fault_levels.items():
+            wrong = sorted(set(level) - {"sensors", "simulation"})
+            if wrong:
+                raise ValueError(
+                    f"fault_levels.{name}: {', '.join(wrong)}: a level sets sensors and "
+                    "simulation keys only"
+                )
         return self
 
     def digest(self) -> str:

@@ -2,9 +2,9 @@
 
 SQLite (the standard library's ``sqlite3``) because a campaign is one writer appending small
 rows that must survive a kill at any moment: each row is committed as its run finishes (a
-killed campaign loses only the runs in flight), the key ``(scene, controller,
-obstacle_free)`` makes a row impossible to write twice, and ``--resume`` reads the keys
-already there. No server, no dependency, one file (``campaign.sqlite``) that any SQL tool or
+killed campaign loses only the runs in flight), the key ``(scene, controller, obstacle_free,
+fault_level)`` makes a row impossible to write twice, and ``--resume`` reads the keys already
+there. No server, no dependency, one file (``campaign.sqlite``) that any SQL tool or
 ``pandas.read_sql`` opens.
 """
 
@@ -19,11 +19,13 @@ from typing import Any
 
 COLUMNS = (
     ("scene", "INTEGER"), ("controller", "TEXT"), ("obstacle_free", "INTEGER"),
-    ("distance", "REAL"), ("obstacles", "INTEGER"), ("success", "INTEGER"), ("reason", "TEXT"),
+    ("fault_level", "TEXT"), ("distance", "REAL"), ("obstacles", "INTEGER"),
+    ("success", "INTEGER"), ("reason", "TEXT"),
     ("status", "TEXT"), ("final_error", "REAL"), ("time_to_converge", "REAL"),
     ("min_clearance", "REAL"), ("min_distance", "REAL"), ("path_length", "REAL"),
     ("moved_last_window", "REAL"), ("chatter_per_s", "REAL"), ("visible_fraction", "REAL"),
-    ("simulated_s", "REAL"), ("wall_time", "REAL"), ("path", "TEXT"),
+    ("simulated_s", "REAL"), ("fault_fraction", "REAL"), ("wall_time", "REAL"),
+    ("path", "TEXT"),
 )  # fmt: skip
 """The rows' columns and their SQL types (``path``: the base's path as JSON)."""
 
@@ -45,7 +47,7 @@ class CampaignStore:
         columns = ", ".join(f"{name} {kind}" for name, kind in COLUMNS)
         self._db.execute(
             f"CREATE TABLE IF NOT EXISTS runs ({columns}, "
-            "PRIMARY KEY (scene, controller, obstacle_free))"
+            "PRIMARY KEY (scene, controller, obstacle_free, fault_level))"
         )
         self._db.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)")
         found = self._db.execute("SELECT value FROM meta WHERE key = 'digest'").fetchone()
@@ -58,10 +60,10 @@ class CampaignStore:
                 f"{path} holds another campaign (digest {found[0]}, this one {digest})"
             )
 
-    def keys(self) -> set[tuple[int, str, int]]:
+    def keys(self) -> set[tuple[int, str, int, str]]:
         """The keys of the rows already written."""
-        cursor = self._db.execute("SELECT scene, controller, obstacle_free FROM runs")
-        return {(int(a), str(b), int(c)) for a, b, c in cursor}
+        cursor = self._db.execute("SELECT scene, controller, obstacle_free, fault_level FROM runs")
+        return {(int(a), str(b), int(c), str(d)) for a, b, c, d in cursor}
 
     def add(self, row: dict[str, Any]) -> None:
         """Write one row and commit it."""
@@ -75,7 +77,8 @@ class CampaignStore:
     def rows(self) -> list[dict[str, Any]]:
         """Every row, in key order (NULL read back as NaN, the path as a list)."""
         cursor = self._db.execute(
-            f"SELECT {', '.join(NAMES)} FROM runs ORDER BY scene, controller, obstacle_free"
+            f"SELECT {', '.join(NAMES)} FROM runs "
+            "ORDER BY scene, controller, obstacle_free, fault_level"
         )
         found = []
         for values in cursor:

@@ -360,12 +360,8 @@ class SensorSuite:
                 fault = LOST_FRAME
             elif self.lose_points_outside and not visible:
                 fault = OUT_OF_IMAGE
-            if fault:
-                s, depths, visible = (
-                    np.full(len(s), math.nan),
-                    np.full(len(depths), math.nan),
-                    False,
-                )
+            if fault:  # nothing measured (visible: whether the points are in the image)
+                s, depths = np.full(len(s), math.nan), np.full(len(depths), math.nan)
         measured = Measurements(t, q, s, depths, visible, obstacle, everything, fault)
         if not self.latency_steps:
             return measured
