@@ -141,3 +141,40 @@ def test_a_target_that_leaves_the_image_is_a_fault_to_the_end(tmp_path):
     assert metrics["faults"] == {OUT_OF_IMAGE: metrics["steps"]}
     assert f"t = 0.00 s: {OUT_OF_IMAGE}, to the end" in metrics["message"]
     assert metrics["max_abs_v"] == 0.0  # it held still
+
+
+def test_a_deadlock_ends_the_run_stalled(tmp_path):
+    """The base held on the damper's envelope of an obstacle squarely in its path, its error
+    still 0.58 (a campaign's scene): no progress for 20 s, the base still; stalled, exit 3."""
+    scene = {
+        "target": {"center": [8.187746, -0.015809], "facing_deg": 180.0, "side": 0.5,
+                   "desired_distance": 1.0},
+        "obstacles": [
+            {"type": "circle", "center": [3.176292, 0.074007], "radius": 0.220332},
+            {"type": "circle", "center": [2.57775, -0.216879], "radius": 0.193892},
+            {"type": "circle", "center": [2.158186, 0.511471], "radius": 0.229981},
+            {"type": "circle", "center": [4.158809, -0.483726], "radius": 0.11305},
+        ],
+    }  # fmt: skip
+    data = yaml.safe_load((CONFIGS / "paper_method2.yaml").read_text())
+    data.update(scene=scene, controller={"law": "hqp"})
+    data["initial"] = {"x": 0.0, "y": 0.0, "theta_deg": -10.721147992,
+                       "joints_deg": {"q1": 100.721147992, "q5": 0.0}}  # fmt: skip
+    data["simulation"]["duration"] = 140.0
+    config = tmp_path / "deadlock.yaml"
+    config.write_text(yaml.safe_dump(data))
+    result = subprocess.run(
+        [sys.executable, "-m", "servoqp", "run", str(config), "--out", str(tmp_path / "out"),
+         "--quiet", "--no-figures"],
+        capture_output=True, text=True, check=False, timeout=300,
+    )  # fmt: skip
+    assert result.returncode == 3, result.stderr
+    metrics = json.loads((tmp_path / "out" / "summary.json").read_text())["metrics"]
+    assert metrics["status"] == "stalled"
+    assert "no progress for 20 s" in metrics["message"]
+    assert metrics["simulated_time_s"] < 60.0  # ended at the deadlock, not at 140 s
+    assert metrics["final_feature_error"] > 0.5
+    data["simulation"]["stall_window_s"] = None  # detection off: the run goes to its end
+    config.write_text(yaml.safe_dump(data))
+    scenario = build_scenario(scenario_from_mapping(data), tmp_path)
+    assert scenario.simulator().run(scenario.q0).status == "completed"

@@ -409,6 +409,22 @@ class SimulationConfig(StrictModel):
         description="On a lost or non-finite measurement the controller is not asked: the "
         "applied command decays to zero with this time constant, s, until the data returns.",
     )
+    stall_window_s: PositiveFloat | None = Field(
+        20.0,
+        description="End the run stalled (a deadlock) when, over this window, its error stays "
+        "above stall_error and falls by less than 1 % while the base moves less than "
+        "stall_motion, s (null: never).",
+    )
+    stall_motion: PositiveFloat = Field(
+        0.01,
+        description="The base's displacement over the window below which it stands still, m "
+        "(a robot without a base: every coordinate's, m or rad).",
+    )
+    stall_error: PositiveFloat = Field(
+        0.05,
+        description="The error above which a still robot is stalled, not converged: ||s - s*|| "
+        "with a camera on a target, else the sum of the logged task errors.",
+    )
 
     @model_validator(mode="after")
     def _steps(self) -> SimulationConfig:

@@ -154,7 +154,11 @@ def _fault_parameters(config: ScenarioConfig, robot: Any) -> dict[str, Any]:
                     f"{did_you_mean(name, names)} Inputs: {', '.join(names)}."
                 )
         limits = np.array([sim.rate_limits.get(n, math.inf) for n in names])
-    return {"rate_limits": limits, "hold_time_constant": sim.hold_time_constant_s}
+    return {
+        "rate_limits": limits, "hold_time_constant": sim.hold_time_constant_s,
+        "stall_window": sim.stall_window_s, "stall_motion": sim.stall_motion,
+        "stall_error": sim.stall_error,
+    }  # fmt: skip
 
 
 def input_bounds(config: ScenarioConfig, robot: Any) -> FloatArray:

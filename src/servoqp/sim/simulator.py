@@ -55,6 +55,12 @@ FAULTS: tuple[str, ...] = ("", LOST_FRAME, OUT_OF_IMAGE, NOT_FINITE)
 
 _FAULT_CODES = {label: float(code) for code, label in enumerate(FAULTS)}
 
+STALL_CHECK = 10
+"""Steps between two checks of a stall."""
+
+STALL_PROGRESS = 0.01
+"""A run makes no progress while its error falls by less than this fraction over the window."""
+
 STOPPED_FOR = 5.0
 """A run whose data is missing for its last ``STOPPED_FOR`` hold time constants (its command
 decayed below 1 %: the robot stopped for want of data) ends ``sensor_fault``."""
@@ -105,6 +111,10 @@ class SimulationParameters:
             none; none: no limit).
         hold_time_constant: On a step without data, the applied command decays to zero with
             this time constant, s.
+        stall_window: End the run ``stalled`` when, over this window (s), the error
+            (``||s - s*||``, or the logged task errors' sum) stayed above ``stall_error`` and fell
+            by less than :data:`STALL_PROGRESS` of itself, while the base moved less than
+            ``stall_motion`` (a robot without a base: every coordinate) (none: never).
     """
 
     dt: float = 0.01
@@ -116,6 +126,9 @@ class SimulationParameters:
     stop_on_failure: bool = True
     rate_limits: FloatArray | None = None
     hold_time_constant: float = 0.5
+    stall_window: float | None = None
+    stall_motion: float = 1e-3
+    stall_error: float = 0.05
 
     def __post_init__(self) -> None:
         if not self.hold_time_constant > 0.0:
@@ -470,6 +483,7 @@ class Simulator:
         previous = np.zeros(nu)  # the applied command of the step before (at rest at first)
         faults: dict[str, int] = {}
         fault, missing = "", 0  # the last step's fault, and how many steps in a row
+        checks: deque[tuple[int, FloatArray, float]] = deque()  # (step, q, error) for stalls
         start = time.perf_counter()
         rows = 0
         for k in range(steps):
@@ -515,6 +529,11 @@ class Simulator:
             if p.stop_on_collision and clearance <= 0.0:  # NaN: no footprint
                 status, message = "collided", f"t = {t:.2f} s: the base touches an obstacle."
                 break
+            if p.stall_window is not None and k % STALL_CHECK == 0:
+                stalled = self._stalled(k, q, measurements, command, checks)
+                if stalled:
+                    status, message = "stalled", f"t = {t:.2f} s: {stalled}"
+                    break
             q = self._integrate(q, applied, p.dt)
             if observer is not None:
                 observer(t + p.dt, q)
@@ -544,6 +563,47 @@ class Simulator:
             SimulationLog(self.columns, data[:rows]), status, message, wall, q,
             tuple(self.robot.configuration_names), tuple(self.robot.input_names),
         )  # fmt: skip
+
+    def _error(self, measurements: Measurements, command: Command) -> float:
+        """The run's error: ``||s - s*||`` with a camera on a target, else the task errors."""
+        if self.interaction is not None and len(measurements.s):
+            offset = measurements.s - self.interaction.s_star
+            return math.sqrt(float(offset @ offset))
+        values = [command.diagnostics.get(name, math.nan) for name in self._logged]
+        return float(sum(values)) if values else math.nan
+
+    def _stalled(
+        self,
+        k: int,
+        q: FloatArray,
+        measurements: Measurements,
+        command: Command,
+        checks: deque[tuple[int, FloatArray, float]],
+    ) -> str:
+        """Why the run is stalled at step ``k`` (empty if it is not): see the parameters."""
+        p = self.params
+        assert p.stall_window is not None
+        error = self._error(measurements, command)
+        checks.append((k, q.copy(), error))
+        window = round(p.stall_window / p.dt)
+        while len(checks) > 1 and checks[1][0] <= k - window:
+            checks.popleft()
+        then, q_then, error_then = checks[0]
+        if k - then < window or not math.isfinite(error) or error <= p.stall_error:
+            return ""
+        if error_then - error < STALL_PROGRESS * error_then:  # no progress: has it moved?
+            start, end = self.robot.base_pose(q_then), self.robot.base_pose(q)
+            if start is not None and end is not None:
+                moved, what = math.hypot(end[0] - start[0], end[1] - start[1]), "the base moved"
+            else:
+                moved, what = float(np.max(np.abs(q - q_then))), "no coordinate moved more than"
+            if moved < p.stall_motion:
+                return (
+                    f"no progress for {p.stall_window:g} s: the error went from {error_then:.3g}"
+                    f" to {error:.3g} (above {p.stall_error:g}) and {what} {moved:.2g}: a "
+                    "deadlock"
+                )
+        return ""
 
     def _not_finite(self, measurements: Measurements) -> str:
         """:data:`NOT_FINITE` where the configuration or the image features hold NaN or inf."""
