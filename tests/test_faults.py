@@ -39,6 +39,15 @@ def run(name: str, duration: float, **sections):
     return scenario, scenario.simulator().run(scenario.q0)
 
 
+def cli_run(config, out):
+    """``servoqp run CONFIG --out OUT``, without figures."""
+    return subprocess.run(
+        [sys.executable, "-m", "servoqp", "run", str(config), "--out", str(out), "--quiet",
+         "--no-figures"],
+        capture_output=True, text=True, check=False, timeout=300,
+    )  # fmt: skip
+
+
 def inputs(scenario, log, suffix=""):
     return np.column_stack([log[f"{n}{suffix}"] for n in scenario.robot.input_names])
 
@@ -129,11 +138,7 @@ def test_a_target_that_leaves_the_image_is_a_fault_to_the_end(tmp_path):
     data.setdefault("sensors", {})["camera"] = {"lose_points_outside": True}
     config = tmp_path / "away.yaml"
     config.write_text(yaml.safe_dump(data))
-    result = subprocess.run(
-        [sys.executable, "-m", "servoqp", "run", str(config), "--out", str(tmp_path / "out"),
-         "--quiet", "--no-figures"],
-        capture_output=True, text=True, check=False, timeout=120,
-    )  # fmt: skip
+    result = cli_run(config, tmp_path / "out")
     assert result.returncode == 3, result.stderr
     assert "sensor_fault" in result.stdout
     metrics = json.loads((tmp_path / "out" / "summary.json").read_text())["metrics"]
@@ -163,11 +168,7 @@ def test_a_deadlock_ends_the_run_stalled(tmp_path):
     data["simulation"]["duration"] = 140.0
     config = tmp_path / "deadlock.yaml"
     config.write_text(yaml.safe_dump(data))
-    result = subprocess.run(
-        [sys.executable, "-m", "servoqp", "run", str(config), "--out", str(tmp_path / "out"),
-         "--quiet", "--no-figures"],
-        capture_output=True, text=True, check=False, timeout=300,
-    )  # fmt: skip
+    result = cli_run(config, tmp_path / "out")
     assert result.returncode == 3, result.stderr
     metrics = json.loads((tmp_path / "out" / "summary.json").read_text())["metrics"]
     assert metrics["status"] == "stalled"
