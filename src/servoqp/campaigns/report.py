@@ -102,6 +102,19 @@ def write_report(
             + " |"
         )
     lines += ["", "Distributions: median (10th-90th percentile).", ""]
+    measured = [r for r in rows if math.isfinite(r.get("d_below_true", math.nan))]
+    if measured:
+        below = sum(r["d_below_true"] > 0.05 for r in measured)
+        above = sum(r["d_above_true"] > 0.05 for r in measured)
+        farthest = max(measured, key=lambda r: r["d_above_true"])
+        lines += [
+            f"The laser's `d` against the true distance from the same point: in {below} of "
+            f"{len(measured)} runs it fell more than 5 cm below it at some step (an obstacle seen "
+            f"closer), in {above} it rose more than 5 cm above it (seen farther: the unsafe "
+            f"side), at most {farthest['d_above_true']:.3f} m (scene {farthest['scene']}, "
+            f"{farthest['controller']}).",
+            "",
+        ]
     if len(levels) > 1:
         lines += [
             "## Success by fault level",

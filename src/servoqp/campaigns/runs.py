@@ -26,6 +26,7 @@ from servoqp._validation import FloatArray
 from servoqp.campaigns.spec import SuccessConfig
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.sim.scenario import build_scenario
+from servoqp.sim.summary import distance_reference
 
 DEADBAND = 1e-3
 """Commands smaller than this (m/s, rad/s) do not count in the sign changes of chattering."""
@@ -80,8 +81,14 @@ def _window(t: FloatArray, seconds: float) -> np.ndarray:
     return inside
 
 
-def evaluate(log: Any, status: str, dt: float, success: SuccessConfig) -> dict[str, Any]:
-    """The row's measures of a finished run's log (see the module docstring)."""
+def evaluate(
+    log: Any, status: str, dt: float, success: SuccessConfig, reference: str | None = None
+) -> dict[str, Any]:
+    """The row's measures of a finished run's log (see the module docstring).
+
+    ``reference``: the laser's reference point the controller measured ``d`` from: the row
+    then says how far ``d`` fell below, and rose above, the true distance from that point.
+    """
     t = log["t"]
     measured = np.isfinite(log["feature_error"])  # not on the steps without data (faults)
     times, error = t[measured], log["feature_error"][measured]
@@ -120,6 +127,12 @@ def evaluate(log: Any, status: str, dt: float, success: SuccessConfig) -> dict[s
         reason = "not_converged"
     else:
         reason = ""
+    below_true = above_true = math.nan
+    if reference is not None and f"d_true_{reference}" in log:
+        gap = log["d"] - log[f"d_true_{reference}"]
+        gap = gap[np.isfinite(gap)]
+        if len(gap):
+            below_true, above_true = max(0.0, float(-gap.min())), max(0.0, float(gap.max()))
     decimate = max(1, len(x) // PATH_POINTS)
     clearance = log["clearance"]
     return {
@@ -128,6 +141,8 @@ def evaluate(log: Any, status: str, dt: float, success: SuccessConfig) -> dict[s
         "status": status,
         "final_error": float(error[-1]) if len(error) else math.nan,
         "fault_fraction": float(np.mean(log["fault"] > 0)) if "fault" in log else 0.0,
+        "d_below_true": below_true,
+        "d_above_true": above_true,
         "time_to_converge": time_to_converge,
         "min_clearance": float(np.nanmin(clearance))
         if np.any(np.isfinite(clearance))
@@ -164,6 +179,7 @@ def run_job(job: Job) -> dict[str, Any]:
         "distance": job.distance,
         "obstacles": 0 if job.obstacle_free else job.obstacles,
     }
-    row.update(evaluate(result.log, result.status, scenario.params.dt, job.success))
+    reference = distance_reference(scenario)
+    row.update(evaluate(result.log, result.status, scenario.params.dt, job.success, reference))
     row["wall_time"] = time.perf_counter() - start
     return row

@@ -24,7 +24,8 @@ COLUMNS = (
     ("status", "TEXT"), ("final_error", "REAL"), ("time_to_converge", "REAL"),
     ("min_clearance", "REAL"), ("min_distance", "REAL"), ("path_length", "REAL"),
     ("moved_last_window", "REAL"), ("chatter_per_s", "REAL"), ("visible_fraction", "REAL"),
-    ("simulated_s", "REAL"), ("fault_fraction", "REAL"), ("wall_time", "REAL"),
+    ("simulated_s", "REAL"), ("fault_fraction", "REAL"), ("d_below_true", "REAL"),
+    ("d_above_true", "REAL"), ("wall_time", "REAL"),
     ("path", "TEXT"),
 )  # fmt: skip
 """The rows' columns and their SQL types (``path``: the base's path as JSON)."""
