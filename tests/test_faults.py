@@ -84,16 +84,51 @@ def test_the_same_run_without_faults_has_none():
     assert "fault" not in PHASES[1:-1]  # the label is the last of the codes
 
 
-def test_laser_dropouts_and_spurious_echoes_never_give_a_non_finite_command():
-    scenario, result = run(
-        "hqp_three_obstacles", 40.0, **{"sensors.laser": {"dropout": 0.3, "spurious": 0.001}}
-    )
+@pytest.mark.parametrize(
+    ("faults", "status"),
+    [
+        ({"dropout": 0.3}, "completed"),  # runs keep up to 2 lost beams inside them
+        ({"spurious": 0.001}, "completed"),  # a lone echo is no obstacle (min_echoes: 2)
+        ({"spurious": 0.001, "min_echoes": 1}, "solver_failed"),  # ... taken for one
+        ({"dropout": 0.3, "spurious": 0.001}, "solver_failed"),  # one joined to an obstacle
+    ],
+)
+def test_laser_faults_never_give_a_non_finite_command(faults, status):
+    """The hqp slalom under laser faults, 40 s: never a NaN, never a contact. A spurious echo
+    taken for an obstacle (alone with min_echoes: 1, or within 2 window of a real obstacle's
+    echoes) reads closer than d_s: the damper's hard rows are infeasible, and the run says so."""
+    scenario, result = run("hqp_three_obstacles", 40.0, **{"sensors.laser": faults})
     log = result.log
-    assert result.status in ("completed", "solver_failed")
+    assert result.status == status, result.message
     assert np.all(np.isfinite(inputs(scenario, log)))
     assert np.nanmin(log["clearance"]) > 0.0  # never touches an obstacle
-    clean = run("hqp_three_obstacles", 40.0)[1].log
-    assert not np.array_equal(log["d"], clean["d"])  # the faults reached the measurement
+    if status == "solver_failed":
+        assert "the hard rows cannot all be met within the bounds" in result.message
+        assert log["d"][-1] < 0.6 < log["d_true_O0"][-1]  # a phantom inside the envelope
+    else:
+        clean = run("hqp_three_obstacles", 40.0)[1].log
+        assert not np.array_equal(log["d"], clean["d"])  # the faults reached the measurement
+        assert np.nanmin(log["d_true_O0"]) >= 0.6 - 1e-3  # the damper held
+
+
+def test_a_lone_echo_is_no_obstacle():
+    from servoqp.sensors.laser import LaserScan, NoObstacle, ObstacleExtractor
+
+    angles = np.linspace(-np.pi, np.pi, 720, endpoint=False)
+    ranges = np.full(720, 10.0)
+    hit = np.zeros(720, dtype=bool)
+    ranges[100], hit[100] = 0.5, True  # one spurious echo
+    ranges[400:406], hit[400:406] = 3.0, True  # an obstacle: six echoes
+    scan = LaserScan(
+        angles, ranges, hit, 10.0, True, np.column_stack((np.cos(angles), np.sin(angles)))
+    )
+    one, two = ObstacleExtractor(min_echoes=1), ObstacleExtractor(min_echoes=2)
+    assert one.measure(scan).d == pytest.approx(0.5)
+    assert two.measure(scan).d == pytest.approx(3.0, abs=0.01)
+    assert len(one.measure_all(scan)) == 2
+    assert len(two.measure_all(scan)) == 1
+    hit[400:406] = False
+    assert isinstance(two.measure(scan), NoObstacle)
 
 
 def test_a_latency_of_k_steps_gives_the_controller_the_measurements_of_k_steps_before():

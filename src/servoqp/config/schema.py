@@ -112,6 +112,11 @@ class LaserConfig(StrictModel):
     window: PositiveFloat = Field(
         0.25, description="Radius of the echoes used to fit the closest obstacle, m."
     )
+    min_echoes: Annotated[int, Field(ge=1, le=100)] = Field(
+        2,
+        description="The fewest consecutive echoes that make an obstacle: a lone echo (a "
+        "spurious return) is none. 1: every echo counts.",
+    )
     dropout: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
         0.0, description="Probability that a beam returns no echo (each beam, each scan)."
     )

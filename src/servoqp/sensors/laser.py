@@ -532,19 +532,31 @@ def _smallest_eigenvector(M: FloatArray | list[list[float]]) -> tuple[float, flo
     return (best[0] / norm, best[1] / norm, best[2] / norm)
 
 
+MISSING_BEAMS = 2
+"""Beams without an echo that may lie inside one obstacle's run (lost echoes, a dropout):
+echoes across a longer gap are two obstacles."""
+
+
 class ObstacleExtractor:
     """Computes the closest obstacle's ``(d, alpha, chi)`` from a scan (sec. 2, Remark 1).
 
     Args:
         laser_mount: Planar pose ``(x, y, yaw)`` of the laser in the base frame ``F_M``.
         window: Radius around the closest echo of the echoes used for the local fit, m.
+        min_echoes: An obstacle is a run of at least this many consecutive echoes: a shorter
+            run (a spurious echo, which a real obstacle at the scanner's range does not give)
+            is no obstacle.
     """
 
     def __init__(
         self,
         laser_mount: VectorLike = (0.0, 0.0, 0.0),
         window: float = 0.25,
+        min_echoes: int = 1,
     ) -> None:
+        if int(min_echoes) != min_echoes or min_echoes < 1:
+            raise SensorConfigError(f"min_echoes is a number of echoes >= 1, got {min_echoes}.")
+        self.min_echoes = int(min_echoes)
         x, y, yaw = as_vector(laser_mount, 3, "laser_mount (x, y, yaw)", error=SensorConfigError)
         self._rotation = np.array(
             [[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]]
@@ -644,6 +656,9 @@ class ObstacleExtractor:
         """
         reference = as_vector(reference_point, 2, "reference_point", error=SensorConfigError)
         beams = scan.hit.nonzero()[0]
+        if len(beams) and self.min_echoes > 1:  # the echoes of runs long enough only
+            segments = self._segments(scan, beams)
+            beams = beams[np.concatenate(segments)] if segments else beams[:0]
         if len(beams) == 0:
             return NoObstacle(scan.max_range)
         laser_ref = self._laser_reference(reference)
@@ -653,26 +668,20 @@ class ObstacleExtractor:
         beam = int(beams[(r * (r - 2.0 * along)).argmin()])
         return self._measurement_at(scan, beam, reference, laser_ref)
 
-    def measure_all(
-        self, scan: LaserScan, reference_point: VectorLike = (0.0, 0.0)
-    ) -> list[ObstacleMeasurement]:
-        """Every obstacle seen by ``scan``, closest first, each measured like :meth:`measure`.
+    def _segments(self, scan: LaserScan, beams: np.ndarray) -> list[np.ndarray]:
+        """The runs of the echoes of ``beams``, one per obstacle.
 
         Consecutive beams belong to one obstacle while both return an echo and the echoes are
-        at most ``2 window`` apart (so no local fit straddles two obstacles); on a full-circle
-        scan the last and first beams are neighbours.
+        at most ``2 window`` apart; on a full-circle scan the last and first beams are
+        neighbours. Runs shorter than ``min_echoes`` are left out. Each run is the positions
+        of its beams in ``beams``.
         """
-        reference = as_vector(reference_point, 2, "reference_point", error=SensorConfigError)
-        beams = scan.hit.nonzero()[0]
-        if len(beams) == 0:
-            return []
-        laser_ref = self._laser_reference(reference)
         r = scan.ranges[beams]
         points = r[:, None] * scan.directions[beams]
         steps = np.diff(points, axis=0)
         gap = 2.0 * self.window
         breaks = (
-            (np.diff(beams) != 1) | (np.add.reduce(steps * steps, axis=1) > gap**2)
+            (np.diff(beams) > 1 + MISSING_BEAMS) | (np.add.reduce(steps * steps, axis=1) > gap**2)
         ).nonzero()[0]
         starts = np.concatenate(([0], breaks + 1))
         stops = np.concatenate((breaks + 1, [len(beams)]))
@@ -686,6 +695,25 @@ class ObstacleExtractor:
         )
         if wraps:
             segments[0] = np.concatenate((segments.pop(), segments[0]))
+        if self.min_echoes > 1:
+            segments = [segment for segment in segments if len(segment) >= self.min_echoes]
+        return segments
+
+    def measure_all(
+        self, scan: LaserScan, reference_point: VectorLike = (0.0, 0.0)
+    ) -> list[ObstacleMeasurement]:
+        """Every obstacle seen by ``scan``, closest first, each measured like :meth:`measure`.
+
+        The obstacles are the runs of :meth:`_segments` (so no local fit straddles two
+        obstacles), those shorter than ``min_echoes`` left out.
+        """
+        reference = as_vector(reference_point, 2, "reference_point", error=SensorConfigError)
+        beams = scan.hit.nonzero()[0]
+        if len(beams) == 0:
+            return []
+        laser_ref = self._laser_reference(reference)
+        r = scan.ranges[beams]
+        segments = self._segments(scan, beams)
         square = r * (r - 2.0 * (scan.directions[beams] @ laser_ref))
         found = []
         for segment in segments:

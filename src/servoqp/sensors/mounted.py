@@ -52,6 +52,8 @@ class MountedLaser:
             name (:attr:`~servoqp.controllers.base.Controller.distance_reference`).
         jacobians: Give each measurement its ``J_d = n^T J_P`` from the robot's point Jacobian.
             The paper's robot has it in closed form (eq. (13)) and does not need it.
+        min_echoes: The fewest consecutive echoes that make an obstacle
+            (:class:`~servoqp.sensors.laser.ObstacleExtractor`).
     """
 
     def __init__(
@@ -65,13 +67,16 @@ class MountedLaser:
         mount: Sequence[float] = (0.0, 0.0, 0.0),
         references: Mapping[str, Sequence[float]] | None = None,
         jacobians: bool = True,
+        min_echoes: int = 1,
     ) -> None:
         self.robot = robot
         self.frame = frame
         robot.frame_id(frame)  # the frame exists (a "did you mean" otherwise)
         self.scanner = scanner
         self.mount = as_vector(mount, 3, "laser mount (x, y, yaw)", error=SensorConfigError)
-        self.extractor = ObstacleExtractor(laser_mount=self.mount, window=window)
+        self.extractor = ObstacleExtractor(
+            laser_mount=self.mount, window=window, min_echoes=min_echoes
+        )
         named = {"P": reference_point} if references is None else dict(references)
         self.references = {
             name: as_vector(point, 2, f"laser reference point {name}", error=SensorConfigError)

@@ -291,6 +291,7 @@ def _paper_scenario(
             mount=robot.parameters.laser_mount,
             references={"M": (0.0, 0.0), "O0": (robot.parameters.Dx, 0.0)},
             jacobians=False,  # eq. (13) gives J_d in closed form
+            min_echoes=sensed.min_echoes,
         )  # fmt: skip
         sensors = SensorSuite(
             robot,
@@ -414,7 +415,7 @@ def _robot_scenario(
         try:
             laser = MountedLaser(
                 robot, mounted.frame, _scanner(mounted, sim.seed), mounted.window,
-                mounted.reference_point or (0.0, 0.0),
+                mounted.reference_point or (0.0, 0.0), min_echoes=mounted.min_echoes,
             )  # fmt: skip
             laser.check_upright(q0)
         except ServoqpError as exc:
