@@ -214,3 +214,17 @@ def test_a_deadlock_ends_the_run_stalled(tmp_path):
     config.write_text(yaml.safe_dump(data))
     scenario = build_scenario(scenario_from_mapping(data), tmp_path)
     assert scenario.simulator().run(scenario.q0).status == "completed"
+
+
+def test_a_log_grows_as_the_run_goes():
+    """No run allocates its whole duration up front: 10 million steps allowed, 5,000 written."""
+    from servoqp.sim.simulator import FIRST_ROWS, _Growing
+
+    log = _Growing(3, 10_000_000)
+    for k in range(5000):
+        log.row(k)[:] = (k, 2 * k, 3 * k)
+    assert log._data.shape == (2 * FIRST_ROWS, 3)  # doubled once
+    np.testing.assert_array_equal(log.rows(5000)[:, 1], 2.0 * np.arange(5000))
+    assert np.isnan(log._data[5000:]).all()
+    small = _Growing(2, 10)
+    assert small._data.shape == (10, 2)  # a short run: its steps only

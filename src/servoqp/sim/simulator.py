@@ -292,6 +292,37 @@ class CameraSensor:
         return s, projection.depths, projection.visible
 
 
+class _Growing:
+    """Rows of a log, allocated as they are written (not the whole run's at the start).
+
+    The capacity doubles when it is reached, from at most :data:`FIRST_ROWS` rows: a run that
+    ends early holds only what it ran, and an hour-long run never holds an hour of NaN up
+    front. Unwritten cells are NaN.
+    """
+
+    def __init__(self, width: int, most: int) -> None:
+        self._most = most
+        self._data = np.full((min(most, FIRST_ROWS), width), np.nan)
+
+    def row(self, k: int) -> FloatArray:
+        """Row ``k`` (``k`` at most one past the last written), to write into."""
+        if k >= len(self._data):
+            grown = np.full((min(2 * len(self._data), self._most), self._data.shape[1]), np.nan)
+            grown[: len(self._data)] = self._data
+            self._data = grown
+        row: FloatArray = self._data[k]
+        return row
+
+    def rows(self, n: int) -> FloatArray:
+        """The first ``n`` rows."""
+        first: FloatArray = self._data[:n]
+        return first
+
+
+FIRST_ROWS = 4096
+"""The rows a log first holds (41 s at 100 Hz)."""
+
+
 class SensorSuite:
     """What the robot senses: its joints (optional noise), a camera and a laser (each optional).
 
@@ -470,11 +501,11 @@ class Simulator:
         q = self.robot.prepare(np.array(q0, dtype=np.float64))
         p = self.params
         steps = p.steps
-        data = np.full((steps, len(self.columns)), np.nan)
+        data = _Growing(len(self.columns), steps)
         laser = self.sensors.laser
         reference = getattr(self.controller, "distance_reference", None)
         all_obstacles = bool(getattr(self.controller, "uses_all_obstacles", False))
-        frames = np.full((steps, 3), np.nan)  # the laser frame's planar pose, per step
+        frames = _Growing(3, steps)  # the laser frame's planar pose, per step
         nu = len(self.robot.input_names)
         self.controller.reset()
         self.sensors.reset()
@@ -514,9 +545,9 @@ class Simulator:
                 step = p.rate_limits * p.dt
                 applied = np.clip(applied, previous - step, previous + step)
             previous = applied
-            clearance = self._fill(data[k], t, q, measurements, command, applied)
+            clearance = self._fill(data.row(k), t, q, measurements, command, applied)
             if laser is not None:
-                frames[k] = laser.robot.planar_pose(q, laser.frame)
+                frames.row(k)[:] = laser.robot.planar_pose(q, laser.frame)
             rows = k + 1
             if command.failure:
                 failures += 1
@@ -554,13 +585,14 @@ class Simulator:
                 message = f"t = {since:.2f} s: {fault}, to the end; {held}"
             else:
                 message = f"{message}; {held}" if message else held
-        self._derive(data[:rows], frames[:rows])
+        log, poses = data.rows(rows), frames.rows(rows)
+        self._derive(log, poses)
         if progress is not None:
             progress(steps, steps)
         if status != "completed":
             logger.warning("simulation stopped: %s", message)
         return SimulationResult(
-            SimulationLog(self.columns, data[:rows]), status, message, wall, q,
+            SimulationLog(self.columns, log), status, message, wall, q,
             tuple(self.robot.configuration_names), tuple(self.robot.input_names),
         )  # fmt: skip
 
