@@ -89,14 +89,16 @@ def test_the_same_run_without_faults_has_none():
     [
         ({"dropout": 0.3}, "completed"),  # runs keep up to 2 lost beams inside them
         ({"spurious": 0.001}, "completed"),  # a lone echo is no obstacle (min_echoes: 2)
+        ({"dropout": 0.3, "spurious": 0.001}, "completed"),  # nor a spike in front of one
         ({"spurious": 0.001, "min_echoes": 1}, "solver_failed"),  # ... taken for one
-        ({"dropout": 0.3, "spurious": 0.001}, "solver_failed"),  # one joined to an obstacle
+        ({"spurious": 0.01}, "solver_failed"),  # seven a scan: some pass for a surface
     ],
 )
 def test_laser_faults_never_give_a_non_finite_command(faults, status):
     """The hqp slalom under laser faults, 40 s: never a NaN, never a contact. A spurious echo
-    taken for an obstacle (alone with min_echoes: 1, or within 2 window of a real obstacle's
-    echoes) reads closer than d_s: the damper's hard rows are infeasible, and the run says so."""
+    taken for an obstacle (every one with min_echoes: 1; with 1 % of the beams spurious, some
+    that pass the filters) reads closer than d_s: the damper's hard rows are infeasible, and
+    the run says so."""
     scenario, result = run("hqp_three_obstacles", 40.0, **{"sensors.laser": faults})
     log = result.log
     assert result.status == status, result.message
@@ -127,6 +129,11 @@ def test_a_lone_echo_is_no_obstacle():
     assert two.measure(scan).d == pytest.approx(3.0, abs=0.01)
     assert len(one.measure_all(scan)) == 2
     assert len(two.measure_all(scan)) == 1
+    ranges[403] = 2.8  # a spike: 0.2 m in front of the obstacle's surface, within its run
+    assert one.measure(scan).d == pytest.approx(0.5)
+    assert len(two.measure_all(scan)) == 1
+    assert two.measure(scan).d == pytest.approx(3.0, abs=0.01)  # the spike is left out
+    assert one.measure_all(scan)[1].d < 2.9  # taken for the surface with min_echoes: 1
     hit[400:406] = False
     assert isinstance(two.measure(scan), NoObstacle)
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Literal
 
 import numpy as np
@@ -532,6 +532,9 @@ def _smallest_eigenvector(M: FloatArray | list[list[float]]) -> tuple[float, flo
     return (best[0] / norm, best[1] / norm, best[2] / norm)
 
 
+SPIKE_GAP = 0.05
+"""An echo this far (m) from both its neighbours, which are closer to each other, is a spike."""
+
 MISSING_BEAMS = 2
 """Beams without an echo that may lie inside one obstacle's run (lost echoes, a dropout):
 echoes across a longer gap are two obstacles."""
@@ -655,10 +658,8 @@ class ObstacleExtractor:
             :class:`ObstacleMeasurement`, or :class:`NoObstacle` when no beam returned an echo.
         """
         reference = as_vector(reference_point, 2, "reference_point", error=SensorConfigError)
+        scan = self._clean(scan)
         beams = scan.hit.nonzero()[0]
-        if len(beams) and self.min_echoes > 1:  # the echoes of runs long enough only
-            segments = self._segments(scan, beams)
-            beams = beams[np.concatenate(segments)] if segments else beams[:0]
         if len(beams) == 0:
             return NoObstacle(scan.max_range)
         laser_ref = self._laser_reference(reference)
@@ -671,10 +672,10 @@ class ObstacleExtractor:
     def _segments(self, scan: LaserScan, beams: np.ndarray) -> list[np.ndarray]:
         """The runs of the echoes of ``beams``, one per obstacle.
 
-        Consecutive beams belong to one obstacle while both return an echo and the echoes are
-        at most ``2 window`` apart; on a full-circle scan the last and first beams are
-        neighbours. Runs shorter than ``min_echoes`` are left out. Each run is the positions
-        of its beams in ``beams``.
+        Consecutive echoes belong to one obstacle while at most :data:`MISSING_BEAMS` beams
+        without an echo lie between them and they are at most ``2 window`` apart; on a
+        full-circle scan the last and first beams are neighbours. Each run is the positions of
+        its beams in ``beams``.
         """
         r = scan.ranges[beams]
         points = r[:, None] * scan.directions[beams]
@@ -695,9 +696,40 @@ class ObstacleExtractor:
         )
         if wraps:
             segments[0] = np.concatenate((segments.pop(), segments[0]))
-        if self.min_echoes > 1:
-            segments = [segment for segment in segments if len(segment) >= self.min_echoes]
         return segments
+
+    def _clean(self, scan: LaserScan) -> LaserScan:
+        """``scan`` without the echoes that are no obstacle (with ``min_echoes`` above 1).
+
+        Left out: a spike, an echo farther than :data:`SPIKE_GAP` from both its neighbours
+        while they are closer to each other (a spurious echo in front of an obstacle, which
+        a surface does not give); then the runs of :meth:`_segments` shorter than
+        ``min_echoes``. A scan with none of them is returned as it is.
+        """
+        if self.min_echoes <= 1:
+            return scan
+        beams = scan.hit.nonzero()[0]
+        if len(beams) == 0:
+            return scan
+        points = scan.ranges[beams, None] * scan.directions[beams]
+        drop = np.zeros(len(beams), dtype=bool)
+        if len(beams) >= 3:
+            before = np.linalg.norm(points[1:-1] - points[:-2], axis=1)
+            after = np.linalg.norm(points[1:-1] - points[2:], axis=1)
+            across = np.linalg.norm(points[2:] - points[:-2], axis=1)
+            nearest = np.minimum(before, after)
+            drop[1:-1] = (nearest > SPIKE_GAP) & (across < nearest)
+        kept = beams[~drop]
+        for segment in self._segments(scan, kept):
+            if len(segment) < self.min_echoes:
+                drop[np.searchsorted(beams, kept[segment])] = True
+        if not drop.any():
+            return scan
+        hit = scan.hit.copy()
+        hit[beams[drop]] = False
+        ranges = scan.ranges.copy()
+        ranges[beams[drop]] = scan.max_range
+        return replace(scan, hit=hit, ranges=ranges)
 
     def measure_all(
         self, scan: LaserScan, reference_point: VectorLike = (0.0, 0.0)
@@ -705,9 +737,10 @@ class ObstacleExtractor:
         """Every obstacle seen by ``scan``, closest first, each measured like :meth:`measure`.
 
         The obstacles are the runs of :meth:`_segments` (so no local fit straddles two
-        obstacles), those shorter than ``min_echoes`` left out.
+        obstacles) of the scan without the echoes that are no obstacle (:meth:`_clean`).
         """
         reference = as_vector(reference_point, 2, "reference_point", error=SensorConfigError)
+        scan = self._clean(scan)
         beams = scan.hit.nonzero()[0]
         if len(beams) == 0:
             return []
