@@ -15,7 +15,6 @@ import os
 import traceback
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -95,14 +94,8 @@ def _safe(job: Job) -> dict[str, Any]:
     except Exception as exc:  # a row says what went wrong, and the campaign goes on
         last = traceback.extract_tb(exc.__traceback__)[-1]
         where = f"{Path(last.filename).name}:{last.lineno}"
-        return {
-            "scene": job.scene, "controller": job.controller,
-            "obstacle_free": int(job.obstacle_free), "fault_level": job.fault_level,
-            "distance": job.distance,
-            "obstacles": 0 if job.obstacle_free else job.obstacles, "success": 0,
-            "reason": f"error: {type(exc).__name__}: {exc} ({where})", "status": "error",
-            "path": [],
-        }  # fmt: skip
+        reason = f"error: {type(exc).__name__}: {exc} ({where})"
+        return job.head() | {"success": 0, "reason": reason, "status": "error", "path": []}
 
 
 def _local(todo: list[Job], workers: int, _: str | None) -> Iterator[dict[str, Any]]:
@@ -171,32 +164,25 @@ ENGINE: dict[str, Callable[[list[Job], int, str | None], Iterator[dict[str, Any]
 }  # fmt: skip
 
 
-@dataclass
 class Progress:
     """Success so far, by controller (with obstacles only)."""
 
-    done: int = 0
-    succeeded: dict[str, int] | None = None
-    runs: dict[str, int] | None = None
+    def __init__(self) -> None:
+        self.runs: dict[str, int] = {}
+        self.succeeded: dict[str, int] = {}
 
     def add(self, row: dict[str, Any]) -> None:
         """Count a finished run."""
-        self.done += 1
         if row["obstacle_free"]:
             return
-        self.succeeded = self.succeeded or {}
-        self.runs = self.runs or {}
         name = row["controller"]
         self.runs[name] = self.runs.get(name, 0) + 1
         self.succeeded[name] = self.succeeded.get(name, 0) + int(row["success"])
 
     def rates(self) -> str:
         """The success rate so far of each controller, for the progress bar."""
-        if not self.runs:
-            return ""
-        succeeded = self.succeeded or {}
         return " ".join(
-            f"{name} {100.0 * succeeded.get(name, 0) / n:.0f}%" for name, n in self.runs.items()
+            f"{name} {100.0 * self.succeeded[name] / n:.0f}%" for name, n in self.runs.items()
         )
 
 

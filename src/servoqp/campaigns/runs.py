@@ -61,6 +61,17 @@ class Job:
     obstacles: int
     success: SuccessConfig
 
+    def head(self) -> dict[str, Any]:
+        """The row's first columns: the key, and what the scene is."""
+        return {
+            "scene": self.scene,
+            "controller": self.controller,
+            "obstacle_free": int(self.obstacle_free),
+            "fault_level": self.fault_level,
+            "distance": self.distance,
+            "obstacles": 0 if self.obstacle_free else self.obstacles,
+        }
+
     @property
     def key(self) -> tuple[int, str, int, str]:
         """The row's key in the store."""
@@ -171,14 +182,7 @@ def run_job(job: Job) -> dict[str, Any]:
     config = scenario_from_mapping(job.mapping, f"{job.mapping['name']}")
     scenario = build_scenario(config, Path(job.base_dir))
     result = scenario.simulator().run(scenario.q0)
-    row = {
-        "scene": job.scene,
-        "controller": job.controller,
-        "obstacle_free": int(job.obstacle_free),
-        "fault_level": job.fault_level,
-        "distance": job.distance,
-        "obstacles": 0 if job.obstacle_free else job.obstacles,
-    }
+    row = job.head()
     reference = distance_reference(scenario)
     row.update(evaluate(result.log, result.status, scenario.params.dt, job.success, reference))
     row["wall_time"] = time.perf_counter() - start

@@ -89,7 +89,9 @@ class SceneSampler:
         q1 = math.pi / 2.0 - heading  # the camera's yaw is theta + q1 - pi/2: along +x
         cx, cy = self.camera(heading, q1)
         target = (cx + distance, cy)
-        goal = (target[0] - self.desired_distance - (cx - 0.0), target[1] - cy)
+        # The base's place at the goal: the camera at its desired distance, the base behind it
+        # as at the start (the camera is at (cx, cy) from the base, at the origin).
+        goal = (target[0] - self.desired_distance - cx, target[1] - cy)
         obstacles = self._obstacles(rng, target, goal)
         image_noise = float(rng.uniform(*d.image_noise_px))
         laser_noise = float(rng.uniform(*d.laser_noise_std))

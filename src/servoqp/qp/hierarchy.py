@@ -338,18 +338,15 @@ def _row_products(
 
     In Python below 32 entries (:func:`_squared_row_norms`), by numpy above.
     """
+    squares = _squared_row_norms(matrix) if norms else None
     if matrix.size < 32:
         rows = matrix.tolist()
         return (
             [sum(map(operator.mul, row, u)) for row in rows],
             [sum(map(operator.mul, row, v)) for row in rows],
-            [sum(map(operator.mul, row, row)) for row in rows] if norms else None,
+            squares,
         )
-    return (
-        (matrix @ np.array(u)).tolist(),
-        (matrix @ np.array(v)).tolist(),
-        _squared_norms(matrix).tolist() if norms else None,
-    )
+    return (matrix @ np.array(u)).tolist(), (matrix @ np.array(v)).tolist(), squares
 
 
 def _visible(reduced: FloatArray, original: FloatArray) -> np.ndarray:

@@ -714,10 +714,9 @@ class ObstacleExtractor:
         points = scan.ranges[beams, None] * scan.directions[beams]
         drop = np.zeros(len(beams), dtype=bool)
         if len(beams) >= 3:
-            before = np.linalg.norm(points[1:-1] - points[:-2], axis=1)
-            after = np.linalg.norm(points[1:-1] - points[2:], axis=1)
+            apart = np.linalg.norm(np.diff(points, axis=0), axis=1)  # from each echo to the next
             across = np.linalg.norm(points[2:] - points[:-2], axis=1)
-            nearest = np.minimum(before, after)
+            nearest = np.minimum(apart[:-1], apart[1:])
             drop[1:-1] = (nearest > SPIKE_GAP) & (across < nearest)
         kept = beams[~drop]
         for segment in self._segments(scan, kept):
