@@ -17,9 +17,9 @@ import numpy as np
 import pytest
 import yaml
 
-from servoqp.campaigns.campaign import jobs, run_campaign, wilson
+from servoqp.campaigns.campaign import plan, run_campaign, wilson
 from servoqp.campaigns.runs import evaluate, sign_changes_per_second
-from servoqp.campaigns.scenes import BASE_RADIUS, SceneSampler
+from servoqp.campaigns.scenes import BASE_RADIUS, SceneSampler, passable
 from servoqp.campaigns.spec import CampaignSpec, SuccessConfig, load_campaign
 from servoqp.campaigns.store import without_paths
 from servoqp.exceptions import ConfigError
@@ -83,7 +83,7 @@ def test_a_spec_names_its_mistakes(tmp_path):
         load_campaign(write(tmp_path, scenes=0))
     spec, base = load_campaign(write(tmp_path, controllers={"x": {"law": "hqp", "lamda": 1}}))
     with pytest.raises(ConfigError, match=r"controllers\.x: .*controller\.lamda: unknown key"):
-        jobs(spec, base)
+        plan(spec, base)
 
 
 def test_each_scene_is_its_own_seed_and_keeps_its_clearances(tmp_path):
@@ -247,7 +247,7 @@ def test_the_report_and_a_reproducer_that_replays_the_numbers(tmp_path):
 def test_the_bundled_campaign_is_valid():
     spec, base = load_campaign(ROOT / "configs" / "campaigns" / "clutter.yaml")
     assert isinstance(spec, CampaignSpec)
-    first = jobs(spec.model_copy(update={"scenes": 1}), base)
+    first = plan(spec.model_copy(update={"scenes": 1}), base).jobs
     assert {job.controller for job in first} == set(spec.controllers)
 
 
@@ -278,3 +278,82 @@ def test_fault_levels_each_run_every_scene_and_the_report_has_their_table(tmp_pa
     assert f" | {frames}" in table
     with pytest.raises(ConfigError, match=r"fault_levels\.bad: controller: a level sets sensors"):
         load_campaign(write(tmp_path, fault_levels={"bad": {"controller": {}}}))
+
+
+def test_a_way_through_is_found_or_its_absence_proved():
+    """``passable``: a ring of obstacles about the goal closes it; a gap of one wide enough for
+    the clearance opens it; a gap narrower than twice the clearance does not."""
+    goal, clearance = (0.0, 0.0), 0.6
+    ring = [(3.0 * math.cos(a), 3.0 * math.sin(a), 0.3) for a in np.linspace(0, 2 * math.pi, 13)]
+    assert not passable(ring[:-1], (6.0, 0.0), goal, clearance)  # 12 circles, 1.55 m apart
+    assert passable(ring[:-1], (1.0, 0.0), goal, clearance)  # inside the ring with the goal
+    assert passable(ring[1:-1], (6.0, 0.0), goal, clearance)  # one taken away: a 3.1 m gap
+    # a ring of touching circles (radius 1 m, 6 m about the goal) with one gap, the only way
+    # in: 2 * 0.6 + 0.1 m between the two circles passes, 2 * 0.6 - 0.1 m does not
+    for gap, expected in ((1.3, True), (1.1, False)):
+        angles = [0.0, 2.0 * math.asin((2.0 + gap) / 12.0)]
+        while angles[-1] + 2.0 * math.asin(2.0 / 12.0) < 2.0 * math.pi - 0.05:
+            angles.append(angles[-1] + 2.0 * math.asin(2.0 / 12.0))
+        walls = [(6.0 * math.cos(a), 6.0 * math.sin(a), 1.0) for a in angles]
+        assert passable(walls, (12.0, 0.0), goal, clearance) is expected
+
+
+def test_impassable_scenes_are_dropped_counted_and_the_next_drawn(tmp_path):
+    spec, base = load_campaign(write(tmp_path, scenes=6, distribution={
+        "target_distance": [4.0, 5.0], "heading_deg": [-20.0, 20.0],
+        "obstacles": {"count": [5, 5], "radius": [0.4, 0.4], "lateral": [-0.8, 0.8],
+                      "gap": 0.0, "passage": 1.0}}))  # fmt: skip
+    sampler = SceneSampler(spec, base)
+    kept, dropped = sampler.scenes()
+    assert len(kept) == 6
+    assert dropped  # some drawn walls close the way
+    assert sorted([s.index for s in kept] + dropped) == list(range(6 + len(dropped)))
+    assert all(s.passable for s in kept)
+    assert not any(sampler.draw(i).passable for i in dropped)
+    runs, also_dropped = plan(spec, base)
+    assert also_dropped == dropped
+    assert {j.scene for j in runs} == {s.index for s in kept}
+    every = SceneSampler(
+        spec.model_copy(update={"distribution": spec.distribution.model_copy(update={
+            "obstacles": spec.distribution.obstacles.model_copy(update={"passage": None})})}),
+        base,
+    )  # fmt: skip
+    assert every.scenes()[1] == []
+    closed = spec.distribution.obstacles.model_copy(update={"passage": 30.0})
+    walled = SceneSampler(
+        spec.model_copy(update={"distribution": spec.distribution.model_copy(
+            update={"obstacles": closed})}), base,
+    )  # fmt: skip
+    with pytest.raises(ConfigError, match="no way through"):
+        walled.scenes()
+
+
+def test_a_part_of_a_campaign_runs_and_the_rest_follows_into_the_same_store(tmp_path):
+    spec_file = write(tmp_path, scenes=2, obstacle_free=1)
+    spec, base = load_campaign(spec_file)
+    runs = plan(spec, base).jobs
+    assert sorted((j.scene, j.controller, j.obstacle_free) for j in runs) == sorted(
+        [(s, c, False) for s in (0, 1) for c in ("hqp", "law15")]
+        + [(0, c, True) for c in ("hqp", "law15")]
+    )  # the first scene only without its obstacles
+    out = tmp_path / "out"
+    first = servoqp("campaign", spec_file, "--out", out, "--quiet", "--controllers", "law15",
+                    "--scenes", "1")  # fmt: skip
+    assert first.returncode == 0, first.stderr
+    second = servoqp("campaign", spec_file, "--out", out, "--quiet", "--resume",
+                     "--controllers", "hqp")  # fmt: skip
+    assert second.returncode == 0, second.stderr
+    with sqlite3.connect(out / "campaign.sqlite") as db:
+        keys = sorted(db.execute("SELECT scene, controller, obstacle_free FROM runs"))
+    assert keys == [(0, "hqp", 0), (0, "hqp", 1), (0, "law15", 0), (0, "law15", 1),
+                    (1, "hqp", 0)]  # fmt: skip
+    report = (out / "report.md").read_text()
+    assert "On the 1 scenes every controller ran (scenes 0-0), side by side" in report
+    for bad, message in (
+        (["--controllers", "nope"], "--controllers: nope not in the campaign"),
+        (["--scenes", "3"], "--scenes 3: the campaign has 1 to 2 scenes"),
+    ):
+        wrong = servoqp("campaign", spec_file, "--out", out, "--quiet", "--resume", *bad)
+        assert wrong.returncode == 2, wrong.stderr
+        assert message in wrong.stderr
+        assert "Traceback" not in wrong.stderr

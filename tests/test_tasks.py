@@ -19,6 +19,7 @@ from servoqp.tasks import (
     CameraPointsTask,
     ControlContext,
     DampingTask,
+    DetourTask,
     DistanceTask,
     FrameTask,
     GradientTask,
@@ -69,6 +70,7 @@ FACTORIES = {
         w.scene.desired_camera_pose(),
         interaction="current",
     ),
+    "detour": lambda w: DetourTask(interaction=w.interaction),
     "gradient": lambda w: GradientTask(
         lambda c: np.array([0.0, 0.0, *(c.measurements.q[3:5] - 1.0)]), beta=0.7
     ),
@@ -88,6 +90,9 @@ def error_at(world, task, q):
 def test_jacobian_against_finite_differences(world, name):
     task = FACTORIES[name](world)
     rng = np.random.default_rng(60)
+    if name == "detour":
+        check_detour_rows(world, rng)
+        return
     if not task.is_task_function:
         # A velocity target: J selects the inputs; gradient asks qdot = -gain beta g, damping 0.
         q = world.q0 + [0.0, 0.0, 0.0, 0.2, -0.1]
@@ -110,6 +115,38 @@ def test_jacobian_against_finite_differences(world, name):
             np.testing.assert_allclose(value.J @ u, (plus - minus) / 2e-6, atol=2e-6)
         checked += 1
     assert checked >= 20
+
+
+def check_detour_rows(world, rng):
+    """The detour's rows: the first two are the velocity of ``P`` (``O0``) in the base frame
+    (not the derivative of its error, a velocity target), the third the derivative of ``e1``."""
+    checked = 0
+    for _ in range(40):
+        # Just before the obstacle (3.5, 6.55), heading at it: in the way, within d_engage.
+        q = np.array([2.75 + rng.uniform(-0.05, 0.05), 6.55 + rng.uniform(-0.1, 0.1),
+                      rng.uniform(-0.3, 0.3), math.pi / 2 + rng.uniform(-0.4, 0.4), 0.0])  # fmt: skip
+        task = DetourTask(interaction=world.interaction)
+        value = error_at_all(world, task, q)
+        if not value.active:
+            continue
+        for u in np.eye(4):
+            moved = [world.robot.integrate(q, u, h) for h in (1e-6, -1e-6)]
+            c, s_ = math.cos(q[2]), math.sin(q[2])
+            o0 = [world.robot.arm_base_position(m) for m in moved]
+            world_velocity = (o0[0] - o0[1]) / 2e-6
+            in_base = np.array([c * world_velocity[0] + s_ * world_velocity[1],
+                                -s_ * world_velocity[0] + c * world_velocity[1]])  # fmt: skip
+            np.testing.assert_allclose(value.J[:2] @ u, in_base, atol=1e-6)
+            e1 = [task.l_vec @ (world.sensors.measure(m, 0.0, "O0").s - task.interaction.s_star)
+                  for m in moved]  # fmt: skip
+            np.testing.assert_allclose(value.J[2] @ u, (e1[0] - e1[1]) / 2e-6, atol=2e-6)
+        checked += 1
+    assert checked >= 20
+
+
+def error_at_all(world, task, q):
+    context = ControlContext(world.robot, world.sensors.measure(q, 0.0, "O0", True))
+    return task.evaluate(context)
 
 
 def test_blend_covers_the_transition(world):

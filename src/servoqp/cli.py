@@ -398,10 +398,22 @@ def schema(out: Path | None) -> None:
     help="The cluster's address (dask: tcp://HOST:PORT; ray: HOST:PORT); default: a "
     "local cluster of --workers processes.",
 )
+@click.option(
+    "--scenes",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Run only the campaign's first N scenes (the rest may follow with --resume).",
+)
+@click.option(
+    "--controllers",
+    default=None,
+    help="Run only these of the campaign's controllers, comma-separated (the rest may follow "
+    "with --resume).",
+)
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 def campaign(
     spec_file: Path, out: Path, resume: bool, workers: int | None, engine: str,
-    address: str | None, quiet: bool,
+    address: str | None, scenes: int | None, controllers: str | None, quiet: bool,
 ) -> None:  # fmt: skip
     """Run the campaign SPEC: random scenes under each controller, a row per run, a report.
 
@@ -416,7 +428,8 @@ def campaign(
     spec, base_dir = load_campaign(spec_file)
     store = run_campaign(
         spec, base_dir, out, resume=resume, workers=workers or default_workers(),
-        engine=engine, address=address, quiet=quiet,
+        engine=engine, address=address, quiet=quiet, scenes=scenes,
+        controllers=[c.strip() for c in controllers.split(",")] if controllers else None,
     )  # fmt: skip
     rows = store.rows()
     store.close()

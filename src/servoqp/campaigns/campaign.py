@@ -13,10 +13,10 @@ import copy
 import math
 import os
 import traceback
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from tqdm import tqdm
 
@@ -31,22 +31,56 @@ from servoqp.sim.scenario import build_scenario
 ENGINES = ("local", "dask", "ray")
 
 
-def jobs(spec: CampaignSpec, base_dir: Path) -> list[Job]:
-    """Every run of the campaign, scene by scene, controller by controller.
+class Plan(NamedTuple):
+    """What a campaign runs.
+
+    Attributes:
+        jobs: Every run, scene by scene, controller by controller.
+        dropped: The indices of the scenes drawn and dropped as impassable (no way through).
+    """
+
+    jobs: list[Job]
+    dropped: list[int]
+
+
+def plan(
+    spec: CampaignSpec,
+    base_dir: Path,
+    *,
+    scenes: int | None = None,
+    controllers: Sequence[str] | None = None,
+) -> Plan:
+    """Every run of the campaign, and the scenes dropped as impassable.
+
+    ``scenes`` and ``controllers`` keep only the runs of the first ``scenes`` scenes, of
+    these controllers (default: all the file's): a part of the campaign, whose rows are
+    those of the whole.
 
     Raises:
         ConfigError: if a controller section is not one the base scenario's robot takes
-            (checked on the first scene, before anything runs).
+            (checked on the first scene, before anything runs); if the distribution leaves
+            too few scenes a way through.
     """
     sampler = SceneSampler(spec, base_dir)
     found: list[Job] = []
     where = str(sampler.base_file.parent)
     levels = list(spec.fault_levels.items())
-    for index in range(spec.scenes):
-        scene = sampler.draw(index)
-        for name, section in spec.controllers.items():
+    if scenes is not None and not 1 <= scenes <= spec.scenes:
+        raise ConfigError(f"--scenes {scenes}: the campaign has 1 to {spec.scenes} scenes.")
+    unknown = sorted(set(controllers or ()) - set(spec.controllers))
+    if unknown:
+        raise ConfigError(
+            f"--controllers: {', '.join(unknown)} not in the campaign "
+            f"(its controllers: {', '.join(spec.controllers)})."
+        )
+    drawn, dropped = sampler.scenes(scenes)
+    chosen = {n: c for n, c in spec.controllers.items() if controllers is None or n in controllers}
+    free_scenes = spec.free_scenes()
+    for position, scene in enumerate(drawn):
+        index = scene.index
+        for name, section in chosen.items():
             variants = [(False, level) for level in levels]
-            if spec.obstacle_free:
+            if position < free_scenes:
                 variants.append((True, levels[0]))
             for free, (level, overrides) in variants:
                 mapping = merged(scene.mapping, overrides)
@@ -58,7 +92,7 @@ def jobs(spec: CampaignSpec, base_dir: Path) -> list[Job]:
                 )
                 if free:
                     mapping["scene"]["obstacles"] = []
-                if index == 0 and not free:
+                if position == 0 and not free:
                     _check(mapping, f"{name} ({level})" if len(levels) > 1 else name,
                            sampler.base_file)  # fmt: skip
                 job = Job(
@@ -66,7 +100,7 @@ def jobs(spec: CampaignSpec, base_dir: Path) -> list[Job]:
                     spec.success,
                 )  # fmt: skip
                 found.append(job)
-    return found
+    return Plan(found, dropped)
 
 
 def merged(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
@@ -196,8 +230,13 @@ def run_campaign(
     engine: str = "local",
     address: str | None = None,
     quiet: bool = False,
+    scenes: int | None = None,
+    controllers: Sequence[str] | None = None,
 ) -> CampaignStore:
     """Run what the campaign has not run yet into ``out/campaign.sqlite``.
+
+    ``scenes`` and ``controllers`` run a part of it (:func:`plan`); the rest may follow
+    later into the same store, with ``resume``.
 
     Raises:
         ConfigError: ``out`` holds a campaign and ``resume`` is not set, or another campaign;
@@ -212,7 +251,7 @@ def run_campaign(
         raise ConfigError(
             f"{out} holds a campaign already: --resume to go on with it, or another --out."
         )
-    todo = jobs(spec, base_dir)
+    todo = plan(spec, base_dir, scenes=scenes, controllers=controllers).jobs
     out.mkdir(parents=True, exist_ok=True)
     try:
         store = CampaignStore(db, spec.digest())

@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Circle as CirclePatch
 
-from servoqp.campaigns.campaign import jobs, unique, wilson
+from servoqp.campaigns.campaign import plan, unique, wilson
 from servoqp.campaigns.runs import Job
 from servoqp.campaigns.spec import CampaignSpec, dump
 
@@ -46,6 +46,28 @@ def _quantiles(values: list[float]) -> str:
     return f"{p50:.3g} ({p10:.3g}-{p90:.3g})"
 
 
+def _dropped(dropped: list[int], kept: int, spec: CampaignSpec) -> str:
+    """What the report says of the scenes dropped as impassable."""
+    passage = spec.distribution.obstacles.passage
+    if passage is None:
+        return "Every scene drawn is kept (no passage is asked)."
+    shown = ", ".join(str(i) for i in dropped[:20]) + (", ..." if len(dropped) > 20 else "")
+    return (
+        f"{len(dropped)} of the {kept + len(dropped)} scenes drawn were dropped as "
+        f"impassable (no way for O0 keeping {passage:g} m from every obstacle)"
+        + (f": {shown}." if dropped else ".")
+    )
+
+
+def _common_scenes(cluttered: dict[str, list[dict[str, Any]]]) -> set[int] | None:
+    """The scenes every controller ran, where the controllers ran different ones (else None)."""
+    ran = [{r["scene"] for r in rs} for rs in cluttered.values() if rs]
+    if len(ran) < 2 or all(r == ran[0] for r in ran):
+        return None
+    common = set.intersection(*ran)
+    return common or None
+
+
 def _badness(row: dict[str, Any]) -> tuple[int, float]:
     """Failures first (collisions before all), then the least clearance."""
     order = {"collided": 0, "": 9}
@@ -59,7 +81,9 @@ def write_report(
     """Write ``out/report.md``, ``out/figures/`` and ``out/reproducers/``; the report's path."""
     figures = out / "figures"
     figures.mkdir(parents=True, exist_ok=True)
-    by_key = {job.key: job for job in jobs(spec, base_dir)}
+    ran = len({r["scene"] for r in rows})  # the rows are of the campaign's first scenes
+    runs, dropped = plan(spec, base_dir, scenes=max(1, min(ran, spec.scenes)))
+    by_key = {job.key: job for job in runs}
     names = unique([*spec.controllers, *(r["controller"] for r in rows)])
     levels = list(spec.fault_levels)
     first = levels[0]
@@ -74,8 +98,10 @@ def write_report(
         "",
         spec.description.strip(),
         "",
-        f"{spec.scenes} scenes (seed {spec.seed}) drawn on `{spec.base}`; {len(rows)} runs in the "
-        "store. Success: the run ends `completed` (no collision of the robot's outline, no "
+        f"{ran} of the campaign's {spec.scenes} scenes (seed {spec.seed}) drawn on "
+        f"`{spec.base}`; {len(rows)} runs in the store. {_dropped(dropped, ran, spec)}",
+        "",
+        "Success: the run ends `completed` (no collision of the robot's outline, no "
         "failed solve), the target in view throughout, "
         f"`||s - s*|| < {spec.success.feature_error}` at the end of the budget "
         f"({spec.success.budget_s:g} s + {spec.success.budget_per_m_s:g} s per metre of "
@@ -102,6 +128,24 @@ def write_report(
             + " |"
         )
     lines += ["", "Distributions: median (10th-90th percentile).", ""]
+    common = _common_scenes(cluttered)
+    if common is not None:
+        lines += [
+            f"On the {len(common)} scenes every controller ran (scenes {min(common)}-"
+            f"{max(common)}), side by side:",
+            "",
+            "| controller | success | 95 % interval | collisions |",
+            "|---|---|---|---|",
+        ]
+        for name in names:
+            rs = [r for r in cluttered[name] if r["scene"] in common]
+            k, n, rate, low, high = _rate(rs)
+            hits = sum(r["reason"] == "collided" for r in rs)
+            lines.append(
+                f"| {name} | {k}/{n} ({100 * rate:.1f} %) | {100 * low:.1f}-{100 * high:.1f} % "
+                f"| {hits} |"
+            )
+        lines.append("")
     measured = [r for r in rows if math.isfinite(r.get("d_below_true", math.nan))]
     if measured:
         below = sum(r["d_below_true"] > 0.05 for r in measured)

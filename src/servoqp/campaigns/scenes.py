@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from scipy import ndimage
 
 from servoqp.campaigns.spec import CampaignSpec
 from servoqp.config.loader import load_yaml, scenario_from_mapping
@@ -28,6 +29,46 @@ BASE_RADIUS = 0.51
 TRIES = 200
 """Draws of one obstacle before the scene keeps fewer."""
 
+CELL = 0.02
+"""The grid of the passage search, m."""
+
+MARGIN = 3.0
+"""How far the passage search looks beyond the start, the goal and the obstacles, m."""
+
+
+def passable(
+    circles: list[tuple[float, float, float]],
+    start: tuple[float, float],
+    goal: tuple[float, float],
+    clearance: float,
+) -> bool:
+    """Whether a point can go from ``start`` to ``goal`` keeping ``clearance`` from every circle.
+
+    ``circles``: ``(x, y, radius)``, m. The free cells of a :data:`CELL` grid about them (a
+    cell is free if its centre is at least ``radius + clearance`` from every centre) are
+    labelled into 8-connected regions; the way exists if ``start``'s cell and ``goal``'s are
+    free and in one region.
+    """
+    points = [start, goal] + [(x, y) for x, y, _ in circles]
+    reach = max((r for _, _, r in circles), default=0.0) + clearance + MARGIN
+    low_x = min(p[0] for p in points) - reach
+    low_y = min(p[1] for p in points) - reach
+    high_x = max(p[0] for p in points) + reach
+    high_y = max(p[1] for p in points) + reach
+    xs = low_x + CELL * np.arange(math.ceil((high_x - low_x) / CELL) + 1)
+    ys = low_y + CELL * np.arange(math.ceil((high_y - low_y) / CELL) + 1)
+    free = np.ones((len(ys), len(xs)), dtype=bool)
+    for cx, cy, r in circles:
+        free &= np.hypot(xs[None, :] - cx, ys[:, None] - cy) >= r + clearance
+    regions, _ = ndimage.label(free, structure=np.ones((3, 3)))
+
+    def region(p: tuple[float, float]) -> int:
+        i, j = round((p[1] - low_y) / CELL), round((p[0] - low_x) / CELL)
+        return int(regions[i, j])
+
+    first = region(start)
+    return first != 0 and first == region(goal)
+
 
 @dataclass(frozen=True)
 class Scene:
@@ -38,12 +79,15 @@ class Scene:
         mapping: The scenario (without its controller), as YAML would give it.
         distance: The target's distance from the camera at the start, m.
         obstacles: How many obstacles it has.
+        passable: Whether ``O0`` has a way to the goal with the distribution's ``passage``
+            (True where it sets none).
     """
 
     index: int
     mapping: dict[str, Any]
     distance: float
     obstacles: int
+    passable: bool = True
 
 
 class SceneSampler:
@@ -93,6 +137,14 @@ class SceneSampler:
         # as at the start (the camera is at (cx, cy) from the base, at the origin).
         goal = (target[0] - self.desired_distance - cx, target[1] - cy)
         obstacles = self._obstacles(rng, target, goal)
+        way = True
+        passage = d.obstacles.passage
+        if passage is not None and obstacles:
+            # O0, Dx ahead of the base: at the start, and at the goal facing the target
+            ahead = self._scenario.robot.parameters.Dx
+            start = (ahead * math.cos(heading), ahead * math.sin(heading))
+            circles = [(o["center"][0], o["center"][1], o["radius"]) for o in obstacles]
+            way = passable(circles, start, (goal[0] + ahead, goal[1]), passage)
         image_noise = float(rng.uniform(*d.image_noise_px))
         laser_noise = float(rng.uniform(*d.laser_noise_std))
         noise_seed = int(rng.integers(0, 2**31 - 1))
@@ -136,7 +188,34 @@ class SceneSampler:
         laser["noise_std"] = round(laser_noise, 9)
         sensors["laser"] = laser
         mapping["sensors"] = sensors
-        return Scene(index, mapping, distance, len(obstacles))
+        return Scene(index, mapping, distance, len(obstacles), way)
+
+    def scenes(self, count: int | None = None) -> tuple[list[Scene], list[int]]:
+        """The first ``count`` passable scenes (default: ``scenes``), and the indices dropped.
+
+        In index order; a dropped scene is one without a way through (:func:`passable`).
+
+        Raises:
+            ConfigError: if fewer than one scene in ten is passable (the distribution leaves
+                no way through).
+        """
+        kept: list[Scene] = []
+        dropped: list[int] = []
+        index = 0
+        count = self.spec.scenes if count is None else count
+        while len(kept) < count:
+            scene = self.draw(index)
+            if scene.passable:
+                kept.append(scene)
+            else:
+                dropped.append(index)
+            index += 1
+            if len(dropped) > 10 + 9 * max(1, len(kept)):
+                raise ConfigError(
+                    f"distribution.obstacles.passage: {len(dropped)} of the first {index} "
+                    "scenes have no way through; widen the distribution or lower passage."
+                )
+        return kept, dropped
 
     def _obstacles(
         self, rng: np.random.Generator, target: tuple[float, float], goal: tuple[float, float]

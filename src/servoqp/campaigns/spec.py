@@ -67,6 +67,13 @@ class ObstacleDistribution(StrictModel):
     target_clearance: NonNegativeFloat = Field(
         1.5, description="Least distance from an obstacle's surface to the target, m."
     )
+    passage: NonNegativeFloat | None = Field(
+        0.6,
+        description="A scene counts only if the arm's base O0 has a way from its start to its "
+        "place at the goal that keeps this far from every obstacle (a search on a 2 cm grid); "
+        "a scene without one is dropped, the next index drawn, and the report counts the "
+        "dropped ones, m (null: keep every scene).",
+    )
 
     @model_validator(mode="after")
     def _intervals(self) -> ObstacleDistribution:
@@ -153,10 +160,11 @@ class CampaignSpec(StrictModel):
     controllers: dict[str, dict[str, Any]] = Field(
         description="The controllers to compare, by name: each a scenario's controller section."
     )
-    obstacle_free: bool = Field(
+    obstacle_free: bool | Annotated[int, Field(ge=0, le=MAX_SCENES)] = Field(
         True,
         description="Also run every controller on each scene without its obstacles (the "
-        "success definition's check that the budget is enough).",
+        "success definition's check that the budget is enough): true, false, or how many of "
+        "the first scenes.",
     )
     fault_levels: dict[str, dict[str, Any]] = Field(
         default_factory=_no_faults,
@@ -164,6 +172,12 @@ class CampaignSpec(StrictModel):
         "into the scenario (e.g. {sensors: {camera: {dropout: 0.1}}}); the obstacle-free runs "
         "use the first.",
     )
+
+    def free_scenes(self) -> int:
+        """How many of the first scenes also run without their obstacles."""
+        if isinstance(self.obstacle_free, bool):
+            return self.scenes if self.obstacle_free else 0
+        return min(self.obstacle_free, self.scenes)
 
     @model_validator(mode="after")
     def _controllers(self) -> CampaignSpec:

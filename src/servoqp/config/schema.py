@@ -12,7 +12,7 @@ from typing import Annotated, Literal
 from pydantic import Field, PositiveFloat, model_validator
 
 from servoqp.config.base import StrictModel
-from servoqp.config.stack import TaskStackConfig
+from servoqp.config.stack import DetourParameters, TaskStackConfig
 
 NonNegativeFloat = Annotated[float, Field(ge=0.0)]
 Point2 = tuple[float, float]
@@ -345,6 +345,11 @@ class HQPConfig(StrictModel):
         "(null: no field-of-view constraint).",
     )
     field_of_view_gain: PositiveFloat = Field(1.0, description="Field-of-view rows' gain, 1/s.")
+    detour: DetourParameters | None = Field(
+        None,
+        description="Go round an obstacle in the way, on one side kept, as a level above the "
+        "visual task (null: no detour; {} its defaults).",
+    )
     solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
 
     @model_validator(mode="after")

@@ -236,6 +236,52 @@ class ObstacleDistanceSpec(TaskSpecBase):
                 "point": self.point}  # fmt: skip
 
 
+class DetourParameters(StrictModel):
+    """How the detour task goes round an obstacle in the way (docs/qp.md, "Detour")."""
+
+    d_engage: PositiveFloat = Field(
+        0.7, description="An obstacle closer than this, in the way to the target, starts a "
+        "detour, m.",
+    )  # fmt: skip
+    d_follow: PositiveFloat = Field(
+        0.65, description="The distance kept from the obstacle while going round it, m."
+    )
+    speed: PositiveFloat = Field(
+        0.3, description="The laser's reference point's speed along the envelope, m/s."
+    )
+    normal_gain: NonNegativeFloat = Field(
+        5.0, description="The pull back onto d_follow: the direction t + normal_gain (d_follow - "
+        "d) n, 1/m.",
+    )  # fmt: skip
+    leave_angle_deg: NonNegativeFloat = Field(
+        10.0, lt=90.0, description="The detour ends once the target is this far on the free side "
+        "of every obstacle within d_release, deg.",
+    )  # fmt: skip
+    d_release: PositiveFloat = Field(
+        1.2, description="A detour under way goes on while an obstacle within this distance "
+        "blocks the target, m.",
+    )  # fmt: skip
+    centring_gain: PositiveFloat = Field(
+        1.0, description="Gain of the target's centring in the image during a detour, 1/s."
+    )
+
+    def arguments(self) -> dict[str, Any]:
+        """The constructor arguments of :class:`~servoqp.tasks.DetourTask`."""
+        return {name: getattr(self, name) for name in DetourParameters.model_fields}
+
+
+class DetourSpec(DetourParameters, TaskSpecBase):
+    """Go round an obstacle in the way on one side kept (the paper robot, a laser, a target)."""
+
+    type: Literal["detour"]
+
+    def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
+        """The constructor arguments of this type."""
+        if env.interaction is None:
+            raise ConfigError("the detour task drives the paper robot's base (robot.type: paper).")
+        return self.arguments() | {"interaction": env.interaction}
+
+
 Axis = Literal["x", "y", "z", "rx", "ry", "rz"]
 
 
@@ -384,6 +430,7 @@ TaskSpec = Annotated[
     | FrameSpec
     | PostureSpec
     | DampingSpec
+    | DetourSpec
     | CameraPointsSpec
     | StackSpec
     | BlendSpec,
@@ -397,7 +444,8 @@ BlendSpec.model_rebuild()
 TASK_SPECS: dict[str, type[TaskSpecBase]] = {
     cls.model_fields["type"].annotation.__args__[0]: cls  # type: ignore[union-attr]
     for cls in (VisualPointsSpec, PanCentringSpec, JointSpec, DistanceSpec, ObstacleDistanceSpec,
-                FrameSpec, PostureSpec, DampingSpec, CameraPointsSpec, StackSpec, BlendSpec)
+                FrameSpec, PostureSpec, DampingSpec, DetourSpec, CameraPointsSpec, StackSpec,
+                BlendSpec)
 }  # fmt: skip
 """The spec of each YAML task type, by its registry name."""
 

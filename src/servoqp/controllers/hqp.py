@@ -20,7 +20,7 @@ from servoqp.constraints import FieldOfView, JointPositionLimits, ObstacleDamper
 from servoqp.controllers.stack import TaskStackController
 from servoqp.robot import MobileManipulator
 from servoqp.sensors.visual import InteractionModel
-from servoqp.tasks import JointTask, VisualPointsTask
+from servoqp.tasks import DetourTask, JointTask, Task, VisualPointsTask
 
 
 def hqp(
@@ -47,12 +47,17 @@ def hqp(
     p = params if params is not None else HQPConfig()
     damper = ObstacleDamper(p.d_influence, p.d_security, p.xi)
     hard = [damper.inequality] + ([field_of_view.inequality] if field_of_view else [])
+    tasks: list[Task] = []
+    if p.detour is not None:
+        tasks.append(DetourTask(**p.detour.arguments(), interaction=interaction, name="detour"))
+    top = len(tasks)
+    tasks += [
+        VisualPointsTask(interaction, gain=p.lam, priority=top, name="visual"),
+        JointTask("q5", math.radians(p.q5_star_deg), gain=p.q5_gain, priority=top + 1, name="q5"),
+    ]
     return TaskStackController(
         robot,
-        [
-            VisualPointsTask(interaction, gain=p.lam, name="visual"),
-            JointTask("q5", math.radians(p.q5_star_deg), gain=p.q5_gain, priority=1, name="q5"),
-        ],
+        tasks,
         mode="hierarchy",
         solver=p.solver,
         damping=0.0,

@@ -93,7 +93,7 @@ class TaskStackController:
         self.tasks = list(tasks)
         self.mode = mode
         self.distance_reference = distance_reference
-        self.uses_all_obstacles = uses_all_obstacles
+        self.uses_all_obstacles = uses_all_obstacles or any(t.all_obstacles for t in tasks)
         self.acceleration = list(acceleration)
         self.blend = next((t for t in self.tasks if isinstance(t, BlendedTask)), None)
         self.labels = unique_labels([task.name for task in self.tasks])
@@ -130,9 +130,11 @@ class TaskStackController:
             raise ConfigError(f"qp controller: mode must be hierarchy or weighted, got {mode!r}.")
 
     def reset(self) -> None:
-        """Forget the last command (acceleration bounds)."""
+        """Forget the last command (acceleration bounds) and the tasks' memories."""
         for constraint in self.acceleration:
             constraint.reset()
+        for task in self.tasks:
+            task.reset()
 
     def solve(self, context: ControlContext) -> tuple[FloatArray, str]:
         """The command and the solver's status at this step (zeros when it failed)."""

@@ -7,6 +7,7 @@ from servoqp.tasks.base import ControlContext, Task, TaskValue
 from servoqp.tasks.camera_points import CameraPointsTask
 from servoqp.tasks.composite import BlendedTask, StackedTask
 from servoqp.tasks.damping import DampingTask
+from servoqp.tasks.detour import DetourTask
 from servoqp.tasks.distance import DistanceTask
 from servoqp.tasks.frame import FrameTask
 from servoqp.tasks.gradient import GradientTask
@@ -23,6 +24,7 @@ __all__ = [
     "CameraPointsTask",
     "ControlContext",
     "DampingTask",
+    "DetourTask",
     "DistanceTask",
     "FrameTask",
     "GradientTask",

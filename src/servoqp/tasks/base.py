@@ -186,6 +186,10 @@ class Task(ABC):
     type_name = "task"
     """Set by the registry decorator."""
 
+    all_obstacles = False
+    """Whether the task reads every obstacle the laser sees (``Measurements.obstacles``), not
+    only the closest: its controller then asks the laser for them all."""
+
     is_task_function = True
     """Whether ``J`` is the derivative of ``e`` over the inputs (False for a velocity target such
     as :class:`~servoqp.tasks.gradient.GradientTask`, whose ``J`` selects the inputs)."""
@@ -209,6 +213,9 @@ class Task(ABC):
     def envelopes(self) -> dict[str, float]:
         """The distances to the obstacles the task acts at, by name (``d+``, ``d0``), m."""
         return {}
+
+    def reset(self) -> None:  # noqa: B027 (most tasks have no memory: nothing to forget)
+        """Back to the start of a run (a task with a memory forgets it; most have none)."""
 
     @abstractmethod
     def evaluate(self, context: ControlContext) -> TaskValue:

@@ -1,0 +1,225 @@
+"""The detour task: round an obstacle that stands between the base and the target.
+
+A velocity damper alone stops the base on an obstacle squarely in its path: the visual task
+then has no direction left that goes round it (a deadlock). This task is method 1's
+envelope following (its ``xi_0``, the obstacle's tangent) as a hierarchy level above the
+visual task and under the hard damper:
+
+- **Engage** when an obstacle within ``d_engage`` of the laser's reference point ``P`` blocks
+  the way to the target: the direction ``g`` from ``P`` to the target points into it
+  (``g . n < 0``, ``n`` the obstacle's normal from its closest point ``Q`` towards ``P``).
+- **Pass on one side, chosen once** (Remark 1 of the paper): of the two tangents
+  ``sigma R(pi/2) n`` of the blocking obstacle, the one that points the more towards the target,
+  among those that do not lead into another obstacle within reach (at a corner between two
+  envelopes, one of them does). The side is kept for this obstacle and the ones met while going
+  round it, until the detour ends.
+- **Follow** the closest obstacle's envelope: ``P`` moves at ``speed`` along
+  ``t + k (d_follow - d) n`` (normalised), ``t`` the kept side's tangent. Two rows,
+  ``J_P qdot = speed u``, which fix the base's ``(v, omega)``; a third keeps the target
+  centred in the image by the arm, method 1's ``e1`` (3): ``l^T L_red J_arm qdot =
+  -centring_gain e1``. The visual task takes what the arm has left, at the level below.
+- **Leave** when no obstacle within ``d_release`` blocks the target by more than
+  ``leave_angle_deg`` (``g . n >= sin(leave_angle)`` for each), or none is within ``d_release``.
+
+``g`` comes from the image and the arm's encoders alone: the target's centre in the camera
+frame is the mean of its points ``Z_i (X_i, Y_i, 1)`` (their depths; on a real camera, from the
+target's known size), placed in the base frame by the camera's pose on the robot.
+Outside a detour the task is inactive and the hierarchy below it is unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from servoqp._validation import FloatArray
+from servoqp.exceptions import ConfigError, ControlError
+from servoqp.sensors.laser import ObstacleMeasurement
+from servoqp.sensors.visual import InteractionModel, pan_selector
+from servoqp.tasks.base import ControlContext, Task, TaskValue
+from servoqp.tasks.registry import TASKS
+
+
+@TASKS.register("detour", needs=("laser", "target"))
+class DetourTask(Task):
+    """Go round an obstacle in the way, on one side kept (see the module docstring).
+
+    Args:
+        d_engage: Obstacles closer than this to ``P`` may start or continue a detour, m.
+        d_follow: The distance from ``P`` to the obstacle kept while going round it, m.
+        speed: ``P``'s speed along the envelope, m/s.
+        normal_gain: ``k`` of the direction ``t + k (d_follow - d) n``, 1/m.
+        leave_angle_deg: The detour ends once the target is this far on the free side of
+            every obstacle within ``d_engage``, deg.
+        d_release: The side is forgotten once every obstacle is farther than this, m.
+        **kwargs: ``weight``, ``priority``, ``name`` (:class:`Task`).
+    """
+
+    is_task_function = False
+    all_obstacles = True
+
+    def __init__(
+        self,
+        d_engage: float = 0.7,
+        d_follow: float = 0.65,
+        speed: float = 0.3,
+        normal_gain: float = 5.0,
+        leave_angle_deg: float = 10.0,
+        d_release: float = 1.2,
+        interaction: InteractionModel | None = None,
+        centring_gain: float = 1.0,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(**kwargs)
+        if interaction is None:
+            raise ConfigError("detour task: needs the target's interaction model (s*, Z*).")
+        if not centring_gain > 0.0:
+            raise ConfigError(
+                f"detour task: centring_gain must be > 0 (1/s), got {centring_gain}."
+            )
+        self.interaction = interaction
+        self.centring_gain = float(centring_gain)
+        self.l_vec = pan_selector(len(interaction.Z_star))
+        if not 0.0 < d_follow <= d_engage <= d_release:
+            raise ConfigError(
+                "detour task: need 0 < d_follow <= d_engage <= d_release (m), got "
+                f"{d_follow}, {d_engage}, {d_release}."
+            )
+        if not speed > 0.0:
+            raise ConfigError(f"detour task: speed must be > 0 (m/s), got {speed}.")
+        if not normal_gain >= 0.0:
+            raise ConfigError(f"detour task: normal_gain must be >= 0 (1/m), got {normal_gain}.")
+        if not 0.0 <= leave_angle_deg < 90.0:
+            raise ConfigError(
+                f"detour task: leave_angle_deg must be in [0, 90) deg, got {leave_angle_deg}."
+            )
+        self.d_engage = float(d_engage)
+        self.d_follow = float(d_follow)
+        self.speed = float(speed)
+        self.normal_gain = float(normal_gain)
+        self.leave_sine = math.sin(math.radians(leave_angle_deg))
+        self.d_release = float(d_release)
+        self.reset()
+
+    def reset(self) -> None:
+        """No detour, no side chosen."""
+        self.side = 0
+        """The kept side: +1 the tangent ``R(pi/2) n`` (obstacle on the right), -1, 0 none."""
+        self.active = False
+        """Whether a detour is under way."""
+
+    @property
+    def envelopes(self) -> dict[str, float]:
+        """``d_follow``, the distance kept while going round."""
+        return {"d_follow": self.d_follow}
+
+    def target_direction(self, context: ControlContext, point: FloatArray) -> FloatArray | None:
+        """The unit direction from ``point`` (base frame) to the target's centre, in the plane.
+
+        ``None`` where the depths are not known or the target is at ``point``.
+        """
+        m = context.sensed
+        depths = np.asarray(m.depths, dtype=np.float64)
+        if len(depths) == 0 or not np.all(np.isfinite(depths)):
+            return None
+        s = np.asarray(m.s, dtype=np.float64).reshape(-1, 2)
+        centre = np.array(
+            [float(depths @ s[:, 0]), float(depths @ s[:, 1]), float(depths.sum())]
+        ) / len(depths)
+        pose = context.paper_robot().camera_pose(context.q)
+        world = pose[:2, :3] @ centre + pose[:2, 3]
+        x, y, theta = float(context.q[0]), float(context.q[1]), float(context.q[2])
+        c, s_ = math.cos(theta), math.sin(theta)
+        dx, dy = world[0] - x, world[1] - y
+        gx, gy = c * dx + s_ * dy - point[0], -s_ * dx + c * dy - point[1]
+        size = math.hypot(gx, gy)
+        if size == 0.0:
+            return None
+        return np.array([gx / size, gy / size])
+
+    @staticmethod
+    def _side(
+        blocking: ObstacleMeasurement, around: list[ObstacleMeasurement], g: FloatArray
+    ) -> int:
+        """The side to pass ``blocking`` on.
+
+        Of its two tangents, those that lead away from every other obstacle within
+        ``d_release`` (``around``; at a corner between two envelopes, one tangent leads into
+        the other); of those the one towards the target (of both, if neither or both do).
+        """
+        n = blocking.normal
+        best, best_key = 1, (False, -math.inf)
+        for side in (1, -1):
+            tx, ty = -side * n[1], side * n[0]
+            clear = all(
+                float(tx * k.normal[0] + ty * k.normal[1]) >= 0.0
+                for k in around
+                if k is not blocking
+            )
+            key = (clear, float(tx * g[0] + ty * g[1]))
+            if key > best_key:
+                best, best_key = side, key
+        return best
+
+    def _followed(self, near: list[ObstacleMeasurement]) -> ObstacleMeasurement:
+        """The obstacle whose envelope is followed, of those within ``d_engage`` (``near``).
+
+        The closest whose tangent leads away from every other one (at a corner between two
+        envelopes, the next one); else the one whose tangent approaches them the least.
+        """
+        best, best_score = near[0], -math.inf
+        for o in near:
+            n = o.normal
+            tx, ty = -self.side * n[1], self.side * n[0]
+            score = min(
+                (float(tx * k.normal[0] + ty * k.normal[1]) for k in near if k is not o),
+                default=0.0,
+            )
+            if score >= 0.0:
+                return o
+            if score > best_score:
+                best, best_score = o, score
+        return best
+
+    def evaluate(self, context: ControlContext) -> TaskValue:
+        """``J_P`` and ``-speed u / gain`` while going round, else inactive."""
+        m = context.sensed
+        seen = m.obstacles or (
+            (m.obstacle,) if isinstance(m.obstacle, ObstacleMeasurement) else ()
+        )
+        nu = context.nu
+        if not seen or seen[0].d >= self.d_release:
+            self.side, self.active = 0, False
+            return TaskValue.inactive(3, nu)
+        closest = seen[0]
+        g = self.target_direction(context, closest.reference_point)
+        reach = self.d_release if self.active else self.d_engage
+        near = [o for o in seen if o.d < reach]
+        if g is None or not near:
+            self.active = False
+            return TaskValue.inactive(3, nu)
+        facing = [float(o.normal @ g) for o in near]
+        if self.active:
+            self.active = min(facing) < self.leave_sine
+        elif min(facing) < 0.0:
+            self.active = True
+            around = [o for o in seen if o.d < self.d_release]
+            self.side = self._side(near[int(np.argmin(facing))], around, g)
+        if not self.active:
+            self.side = 0
+            return TaskValue.inactive(3, nu)
+        followed = self._followed([o for o in near if o.d < self.d_engage] or near[:1])
+        n = followed.normal
+        tangent = self.side * np.array([-n[1], n[0]])
+        u = tangent + self.normal_gain * (self.d_follow - followed.d) * n
+        u = u / math.hypot(u[0], u[1])
+        px, py = followed.reference_point.tolist()
+        if nu != 4:
+            raise ControlError("detour task: needs the paper robot's inputs (v, omega, q1, q5).")
+        e1 = float(self.l_vec @ (m.s - self.interaction.s_star))
+        centring = self.l_vec @ self.interaction.L_red(m.s, m.depths) @ context.camera_jacobian()
+        J = np.array([[1.0, -py, 0.0, 0.0], [0.0, px, 0.0, 0.0], centring.tolist()])
+        e = np.array([-self.speed * u[0], -self.speed * u[1], self.centring_gain * e1])
+        return TaskValue(e / self.gain, J)

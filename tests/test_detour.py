@@ -1,0 +1,138 @@
+"""The detour task: engaged only by an obstacle in the way, one side chosen and kept, the laser
+point driven along the envelope while the arm centres the target; and the clutter controller
+through a wall on which the damper alone deadlocks."""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from servoqp.config.loader import scenario_from_mapping
+from servoqp.exceptions import ConfigError
+from servoqp.sim.scenario import build_scenario
+from servoqp.tasks import ControlContext, DetourTask
+
+ROOT = Path(__file__).resolve().parents[1]
+CLUTTER = ROOT / "configs" / "clutter.yaml"
+
+
+def scenario(obstacles, *, detour=True, **initial):
+    """configs/clutter.yaml with these obstacles and start."""
+    data = yaml.safe_load(CLUTTER.read_text())
+    data["scene"]["obstacles"] = [
+        {"type": "circle", "center": list(c), "radius": r} for c, r in obstacles
+    ]
+    data["initial"] = {**data["initial"], **initial}
+    if not detour:
+        data["controller"].pop("detour")
+    return build_scenario(scenario_from_mapping(data, "test"), CLUTTER.parent)
+
+
+def step(sc, q=None):
+    """The controller's step at ``q`` (default the start): its detour task and the command."""
+    q = sc.q0 if q is None else q
+    measurements = sc.sensors.measure(q, 0.0, "O0", True)
+    command = sc.controller.step(measurements)
+    task = next(t for t in sc.controller.tasks if isinstance(t, DetourTask))
+    return task, measurements, command
+
+
+def o0_velocity(measurements, qdot):
+    """The velocity of the laser's reference point O0 in the base frame (the unicycle's)."""
+    px, py = measurements.obstacles[0].reference_point
+    return np.array([qdot[0] - py * qdot[1], px * qdot[1]])
+
+
+def test_an_obstacle_beside_the_way_starts_no_detour():
+    # O0 at (1.0, 7.0): an obstacle 0.65 m away on its left, a little behind; the target ahead
+    sc = scenario([((0.8, 7.0 + 0.62 + 0.2), 0.2)])
+    task, m, command = step(sc)
+    assert m.obstacles[0].d < task.d_engage
+    assert not task.active
+    assert task.side == 0
+    assert command.diagnostics["e_detour"] == 0.0
+
+
+def test_an_obstacle_in_the_way_is_passed_on_the_side_towards_the_target():
+    # squarely ahead of O0 (1.0, 7.0), a little right of the line to the target: pass left
+    sc = scenario([((1.0 + 0.65 + 0.2, 6.95), 0.2)])
+    task, m, command = step(sc)
+    assert task.active
+    n = m.obstacles[0].normal
+    u = o0_velocity(m, command.qdot)
+    assert math.hypot(*u) == pytest.approx(task.speed, rel=1e-6)
+    # along the tangent, pulled out by normal_gain (d_follow - d) per unit of tangent
+    tangent = task.side * np.array([-n[1], n[0]])
+    pull = task.normal_gain * (task.d_follow - m.obstacles[0].d)
+    expected = (tangent + pull * n) / math.hypot(1.0, pull)
+    np.testing.assert_allclose(u / task.speed, expected, atol=1e-6)
+    assert u[1] > 0.0  # left, where the target is (the obstacle's centre is right of the line)
+
+
+def test_the_arm_centres_the_target_during_a_detour():
+    sc = scenario([((1.0 + 0.65 + 0.2, 6.95), 0.2)], joints_deg={"q1": 80.0, "q5": 0.0})
+    task, m, command = step(sc)
+    assert task.active
+    e1 = float(task.l_vec @ (m.s - task.interaction.s_star))
+    assert abs(e1) > 0.01
+    context = ControlContext(sc.robot, m)
+    row = task.l_vec @ task.interaction.L_red(m.s, m.depths) @ context.camera_jacobian()
+    assert float(row @ command.qdot) == pytest.approx(-task.centring_gain * e1, rel=1e-6)
+
+
+def test_at_a_corner_of_two_envelopes_the_side_is_the_one_that_leads_out():
+    # O0 at (1.0, 7.0). Ahead, an obstacle 0.66 m away, centred a hair left of the line (so that
+    # its tangent towards the target leads right); a second one down-right, whose envelope
+    # that tangent runs into. The side chosen is left, away from both.
+    ahead = ((1.0 + 0.66 + 0.2, 7.02), 0.2)
+    right = ((1.45, 7.0 - 0.9), 0.2)
+    sc = scenario([ahead, right])
+    task, m, command = step(sc)
+    assert task.active
+    assert o0_velocity(m, command.qdot)[1] > 0.0
+    alone = scenario([ahead])
+    _, m_alone, command_alone = step(alone)
+    assert o0_velocity(m_alone, command_alone.qdot)[1] < 0.0  # without the second: right
+
+
+def test_the_side_is_kept_until_the_detour_ends_and_forgotten_after():
+    task = DetourTask(interaction=scenario([]).interaction)
+    task.side, task.active = -1, True
+    task.reset()
+    assert (task.side, task.active) == (0, False)
+
+
+def test_a_detour_refuses_what_it_cannot_do():
+    with pytest.raises(ConfigError, match="d_follow <= d_engage <= d_release"):
+        DetourTask(d_engage=0.7, d_follow=0.8, interaction=scenario([]).interaction)
+    with pytest.raises(ConfigError, match="interaction model"):
+        DetourTask()
+    data = yaml.safe_load((ROOT / "configs" / "panda_camera.yaml").read_text())
+    data["controller"]["tasks"].append({"type": "detour", "priority": 0})
+    with pytest.raises(ConfigError, match=r"controller\.tasks\[\d+\] \(detour\): needs"):
+        build_scenario(scenario_from_mapping(data, "panda"), ROOT / "configs")
+
+
+def test_the_clutter_scene_the_damper_alone_deadlocks_and_the_detour_passes():
+    data = yaml.safe_load(CLUTTER.read_text())
+    bare = copy.deepcopy(data)
+    bare["controller"].pop("detour")
+    plain = build_scenario(scenario_from_mapping(bare, "hqp"), CLUTTER.parent)
+    stuck = plain.simulator().run(plain.q0)
+    assert stuck.status == "stalled"
+    assert stuck.log["feature_error"][-1] > 0.5
+    sc = build_scenario(scenario_from_mapping(data, "clutter"), CLUTTER.parent)
+    result = sc.simulator().run(sc.q0)
+    log = result.log
+    assert result.status == "completed"
+    assert log["feature_error"][-1] < 0.05
+    assert np.all(log["visible"] == 1.0)
+    assert np.nanmin(log["d_true_O0"]) > 0.6 - 1e-3  # the damper's d_security, from O0
+    assert np.nanmin(log["clearance"]) > 0.2
+    went_round = log["e_detour"] > 0.0
+    assert 0.02 < went_round.mean() < 0.5  # a detour, then the visual task alone
