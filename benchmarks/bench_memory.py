@@ -4,10 +4,10 @@ Run: ``.venv/bin/python benchmarks/bench_memory.py [--durations 120 1800] [--con
 
 Each run is its own process (so that one's peak is not the other's): the scenario with its
 duration changed, simulated, summarised and its log written as CSV, as ``servoqp run`` does
-without figures. Prints each process's peak resident memory (``ru_maxrss``), the log's size in
-memory (rows x columns x 8 bytes) and the wall time. The log grows with the run (it is not
-allocated for the whole duration up front), so the difference between two peaks is about the
-longer log's size.
+without figures. Prints each process's peak resident memory (``ru_maxrss``), the log's size
+(rows x columns x 8 bytes) and the wall time. The log holds one block of rows in memory and
+spills the others to a file as the run goes, so the two peaks should be close whatever the
+durations (docs/architecture.md, "Memory of a run").
 """
 
 from __future__ import annotations
@@ -38,7 +38,8 @@ with tempfile.TemporaryDirectory() as out:
     write_log(result, Path(out) / "log.csv")
 wall = time.perf_counter() - start
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-print(json.dumps({"peak_mib": peak, "log_mib": result.log.data.nbytes / 2**20,
+size = len(result.log) * len(result.log.columns) * 8 / 2**20
+print(json.dumps({"peak_mib": peak, "log_mib": size,
                   "rows": len(result.log), "wall_s": wall}))
 """
 

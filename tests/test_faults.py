@@ -223,15 +223,35 @@ def test_a_deadlock_ends_the_run_stalled(tmp_path):
     assert scenario.simulator().run(scenario.q0).status == "completed"
 
 
-def test_a_log_grows_as_the_run_goes():
-    """No run allocates its whole duration up front: 10 million steps allowed, 5,000 written."""
-    from servoqp.sim.simulator import FIRST_ROWS, _Growing
+def test_a_log_holds_one_block_in_memory_and_reads_back_what_was_written():
+    """No run allocates its whole duration up front (10 million steps allowed, 10,000 written),
+    nor holds more than one block: the others are in a file, each finished (its derived
+    columns) before it goes, and read back as they were written, by column or whole."""
+    import pickle
 
-    log = _Growing(3, 10_000_000)
-    for k in range(5000):
-        log.row(k)[:] = (k, 2 * k, 3 * k)
-    assert log._data.shape == (2 * FIRST_ROWS, 3)  # doubled once
-    np.testing.assert_array_equal(log.rows(5000)[:, 1], 2.0 * np.arange(5000))
-    assert np.isnan(log._data[5000:]).all()
-    small = _Growing(2, 10)
-    assert small._data.shape == (10, 2)  # a short run: its steps only
+    from servoqp.sim.simulator import BLOCK_ROWS, _LogWriter
+
+    finished = []
+
+    def finish(block, side):
+        block[:, 2] = block[:, 0] + side[:, 0]  # a derived column, from the row and its side row
+        finished.append(len(block))
+
+    writer = _LogWriter(3, 1, 10_000_000, finish)
+    for k in range(10_000):
+        row, side = writer.next()
+        row[:2] = (k, 2 * k)
+        side[0] = 0.5
+    assert writer._block.shape == (BLOCK_ROWS, 3)  # one block, whatever the run's length
+    log = writer.log(["k", "twice", "derived"])
+    assert finished == [BLOCK_ROWS, BLOCK_ROWS, 10_000 - 2 * BLOCK_ROWS]
+    assert len(log) == 10_000
+    k = np.arange(10_000.0)
+    np.testing.assert_array_equal(log["twice"], 2.0 * k)
+    np.testing.assert_array_equal(log["derived"], k + 0.5)
+    np.testing.assert_array_equal(log.data, np.column_stack([k, 2.0 * k, k + 0.5]))
+    np.testing.assert_array_equal(np.vstack(list(log.blocks())), log.data)
+    np.testing.assert_array_equal(log.block(["derived", "k"]), np.column_stack([k + 0.5, k]))
+    np.testing.assert_array_equal(pickle.loads(pickle.dumps(log)).data, log.data)  # whole
+    small = _LogWriter(2, 1, 10, finish)
+    assert small._block.shape == (10, 2)  # a short run: its steps only

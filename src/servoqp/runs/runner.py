@@ -57,8 +57,9 @@ def write_log(result: SimulationResult, path: Path) -> None:
     row_format = ",".join(["%.10g"] * len(numeric)) + ",%s\n"
     with path.open("w", encoding="utf-8") as out:
         out.write(",".join([log.columns[i] for i in numeric] + ["phase"]) + "\n")
-        for row in log.data:
-            out.write(row_format % (*row[numeric].tolist(), PHASES[int(row[phase])]))
+        for block in log.blocks():  # a long log is never read whole
+            for row in block:
+                out.write(row_format % (*row[numeric].tolist(), PHASES[int(row[phase])]))
 
 
 def resolved_config(scenario: Scenario) -> dict[str, Any]:

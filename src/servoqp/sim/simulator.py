@@ -10,11 +10,13 @@ Pinocchio's exponential). One log row per step.
 
 from __future__ import annotations
 
+import io
 import logging
 import math
+import tempfile
 import time
 from collections import deque
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
@@ -154,17 +156,39 @@ class SimulationParameters:
         return max(1, round(self.duration / self.dt))
 
 
-@dataclass
 class SimulationLog:
     """One row per control step, one column per name.
 
-    Attributes:
+    A run's log is written as the run goes: its last rows in memory, the others in a temporary
+    file, so that an hour-long run holds no more memory than a minute-long one. A column is
+    read from it as it is asked for; :attr:`data` reads it all.
+
+    Args:
         columns: The column names (:meth:`Simulator.columns`).
-        data: ``(steps, len(columns))`` array; NaN where a value does not apply.
+        data: The rows (``(steps, len(columns))``); NaN where a value does not apply. With
+            ``spilled``: the last rows only.
+        spilled: The earlier rows, in a file (written by the simulator).
     """
 
-    columns: tuple[str, ...]
-    data: FloatArray
+    def __init__(
+        self, columns: Sequence[str], data: FloatArray, spilled: _Spilled | None = None
+    ) -> None:
+        self.columns = tuple(columns)
+        self._tail = np.asarray(data, dtype=np.float64)
+        self._spilled = spilled
+
+    @property
+    def data(self) -> FloatArray:
+        """Every row, ``(steps, len(columns))`` (read whole into memory)."""
+        if self._spilled is None:
+            return self._tail
+        return np.vstack([*self._spilled.blocks(), self._tail])
+
+    def blocks(self) -> Iterator[FloatArray]:
+        """The rows a block at a time, in order (a long log without holding it whole)."""
+        if self._spilled is not None:
+            yield from self._spilled.blocks()
+        yield self._tail
 
     def __getitem__(self, column: str) -> FloatArray:
         """A column by name.
@@ -176,21 +200,68 @@ class SimulationLog:
             index = self.columns.index(column)
         except ValueError:
             raise KeyError(f"no column '{column}' in this log; it has {self.columns}") from None
-        return np.asarray(self.data[:, index])
+        if self._spilled is None:
+            return np.asarray(self._tail[:, index])
+        return np.concatenate([self._spilled.column(index), self._tail[:, index]])
 
     def __contains__(self, column: object) -> bool:
         return column in self.columns
 
     def __len__(self) -> int:
-        return int(self.data.shape[0])
+        spilled = 0 if self._spilled is None else self._spilled.rows
+        return spilled + int(self._tail.shape[0])
 
     def block(self, names: Sequence[str]) -> FloatArray:
         """Several columns as one ``(steps, len(names))`` array."""
-        return np.asarray(self.data[:, [self.columns.index(n) for n in names]])
+        return np.column_stack([self[n] for n in names]) if names else np.zeros((len(self), 0))
 
     def phases(self) -> list[str]:
         """The ``phase`` column as labels."""
         return [PHASES[int(code)] for code in self["phase"]]
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled whole (a temporary file does not cross processes)."""
+        return {"columns": self.columns, "_tail": self.data, "_spilled": None}
+
+
+class _Spilled:
+    """Blocks of a log's rows in a temporary file, deleted with the log.
+
+    Each block is written column after column, so that a column is read without the others.
+    """
+
+    def __init__(self, width: int) -> None:
+        self.width = width
+        self.rows = 0
+        self._sizes: list[int] = []
+        self._file = tempfile.TemporaryFile()  # noqa: SIM115 (open as long as the log lives)
+
+    def write(self, block: FloatArray) -> None:
+        """Append ``block`` (rows x width)."""
+        self._file.seek(0, io.SEEK_END)
+        self._file.write(np.asarray(block, dtype=np.float64).tobytes(order="F"))
+        self._sizes.append(len(block))
+        self.rows += len(block)
+
+    def blocks(self) -> Iterator[FloatArray]:
+        """Each block, rows x width."""
+        offset = 0
+        for size in self._sizes:
+            self._file.seek(offset)
+            values = np.fromfile(self._file, dtype=np.float64, count=size * self.width)
+            yield values.reshape((size, self.width), order="F")
+            offset += size * self.width * 8
+
+    def column(self, index: int) -> FloatArray:
+        """Column ``index`` of every block."""
+        out = np.empty(self.rows)
+        offset = written = 0
+        for size in self._sizes:
+            self._file.seek(offset + index * size * 8)
+            out[written : written + size] = np.fromfile(self._file, dtype=np.float64, count=size)
+            offset += size * self.width * 8
+            written += size
+        return out
 
 
 @dataclass(frozen=True)
@@ -292,35 +363,50 @@ class CameraSensor:
         return s, projection.depths, projection.visible
 
 
-class _Growing:
-    """Rows of a log, allocated as they are written (not the whole run's at the start).
+class _LogWriter:
+    """A run's rows as it writes them: :data:`BLOCK_ROWS` in memory, the others in a file.
 
-    The capacity doubles when it is reached, from at most :data:`FIRST_ROWS` rows: a run that
-    ends early holds only what it ran, and an hour-long run never holds an hour of NaN up
-    front. Unwritten cells are NaN.
+    A full block goes to a :class:`_Spilled` file once its derived columns are filled
+    (``finish``).
+
+    Each row has a side row (the laser frame's pose) that ``finish`` reads and that is not
+    kept. Unwritten cells are NaN; a run never holds more than one block, nor allocates its
+    whole duration up front.
     """
 
-    def __init__(self, width: int, most: int) -> None:
-        self._most = most
-        self._data = np.full((min(most, FIRST_ROWS), width), np.nan)
+    def __init__(
+        self, width: int, side: int, most: int, finish: Callable[[FloatArray, FloatArray], None]
+    ) -> None:
+        rows = min(most, BLOCK_ROWS)
+        self._block = np.full((rows, width), np.nan)
+        self._side = np.full((rows, side), np.nan)
+        self._finish = finish
+        self._used = 0
+        self._spilled: _Spilled | None = None
 
-    def row(self, k: int) -> FloatArray:
-        """Row ``k`` (``k`` at most one past the last written), to write into."""
-        if k >= len(self._data):
-            grown = np.full((min(2 * len(self._data), self._most), self._data.shape[1]), np.nan)
-            grown[: len(self._data)] = self._data
-            self._data = grown
-        row: FloatArray = self._data[k]
-        return row
+    def next(self) -> tuple[FloatArray, FloatArray]:
+        """The next row and its side row, to write into."""
+        if self._used == len(self._block):
+            self._finish(self._block, self._side)
+            if self._spilled is None:
+                self._spilled = _Spilled(self._block.shape[1])
+            self._spilled.write(self._block)
+            self._block.fill(np.nan)
+            self._side.fill(np.nan)
+            self._used = 0
+        used = self._used
+        self._used += 1
+        return self._block[used], self._side[used]
 
-    def rows(self, n: int) -> FloatArray:
-        """The first ``n`` rows."""
-        first: FloatArray = self._data[:n]
-        return first
+    def log(self, columns: Sequence[str]) -> SimulationLog:
+        """The log of the rows written (the last block's derived columns filled)."""
+        tail, side = self._block[: self._used].copy(), self._side[: self._used]
+        self._finish(tail, side)
+        return SimulationLog(columns, tail, self._spilled)
 
 
-FIRST_ROWS = 4096
-"""The rows a log first holds (41 s at 100 Hz)."""
+BLOCK_ROWS = 4096
+"""The rows of a log held in memory while it is written (41 s at 100 Hz)."""
 
 
 class SensorSuite:
@@ -501,11 +587,11 @@ class Simulator:
         q = self.robot.prepare(np.array(q0, dtype=np.float64))
         p = self.params
         steps = p.steps
-        data = _Growing(len(self.columns), steps)
+        # each row's side row: the laser frame's planar pose (for the true distances)
+        writer = _LogWriter(len(self.columns), 3, steps, self._derive)
         laser = self.sensors.laser
         reference = getattr(self.controller, "distance_reference", None)
         all_obstacles = bool(getattr(self.controller, "uses_all_obstacles", False))
-        frames = _Growing(3, steps)  # the laser frame's planar pose, per step
         nu = len(self.robot.input_names)
         self.controller.reset()
         self.sensors.reset()
@@ -545,9 +631,10 @@ class Simulator:
                 step = p.rate_limits * p.dt
                 applied = np.clip(applied, previous - step, previous + step)
             previous = applied
-            clearance = self._fill(data.row(k), t, q, measurements, command, applied)
+            row, frame = writer.next()
+            clearance = self._fill(row, t, q, measurements, command, applied)
             if laser is not None:
-                frames.row(k)[:] = laser.robot.planar_pose(q, laser.frame)
+                frame[:] = laser.robot.planar_pose(q, laser.frame)
             rows = k + 1
             if command.failure:
                 failures += 1
@@ -585,14 +672,13 @@ class Simulator:
                 message = f"t = {since:.2f} s: {fault}, to the end; {held}"
             else:
                 message = f"{message}; {held}" if message else held
-        log, poses = data.rows(rows), frames.rows(rows)
-        self._derive(log, poses)
+        log = writer.log(self.columns)
         if progress is not None:
             progress(steps, steps)
         if status != "completed":
             logger.warning("simulation stopped: %s", message)
         return SimulationResult(
-            SimulationLog(self.columns, log), status, message, wall, q,
+            log, status, message, wall, q,
             tuple(self.robot.configuration_names), tuple(self.robot.input_names),
         )  # fmt: skip
 
@@ -692,7 +778,7 @@ class Simulator:
         return clearance
 
     def _derive(self, data: FloatArray, frames: FloatArray) -> None:
-        """Fill the derived columns of the whole log in place."""
+        """Fill the derived columns of rows of the log in place (each row's from its own)."""
         c = {name: i for i, name in enumerate(self.columns)}
         inputs = list(self.robot.input_names)
         applied = data[:, [c[n] for n in inputs]]
