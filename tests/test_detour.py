@@ -136,3 +136,35 @@ def test_the_clutter_scene_the_damper_alone_deadlocks_and_the_detour_passes():
     assert np.nanmin(log["clearance"]) > 0.2
     went_round = log["e_detour"] > 0.0
     assert 0.02 < went_round.mean() < 0.5  # a detour, then the visual task alone
+
+
+def test_an_obstacle_met_again_at_once_is_passed_on_the_same_side():
+    """Scene 74 of the bundled campaign: three obstacles in a cluster. The detour ends past the
+    lower one and starts again at once on it; choosing the side afresh there sent the base back
+    round the whole cluster, where the pan joint reached its limit and the run stalled. Kept, the
+    side takes it past, and the run converges."""
+    from servoqp.campaigns.campaign import plan
+    from servoqp.campaigns.spec import load_campaign
+
+    spec, base = load_campaign(ROOT / "configs" / "campaigns" / "clutter.yaml")
+    job = next(
+        j
+        for j in plan(spec, base, scenes=75, controllers=["clutter"]).jobs
+        if j.scene == 74 and not j.obstacle_free
+    )
+    sc = build_scenario(scenario_from_mapping(job.mapping, "scene 74"), base)
+    task = next(t for t in sc.controller.tasks if isinstance(t, DetourTask))
+    sides = []
+    original = task.evaluate
+
+    def evaluate(context):
+        value = original(context)
+        if task.active and (not sides or sides[-1] != task.side):
+            sides.append(task.side)
+        return value
+
+    task.evaluate = evaluate
+    result = sc.simulator().run(sc.q0)
+    assert result.status == "completed"
+    assert result.log["feature_error"][-1] < 0.05
+    assert len(set(sides)) == 1  # one side, through every detour of the run

@@ -12,7 +12,8 @@ visual task and under the hard damper:
   ``sigma R(pi/2) n`` of the blocking obstacle, the one that points the more towards the target,
   among those that do not lead into another obstacle within reach (at a corner between two
   envelopes, one of them does). The side is kept for this obstacle and the ones met while going
-  round it, until the detour ends.
+  round it, until the detour ends; a detour that starts again at once, within 0.5 m of where
+  the last one ended (the same obstacle, met again), keeps the side of the last.
 - **Follow** the closest obstacle's envelope: ``P`` moves at ``speed`` along
   ``t + k (d_follow - d) n`` (normalised), ``t`` the kept side's tangent. Two rows,
   ``J_P qdot = speed u``, which fix the base's ``(v, omega)``; a third keeps the target
@@ -40,6 +41,22 @@ from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.visual import InteractionModel, pan_selector
 from servoqp.tasks.base import ControlContext, Task, TaskValue
 from servoqp.tasks.registry import TASKS
+
+SAME_OBSTACLE = 0.5
+"""A detour that starts on a point this close (m, world) to where the last one ended goes on
+round the same side: met again at once, an obstacle is not passed the other way."""
+
+
+def world(context: ControlContext, obstacle: ObstacleMeasurement) -> FloatArray:
+    """The obstacle's closest point in the world plane (from the base's pose), m."""
+    x, y, theta = float(context.q[0]), float(context.q[1]), float(context.q[2])
+    px, py = obstacle.closest_point.tolist()
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([x + c * px - s * py, y + s * px + c * py])
+
+
+def _distance(a: FloatArray, b: FloatArray) -> float:
+    return math.hypot(float(a[0] - b[0]), float(a[1] - b[1]))
 
 
 @TASKS.register("detour", needs=("laser", "target"))
@@ -109,6 +126,9 @@ class DetourTask(Task):
         """The kept side: +1 the tangent ``R(pi/2) n`` (obstacle on the right), -1, 0 none."""
         self.active = False
         """Whether a detour is under way."""
+        self._left: tuple[int, FloatArray] | None = None
+        # the side of the detour last ended, and where (the world point last followed)
+        self._followed_at: FloatArray | None = None
 
     @property
     def envelopes(self) -> dict[str, float]:
@@ -191,7 +211,7 @@ class DetourTask(Task):
         )
         nu = context.nu
         if not seen or seen[0].d >= self.d_release:
-            self.side, self.active = 0, False
+            self.side, self.active, self._left = 0, False, None
             return TaskValue.inactive(3, nu)
         closest = seen[0]
         g = self.target_direction(context, closest.reference_point)
@@ -203,14 +223,23 @@ class DetourTask(Task):
         facing = [float(o.normal @ g) for o in near]
         if self.active:
             self.active = min(facing) < self.leave_sine
+            if not self.active and self._followed_at is not None:
+                self._left = (self.side, self._followed_at)
         elif min(facing) < 0.0:
             self.active = True
-            around = [o for o in seen if o.d < self.d_release]
-            self.side = self._side(near[int(np.argmin(facing))], around, g)
+            blocking = near[int(np.argmin(facing))]
+            if self._left is not None and _distance(world(context, blocking), self._left[1]) < (
+                SAME_OBSTACLE
+            ):  # the obstacle just left, met again: on the same side
+                self.side = self._left[0]
+            else:
+                around = [o for o in seen if o.d < self.d_release]
+                self.side = self._side(blocking, around, g)
         if not self.active:
             self.side = 0
             return TaskValue.inactive(3, nu)
         followed = self._followed([o for o in near if o.d < self.d_engage] or near[:1])
+        self._followed_at = world(context, followed)
         n = followed.normal
         tangent = self.side * np.array([-n[1], n[0]])
         u = tangent + self.normal_gain * (self.d_follow - followed.d) * n
