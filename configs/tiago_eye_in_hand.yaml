@@ -1,6 +1,6 @@
 # Law (15)'s strategy on a robot no one tailored servoqp to: a camera on TIAGo's wrist (a frame
 # added here), the visual task mixed with d - d0 by mu(d) as a task stack, the torso and the
-# seven arm joints redundant. configs/tiago_eye_in_hand_hqp.yaml runs hqp on the same scene.
+# seven arm joints redundant. tests/test_mounted_laser.py runs hqp on the same scene.
 name: tiago_eye_in_hand
 description: >
   Eye-in-hand visual servoing with obstacle avoidance, as law (15) mixes it: the task is
