@@ -150,3 +150,17 @@ def test_the_checks_catch_what_they_look_for(tmp_path):
     assert ("docs/qp.md", "Nothing") in SECTION.findall(text)
     assert "docs/qp.md#no-such" in LINK.findall(text)
     assert slug("Detour: round an obstacle in the way") == "detour-round-an-obstacle-in-the-way"
+
+
+def test_the_license_file_is_the_one_the_package_declares():
+    import tomllib
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert project["license"] == "BSD-3-Clause"
+    assert project["license-files"] == ["LICENSE"]
+    assert (ROOT / "LICENSE").read_text().startswith("BSD 3-Clause License")
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    assert "## Citing" in readme
+    assert (
+        "Two multi-sensor-based control strategies for driving a robot amidst obstacles" in readme
+    )
