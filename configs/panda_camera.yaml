@@ -1,5 +1,5 @@
-# Any robot: panda from example-robot-data, a camera on its hand servoing on four points, its
-# tool centre on a frame target's position, within every URDF limit.
+# Any robot: panda from example-robot-data, a camera on its hand servoing on four points (level
+# 0), a posture below it (level 1), within every URDF limit.
 name: panda_camera
 description: >
   Image-based visual servoing on any robot: the camera on panda's hand (the panda_hand frame,

@@ -12,6 +12,7 @@ import pytest
 import qpsolvers
 from hypothesis import HealthCheck, given, reject, settings
 from hypothesis import strategies as st
+from qpsolvers.warnings import SparseConversionWarning
 
 from lexicographic import (
     bound_excess,
@@ -124,7 +125,7 @@ CASE_TOLERANCE = 1e-6
 
 @pytest.mark.parametrize("solver", SOLVERS)
 @pytest.mark.parametrize("name", sorted(COUNTEREXAMPLES))
-def test_the_counterexamples_reach_every_level_s_optimum(name, solver):
+def test_the_counterexamples_reach_every_level_s_optimum(name, solver, recwarn):
     problem = COUNTEREXAMPLES[name]
     result = HierarchicalQP([], solver=solver).solve_stacked(problem)
     assert result.ok, result.status
@@ -145,6 +146,9 @@ def test_the_counterexamples_reach_every_level_s_optimum(name, solver):
         assert excess(objective, optimum) <= CASE_TOLERANCE, (level.name, objective, optimum)
         # What a level reports is what the command gives it (G: a slack of 1 reported as 0).
         assert reported.objective == pytest.approx(objective, rel=1e-9, abs=1e-12)
+    # osqp and clarabel are handed CSC matrices on every path (qpsolvers warns on a conversion)
+    converted = [w for w in recwarn if issubclass(w.category, SparseConversionWarning)]
+    assert not converted, converted[0].message if converted else ""
 
 
 def test_a_slack_is_reported_where_it_is():

@@ -14,6 +14,7 @@ from typing import Any, NamedTuple
 import daqp
 import numpy as np
 import qpsolvers
+import scipy.sparse
 
 from servoqp._validation import FloatArray, all_finite
 from servoqp.exceptions import ConfigError, did_you_mean
@@ -34,6 +35,18 @@ ACTIVE_SET_BACKENDS = frozenset({"daqp", "quadprog"})
 
 SPARSE_BACKENDS = frozenset({"osqp", "clarabel", "scs", "piqp"})
 """Backends that take their matrices in CSC form."""
+
+
+def for_backend(problem: qpsolvers.Problem, solver: str) -> qpsolvers.Problem:
+    """``problem`` in the form ``solver`` takes (CSC matrices for :data:`SPARSE_BACKENDS`)."""
+    if solver not in SPARSE_BACKENDS:
+        return problem
+    G = None if problem.G is None else scipy.sparse.csc_matrix(problem.G)
+    A = None if problem.A is None else scipy.sparse.csc_matrix(problem.A)
+    return qpsolvers.Problem(
+        scipy.sparse.csc_matrix(problem.P), problem.q, G, problem.h, A, problem.b, problem.lb,
+        problem.ub,
+    )  # fmt: skip
 
 
 def check_solver(name: str) -> str:

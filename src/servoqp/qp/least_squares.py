@@ -28,11 +28,10 @@ from typing import NamedTuple
 
 import numpy as np
 import qpsolvers
-from scipy import sparse
 from scipy.linalg import lapack
 
 from servoqp._validation import FloatArray
-from servoqp.qp.backends import BackendSolution, DaqpProblem, solve_problem
+from servoqp.qp.backends import BackendSolution, DaqpProblem, for_backend, solve_problem
 
 RANK_TOLERANCE = 1e-10
 """A singular value below this (times ``max(1, sigma_max)``) counts as zero."""
@@ -378,14 +377,6 @@ def kkt_certified(problem: qpsolvers.Problem, bounded: int, solution: BackendSol
     return True
 
 
-def _sparse(problem: qpsolvers.Problem) -> qpsolvers.Problem:
-    """``problem`` with its matrices in CSC form (what the sparse backends take)."""
-    G = None if problem.G is None else sparse.csc_matrix(problem.G)
-    return qpsolvers.Problem(
-        sparse.csc_matrix(problem.P), problem.q, G, problem.h, None, None, problem.lb, problem.ub
-    )
-
-
 _Start = tuple[str, Callable[[], tuple[BackendSolution, bool]]]
 """A start to try: its name, and what gives it (with whether it is already certified)."""
 
@@ -401,7 +392,8 @@ def _starts(problem: qpsolvers.Problem, solver: str) -> Iterator[_Start]:
 
     def backend(name: str, build: Callable[[], qpsolvers.Problem], options: Mapping[str, float]
                 ) -> Callable[[], tuple[BackendSolution, bool]]:  # fmt: skip
-        return lambda: (solve_problem(build(), name, daqp_options=options), False)
+        return lambda: (solve_problem(for_backend(build(), name), name, daqp_options=options),
+                        False)  # fmt: skip
 
     if solver in POSITIVE_DEFINITE_ONLY:
         yield solver, backend(solver, lambda: regularised(problem), {})
@@ -410,7 +402,7 @@ def _starts(problem: qpsolvers.Problem, solver: str) -> Iterator[_Start]:
     yield "daqp", lambda: proximal_point(problem)
     yield "daqp", backend("daqp", lambda: problem, DAQP_OPTIONS)
     yield "daqp", backend("daqp", lambda: problem, DAQP_LOOSE_OPTIONS)
-    yield FALLBACK, backend(FALLBACK, lambda: _sparse(problem), {})
+    yield FALLBACK, backend(FALLBACK, lambda: problem, {})
 
 
 def solve_least_squares(

@@ -30,10 +30,9 @@ from collections.abc import Sequence
 
 import numpy as np
 import qpsolvers
-import scipy.sparse
 
 from servoqp.exceptions import ConfigError
-from servoqp.qp.backends import ACTIVE_SET_BACKENDS, SPARSE_BACKENDS, check_solver, solve_problem
+from servoqp.qp.backends import ACTIVE_SET_BACKENDS, check_solver, for_backend, solve_problem
 from servoqp.qp.sources import (
     BoundsSource,
     InequalitySource,
@@ -154,18 +153,7 @@ class WeightedQP:
         bounds = gather_bounds(self.bound_sources, context)
         lb = bounds.lb if bounds is not None else None
         ub = bounds.ub if bounds is not None else None
-        if self.solver in SPARSE_BACKENDS:
-            return qpsolvers.Problem(
-                scipy.sparse.csc_matrix(P),
-                c,
-                None if G is None else scipy.sparse.csc_matrix(G),
-                h,
-                None,
-                None,
-                lb,
-                ub,
-            )
-        return qpsolvers.Problem(P, c, G, h, None, None, lb, ub)
+        return for_backend(qpsolvers.Problem(P, c, G, h, None, None, lb, ub), self.solver)
 
     def _damping_matrix(self, n: int) -> np.ndarray:
         if self._damping_eye is None or len(self._damping_eye) != n:
