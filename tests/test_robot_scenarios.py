@@ -298,6 +298,7 @@ MINIMAL = {
     "pan_centring": {},
     "obstacle_damper": {"d_influence": 0.7, "d_security": 0.6},
     "field_of_view": {},
+    "detour": {},
 }
 """A spec of each type that needs a sensor, with what it needs besides."""
 
@@ -326,5 +327,6 @@ def test_every_sensor_a_type_declares_is_asked_of_the_scenario():
         else:
             data["controller"]["tasks"] = [spec]
             where = f"controller.tasks[0] ({name})"
-        (need,) = needs
+        registry = CONSTRAINTS if name in CONSTRAINTS else TASKS
+        need = next(n for n in registry.needs(name) if n in needs)  # the first it lacks
         assert f"{where}: needs {NEEDS[need]}." in errors_of(data)
