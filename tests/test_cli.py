@@ -126,3 +126,50 @@ def test_compare_checks_every_config_before_running_any(tmp_path):
     assert "controller.lamda: unknown key" in result.stderr
     assert "Traceback" not in result.stderr
     assert not out.exists()
+
+
+# Every output path a verb takes, with what it must be, and a valid call around it.
+OUTPUTS = {
+    ("run", "--out"): ("directory", lambda p: ["run", str(CONFIGS / "paper_method1.yaml"), "--out", p, "--quiet", "--no-figures"]),
+    ("show", "--html"): ("file", lambda p: ["show", "runs/none", "--html", p]),
+    ("compare", "--out"): ("directory", lambda p: ["compare", str(CONFIGS / "paper_method1.yaml"), "--out", p, "--quiet", "--no-figures"]),
+    ("schema", "--out"): ("file", lambda p: ["schema", "--out", p]),
+    ("campaign", "--out"): ("directory", lambda p: ["campaign", str(CONFIGS / "campaigns" / "clutter.yaml"), "--out", p, "--quiet"]),
+}  # fmt: skip
+
+
+def test_every_output_option_of_every_verb_is_in_the_walk():
+    from servoqp.cli import cli
+
+    found = {
+        (name, f"--{param.name}")
+        for name, command in cli.commands.items()
+        for param in command.params
+        if param.name in {"out", "html"}
+    }
+    assert found == set(OUTPUTS)
+
+
+@pytest.mark.parametrize(("verb", "option"), sorted(OUTPUTS))
+def test_a_bad_output_path_is_refused_up_front_in_one_line(tmp_path, verb, option):
+    """A file on the way, or the wrong kind at the path: exit 2, one line naming the option and
+    the path, no traceback, nothing written (checked before anything runs)."""
+    kind, call = OUTPUTS[(verb, option)]
+    afile = tmp_path / "afile"
+    afile.write_text("not a directory")
+    adir = tmp_path / "adir"
+    adir.mkdir()
+    bad = [(afile / "sub", "is a file, not a directory"), (afile / "sub" / "deeper", "is a file")]
+    bad.append(
+        (afile, "a file is there") if kind == "directory" else (adir, "a directory is there")
+    )
+    for path, reason in bad:
+        result = servoqp(*call(str(path)), cwd=tmp_path)
+        assert result.returncode == 2, (path, result.stderr)
+        lines = result.stderr.strip().splitlines()
+        assert len(lines) == 1, result.stderr
+        assert lines[0].startswith(f"error: {option} {path}: "), lines[0]
+        assert reason in lines[0]
+        assert "Traceback" not in result.stderr + result.stdout
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["adir", "afile"]  # nothing written
+    assert afile.read_text() == "not a directory"

@@ -8,6 +8,7 @@ outputs are written), 1 on an internal error.
 from __future__ import annotations
 
 import math
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -88,6 +89,31 @@ def info(urdf: Path | None, planar_config: Path | None) -> None:
 VIEWERS = ("none", "meshcat", "html")
 
 
+def checked_output(path: Path, option: str, kind: str) -> Path:
+    """``path``, once it can be written as a ``kind`` (``directory`` or ``file``).
+
+    Checked before anything runs, so that a mistake costs no run and leaves nothing behind: the
+    path is not the other kind, no part of the way to it is a file, and the nearest directory
+    that exists on the way can be written in.
+
+    Raises:
+        ServoqpError: ``--out PATH: ...`` naming what is wrong.
+    """
+    if path.exists():
+        if kind == "directory" and not path.is_dir():
+            raise ServoqpError(f"{option} {path}: a file is there; give a directory.")
+        if kind == "file" and path.is_dir():
+            raise ServoqpError(f"{option} {path}: a directory is there; give a file's path.")
+    existing = path if path.exists() else path.parent
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise ServoqpError(f"{option} {path}: {existing} is a file, not a directory.")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise ServoqpError(f"{option} {path}: {existing} cannot be written in.")
+    return path
+
+
 def _show(value: float | None, unit: str = "", digits: int = 3) -> str:
     return "n/a" if value is None else f"{value:.{digits}f}{unit}"
 
@@ -141,9 +167,13 @@ def run(
     from servoqp.runs.runner import load, run_scenario
     from servoqp.sim.summary import envelopes
 
+    if out is not None:
+        checked_output(out, "--out", "directory")
     scenario = load(config)
     name = scenario.config.name
-    directory = out if out is not None else Path("runs") / name
+    directory = checked_output(
+        out if out is not None else Path("runs") / name, "--out", "directory"
+    )
     chosen = viewer if viewer is not None else scenario.config.outputs.viewer
     if realtime and chosen != "meshcat":
         raise click.UsageError("--realtime paces the live viewer: give it with --viewer meshcat.")
@@ -224,6 +254,8 @@ def show(directory: Path, html: Path | None) -> None:
     from servoqp.sim.scenario import build_scenario
     from servoqp.sim.summary import envelopes
 
+    if html is not None:
+        checked_output(html, "--html", "file")
     resolved = directory / "config.resolved.yaml"
     if not (directory / OUTPUT_MARKER).is_file() or not resolved.is_file():
         raise ServoqpError(
@@ -314,6 +346,7 @@ def compare(configs: tuple[Path, ...], out: Path, no_figures: bool, quiet: bool)
     from servoqp.runs.compare import compare_scenarios
     from servoqp.runs.runner import load
 
+    checked_output(out, "--out", "directory")
     scenarios = [load(path) for path in configs]
     result = compare_scenarios(scenarios, out, figures=not no_figures, progress=not quiet)
     click.echo((out / "compare.md").read_text(encoding="utf-8").rstrip())
@@ -355,6 +388,8 @@ def schema(out: Path | None) -> None:
 
     from servoqp.config.schema import ScenarioConfig
 
+    if out is not None:
+        checked_output(out, "--out", "file")
     document = TypeAdapter(ScenarioConfig).json_schema(by_alias=True)
     document["title"] = "servoqp scenario"
     document["description"] = (
@@ -425,6 +460,7 @@ def campaign(
     from servoqp.campaigns.report import write_report
     from servoqp.campaigns.spec import load_campaign
 
+    checked_output(out, "--out", "directory")
     spec, base_dir = load_campaign(spec_file)
     store = run_campaign(
         spec, base_dir, out, resume=resume, workers=workers or default_workers(),
@@ -453,6 +489,10 @@ def main() -> None:
         sys.exit(2)
     except ServoqpError as exc:
         click.echo(f"error: {exc}", err=True)
+        sys.exit(2)
+    except OSError as exc:  # the system refused a path (a full disk, a permission): no traceback
+        where = f" ({exc.filename})" if exc.filename else ""
+        click.echo(f"error: {exc.strerror or exc}{where}", err=True)
         sys.exit(2)
     except click.exceptions.Exit as exc:
         sys.exit(exc.exit_code)
