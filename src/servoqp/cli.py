@@ -286,10 +286,6 @@ def show(directory: Path, html: Path | None) -> None:
             process.kill()
 
 
-SCENARIOS_DIR = (Path(__file__).resolve().parent / "configs").resolve()
-"""The bundled scenarios (``configs/`` of the repository, shipped with the package)."""
-
-
 @cli.command()
 @click.argument("configs", nargs=-1, required=True, type=click.Path(path_type=Path))
 def check(configs: tuple[Path, ...]) -> None:
@@ -361,16 +357,21 @@ def list_scenarios() -> None:
     """List the bundled scenarios, with their law and description."""
     import yaml
 
-    paths = sorted(SCENARIOS_DIR.glob("*.yaml"))
+    from servoqp.config.loader import BUNDLED
+
+    paths = sorted(BUNDLED.glob("*.yaml"))
     if not paths:
-        raise ServoqpError(f"no bundled scenarios in {SCENARIOS_DIR}.")
+        raise ServoqpError(f"no bundled scenarios in {BUNDLED}.")
     width = max(len(p.stem) for p in paths)
     for path in paths:
         data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
         law = (data.get("controller") or {}).get("law", "?")
         description = " ".join(str(data.get("description", "")).split())
         click.echo(f"{path.stem:<{width}}  {law:<11} {description}")
-    click.echo(f"\n(in {SCENARIOS_DIR}; run one with: servoqp run {SCENARIOS_DIR}/<name>.yaml)")
+    click.echo(
+        f"\n(in {BUNDLED}; run one by its name from anywhere: servoqp run <name>; the "
+        "campaigns: servoqp campaign clutter --out DIR)"
+    )
 
 
 @cli.command()

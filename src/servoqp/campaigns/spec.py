@@ -23,7 +23,7 @@ from pydantic import (
 )
 
 from servoqp.config.base import StrictModel
-from servoqp.config.loader import load_yaml, validation_error
+from servoqp.config.loader import find_file, load_yaml, validation_error
 from servoqp.exceptions import ConfigError
 
 MAX_SCENES = 1_000_000
@@ -209,7 +209,7 @@ def load_campaign(path: str | Path) -> tuple[CampaignSpec, Path]:
     Raises:
         ConfigError: naming the file and the key path of what is wrong.
     """
-    file = Path(path)
+    file = find_file(path, "campaign")
     data = load_yaml(file)
     if not isinstance(data, dict):
         raise ConfigError(f"{file}: a campaign is a mapping of keys.")

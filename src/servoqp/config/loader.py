@@ -278,6 +278,35 @@ def _check_size(text: str, file: Path) -> None:
             )
 
 
+BUNDLED = Path(__file__).resolve().parent.parent / "configs"
+"""The bundled scenarios (``configs/`` of the repository, shipped with the package)."""
+
+
+def find_file(path: str | Path, kind: str = "scenario") -> Path:
+    """``path``, or the bundled file of that name when ``path`` is a bare name that names no file.
+
+    ``paper_method2`` (or ``paper_method2.yaml``) is ``configs/paper_method2.yaml`` of the
+    package, from any directory and after any install; a ``campaign`` is looked for in
+    ``configs/campaigns/``. A path that exists, or that has a directory in it, is kept as it is.
+
+    Raises:
+        ConfigError: neither the file nor a bundled one of that name, with the bundled names.
+    """
+    file = Path(path)
+    if file.is_file():
+        return file
+    folder = BUNDLED / "campaigns" if kind == "campaign" else BUNDLED
+    bare = len(file.parts) == 1 and file.suffix in ("", ".yaml")
+    bundled = folder / f"{file.stem}.yaml"
+    if bare and bundled.is_file():
+        return bundled
+    names = sorted(p.stem for p in folder.glob("*.yaml"))
+    hint = (
+        f"{did_you_mean(file.stem, names)} The bundled ones: {', '.join(names)}." if bare else ""
+    )
+    raise ConfigError(f"{kind.capitalize()} file not found: {file}.{hint}")
+
+
 def load_scenario(path: str | Path) -> ScenarioConfig:
     """Read and validate a scenario YAML file.
 
@@ -288,9 +317,7 @@ def load_scenario(path: str | Path) -> ScenarioConfig:
     Raises:
         ConfigError: the file is missing, is not YAML, or does not match the schema.
     """
-    file = Path(path)
-    if not file.is_file():
-        raise ConfigError(f"Scenario file not found: {file}.")
+    file = find_file(path)
     data = load_yaml(file)
     return scenario_from_mapping(data if data is not None else {}, str(file))
 

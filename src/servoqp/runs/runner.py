@@ -115,11 +115,13 @@ def _prepare(out: Path) -> None:
         )
 
 
-def load(path: Path) -> Scenario:
-    """Read, validate and build a scenario file (of the paper's robot or of any robot)."""
-    from servoqp.config.loader import load_scenario
+def load(path: Path | str) -> Scenario:
+    """Read, validate and build a scenario file (of the paper's robot or of any robot), or a
+    bundled scenario by its name (``paper_method2``)."""
+    from servoqp.config.loader import find_file, load_scenario
 
-    return build_scenario(load_scenario(path), path.parent, path)
+    file = find_file(path)
+    return build_scenario(load_scenario(file), file.parent, file)
 
 
 def read_states(directory: Path, scenario: Scenario) -> tuple[np.ndarray, float]:
