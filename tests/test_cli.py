@@ -150,8 +150,22 @@ def test_every_output_option_of_every_verb_is_in_the_walk():
     assert found == set(OUTPUTS)
 
 
+def main_of(args, cwd, monkeypatch, capsys):
+    """``servoqp ARGS`` in this process (the entry point, exit code and all): code, out, err."""
+    from servoqp.cli import main
+
+    monkeypatch.chdir(cwd)
+    monkeypatch.setattr("sys.argv", ["servoqp", *args])
+    with pytest.raises(SystemExit) as exited:
+        main()
+    captured = capsys.readouterr()
+    return exited.value.code, captured.out, captured.err
+
+
 @pytest.mark.parametrize(("verb", "option"), sorted(OUTPUTS))
-def test_a_bad_output_path_is_refused_up_front_in_one_line(tmp_path, verb, option):
+def test_a_bad_output_path_is_refused_up_front_in_one_line(
+    tmp_path, verb, option, monkeypatch, capsys
+):
     """A file on the way, or the wrong kind at the path: exit 2, one line naming the option and
     the path, no traceback, nothing written (checked before anything runs)."""
     kind, call = OUTPUTS[(verb, option)]
@@ -164,12 +178,12 @@ def test_a_bad_output_path_is_refused_up_front_in_one_line(tmp_path, verb, optio
         (afile, "a file is there") if kind == "directory" else (adir, "a directory is there")
     )
     for path, reason in bad:
-        result = servoqp(*call(str(path)), cwd=tmp_path)
-        assert result.returncode == 2, (path, result.stderr)
-        lines = result.stderr.strip().splitlines()
-        assert len(lines) == 1, result.stderr
+        code, out, err = main_of(call(str(path)), tmp_path, monkeypatch, capsys)
+        assert code == 2, (path, err)
+        lines = err.strip().splitlines()
+        assert len(lines) == 1, err
         assert lines[0].startswith(f"error: {option} {path}: "), lines[0]
         assert reason in lines[0]
-        assert "Traceback" not in result.stderr + result.stdout
+        assert "Traceback" not in err + out
     assert sorted(p.name for p in tmp_path.iterdir()) == ["adir", "afile"]  # nothing written
     assert afile.read_text() == "not a directory"
