@@ -18,14 +18,13 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any, NamedTuple
 
-from tqdm import tqdm
-
 from servoqp.campaigns.runs import Job, run_job
 from servoqp.campaigns.scenes import SceneSampler
 from servoqp.campaigns.spec import CampaignSpec
 from servoqp.campaigns.store import CampaignStore
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ConfigError, ServoqpError
+from servoqp.progress import progress_bar
 from servoqp.sim.scenario import build_scenario
 
 ENGINES = ("local", "dask", "ray")
@@ -261,16 +260,13 @@ def run_campaign(
     todo = [job for job in todo if job.key not in done]
     progress = Progress()
     total = len(todo)
-    # disable=None: no bar where stderr is no terminal (a log is not filled with its redraws)
-    bar = tqdm(
-        total=total, desc=spec.name, unit="run", disable=True if quiet or not total else None,
-        dynamic_ncols=True, mininterval=1.0,
-    )  # fmt: skip
+    # a bar on a terminal; plain lines with the rates under a pipe or in CI (docs/campaigns.md)
+    bar = progress_bar(total, spec.name, "run", enabled=not quiet)
     for row in ENGINE[engine](todo, workers, address):
         store.add(row)
         progress.add(row)
-        bar.update(1)
         bar.set_postfix_str(progress.rates(), refresh=False)
+        bar.update(1)
     bar.close()
     return store
 

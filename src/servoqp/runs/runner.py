@@ -177,9 +177,9 @@ def _simulate(
     simulator = scenario.simulator()
     if not progress:
         return simulator.run(scenario.q0, observer=observer), visual
-    from tqdm import tqdm
+    from servoqp.progress import progress_bar
 
-    with tqdm(total=simulator.steps, delay=1.0, unit="step", desc=scenario.config.name) as bar:
+    with progress_bar(simulator.steps, scenario.config.name, "step") as bar:
 
         def advance(step: int, total: int) -> None:
             bar.update(step - bar.n)
