@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import shutil
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -199,3 +200,67 @@ def test_a_long_run_is_sampled_within_the_frame_budget(vis):
     assert replay.indices[-1] == 11999
     assert len(set(np.diff(replay.indices[:-1]))) == 1
     assert replay.fps == pytest.approx(1.0 / (0.01 * replay.indices[1]))
+
+
+def test_show_without_a_terminal_needs_html_or_a_time_to_serve(tmp_path):
+    config = short(tmp_path, "paper_method2", 1.0)
+    assert (
+        servoqp("run", config, "--out", tmp_path / "run", "--quiet", "--no-figures").returncode
+        == 0
+    )
+    result = servoqp("show", tmp_path / "run")  # stdin is no terminal here
+    assert result.returncode == 2
+    assert "no terminal to keep the viewer up at; give --html FILE" in result.stderr
+    assert "--serve-for SECONDS" in result.stderr
+
+
+def port_is_free(port):
+    import socket
+
+    with socket.socket() as s:
+        try:
+            s.bind(("127.0.0.1", port))
+        except OSError:
+            return False
+    return True
+
+
+@pytest.mark.parametrize("signum", ["SIGINT", "SIGTERM", "SIGHUP"])
+def test_the_meshcat_server_ends_with_the_command_on_a_signal(tmp_path, signum):
+    """``show --serve-for 60`` stopped by a signal: it exits at once, its meshcat server with it
+    (no process left, the web port free for the next viewer)."""
+    import re
+    import signal
+    import sys
+    import time
+
+    config = short(tmp_path, "paper_method2", 1.0)
+    assert (
+        servoqp("run", config, "--out", tmp_path / "run", "--quiet", "--no-figures").returncode
+        == 0
+    )
+    process = subprocess.Popen(
+        [sys.executable, "-m", "servoqp", "show", str(tmp_path / "run"), "--serve-for", "60"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    line = ""
+    deadline = time.monotonic() + 60
+    while "Replay in the viewer" not in line and time.monotonic() < deadline:
+        line = process.stdout.readline()
+    port = int(re.search(r"http://127\.0\.0\.1:(\d+)", line).group(1))
+    assert not port_is_free(port)  # served
+    children = subprocess.run(
+        ["pgrep", "-P", str(process.pid)], capture_output=True, text=True, check=False
+    ).stdout.split()
+    assert children  # the meshcat server
+    process.send_signal(getattr(signal, signum))
+    code = process.wait(timeout=20)
+    assert code == (0 if signum == "SIGINT" else 128 + getattr(signal, signum))  # Ctrl-C: done
+    assert "Traceback" not in process.stderr.read()
+    time.sleep(0.5)
+    for child in children:
+        assert (
+            not (Path("/proc") / child).exists()
+            or "zombie" in (Path("/proc") / child / "status").read_text().lower()
+        )
+    assert port_is_free(port)

@@ -118,11 +118,26 @@ def _show(value: float | None, unit: str = "", digits: int = 3) -> str:
     return "n/a" if value is None else f"{value:.{digits}f}{unit}"
 
 
-def _wait_in_viewer(url: str) -> None:
-    """Keep the meshcat server up until Ctrl-C, when someone is at the terminal."""
+def _wait_in_viewer(url: str, serve_for: float | None) -> None:
+    """Keep the meshcat server up: ``serve_for`` seconds, or until Ctrl-C at a terminal.
+
+    Without a terminal and without ``serve_for`` it says that the viewer closes, and how to keep
+    it (its URL would be dead at once). The server is stopped by the caller's ``finally``, on a
+    signal too (:class:`Terminated`).
+    """
     import time
 
+    if serve_for is not None:
+        click.echo(f"Replay in the viewer: {url}  (served for {serve_for:g} s, Ctrl-C to stop)")
+        deadline = time.monotonic() + serve_for
+        try:
+            while time.monotonic() < deadline:
+                time.sleep(min(0.2, max(deadline - time.monotonic(), 0.0)))
+        except KeyboardInterrupt:
+            click.echo("")
+        return
     if not sys.stdin.isatty():
+        click.echo("No terminal to wait at: the viewer closes now (--serve-for SECONDS keeps it).")
         return
     click.echo(f"Replay in the viewer: {url}  (Ctrl-C to close it)")
     try:
@@ -130,6 +145,32 @@ def _wait_in_viewer(url: str) -> None:
             time.sleep(0.5)
     except KeyboardInterrupt:
         click.echo("")
+
+
+class Terminated(BaseException):
+    """A SIGTERM or SIGHUP, raised where the program is.
+
+    Every ``finally`` then runs (the meshcat server is stopped), and the exit code says which
+    signal (128 + its number). A ``BaseException``, as ``KeyboardInterrupt`` is: no
+    ``except Exception`` swallows it.
+    """
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _raise_terminated(signum: int, _frame: Any) -> None:
+    raise Terminated(signum)
+
+
+SERVE_FOR = click.option(
+    "--serve-for",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=None,
+    metavar="SECONDS",
+    help="Serve the meshcat viewer this long, then stop (default: until Ctrl-C at a terminal).",
+)
 
 
 @cli.command()
@@ -155,6 +196,7 @@ def _wait_in_viewer(url: str) -> None:
 )
 @click.option("--no-figures", is_flag=True, help="Skip the figures.")
 @click.option("--quiet", is_flag=True, help="No progress bar, only the summary line.")
+@SERVE_FOR
 def run(
     config: Path,
     out: Path | None,
@@ -162,6 +204,7 @@ def run(
     realtime: bool,
     no_figures: bool,
     quiet: bool,
+    serve_for: float | None,
 ) -> None:
     """Run the scenario CONFIG and write its log, summary, figures (and viewer)."""
     from servoqp.runs.runner import load, run_scenario
@@ -202,7 +245,7 @@ def run(
             click.echo(f"  3-D viewer: {directory / 'viewer.html'} (open it in a browser)")
         if live is not None:
             live.replay(output.result.states, scenario.params.dt)
-            _wait_in_viewer(live.url)
+            _wait_in_viewer(live.url, serve_for)
     finally:
         if live is not None:
             live.close()
@@ -247,8 +290,13 @@ def _summary_line(m: dict[str, Any]) -> str:
     default=None,
     help="Write the replay as one self-contained HTML file instead of serving it.",
 )
-def show(directory: Path, html: Path | None) -> None:
-    """Replay the finished run in DIRECTORY in meshcat (or write it as HTML)."""
+@SERVE_FOR
+def show(directory: Path, html: Path | None, serve_for: float | None) -> None:
+    """Replay the finished run in DIRECTORY in meshcat (or write it as HTML).
+
+    The viewer is served until Ctrl-C at a terminal, or for --serve-for SECONDS; without a
+    terminal, give one of --serve-for and --html.
+    """
     from servoqp.config.loader import load_scenario
     from servoqp.runs.runner import OUTPUT_MARKER, read_states
     from servoqp.sim.scenario import build_scenario
@@ -262,6 +310,11 @@ def show(directory: Path, html: Path | None) -> None:
             f"{directory}: not the output directory of a finished run (no {OUTPUT_MARKER} or "
             "config.resolved.yaml)."
         )
+    if html is None and serve_for is None and not sys.stdin.isatty():
+        raise ServoqpError(
+            f"show {directory}: no terminal to keep the viewer up at; give --html FILE to write "
+            "the replay as one file, or --serve-for SECONDS to serve it that long."
+        )
     scenario = build_scenario(load_scenario(resolved), directory, resolved)
     states, dt = read_states(directory, scenario)
     bands = envelopes(scenario)
@@ -272,18 +325,18 @@ def show(directory: Path, html: Path | None) -> None:
         click.echo(f"{scenario.config.name}: {len(states)} steps written to {html}")
         return
     from servoqp.viz.meshcat_scene import open_visualizer
-    from servoqp.viz.viewer import scene_viewer
+    from servoqp.viz.viewer import scene_viewer, stop_server
 
-    vis = open_visualizer()
+    vis = None
     try:
+        vis = open_visualizer()
         viewer = scene_viewer(vis, scenario, states, bands)
         frames = viewer.animate(states, dt).frames
         click.echo(f"{scenario.config.name}: {len(states)} steps, {frames} frames at {vis.url()}")
-        _wait_in_viewer(vis.url())
+        _wait_in_viewer(vis.url(), serve_for)
     finally:
-        process = getattr(vis.window, "server_proc", None)
-        if process is not None:
-            process.kill()
+        if vis is not None:
+            stop_server(vis)
 
 
 @cli.command()
@@ -479,9 +532,21 @@ def campaign(
 
 
 def main() -> None:
-    """Entry point: run the CLI, turning servoqp errors into a message and exit code 2."""
+    """Entry point: run the CLI, turning servoqp errors into a message and exit code 2.
+
+    SIGTERM and SIGHUP end it as Ctrl-C does, through every ``finally`` (a meshcat server it
+    started is stopped), with the exit code ``128 + signal``.
+    """
+    import signal
+
+    for name in ("SIGTERM", "SIGHUP"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), _raise_terminated)
     try:
         cli.main(standalone_mode=False)
+    except Terminated as exc:
+        click.echo(f"Stopped by {signal.Signals(exc.signum).name}.", err=True)
+        sys.exit(128 + exc.signum)
     except click.exceptions.Abort:
         click.echo("Aborted.", err=True)
         sys.exit(1)

@@ -168,13 +168,14 @@ def write_viewer_html(
         viewer.animate(states, dt)
         path.write_text(viewer.static_html(), encoding="utf-8")
     finally:
-        _stop(vis)
+        stop_server(vis)
     return path
 
 
-def _stop(vis: Any) -> None:
+def stop_server(vis: Any) -> None:
+    """Stop the meshcat server ``vis`` started (none if it joined an existing one)."""
     process = getattr(vis.window, "server_proc", None)
-    if process is not None:
+    if process is not None and process.poll() is None:
         process.kill()
         process.wait()
 
@@ -231,4 +232,4 @@ class LiveViewer:
 
     def close(self) -> None:
         """Stop the server this viewer started."""
-        _stop(self.vis)
+        stop_server(self.vis)
