@@ -157,7 +157,7 @@ def _overlay(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from servoqp.viz.figures import draw_obstacles
+    from servoqp.viz.figures import draw_obstacles, offset_outline
 
     directory.mkdir(parents=True)
     runs = list(zip(labels, scenarios, outputs, strict=True))
@@ -206,14 +206,22 @@ def _overlay(
     if not bases:
         return
     fig, ax = plt.subplots(figsize=(7, 4))
+    seen: set[bytes] = set()  # an obstacle that several scenarios share is drawn once
     for label, scenario, output in bases:
         path = [scenario.robot.base_pose(q)[:2] for q in output.result.states]
-        ax.plot([p[0] for p in path], [p[1] for p in path], label=label)
-    draw_obstacles(ax, bases[0][1].scene.obstacles)
+        (line,) = ax.plot([p[0] for p in path], [p[1] for p in path], label=label)
+        mine = []
+        for obstacle in scenario.scene.obstacles:
+            outline = offset_outline(obstacle, 0.0)
+            if outline.tobytes() not in seen:
+                seen.add(outline.tobytes())
+                mine.append(obstacle)
+                ax.plot(outline[:, 0], outline[:, 1], color=line.get_color(), lw=1.8, zorder=4)
+        draw_obstacles(ax, mine)
     ax.set_aspect("equal")
     ax.set_xlabel("x, m")
     ax.set_ylabel("y, m")
-    ax.set_title("base paths (obstacles of the first scenario)")
+    ax.set_title("base paths, and every scenario's obstacles (outlined in its colour)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()

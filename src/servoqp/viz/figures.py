@@ -1,8 +1,12 @@
-"""The paper's figures, from a run's log.
+"""The paper's figures, from a run's log, and those of the laws the paper does not have.
 
 Method 1 (sec. 6): trajectory (fig. 4), image features (5), ``v`` (6), ``omega`` (7), ``q1`` (8).
 Method 2: trajectory (9), image features (10), ``mu`` (11), ``det(J_T)`` (12), ``v`` (13),
-``omega`` (14), ``q1`` (15), ``q5`` (16). The variant (16) gets the method-2 set.
+``omega`` (14), ``q1`` (15), ``q5`` (16). The variant (16) gets the method-2 set. A law without
+``mu`` or ``det(J_T)`` (``hqp``, a task stack) gets no empty panel for them: a hierarchy gets one
+panel per level (its tasks' errors), the active set over time, and each command against its bound.
+Every run of the paper's robot gets the distance to each obstacle with the envelopes. Colours and
+line styles of the envelopes are those of :mod:`servoqp.viz.style`, in every figure and the viewer.
 """
 
 from __future__ import annotations
@@ -31,11 +35,18 @@ from servoqp.sim.scenario import Scenario
 from servoqp.sim.scene import Footprint, Scene
 from servoqp.sim.simulator import SimulationLog, SimulationResult
 from servoqp.sim.summary import distance_reference, envelopes
+from servoqp.viz import style
 
-_BASE = "#4C72B0"
-_CAMERA = "#DD8452"
-_OBSTACLE = "#55555F"
-_ENVELOPES = ("#C44E52", "#8172B3", "#937860")
+_BASE = style.hex_colour(style.BASE)
+_CAMERA = style.hex_colour(style.CAMERA)
+_OBSTACLE = style.hex_colour(style.OBSTACLE)
+_TARGET = style.hex_colour(style.TARGET)
+_POINTS = ("#4C72B0", "#DD8452", "#55A868", "#C44E52", "#8172B3", "#937860", "#DA8BC3", "#8C8C8C")
+"""The target points' colours, point by point (the same in the image and over time)."""
+_DASHES = ("-", (0, (5, 3)), (0, (1, 2)), (0, (6, 2, 1, 2)))
+"""The points' line styles over time: solid, dashed, dotted, dash-dotted."""
+_OBSTACLES = ("#4C72B0", "#DD8452", "#CCB974", "#64B5CD", "#DA8BC3", "#8C8C8C", "#937860")
+"""The obstacles' colours in the distance plot: none of the envelopes' (green, red, purple)."""
 
 
 @dataclass(frozen=True)
@@ -54,6 +65,9 @@ class FigureContext:
         bounds: ``{"v": ..., "omega": ..., "q1dot": ..., "q5dot": ...}`` to draw, where finite.
         title: A short scenario name for the figure titles.
         robot: The robot, for the camera's track.
+        levels: A hierarchy's levels, from the top: each its name and its tasks' labels
+            (empty for a law that is not one).
+        damper: The damper's ``(d_influence, d_security, xi)``, where the law has one.
     """
 
     law: str
@@ -67,6 +81,8 @@ class FigureContext:
     bounds: dict[str, float]
     title: str
     robot: MobileManipulator
+    levels: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    damper: tuple[float, float, float] | None = None
 
 
 def offset_outline(obstacle: Obstacle, distance: float) -> FloatArray:
@@ -109,19 +125,12 @@ def draw_obstacles(ax: Axes, obstacles: Sequence[Obstacle]) -> None:
 
 def _draw_obstacles(ax: Axes, ctx: FigureContext) -> None:
     draw_obstacles(ax, ctx.scene.obstacles)
-    for obstacle in ctx.scene.obstacles:
-        for distance, colour in zip(ctx.envelopes.values(), _ENVELOPES, strict=False):
+    for name, distance in ctx.envelopes.items():
+        colour, line = style.envelope_colour(name), style.envelope_style(name)
+        for obstacle in ctx.scene.obstacles:
             outline = offset_outline(obstacle, distance)
-            ax.plot(outline[:, 0], outline[:, 1], "--", color=colour, lw=0.9, label=None)
-    for (name, distance), colour in zip(ctx.envelopes.items(), _ENVELOPES, strict=False):
-        ax.plot(
-            [],
-            [],
-            "--",
-            color=colour,
-            lw=0.9,
-            label=f"$\\xi_{{{name[1:] or '0'}}}$: {name} = {distance:g} m",
-        )
+            ax.plot(outline[:, 0], outline[:, 1], line, color=colour, lw=0.9, label=None)
+        ax.plot([], [], line, color=colour, lw=0.9, label=f"{name} = {distance:g} m")
 
 
 def _target_points(ctx: FigureContext) -> FloatArray:
@@ -131,9 +140,9 @@ def _target_points(ctx: FigureContext) -> FloatArray:
 
 def _draw_target(ax: Axes, ctx: FigureContext) -> None:
     points = _target_points(ctx)
-    ax.plot(points[:, 0], points[:, 1], "s", color="#2CA02C", ms=5, zorder=4, label="target")
+    ax.plot(points[:, 0], points[:, 1], "s", color=_TARGET, ms=5, zorder=4, label="target")
     pose = ctx.scene.desired_camera_pose()
-    ax.plot(pose[0, 3], pose[1, 3], "*", color="#2CA02C", ms=11, zorder=4, label="desired camera")
+    ax.plot(pose[0, 3], pose[1, 3], "*", color=_TARGET, ms=11, zorder=4, label="desired camera")
 
 
 def trajectory_figure(log: SimulationLog, ctx: FigureContext, figure_number: int) -> Figure:
@@ -212,16 +221,27 @@ def features_figure(
     title: str,
     figure_number: int | None = None,
 ) -> Figure:
-    """The target's points in the image (pixels) and their coordinates over time."""
-    fig, (ax_image, ax_time) = plt.subplots(1, 2, figsize=(11.0, 4.4), constrained_layout=True)
+    """The target's points in the image (pixels), and their ``X - X*``, ``Y - Y*`` over time.
+
+    One colour per point in all three panels.
+    """
+    fig, (ax_image, ax_x, ax_y) = plt.subplots(
+        1, 3, figsize=(14.0, 4.4), constrained_layout=True
+    )  # fmt: skip
     n = len(s_star) // 2
     s = log.block([f"s{i}" for i in range(2 * n)])
-    for i in range(n):
-        uv = intr.to_pixels(s[:, 2 * i : 2 * i + 2].ravel())
-        ax_image.plot(uv[:, 0], uv[:, 1], lw=1.0, label=f"point {i + 1}")
-        ax_image.plot(uv[0, 0], uv[0, 1], "o", color="k", ms=3)
+    t = log["t"]
     star = intr.to_pixels(s_star)
-    ax_image.plot(star[:, 0], star[:, 1], "x", color="#C44E52", ms=8, mew=2, label="s*")
+    for i in range(n):
+        colour = _POINTS[i % len(_POINTS)]
+        uv = intr.to_pixels(s[:, 2 * i : 2 * i + 2].ravel())
+        ax_image.plot(uv[:, 0], uv[:, 1], lw=1.0, color=colour, label=f"point {i + 1}")
+        ax_image.plot(uv[0, 0], uv[0, 1], "o", color=colour, ms=4)
+        ax_image.plot(star[i, 0], star[i, 1], "x", color=colour, ms=8, mew=2)
+        dash = _DASHES[i % len(_DASHES)]  # where two points' curves coincide, both show
+        ax_x.plot(t, s[:, 2 * i] - s_star[2 * i], lw=1.3, ls=dash, color=colour,
+                  label=f"point {i + 1}")  # fmt: skip
+        ax_y.plot(t, s[:, 2 * i + 1] - s_star[2 * i + 1], lw=1.3, ls=dash, color=colour)
     ax_image.set_xlim(0, intr.width)
     ax_image.set_ylim(intr.height, 0)
     ax_image.set_aspect("equal")
@@ -229,16 +249,24 @@ def features_figure(
     ax_image.set_ylabel("v (px)")
     ax_image.set_title("image plane (o: start, x: desired)")
     ax_image.legend(fontsize=7, loc="lower right")
-    t = log["t"]
-    for i in range(2 * n):
-        ax_time.plot(t, s[:, i] - s_star[i], lw=0.9, label=f"{'XY'[i % 2]}{i // 2 + 1}")
-    ax_time.set_xlabel("t (s)")
-    ax_time.set_ylabel("$s - s^*$ (normalised)")
-    ax_time.grid(alpha=0.3)
-    ax_time.legend(ncol=4, fontsize=7)
+    for ax, axis in ((ax_x, "X"), (ax_y, "Y")):
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel(f"${axis}_i - {axis}_i^*$ (normalised)")
+        ax.grid(alpha=0.3)
+        ax.set_title(f"{'horizontal' if axis == 'X' else 'vertical'} coordinates")
+    ax_x.legend(fontsize=7)
+    ax_y.text(
+        0.99, 0.02, "points on one edge of the target share X (or Y): their curves coincide",
+        transform=ax_y.transAxes, ha="right", va="bottom", fontsize=6, color="#555555",
+    )  # fmt: skip
     prefix = f"Fig. {figure_number}: " if figure_number is not None else ""
     fig.suptitle(f"{prefix}image features ({title})")
     return fig
+
+
+Line = tuple[float, str, str, str]
+"""A horizontal line of a time plot: its value, label, colour and line style."""
 
 
 def _time_figure(
@@ -251,17 +279,12 @@ def _time_figure(
     bound: float | None = None,
     commanded: str | None = None,
     degrees: bool = False,
-    lines: Sequence[tuple[float, str]] = (),
+    lines: Sequence[Line] = (),
 ) -> Figure:
     fig, ax = plt.subplots(figsize=(7.0, 3.6), constrained_layout=True)
     t = log["t"]
     values = log[column]
     prefix = f"Fig. {figure_number}: " if figure_number is not None else ""
-    if not np.any(np.isfinite(values)):
-        ax.text(0.5, 0.5, f"{label} is not defined for {ctx.law}", ha="center", va="center")
-        ax.set_axis_off()
-        ax.set_title(f"{prefix}{label} ({ctx.title})")
-        return fig
     scale = 180.0 / math.pi if degrees else 1.0
     if commanded is not None and not np.allclose(log[commanded], values, equal_nan=True):
         ax.plot(t, log[commanded] * scale, color="#999999", lw=0.8, label="commanded")
@@ -270,9 +293,9 @@ def _time_figure(
         for sign in (1, -1):
             ax.axhline(sign * bound * scale, color="#C44E52", ls="--", lw=0.8)
         ax.plot([], [], color="#C44E52", ls="--", lw=0.8, label=f"bound {bound:g}")
-    for value, text in lines:
-        ax.axhline(value * scale, color="#8172B3", ls=":", lw=0.9)
-        ax.plot([], [], color="#8172B3", ls=":", lw=0.9, label=text)
+    for value, text, colour, line in lines:
+        ax.axhline(value * scale, color=colour, ls=line, lw=0.9)
+        ax.plot([], [], color=colour, ls=line, lw=0.9, label=text)
     ax.set_xlabel("t (s)")
     ax.set_ylabel(label)
     ax.grid(alpha=0.3)
@@ -282,20 +305,137 @@ def _time_figure(
     return fig
 
 
+def _envelope_lines(ctx: FigureContext) -> list[Line]:
+    return [
+        (value, f"{name} = {value:g} m", style.envelope_colour(name), style.envelope_style(name))
+        for name, value in ctx.envelopes.items()
+    ]
+
+
+def _reference_track(log: SimulationLog, ctx: FigureContext) -> FloatArray:
+    """The world positions of the point ``d`` is measured from (``O0`` or ``M``), m."""
+    x, y, theta = log["x"], log["y"], log["theta"]
+    ahead = ctx.Dx if ctx.distance_from == "O0" else 0.0
+    return np.column_stack((x + ahead * np.cos(theta), y + ahead * np.sin(theta)))
+
+
 def distance_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
-    """``d`` measured by the laser, with the law's envelopes (not a figure of the paper)."""
-    return _time_figure(
-        log,
-        ctx,
-        "d",
-        f"d from {ctx.distance_from} (m)",
-        None,
-        lines=[(value, f"{name} = {value:g} m") for name, value in ctx.envelopes.items()],
-    )
+    """``d`` from the laser, the true distance to each obstacle, the law's envelopes.
+
+    The true distances are from the same point as ``d`` (not a figure of the paper).
+    """
+    fig, ax = plt.subplots(figsize=(7.5, 3.8), constrained_layout=True)
+    t = log["t"]
+    points = _reference_track(log, ctx)
+    for i, obstacle in enumerate(ctx.scene.obstacles):
+        colour = _OBSTACLES[i % len(_OBSTACLES)]
+        ax.plot(t, obstacle.distances(points), lw=0.9, color=colour, alpha=0.8,
+                label=f"obstacle {i + 1} (true)")  # fmt: skip
+    measured = log["d"]
+    ax.plot(t, np.where(np.isfinite(measured), measured, np.nan), color="k", lw=1.4,
+            label="d, the laser's closest")  # fmt: skip
+    for value, text, colour, line in _envelope_lines(ctx):
+        ax.axhline(value, color=colour, ls=line, lw=1.1, label=text)
+    reach = max(ctx.envelopes.values(), default=1.0)
+    ax.set_ylim(0.0, max(3.0 * reach, 1.0))
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel(f"distance from {ctx.distance_from or 'the base'} (m)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title(f"Distance to the obstacles ({ctx.title})")
+    return fig
+
+
+def levels_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
+    """A hierarchy, one panel per level from the top: its tasks' ``||e||`` over time."""
+    fig, axes = plt.subplots(
+        len(ctx.levels), 1, figsize=(7.5, 1.9 * len(ctx.levels) + 0.8), sharex=True,
+        constrained_layout=True, squeeze=False,
+    )  # fmt: skip
+    t = log["t"]
+    for ax, (name, labels) in zip(axes[:, 0], ctx.levels, strict=True):
+        for label in labels:
+            values = log[f"e_{label}"]
+            ax.plot(t, values, lw=1.2, label=f"||e_{label}||")
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(f"The hierarchy, level by level: each task's error ({ctx.title})")
+    return fig
+
+
+def active_set(log: SimulationLog, ctx: FigureContext) -> dict[str, np.ndarray]:
+    """Which bound or row binds at each step, by name (from the log).
+
+    A bound binds where the command is at it. The damper's row of the closest obstacle binds
+    where ``ddot`` commanded is at its least, ``-xi (d - d_s) / (d_i - d_s)`` (``d < d_i``).
+    """
+    found: dict[str, np.ndarray] = {}
+    for name, bound in ctx.bounds.items():
+        if math.isfinite(bound):
+            found[f"|{name}| at {bound:g}"] = np.abs(log[f"{name}_cmd"]) >= bound * (1 - 1e-9)
+    if ctx.damper is not None:
+        d_i, d_s, xi = ctx.damper
+        d, alpha, side = log["d"], log["alpha"], log["side"]
+        px = ctx.Dx if ctx.distance_from == "O0" else 0.0
+        rate = side * (np.sin(alpha) * log["v_cmd"] - px * np.cos(alpha) * log["omega_cmd"])
+        least = -xi * (d - d_s) / (d_i - d_s)
+        with np.errstate(invalid="ignore"):
+            found["damper (closest obstacle)"] = (d < d_i) & (rate <= least + 1e-6)
+    return found
+
+
+def active_set_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
+    """The active set over time, a raster: a bar where each bound or row binds."""
+    rows = active_set(log, ctx)
+    fig, ax = plt.subplots(figsize=(7.5, 0.45 * len(rows) + 1.4), constrained_layout=True)
+    t = log["t"]
+    dt = float(t[1] - t[0]) if len(t) > 1 else 1.0
+    for k, binds in enumerate(rows.values()):
+        starts = t[binds]
+        ax.broken_barh([(float(a), dt) for a in starts], (k - 0.35, 0.7), color="#4C72B0")
+        ax.text(t[-1], k, f" {100 * float(np.mean(binds)):.0f} %", va="center", fontsize=7)
+    ax.set_yticks(range(len(rows)), list(rows))
+    ax.set_ylim(-0.6, len(rows) - 0.4)
+    ax.set_xlim(t[0], t[-1] * 1.06 if len(t) else 1.0)
+    ax.set_xlabel("t (s)")
+    ax.grid(alpha=0.3, axis="x")
+    ax.set_title(f"Active set: where each bound or row binds (share of steps) ({ctx.title})")
+    return fig
+
+
+def commands_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
+    """Each input, commanded and applied, against its bound (one panel each, its own unit)."""
+    units = {"v": "m/s", "omega": "rad/s", "q1dot": "rad/s", "q5dot": "rad/s"}
+    names = [n for n in ("v", "omega", "q1dot", "q5dot") if n in log]
+    fig, axes = plt.subplots(
+        len(names), 1, figsize=(7.5, 1.7 * len(names) + 0.8), sharex=True,
+        constrained_layout=True, squeeze=False,
+    )  # fmt: skip
+    t = log["t"]
+    for ax, name in zip(axes[:, 0], names, strict=True):
+        ax.plot(t, log[f"{name}_cmd"], color="#999999", lw=0.8, label="commanded")
+        ax.plot(t, log[name], color=_BASE, lw=1.1, label="applied")
+        bound = ctx.bounds.get(name, math.inf)
+        if math.isfinite(bound):
+            for sign in (1, -1):
+                ax.axhline(sign * bound, color="#C44E52", ls="--", lw=0.8)
+            ax.plot([], [], color="#C44E52", ls="--", lw=0.8, label=f"bound {bound:g}")
+        ax.set_ylabel(f"{name} ({units[name]})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right", ncol=3)
+    axes[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(f"The commands against their bounds ({ctx.title})")
+    return fig
 
 
 def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
-    """The paper's figure set for ``ctx.law``, by file stem, and the distance plot."""
+    """The paper's figure set for ``ctx.law``, by file stem, and the distance plot.
+
+    ``mu`` and ``det(J_T)`` only where the law has them; a hierarchy's own figures where it is
+    one (``levels``, ``active_set``, ``commands``).
+    """
     b = ctx.bounds
     if ctx.law == "method1":
         return {
@@ -309,14 +449,26 @@ def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
                 log, ctx, "omega", "omega (rad/s)", 7, bound=b.get("omega"), commanded="omega_cmd"
             ),
             "fig08_q1": _time_figure(
-                log, ctx, "q1", "q1 (deg)", 8, degrees=True, lines=[(math.pi / 2, "q1 = 90 deg")]
+                log,
+                ctx,
+                "q1",
+                "q1 (deg)",
+                8,
+                degrees=True,
+                lines=[(math.pi / 2, "q1 = 90 deg", "#8172B3", ":")],
             ),
         }
-    return {
+    figures = {
         "fig09_trajectory": trajectory_figure(log, ctx, 9),
         "fig10_features": features_figure(log, ctx.intrinsics, ctx.s_star, ctx.title, 10),
-        "fig11_mu": _time_figure(log, ctx, "mu", "mu", 11),
-        "fig12_det_JT": _time_figure(log, ctx, "det_JT", "det(J_T)", 12, lines=[(0.0, "0")]),
+    }
+    if np.any(np.isfinite(log["mu"])):
+        figures["fig11_mu"] = _time_figure(log, ctx, "mu", "mu", 11)
+    if np.any(np.isfinite(log["det_JT"])):
+        figures["fig12_det_JT"] = _time_figure(
+            log, ctx, "det_JT", "det(J_T)", 12, lines=[(0.0, "det(J_T) = 0", "#8172B3", ":")]
+        )
+    figures |= {
         "fig13_v": _time_figure(log, ctx, "v", "v (m/s)", 13, bound=b.get("v"), commanded="v_cmd"),
         "fig14_omega": _time_figure(
             log, ctx, "omega", "omega (rad/s)", 14, bound=b.get("omega"), commanded="omega_cmd"
@@ -325,6 +477,11 @@ def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
         "fig16_q5": _time_figure(log, ctx, "q5", "q5 (deg)", 16, degrees=True),
         "distance": distance_figure(log, ctx),
     }
+    if ctx.levels:
+        figures["levels"] = levels_figure(log, ctx)
+        figures["active_set"] = active_set_figure(log, ctx)
+        figures["commands"] = commands_figure(log, ctx)
+    return figures
 
 
 def save_figures(figures: dict[str, Figure], directory: Path) -> list[Path]:
@@ -364,8 +521,47 @@ def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figur
         bounds=dict(zip(robot.input_names, limits, strict=False)),
         title=scenario.config.name,
         robot=robot,
+        levels=hierarchy_levels(scenario.controller),
+        damper=_damper(scenario.controller),
     )
     return paper_figures(result.log, ctx)
+
+
+def hierarchy_levels(controller: object) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """A strict hierarchy's levels from the top, each its name and its tasks' labels.
+
+    None for a controller that is not a hierarchy.
+    """
+    from servoqp.controllers.stack import TaskStackController
+
+    if not isinstance(controller, TaskStackController) or controller.mode != "hierarchy":
+        return ()
+    return tuple(
+        (
+            f"level {i + 1}",
+            tuple(
+                label
+                for label, task in zip(controller.labels, controller.tasks, strict=True)
+                if task.priority == priority
+            ),
+        )
+        for i, priority in enumerate(controller.levels)
+    )
+
+
+def _damper(controller: object) -> tuple[float, float, float] | None:
+    """The ``(d_influence, d_security, xi)`` of a controller's hard velocity damper, if any."""
+    from servoqp.constraints import ObstacleDamper
+    from servoqp.qp.hierarchy import HierarchicalQP
+
+    qp = getattr(controller, "qp", None)
+    if not isinstance(qp, HierarchicalQP):
+        return None
+    for source in qp.hard_sources:
+        damper = getattr(source, "__self__", None)
+        if isinstance(damper, ObstacleDamper):
+            return damper.d_influence, damper.d_security, damper.xi
+    return None
 
 
 def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figure]:
@@ -380,15 +576,7 @@ def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Fig
             result.log, camera.intrinsics, scenario.interaction.s_star, scenario.config.name
         )
     title = scenario.config.name
-    fig, ax = plt.subplots(figsize=(7.0, 3.6), constrained_layout=True)
-    for label in scenario.task_labels:
-        ax.semilogy(result.t, np.maximum(result.log[f"e_{label}"], 1e-12), lw=1.4, label=label)
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("||e||")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
-    ax.set_title(f"Task errors ({title})")
-    figures["task_errors"] = fig
+    figures["task_errors"] = _task_errors_figure(scenario, result)
 
     robot = scenario.robot
     limits = robot.position_limits()
@@ -396,25 +584,71 @@ def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Fig
     if len(limits.configuration_indices):
         span = limits.upper - limits.lower
         where = (result.q[:, limits.configuration_indices] - limits.lower) / span
-        top.plot(result.t, where, lw=1.0)
+        names = [result.configuration_names[i] for i in limits.configuration_indices]
+        for column, name in zip(where.T, names, strict=True):
+            top.plot(result.t, column, lw=1.0, label=name)
         for edge in (0.0, 1.0):
             top.axhline(edge, color="#C44E52", ls="--", lw=0.8)
         top.set_ylabel("(q - q_min) / (q_max - q_min)")
+        top.legend(fontsize=6, ncol=min(len(names), 5), loc="upper right")
     top.set_title(f"Joints within their limits ({title})")
     top.grid(alpha=0.3)
     velocity = robot.velocity_limits()
     finite = np.isfinite(velocity)
     if finite.any():
-        bottom.plot(result.t, result.qdot[:, finite] / velocity[finite], lw=1.0)
+        inputs = [n for n, keep in zip(result.input_names, finite, strict=True) if keep]
+        for column, name in zip(
+            (result.qdot[:, finite] / velocity[finite]).T, inputs, strict=True
+        ):
+            bottom.plot(result.t, column, lw=1.0, label=name)
         for edge in (-1.0, 1.0):
             bottom.axhline(edge, color="#C44E52", ls="--", lw=0.8)
         bottom.set_ylabel("qdot / qdot_max")
+        bottom.legend(fontsize=6, ncol=min(len(inputs), 5), loc="upper right")
     bottom.set_xlabel("t (s)")
     bottom.grid(alpha=0.3)
     figures["joints"] = fig
     if robot.base in ("planar", "unicycle"):
         figures["base"] = _base_figure(scenario, result)
     return figures
+
+
+UNITS = {
+    "visual_points": "normalised image coordinates",
+    "camera_points": "normalised image coordinates",
+    "pan_centring": "normalised image coordinates",
+    "joint": "rad or m",
+    "posture": "rad or m",
+    "distance": "m",
+    "obstacle_distance": "m",
+    "frame": "m and rad (log6)",
+    "detour": "m/s",
+}
+"""The unit of each task type's ``||e||``: the task errors are drawn one axis per unit."""
+
+
+def _task_errors_figure(scenario: Scenario, result: SimulationResult) -> Figure:
+    """Each task's ``||e||`` (log scale), one panel per unit, the tasks named."""
+    tasks = getattr(scenario.controller, "tasks", [])
+    types = {label: getattr(task, "type_name", "") for label, task in zip(
+        scenario.task_labels, tasks, strict=False)}  # fmt: skip
+    by_unit: dict[str, list[str]] = {}
+    for label in scenario.task_labels:
+        by_unit.setdefault(UNITS.get(types.get(label, ""), "task units"), []).append(label)
+    fig, axes = plt.subplots(
+        len(by_unit), 1, figsize=(7.0, 2.4 * len(by_unit) + 0.6), sharex=True,
+        constrained_layout=True, squeeze=False,
+    )  # fmt: skip
+    for ax, (unit, labels) in zip(axes[:, 0], by_unit.items(), strict=True):
+        for label in labels:
+            ax.semilogy(result.t, np.maximum(result.log[f"e_{label}"], 1e-12), lw=1.4,
+                        label=label)  # fmt: skip
+        ax.set_ylabel(f"||e|| ({unit})")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8)
+    axes[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(f"Task errors ({scenario.config.name})")
+    return fig
 
 
 def _base_figure(scenario: Scenario, result: SimulationResult) -> Figure:
@@ -442,8 +676,9 @@ def _base_figure(scenario: Scenario, result: SimulationResult) -> Figure:
     if laser is not None:
         ax = axes[0, 1]
         ax.plot(result.t, np.where(np.isfinite(laser), laser, np.nan), color=_BASE, lw=1.2)
-        for (name, value), colour in zip(envelopes(scenario).items(), _ENVELOPES, strict=False):
-            ax.axhline(value, color=colour, ls="--", lw=0.9, label=f"{name} = {value:g} m")
+        for name, value in envelopes(scenario).items():
+            ax.axhline(value, color=style.envelope_colour(name), ls=style.envelope_style(name),
+                       lw=0.9, label=f"{name} = {value:g} m")  # fmt: skip
         ax.set_xlabel("t (s)")
         ax.set_ylabel("d (m), from the laser")
         ax.grid(alpha=0.3)

@@ -32,6 +32,7 @@ from servoqp.exceptions import RobotDescriptionError
 from servoqp.robot import MobileManipulator, RobotModel
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon
+from servoqp.viz import style
 from servoqp.viz.figures import offset_outline
 
 ROOT = "servoqp"
@@ -40,9 +41,8 @@ ROOT = "servoqp"
 _OBSTACLE = 0x8C8C8C
 _TARGET = 0x2D2D2D
 _POINT = 0xC44E52
-_BASE_TRAIL = 0x4C72B0
-_CAMERA_TRAIL = 0xDD8452
-_ENVELOPES = {"d+": 0x55A868, "d0": 0xC44E52, "d-": 0x8172B3}
+_BASE_TRAIL = style.BASE_TRAIL
+_CAMERA_TRAIL = style.CAMERA
 MAX_FRAMES = 1500
 """At most this many animation frames (longer runs are sampled more sparsely)."""
 
@@ -204,7 +204,7 @@ class SceneViewer:
                 outline = offset_outline(obstacle, distance)
                 ring = np.column_stack([outline, np.full(len(outline), 0.01)])
                 self.vis[f"{ROOT}/envelopes/{name}/{key}/{index}"].set_object(
-                    _loop(ring, _ENVELOPES.get(key, 0x555555))
+                    _loop(ring, style.ENVELOPE_COLOURS.get(key, style.OTHER))
                 )
             if height <= 0.0:
                 continue

@@ -19,6 +19,7 @@ from servoqp.tasks import (
     StackedTask,
     Task,
 )
+from servoqp.viz import style
 from servoqp.viz.meshcat_scene import RobotVisual, SceneViewer, open_visualizer, robot_visual
 
 VIEWER_FILE = "viewer.html"
@@ -106,7 +107,7 @@ def _trails(viewer: SceneViewer, scenario: Scenario, states: FloatArray) -> list
     frame = _tracked_frame(scenario)
     if frame is not None:
         path = np.array([robot.frame_pose(q, frame)[:3, 3] for q in sampled])
-        viewer.add_trail(frame, path, color=0xDD8452)
+        viewer.add_trail(frame, path, color=style.CAMERA)
         held += [path.min(axis=0), path.max(axis=0)]
     return held
 
