@@ -264,3 +264,49 @@ def test_the_meshcat_server_ends_with_the_command_on_a_signal(tmp_path, signum):
             or "zombie" in (Path("/proc") / child / "status").read_text().lower()
         )
     assert port_is_free(port)
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (.ci/run installs it)")
+def test_the_robot_the_obstacle_the_trail_and_the_image_read_at_three_steps(tmp_path):
+    """The clutter wall's run drawn at the start, in the swerve and at the end, by headless
+    Chromium from the default view: the trail's dark pixels, the camera image's white pane and
+    its blue points, the arm's orange moving with the robot, and the obstacles (the pixels that
+    change when they are taken away)."""
+    from servoqp.viz import style
+
+    built = load(CONFIGS / "clutter.yaml")
+    sim = built.simulator()
+    states = sim.run(built.q0).states
+    bands = envelopes(built)
+    steps = [0, 4500, len(states) - 1]  # the start; round the wall (45 s); the end
+    shots, arms = [], []
+    for k in steps:
+        vis = open_visualizer()
+        try:
+            viewer = scene_viewer(vis, built, states, bands)
+            viewer.display(states[k])
+            page = tmp_path / f"step{k}.html"
+            page.write_text(viewer.static_html(), encoding="utf-8")
+            if k == steps[1]:
+                vis[f"{ROOT}/obstacles"].delete()
+                bare = tmp_path / "bare.html"
+                bare.write_text(vis.static_html(), encoding="utf-8")
+        finally:
+            vis.window.server_proc.kill()
+        image = screenshot(page, tmp_path / f"step{k}.png", tmp_path).astype(int)
+        shots.append(image)
+        r, g, b = image[..., 0], image[..., 1], image[..., 2]
+        dark = (np.max(image, axis=2) < 70) & (np.abs(r - b) < 25)  # the trail (not the navy)
+        assert dark.sum() > 300, f"step {k}: the trail is not seen"
+        white = np.min(image, axis=2) > 225
+        assert white.sum() > 2000, f"step {k}: no camera image pane"
+        orange = (r > 180) & (g > 80) & (g < 170) & (b < 110)  # the arm (and the frustum)
+        assert orange.sum() > 200, f"step {k}: the robot's arm is not seen"
+        arms.append(np.argwhere(orange).mean(axis=0))
+    # the robot moves on screen: from the start to the wall and on to the end
+    assert np.linalg.norm(arms[1] - arms[0]) > 20
+    assert np.linalg.norm(arms[2] - arms[1]) > 20
+    without = screenshot(bare, tmp_path / "bare.png", tmp_path).astype(int)
+    obstacles = np.any(np.abs(shots[1] - without) > 30, axis=2)
+    assert obstacles.sum() > 1500, "the obstacles are not seen"
+    assert style.BASE_TRAIL == 0x1B1B1B  # the dark trail the test looks for

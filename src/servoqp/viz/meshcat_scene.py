@@ -186,6 +186,10 @@ class SceneViewer:
             self.pin_viz.initViewer(viewer=vis)
         self.pin_viz.loadViewerModel(rootNodeName=f"{ROOT}/robot")
         self.cameras: list[tuple[str, Callable[[FloatArray], FloatArray]]] = []
+        self.image: tuple[
+            Callable[[FloatArray], FloatArray], Callable[[FloatArray], FloatArray]
+        ] | (None) = None
+        """The camera's image pane (:meth:`add_image`): a state's pixels, and where they go."""
 
     # ---------------------------------------------------------------- the static scene
     def add_obstacles(
@@ -225,6 +229,13 @@ class SceneViewer:
         if plate and len(points) == 4:
             closed = np.vstack([points, points[:1]])
             self.vis[f"{ROOT}/{name}/outline"].set_object(_loop(closed, _TARGET, 3.0))
+            # a stand from the ground to the plate's lowest edge: the target stands on something
+            foot = points[:, :2].mean(axis=0)
+            top = float(points[:, 2].min())
+            if top > 0.05:
+                stand = self.vis[f"{ROOT}/{name}/stand"]
+                stand.set_object(g.Cylinder(top, 0.02), g.MeshLambertMaterial(color=_TARGET))
+                stand.set_transform(tf.translation_matrix([*foot, 0.0]) @ _z_up(top))
 
     def add_camera(
         self,
@@ -259,6 +270,60 @@ class SceneViewer:
             g.LineSegments(g.PointsGeometry(lines), g.LineBasicMaterial(color=_CAMERA_TRAIL))
         )
         self.cameras.append((name, pose))
+
+    def add_image(
+        self,
+        project: Callable[[FloatArray], FloatArray],
+        desired: FloatArray,
+        intrinsics: CameraIntrinsics,
+        centre: Sequence[float],
+        width: float = 1.6,
+    ) -> None:
+        """The camera's image as a pane standing in the scene, at the same time step as the robot.
+
+        The image's border, the desired points (red) and the points the camera sees (blue, moved
+        with every state; on the border when out of the image). The pane is upright, facing
+        ``-x`` (the default view's side), its centre at ``centre`` (world, m).
+
+        Args:
+            project: A state's points in the image, pixels (n x 2).
+            desired: The desired points, pixels (n x 2).
+            intrinsics: The image's size.
+            centre: Where the pane stands.
+            width: Its width, m (its height follows the image's).
+        """
+        scale = width / intrinsics.width
+        height = intrinsics.height * scale
+        middle = np.asarray(centre, dtype=float)
+
+        def place(uv: FloatArray) -> FloatArray:
+            u = np.clip(uv[:, 0], 0.0, intrinsics.width)
+            v = np.clip(uv[:, 1], 0.0, intrinsics.height)
+            return np.column_stack((
+                np.full(len(u), middle[0]),
+                middle[1] - (u - intrinsics.width / 2) * scale,  # image right is world -y here
+                middle[2] - (v - intrinsics.height / 2) * scale,
+            ))  # fmt: skip
+
+        corners = place(np.array([[0, 0], [intrinsics.width, 0],
+                                  [intrinsics.width, intrinsics.height], [0, intrinsics.height],
+                                  [0, 0]], dtype=float))  # fmt: skip
+        self.vis[f"{ROOT}/image/border"].set_object(_loop(corners, _TARGET, 3.0))
+        back = self.vis[f"{ROOT}/image/back"]
+        back.set_object(
+            g.Box([0.005, width, height]),
+            g.MeshLambertMaterial(color=0xFFFFFF, opacity=0.85, transparent=True),
+        )
+        back.set_transform(tf.translation_matrix(middle + [0.01, 0.0, 0.0]))
+        for index, point in enumerate(place(np.asarray(desired, dtype=float))):
+            node = self.vis[f"{ROOT}/image/desired{index}"]
+            node.set_object(g.Sphere(0.025), g.MeshLambertMaterial(color=_POINT))
+            node.set_transform(tf.translation_matrix(point - [0.02, 0.0, 0.0]))
+        for index in range(len(desired)):
+            self.vis[f"{ROOT}/image/seen{index}"].set_object(
+                g.Sphere(0.03), g.MeshLambertMaterial(color=style.BASE)
+            )
+        self.image = (project, place)
 
     def add_trail(self, name: str, points: FloatArray, color: int = _BASE_TRAIL) -> None:
         """A path as a line (``points``: n x 3, m)."""
@@ -300,6 +365,12 @@ class SceneViewer:
         self.pin_viz.display(self.visual.configuration(state))
         for name, pose in self.cameras:
             target[f"{ROOT}/{name}"].set_transform(np.asarray(pose(state)))
+        if self.image is not None:
+            project, place = self.image
+            for index, point in enumerate(place(project(state))):
+                target[f"{ROOT}/image/seen{index}"].set_transform(
+                    tf.translation_matrix(point - [0.04, 0.0, 0.0])
+                )
 
     def display(self, state: FloatArray) -> None:
         """Show one state now (live)."""

@@ -80,6 +80,19 @@ def _fixed_scene(
         viewer.add_camera("camera", camera.pose, camera.intrinsics, x_sign=-1.0)  # paper axes
         viewer.add_pose("desired_camera", scene.desired_camera_pose())
         spots += [robot.frame_pose(scenario.q0, camera.frame)[:3, 3], *scene.target.points]
+        if scenario.interaction is not None:
+            intrinsics = camera.intrinsics
+            points = scene.target.points
+
+            def project(state: FloatArray) -> FloatArray:
+                seen = camera.camera.project(camera.pose(state), points).s
+                return np.asarray(intrinsics.to_pixels(seen))
+
+            # above the target, upright, facing the default view
+            top = points.mean(axis=0) + [0.0, 0.0, points[:, 2].max() - points[:, 2].mean() + 0.9]
+            viewer.add_image(project, intrinsics.to_pixels(scenario.interaction.s_star),
+                             intrinsics, top)  # fmt: skip
+            spots.append(top + [0.0, 0.0, 0.6])
     for index, task in enumerate(_leaf_tasks(list(getattr(scenario.controller, "tasks", [])))):
         if isinstance(task, CameraPointsTask):
             viewer.add_points(task.points, name=f"points{index}")
