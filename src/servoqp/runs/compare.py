@@ -59,6 +59,10 @@ class Comparison:
     directory: Path
 
 
+DASHES: tuple[Any, ...] = ("-", (0, (5, 3)), (0, (1, 2)), (0, (6, 2, 1, 2)))
+"""The runs' line styles in the overlaid figures, in turn."""
+
+
 def _labels(scenarios: Sequence[Scenario]) -> list[str]:
     labels: list[str] = []
     for scenario in scenarios:
@@ -186,11 +190,14 @@ def _overlay(
         if not drawn:
             continue
         fig, ax = plt.subplots(figsize=(7, 3.5))
-        for label, log, column in drawn:
+        for index, (label, log, column) in enumerate(drawn):
+            # a line style and width each: runs whose curves coincide (a law and its QP form)
+            # all show, the first one widest, underneath
+            look = {"ls": DASHES[index % len(DASHES)], "lw": max(2.6 - 0.5 * index, 1.0)}
             if name.startswith("error_"):
-                ax.semilogy(log["t"], log[column].clip(1e-12), label=label)
+                ax.semilogy(log["t"], log[column].clip(1e-12), label=label, **look)
             else:
-                ax.plot(log["t"], log[column], label=label)
+                ax.plot(log["t"], log[column], label=label, **look)
         ax.set_xlabel("t, s")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3, which="both")
