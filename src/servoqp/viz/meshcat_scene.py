@@ -357,7 +357,7 @@ class SceneViewer:
         low, high = points.min(axis=0), points.max(axis=0)
         centre = (low + high) / 2
         extent = max(self.minimum_extent, float(np.linalg.norm(high - low)))
-        self.look_at(centre, centre + extent * np.array([-0.12, -0.5, 0.33]))
+        self.look_at(centre, centre + 1.3 * extent * np.array([-0.12, -0.5, 0.33]))
 
     # ---------------------------------------------------------------- motion
     def _place(self, target: Any, state: FloatArray) -> None:
