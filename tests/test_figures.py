@@ -30,8 +30,15 @@ def test_a_hierarchy_gets_its_own_figures_and_no_empty_panel(slalom):
     assert {"levels", "active_set", "commands", "distance"} <= set(figures)
     assert not {"fig11_mu", "fig12_det_JT"} & set(figures)  # hqp has neither
     assert hierarchy_levels(built.controller) == (("level 1", ("visual",)), ("level 2", ("q5",)))
-    levels = figures["levels"].axes
-    assert [ax.get_ylabel() for ax in levels] == ["level 1", "level 2"]
+    levels = figures["levels"].axes[:2]  # each level's residual axis (its task errors: twins)
+    assert [ax.get_ylabel() for ax in levels] == ["level 1\nresidual", "level 2\nresidual"]
+    # the residuals are logged. The visual task is met at every step, the damper's rows
+    # binding or not (the arm compensates: the camera keeps to its rail); q5's level is met far
+    # from the obstacles and gives way on the envelope, where the arm turns
+    log = result.log
+    assert np.nanmax(log["r_level1"]) < 1e-9
+    assert np.nanmax(log["r_level2"][log["d"] > 0.8]) < 1e-9
+    assert np.nanmax(log["r_level2"][log["d"] < 0.61]) > 0.1
     commands = figures["commands"].axes
     assert [ax.get_ylabel() for ax in commands] == [
         "v (m/s)", "omega (rad/s)", "q1dot (rad/s)", "q5dot (rad/s)",

@@ -103,8 +103,10 @@ class TaskStackController:
         self.envelopes = found
         """The distances to the obstacles the controller acts at, by name, m."""
         self._influence = found.get("d+", -math.inf) if self.blend is None else -math.inf
-        self.logged = tuple(f"e_{label}" for label in self.labels)
-        self._logged_tasks = list(zip(self.logged, self.tasks, strict=True))
+        self._logged_tasks = list(zip([f"e_{label}" for label in self.labels], self.tasks,
+                                      strict=True))  # fmt: skip
+        self._residuals: list[str] = []
+        """The logged residual of each level, ``r_level<k>`` from 1 at the top (hierarchy)."""
         soft = level_inequalities or {}
         if mode == "weighted":
             self.qp: WeightedQP | HierarchicalQP = WeightedQP(
@@ -126,8 +128,12 @@ class TaskStackController:
                 levels, bounds=list(bounds), inequalities=inequalities, solver=solver,
                 damping=damping,
             )  # fmt: skip
+            self._residuals = [f"r_level{k + 1}" for k in range(len(levels))]
         else:
             raise ConfigError(f"qp controller: mode must be hierarchy or weighted, got {mode!r}.")
+        self.logged = tuple(name for name, _ in self._logged_tasks) + tuple(self._residuals)
+        """What the log records of each step: each task's ``||e||`` (``e_<label>``) and, in a
+        hierarchy, each level's residual ``||A_k qdot + b_k||`` (``r_level<k>``, from 1)."""
 
     def reset(self) -> None:
         """Forget the last command (acceleration bounds) and the tasks' memories."""
@@ -139,6 +145,7 @@ class TaskStackController:
     def solve(self, context: ControlContext) -> tuple[FloatArray, str]:
         """The command and the solver's status at this step (zeros when it failed)."""
         result = self.qp.solve(context)
+        self._result = result
         qdot = np.asarray(result.qdot, dtype=np.float64)
         ok = result.ok and all_finite(qdot)
         if not ok:
@@ -171,6 +178,12 @@ class TaskStackController:
             phase = "avoidance" if near else "visual"
         values = context.value_of
         errors = {name: _length(values(task).e) for name, task in self._logged_tasks}
+        if self._residuals:  # a hierarchy: each level's residual at the command sent
+            levels = self._result.levels if status == "optimal" else []  # type: ignore[union-attr]
+            for name, level in zip(self._residuals, levels, strict=False):
+                errors[name] = level.task_residual
+            for name in self._residuals[len(levels) :]:
+                errors[name] = math.nan
         failure = "" if status == "optimal" else status
         return Command(qdot, mu, self._determinant(context), phase, errors, failure)
 

@@ -347,21 +347,36 @@ def distance_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
 
 
 def levels_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
-    """A hierarchy, one panel per level from the top: its tasks' ``||e||`` over time."""
+    """A hierarchy, one panel per level from the top: its residual and its tasks' ``||e||``.
+
+    The residual is ``||A_k qdot + b_k||`` at the command sent (``r_level<k>`` of the log): zero
+    where the level is met, the price of the levels above and of the hard rows where it is not.
+    """
     fig, axes = plt.subplots(
         len(ctx.levels), 1, figsize=(7.5, 1.9 * len(ctx.levels) + 0.8), sharex=True,
         constrained_layout=True, squeeze=False,
     )  # fmt: skip
     t = log["t"]
-    for ax, (name, labels) in zip(axes[:, 0], ctx.levels, strict=True):
-        for label in labels:
-            values = log[f"e_{label}"]
-            ax.plot(t, values, lw=1.2, label=f"||e_{label}||")
-        ax.set_ylabel(name)
+    for k, (ax, (name, labels)) in enumerate(zip(axes[:, 0], ctx.levels, strict=True)):
+        residual = f"r_level{k + 1}"
+        if residual in log:
+            ax.plot(t, log[residual], color="k", lw=1.4, label="residual")
+        ax.set_ylabel(f"{name}\nresidual")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="upper right")
+        errors = ax.twinx()
+        for i, label in enumerate(labels):
+            errors.plot(t, log[f"e_{label}"], lw=1.0, ls="--", color=_POINTS[i % len(_POINTS)],
+                        label=f"||e_{label}||")  # fmt: skip
+        errors.set_ylabel("task error")
+        lines = ax.get_legend_handles_labels()
+        more = errors.get_legend_handles_labels()
+        ax.legend(lines[0] + more[0], lines[1] + more[1], fontsize=7, loc="upper right")
     axes[-1, 0].set_xlabel("t (s)")
-    fig.suptitle(f"The hierarchy, level by level: each task's error ({ctx.title})")
+    fig.suptitle(
+        f"The hierarchy, level by level: its residual ||A_k qdot + b_k|| (solid) and its tasks' "
+        f"errors (dashed) ({ctx.title})",
+        fontsize=10,
+    )
     return fig
 
 
