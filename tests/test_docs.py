@@ -164,3 +164,17 @@ def test_the_license_file_is_the_one_the_package_declares():
     assert (
         "Two multi-sensor-based control strategies for driving a robot amidst obstacles" in readme
     )
+
+
+@pytest.mark.parametrize("where", sorted(p for p in SOURCES if p.endswith(".md")))
+def test_no_table_is_broken_by_a_blank_line(where):
+    """A row after a blank line starts a new table only with its header's separator below."""
+    lines = re.sub(r"```.*?```", "", SOURCES[where], flags=re.S).splitlines()
+    orphans = [
+        i + 1
+        for i, line in enumerate(lines)
+        if line.startswith("|")
+        and (i == 0 or not lines[i - 1].strip())
+        and not (i + 1 < len(lines) and re.match(r"^\|[\s:|-]+\|\s*$", lines[i + 1]))
+    ]
+    assert not orphans, f"{where}: table rows cut off from their table at lines {orphans}"
