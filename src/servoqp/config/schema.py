@@ -56,6 +56,16 @@ class IntrinsicsConfig(StrictModel):
     )
 
 
+class MarkerConfig(StrictModel):
+    """The printed ArUco marker on the target's square (features: detection)."""
+
+    dictionary: str = Field("DICT_4X4_50", description="OpenCV's predefined ArUco dictionary.")
+    id: Annotated[int, Field(ge=0)] = Field(0, description="The marker's id in the dictionary.")
+    border: Annotated[float, Field(gt=0.0, le=2.0)] = Field(
+        0.25, description="The white sheet round the marker, as a fraction of its side."
+    )
+
+
 class CameraConfig(StrictModel):
     """A pinhole camera on a frame of the robot (its z axis the optical axis)."""
 
@@ -85,6 +95,32 @@ class CameraConfig(StrictModel):
         "desired",
         description="The paper's target: interaction matrix L_red(s*) (the paper), L_red(s, Z), "
         "or their mean.",
+    )
+    features: Literal["projection", "detection"] = Field(
+        "projection",
+        description="projection: s is the exact projection of the target's points; detection: "
+        "the target is a printed ArUco marker, its image rendered and its corners found by "
+        "OpenCV's detector (docs/sensors.md, \"From pixels\"). The paper's robot.",
+    )
+    marker: MarkerConfig = Field(
+        default_factory=lambda: MarkerConfig(), description="The marker (features: detection)."
+    )
+    image_blur_px: NonNegativeFloat = Field(
+        0.0, description="Gaussian blur of the rendered image, px (features: detection)."
+    )
+    image_grey_noise: NonNegativeFloat = Field(
+        0.0, description="Gaussian noise of the rendered image's grey levels, 0-255 "
+        "(features: detection).",
+    )  # fmt: skip
+    frame_rate_hz: PositiveFloat | None = Field(
+        None,
+        description="The camera's frame rate, Hz (features: detection): between two frames the "
+        "last detection serves, its age logged (feature_age); null: a frame every control step.",
+    )
+    max_jump_px: PositiveFloat | None = Field(
+        None,
+        description="A detection whose corners moved more than this since the last one is "
+        "rejected (a fault) and counted, px (null: none is).",
     )
 
 

@@ -30,6 +30,8 @@ class Measurements:
         fault: Why this step's measurements are missing (a lost camera frame, the target
             out of the image), empty when they are all there: the simulator then asks no
             controller (the command holds and decays).
+        feature_age: How old the image features are, s: 0 but with a camera from pixels at a
+            frame rate below the control rate, whose last detection serves until the next.
     """
 
     t: float
@@ -40,3 +42,4 @@ class Measurements:
     obstacle: ObstacleReading
     obstacles: tuple[ObstacleMeasurement, ...] = ()
     fault: str = ""
+    feature_age: float = 0.0

@@ -42,6 +42,7 @@ from servoqp.controllers.stack import build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError, did_you_mean
 from servoqp.robot import AddedFrame, MobileManipulator, RobotModel, Wheels, load_robot
 from servoqp.sensors.camera import Camera, CameraIntrinsics, PointTarget
+from servoqp.sensors.fiducial import MarkerCamera, MarkerDetector, MarkerRenderer, MarkerSpec
 from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner, Obstacle
 from servoqp.sensors.mounted import MountedLaser
 from servoqp.sensors.visual import InteractionMode, InteractionModel
@@ -135,6 +136,34 @@ def _camera_faults(config: ScenarioConfig) -> dict[str, Any]:
         "lose_points_outside": camera.lose_points_outside if camera is not None else False,
         "latency_steps": config.simulation.latency_steps,
     }
+
+
+def _marker_camera(
+    config: ScenarioConfig, camera: Camera, corners: FloatArray, scene: Scene
+) -> MarkerCamera | None:
+    """The camera from pixels (``camera.features: detection``), or ``None`` (the projection)."""
+    c = config.sensors.camera
+    if c is None or c.features != "detection":
+        return None
+    marker = MarkerSpec(c.marker.dictionary, c.marker.id, c.marker.border)
+    try:
+        renderer = MarkerRenderer(
+            marker, camera, corners, list(zip(scene.obstacles, scene.obstacle_heights,
+                                              strict=True)),
+            blur_sigma_px=c.image_blur_px, noise_std=c.image_grey_noise,
+            seed=config.simulation.seed,
+        )  # fmt: skip
+        return MarkerCamera(renderer, MarkerDetector(marker), c.max_jump_px)
+    except ServoqpError as exc:
+        raise ConfigError(f"sensors.camera: {exc}") from None
+
+
+def _frame_period(config: ScenarioConfig) -> int:
+    """Control steps between two camera frames (``camera.frame_rate_hz``; 1: every step)."""
+    c = config.sensors.camera
+    if c is None or c.frame_rate_hz is None:
+        return 1
+    return max(1, round(1.0 / (c.frame_rate_hz * config.simulation.dt)))
 
 
 def _fault_parameters(config: ScenarioConfig, robot: Any) -> dict[str, Any]:
@@ -255,6 +284,12 @@ def build_scenario(
     where = str(source) if source is not None else "scenario"
     base = base_dir if base_dir is not None else Path.cwd()
     if isinstance(config.robot, URDFRobotConfig):
+        camera = config.sensors.camera
+        if camera is not None and camera.features == "detection":
+            raise ConfigError(
+                f"{where}: sensors.camera.features: detection renders the paper robot's target "
+                "square as a marker; on any robot, use projection."
+            )
         return _robot_scenario(config, base, source, where)
     return _paper_scenario(config, base, source, where, robot)
 
@@ -306,6 +341,8 @@ def _paper_scenario(
             ),
             laser=laser,
             seed=sim.seed,
+            marker=_marker_camera(config, camera, target.points, scene),
+            frame_period=_frame_period(config),
             **_camera_faults(config),
         )
         q0 = _paper_initial_state(config, robot)

@@ -26,6 +26,7 @@ from servoqp._validation import FloatArray, all_finite
 from servoqp.controllers.base import Command, Controller
 from servoqp.exceptions import ConfigError, ControlError
 from servoqp.sensors.camera import Camera, in_paper_axes
+from servoqp.sensors.fiducial import JUMPED, NOT_DETECTED, MarkerCamera
 from servoqp.sensors.laser import NoObstacle, Obstacle, ObstacleMeasurement
 from servoqp.sensors.measurements import Measurements
 from servoqp.sensors.mounted import MountedLaser
@@ -52,7 +53,7 @@ PHASES: tuple[str, ...] = (
 LOST_FRAME = "camera frame lost"
 OUT_OF_IMAGE = "target out of the image"
 NOT_FINITE = "non-finite measurement"
-FAULTS: tuple[str, ...] = ("", LOST_FRAME, OUT_OF_IMAGE, NOT_FINITE)
+FAULTS: tuple[str, ...] = ("", LOST_FRAME, OUT_OF_IMAGE, NOT_FINITE, NOT_DETECTED, JUMPED)
 """Codes of the ``fault`` column: why a step's measurements were missing (0: none)."""
 
 _FAULT_CODES = {label: float(code) for code, label in enumerate(FAULTS)}
@@ -423,6 +424,10 @@ class SensorSuite:
         camera_dropout: Probability that a camera frame is lost (a fault).
         lose_points_outside: A frame with a target point outside the image is lost.
         latency_steps: The measurements given are those of this many steps before.
+        marker: The camera's features from pixels (``camera.features: detection``): the image
+            rendered and the marker detected, instead of the exact projection.
+        frame_period: With ``marker``: a frame every this many steps (the camera's rate below
+            the control rate); the last detection serves until the next, with its age.
     """
 
     def __init__(
@@ -438,6 +443,8 @@ class SensorSuite:
         camera_dropout: float = 0.0,
         lose_points_outside: bool = False,
         latency_steps: int = 0,
+        marker: MarkerCamera | None = None,
+        frame_period: int = 1,
     ) -> None:
         if not joint_noise_std >= 0.0:
             raise ConfigError(f"joint noise must be >= 0 (rad or m), got {joint_noise_std}.")
@@ -457,10 +464,17 @@ class SensorSuite:
         self._frames = np.random.default_rng([seed, 2])  # the lost frames, apart from the noise
         self.latency_steps = int(latency_steps)
         self._delayed: deque[Measurements] = deque(maxlen=self.latency_steps + 1)
+        self.marker = marker
+        self.frame_period = max(1, int(frame_period))
+        self._calls = 0
+        self._frame: tuple[FloatArray | None, str, float] = (None, "", 0.0)
 
     def reset(self) -> None:
-        """Forget the measurements held back by the latency (a new run)."""
+        """Forget the measurements held back by the latency and the last detection (a new run)."""
         self._delayed.clear()
+        self._calls = 0
+        if self.marker is not None:
+            self.marker.reset()
 
     def measure(
         self, q: FloatArray, t: float, reference: str | None = None, all_obstacles: bool = False
@@ -484,15 +498,23 @@ class SensorSuite:
             obstacle, everything = self.laser.measure(q, self.obstacles, reference, all_obstacles)
         else:
             obstacle, everything = NoObstacle(math.inf), ()
-        fault = ""
+        fault, age = "", 0.0
         if self.camera is not None:
             if self.camera_dropout > 0.0 and self._frames.random() < self.camera_dropout:
                 fault = LOST_FRAME
             elif self.lose_points_outside and not visible:
                 fault = OUT_OF_IMAGE
+            elif self.marker is not None:  # from pixels: the corners the detector found
+                if self._calls % self.frame_period == 0:  # a new frame
+                    self._frame = (*self.marker.measure(self.camera.pose(q)), t)
+                corners, fault, taken = self._frame
+                age = t - taken
+                if corners is not None:
+                    s = self.camera.intrinsics.to_normalized(corners)
             if fault:  # nothing measured (visible: whether the points are in the image)
                 s, depths = np.full(len(s), math.nan), np.full(len(depths), math.nan)
-        measured = Measurements(t, q, s, depths, visible, obstacle, everything, fault)
+        self._calls += 1
+        measured = Measurements(t, q, s, depths, visible, obstacle, everything, fault, age)
         if not self.latency_steps:
             return measured
         self._delayed.append(measured)
@@ -569,6 +591,8 @@ class Simulator:
                 names += [f"e{i}" for i in range(self.interaction.C.shape[0])]
             names += ["feature_error", *[f"s{i}" for i in range(2 * n)]]
             names += [f"Z{i}" for i in range(n)] + ["visible"]
+            if self.sensors.marker is not None:
+                names += ["feature_age"]
         return (*names, "fault", "phase")
 
     def run(
@@ -772,6 +796,8 @@ class Simulator:
             s = measurements.s if len(measurements.s) else np.full(2 * n, nan)
             depths = measurements.depths if len(measurements.depths) else np.full(n, nan)
             values += [nan, *s.tolist(), *depths.tolist(), float(measurements.visible)]
+            if self.sensors.marker is not None:
+                values.append(measurements.feature_age)
         values.append(_FAULT_CODES.get(measurements.fault, 0.0))
         values.append(_PHASE_CODES.get(command.phase, 0.0))
         row[:] = values

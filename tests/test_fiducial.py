@@ -1,0 +1,146 @@
+"""The camera from pixels: the rendered marker's corners found where the exact projection puts
+them, a lost or foreign marker a fault, a jump rejected and counted, and method 2 servoing on
+what the detector found."""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from servoqp.config.loader import scenario_from_mapping
+from servoqp.exceptions import ConfigError
+from servoqp.sensors.fiducial import (
+    JUMPED,
+    NOT_DETECTED,
+    MarkerCamera,
+    MarkerDetector,
+    MarkerRenderer,
+    MarkerSpec,
+)
+from servoqp.sensors.laser import Circle
+from servoqp.sim.scenario import build_scenario
+
+from paper_runs import scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def method2():
+    return scenario("paper_method2")
+
+
+def poses(world, count, seed=0):
+    """Camera poses along and about the approach to the target (0 to 5.5 m of the 6 m)."""
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        q = world.q0 + [rng.uniform(0.0, 5.5), rng.uniform(-0.2, 0.2), rng.uniform(-0.15, 0.15),
+                        rng.uniform(-0.15, 0.15), 0.0]  # fmt: skip
+        yield world.sensors.camera.pose(q)
+
+
+def test_the_corners_are_found_where_the_projection_puts_them(method2):
+    camera = method2.sensors.camera
+    renderer = MarkerRenderer(MarkerSpec(), camera.camera, method2.scene.target.points)
+    detector = MarkerDetector(MarkerSpec())
+    errors = []
+    for pose in poses(method2, 40):
+        found = detector.detect(renderer.render(pose))
+        assert found is not None
+        errors.append(found - renderer.exact_corners(pose))
+    errors = np.array(errors)
+    assert np.abs(errors).max() < 0.6  # px, at every corner of every pose
+    assert np.abs(errors.mean(axis=(0, 1))).max() < 0.05  # no bias (pixel centres)
+    blurred = MarkerRenderer(MarkerSpec(), camera.camera, method2.scene.target.points,
+                             blur_sigma_px=0.8, noise_std=4.0, seed=1)  # fmt: skip
+    for pose in poses(method2, 10, seed=1):
+        found = detector.detect(blurred.render(pose))
+        assert found is not None
+        assert np.abs(found - blurred.exact_corners(pose)).max() < 1.0
+
+
+def test_the_corners_come_in_the_target_s_order(method2):
+    camera = method2.sensors.camera
+    renderer = MarkerRenderer(MarkerSpec(), camera.camera, method2.scene.target.points)
+    pose = camera.pose(method2.q0)
+    found = MarkerDetector(MarkerSpec()).detect(renderer.render(pose))
+    s = camera.intrinsics.to_normalized(found)
+    exact = camera.camera.project(pose, method2.scene.target.points).s
+    np.testing.assert_allclose(s, exact, atol=0.6 / camera.intrinsics.fx)
+
+
+def test_a_foreign_marker_a_missing_one_and_an_occluded_one_are_not_found(method2):
+    camera = method2.sensors.camera
+    points = method2.scene.target.points
+    pose = camera.pose(method2.q0 + [3.0, 0.0, 0.0, 0.0, 0.0])
+    other = MarkerRenderer(MarkerSpec(marker_id=7), camera.camera, points)
+    assert MarkerDetector(MarkerSpec()).detect(other.render(pose)) is None
+    away = camera.pose(method2.q0 + [3.0, 0.0, math.pi, 0.0, 0.0])  # looking back
+    assert MarkerDetector(MarkerSpec()).detect(other.render(away)) is None
+    # a tall pillar between the camera and the target's centre hides the marker
+    middle = points.mean(axis=0)
+    position = pose[:3, 3]
+    between = position + 0.5 * (middle - position)
+    pillar = [(Circle(between[:2], 0.2), 3.0)]
+    hidden = MarkerRenderer(MarkerSpec(), camera.camera, points, obstacles=pillar)
+    assert MarkerDetector(MarkerSpec()).detect(hidden.render(pose)) is None
+    behind = [(Circle(middle[:2] + [1.0, 0.0], 0.2), 3.0)]  # behind the target: no matter
+    seen = MarkerRenderer(MarkerSpec(), camera.camera, points, obstacles=behind)
+    assert MarkerDetector(MarkerSpec()).detect(seen.render(pose)) is not None
+
+
+def test_a_jump_is_rejected_and_counted(method2):
+    camera = method2.sensors.camera
+    renderer = MarkerRenderer(MarkerSpec(), camera.camera, method2.scene.target.points)
+    marker = MarkerCamera(renderer, MarkerDetector(MarkerSpec()), max_jump_px=5.0)
+    near = camera.pose(method2.q0 + [4.0, 0.0, 0.0, 0.0, 0.0])
+    far = camera.pose(method2.q0)
+    assert marker.measure(far)[1] == ""
+    corners, fault = marker.measure(near)  # the corners move by tens of pixels at once
+    assert corners is None
+    assert fault == JUMPED
+    assert marker.rejected == 1
+    assert marker.measure(far)[1] == ""  # the last accepted is still the far one
+    away = camera.pose(method2.q0 + [3.0, 0.0, math.pi, 0.0, 0.0])
+    assert marker.measure(away)[1] == NOT_DETECTED
+    assert (marker.frames, marker.lost) == (4, 1)
+
+
+def test_method2_servoes_on_what_the_detector_found():
+    """At a 30 Hz camera, the last detection serving the 100 Hz loop (its age logged), with
+    blur and grey-level noise: the run ends where the projection's does."""
+    data = yaml.safe_load((ROOT / "configs" / "paper_method2.yaml").read_text())
+    data["simulation"]["duration"] = 60.0
+    projected = build_scenario(scenario_from_mapping(copy.deepcopy(data), "p"), ROOT / "configs")
+    data["sensors"]["camera"] = {
+        "features": "detection", "frame_rate_hz": 30.0, "image_blur_px": 0.7,
+        "image_grey_noise": 3.0, "max_jump_px": 20.0,
+    }  # fmt: skip
+    detected = build_scenario(scenario_from_mapping(data, "d"), ROOT / "configs")
+    a = projected.simulator().run(projected.q0)
+    b = detected.simulator().run(detected.q0)
+    assert b.status == "completed"
+    marker = detected.sensors.marker
+    assert marker.frames == math.ceil(6000 / 3)  # every third step: 33.3 Hz for 30 asked
+    assert marker.lost == marker.rejected == 0
+    age = b.log["feature_age"]
+    assert set(np.round(np.unique(age), 6)) == {0.0, 0.01, 0.02}
+    error_a, error_b = a.log["feature_error"][-1], b.log["feature_error"][-1]
+    assert abs(error_b - error_a) < 2e-3
+    assert np.nanmin(b.log["d"]) > 0.6  # the avoidance is the same law's
+
+
+def test_detection_is_refused_where_it_cannot_render():
+    data = yaml.safe_load((ROOT / "configs" / "pioneer_pan.yaml").read_text())
+    data["sensors"]["camera"]["features"] = "detection"
+    with pytest.raises(ConfigError, match="features: detection renders the paper robot's"):
+        build_scenario(scenario_from_mapping(data, "pioneer"), ROOT / "configs")
+    data = yaml.safe_load((ROOT / "configs" / "paper_method2.yaml").read_text())
+    data["sensors"]["camera"] = {"features": "detection", "marker": {"dictionary": "DICT_9"}}
+    with pytest.raises(ConfigError, match=r"sensors\.camera: camera\.marker\.dictionary: unknown"):
+        build_scenario(scenario_from_mapping(data, "x"), ROOT / "configs")
