@@ -144,3 +144,60 @@ def test_detection_is_refused_where_it_cannot_render():
     data["sensors"]["camera"] = {"features": "detection", "marker": {"dictionary": "DICT_9"}}
     with pytest.raises(ConfigError, match=r"sensors\.camera: camera\.marker\.dictionary: unknown"):
         build_scenario(scenario_from_mapping(data, "x"), ROOT / "configs")
+
+
+def cluttered(shape, seed):
+    """A cluttered grey background: random rectangles and circles over a noisy texture."""
+    import cv2
+
+    rng = np.random.default_rng(seed)
+    image = rng.integers(60, 160, shape).astype(np.uint8)
+    image = cv2.GaussianBlur(image, (0, 0), 3.0)
+    for _ in range(25):
+        x, y = int(rng.integers(0, shape[1])), int(rng.integers(0, shape[0]))
+        w, h = (int(v) for v in rng.integers(10, 90, 2))
+        cv2.rectangle(image, (x, y), (x + w, y + h), int(rng.integers(0, 255)), -1)
+        cv2.circle(image, (int(rng.integers(0, shape[1])), int(rng.integers(0, shape[0]))),
+                   int(rng.integers(5, 40)), int(rng.integers(0, 255)), -1)  # fmt: skip
+    return image
+
+
+def test_detect_reads_a_folder_of_photographs_and_a_video(method2, tmp_path):
+    """``servoqp detect`` on images of the marker under perspective, blurred, noisy, on clutter
+    (a folder of PNGs) and on the same as a video: the corners it prints are the exact ones."""
+    import cv2
+
+    from test_run_outputs import servoqp
+
+    camera = method2.sensors.camera
+    shape = (camera.intrinsics.height, camera.intrinsics.width)
+    folder = tmp_path / "photos"
+    folder.mkdir()
+    exact = []
+    video = cv2.VideoWriter(str(tmp_path / "clip.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 10.0,
+                            (shape[1], shape[0]), False)  # fmt: skip
+    for k, pose in enumerate(poses(method2, 6, seed=4)):
+        renderer = MarkerRenderer(MarkerSpec(), camera.camera, method2.scene.target.points,
+                                  blur_sigma_px=0.8, noise_std=4.0, seed=k,
+                                  background=cluttered(shape, k))  # fmt: skip
+        image = renderer.render(pose)
+        cv2.imwrite(str(folder / f"photo{k}.png"), image)
+        video.write(image)
+        exact.append(renderer.exact_corners(pose))
+    blank = np.full(shape, 128, dtype=np.uint8)
+    cv2.imwrite(str(folder / "photo9_none.png"), blank)
+    video.release()
+    for source, tolerance in ((folder, 1.0), (tmp_path / "clip.avi", 2.0)):
+        result = servoqp("detect", source)
+        assert result.returncode == 0, result.stderr
+        lines = [line for line in result.stdout.splitlines() if "corners" in line]
+        assert len(lines) == 6
+        for line, corners in zip(lines, exact, strict=True):
+            listed = line.split("corners (u v, px) ")[1].split(";")[0].split()
+            found = np.array([float(v) for v in listed]).reshape(4, 2)
+            assert np.abs(found - corners).max() < tolerance, (source, line)
+            assert "||s - s*||" in line
+    assert "photo9_none.png: marker 0 (DICT_4X4_50) not found" in servoqp("detect", folder).stdout
+    wrong = servoqp("detect", tmp_path / "nothing")
+    assert wrong.returncode == 2
+    assert "neither a camera index, a video file nor a folder of images" in wrong.stderr

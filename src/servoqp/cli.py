@@ -458,6 +458,103 @@ def schema(out: Path | None) -> None:
         click.echo(f"schema written to {out}")
 
 
+def _frames(source: str) -> Any:
+    """The frames of ``source``: a camera's index, a video file or a folder of images, in order.
+
+    Raises:
+        ServoqpError: a source that cannot be opened, with what was tried.
+    """
+    import cv2
+
+    path = Path(source)
+    if path.is_dir():
+        images = sorted(
+            p for p in path.iterdir() if p.suffix.lower() in (".png", ".jpg", ".jpeg", ".bmp")
+        )
+        if not images:
+            raise ServoqpError(f"detect {source}: a folder without images (.png, .jpg, .bmp).")
+        for image in images:
+            frame = cv2.imread(str(image), cv2.IMREAD_GRAYSCALE)
+            if frame is None:
+                raise ServoqpError(f"detect {source}: {image.name} is not an image OpenCV reads.")
+            yield image.name, frame
+        return
+    if source.isdigit():
+        capture = cv2.VideoCapture(int(source))
+        what = f"camera {source}"
+    elif path.is_file():
+        capture = cv2.VideoCapture(str(path))
+        what = f"video {path}"
+    else:
+        raise ServoqpError(
+            f"detect {source}: neither a camera index, a video file nor a folder of images."
+        )
+    if not capture.isOpened():
+        raise ServoqpError(f"detect {source}: OpenCV cannot open the {what}.")
+    k = 0
+    try:
+        while True:
+            ok, frame = capture.read()
+            if not ok:
+                return
+            if frame.ndim == 3:
+                frame = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY)
+            yield f"frame {k}", frame
+            k += 1
+    finally:
+        capture.release()
+
+
+@cli.command()
+@click.argument("source")
+@click.option(
+    "--scenario",
+    default="paper_method2",
+    show_default=True,
+    help="The scenario whose marker (sensors.camera.marker), intrinsics and desired image s* "
+    "are used.",
+)
+@click.option("--max-frames", type=click.IntRange(min=1), default=None, help="Stop after N.")
+def detect(source: str, scenario: str, max_frames: int | None) -> None:
+    """Find the marker in real frames: SOURCE a camera index (0), a video file or a folder.
+
+    Prints, per frame, the four corners (px, in the target's order) and the task error
+    ||s - s*|| against the scenario's desired image, or that the marker is not there: check a
+    printed marker in front of a webcam before closing any loop.
+    """
+    from servoqp.runs.runner import load
+    from servoqp.sensors.fiducial import MarkerDetector, MarkerSpec
+
+    built = load(scenario)
+    camera = built.sensors.camera
+    if camera is None or built.interaction is None or built.config.sensors.camera is None:
+        raise ServoqpError(f"detect --scenario {scenario}: a scenario of the paper's robot.")
+    c = built.config.sensors.camera.marker
+    detector = MarkerDetector(MarkerSpec(c.dictionary, c.id, c.border))
+    intrinsics = camera.intrinsics
+    s_star = built.interaction.s_star
+    seen = found = 0
+    for name, frame in _frames(source):
+        if frame.shape != (intrinsics.height, intrinsics.width):
+            raise ServoqpError(
+                f"detect {source}: {name} is {frame.shape[1]} x {frame.shape[0]} px; the "
+                f"scenario's camera is {intrinsics.width} x {intrinsics.height}."
+            )
+        seen += 1
+        corners = detector.detect(frame)
+        if corners is None:
+            click.echo(f"{name}: marker {c.id} ({c.dictionary}) not found")
+        else:
+            found += 1
+            s = intrinsics.to_normalized(corners)
+            error = float(np.linalg.norm(s - s_star))
+            listed = "  ".join(f"{u:.2f} {v:.2f}" for u, v in corners)
+            click.echo(f"{name}: corners (u v, px) {listed}; ||s - s*|| {error:.4f}")
+        if max_frames is not None and seen >= max_frames:
+            break
+    click.echo(f"{found} of {seen} frames with the marker.")
+
+
 @cli.command()
 @click.argument("spec_file", metavar="SPEC", type=click.Path(path_type=Path))
 @click.option(

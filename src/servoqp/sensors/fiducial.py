@@ -102,6 +102,8 @@ class MarkerRenderer:
         blur_sigma_px: Gaussian blur of the image, px (0: none).
         noise_std: Gaussian noise of the grey levels (0-255; 0: none).
         seed: The noise's seed.
+        background: What is seen behind the target, a grey image of the camera's size (default:
+            a uniform grey, :data:`BACKGROUND`).
     """
 
     def __init__(
@@ -113,8 +115,16 @@ class MarkerRenderer:
         blur_sigma_px: float = 0.0,
         noise_std: float = 0.0,
         seed: int = 0,
+        background: np.ndarray | None = None,
     ) -> None:
         cv2 = _cv2()
+        i = camera.intrinsics
+        if background is not None and background.shape != (i.height, i.width):
+            raise SensorConfigError(
+                f"the background is {background.shape[1]} x {background.shape[0]} px; the "
+                f"camera's image is {i.width} x {i.height}."
+            )
+        self.background = background
         self.marker = marker
         self.camera = camera
         self.corners = np.asarray(corners, dtype=np.float64)
@@ -162,16 +172,25 @@ class MarkerRenderer:
         """The grey image ``(height, width)`` uint8 seen from ``T_world_camera`` = ``pose``."""
         cv2 = _cv2()
         i = self.intrinsics
-        image = np.full((i.height, i.width), BACKGROUND, dtype=np.uint8)
+        if self.background is None:
+            image = np.full((i.height, i.width), BACKGROUND, dtype=np.uint8)
+        else:
+            image = self.background.copy()
         p_c = (self._sheet_world - pose[:3, 3]) @ pose[:3, :3]
         if np.all(p_c[:, 2] > 0.05):  # the whole sheet in front of the camera
             target = self.exact_corners(pose)
             destination = target[list(ARUCO_TO_TARGET)].astype(np.float32)
             homography = cv2.getPerspectiveTransform(self._square, destination)
-            image = cv2.warpPerspective(
-                self.sheet, homography, (i.width, i.height), flags=cv2.INTER_LINEAR,
-                borderMode=cv2.BORDER_CONSTANT, borderValue=BACKGROUND,
-            )  # fmt: skip
+            if self.background is None:
+                image = cv2.warpPerspective(
+                    self.sheet, homography, (i.width, i.height), flags=cv2.INTER_LINEAR,
+                    borderMode=cv2.BORDER_CONSTANT, borderValue=BACKGROUND,
+                )  # fmt: skip
+            else:  # the sheet over the background: what lies outside it stays
+                cv2.warpPerspective(
+                    self.sheet, homography, (i.width, i.height), dst=image,
+                    flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_TRANSPARENT,
+                )  # fmt: skip
             depth = float(np.mean(p_c[:, 2]))
         else:
             depth = math.inf
