@@ -201,3 +201,36 @@ def test_detect_reads_a_folder_of_photographs_and_a_video(method2, tmp_path):
     wrong = servoqp("detect", tmp_path / "nothing")
     assert wrong.returncode == 2
     assert "neither a camera index, a video file nor a folder of images" in wrong.stderr
+
+
+def test_run_frames_writes_the_camera_s_images_with_what_was_measured(tmp_path):
+    import cv2
+
+    from test_run_outputs import servoqp
+
+    data = yaml.safe_load((ROOT / "configs" / "paper_method2.yaml").read_text())
+    data["simulation"]["duration"] = 3.0
+    data["sensors"]["camera"] = {"features": "detection", "frame_rate_hz": 10.0}
+    config = tmp_path / "detected.yaml"
+    config.write_text(yaml.safe_dump(data))
+    result = servoqp("run", config, "--out", tmp_path / "run", "--frames", "--quiet",
+                     "--no-figures")  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert "camera.mp4" in result.stdout
+    video = cv2.VideoCapture(str(tmp_path / "run" / "camera.mp4"))
+    frames = []
+    while True:
+        ok, frame = video.read()
+        if not ok:
+            break
+        frames.append(frame)
+    assert len(frames) == 30  # 3 s at 10 Hz
+    assert frames[0].shape == (480, 640, 3)
+    b, g, r = (frames[0][..., i].astype(int) for i in range(3))
+    assert ((g > 150) & (r < 120) & (b < 120)).sum() > 50  # the detected corners, green
+    assert ((r > 150) & (g < 120) & (b < 120)).sum() > 50  # the desired ones, red
+    refused = servoqp("run", ROOT / "configs" / "panda_camera.yaml", "--out", tmp_path / "p",
+                      "--frames")  # fmt: skip
+    assert refused.returncode == 2
+    assert "--frames: " in refused.stderr
+    assert not (tmp_path / "p").exists()

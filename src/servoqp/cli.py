@@ -196,6 +196,12 @@ SERVE_FOR = click.option(
 )
 @click.option("--no-figures", is_flag=True, help="Skip the figures.")
 @click.option("--quiet", is_flag=True, help="No progress bar, only the summary line.")
+@click.option(
+    "--frames",
+    is_flag=True,
+    help="Also write camera.mp4: the camera's frames with the features measured (green) and "
+    "the desired ones (red); the paper's robot.",
+)
 @SERVE_FOR
 def run(
     config: Path,
@@ -204,6 +210,7 @@ def run(
     realtime: bool,
     no_figures: bool,
     quiet: bool,
+    frames: bool,
     serve_for: float | None,
 ) -> None:
     """Run the scenario CONFIG and write its log, summary, figures (and viewer)."""
@@ -220,6 +227,11 @@ def run(
     chosen = viewer if viewer is not None else scenario.config.outputs.viewer
     if realtime and chosen != "meshcat":
         raise click.UsageError("--realtime paces the live viewer: give it with --viewer meshcat.")
+    if frames and (scenario.interaction is None or scenario.config.robot.type != "paper"):
+        raise ServoqpError(
+            f"--frames: {config} is not a scenario of the paper's robot and its target (the "
+            "frames render the target's marker)."
+        )
     figures = scenario.config.outputs.figures and not no_figures
     live = None
     if chosen == "meshcat":
@@ -233,13 +245,22 @@ def run(
     html = "html" if chosen == "html" else "none"
     try:
         output = run_scenario(
-            scenario, directory, progress=not quiet, figures=figures, viewer=html, observer=live
+            scenario,
+            directory,
+            progress=not quiet,
+            figures=figures,
+            viewer=html,
+            observer=live,
+            frames=frames,
         )
         m = output.summary["metrics"]
         click.echo(f"{name}: {_summary_line(m)}")
         if m["message"]:
             click.echo(f"  {m['message']}")
-        listing = "summary.json, log.csv" + (", figures/" if figures else "")
+        listing = (
+            "summary.json, log.csv" + (", figures/" if figures else "")
+            + (", camera.mp4" if frames else "")
+        )  # fmt: skip
         click.echo(f"  outputs in {directory}/ ({listing})")
         if html == "html":
             click.echo(f"  3-D viewer: {directory / 'viewer.html'} (open it in a browser)")

@@ -195,6 +195,7 @@ def run_scenario(
     figures: bool = True,
     viewer: str = "none",
     observer: Callable[[float, np.ndarray], None] | None = None,
+    frames: bool = False,
 ) -> RunOutput:
     """Simulate ``scenario``; with ``out``, write its outputs there.
 
@@ -205,6 +206,7 @@ def run_scenario(
         figures: Draw the figures (:func:`~servoqp.viz.figures.run_figures`).
         viewer: ``html``: also write ``viewer.html``, the run's 3-D animation in one file.
         observer: Called as ``observer(t, q)`` at every step (a live viewer).
+        frames: Also write the camera's frames, ``camera.mp4`` (:func:`camera_frames`).
     """
     result, visual = _simulate(scenario, out, viewer, progress, observer)
     summary = summarise(scenario, result)
@@ -227,5 +229,55 @@ def run_scenario(
                 scenario, result.states, scenario.params.dt, staging / VIEWER_FILE,
                 envelopes(scenario), visual,
             )  # fmt: skip
+        if frames and len(result.log):
+            camera_frames(scenario, result, staging)
         (staging / OUTPUT_MARKER).write_text(json.dumps(summary, indent=2), encoding="utf-8")
     return RunOutput(result, summary, out, [out / "figures" / p.name for p in written])
+
+
+FRAMES_RATE = 30.0
+"""The frames' rate when the camera has no ``frame_rate_hz`` (the projection), Hz."""
+
+
+def camera_frames(scenario: Scenario, result: SimulationResult, directory: Path) -> Path:
+    """Write the run's camera frames (``camera.mp4``), the paper's robot.
+
+    At the camera's frame rate (``sensors.camera.frame_rate_hz``, else :data:`FRAMES_RATE`):
+    the marker rendered as the camera saw it (the same renderer, seed and blur, the frames
+    rendered in the run's order, so that a detected run's images are those it detected on), the
+    features measured at that step (green; the detected corners, or the projection) and the
+    desired ones (red).
+
+    Raises:
+        ConfigError: a scenario without the paper's camera and target.
+    """
+    from servoqp.sensors.fiducial import FRAMES_FILE, MarkerRenderer, MarkerSpec, write_frames
+
+    camera, config = scenario.sensors.camera, scenario.config.sensors.camera
+    if camera is None or scenario.interaction is None or config is None:
+        raise ConfigError("--frames: the paper robot's camera and target.")
+    rate = config.frame_rate_hz or FRAMES_RATE
+    period = max(1, round(1.0 / (rate * scenario.params.dt)))
+    marker = MarkerSpec(config.marker.dictionary, config.marker.id, config.marker.border)
+    scene = scenario.scene
+    renderer = MarkerRenderer(
+        marker, camera.camera, scene.target.points,  # type: ignore[union-attr]
+        list(zip(scene.obstacles, scene.obstacle_heights, strict=True)),
+        blur_sigma_px=config.image_blur_px, noise_std=config.image_grey_noise,
+        seed=scenario.config.simulation.seed,
+    )  # fmt: skip
+    steps = range(0, len(result.log), period)
+    states = result.q
+    columns = [f"s{i}" for i in range(len(scenario.interaction.s_star))]
+    features = result.log.block(columns)
+    seen = [
+        None if not np.all(np.isfinite(features[k])) else camera.intrinsics.to_pixels(features[k])
+        for k in steps
+    ]
+    path = directory / FRAMES_FILE
+    write_frames(
+        renderer, [camera.pose(states[k]) for k in steps], seen,
+        camera.intrinsics.to_pixels(scenario.interaction.s_star), 1.0 / (period *
+        scenario.params.dt), str(path),
+    )  # fmt: skip
+    return path

@@ -320,3 +320,47 @@ class MarkerCamera:
                 return None, JUMPED
         self._last = corners
         return corners, ""
+
+
+FRAMES_FILE = "camera.mp4"
+"""The camera's frames of a run (``servoqp run --frames``)."""
+
+
+def write_frames(
+    renderer: MarkerRenderer,
+    poses: Sequence[FloatArray],
+    seen: Sequence[FloatArray | None],
+    desired: FloatArray,
+    fps: float,
+    path: str,
+) -> int:
+    """The camera's frames as an MP4 (OpenCV's writer); how many were written.
+
+    Each frame is rendered from its pose, the points measured drawn green (``None``: none, the
+    frame's label says so) and the desired ones red.
+
+    Raises:
+        SensorConfigError: OpenCV cannot write ``path``.
+    """
+    cv2 = _cv2()
+    i = renderer.intrinsics
+    writer = cv2.VideoWriter(path, cv2.VideoWriter_fourcc(*"mp4v"), fps, (i.width, i.height))
+    if not writer.isOpened():
+        raise SensorConfigError(f"--frames: OpenCV cannot write {path}.")
+    written = 0
+    try:
+        for k, (pose, points) in enumerate(zip(poses, seen, strict=True)):
+            frame = cv2.cvtColor(renderer.render(pose), cv2.COLOR_GRAY2BGR)
+            for u, v in np.asarray(desired):
+                centre = (round(float(u)), round(float(v)))
+                cv2.drawMarker(frame, centre, (60, 60, 220), cv2.MARKER_CROSS, 14, 2)
+            if points is not None:
+                for u, v in np.asarray(points):
+                    cv2.circle(frame, (round(float(u)), round(float(v))), 5, (60, 200, 60), 2)
+            label = f"{k / fps:6.2f} s" + ("" if points is not None else "  no features")
+            cv2.putText(frame, label, (10, 22), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 2)
+            writer.write(frame)
+            written += 1
+    finally:
+        writer.release()
+    return written
