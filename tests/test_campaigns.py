@@ -244,11 +244,13 @@ def test_the_report_and_a_reproducer_that_replays_the_numbers(tmp_path):
     assert without_paths([rows["law15"]])[0]["reason"] == "not_converged"
 
 
-def test_the_bundled_campaign_is_valid():
-    spec, base = load_campaign(ROOT / "configs" / "campaigns" / "clutter.yaml")
+@pytest.mark.parametrize("name", ["clutter", "clutter_faults"])
+def test_the_bundled_campaigns_are_valid(name):
+    spec, base = load_campaign(name)  # by name, as a user would
     assert isinstance(spec, CampaignSpec)
-    first = plan(spec.model_copy(update={"scenes": 1}), base).jobs
+    first = plan(spec, base, scenes=1).jobs
     assert {job.controller for job in first} == set(spec.controllers)
+    assert {job.fault_level for job in first} == set(spec.fault_levels)
 
 
 def test_fault_levels_each_run_every_scene_and_the_report_has_their_table(tmp_path):
