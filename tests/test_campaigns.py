@@ -173,9 +173,12 @@ def test_a_killed_campaign_resumes_with_nothing_lost_or_repeated(reference, tmp_
     deadline = time.monotonic() + 120.0
     while time.monotonic() < deadline:
         if db.exists():
-            with sqlite3.connect(db) as connection:
-                if connection.execute("SELECT COUNT(*) FROM runs").fetchone()[0] >= 2:
-                    break
+            try:
+                with sqlite3.connect(db) as connection:
+                    if connection.execute("SELECT COUNT(*) FROM runs").fetchone()[0] >= 2:
+                        break
+            except sqlite3.OperationalError:  # the file is there, its table not yet
+                pass
         time.sleep(0.05)
     process.send_signal(signal.SIGKILL)
     process.wait(timeout=30)
