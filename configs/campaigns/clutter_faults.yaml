@@ -1,4 +1,4 @@
-# The clutter controller of configs/campaigns/clutter.yaml on its first 15 scenes, under sensor
+# The clutter controller of configs/campaigns/clutter.yaml on its first 10 scenes, under sensor
 # faults and noise (docs/campaigns.md, "Faults"; docs/sensors.md): each scene once per level.
 name: clutter_faults
 description: >
@@ -8,7 +8,7 @@ description: >
   detected at 30 Hz) beside the exact projection.
 base: ../paper_method2.yaml
 seed: 0
-scenes: 15
+scenes: 10
 distribution:
   target_distance: [6.0, 14.0]
   heading_deg: [-45.0, 45.0]
