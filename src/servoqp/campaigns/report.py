@@ -84,7 +84,10 @@ def write_report(
     ran = len({r["scene"] for r in rows})  # the rows are of the campaign's first scenes
     runs, dropped = plan(spec, base_dir, scenes=max(1, min(ran, spec.scenes)))
     by_key = {job.key: job for job in runs}
-    names = unique([*spec.controllers, *(r["controller"] for r in rows)])
+    ran_by = {r["controller"] for r in rows}  # the controllers of the file that have rows
+    names = [
+        n for n in unique([*spec.controllers, *(r["controller"] for r in rows)]) if n in ran_by
+    ]
     levels = list(spec.fault_levels)
     first = levels[0]
     every_level = rows
