@@ -362,3 +362,23 @@ def test_a_part_of_a_campaign_runs_and_the_rest_follows_into_the_same_store(tmp_
         assert wrong.returncode == 2, wrong.stderr
         assert message in wrong.stderr
         assert "Traceback" not in wrong.stderr
+
+
+def test_a_reader_of_the_store_never_blocks_its_writer(tmp_path, reference):
+    """A script that reads the store while the campaign runs (a long read, as a pandas query
+    of many rows) must not make a row's commit fail: the store is in WAL mode."""
+    from servoqp.campaigns.store import CampaignStore
+
+    store = CampaignStore(tmp_path / "c.sqlite", "digest")
+    store.add(reference[0])
+    reader = sqlite3.connect(tmp_path / "c.sqlite")
+    reader.execute("BEGIN")
+    assert reader.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 1  # a read under way
+    start = time.monotonic()
+    store.add(reference[1])  # committed while the reader holds its snapshot
+    assert time.monotonic() - start < 5.0
+    assert reader.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 1  # its snapshot
+    reader.rollback()
+    assert reader.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 2
+    reader.close()
+    store.close()

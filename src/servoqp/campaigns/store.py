@@ -33,6 +33,10 @@ COLUMNS = (
 NAMES = tuple(name for name, _ in COLUMNS)
 
 
+BUSY_TIMEOUT_S = 300.0
+"""How long a write waits for a lock another process holds on the store, s."""
+
+
 class CampaignStore:
     """The rows of one campaign (see the module docstring).
 
@@ -44,7 +48,10 @@ class CampaignStore:
 
     def __init__(self, path: Path, digest: str) -> None:
         self.path = path
-        self._db = sqlite3.connect(path)
+        # WAL: a reader (an SQL tool, a script watching the campaign) never blocks the writer;
+        # and a writer that meets a lock waits for it rather than failing
+        self._db = sqlite3.connect(path, timeout=BUSY_TIMEOUT_S)
+        self._db.execute("PRAGMA journal_mode=WAL")
         columns = ", ".join(f"{name} {kind}" for name, kind in COLUMNS)
         self._db.execute(
             f"CREATE TABLE IF NOT EXISTS runs ({columns}, "
