@@ -382,3 +382,12 @@ def test_a_reader_of_the_store_never_blocks_its_writer(tmp_path, reference):
     assert reader.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 2
     reader.close()
     store.close()
+
+
+def test_the_rates_figure_takes_every_run_succeeding_or_failing(tmp_path):
+    """10 of 10 (and 0 of 10): the Wilson interval's end meets the rate up to round-off."""
+    from servoqp.campaigns.report import _rates_figure
+
+    rows = {"all": [{"success": 1}] * 10, "none": [{"success": 0}] * 10}
+    _rates_figure(["all", "none"], rows, tmp_path / "success.png")
+    assert (tmp_path / "success.png").stat().st_size > 1000

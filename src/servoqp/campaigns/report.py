@@ -267,8 +267,10 @@ def _rates_figure(names: list[str], rows: dict[str, list[dict[str, Any]]], path:
         if not n:
             continue
         ax.bar(i, 100 * rate, color="#4C72B0")
-        ax.errorbar(i, 100 * rate, yerr=[[100 * (rate - low)], [100 * (high - rate)]],
-                    color="black", capsize=4)  # fmt: skip
+        # the interval's ends about the rate, never below zero (round-off at 0 % and 100 %)
+        below, above = max(rate - low, 0.0), max(high - rate, 0.0)
+        ax.errorbar(i, 100 * rate, yerr=[[100 * below], [100 * above]], color="black",
+                    capsize=4)  # fmt: skip
         ax.text(i, 2, f"{k}/{n}", ha="center", color="white")
     ax.set_xticks(range(len(names)), names)
     ax.set_ylim(0, 105)
