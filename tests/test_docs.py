@@ -144,8 +144,8 @@ def test_every_cited_section_is_a_heading_of_its_file(where):
 
 def test_the_checks_catch_what_they_look_for(tmp_path):
     """Each pattern finds a made-up dangling reference (so that the tests above can fail)."""
-    text = 'See DESIGN.md §1, docs/nowhere.md, [x](docs/qp.md#no-such), docs/qp.md, "Nothing".'
-    assert "DESIGN.md" in MARKDOWN_FILE.findall(text)
+    text = 'See NOWHERE.md §1, docs/nowhere.md, [x](docs/qp.md#no-such), docs/qp.md, "Nothing".'
+    assert "NOWHERE.md" in MARKDOWN_FILE.findall(text)
     assert "docs/nowhere.md" in PATH.findall(text)
     assert ("docs/qp.md", "Nothing") in SECTION.findall(text)
     assert "docs/qp.md#no-such" in LINK.findall(text)
