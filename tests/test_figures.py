@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from servoqp.config.schema import SimulationConfig
+from servoqp.constraints import ObstacleDamper
 from servoqp.sim.summary import envelopes
 from servoqp.viz import style
 from servoqp.viz.figures import active_set, hierarchy_levels, run_figures
@@ -55,42 +56,38 @@ def test_law15_keeps_the_paper_figures():
 
 
 def test_the_damper_binds_where_the_distance_falls_at_its_rate(slalom):
-    """Where the active set says the damper's row binds, ``d`` decreases no faster than
-    ``xi (d - d_s) / (d_i - d_s)``, and at that rate (the log's own finite difference)."""
+    """Where the logged active set says a damper's row binds, ``d`` decreases at the damper's
+    rate ``xi (d - d_s) / (d_i - d_s)`` (the log's own finite difference), as the row says."""
     built, result = slalom
     log = result.log
-    ctx = _context(built, result)
-    rows = active_set(log, ctx)
-    binds = rows["damper (closest obstacle)"]
+    rows = active_set(log, built.controller.active_columns, built.robot.input_names)
+    binds = rows["obstacle_damper"]
     assert 100 < binds.sum() < len(binds)
     d = log["d"]
-    d_i, d_s, xi = ctx.damper
-    k = np.flatnonzero(binds[:-1] & binds[1:])
+    damper = next(s.__self__ for s in built.controller.qp.hard_sources
+                  if isinstance(s.__self__, ObstacleDamper))  # fmt: skip
+    d_i, d_s, xi = damper.d_influence, damper.d_security, damper.xi
+    # the true distance from O0 to each obstacle: where one alone is within reach, the laser's
+    # d is its, and a binding row is its row
+    Dx = built.robot.parameters.Dx
+    o0 = np.column_stack(
+        (log["x"] + Dx * np.cos(log["theta"]), log["y"] + Dx * np.sin(log["theta"]))
+    )
+    true = np.array([obstacle.distances(o0) for obstacle in built.scene.obstacles])
+    alone = np.sum(true < d_i + 0.05, axis=0) == 1
+    k = np.flatnonzero(binds[:-1] & binds[1:] & alone[:-1])
+    assert len(k) > 100
     rate = (d[k + 1] - d[k]) / 0.01
     least = -xi * (d[k] - d_s) / (d_i - d_s)
     assert np.all(d[k] < d_i)
     np.testing.assert_allclose(rate, least, atol=2e-3)
-    for name in ("|v| at 0.9", "|omega| at 1", "|q1dot| at 1.4", "|q5dot| at 2"):
-        assert name in rows
-
-
-def _context(built, result):
-    """The figure context ``run_figures`` builds for this run."""
-    from servoqp.viz import figures as f
-
-    captured = {}
-    original = f.paper_figures
-
-    def spy(log, ctx):
-        captured["ctx"] = ctx
-        return {}
-
-    f.paper_figures = spy
-    try:
-        f.run_figures(built, result)
-    finally:
-        f.paper_figures = original
-    return captured["ctx"]
+    # and where no row binds, d falls slower than that (or rises)
+    free = np.flatnonzero(~binds[:-1] & ~binds[1:] & alone[:-1] & (d[:-1] < d_i - 0.02))
+    assert len(free) > 50
+    assert np.all((d[free + 1] - d[free]) / 0.01 > -xi * (d[free] - d_s) / (d_i - d_s) - 2e-3)
+    # the rows the raster draws: every source's, a bound source's where it never binds too
+    assert set(rows) == {"velocity_bounds: never binds", "joint_limits: never binds",
+                         "obstacle_damper", "field_of_view"}  # fmt: skip
 
 
 @pytest.fixture(autouse=True)

@@ -144,7 +144,7 @@ def test_the_bundled_tiago_scenario_keeps_its_laser_distance():
     from servoqp.viz.figures import robot_figures
 
     figures = robot_figures(built, result)  # the base's path and the laser's d, drawn
-    assert set(figures) == {"task_errors", "joints", "base"}
+    assert set(figures) == {"task_errors", "joints", "base", "levels", "active_set"}
     assert len(figures["base"].axes) == 2
     from servoqp.constraints.field_of_view import FrameFieldOfView
     from servoqp.sensors import CameraIntrinsics

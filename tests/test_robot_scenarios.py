@@ -147,16 +147,20 @@ def test_cli_run_writes_the_outputs_of_any_robot(tmp_path):
         rows = list(csv.reader(log))
     assert rows[0][:3] == ["t", "q_panda_joint1", "q_panda_joint2"]  # panda: a fixed base
     assert "qdot_panda_joint7" in rows[0]
-    assert rows[0][-6:] == [
+    assert rows[0][-8:] == [
         "e_camera_points",
         "e_posture",
         "r_level1",
         "r_level2",
+        "active_velocity_bounds",
+        "active_joint_limits",
         "fault",
         "phase",
     ]
     assert len(rows) == 51
-    assert sorted(p.name for p in (out / "figures").iterdir()) == ["joints.png", "task_errors.png"]
+    assert sorted(p.name for p in (out / "figures").iterdir()) == [
+        "active_set.png", "joints.png", "levels.png", "task_errors.png",
+    ]  # fmt: skip
     resolved = yaml.safe_load((out / "config.resolved.yaml").read_text())
     assert resolved["robot"]["example_robot_data"] == "panda"
     assert servoqp("check", out / "config.resolved.yaml").returncode == 0

@@ -21,7 +21,7 @@ from servoqp.constraints import AccelerationBounds
 from servoqp.controllers.base import Command, blend_phase
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.qp.hierarchy import HierarchicalQP, Level
-from servoqp.qp.sources import BoundsSource, InequalitySource
+from servoqp.qp.sources import BoundsSource, InequalitySource, unique_labels
 from servoqp.qp.weighted import WeightedQP
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.measurements import DistanceReference, Measurements
@@ -31,16 +31,6 @@ from servoqp.tasks import BlendedTask, ControlContext, Task
 def _length(e: FloatArray) -> float:
     """``||e||``, as ``numpy.linalg.norm`` computes it (``sqrt(e . e)``), for less."""
     return math.sqrt(float(e.dot(e)))
-
-
-def unique_labels(names: list[str]) -> list[str]:
-    """``["frame", "frame", "posture"]`` -> ``["frame", "frame_2", "posture"]``."""
-    seen: dict[str, int] = {}
-    labels = []
-    for name in names:
-        seen[name] = seen.get(name, 0) + 1
-        labels.append(name if seen[name] == 1 else f"{name}_{seen[name]}")
-    return labels
 
 
 class TaskStackController:
@@ -131,9 +121,21 @@ class TaskStackController:
             self._residuals = [f"r_level{k + 1}" for k in range(len(levels))]
         else:
             raise ConfigError(f"qp controller: mode must be hierarchy or weighted, got {mode!r}.")
-        self.logged = tuple(name for name, _ in self._logged_tasks) + tuple(self._residuals)
-        """What the log records of each step: each task's ``||e||`` (``e_<label>``) and, in a
-        hierarchy, each level's residual ``||A_k qdot + b_k||`` (``r_level<k>``, from 1)."""
+        self.active_columns = {f"active_{name}": "bounds" for name in self.qp.bound_names} | {
+            f"active_{name}": "rows" for name in self.qp.hard_names
+        }
+        """The logged active set, a column per hard source (``active_<name>``, named as
+        :func:`~servoqp.qp.sources.source_name` names it) and what it holds: ``bounds``, the
+        inputs at one of the source's bounds as a bit mask (bit ``i``: input ``i``); ``rows``,
+        how many of the source's rows bind. NaN where the solve failed."""
+        self.logged = (
+            tuple(name for name, _ in self._logged_tasks)
+            + tuple(self._residuals)
+            + tuple(self.active_columns)
+        )
+        """What the log records of each step: each task's ``||e||`` (``e_<label>``); in a
+        hierarchy, each level's residual ``||A_k qdot + b_k||`` (``r_level<k>``, from 1); what
+        of the hard set binds (:attr:`active_columns`)."""
 
     def reset(self) -> None:
         """Forget the last command (acceleration bounds) and the tasks' memories."""
@@ -184,6 +186,10 @@ class TaskStackController:
                 errors[name] = level.task_residual
             for name in self._residuals[len(levels) :]:
                 errors[name] = math.nan
+        if self.active_columns:
+            active = self._result.active() if status == "optimal" else {}
+            for column in self.active_columns:
+                errors[column] = active.get(column[len("active_") :], math.nan)
         failure = "" if status == "optimal" else status
         return Command(qdot, mu, self._determinant(context), phase, errors, failure)
 

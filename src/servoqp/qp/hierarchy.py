@@ -55,10 +55,12 @@ from servoqp.qp.least_squares import (
 )
 from servoqp.qp.sources import (
     BoundsSource,
+    HardLayout,
     InequalitySource,
     as_bound_sources,
     gather_bounds,
     gather_rows,
+    source_names,
     task_rows,
 )
 from servoqp.tasks.base import ControlContext, Task
@@ -140,6 +142,14 @@ class HierarchyResult:
     def ok(self) -> bool:
         """Whether every level was solved to its lexicographic optimum."""
         return self.status == "optimal"
+
+    def active(self) -> dict[str, float]:
+        """What of the hard set binds at :attr:`qdot`, by source (:meth:`HardLayout.active`).
+
+        Empty where the hierarchy does not know its sources' layout.
+        """
+        layout = self._stacked.layout
+        return layout.active(self.qdot, self._stacked.hard) if layout is not None else {}
 
     @property
     def levels(self) -> list[LevelResult]:
@@ -258,12 +268,15 @@ class StackedHierarchy(NamedTuple):
         ub: Hard upper bounds (n,), ``inf`` where none.
         hard: Hard rows ``G qdot <= h``.
         levels: The levels, highest priority first.
+        layout: Which source each hard bound and row comes from (``None``: not known, as in
+            a hierarchy built by hand).
     """
 
     lb: FloatArray
     ub: FloatArray
     hard: Inequality
     levels: list[StackedLevel]
+    layout: HardLayout | None = None
 
 
 class _Clock:
@@ -580,6 +593,11 @@ class HierarchicalQP:
         self._names = [level.name or f"level {index}" for index, level in enumerate(self.levels)]
         self.bound_sources = as_bound_sources(bounds)
         self.hard_sources = list(inequalities)
+        names = source_names([*self.bound_sources, *self.hard_sources])
+        self.bound_names = names[: len(self.bound_sources)]
+        """Each bound source's name (:func:`~servoqp.qp.sources.source_name`), in order."""
+        self.hard_names = names[len(self.bound_sources) :]
+        """Each hard row source's name, in order (none the same as a bound source's)."""
         self.damping = float(damping)
         self.solver = check_solver(solver)
         self._regularisation = self.damping
@@ -587,7 +605,7 @@ class HierarchicalQP:
     def stack(self, context: ControlContext) -> StackedHierarchy:
         """Evaluate every task and constraint of this step."""
         n = context.nu
-        hard_bounds = gather_bounds(self.bound_sources, context)
+        hard_bounds, each_bounds = gather_bounds(self.bound_sources, context)
         lb = hard_bounds.lb if hard_bounds is not None else np.full(n, -np.inf)
         ub = hard_bounds.ub if hard_bounds is not None else np.full(n, np.inf)
         if len(self._names) != len(self.levels):  # levels added since
@@ -595,8 +613,13 @@ class HierarchicalQP:
         levels = []
         for name, level in zip(self._names, self.levels, strict=True):
             A, b = task_rows(level.tasks, context)
-            levels.append(StackedLevel(name, A, b, gather_rows(level.inequalities, context)))
-        return StackedHierarchy(lb, ub, gather_rows(self.hard_sources, context), levels)
+            levels.append(StackedLevel(name, A, b, gather_rows(level.inequalities, context)[0]))
+        hard, counts = gather_rows(self.hard_sources, context)
+        layout = HardLayout(
+            tuple(zip(self.bound_names, each_bounds, strict=True)),
+            tuple(zip(self.hard_names, counts, strict=True)),
+        )
+        return StackedHierarchy(lb, ub, hard, levels, layout)
 
     def solve(self, context: ControlContext) -> HierarchyResult:
         """Solve the hierarchy for this step."""
@@ -752,8 +775,9 @@ class HierarchicalQP:
             return "the hard bounds and rows admit no command; the command is zero"
         violation = G @ solution.x[:n] - h
         worst = int(np.argmax(violation))
+        owner = f" ({stacked.layout.row_owner(worst)})" if stacked.layout is not None else ""
         return (
-            f"the hard rows cannot all be met within the bounds: row {worst} by at least"
+            f"the hard rows cannot all be met within the bounds: row {worst}{owner} by at least"
             f" {max(float(violation[worst]), 0.0):.3g} ({int(np.sum(violation > 1e-9))} row(s)"
             " in conflict); the command is zero"
         )

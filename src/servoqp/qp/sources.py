@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable, Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -39,21 +40,120 @@ def as_bound_sources(
     return list(bounds)
 
 
-def gather_bounds(sources: Sequence[BoundsSource], context: ControlContext) -> Bounds | None:
-    """The intersection of every source's bounds at this step (``None`` if there are none)."""
-    return combine_bounds([source(context) for source in sources])
+def unique_labels(names: Sequence[str]) -> list[str]:
+    """``["frame", "frame", "posture"]`` -> ``["frame", "frame_2", "posture"]``."""
+    seen: dict[str, int] = {}
+    labels = []
+    for name in names:
+        seen[name] = seen.get(name, 0) + 1
+        labels.append(name if seen[name] == 1 else f"{name}_{seen[name]}")
+    return labels
 
 
-def gather_rows(sources: Sequence[InequalitySource], context: ControlContext) -> Inequality:
-    """Every source's rows at this step, stacked (an empty set if there are none)."""
+def source_name(source: Callable[..., object]) -> str:
+    """A bound or row source's name: its constraint's registry name (``obstacle_damper``).
+
+    The method of a registered constraint is named by its type; a plain function by its own
+    name; fixed bounds are ``bounds``.
+    """
+    owner = getattr(source, "__self__", None)
+    registered = getattr(owner, "type_name", None)
+    if isinstance(registered, str):
+        return registered
+    name = getattr(source, "__name__", "")
+    return "bounds" if not name or name == "<lambda>" else name
+
+
+def source_names(sources: Sequence[Callable[..., object]]) -> list[str]:
+    """Each source's :func:`source_name`, made unique (``joint_limits``, ``joint_limits_2``)."""
+    return unique_labels([source_name(source) for source in sources])
+
+
+ACTIVE_TOLERANCE = 1e-7
+"""A bound or row binds where the command is within this of it (relative)."""
+
+
+@functools.cache
+def _bit_values(n: int) -> FloatArray:
+    """``2^i`` for ``i < n``: a boolean vector's bit mask is their dot product with it."""
+    return read_only(2.0 ** np.arange(n))
+
+
+class HardLayout(NamedTuple):
+    """Which source each hard bound and row of a step comes from: the key to the active set.
+
+    Attributes:
+        bounds: Each bound source's name and its own bounds at this step (``None``: none).
+        rows: Each row source's name and its number of rows, in the order they are stacked.
+    """
+
+    bounds: tuple[tuple[str, Bounds | None], ...]
+    rows: tuple[tuple[str, int], ...]
+
+    def active(self, x: FloatArray, hard: Inequality) -> dict[str, float]:
+        """What binds at ``x``, by source name.
+
+        A bound source: the inputs at one of its bounds, as a bit mask (bit ``i``: input
+        ``i``). A row source: how many of its rows are met with equality. Each within
+        :data:`ACTIVE_TOLERANCE` (relative to ``1 + |x_i|`` or ``1 + |G x|``).
+        """
+        found: dict[str, float] = {}
+        near = ACTIVE_TOLERANCE * (1.0 + np.abs(x))
+        bits = _bit_values(len(x))
+        for name, bounds in self.bounds:
+            if bounds is None:
+                found[name] = 0.0
+                continue
+            at = (bounds.ub - x <= near) | (x - bounds.lb <= near)
+            found[name] = float(bits @ at)
+        if self.rows:
+            Gx = hard.G @ x
+            met = hard.h - Gx <= ACTIVE_TOLERANCE * (1.0 + np.abs(Gx))
+            start = 0
+            for name, count in self.rows:
+                found[name] = float(np.count_nonzero(met[start : start + count]))
+                start += count
+        return found
+
+    def row_owner(self, index: int) -> str:
+        """The source of hard row ``index`` and its place among that source's rows."""
+        start = 0
+        for name, count in self.rows:
+            if index < start + count:
+                return f"{name}'s row {index - start}"
+            start += count
+        return "an unnamed row"  # pragma: no cover (the rows stacked are the layout's)
+
+
+def gather_bounds(
+    sources: Sequence[BoundsSource], context: ControlContext
+) -> tuple[Bounds | None, list[Bounds | None]]:
+    """The intersection of every source's bounds at this step, and each source's own.
+
+    The intersection is ``None`` if there are none.
+    """
+    each = [source(context) for source in sources]
+    return combine_bounds(each), each
+
+
+def gather_rows(
+    sources: Sequence[InequalitySource], context: ControlContext
+) -> tuple[Inequality, list[int]]:
+    """Every source's rows at this step, stacked, and how many each gave.
+
+    The stack is an empty set if there are none.
+    """
     if not sources:
-        return no_rows(context.nu)
-    found = [row for row in (source(context) for source in sources) if row is not None]
+        return no_rows(context.nu), []
+    each = [source(context) for source in sources]
+    counts = [0 if row is None else len(row.h) for row in each]
+    found = [row for row in each if row is not None]
     if not found:
-        return no_rows(context.nu)
+        return no_rows(context.nu), counts
     if len(found) == 1:
-        return found[0]
-    return Inequality(np.vstack([r.G for r in found]), np.concatenate([r.h for r in found]))
+        return found[0], counts
+    stacked = Inequality(np.vstack([r.G for r in found]), np.concatenate([r.h for r in found]))
+    return stacked, counts
 
 
 def task_rows(tasks: Sequence[Task], context: ControlContext) -> tuple[FloatArray, FloatArray]:

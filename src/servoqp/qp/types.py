@@ -9,6 +9,8 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from servoqp._validation import FloatArray
+from servoqp.qp.sources import HardLayout
+from servoqp.terms import Inequality
 
 
 class QPResult(NamedTuple):
@@ -23,6 +25,7 @@ class QPResult(NamedTuple):
         build_time: Seconds to build the problem.
         solve_time: Seconds in the solver.
         problem: The ``qpsolvers.Problem`` solved, to save and replay.
+        layout: Which source each hard bound and row of :attr:`problem` comes from.
     """
 
     qdot: FloatArray
@@ -33,11 +36,24 @@ class QPResult(NamedTuple):
     build_time: float = 0.0
     solve_time: float = 0.0
     problem: Any = None
+    layout: HardLayout | None = None
 
     @property
     def ok(self) -> bool:
         """Whether the solver found a solution."""
         return self.status == "optimal"
+
+    def active(self) -> dict[str, float]:
+        """What of the hard set binds at :attr:`qdot`, by source (:meth:`HardLayout.active`).
+
+        Empty where the solve failed or the layout is not known.
+        """
+        if not self.ok or self.layout is None or self.problem is None:
+            return {}
+        G, h = self.problem.G, self.problem.h
+        if G is None:
+            G, h = np.zeros((0, len(self.qdot))), np.zeros(0)
+        return self.layout.active(self.qdot, Inequality(G, h))
 
     @property
     def task_errors(self) -> dict[str, float]:

@@ -35,10 +35,12 @@ from servoqp.exceptions import ConfigError
 from servoqp.qp.backends import ACTIVE_SET_BACKENDS, check_solver, for_backend, solve_problem
 from servoqp.qp.sources import (
     BoundsSource,
+    HardLayout,
     InequalitySource,
     as_bound_sources,
     gather_bounds,
     gather_rows,
+    source_names,
     task_rows,
 )
 from servoqp.qp.types import QPResult
@@ -78,6 +80,11 @@ class WeightedQP:
         self.tasks = list(tasks)
         self.inequalities = list(inequalities)
         self.bound_sources = as_bound_sources(bounds)
+        names = source_names([*self.bound_sources, *self.inequalities])
+        self.bound_names = names[: len(self.bound_sources)]
+        """Each bound source's name (:func:`~servoqp.qp.sources.source_name`), in order."""
+        self.hard_names = names[len(self.bound_sources) :]
+        """Each row source's name, in order (none the same as a bound source's)."""
         if not damping >= 0.0:
             raise ConfigError(f"weighted QP: damping must be >= 0, got {damping}.")
         self.damping = float(damping)
@@ -139,21 +146,31 @@ class WeightedQP:
 
     def build(self, context: ControlContext) -> qpsolvers.Problem:
         """The QP of this step."""
-        return self._problem(context, *task_rows(self.tasks, context))
+        return self._problem(context, *task_rows(self.tasks, context))[0]
 
-    def _problem(self, context: ControlContext, A: np.ndarray, b: np.ndarray) -> qpsolvers.Problem:
-        """``P = A^T A + damping I``, ``c = A^T b``, the rows and the bounds of this step."""
+    def _problem(
+        self, context: ControlContext, A: np.ndarray, b: np.ndarray
+    ) -> tuple[qpsolvers.Problem, HardLayout]:
+        """The QP of this step and which source each bound and row comes from.
+
+        ``P = A^T A + damping I``, ``c = A^T b``, the rows and the bounds of this step.
+        """
         P = A.T @ A
         if self.damping > 0.0:
             P += self._damping_matrix(len(P))
         c = A.T @ b
-        rows = gather_rows(self.inequalities, context)
+        rows, counts = gather_rows(self.inequalities, context)
         G = rows.G if len(rows.h) else None
         h = rows.h if len(rows.h) else None
-        bounds = gather_bounds(self.bound_sources, context)
+        bounds, each = gather_bounds(self.bound_sources, context)
         lb = bounds.lb if bounds is not None else None
         ub = bounds.ub if bounds is not None else None
-        return for_backend(qpsolvers.Problem(P, c, G, h, None, None, lb, ub), self.solver)
+        layout = HardLayout(
+            tuple(zip(self.bound_names, each, strict=True)),
+            tuple(zip(self.hard_names, counts, strict=True)),
+        )
+        problem = qpsolvers.Problem(P, c, G, h, None, None, lb, ub)
+        return for_backend(problem, self.solver), layout
 
     def _damping_matrix(self, n: int) -> np.ndarray:
         if self._damping_eye is None or len(self._damping_eye) != n:
@@ -163,7 +180,7 @@ class WeightedQP:
     def solve(self, context: ControlContext) -> QPResult:
         """Build and solve; on failure, zeros with the reason and the problem attached."""
         start = time.perf_counter()
-        problem = self.build(context)
+        problem, layout = self._problem(context, *task_rows(self.tasks, context))
         built = time.perf_counter()
         initvals = self._previous if self.warm_start else None
         solution = solve_problem(problem, self.solver, initvals)
@@ -183,7 +200,8 @@ class WeightedQP:
                 built - start,
                 done - built,
                 problem,
+                layout,
             )
         return QPResult(
-            x, "optimal", "", self.solver, errors, built - start, done - built, problem
+            x, "optimal", "", self.solver, errors, built - start, done - built, problem, layout
         )

@@ -4,7 +4,8 @@ Method 1 (sec. 6): trajectory (fig. 4), image features (5), ``v`` (6), ``omega``
 Method 2: trajectory (9), image features (10), ``mu`` (11), ``det(J_T)`` (12), ``v`` (13),
 ``omega`` (14), ``q1`` (15), ``q5`` (16). The variant (16) gets the method-2 set. A law without
 ``mu`` or ``det(J_T)`` (``hqp``, a task stack) gets no empty panel for them: a hierarchy gets one
-panel per level (its tasks' errors), the active set over time, and each command against its bound.
+panel per level (its residual, its tasks' errors); a task stack, on any robot, the active set over
+time (which hard bound or row binds, from the log) and each command against its bound.
 Every run of the paper's robot gets the distance to each obstacle with the envelopes. Colours and
 line styles of the envelopes are those of :mod:`servoqp.viz.style`, in every figure and the viewer.
 """
@@ -67,7 +68,8 @@ class FigureContext:
         robot: The robot, for the camera's track.
         levels: A hierarchy's levels, from the top: each its name and its tasks' labels
             (empty for a law that is not one).
-        damper: The damper's ``(d_influence, d_security, xi)``, where the law has one.
+        active: The log's active-set columns and what each holds (a task stack's
+            :attr:`~servoqp.controllers.stack.TaskStackController.active_columns`).
     """
 
     law: str
@@ -82,7 +84,7 @@ class FigureContext:
     title: str
     robot: MobileManipulator
     levels: tuple[tuple[str, tuple[str, ...]], ...] = ()
-    damper: tuple[float, float, float] | None = None
+    active: dict[str, str] | None = None
 
 
 def offset_outline(obstacle: Obstacle, distance: float) -> FloatArray:
@@ -346,18 +348,20 @@ def distance_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
     return fig
 
 
-def levels_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
+def levels_figure(
+    log: SimulationLog, levels: Sequence[tuple[str, Sequence[str]]], title: str
+) -> Figure:
     """A hierarchy, one panel per level from the top: its residual and its tasks' ``||e||``.
 
     The residual is ``||A_k qdot + b_k||`` at the command sent (``r_level<k>`` of the log): zero
     where the level is met, the price of the levels above and of the hard rows where it is not.
     """
     fig, axes = plt.subplots(
-        len(ctx.levels), 1, figsize=(7.5, 1.9 * len(ctx.levels) + 0.8), sharex=True,
+        len(levels), 1, figsize=(7.5, 1.9 * len(levels) + 0.8), sharex=True,
         constrained_layout=True, squeeze=False,
     )  # fmt: skip
     t = log["t"]
-    for k, (ax, (name, labels)) in enumerate(zip(axes[:, 0], ctx.levels, strict=True)):
+    for k, (ax, (name, labels)) in enumerate(zip(axes[:, 0], levels, strict=True)):
         residual = f"r_level{k + 1}"
         if residual in log:
             ax.plot(t, log[residual], color="k", lw=1.4, label="residual")
@@ -373,50 +377,62 @@ def levels_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
         ax.legend(lines[0] + more[0], lines[1] + more[1], fontsize=7, loc="upper right")
     axes[-1, 0].set_xlabel("t (s)")
     fig.suptitle(
-        f"The hierarchy, level by level: its residual ||A_k qdot + b_k|| (solid) and its tasks' "
-        f"errors (dashed) ({ctx.title})",
+        f"The hierarchy, level by level ({title}):\n"
+        "its residual ||A_k qdot + b_k|| (solid) and its tasks' errors (dashed)",
         fontsize=10,
     )
     return fig
 
 
-def active_set(log: SimulationLog, ctx: FigureContext) -> dict[str, np.ndarray]:
-    """Which bound or row binds at each step, by name (from the log).
+def active_set(
+    log: SimulationLog, active: dict[str, str], inputs: Sequence[str]
+) -> dict[str, np.ndarray]:
+    """Where each hard bound and row source binds, step by step, by a row's label.
 
-    A bound binds where the command is at it. The damper's row of the closest obstacle binds
-    where ``ddot`` commanded is at its least, ``-xi (d - d_s) / (d_i - d_s)`` (``d < d_i``).
+    From the log's ``active_<source>`` columns (``active`` says which hold a bound source's
+    bit mask and which a row source's count): a bound source gets a row per input it ever
+    holds at a bound (``joint_limits: q5dot``; one row ``velocity_bounds: never binds`` if
+    none); a row source one row, where at least one of its rows binds (with the most that bind
+    at once, where more than one). A failed step binds nothing.
     """
     found: dict[str, np.ndarray] = {}
-    for name, bound in ctx.bounds.items():
-        if math.isfinite(bound):
-            found[f"|{name}| at {bound:g}"] = np.abs(log[f"{name}_cmd"]) >= bound * (1 - 1e-9)
-    if ctx.damper is not None:
-        d_i, d_s, xi = ctx.damper
-        d, alpha, side = log["d"], log["alpha"], log["side"]
-        px = ctx.Dx if ctx.distance_from == "O0" else 0.0
-        rate = side * (np.sin(alpha) * log["v_cmd"] - px * np.cos(alpha) * log["omega_cmd"])
-        least = -xi * (d - d_s) / (d_i - d_s)
-        with np.errstate(invalid="ignore"):
-            found["damper (closest obstacle)"] = (d < d_i) & (rate <= least + 1e-6)
+    for column, kind in active.items():
+        source = column.removeprefix("active_")
+        values = log[column]
+        known = np.isfinite(values)
+        if kind == "rows":
+            most = int(np.max(values[known], initial=0.0))
+            label = f"{source} ({most} rows at most)" if most > 1 else source
+            found[label] = known & (np.where(known, values, 0.0) > 0.0)
+            continue
+        masks = np.where(known, values, 0.0).astype(np.int64)
+        held = [i for i in range(len(inputs)) if np.any(masks & (1 << i))]
+        for i in held:
+            found[f"{source}: {inputs[i]}"] = (masks & (1 << i)) != 0
+        if not held:
+            found[f"{source}: never binds"] = np.zeros(len(values), dtype=bool)
     return found
 
 
-def active_set_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
+def active_set_figure(
+    log: SimulationLog, active: dict[str, str], inputs: Sequence[str], title: str
+) -> Figure:
     """The active set over time, a raster: a bar where each bound or row binds."""
-    rows = active_set(log, ctx)
-    fig, ax = plt.subplots(figsize=(7.5, 0.45 * len(rows) + 1.4), constrained_layout=True)
+    rows = active_set(log, active, inputs)
+    fig, ax = plt.subplots(figsize=(7.5, 0.45 * len(rows) + 1.5), constrained_layout=True)
     t = log["t"]
     dt = float(t[1] - t[0]) if len(t) > 1 else 1.0
-    for k, binds in enumerate(rows.values()):
+    for k, binds in enumerate(reversed(rows.values())):  # the first source at the top
         starts = t[binds]
         ax.broken_barh([(float(a), dt) for a in starts], (k - 0.35, 0.7), color="#4C72B0")
         ax.text(t[-1], k, f" {100 * float(np.mean(binds)):.0f} %", va="center", fontsize=7)
-    ax.set_yticks(range(len(rows)), list(rows))
+    ax.set_yticks(range(len(rows)), list(reversed(rows)))
     ax.set_ylim(-0.6, len(rows) - 0.4)
-    ax.set_xlim(t[0], t[-1] * 1.06 if len(t) else 1.0)
+    ax.set_xlim(t[0], t[-1] * 1.08 if len(t) else 1.0)
     ax.set_xlabel("t (s)")
     ax.grid(alpha=0.3, axis="x")
-    ax.set_title(f"Active set: where each bound or row binds (share of steps) ({ctx.title})")
+    ax.set_title(f"Active set: where each hard bound or row binds\n(share of the steps; {title})",
+                 fontsize=10)  # fmt: skip
     return fig
 
 
@@ -448,8 +464,8 @@ def commands_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
 def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
     """The paper's figure set for ``ctx.law``, by file stem, and the distance plot.
 
-    ``mu`` and ``det(J_T)`` only where the law has them; a hierarchy's own figures where it is
-    one (``levels``, ``active_set``, ``commands``).
+    ``mu`` and ``det(J_T)`` only where the law has them; a hierarchy's levels (``levels``); a
+    task stack's active set and commands (``active_set``, ``commands``).
     """
     b = ctx.bounds
     if ctx.law == "method1":
@@ -493,8 +509,10 @@ def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
         "distance": distance_figure(log, ctx),
     }
     if ctx.levels:
-        figures["levels"] = levels_figure(log, ctx)
-        figures["active_set"] = active_set_figure(log, ctx)
+        figures["levels"] = levels_figure(log, ctx.levels, ctx.title)
+    if ctx.active:
+        inputs = ctx.robot.input_names
+        figures["active_set"] = active_set_figure(log, ctx.active, inputs, ctx.title)
         figures["commands"] = commands_figure(log, ctx)
     return figures
 
@@ -537,7 +555,7 @@ def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figur
         title=scenario.config.name,
         robot=robot,
         levels=hierarchy_levels(scenario.controller),
-        damper=_damper(scenario.controller),
+        active=getattr(scenario.controller, "active_columns", None),
     )
     return paper_figures(result.log, ctx)
 
@@ -564,25 +582,11 @@ def hierarchy_levels(controller: object) -> tuple[tuple[str, tuple[str, ...]], .
     )
 
 
-def _damper(controller: object) -> tuple[float, float, float] | None:
-    """The ``(d_influence, d_security, xi)`` of a controller's hard velocity damper, if any."""
-    from servoqp.constraints import ObstacleDamper
-    from servoqp.qp.hierarchy import HierarchicalQP
-
-    qp = getattr(controller, "qp", None)
-    if not isinstance(qp, HierarchicalQP):
-        return None
-    for source in qp.hard_sources:
-        damper = getattr(source, "__self__", None)
-        if isinstance(damper, ObstacleDamper):
-            return damper.d_influence, damper.d_security, damper.xi
-    return None
-
-
 def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figure]:
     """Each task's ``||e||``, the joints against their limits, a base's path, the image.
 
-    The image features where the scene has a target; the path of a planar or unicycle base.
+    The image features where the scene has a target; the path of a planar or unicycle base; a
+    hierarchy's levels and a task stack's active set.
     """
     figures: dict[str, Figure] = {}
     camera = scenario.sensors.camera
@@ -625,6 +629,12 @@ def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Fig
     figures["joints"] = fig
     if robot.base in ("planar", "unicycle"):
         figures["base"] = _base_figure(scenario, result)
+    levels = hierarchy_levels(scenario.controller)
+    if levels:
+        figures["levels"] = levels_figure(result.log, levels, title)
+    active = getattr(scenario.controller, "active_columns", None)
+    if active:
+        figures["active_set"] = active_set_figure(result.log, active, result.input_names, title)
     return figures
 
 
