@@ -266,12 +266,61 @@ def test_the_meshcat_server_ends_with_the_command_on_a_signal(tmp_path, signum):
     assert port_is_free(port)
 
 
+def on_screen(points, view, width=800, height=600, fov_deg=75.0):
+    """Where three.js draws world points: the pixel ``(column, row)`` of each.
+
+    meshcat's default camera is a ``PerspectiveCamera(75, width / height)`` whose orbit
+    controls look at the scene's ``target`` from ``eye``, world ``z`` up
+    (:attr:`~servoqp.viz.meshcat_scene.SceneViewer.view`). Written from three.js's projection,
+    sharing nothing with the viewer's code.
+    """
+    target, eye = view
+    forward = (target - eye) / np.linalg.norm(target - eye)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    rel = np.atleast_2d(points) - eye
+    depth = rel @ forward
+    half = np.tan(np.radians(fov_deg) / 2)
+    x = rel @ right / (depth * half * width / height)
+    y = rel @ up / (depth * half)
+    return np.column_stack(((x + 1) / 2 * width, (1 - y) / 2 * height))
+
+
+def disc(image, centre, radius):
+    """The pixels of ``image`` within ``radius`` of ``centre`` (column, row)."""
+    rows, columns = np.mgrid[-radius : radius + 1, -radius : radius + 1]
+    keep = rows**2 + columns**2 <= radius**2
+    r = np.clip(np.round(centre[1]).astype(int) + rows[keep], 0, image.shape[0] - 1)
+    c = np.clip(np.round(centre[0]).astype(int) + columns[keep], 0, image.shape[1] - 1)
+    return image[r, c]
+
+
+def grey(pixels):
+    """The obstacles' and the base's lit grey (the background is blue, the grid thin)."""
+    spread = pixels.max(axis=-1) - pixels.min(axis=-1)
+    return (spread < 25) & (pixels.mean(axis=-1) > 90) & (pixels.mean(axis=-1) < 210)
+
+
+def dark(pixels):
+    """The base's trail (``style.BASE_TRAIL``), not the background's navy."""
+    return (pixels.max(axis=-1) < 70) & (np.abs(pixels[..., 0] - pixels[..., 2]) < 25)
+
+
+def orange(pixels):
+    """The arm (and the camera's frustum)."""
+    r, g, b = pixels[..., 0], pixels[..., 1], pixels[..., 2]
+    return (r > 180) & (g > 80) & (g < 170) & (b < 110)
+
+
 @pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (.ci/run installs it)")
 def test_the_robot_the_obstacle_the_trail_and_the_image_read_at_three_steps(tmp_path):
     """The clutter wall's run drawn at the start, in the swerve and at the end, by headless
-    Chromium from the default view: the trail's dark pixels, the camera image's white pane and
-    its blue points, the arm's orange moving with the robot, and the obstacles (the pixels that
-    change when they are taken away)."""
+    Chromium from the default view. Each object's pixels are looked for where the browser's
+    camera projects it (:func:`on_screen`): the base's grey at the base, and nowhere it is at
+    the other two steps; the arm's orange along the arm; each obstacle's grey at its middle,
+    gone when the obstacles are taken away; the trail's dark line along the path; and the
+    camera image's white pane."""
     from servoqp.viz import style
 
     built = load(CONFIGS / "clutter.yaml")
@@ -279,12 +328,14 @@ def test_the_robot_the_obstacle_the_trail_and_the_image_read_at_three_steps(tmp_
     states = sim.run(built.q0).states
     bands = envelopes(built)
     steps = [0, 4500, len(states) - 1]  # the start; round the wall (45 s); the end
-    shots, arms = [], []
+    robot, camera = built.robot, built.sensors.camera.frame
+    shots, views = [], []
     for k in steps:
         vis = open_visualizer()
         try:
             viewer = scene_viewer(vis, built, states, bands)
             viewer.display(states[k])
+            views.append(viewer.view)
             page = tmp_path / f"step{k}.html"
             page.write_text(viewer.static_html(), encoding="utf-8")
             if k == steps[1]:
@@ -293,20 +344,31 @@ def test_the_robot_the_obstacle_the_trail_and_the_image_read_at_three_steps(tmp_
                 bare.write_text(vis.static_html(), encoding="utf-8")
         finally:
             vis.window.server_proc.kill()
-        image = screenshot(page, tmp_path / f"step{k}.png", tmp_path).astype(int)
-        shots.append(image)
-        r, g, b = image[..., 0], image[..., 1], image[..., 2]
-        dark = (np.max(image, axis=2) < 70) & (np.abs(r - b) < 25)  # the trail (not the navy)
-        assert dark.sum() > 300, f"step {k}: the trail is not seen"
+        shots.append(screenshot(page, tmp_path / f"step{k}.png", tmp_path).astype(int))
+    view = views[0]
+    assert all(np.array_equal(v[0], view[0]) and np.array_equal(v[1], view[1]) for v in views)
+    bases = [on_screen([*states[k][:2], 0.2], view)[0] for k in steps]  # the body, 0.2 m up
+    path = np.array([robot.base_pose(q)[:2] for q in states[::100]])
+    trail = on_screen(np.column_stack([path, np.full(len(path), 0.05)]), view)  # as drawn
+    middles = [on_screen([*o.center, h / 2], view)[0]
+               for o, h in zip(built.scene.obstacles, built.scene.obstacle_heights, strict=True)]  # fmt: skip
+    for i, (k, image) in enumerate(zip(steps, shots, strict=True)):
+        assert grey(disc(image, bases[i], 4)).mean() > 0.9, f"step {k}: no base at its place"
+        for j, elsewhere in enumerate(bases):  # the robot is drawn where the state puts it
+            if j != i:
+                assert grey(disc(image, elsewhere, 4)).mean() < 0.2, f"step {k}: a base at {j}"
+        arm = robot.frame_pose(states[k], camera)[:3, 3]
+        middle = (np.array([*states[k][:2], 0.4]) + arm) / 2
+        assert orange(disc(image, on_screen(middle, view)[0], 6)).sum() > 15, f"step {k}: arm"
+        for j, centre in enumerate(middles):
+            assert grey(disc(image, centre, 3)).mean() > 0.9, f"step {k}: obstacle {j} unseen"
+        seen = np.array([dark(disc(image, point, 2)).any() for point in trail])
+        assert seen.mean() > 0.9, f"step {k}: the trail seen at {seen.mean():.0%} of the path"
         white = np.min(image, axis=2) > 225
         assert white.sum() > 2000, f"step {k}: no camera image pane"
-        orange = (r > 180) & (g > 80) & (g < 170) & (b < 110)  # the arm (and the frustum)
-        assert orange.sum() > 200, f"step {k}: the robot's arm is not seen"
-        arms.append(np.argwhere(orange).mean(axis=0))
-    # the robot moves on screen: from the start to the wall and on to the end
-    assert np.linalg.norm(arms[1] - arms[0]) > 20
-    assert np.linalg.norm(arms[2] - arms[1]) > 20
     without = screenshot(bare, tmp_path / "bare.png", tmp_path).astype(int)
+    for j, centre in enumerate(middles):  # the grey there was the obstacle's
+        assert grey(disc(without, centre, 3)).mean() < 0.2, f"obstacle {j}: grey without it"
     obstacles = np.any(np.abs(shots[1] - without) > 30, axis=2)
     assert obstacles.sum() > 1500, "the obstacles are not seen"
     assert style.BASE_TRAIL == 0x1B1B1B  # the dark trail the test looks for

@@ -167,6 +167,9 @@ class SceneViewer:
     Attributes:
         held: Points (world, m) the view keeps in sight (:meth:`look_around`).
         minimum_extent: The smallest width of scene the view shows, m.
+        view: The default view's ``(target, eye)`` (world, m) once set (:meth:`look_at`): the
+            camera at ``eye`` looks at ``target``, world ``z`` up; meshcat's perspective camera,
+            75 deg vertical field of view.
     """
 
     def __init__(
@@ -181,6 +184,7 @@ class SceneViewer:
         self.visual = visual if visual is not None else robot_visual(robot, package_dirs)
         self.held: list[FloatArray] = []
         self.minimum_extent = 1.5
+        self.view: tuple[FloatArray, FloatArray] | None = None
         self.pin_viz = MeshcatVisualizer(self.visual.model, None, self.visual.visual_model)
         with quiet():
             self.pin_viz.initViewer(viewer=vis)
@@ -344,6 +348,7 @@ class SceneViewer:
         """
         target_ = np.asarray(target, dtype=float)
         offset = np.asarray(eye, dtype=float) - target_
+        self.view = (target_, target_ + offset)
         for node in (ROOT, "/Grid", "/Axes"):  # the ground grid stays under the scene
             self.vis[node].set_transform(tf.translation_matrix(-target_))
         # The camera node is y-up: world (x, y, z) is (x, z, -y) there.
