@@ -257,12 +257,18 @@ def test_the_meshcat_server_ends_with_the_command_on_a_signal(tmp_path, signum):
     code = process.wait(timeout=20)
     assert code == (0 if signum == "SIGINT" else 128 + getattr(signal, signum))  # Ctrl-C: done
     assert "Traceback" not in process.stderr.read()
-    time.sleep(0.5)
-    for child in children:
-        assert (
-            not (Path("/proc") / child).exists()
-            or "zombie" in (Path("/proc") / child / "status").read_text().lower()
-        )
+
+    def gone(child):
+        status = Path("/proc") / child / "status"
+        try:
+            return "zombie" in status.read_text().lower()
+        except FileNotFoundError:
+            return True
+
+    deadline = time.monotonic() + 10  # a loaded machine: the server's exit takes a moment
+    while time.monotonic() < deadline and not (all(map(gone, children)) and port_is_free(port)):
+        time.sleep(0.1)
+    assert all(map(gone, children)), "the meshcat server outlived the command"
     assert port_is_free(port)
 
 
@@ -372,3 +378,79 @@ def test_the_robot_the_obstacle_the_trail_and_the_image_read_at_three_steps(tmp_
     obstacles = np.any(np.abs(shots[1] - without) > 30, axis=2)
     assert obstacles.sum() > 1500, "the obstacles are not seen"
     assert style.BASE_TRAIL == 0x1B1B1B  # the dark trail the test looks for
+
+
+def detected(duration, features="detection"):
+    """The method-2 scene with the camera from pixels (a frame every 10 steps)."""
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+
+    data = yaml.safe_load((CONFIGS / "paper_method2.yaml").read_text())
+    data["simulation"]["duration"] = duration
+    data["sensors"]["camera"] = {"features": features, "frame_rate_hz": 10.0}
+    return build_scenario(scenario_from_mapping(data, "detected.yaml"), CONFIGS)
+
+
+def test_an_animation_shows_one_camera_frame_at_a_time(vis):
+    """A detection run's animation: up to PANE_FRAMES rendered frames on the pane, evenly
+    over the run, and at every animation frame exactly one of them visible."""
+    from servoqp.viz.meshcat_scene import PANE_FRAMES
+
+    scenario = detected(1.0)
+    states = np.tile(scenario.q0, (12000, 1))
+    states[:, 0] += np.linspace(0.0, 3.0, len(states))  # the camera moves: the frames differ
+    viewer = scene_viewer(vis, scenario, None, {})
+    replay = viewer.animate(states, 0.01)
+    clips = {path.lower().split("/image/frames/")[1]: clip
+             for path, clip in replay.animation.clips.items()
+             if "/image/frames/" in path.lower()}  # fmt: skip
+    assert len(clips) == PANE_FRAMES
+    keys = {int(j): {key["time"]: key["value"] for key in clip.lower()["tracks"][0]["keys"]}
+            for j, clip in clips.items()}  # fmt: skip
+    for clip in clips.values():
+        (track,) = clip.lower()["tracks"]
+        assert (track["name"], track["type"]) == (".visible", "boolean")
+    for frame in range(replay.frames):  # each frame's visibility: its last key at or before
+        shown = [j for j, k in keys.items()
+                 if k[max(time for time in k if time <= frame)]]  # fmt: skip
+        assert len(shown) == 1, (frame, shown)
+    starts = sorted(min(time for time, value in k.items() if value) for k in keys.values())
+    assert starts[0] == 0
+    assert starts[-1] == replay.frames - 1
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (.ci/run installs it)")
+def test_the_image_pane_shows_the_rendered_frame_where_the_camera_renders_one(tmp_path):
+    """At the end of 60 s of method 2, headless Chromium: from pixels, the pane is the rendered
+    frame (its background's grey, 110) with the marker's black and white cells where the
+    camera's points are on it; from the projection, the pane is white."""
+    from servoqp.sensors.fiducial import BACKGROUND
+
+    for features in ("projection", "detection"):
+        built = detected(60.0, features)
+        states = built.simulator().run(built.q0).states
+        visualizer = open_visualizer()
+        try:
+            viewer = scene_viewer(visualizer, built, states, envelopes(built))
+            viewer.display(states[-1])
+            page = tmp_path / f"{features}.html"
+            page.write_text(viewer.static_html(), encoding="utf-8")
+            view, (project, place) = viewer.view, viewer.image
+        finally:
+            visualizer.window.server_proc.kill()
+        image = screenshot(page, tmp_path / f"{features}.png", tmp_path).astype(int)
+        size = built.sensors.camera.intrinsics
+        corners = np.array([[0, 0], [size.width, 0], [size.width, size.height],
+                            [0, size.height]], dtype=float)  # fmt: skip
+        pane = on_screen(place(corners), view)
+        inside = [c + 0.2 * (pane.mean(axis=0) - c) for c in pane]  # near each corner, inside
+        marker = on_screen(place(project(states[-1])), view).mean(axis=0)
+        cells = disc(image, marker, 3).mean(axis=-1)
+        if features == "detection":
+            for point in inside:
+                assert np.all(np.abs(disc(image, point, 2) - BACKGROUND) < 8), point
+            assert (cells < 60).sum() > 3, "no marker's black on the pane"
+            assert (cells > 170).sum() > 3, "no marker's white on the pane"
+        else:
+            for point in inside:
+                assert np.all(disc(image, point, 2) > 225), point

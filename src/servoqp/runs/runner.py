@@ -24,7 +24,7 @@ import yaml
 
 from servoqp.config.schema import URDFRobotConfig
 from servoqp.exceptions import ConfigError
-from servoqp.sim.scenario import Scenario, build_scenario, resolve_path
+from servoqp.sim.scenario import Scenario, build_scenario, marker_renderer, resolve_path
 from servoqp.sim.simulator import PHASES, SimulationResult
 from servoqp.sim.summary import envelopes, summarise
 
@@ -251,21 +251,15 @@ def camera_frames(scenario: Scenario, result: SimulationResult, directory: Path)
     Raises:
         ConfigError: a scenario without the paper's camera and target.
     """
-    from servoqp.sensors.fiducial import FRAMES_FILE, MarkerRenderer, MarkerSpec, write_frames
+    from servoqp.sensors.fiducial import FRAMES_FILE, write_frames
 
     camera, config = scenario.sensors.camera, scenario.config.sensors.camera
-    if camera is None or scenario.interaction is None or config is None:
+    target = scenario.scene.target
+    if camera is None or scenario.interaction is None or config is None or target is None:
         raise ConfigError("--frames: the paper robot's camera and target.")
     rate = config.frame_rate_hz or FRAMES_RATE
     period = max(1, round(1.0 / (rate * scenario.params.dt)))
-    marker = MarkerSpec(config.marker.dictionary, config.marker.id, config.marker.border)
-    scene = scenario.scene
-    renderer = MarkerRenderer(
-        marker, camera.camera, scene.target.points,  # type: ignore[union-attr]
-        list(zip(scene.obstacles, scene.obstacle_heights, strict=True)),
-        blur_sigma_px=config.image_blur_px, noise_std=config.image_grey_noise,
-        seed=scenario.config.simulation.seed,
-    )  # fmt: skip
+    renderer = marker_renderer(scenario.config, camera.camera, target.points, scenario.scene)
     steps = range(0, len(result.log), period)
     states = result.q
     columns = [f"s{i}" for i in range(len(scenario.interaction.s_star))]

@@ -138,6 +138,32 @@ def _camera_faults(config: ScenarioConfig) -> dict[str, Any]:
     }
 
 
+def marker_renderer(
+    config: ScenarioConfig, camera: Camera, corners: FloatArray, scene: Scene
+) -> MarkerRenderer:
+    """The camera's image of the target's marker, as ``sensors.camera`` sets it.
+
+    The marker, the obstacles in front as silhouettes, the blur and the grey-level noise (seeded
+    by ``simulation.seed``): the renderer the detector sees (``features: detection``), the
+    frames ``servoqp run --frames`` writes and the viewer's image pane shows.
+
+    Raises:
+        ConfigError: a renderer that cannot be built, named by its key path.
+    """
+    c = config.sensors.camera
+    assert c is not None  # the paper's robot carries its camera
+    marker = MarkerSpec(c.marker.dictionary, c.marker.id, c.marker.border)
+    try:
+        return MarkerRenderer(
+            marker, camera, corners, list(zip(scene.obstacles, scene.obstacle_heights,
+                                              strict=True)),
+            blur_sigma_px=c.image_blur_px, noise_std=c.image_grey_noise,
+            seed=config.simulation.seed,
+        )  # fmt: skip
+    except ServoqpError as exc:
+        raise ConfigError(f"sensors.camera: {exc}") from None
+
+
 def _marker_camera(
     config: ScenarioConfig, camera: Camera, corners: FloatArray, scene: Scene
 ) -> MarkerCamera | None:
@@ -145,14 +171,9 @@ def _marker_camera(
     c = config.sensors.camera
     if c is None or c.features != "detection":
         return None
-    marker = MarkerSpec(c.marker.dictionary, c.marker.id, c.marker.border)
+    renderer = marker_renderer(config, camera, corners, scene)
+    marker = renderer.marker
     try:
-        renderer = MarkerRenderer(
-            marker, camera, corners, list(zip(scene.obstacles, scene.obstacle_heights,
-                                              strict=True)),
-            blur_sigma_px=c.image_blur_px, noise_std=c.image_grey_noise,
-            seed=config.simulation.seed,
-        )  # fmt: skip
         return MarkerCamera(renderer, MarkerDetector(marker), c.max_jump_px)
     except ServoqpError as exc:
         raise ConfigError(f"sensors.camera: {exc}") from None

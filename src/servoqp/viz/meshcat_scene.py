@@ -43,6 +43,10 @@ _TARGET = 0x2D2D2D
 _POINT = 0xC44E52
 _BASE_TRAIL = style.BASE_TRAIL
 _CAMERA_TRAIL = style.CAMERA
+PANE_FRAMES = 60
+"""The most camera frames an animation's image pane holds (one shown at a time)."""
+PANE_PIXELS = 320
+"""The width of a frame on the image pane, px (the camera's image scaled down)."""
 MAX_FRAMES = 1500
 """At most this many animation frames (longer runs are sampled more sparsely)."""
 
@@ -194,6 +198,10 @@ class SceneViewer:
             Callable[[FloatArray], FloatArray], Callable[[FloatArray], FloatArray]
         ] | (None) = None
         """The camera's image pane (:meth:`add_image`): a state's pixels, and where they go."""
+        self.frame: Callable[[FloatArray], np.ndarray] | None = None
+        """The camera's rendered frame at a state, shown on the image pane (:meth:`add_image`)."""
+        self._pane = ""
+        self._animated = False
 
     # ---------------------------------------------------------------- the static scene
     def add_obstacles(
@@ -282,12 +290,14 @@ class SceneViewer:
         intrinsics: CameraIntrinsics,
         centre: Sequence[float],
         width: float = 1.6,
+        frame: Callable[[FloatArray], np.ndarray] | None = None,
     ) -> None:
         """The camera's image as a pane standing in the scene, at the same time step as the robot.
 
         The image's border, the desired points (red) and the points the camera sees (blue, moved
-        with every state; on the border when out of the image). The pane is upright, facing
-        ``-x`` (the default view's side), its centre at ``centre`` (world, m).
+        with every state; on the border when out of the image); where the camera renders its
+        frames, the frame itself. The pane is upright, facing ``-x`` (the default view's side),
+        its centre at ``centre`` (world, m).
 
         Args:
             project: A state's points in the image, pixels (n x 2).
@@ -295,6 +305,9 @@ class SceneViewer:
             intrinsics: The image's size.
             centre: Where the pane stands.
             width: Its width, m (its height follows the image's).
+            frame: The grey image the camera renders at a state (``features: detection``),
+                shown on the pane at the step shown and, in an animation, at up to
+                :data:`PANE_FRAMES` steps (each until the next); ``None``: the points alone.
         """
         scale = width / intrinsics.width
         height = intrinsics.height * scale
@@ -328,6 +341,30 @@ class SceneViewer:
                 g.Sphere(0.03), g.MeshLambertMaterial(color=style.BASE)
             )
         self.image = (project, place)
+        self.frame = frame
+        if frame is not None:  # a quad of the image's size, just in front of the back
+            x = middle[0] + 0.005
+            y0, y1 = middle[1] + width / 2, middle[1] - width / 2  # image left is world +y
+            z0, z1 = middle[2] - height / 2, middle[2] + height / 2
+            self._pane = (
+                f"v {x} {y0} {z0}\nv {x} {y1} {z0}\nv {x} {y1} {z1}\nv {x} {y0} {z1}\n"
+                "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn -1 0 0\n"
+                "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n"
+            )
+
+    def _show_frame(self, path: str, image: np.ndarray) -> None:
+        """``image`` (grey, the camera's size) on the pane, as the object at ``path``."""
+        import cv2  # opencv-python-headless: the camera from pixels' own dependency
+
+        scale = PANE_PIXELS / image.shape[1]
+        small = cv2.resize(image, (PANE_PIXELS, round(image.shape[0] * scale)),
+                           interpolation=cv2.INTER_AREA)  # fmt: skip
+        ok, png = cv2.imencode(".png", small)
+        if not ok:  # pragma: no cover (a grey uint8 image always encodes)
+            raise RuntimeError("the camera frame could not be encoded as PNG")
+        texture = g.ImageTexture(image=g.PngImage(png.tobytes()))
+        self.vis[path].set_object(g.MeshGeometry(self._pane, "obj"),
+                                  g.MeshBasicMaterial(map=texture))  # fmt: skip
 
     def add_trail(self, name: str, points: FloatArray, color: int = _BASE_TRAIL) -> None:
         """A path as a line (``points``: n x 3, m)."""
@@ -378,11 +415,13 @@ class SceneViewer:
                 )
 
     def display(self, state: FloatArray) -> None:
-        """Show one state now (live)."""
+        """Show one state now (live): the robot, and the camera's frame at it on the pane."""
         try:
             self._place(self.vis, state)
         finally:
             self.pin_viz.viewer = self.vis
+        if self.frame is not None and not self._animated:
+            self._show_frame(f"{ROOT}/image/frame", self.frame(state))
 
     def animate(self, states: FloatArray, dt: float) -> Replay:
         """Set the animation of ``states`` (one per ``dt`` s), played in real time.
@@ -402,9 +441,36 @@ class SceneViewer:
                     self._place(frame, states[state_index])
         finally:
             self.pin_viz.viewer = self.vis
+        if self.frame is not None:
+            self._animate_frames(animation, states, indices)
         self.display(states[0])
         self.vis.set_animation(animation, play=True, repetitions=1)
         return Replay(animation, indices, fps)
+
+    def _animate_frames(
+        self, animation: Animation, states: FloatArray, indices: list[int]
+    ) -> None:
+        """The camera's frames on the pane: one per shown step, each visible until the next.
+
+        Up to :data:`PANE_FRAMES`, evenly over the animation's frames; the still frame of
+        :meth:`display` gives way to them.
+        """
+        self.vis[f"{ROOT}/image/frame"].delete()
+        self._animated = True
+        assert self.frame is not None
+        count = min(PANE_FRAMES, len(indices))
+        starts = sorted({round(j * (len(indices) - 1) / max(count - 1, 1)) for j in range(count)})
+        for j, start in enumerate(starts):
+            path = f"{ROOT}/image/frames/{j}"
+            self._show_frame(path, self.frame(states[indices[start]]))
+            self.vis[path].set_property("visible", j == 0)
+            with animation.at_frame(self.vis, start) as frame:
+                frame[path].set_property("visible", "boolean", True)
+                if j > 0:
+                    frame[f"{ROOT}/image/frames/{j - 1}"].set_property("visible", "boolean", False)
+            if j > 0:  # hidden until its start
+                with animation.at_frame(self.vis, 0) as frame:
+                    frame[path].set_property("visible", "boolean", False)
 
     def static_html(self) -> str:
         """The whole scene and its animation as one HTML page (no server needed to open it)."""

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from servoqp._validation import FloatArray
-from servoqp.sim.scenario import Scenario
+from servoqp.sim.scenario import Scenario, marker_renderer
 from servoqp.tasks import (
     BlendedTask,
     CameraPointsTask,
@@ -91,7 +91,7 @@ def _fixed_scene(
             # above the target, upright, facing the default view
             top = points.mean(axis=0) + [0.0, 0.0, points[:, 2].max() - points[:, 2].mean() + 0.9]
             viewer.add_image(project, intrinsics.to_pixels(scenario.interaction.s_star),
-                             intrinsics, top)  # fmt: skip
+                             intrinsics, top, frame=_camera_frame(scenario))  # fmt: skip
             spots.append(top + [0.0, 0.0, 0.6])
     for index, task in enumerate(_leaf_tasks(list(getattr(scenario.controller, "tasks", [])))):
         if isinstance(task, CameraPointsTask):
@@ -105,6 +105,20 @@ def _fixed_scene(
             viewer.add_pose(f"target{index}", task.target.homogeneous)
             spots.append(task.target.translation)
     return viewer, spots
+
+
+def _camera_frame(scenario: Scenario) -> Callable[[FloatArray], np.ndarray] | None:
+    """The frame the camera renders at a state, where it works from pixels; else ``None``."""
+    camera, config = scenario.sensors.camera, scenario.config.sensors.camera
+    target = scenario.scene.target
+    if camera is None or config is None or config.features != "detection" or target is None:
+        return None
+    renderer = marker_renderer(scenario.config, camera.camera, target.points, scenario.scene)
+
+    def frame(state: FloatArray) -> np.ndarray:
+        return renderer.render(camera.pose(state))
+
+    return frame
 
 
 def _trails(viewer: SceneViewer, scenario: Scenario, states: FloatArray) -> list[FloatArray]:
