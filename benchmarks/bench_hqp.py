@@ -5,7 +5,8 @@ generic ``HierarchicalQP``): the task values from the measured features and obst
 visual task ``C (s - s*)`` and ``C L J_arm`` with Pinocchio's camera Jacobian, the ``q5`` task,
 one damper row per obstacle in range), the bounds, the cascade of QPs and the command; then the
 same with the field of view's 16 hard rows (20 px margin); and, as a floor, the step's arithmetic
-with no layers (:func:`arithmetic_step`). The measurements (image features,
+with no layers (:func:`arithmetic_step`). The active set the step logs (which hard bound or row
+binds) is timed apart, on each step's own result. The measurements (image features,
 laser obstacles) are recorded once along a closed-loop run of the three-obstacle scene, so the
 sensors' simulation is not counted. The steps run one after the other, as in a control loop,
 each path in its own block, the blocks in alternation over several rounds; the stack and the
@@ -193,6 +194,14 @@ def main() -> None:
         point = SingularValues(first.A).least_norm(first.b)
         binding += bool(np.any(np.abs(stacked.hard.G @ x - stacked.hard.h) < 1e-9))
         crossed += bool(np.any(stacked.hard.G @ point > stacked.hard.h + 1e-12))
+    # the active set the controller logs at each step, from the step's own result
+    solved = [plain.qp.solve(ControlContext(scenario.robot, m)) for m in measurements]
+    times["active set of the command (logged)"] = []
+    for _ in range(args.rounds):
+        for result in solved:
+            start = time.perf_counter()
+            result.active()
+            times["active set of the command (logged)"].append(time.perf_counter() - start)
     rows = list(times.items())
     if args.against:
         rows += against(args.against, args.solver, plain.qp, scenario, measurements, args.rounds)

@@ -73,12 +73,6 @@ ACTIVE_TOLERANCE = 1e-7
 """A bound or row binds where the command is within this of it (relative)."""
 
 
-@functools.cache
-def _bit_values(n: int) -> FloatArray:
-    """``2^i`` for ``i < n``: a boolean vector's bit mask is their dot product with it."""
-    return read_only(2.0 ** np.arange(n))
-
-
 class HardLayout(NamedTuple):
     """Which source each hard bound and row of a step comes from: the key to the active set.
 
@@ -97,21 +91,28 @@ class HardLayout(NamedTuple):
         ``i``). A row source: how many of its rows are met with equality. Each within
         :data:`ACTIVE_TOLERANCE` (relative to ``1 + |x_i|`` or ``1 + |G x|``).
         """
+        # in Python floats: a step's few inputs and rows cost less so than numpy's calls
+        xs = x.tolist()
+        near = [ACTIVE_TOLERANCE * (1.0 + abs(value)) for value in xs]
         found: dict[str, float] = {}
-        near = ACTIVE_TOLERANCE * (1.0 + np.abs(x))
-        bits = _bit_values(len(x))
         for name, bounds in self.bounds:
-            if bounds is None:
-                found[name] = 0.0
-                continue
-            at = (bounds.ub - x <= near) | (x - bounds.lb <= near)
-            found[name] = float(bits @ at)
+            mask = 0
+            if bounds is not None:
+                parts = zip(xs, bounds.lb.tolist(), bounds.ub.tolist(), near, strict=True)
+                for i, (value, low, high, tolerance) in enumerate(parts):
+                    if high - value <= tolerance or value - low <= tolerance:
+                        mask |= 1 << i
+            found[name] = float(mask)
         if self.rows:
-            Gx = hard.G @ x
-            met = hard.h - Gx <= ACTIVE_TOLERANCE * (1.0 + np.abs(Gx))
+            Gx = (hard.G @ x).tolist()
+            h = hard.h.tolist()
             start = 0
             for name, count in self.rows:
-                found[name] = float(np.count_nonzero(met[start : start + count]))
+                met = 0
+                for g, limit in zip(Gx[start : start + count], h[start : start + count],
+                                    strict=True):  # fmt: skip
+                    met += limit - g <= ACTIVE_TOLERANCE * (1.0 + abs(g))
+                found[name] = float(met)
                 start += count
         return found
 
