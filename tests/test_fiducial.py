@@ -112,15 +112,19 @@ def test_a_jump_is_rejected_and_counted(method2):
 
 
 def test_method2_servoes_on_what_the_detector_found():
-    """At a 30 Hz camera, the last detection serving the 100 Hz loop (its age logged), with
-    blur and grey-level noise: the run ends where the projection's does."""
+    """The bundled paper_method2_detection (a 30 Hz camera, the last detection serving the
+    100 Hz loop, its age logged, with blur and grey-level noise): the first 60 s end where the
+    projection's do, and the scene is paper_method2's but for the camera."""
     data = yaml.safe_load((ROOT / "configs" / "paper_method2.yaml").read_text())
     data["simulation"]["duration"] = 60.0
     projected = build_scenario(scenario_from_mapping(copy.deepcopy(data), "p"), ROOT / "configs")
-    data["sensors"]["camera"] = {
-        "features": "detection", "frame_rate_hz": 30.0, "image_blur_px": 0.7,
-        "image_grey_noise": 3.0, "max_jump_px": 20.0,
-    }  # fmt: skip
+    bundled = yaml.safe_load((ROOT / "configs" / "paper_method2_detection.yaml").read_text())
+    camera = bundled["sensors"].pop("camera")
+    assert camera["features"] == "detection"
+    for key in ("scene", "initial", "controller", "bounds", "sensors"):
+        assert bundled[key] == data[key], key
+    assert camera["frame_rate_hz"] == 30.0
+    data["sensors"]["camera"] = camera
     detected = build_scenario(scenario_from_mapping(data, "d"), ROOT / "configs")
     a = projected.simulator().run(projected.q0)
     b = detected.simulator().run(detected.q0)

@@ -10,6 +10,7 @@ scene and writes it with the viewer's JavaScript in one file that opens without 
 
 from __future__ import annotations
 
+import base64
 import contextlib
 import io
 import math
@@ -47,6 +48,8 @@ PANE_FRAMES = 60
 """The most camera frames an animation's image pane holds (one shown at a time)."""
 PANE_PIXELS = 320
 """The width of a frame on the image pane, px (the camera's image scaled down)."""
+PANE_QUALITY = 85
+"""The JPEG quality of a frame on the pane: a noisy frame is 3 KB, where a PNG is 30 KB."""
 MAX_FRAMES = 1500
 """At most this many animation frames (longer runs are sampled more sparsely)."""
 
@@ -359,10 +362,10 @@ class SceneViewer:
         scale = PANE_PIXELS / image.shape[1]
         small = cv2.resize(image, (PANE_PIXELS, round(image.shape[0] * scale)),
                            interpolation=cv2.INTER_AREA)  # fmt: skip
-        ok, png = cv2.imencode(".png", small)
+        ok, jpeg = cv2.imencode(".jpg", small, [cv2.IMWRITE_JPEG_QUALITY, PANE_QUALITY])
         if not ok:  # pragma: no cover (a grey uint8 image always encodes)
-            raise RuntimeError("the camera frame could not be encoded as PNG")
-        texture = g.ImageTexture(image=g.PngImage(png.tobytes()))
+            raise RuntimeError("the camera frame could not be encoded as JPEG")
+        texture = g.ImageTexture(image=_JpegImage(jpeg.tobytes()))
         self.vis[path].set_object(g.MeshGeometry(self._pane, "obj"),
                                   g.MeshBasicMaterial(map=texture))  # fmt: skip
 
@@ -475,6 +478,14 @@ class SceneViewer:
     def static_html(self) -> str:
         """The whole scene and its animation as one HTML page (no server needed to open it)."""
         return str(self.vis.static_html())
+
+
+class _JpegImage(g.PngImage):  # type: ignore[misc]
+    """An image for a texture, as JPEG (meshcat's own class says PNG in its data URL)."""
+
+    def lower(self, object_data: Any) -> dict[str, str]:
+        encoded = base64.b64encode(self.data).decode("ascii")
+        return {"uuid": self.uuid, "url": f"data:image/jpeg;base64,{encoded}"}
 
 
 def write_static_html(viewer: SceneViewer, path: Path) -> Path:
