@@ -35,7 +35,7 @@ from servoqp.sim.scenario import build_scenario
 ROOT = Path(__file__).resolve().parent.parent
 DISTANCES = (1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 14.0)
 ANGLES = (0.0, 20.0, 40.0, 55.0, 65.0, 75.0)
-SCENES = ("paper_method2", "hqp_three_obstacles", "clutter")
+SCENES = ("paper_method1", "paper_method2", "paper_law16", "hqp_three_obstacles", "clutter")
 
 
 def accuracy(samples: int) -> tuple[np.ndarray, np.ndarray]:
@@ -85,8 +85,10 @@ def scenes() -> list[tuple[str, str, str, float, float, int]]:
             built = build_scenario(scenario_from_mapping(variant, name), BUNDLED)
             result = built.simulator().run(built.q0)
             lost = built.sensors.marker.lost if built.sensors.marker is not None else 0
+            d = result.log["d"]
+            least = float(np.min(d[np.isfinite(d)])) if np.isfinite(d).any() else math.nan
             rows.append((name, features, result.status, float(result.log["feature_error"][-1]),
-                         float(np.nanmin(result.log["d"])), lost))  # fmt: skip
+                         least, lost))  # fmt: skip
     return rows
 
 
@@ -125,7 +127,9 @@ def main() -> None:
     print("| scene | features | status | final ||s - s*|| | least d, m | frames lost |")
     print("|---|---|---|---|---|---|")
     for name, features, status, final, least, lost in scenes():
-        print(f"| {name} | {features} | {status} | {final:.2e} | {least:.3f} | {lost} |")
+        final_text = f"{final:.2e}" if math.isfinite(final) else "n/a"
+        least_text = f"{least:.3f}" if math.isfinite(least) else "n/a"
+        print(f"| {name} | {features} | {status} | {final_text} | {least_text} | {lost} |")
 
 
 if __name__ == "__main__":
