@@ -354,8 +354,10 @@ def test_the_robot_the_obstacle_the_trail_and_the_image_read_at_three_steps(tmp_
     view = views[0]
     assert all(np.array_equal(v[0], view[0]) and np.array_equal(v[1], view[1]) for v in views)
     bases = [on_screen([*states[k][:2], 0.2], view)[0] for k in steps]  # the body, 0.2 m up
-    path = np.array([robot.base_pose(q)[:2] for q in states[::100]])
-    trail = on_screen(np.column_stack([path, np.full(len(path), 0.05)]), view)  # as drawn
+    path = np.array([robot.base_pose(q)[:2] for q in states])
+    along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    every = np.searchsorted(along, np.arange(0.0, along[-1], 0.1))  # a point each 0.1 m
+    trail = on_screen(np.column_stack([path[every], np.full(len(every), 0.05)]), view)  # as drawn
     middles = [on_screen([*o.center, h / 2], view)[0]
                for o, h in zip(built.scene.obstacles, built.scene.obstacle_heights, strict=True)]  # fmt: skip
     for i, (k, image) in enumerate(zip(steps, shots, strict=True)):
@@ -454,3 +456,19 @@ def test_the_image_pane_shows_the_rendered_frame_where_the_camera_renders_one(tm
         else:
             for point in inside:
                 assert np.all(disc(image, point, 2) > 225), point
+
+
+@pytest.mark.parametrize("name", ["clutter", "panda_camera", "tiago_obstacles"])
+def test_the_default_view_is_as_near_as_the_scene_fits(vis, name):
+    """Every point the view holds (the robot's joints along the run, the obstacles, the trails,
+    the target, the image pane) projects within 85 % of the half-width and half-height of an
+    800 x 600 view (:func:`on_screen`, three.js's projection), and one of them reaches it."""
+    from servoqp.viz.meshcat_scene import VIEW_FILL
+
+    built = load(CONFIGS / f"{name}.yaml")
+    states = np.tile(built.q0, (2, 1))  # the start (a run's states would add trails)
+    viewer = scene_viewer(vis, built, states, envelopes(built))
+    pixels = on_screen(np.array(viewer.held), viewer.view)
+    ndc = np.abs(pixels / [400.0, 300.0] - 1.0)
+    assert np.max(ndc) <= VIEW_FILL + 1e-6
+    assert np.max(ndc) > VIEW_FILL - 0.01

@@ -50,6 +50,15 @@ PANE_PIXELS = 320
 """The width of a frame on the image pane, px (the camera's image scaled down)."""
 PANE_QUALITY = 85
 """The JPEG quality of a frame on the pane: a noisy frame is 3 KB, where a PNG is 30 KB."""
+VIEW_DIRECTION = np.array([-0.12, -0.5, 0.45])
+"""From the scene's middle towards the default view's eye: behind (``-x``), to the right
+(``-y``) and above."""
+VIEW_FIELD_DEG = 75.0
+"""meshcat's camera: a perspective of this vertical field of view."""
+VIEW_ASPECT = 4.0 / 3.0
+"""The narrowest window the default view is framed for (a wider one shows more at the sides)."""
+VIEW_FILL = 0.85
+"""The share of the view's half-height and half-width the scene may fill."""
 MAX_FRAMES = 1500
 """At most this many animation frames (longer runs are sampled more sparsely)."""
 
@@ -397,12 +406,19 @@ class SceneViewer:
         )
 
     def look_around(self) -> None:
-        """Look at the middle of :attr:`held` from behind and above, holding all of it."""
+        """Look at the middle of :attr:`held` from behind and above, holding all of it.
+
+        From :data:`VIEW_DIRECTION`, as near as every point of :attr:`held` fits in
+        :data:`VIEW_FILL` of meshcat's view (a perspective of :data:`VIEW_FIELD_DEG` vertical,
+        at least :data:`VIEW_ASPECT` wide), and no nearer than shows :attr:`minimum_extent`
+        across.
+        """
         points = np.array(self.held)
-        low, high = points.min(axis=0), points.max(axis=0)
-        centre = (low + high) / 2
-        extent = max(self.minimum_extent, float(np.linalg.norm(high - low)))
-        self.look_at(centre, centre + 1.3 * extent * np.array([-0.12, -0.5, 0.33]))
+        centre = (points.min(axis=0) + points.max(axis=0)) / 2
+        direction = VIEW_DIRECTION / np.linalg.norm(VIEW_DIRECTION)
+        half = math.tan(math.radians(VIEW_FIELD_DEG) / 2)
+        nearest = self.minimum_extent / (2 * half * VIEW_ASPECT)
+        self.look_at(centre, centre + max(nearest, _fit(points, centre, direction)) * direction)
 
     # ---------------------------------------------------------------- motion
     def _place(self, target: Any, state: FloatArray) -> None:
@@ -478,6 +494,37 @@ class SceneViewer:
     def static_html(self) -> str:
         """The whole scene and its animation as one HTML page (no server needed to open it)."""
         return str(self.vis.static_html())
+
+
+def _fit(points: FloatArray, target: FloatArray, direction: FloatArray) -> float:
+    """The least distance from ``target`` along ``direction`` at which ``points`` fit the view.
+
+    Each point in front of the eye, within :data:`VIEW_FILL` of the half-height and half-width
+    of a :data:`VIEW_FIELD_DEG` perspective of aspect :data:`VIEW_ASPECT`, world ``z`` up (by
+    bisection: farther, every point moves towards the middle of the view).
+    """
+    forward = -direction
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    half = math.tan(math.radians(VIEW_FIELD_DEG) / 2)
+    rel = points - target
+
+    def fits(distance: float) -> bool:
+        depth = rel @ forward + distance
+        if np.any(depth <= 0.05):
+            return False
+        x = np.abs(rel @ right) / (depth * half * VIEW_ASPECT)
+        y = np.abs(rel @ up) / (depth * half)
+        return bool(np.all(x <= VIEW_FILL) and np.all(y <= VIEW_FILL))
+
+    near, far = 0.0, 1.0
+    while not fits(far):
+        far *= 2.0
+    for _ in range(40):
+        middle = (near + far) / 2
+        near, far = (near, middle) if fits(middle) else (middle, far)
+    return far
 
 
 class _JpegImage(g.PngImage):  # type: ignore[misc]

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from servoqp._validation import FloatArray
+from servoqp.sensors.laser import Circle
 from servoqp.sim.scenario import Scenario, marker_renderer
 from servoqp.tasks import (
     BlendedTask,
@@ -70,8 +71,9 @@ def _fixed_scene(
     robot, scene = scenario.robot, scenario.scene
     viewer = SceneViewer(vis, robot, scenario.package_dirs, visual=visual)
     viewer.add_obstacles(scene.obstacles, scene.obstacle_heights, envelopes)
+    spots = _obstacle_corners(scene, max(envelopes.values(), default=0.0))
     base = robot.base_pose(scenario.q0)
-    spots = [robot.frame_pose(scenario.q0, robot.model.frames[1].name)[:3, 3]]
+    spots += _joint_origins(robot, [scenario.q0])
     if base is not None:
         spots.append(np.array([base[0], base[1], 0.0]))
     camera = scenario.sensors.camera
@@ -92,7 +94,7 @@ def _fixed_scene(
             top = points.mean(axis=0) + [0.0, 0.0, points[:, 2].max() - points[:, 2].mean() + 0.9]
             viewer.add_image(project, intrinsics.to_pixels(scenario.interaction.s_star),
                              intrinsics, top, frame=_camera_frame(scenario))  # fmt: skip
-            spots.append(top + [0.0, 0.0, 0.6])
+            spots += [top + [0.0, y, z] for y in (-0.8, 0.8) for z in (-0.6, 0.6)]  # its corners
     for index, task in enumerate(_leaf_tasks(list(getattr(scenario.controller, "tasks", [])))):
         if isinstance(task, CameraPointsTask):
             viewer.add_points(task.points, name=f"points{index}")
@@ -105,6 +107,41 @@ def _fixed_scene(
             viewer.add_pose(f"target{index}", task.target.homogeneous)
             spots.append(task.target.translation)
     return viewer, spots
+
+
+ROBOT_PAD = 0.2
+"""How far the default view keeps round each of the robot's joints, m (its links' size)."""
+HELD_SAMPLES = 50
+"""Points of each trail the default view keeps in sight."""
+
+
+def _joint_origins(robot: Any, states: Sequence[FloatArray] | FloatArray) -> list[FloatArray]:
+    """Where the robot's root and each joint are at each of ``states`` (world, m): its reach.
+
+    Each padded by :data:`ROBOT_PAD` along the axes, for the links' own size.
+    """
+    import pinocchio as pin
+
+    frames = robot.model.frames
+    names = [frames[1].name] + [f.name for f in frames if f.type == pin.FrameType.JOINT]
+    pads = ROBOT_PAD * np.vstack([np.eye(3), -np.eye(3)])
+    return [robot.frame_pose(q, name)[:3, 3] + pad for q in states for name in names
+            for pad in pads]  # fmt: skip
+
+
+def _obstacle_corners(scene: Any, reach: float) -> list[FloatArray]:
+    """The corners of each obstacle's box with its widest envelope, at its foot and its top."""
+    corners: list[FloatArray] = []
+    for obstacle, height in zip(scene.obstacles, scene.obstacle_heights, strict=True):
+        if isinstance(obstacle, Circle):
+            low = obstacle.center - obstacle.radius - reach
+            high = obstacle.center + obstacle.radius + reach
+        else:
+            low = obstacle.vertices.min(axis=0) - reach
+            high = obstacle.vertices.max(axis=0) + reach
+        corners += [np.array([x, y, z]) for x in (low[0], high[0]) for y in (low[1], high[1])
+                    for z in (0.0, max(height, 0.0))]  # fmt: skip
+    return corners
 
 
 def _camera_frame(scenario: Scenario) -> Callable[[FloatArray], np.ndarray] | None:
@@ -126,16 +163,17 @@ def _trails(viewer: SceneViewer, scenario: Scenario, states: FloatArray) -> list
     sampled = states[:: max(1, len(states) // 600)]
     held: list[FloatArray] = []
     robot = scenario.robot
+    held += _joint_origins(robot, states[:: max(1, len(states) // 10)])
     if robot.base_pose(states[0]) is not None:
         poses = np.array([robot.base_pose(q)[:2] for q in states])
         base = np.column_stack([poses, np.full(len(states), 0.05)])
         viewer.add_trail("base", base)
-        held += [base.min(axis=0), base.max(axis=0)]
+        held += list(base[:: max(1, len(base) // HELD_SAMPLES)]) + [base[-1]]
     frame = _tracked_frame(scenario)
     if frame is not None:
         path = np.array([robot.frame_pose(q, frame)[:3, 3] for q in sampled])
         viewer.add_trail(frame, path, color=style.CAMERA)
-        held += [path.min(axis=0), path.max(axis=0)]
+        held += list(path[:: max(1, len(path) // HELD_SAMPLES)]) + [path[-1]]
     return held
 
 
