@@ -78,6 +78,19 @@ def test_a_source_binds_exactly_where_dropping_it_moves_the_command(seed):
         assert active[name] == np.count_nonzero(np.isclose(row.G @ x, row.h, atol=1e-7))
 
 
+def test_beyond_53_inputs_a_bound_source_counts_its_inputs_at_a_bound():
+    """A float holds 53 bits exactly: a bigger robot's bound sources log how many bind."""
+    n = 60
+    x = np.zeros(n)
+    bounds = Bounds(np.full(n, -1.0), np.where(np.arange(n) % 7 == 0, 0.0, 1.0))  # 9 at 0
+    layout = HardLayout((("joint_limits", bounds),), ())
+    assert layout.active(x, Inequality(np.zeros((0, n)), np.zeros(0))) == {"joint_limits": 9.0}
+    small = HardLayout((("joint_limits", Bounds(bounds.lb[:8], bounds.ub[:8])),), ())
+    assert small.active(x[:8], Inequality(np.zeros((0, 8)), np.zeros(0))) == {
+        "joint_limits": float(1 | 1 << 7)
+    }
+
+
 def test_sources_are_named_by_their_constraint_type_and_made_unique():
     limits = JointPositionLimits.__new__(JointPositionLimits)
     view = FieldOfView.__new__(FieldOfView)

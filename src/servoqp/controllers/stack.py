@@ -21,7 +21,7 @@ from servoqp.constraints import AccelerationBounds
 from servoqp.controllers.base import Command, blend_phase
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.qp.hierarchy import HierarchicalQP, Level
-from servoqp.qp.sources import BoundsSource, InequalitySource, unique_labels
+from servoqp.qp.sources import MASK_INPUTS, BoundsSource, InequalitySource, unique_labels
 from servoqp.qp.weighted import WeightedQP
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.measurements import DistanceReference, Measurements
@@ -121,13 +121,15 @@ class TaskStackController:
             self._residuals = [f"r_level{k + 1}" for k in range(len(levels))]
         else:
             raise ConfigError(f"qp controller: mode must be hierarchy or weighted, got {mode!r}.")
-        self.active_columns = {f"active_{name}": "bounds" for name in self.qp.bound_names} | {
+        bounds_kind = "bounds" if robot.nu <= MASK_INPUTS else "rows"
+        self.active_columns = {f"active_{name}": bounds_kind for name in self.qp.bound_names} | {
             f"active_{name}": "rows" for name in self.qp.hard_names
         }
         """The logged active set, a column per hard source (``active_<name>``, named as
         :func:`~servoqp.qp.sources.source_name` names it) and what it holds: ``bounds``, the
         inputs at one of the source's bounds as a bit mask (bit ``i``: input ``i``); ``rows``,
-        how many of the source's rows bind. NaN where the solve failed."""
+        how many of the source's rows bind (and of a bound source's inputs, on a robot of more
+        than :data:`~servoqp.qp.sources.MASK_INPUTS` inputs). NaN where the solve failed."""
         self.logged = (
             tuple(name for name, _ in self._logged_tasks)
             + tuple(self._residuals)

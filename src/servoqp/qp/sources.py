@@ -73,6 +73,10 @@ ACTIVE_TOLERANCE = 1e-7
 """A bound or row binds where the command is within this of it (relative)."""
 
 
+MASK_INPUTS = 53
+"""The most inputs whose active bounds a bit mask in a float (the log's type) holds exactly."""
+
+
 class HardLayout(NamedTuple):
     """Which source each hard bound and row of a step comes from: the key to the active set.
 
@@ -88,9 +92,11 @@ class HardLayout(NamedTuple):
         """What binds at ``x``, by source name.
 
         A bound source: the inputs at one of its bounds, as a bit mask (bit ``i``: input
-        ``i``). A row source: how many of its rows are met with equality. Each within
+        ``i``), or how many they are beyond :data:`MASK_INPUTS` inputs (a float holds no more
+        bits exactly). A row source: how many of its rows are met with equality. Each within
         :data:`ACTIVE_TOLERANCE` (relative to ``1 + |x_i|`` or ``1 + |G x|``).
         """
+        masks = len(x) <= MASK_INPUTS
         # in Python floats: a step's few inputs and rows cost less so than numpy's calls
         xs = x.tolist()
         near = [ACTIVE_TOLERANCE * (1.0 + abs(value)) for value in xs]
@@ -101,7 +107,7 @@ class HardLayout(NamedTuple):
                 parts = zip(xs, bounds.lb.tolist(), bounds.ub.tolist(), near, strict=True)
                 for i, (value, low, high, tolerance) in enumerate(parts):
                     if high - value <= tolerance or value - low <= tolerance:
-                        mask |= 1 << i
+                        mask += (1 << i) if masks else 1
             found[name] = float(mask)
         if self.rows:
             Gx = (hard.G @ x).tolist()
