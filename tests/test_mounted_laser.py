@@ -146,6 +146,11 @@ def test_the_bundled_tiago_scenario_keeps_its_laser_distance():
     figures = robot_figures(built, result)  # the base's path and the laser's d, drawn
     assert set(figures) == {"task_errors", "joints", "base", "levels", "active_set"}
     assert len(figures["base"].axes) == 2
+    distances = figures["base"].axes[1]  # the laser's d over each obstacle's true distance
+    lines = {line.get_label(): line for line in distances.get_lines()}
+    assert {"obstacle 1 (true)", "obstacle 2 (true)", "obstacle 3 (true)"} <= set(lines)
+    true = np.min([lines[f"obstacle {i} (true)"].get_ydata() for i in (1, 2, 3)], axis=0)
+    np.testing.assert_allclose(true, result.log["d_true_P"], atol=1e-12)
     from servoqp.constraints.field_of_view import FrameFieldOfView
     from servoqp.sensors import CameraIntrinsics
     from servoqp.tasks import ControlContext

@@ -700,7 +700,15 @@ def _base_figure(scenario: Scenario, result: SimulationResult) -> Figure:
     ax.set_title(f"The base ({scenario.config.name})")
     if laser is not None:
         ax = axes[0, 1]
-        ax.plot(result.t, np.where(np.isfinite(laser), laser, np.nan), color=_BASE, lw=1.2)
+        points = _laser_track(scenario, result)
+        for i, obstacle in enumerate(scenario.scene.obstacles):
+            ax.plot(result.t, obstacle.distances(points), lw=0.9, alpha=0.8,
+                    color=_OBSTACLES[i % len(_OBSTACLES)],
+                    label=f"obstacle {i + 1} (true)")  # fmt: skip
+        ax.plot(result.t, np.where(np.isfinite(laser), laser, np.nan), color="k", lw=1.4,
+                label="d, the laser's closest")  # fmt: skip
+        reach = max(envelopes(scenario).values(), default=1.0)
+        ax.set_ylim(0.0, max(3.0 * reach, 1.0))
         for name, value in envelopes(scenario).items():
             ax.axhline(value, color=style.envelope_colour(name), ls=style.envelope_style(name),
                        lw=0.9, label=f"{name} = {value:g} m")  # fmt: skip
@@ -709,5 +717,20 @@ def _base_figure(scenario: Scenario, result: SimulationResult) -> Figure:
         ax.grid(alpha=0.3)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=8)
-        ax.set_title("The closest obstacle")
+        ax.set_title("Distance to the obstacles, from the laser's point")
     return fig
+
+
+def _laser_track(scenario: Scenario, result: SimulationResult) -> FloatArray:
+    """The world positions of the point a mounted laser's ``d`` is measured from, m."""
+    from servoqp.sensors.mounted import MountedLaser
+
+    laser = scenario.sensors.laser
+    name = distance_reference(scenario)
+    assert isinstance(laser, MountedLaser)  # any robot's laser, on a frame
+    assert name is not None
+    px, py = laser.references[name].tolist()
+    poses = np.array([laser.robot.planar_pose(q, laser.frame) for q in result.q])
+    x, y, yaw = poses[:, 0], poses[:, 1], poses[:, 2]
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.column_stack((x + c * px - s * py, y + s * px + c * py))
