@@ -3,9 +3,10 @@
 name: clutter_faults
 description: >
   The scenes of the clutter campaign (the same seed: the same first scenes), the clutter
-  controller under lost camera frames, lost and spurious laser echoes, range and pixel noise,
-  a latency of 3 steps, actuator rate limits, and the camera from pixels (a printed marker
-  detected at 30 Hz) beside the exact projection.
+  controller under lost camera frames, lost and spurious laser echoes, range and pixel noise
+  (with the features as measured, and low-passed at 1 Hz), a latency of 3 steps, actuator rate
+  limits, and the camera from pixels (a printed marker detected at 30 Hz) beside the exact
+  projection.
 base: ../paper_method2.yaml
 seed: 0
 scenes: 10
@@ -37,6 +38,8 @@ fault_levels:
   frames_20: {sensors: {camera: {dropout: 0.2}}}                     # 20 % of the frames lost
   laser_10: {sensors: {laser: {dropout: 0.1, spurious: 0.001}}}      # beams lost, ghost echoes
   noisy: {sensors: {laser: {noise_std: 0.01}}, simulation: {image_noise_px: 0.5}}
+  noisy_filtered: {sensors: {laser: {noise_std: 0.01}, camera: {feature_filter_hz: 1.0}},
+                   simulation: {image_noise_px: 0.5}}                # the same, features at 1 Hz
   latency_3: {simulation: {latency_steps: 3}}                        # measurements 30 ms old
   rate_limited: {simulation: {rate_limits: {v: 0.5, omega: 1.0, q1dot: 2.0, q5dot: 2.0}}}  # per s
   detection: {sensors: {camera: {features: detection, frame_rate_hz: 30.0, image_blur_px: 0.7,

@@ -122,6 +122,12 @@ class CameraConfig(StrictModel):
         description="A detection whose corners moved more than this since the last one is "
         "rejected (a fault) and counted, px (null: none is).",
     )
+    feature_filter_hz: PositiveFloat | None = Field(
+        None,
+        description="Low-pass the image features given to the controller: two exponential "
+        "smoothings in series (a critically damped second-order filter) of this cut-off, Hz; "
+        "they lag by 1 / (pi f) s. Smooths the pixels' noise (null: none).",
+    )
 
 
 class LaserConfig(StrictModel):

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from servoqp._validation import FloatArray
+from servoqp.exceptions import ConfigError
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
 
 DistanceReference = str
@@ -43,3 +47,40 @@ class Measurements:
     obstacles: tuple[ObstacleMeasurement, ...] = ()
     fault: str = ""
     feature_age: float = 0.0
+
+
+class FeatureFilter:
+    """A low-pass filter of the image features: two exponential smoothings in series.
+
+    Each stage is ``y <- y + (1 - exp(-dt / tau)) (u - y)``, ``tau = 1 / (2 pi cutoff)``, with
+    ``dt`` the time since the last update (a gap of lost frames counts, so that after one the
+    filter follows the new measurement at once): a critically damped second-order low-pass whose
+    delay at low frequency is ``2 tau = 1 / (pi cutoff)``. The first update starts both stages
+    at the measurement.
+
+    Args:
+        cutoff_hz: The cut-off frequency, Hz (> 0).
+    """
+
+    def __init__(self, cutoff_hz: float) -> None:
+        if not (math.isfinite(cutoff_hz) and cutoff_hz > 0.0):
+            raise ConfigError(f"feature filter: the cut-off must be > 0 Hz, got {cutoff_hz}.")
+        self.cutoff_hz = float(cutoff_hz)
+        self.tau = 1.0 / (2.0 * math.pi * self.cutoff_hz)
+        self._state: tuple[FloatArray, FloatArray, float] | None = None
+
+    def reset(self) -> None:
+        """Forget the past (a new run)."""
+        self._state = None
+
+    def update(self, s: FloatArray, t: float) -> FloatArray:
+        """The filtered features at time ``t`` (s), ``s`` measured then."""
+        if self._state is None or len(self._state[0]) != len(s):
+            self._state = (s.copy(), s.copy(), t)
+            return np.array(s, dtype=np.float64)
+        first, second, before = self._state
+        gain = 1.0 - math.exp(-max(t - before, 0.0) / self.tau)
+        first = first + gain * (s - first)
+        second = second + gain * (first - second)
+        self._state = (first, second, t)
+        return np.array(second, dtype=np.float64)

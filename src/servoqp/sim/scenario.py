@@ -129,12 +129,16 @@ def _scanner(c: Any, seed: int) -> LaserScanner:
 
 
 def _camera_faults(config: ScenarioConfig) -> dict[str, Any]:
-    """The sensor suite's faults: the camera's lost frames, the simulation's latency."""
+    """The sensor suite's faults and filter.
+
+    The camera's lost frames, the simulation's latency, the features' low-pass.
+    """
     camera = config.sensors.camera
     return {
         "camera_dropout": camera.dropout if camera is not None else 0.0,
         "lose_points_outside": camera.lose_points_outside if camera is not None else False,
         "latency_steps": config.simulation.latency_steps,
+        "feature_filter_hz": camera.feature_filter_hz if camera is not None else None,
     }
 
 

@@ -28,7 +28,7 @@ from servoqp.exceptions import ConfigError, ControlError
 from servoqp.sensors.camera import Camera, in_paper_axes
 from servoqp.sensors.fiducial import JUMPED, NOT_DETECTED, MarkerCamera
 from servoqp.sensors.laser import NoObstacle, Obstacle, ObstacleMeasurement
-from servoqp.sensors.measurements import Measurements
+from servoqp.sensors.measurements import FeatureFilter, Measurements
 from servoqp.sensors.mounted import MountedLaser
 from servoqp.sensors.visual import InteractionModel
 from servoqp.sim.scene import Footprint
@@ -428,6 +428,8 @@ class SensorSuite:
             rendered and the marker detected, instead of the exact projection.
         frame_period: With ``marker``: a frame every this many steps (the camera's rate below
             the control rate); the last detection serves until the next, with its age.
+        feature_filter_hz: Low-pass the image features given to the controller at this
+            cut-off (:class:`~servoqp.sensors.measurements.FeatureFilter`); ``None``: none.
     """
 
     def __init__(
@@ -445,6 +447,7 @@ class SensorSuite:
         latency_steps: int = 0,
         marker: MarkerCamera | None = None,
         frame_period: int = 1,
+        feature_filter_hz: float | None = None,
     ) -> None:
         if not joint_noise_std >= 0.0:
             raise ConfigError(f"joint noise must be >= 0 (rad or m), got {joint_noise_std}.")
@@ -468,6 +471,9 @@ class SensorSuite:
         self.frame_period = max(1, int(frame_period))
         self._calls = 0
         self._frame: tuple[FloatArray | None, str, float] = (None, "", 0.0)
+        self.feature_filter = (
+            FeatureFilter(feature_filter_hz) if feature_filter_hz is not None else None
+        )
 
     def reset(self) -> None:
         """Forget the measurements held back by the latency and the last detection (a new run)."""
@@ -475,6 +481,8 @@ class SensorSuite:
         self._calls = 0
         if self.marker is not None:
             self.marker.reset()
+        if self.feature_filter is not None:
+            self.feature_filter.reset()
 
     def measure(
         self, q: FloatArray, t: float, reference: str | None = None, all_obstacles: bool = False
@@ -513,6 +521,8 @@ class SensorSuite:
                     s = self.camera.intrinsics.to_normalized(corners)
             if fault:  # nothing measured (visible: whether the points are in the image)
                 s, depths = np.full(len(s), math.nan), np.full(len(depths), math.nan)
+            elif self.feature_filter is not None and all_finite(s):  # a point behind: as is
+                s = self.feature_filter.update(s, t)
         self._calls += 1
         measured = Measurements(t, q, s, depths, visible, obstacle, everything, fault, age)
         if not self.latency_steps:
