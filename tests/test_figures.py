@@ -38,6 +38,9 @@ def test_a_hierarchy_gets_its_own_figures_and_no_empty_panel(slalom):
     # from the obstacles and gives way on the envelope, where the arm turns
     log = result.log
     assert np.nanmax(log["r_level1"]) < 1e-9
+    # drawn as met, not as a curve on an axis of 1e-13
+    assert any("met at every step" in text.get_text() for text in levels[0].texts)
+    assert not any("met at every step" in text.get_text() for text in levels[1].texts)
     assert np.nanmax(log["r_level2"][log["d"] > 0.8]) < 1e-9
     assert np.nanmax(log["r_level2"][log["d"] < 0.61]) > 0.1
     commands = figures["commands"].axes

@@ -348,6 +348,10 @@ def distance_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
     return fig
 
 
+MET = 1e-9
+"""A level whose residual never exceeds this is drawn as met (its axis from 0 to this)."""
+
+
 def levels_figure(
     log: SimulationLog, levels: Sequence[tuple[str, Sequence[str]]], title: str
 ) -> Figure:
@@ -365,6 +369,11 @@ def levels_figure(
         residual = f"r_level{k + 1}"
         if residual in log:
             ax.plot(t, log[residual], color="k", lw=1.4, label="residual")
+            largest = float(np.nanmax(log[residual])) if np.isfinite(log[residual]).any() else 0.0
+            if largest < MET:  # round-off: an axis of 1e-13 would make it look like a miss
+                ax.set_ylim(-0.05 * MET, MET)
+                ax.text(0.02, 0.5, f"met at every step (largest {largest:.1e})", fontsize=8,
+                        transform=ax.transAxes, va="center")  # fmt: skip
         ax.set_ylabel(f"{name}\nresidual")
         ax.grid(alpha=0.3)
         errors = ax.twinx()
