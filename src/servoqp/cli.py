@@ -217,12 +217,12 @@ def run(
     from servoqp.runs.runner import load, run_scenario
     from servoqp.sim.summary import envelopes
 
-    if out is not None:
+    if out is not None:  # before the scenario is even read
         checked_output(out, "--out", "directory")
     scenario = load(config)
     name = scenario.config.name
-    directory = checked_output(
-        out if out is not None else Path("runs") / name, "--out", "directory"
+    directory = (
+        out if out is not None else checked_output(Path("runs") / name, "--out", "directory")
     )
     chosen = viewer if viewer is not None else scenario.config.outputs.viewer
     if realtime and chosen != "meshcat":

@@ -130,6 +130,8 @@ class TaskStackController:
         inputs at one of the source's bounds as a bit mask (bit ``i``: input ``i``); ``rows``,
         how many of the source's rows bind (and of a bound source's inputs, on a robot of more
         than :data:`~servoqp.qp.sources.MASK_INPUTS` inputs). NaN where the solve failed."""
+        self._active_sources = [(column, column.removeprefix("active_"))
+                                for column in self.active_columns]  # fmt: skip
         self.logged = (
             tuple(name for name, _ in self._logged_tasks)
             + tuple(self._residuals)
@@ -188,10 +190,10 @@ class TaskStackController:
                 errors[name] = level.task_residual
             for name in self._residuals[len(levels) :]:
                 errors[name] = math.nan
-        if self.active_columns:
+        if self._active_sources:
             active = self._result.active() if status == "optimal" else {}
-            for column in self.active_columns:
-                errors[column] = active.get(column[len("active_") :], math.nan)
+            for column, source in self._active_sources:
+                errors[column] = active.get(source, math.nan)
         failure = "" if status == "optimal" else status
         return Command(qdot, mu, self._determinant(context), phase, errors, failure)
 

@@ -58,9 +58,9 @@ from servoqp.qp.sources import (
     HardLayout,
     InequalitySource,
     as_bound_sources,
-    gather_bounds,
+    gather_hard,
     gather_rows,
-    source_names,
+    hard_names,
     task_rows,
 )
 from servoqp.tasks.base import ControlContext, Task
@@ -593,11 +593,9 @@ class HierarchicalQP:
         self._names = [level.name or f"level {index}" for index, level in enumerate(self.levels)]
         self.bound_sources = as_bound_sources(bounds)
         self.hard_sources = list(inequalities)
-        names = source_names([*self.bound_sources, *self.hard_sources])
-        self.bound_names = names[: len(self.bound_sources)]
-        """Each bound source's name (:func:`~servoqp.qp.sources.source_name`), in order."""
-        self.hard_names = names[len(self.bound_sources) :]
-        """Each hard row source's name, in order (none the same as a bound source's)."""
+        self.bound_names, self.hard_names = hard_names(self.bound_sources, self.hard_sources)
+        """Each bound source's name (:func:`~servoqp.qp.sources.source_name`), in order; after
+        it, each hard row source's."""
         self.damping = float(damping)
         self.solver = check_solver(solver)
         self._regularisation = self.damping
@@ -605,7 +603,9 @@ class HierarchicalQP:
     def stack(self, context: ControlContext) -> StackedHierarchy:
         """Evaluate every task and constraint of this step."""
         n = context.nu
-        hard_bounds, each_bounds = gather_bounds(self.bound_sources, context)
+        hard_bounds, hard, layout = gather_hard(
+            self.bound_sources, self.bound_names, self.hard_sources, self.hard_names, context
+        )
         lb = hard_bounds.lb if hard_bounds is not None else np.full(n, -np.inf)
         ub = hard_bounds.ub if hard_bounds is not None else np.full(n, np.inf)
         if len(self._names) != len(self.levels):  # levels added since
@@ -613,12 +613,7 @@ class HierarchicalQP:
         levels = []
         for name, level in zip(self._names, self.levels, strict=True):
             A, b = task_rows(level.tasks, context)
-            levels.append(StackedLevel(name, A, b, gather_rows(level.inequalities, context)[0]))
-        hard, counts = gather_rows(self.hard_sources, context)
-        layout = HardLayout(
-            tuple(zip(self.bound_names, each_bounds, strict=True)),
-            tuple(zip(self.hard_names, counts, strict=True)),
-        )
+            levels.append(StackedLevel(name, A, b, gather_rows(level.inequalities, context)))
         return StackedHierarchy(lb, ub, hard, levels, layout)
 
     def solve(self, context: ControlContext) -> HierarchyResult:

@@ -132,35 +132,50 @@ class HardLayout(NamedTuple):
         return "an unnamed row"  # pragma: no cover (the rows stacked are the layout's)
 
 
-def gather_bounds(
-    sources: Sequence[BoundsSource], context: ControlContext
-) -> tuple[Bounds | None, list[Bounds | None]]:
-    """The intersection of every source's bounds at this step, and each source's own.
-
-    The intersection is ``None`` if there are none.
-    """
-    each = [source(context) for source in sources]
-    return combine_bounds(each), each
-
-
-def gather_rows(
-    sources: Sequence[InequalitySource], context: ControlContext
-) -> tuple[Inequality, list[int]]:
-    """Every source's rows at this step, stacked, and how many each gave.
-
-    The stack is an empty set if there are none.
-    """
+def gather_rows(sources: Sequence[InequalitySource], context: ControlContext) -> Inequality:
+    """Every source's rows at this step, stacked (an empty set if there are none)."""
     if not sources:
-        return no_rows(context.nu), []
-    each = [source(context) for source in sources]
-    counts = [0 if row is None else len(row.h) for row in each]
-    found = [row for row in each if row is not None]
+        return no_rows(context.nu)
+    return _stacked([source(context) for source in sources], context.nu)
+
+
+def _stacked(rows: Sequence[Inequality | None], n: int) -> Inequality:
+    """The rows given (``None``: a source with none this step), in one set."""
+    found = [row for row in rows if row is not None]
     if not found:
-        return no_rows(context.nu), counts
+        return no_rows(n)
     if len(found) == 1:
-        return found[0], counts
-    stacked = Inequality(np.vstack([r.G for r in found]), np.concatenate([r.h for r in found]))
-    return stacked, counts
+        return found[0]
+    return Inequality(np.vstack([r.G for r in found]), np.concatenate([r.h for r in found]))
+
+
+def hard_names(
+    bounds: Sequence[BoundsSource], rows: Sequence[InequalitySource]
+) -> tuple[list[str], list[str]]:
+    """Each hard bound source's and row source's name, none the same (:func:`source_names`)."""
+    names = source_names([*bounds, *rows])
+    return names[: len(bounds)], names[len(bounds) :]
+
+
+def gather_hard(
+    bounds: Sequence[BoundsSource],
+    bound_names: Sequence[str],
+    rows: Sequence[InequalitySource],
+    row_names: Sequence[str],
+    context: ControlContext,
+) -> tuple[Bounds | None, Inequality, HardLayout]:
+    """A QP's hard set at this step, and which source (by its name) each part comes from.
+
+    The intersection of every bound source's bounds (``None`` if there are none), every row
+    source's rows stacked (:func:`gather_rows`), and their :class:`HardLayout`.
+    """
+    each_bounds = [source(context) for source in bounds]
+    each_rows = [source(context) for source in rows]
+    layout = HardLayout(
+        tuple(zip(bound_names, each_bounds, strict=True)),
+        tuple(zip(row_names, [0 if r is None else len(r.h) for r in each_rows], strict=True)),
+    )
+    return combine_bounds(each_bounds), _stacked(each_rows, context.nu), layout
 
 
 def task_rows(tasks: Sequence[Task], context: ControlContext) -> tuple[FloatArray, FloatArray]:

@@ -38,9 +38,8 @@ from servoqp.qp.sources import (
     HardLayout,
     InequalitySource,
     as_bound_sources,
-    gather_bounds,
-    gather_rows,
-    source_names,
+    gather_hard,
+    hard_names,
     task_rows,
 )
 from servoqp.qp.types import QPResult
@@ -80,11 +79,9 @@ class WeightedQP:
         self.tasks = list(tasks)
         self.inequalities = list(inequalities)
         self.bound_sources = as_bound_sources(bounds)
-        names = source_names([*self.bound_sources, *self.inequalities])
-        self.bound_names = names[: len(self.bound_sources)]
-        """Each bound source's name (:func:`~servoqp.qp.sources.source_name`), in order."""
-        self.hard_names = names[len(self.bound_sources) :]
-        """Each row source's name, in order (none the same as a bound source's)."""
+        self.bound_names, self.hard_names = hard_names(self.bound_sources, self.inequalities)
+        """Each bound source's name (:func:`~servoqp.qp.sources.source_name`), in order; after
+        it, each row source's."""
         if not damping >= 0.0:
             raise ConfigError(f"weighted QP: damping must be >= 0, got {damping}.")
         self.damping = float(damping)
@@ -159,16 +156,13 @@ class WeightedQP:
         if self.damping > 0.0:
             P += self._damping_matrix(len(P))
         c = A.T @ b
-        rows, counts = gather_rows(self.inequalities, context)
+        bounds, rows, layout = gather_hard(
+            self.bound_sources, self.bound_names, self.inequalities, self.hard_names, context
+        )
         G = rows.G if len(rows.h) else None
         h = rows.h if len(rows.h) else None
-        bounds, each = gather_bounds(self.bound_sources, context)
         lb = bounds.lb if bounds is not None else None
         ub = bounds.ub if bounds is not None else None
-        layout = HardLayout(
-            tuple(zip(self.bound_names, each, strict=True)),
-            tuple(zip(self.hard_names, counts, strict=True)),
-        )
         problem = qpsolvers.Problem(P, c, G, h, None, None, lb, ub)
         return for_backend(problem, self.solver), layout
 

@@ -59,10 +59,6 @@ class Comparison:
     directory: Path
 
 
-DASHES: tuple[Any, ...] = ("-", (0, (5, 3)), (0, (1, 2)), (0, (6, 2, 1, 2)))
-"""The runs' line styles in the overlaid figures, in turn."""
-
-
 def _labels(scenarios: Sequence[Scenario]) -> list[str]:
     labels: list[str] = []
     for scenario in scenarios:
@@ -161,6 +157,7 @@ def _overlay(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from servoqp.viz import style
     from servoqp.viz.figures import draw_obstacles, offset_outline
 
     directory.mkdir(parents=True)
@@ -193,7 +190,8 @@ def _overlay(
         for index, (label, log, column) in enumerate(drawn):
             # a line style and width each: runs whose curves coincide (a law and its QP form)
             # all show, the first one widest, underneath
-            look = {"ls": DASHES[index % len(DASHES)], "lw": max(2.6 - 0.5 * index, 1.0)}
+            look: dict[str, Any] = {"ls": style.DASHES[index % len(style.DASHES)],
+                                    "lw": max(2.6 - 0.5 * index, 1.0)}  # fmt: skip
             if name.startswith("error_"):
                 ax.semilogy(log["t"], log[column].clip(1e-12), label=label, **look)
             else:

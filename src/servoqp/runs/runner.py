@@ -24,7 +24,13 @@ import yaml
 
 from servoqp.config.schema import URDFRobotConfig
 from servoqp.exceptions import ConfigError
-from servoqp.sim.scenario import Scenario, build_scenario, marker_renderer, resolve_path
+from servoqp.sim.scenario import (
+    Scenario,
+    build_scenario,
+    frame_period,
+    marker_renderer,
+    resolve_path,
+)
 from servoqp.sim.simulator import PHASES, SimulationResult
 from servoqp.sim.summary import envelopes, summarise
 
@@ -257,8 +263,7 @@ def camera_frames(scenario: Scenario, result: SimulationResult, directory: Path)
     target = scenario.scene.target
     if camera is None or scenario.interaction is None or config is None or target is None:
         raise ConfigError("--frames: the paper robot's camera and target.")
-    rate = config.frame_rate_hz or FRAMES_RATE
-    period = max(1, round(1.0 / (rate * scenario.params.dt)))
+    period = frame_period(scenario.config, FRAMES_RATE)
     renderer = marker_renderer(scenario.config, camera.camera, target.points, scenario.scene)
     steps = range(0, len(result.log), period)
     states = result.q

@@ -183,12 +183,16 @@ def _marker_camera(
         raise ConfigError(f"sensors.camera: {exc}") from None
 
 
-def _frame_period(config: ScenarioConfig) -> int:
-    """Control steps between two camera frames (``camera.frame_rate_hz``; 1: every step)."""
+def frame_period(config: ScenarioConfig, default_hz: float | None = None) -> int:
+    """Control steps between two camera frames, at ``camera.frame_rate_hz``.
+
+    Without one: at ``default_hz``, or every step.
+    """
     c = config.sensors.camera
-    if c is None or c.frame_rate_hz is None:
+    rate = c.frame_rate_hz if c is not None and c.frame_rate_hz is not None else default_hz
+    if rate is None:
         return 1
-    return max(1, round(1.0 / (c.frame_rate_hz * config.simulation.dt)))
+    return max(1, round(1.0 / (rate * config.simulation.dt)))
 
 
 def _fault_parameters(config: ScenarioConfig, robot: Any) -> dict[str, Any]:
@@ -367,7 +371,7 @@ def _paper_scenario(
             laser=laser,
             seed=sim.seed,
             marker=_marker_camera(config, camera, target.points, scene),
-            frame_period=_frame_period(config),
+            frame_period=frame_period(config),
             **_camera_faults(config),
         )
         q0 = _paper_initial_state(config, robot)

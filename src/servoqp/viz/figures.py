@@ -44,8 +44,6 @@ _OBSTACLE = style.hex_colour(style.OBSTACLE)
 _TARGET = style.hex_colour(style.TARGET)
 _POINTS = ("#4C72B0", "#DD8452", "#55A868", "#C44E52", "#8172B3", "#937860", "#DA8BC3", "#8C8C8C")
 """The target points' colours, point by point (the same in the image and over time)."""
-_DASHES = ("-", (0, (5, 3)), (0, (1, 2)), (0, (6, 2, 1, 2)))
-"""The points' line styles over time: solid, dashed, dotted, dash-dotted."""
 _OBSTACLES = ("#4C72B0", "#DD8452", "#CCB974", "#64B5CD", "#DA8BC3", "#8C8C8C", "#937860")
 """The obstacles' colours in the distance plot: none of the envelopes' (green, red, purple)."""
 
@@ -240,7 +238,7 @@ def features_figure(
         ax_image.plot(uv[:, 0], uv[:, 1], lw=1.0, color=colour, label=f"point {i + 1}")
         ax_image.plot(uv[0, 0], uv[0, 1], "o", color=colour, ms=4)
         ax_image.plot(star[i, 0], star[i, 1], "x", color=colour, ms=8, mew=2)
-        dash = _DASHES[i % len(_DASHES)]  # where two points' curves coincide, both show
+        dash = style.DASHES[i % len(style.DASHES)]  # where two points' curves coincide, both show
         ax_x.plot(t, s[:, 2 * i] - s_star[2 * i], lw=1.3, ls=dash, color=colour,
                   label=f"point {i + 1}")  # fmt: skip
         ax_y.plot(t, s[:, 2 * i + 1] - s_star[2 * i + 1], lw=1.3, ls=dash, color=colour)
@@ -271,6 +269,15 @@ Line = tuple[float, str, str, str]
 """A horizontal line of a time plot: its value, label, colour and line style."""
 
 
+def _draw_bound(ax: Axes, bound: float, scale: float = 1.0) -> None:
+    """``+-bound`` (times ``scale``) as dashed lines, labelled once; none where it is infinite."""
+    if not math.isfinite(bound):
+        return
+    for sign in (1, -1):
+        ax.axhline(sign * bound * scale, color="#C44E52", ls="--", lw=0.8)
+    ax.plot([], [], color="#C44E52", ls="--", lw=0.8, label=f"bound {bound:g}")
+
+
 def _time_figure(
     log: SimulationLog,
     ctx: FigureContext,
@@ -291,10 +298,8 @@ def _time_figure(
     if commanded is not None and not np.allclose(log[commanded], values, equal_nan=True):
         ax.plot(t, log[commanded] * scale, color="#999999", lw=0.8, label="commanded")
     ax.plot(t, values * scale, color=_BASE, lw=1.4, label="applied" if commanded else None)
-    if bound is not None and math.isfinite(bound):
-        for sign in (1, -1):
-            ax.axhline(sign * bound * scale, color="#C44E52", ls="--", lw=0.8)
-        ax.plot([], [], color="#C44E52", ls="--", lw=0.8, label=f"bound {bound:g}")
+    if bound is not None:
+        _draw_bound(ax, bound, scale)
     for value, text, colour, line in lines:
         ax.axhline(value * scale, color=colour, ls=line, lw=0.9)
         ax.plot([], [], color=colour, ls=line, lw=0.9, label=text)
@@ -307,18 +312,34 @@ def _time_figure(
     return fig
 
 
-def _envelope_lines(ctx: FigureContext) -> list[Line]:
-    return [
-        (value, f"{name} = {value:g} m", style.envelope_colour(name), style.envelope_style(name))
-        for name, value in ctx.envelopes.items()
-    ]
-
-
 def _reference_track(log: SimulationLog, ctx: FigureContext) -> FloatArray:
     """The world positions of the point ``d`` is measured from (``O0`` or ``M``), m."""
     x, y, theta = log["x"], log["y"], log["theta"]
     ahead = ctx.Dx if ctx.distance_from == "O0" else 0.0
     return np.column_stack((x + ahead * np.cos(theta), y + ahead * np.sin(theta)))
+
+
+def _draw_distances(
+    ax: Axes,
+    t: FloatArray,
+    points: FloatArray,
+    obstacles: Sequence[Obstacle],
+    measured: FloatArray,
+    bands: dict[str, float],
+) -> None:
+    """The true distance from ``points`` to each obstacle, the laser's ``d``, the envelopes."""
+    for i, obstacle in enumerate(obstacles):
+        colour = _OBSTACLES[i % len(_OBSTACLES)]
+        ax.plot(t, obstacle.distances(points), lw=0.9, color=colour, alpha=0.8,
+                label=f"obstacle {i + 1} (true)")  # fmt: skip
+    ax.plot(t, np.where(np.isfinite(measured), measured, np.nan), color="k", lw=1.4,
+            label="d, the laser's closest")  # fmt: skip
+    for name, value in bands.items():
+        ax.axhline(value, color=style.envelope_colour(name), ls=style.envelope_style(name),
+                   lw=1.1, label=f"{name} = {value:g} m")  # fmt: skip
+    ax.set_ylim(0.0, max(3.0 * max(bands.values(), default=1.0), 1.0))
+    ax.set_xlabel("t (s)")
+    ax.grid(alpha=0.3)
 
 
 def distance_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
@@ -327,22 +348,9 @@ def distance_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
     The true distances are from the same point as ``d`` (not a figure of the paper).
     """
     fig, ax = plt.subplots(figsize=(7.5, 3.8), constrained_layout=True)
-    t = log["t"]
-    points = _reference_track(log, ctx)
-    for i, obstacle in enumerate(ctx.scene.obstacles):
-        colour = _OBSTACLES[i % len(_OBSTACLES)]
-        ax.plot(t, obstacle.distances(points), lw=0.9, color=colour, alpha=0.8,
-                label=f"obstacle {i + 1} (true)")  # fmt: skip
-    measured = log["d"]
-    ax.plot(t, np.where(np.isfinite(measured), measured, np.nan), color="k", lw=1.4,
-            label="d, the laser's closest")  # fmt: skip
-    for value, text, colour, line in _envelope_lines(ctx):
-        ax.axhline(value, color=colour, ls=line, lw=1.1, label=text)
-    reach = max(ctx.envelopes.values(), default=1.0)
-    ax.set_ylim(0.0, max(3.0 * reach, 1.0))
-    ax.set_xlabel("t (s)")
+    _draw_distances(ax, log["t"], _reference_track(log, ctx), ctx.scene.obstacles, log["d"],
+                    ctx.envelopes)  # fmt: skip
     ax.set_ylabel(f"distance from {ctx.distance_from or 'the base'} (m)")
-    ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
     ax.set_title(f"Distance to the obstacles ({ctx.title})")
     return fig
@@ -457,11 +465,7 @@ def commands_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
     for ax, name in zip(axes[:, 0], names, strict=True):
         ax.plot(t, log[f"{name}_cmd"], color="#999999", lw=0.8, label="commanded")
         ax.plot(t, log[name], color=_BASE, lw=1.1, label="applied")
-        bound = ctx.bounds.get(name, math.inf)
-        if math.isfinite(bound):
-            for sign in (1, -1):
-                ax.axhline(sign * bound, color="#C44E52", ls="--", lw=0.8)
-            ax.plot([], [], color="#C44E52", ls="--", lw=0.8, label=f"bound {bound:g}")
+        _draw_bound(ax, ctx.bounds.get(name, math.inf))
         ax.set_ylabel(f"{name} ({units[name]})")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper right", ncol=3)
@@ -709,23 +713,10 @@ def _base_figure(scenario: Scenario, result: SimulationResult) -> Figure:
     ax.set_title(f"The base ({scenario.config.name})")
     if laser is not None:
         ax = axes[0, 1]
-        points = _laser_track(scenario, result)
-        for i, obstacle in enumerate(scenario.scene.obstacles):
-            ax.plot(result.t, obstacle.distances(points), lw=0.9, alpha=0.8,
-                    color=_OBSTACLES[i % len(_OBSTACLES)],
-                    label=f"obstacle {i + 1} (true)")  # fmt: skip
-        ax.plot(result.t, np.where(np.isfinite(laser), laser, np.nan), color="k", lw=1.4,
-                label="d, the laser's closest")  # fmt: skip
-        reach = max(envelopes(scenario).values(), default=1.0)
-        ax.set_ylim(0.0, max(3.0 * reach, 1.0))
-        for name, value in envelopes(scenario).items():
-            ax.axhline(value, color=style.envelope_colour(name), ls=style.envelope_style(name),
-                       lw=0.9, label=f"{name} = {value:g} m")  # fmt: skip
-        ax.set_xlabel("t (s)")
+        _draw_distances(ax, result.t, _laser_track(scenario, result), scenario.scene.obstacles,
+                        laser, envelopes(scenario))  # fmt: skip
         ax.set_ylabel("d (m), from the laser")
-        ax.grid(alpha=0.3)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=8)
+        ax.legend(fontsize=8)
         ax.set_title("Distance to the obstacles, from the laser's point")
     return fig
 

@@ -38,6 +38,13 @@ TARGET = 0x2CA02C
 """The target and the desired camera pose in the plots."""
 
 
+DASHES: tuple[str | tuple[int, tuple[int, ...]], ...] = (
+    "-", (0, (5, 3)), (0, (1, 2)), (0, (6, 2, 1, 2)),
+)  # fmt: skip
+"""Line styles taken in turn where curves may coincide (solid, dashed, dotted, dash-dotted): the
+image points over time, the runs of a comparison."""
+
+
 def hex_colour(colour: int) -> str:
     """``0xC44E52`` -> ``"#C44E52"`` (matplotlib's form)."""
     return f"#{colour:06X}"
