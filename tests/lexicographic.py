@@ -22,6 +22,7 @@ anything, optimistic, which makes a comparison against it stricter, never looser
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
 
 import clarabel
 import numpy as np
@@ -59,6 +60,26 @@ def bound_excess(problem: StackedHierarchy, x: np.ndarray) -> float:
     if len(problem.hard.h):
         excess = max(excess, float(np.max(problem.hard.G @ x - problem.hard.h)))
     return excess
+
+
+def evaluated_excess(problem: StackedHierarchy, x: np.ndarray) -> float:
+    """The most any floating-point evaluation of ``G x - h`` can find ``x`` across a hard row.
+
+    The row's exact value (in rationals, no round-off), plus the classical bound on the error of
+    a dot product of ``n`` terms summed in any order, ``gamma_n (|G_i| |x| + |h_i|)`` with
+    ``gamma_n = n u / (1 - n u)``: what numpy, any BLAS or a Python sum can compute. Bounds
+    compare exactly (no arithmetic).
+    """
+    worst = max(0.0, float(np.max(problem.lb - x)), float(np.max(x - problem.ub)))
+    n = len(x) + 1  # the row's terms and h
+    u = np.finfo(float).eps / 2
+    gamma = n * u / (1 - n * u)
+    for g, h in zip(problem.hard.G, problem.hard.h, strict=True):
+        exact = sum(Fraction(float(a)) * Fraction(float(b)) for a, b in zip(g, x, strict=True))
+        exact -= Fraction(float(h))
+        scale = float(np.abs(g) @ np.abs(x) + abs(h))
+        worst = max(worst, float(exact) + gamma * scale)
+    return worst
 
 
 def _clarabel(

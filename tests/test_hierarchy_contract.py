@@ -17,6 +17,7 @@ from qpsolvers.warnings import SparseConversionWarning
 from lexicographic import (
     bound_excess,
     conditional_optima,
+    evaluated_excess,
     excess,
     level_objective,
     lexicographic_reference,
@@ -130,6 +131,9 @@ def test_the_counterexamples_reach_every_level_s_optimum(name, solver, recwarn):
     result = HierarchicalQP([], solver=solver).solve_stacked(problem)
     assert result.ok, result.status
     assert bound_excess(problem, result.qdot) <= 1e-9
+    # ... and by any summation order of any numpy or BLAS (D's command is at |x| ~ 4e7, where
+    # round-off alone is 4e-8): the guarantee holds with a margin, not on round-off.
+    assert evaluated_excess(problem, result.qdot) <= 1e-9
     reference = lexicographic_reference(problem)
     for level, reported, optimum in zip(
         problem.levels, result.levels, reference.objectives, strict=True
@@ -227,6 +231,7 @@ def test_random_hierarchies_reach_the_lexicographic_optimum(solver, n, depth, se
     result = HierarchicalQP([], solver=solver).solve_stacked(problem)
     assert result.ok, result.status  # the generator's hard sets are feasible
     assert bound_excess(problem, result.qdot) <= 1e-9
+    assert evaluated_excess(problem, result.qdot) <= 1e-9
     try:
         optima = conditional_optima(problem, result.qdot)
     except RuntimeError:  # the judge itself stalled: this example cannot be judged

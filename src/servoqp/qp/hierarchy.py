@@ -176,7 +176,12 @@ parallel but for round-off, met together at ``|x| ~ 1e15``) is taken at the box:
 that size is none a robot can use."""
 
 BOUND_TOLERANCE = 1e-9
-"""The most the returned command crosses a hard bound or hard row by (absolute)."""
+"""The most the returned command crosses a hard bound or hard row by (absolute), as computed by
+any summation order: a row's crossing plus its round-off (:func:`_row_round_off`)."""
+
+ROUND_OFF = 2.0 * float(np.finfo(float).eps)
+"""Twice the unit round-off: ``|fl(g x) - g x| <= n ROUND_OFF |g| |x|`` bounds a dot product of
+``n`` terms computed in any order (twice the classical bound, for an ``h`` beside it)."""
 
 PROJECTION_OPTIONS = MappingProxyType({"primal_tol": 1e-12})
 """DAQP's settings for the projections on the hard set (``P = I``: exact active set)."""
@@ -209,6 +214,28 @@ def _crossing(stacked: StackedHierarchy, x: FloatArray) -> float:
         at_x = _row_products(stacked.hard.G, values, values, norms=False)[0]
         excess = max(excess, max(map(sub, at_x, stacked.hard.h.tolist())))
     return excess
+
+
+def _row_round_off(stacked: StackedHierarchy, x: FloatArray) -> FloatArray:
+    """How far round-off can move each hard row's value ``G_i x - h_i``, by any summation order.
+
+    ``(n + 1) ROUND_OFF (|G_i| |x| + |h_i|)``: a numpy, a BLAS or a Python sum of the row may
+    each give a different value within it (at ``|x| ~ 4e7``, as counterexample D's box edge, it
+    is 4e-8, far above :data:`BOUND_TOLERANCE`).
+    """
+    G, h = stacked.hard.G, stacked.hard.h
+    bound: FloatArray = (len(x) + 1) * ROUND_OFF * (np.abs(G) @ np.abs(x) + np.abs(h))
+    return bound
+
+
+def _certain_crossing(stacked: StackedHierarchy, x: FloatArray) -> float:
+    """The most any evaluation can find ``x`` across a hard bound or row: each row's crossing
+    plus its round-off (bounds compare exactly)."""
+    crossing = _crossing(stacked, x)
+    if not len(stacked.hard.h) or not math.isfinite(crossing):
+        return crossing
+    rows = stacked.hard.G @ x - stacked.hard.h + _row_round_off(stacked, x)
+    return max(crossing, float(rows.max()))
 
 
 _ONE_VECTOR = np.ones(1)
@@ -780,28 +807,34 @@ class HierarchicalQP:
     def _safeguard(
         self, stacked: StackedHierarchy, x: FloatArray, clock: _Clock
     ) -> tuple[FloatArray, float]:
-        """``x`` or its projection on the hard set, and how far the result crosses it.
+        """``x`` or its projection on the hard set, and the most any evaluation finds it across.
 
         A backend's tolerance can leave ``x`` across a bound or row.
 
-        Bounds alone: clipped (each input moves by its own crossing, no more). Hard rows: the
-        nearest point of the hard set, by DAQP (a strongly convex problem, solved exactly).
+        Bounds alone: clipped (each input moves by its own crossing, no more; a bound then
+        holds exactly). Hard rows: kept when no summation order can find them crossed by more
+        than :data:`BOUND_TOLERANCE` (:func:`_certain_crossing`); otherwise the nearest point
+        of the hard set held inward by each row's round-off, ``G x <= h - (n + 1) ROUND_OFF
+        (|G| |x| + |h|)``, by DAQP (a strongly convex problem, solved exactly). The margin holds
+        the guarantee on any numpy and BLAS: without it a command at ``|x| ~ 4e7`` met its row
+        by one summation order and crossed it by 1.03e-9 by another.
         """
         crossing = _crossing(stacked, x)
         if crossing == 0.0:
             return x, crossing
         x = np.clip(x, stacked.lb, stacked.ub)
-        crossing = _crossing(stacked, x)
+        crossing = _certain_crossing(stacked, x)
         if crossing <= BOUND_TOLERANCE:
             return x, crossing
         n = len(x)
+        inward = stacked.hard.h - _row_round_off(stacked, x)
         problem = qpsolvers.Problem(
-            np.eye(n), -x, stacked.hard.G, stacked.hard.h, None, None, stacked.lb, stacked.ub
+            np.eye(n), -x, stacked.hard.G, inward, None, None, stacked.lb, stacked.ub
         )
         solution = clock.project(problem)
         if solution.x is not None:
             x = np.clip(solution.x, stacked.lb, stacked.ub)
-        return x, _crossing(stacked, x)
+        return x, _certain_crossing(stacked, x)
 
     @staticmethod
     def _result(

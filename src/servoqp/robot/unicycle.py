@@ -86,4 +86,5 @@ class Wheels:
     def rates(self) -> FloatArray:
         """``[[phi_left'], [phi_right']]`` per ``(v, omega)``: a 2 x 2 matrix, rad/m and rad."""
         half = 0.5 * self.track
-        return np.array([[1.0, -half], [1.0, half]]) / self.radius
+        rates: FloatArray = np.array([[1.0, -half], [1.0, half]]) / self.radius
+        return rates

@@ -161,7 +161,7 @@ def trajectory_figure(log: SimulationLog, ctx: FigureContext, figure_number: int
     ax.plot(camera[:, 0], camera[:, 1], color=_CAMERA, lw=1.2, label="camera C")
     for k in np.linspace(0, len(log) - 1, 12).astype(int):
         if ctx.footprint is not None:
-            outline = ctx.footprint.in_world(x[k], y[k], theta[k])
+            outline = ctx.footprint.in_world(float(x[k]), float(y[k]), float(theta[k]))
             ax.add_patch(
                 PolygonPatch(outline, closed=True, fill=False, ec=_BASE, lw=0.7, alpha=0.7)
             )
