@@ -229,8 +229,10 @@ def _row_round_off(stacked: StackedHierarchy, x: FloatArray) -> FloatArray:
 
 
 def _certain_crossing(stacked: StackedHierarchy, x: FloatArray) -> float:
-    """The most any evaluation can find ``x`` across a hard bound or row: each row's crossing
-    plus its round-off (bounds compare exactly)."""
+    """The most any evaluation can find ``x`` across a hard bound or row.
+
+    Each row's crossing plus its round-off (:func:`_row_round_off`); bounds compare exactly.
+    """
     crossing = _crossing(stacked, x)
     if not len(stacked.hard.h) or not math.isfinite(crossing):
         return crossing
