@@ -4,6 +4,7 @@ replay, and success judged by the definition of docs/campaigns.md."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import signal
@@ -84,6 +85,22 @@ def test_a_spec_names_its_mistakes(tmp_path):
     spec, base = load_campaign(write(tmp_path, controllers={"x": {"law": "hqp", "lamda": 1}}))
     with pytest.raises(ConfigError, match=r"controllers\.x: .*controller\.lamda: unknown key"):
         plan(spec, base)
+
+
+@pytest.mark.parametrize("key", ["scenes", "controllers"])
+def test_a_key_given_twice_is_refused_naming_both_lines(tmp_path, key):
+    """YAML keeps the last of two equal keys; a campaign refuses them (the base scenario too)."""
+    file = write(tmp_path)
+    lines = file.read_text(encoding="utf-8").splitlines()
+    at = next(i for i, line in enumerate(lines) if line.startswith(f"{key}:"))
+    block = [lines[at], *itertools.takewhile(lambda line: line.startswith(" "), lines[at + 1 :])]
+    file.write_text("\n".join([*lines, *block]) + "\n", encoding="utf-8")
+    with pytest.raises(
+        ConfigError,
+        match=rf"the key '{key}' appears twice in one mapping, at line {at + 1}, column 1 and at "
+        rf"line {len(lines) + 1}, column 1",
+    ):
+        load_campaign(file)
 
 
 def test_each_scene_is_its_own_seed_and_keeps_its_clearances(tmp_path):

@@ -35,6 +35,8 @@ REFUSALS = {
     "urdf_garbage_srdf.yaml": "garbage.srdf: not an SRDF Pinocchio can read",
     "infinite_duration.yaml": "simulation.duration = inf: Input should be a finite number",
     "nan_obstacle.yaml": "scene.obstacles[0].center[0] = nan: Input should be a finite number",
+    "duplicate_key.yaml": "the key 'lambda' appears twice in one mapping, at line 37, column 3"
+    " and at line 38, column 3; keep one",
 }
 """Every file of the corpus, and what its refusal says."""
 

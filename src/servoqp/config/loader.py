@@ -278,6 +278,36 @@ def _check_size(text: str, file: Path) -> None:
             )
 
 
+class _DuplicateKey(yaml.YAMLError):
+    """A mapping that holds one key twice (both lines named)."""
+
+    def __init__(self, key: Any, first: str, second: str) -> None:
+        super().__init__(
+            f"the key '{key}' appears twice in one mapping, at {first} and at {second}; keep "
+            "one (YAML would silently keep the last)"
+        )
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a key given twice in one mapping."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: dict[Any, str] = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":  # `<<: *anchor`: keys may override it
+                continue
+            key = self.construct_object(key_node, deep=deep)
+            mark = key_node.start_mark
+            line = f"line {mark.line + 1}, column {mark.column + 1}"
+            try:
+                if key in seen:
+                    raise _DuplicateKey(key, seen[key], line)
+                seen[key] = line
+            except TypeError:  # an unhashable key: PyYAML's own error says so below
+                continue
+        return super().construct_mapping(node, deep=deep)
+
+
 BUNDLED = Path(__file__).resolve().parent.parent / "configs"
 """The bundled scenarios (``configs/`` of the repository, shipped with the package)."""
 
@@ -334,7 +364,9 @@ def load_yaml(file: Path) -> Any:
     text = _text(file)
     try:
         _check_size(text, file)
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_UniqueKeyLoader)  # a SafeLoader, duplicates refused
+    except _DuplicateKey as exc:
+        raise ConfigError(f"{file}: {exc}.") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
