@@ -37,6 +37,7 @@ REFUSALS = {
     "nan_obstacle.yaml": "scene.obstacles[0].center[0] = nan: Input should be a finite number",
     "duplicate_key.yaml": "the key 'lambda' appears twice in one mapping, at line 37, column 3"
     " and at line 38, column 3; keep one",
+    "rad_for_deg.yaml": "initial.joints.q1 = 90 is outside the limits of joint 'arm_joint_1'",
 }
 """Every file of the corpus, and what its refusal says."""
 

@@ -271,12 +271,42 @@ def test_compare_puts_any_robot_and_the_paper_s_in_one_table(tmp_path):
     assert "| n/a |" in table
 
 
-def test_an_initial_joint_beyond_its_limits_is_refused():
-    message = errors_of(panda(initial={"posture": "default", "joints": {"panda_joint4": 0.5}}))
-    assert (
-        "initial: joint 'panda_joint4' = 0.5 is outside its URDF limits [-3.072, -0.0698]"
-        in message
-    )
+def paper(**initial):
+    data = yaml.safe_load((CONFIGS / "paper_method2.yaml").read_text())
+    data["initial"] = {"x": 0.7, "y": 7.0, **initial}
+    return data
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        (
+            lambda: panda(initial={"posture": "default", "joints": {"panda_joint4": 0.5}}),
+            "initial.joints.panda_joint4 = 0.5 is outside the limits of joint 'panda_joint4', "
+            "[-3.072, -0.0698] rad or m ([-176, -3.999] deg).",
+        ),
+        # The paper's robot is checked as any other (it ran "completed" with q1 = 90 rad).
+        (
+            lambda: paper(joints={"q1": 90.0}),
+            "initial.joints.q1 = 90 is outside the limits of joint 'arm_joint_1', [-1.396, "
+            "4.538] rad or m ([-80, 260] deg). initial.joints takes rad (or m); for 90 deg "
+            "write joints_deg: {q1: 90}.",
+        ),
+        (
+            lambda: paper(joints_deg={"q1": 1000.0}),
+            "initial.joints_deg.q1 = 1000 deg (17.45 rad) is outside the limits of joint "
+            "'arm_joint_1'",
+        ),
+        (
+            lambda: paper(joints_deg={"q5": -120.0}),
+            "initial.joints_deg.q5 = -120 deg (-2.094 rad) is outside the limits of joint "
+            "'arm_joint_5', [-2, 2] rad or m ([-114.6, 114.6] deg).",
+        ),
+    ],
+    ids=["panda", "paper rad for deg", "paper deg", "paper q5"],
+)
+def test_an_initial_joint_beyond_its_limits_is_refused_on_every_robot(data, message):
+    assert message in errors_of(data())
 
 
 @pytest.mark.parametrize("mode", ["hierarchy", "weighted"])

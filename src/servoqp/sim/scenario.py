@@ -436,6 +436,7 @@ def _paper_initial_state(config: ScenarioConfig, robot: MobileManipulator) -> Fl
             q0[robot.configuration_index(joint)] = math.radians(value)
     except ServoqpError as exc:
         raise ConfigError(f"initial: {exc}") from None
+    _check_within_limits(config, robot, q0)
     return q0
 
 
@@ -448,6 +449,10 @@ def _robot_scenario(
         q0 = _initial_configuration(config, robot)
     except ServoqpError as exc:
         raise ConfigError(f"{where}: initial: {exc}") from None
+    try:
+        _check_within_limits(config, robot, q0)
+    except ConfigError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
     sim = config.simulation
     camera = None
     if config.sensors.camera is not None:
@@ -594,15 +599,49 @@ def _initial_configuration(config: ScenarioConfig, robot: RobotModel) -> FloatAr
         x, y, theta_deg = (0.0 if value is None else value for value in pose)
         theta = math.radians(theta_deg)
         q[0:4] = x, y, math.cos(theta), math.sin(theta)
-    q = robot.prepare(q)
+    return robot.prepare(q)
+
+
+def _check_within_limits(
+    config: ScenarioConfig, robot: RobotModel | MobileManipulator, q: FloatArray
+) -> None:
+    """Refuse an initial configuration outside the URDF's position limits (every robot).
+
+    The message names the key that set the joint (``joints`` in rad or m, ``joints_deg`` in
+    degrees) and, for a value in ``joints`` that would be within the limits read as degrees,
+    says so: ``joints: {q1: 90.0}`` is 90 rad, not 90 deg.
+
+    Raises:
+        ConfigError: the first joint outside its limits.
+    """
     limits = robot.position_limits()
     positions = q[limits.configuration_indices]
     outside = np.flatnonzero((positions < limits.lower) | (positions > limits.upper))
-    if outside.size:
-        i = int(outside[0])
-        name = limits.names[i] if limits.names else f"q[{limits.configuration_indices[i]}]"
+    if not outside.size:
+        return
+    i = int(outside[0])
+    name = limits.names[i] if limits.names else f"q[{limits.configuration_indices[i]}]"
+    lower, upper, value = float(limits.lower[i]), float(limits.upper[i]), float(positions[i])
+    initial = config.initial
+    keys = {robot.configuration_index(key): key for key in initial.joints}
+    keys_deg = {robot.configuration_index(key): key for key in initial.joints_deg}
+    index = int(limits.configuration_indices[i])
+    span = (
+        f"[{lower:.4g}, {upper:.4g}] rad or m "
+        f"([{math.degrees(lower):.4g}, {math.degrees(upper):.4g}] deg)"
+    )
+    if index in keys_deg:
         raise ConfigError(
-            f"joint '{name}' = {positions[i]:.4g} is outside its URDF limits "
-            f"[{limits.lower[i]:.4g}, {limits.upper[i]:.4g}] (rad or m)."
+            f"initial.joints_deg.{keys_deg[index]} = {math.degrees(value):.4g} deg "
+            f"({value:.4g} rad) is outside the limits of joint '{name}', {span}."
         )
-    return q
+    key = f"initial.joints.{keys[index]}" if index in keys else f"initial: joint '{name}'"
+    hint = ""
+    if index in keys and lower <= math.radians(value) <= upper:
+        hint = (
+            f" initial.joints takes rad (or m); for {value:.4g} deg write "
+            f"joints_deg: {{{keys[index]}: {value:.4g}}}."
+        )
+    raise ConfigError(
+        f"{key} = {value:.4g} is outside the limits of joint '{name}', {span}.{hint}"
+    )
