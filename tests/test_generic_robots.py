@@ -293,7 +293,7 @@ def test_bad_input_on_generic_robots(panda, tmp_path):
         RobotModel.from_example_robot_data("pandas")
     with pytest.raises(RobotDescriptionError, match="no joint 'panda_finger_joint3' to lock"):
         RobotModel.from_example_robot_data("panda", locked_joints={"panda_finger_joint3": 0.0})
-    with pytest.raises(RobotDescriptionError, match="no such URDF file"):
+    with pytest.raises(RobotDescriptionError, match="URDF file not found"):
         RobotModel.from_urdf(tmp_path / "missing.urdf")
     with pytest.raises(StateError, match="no reference configuration 'home'"):
         panda.reference_configuration("home")

@@ -38,6 +38,10 @@ REFUSALS = {
     "duplicate_key.yaml": "the key 'lambda' appears twice in one mapping, at line 37, column 3"
     " and at line 38, column 3; keep one",
     "rad_for_deg.yaml": "initial.joints.q1 = 90 is outside the limits of joint 'arm_joint_1'",
+    "urdf_two_parents.yaml": "two_parents.urdf: link 'camera_optical_frame' has two parents, by"
+    " joints 'camera_mount' and 'camera_on_base'",
+    "urdf_zero_axis.yaml": "zero_axis.urdf: joint 'pan_joint' (revolute): its axis is"
+    ' xyz="0 0 0", of zero length',
 }
 """Every file of the corpus, and what its refusal says."""
 

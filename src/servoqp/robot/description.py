@@ -193,3 +193,54 @@ def check_urdf_file(path: Path) -> None:
         )
     if root.find("link") is None:
         raise RobotDescriptionError(f"{path}: the URDF has no <link> element.")
+    _check_urdf_tree(root, path)
+
+
+def _check_urdf_tree(root: ET.Element, path: Path) -> None:
+    """The URDF's joints form a tree of its links, each joint with a usable axis.
+
+    urdfdom accepts a link with two parents (Pinocchio then drops one joint without a word) and
+    a joint whose axis is ``0 0 0``; both are refused here, naming the joints.
+
+    Raises:
+        RobotDescriptionError: the first joint at fault, and why.
+    """
+    links = {link.get("name") for link in root.findall("link")}
+    parent_of: dict[str, str] = {}
+    for joint in root.findall("joint"):
+        name = joint.get("name") or "(unnamed)"
+        ends = {}
+        for end in ("parent", "child"):
+            element = joint.find(end)
+            link = element.get("link") if element is not None else None
+            if not link:
+                raise RobotDescriptionError(f"{path}: joint '{name}' has no <{end} link=...>.")
+            if link not in links:
+                raise RobotDescriptionError(
+                    f"{path}: joint '{name}': its {end} link '{link}' is not a <link> of the URDF."
+                )
+            ends[end] = link
+        child = ends["child"]
+        if child in parent_of:
+            raise RobotDescriptionError(
+                f"{path}: link '{child}' has two parents, by joints '{parent_of[child]}' and "
+                f"'{name}'; a URDF is a tree (each link the child of at most one joint)."
+            )
+        parent_of[child] = name
+        kind = joint.get("type", "")
+        axis = joint.find("axis")
+        if kind in ("revolute", "continuous", "prismatic") and axis is not None:
+            text = axis.get("xyz", "1 0 0")
+            try:
+                xyz = [float(v) for v in text.split()]
+            except ValueError:
+                xyz = []
+            if len(xyz) != 3 or not all(math.isfinite(v) for v in xyz):
+                raise RobotDescriptionError(
+                    f"{path}: joint '{name}': axis xyz=\"{text}\" is not three finite numbers."
+                )
+            if math.hypot(*xyz) < 1e-12:
+                raise RobotDescriptionError(
+                    f"{path}: joint '{name}' ({kind}): its axis is xyz=\"{text}\", of zero "
+                    "length; give the direction it turns about or slides along."
+                )

@@ -27,6 +27,7 @@ import pinocchio as pin
 
 from servoqp._validation import FloatArray, as_vector, index_or_slice
 from servoqp.exceptions import RobotDescriptionError, ServoqpWarning, StateError, did_you_mean
+from servoqp.robot.description import check_urdf_file
 from servoqp.robot.kinematics import REFERENCE_FRAMES, PositionLimits
 from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP, Wheels
 
@@ -228,8 +229,7 @@ class RobotModel:
                 f"equal_limits must be 'unlimited' or 'locked', got {equal_limits!r}."
             )
         urdf = Path(path)
-        if not urdf.is_file():
-            raise RobotDescriptionError(f"{urdf}: no such URDF file.")
+        check_urdf_file(urdf)  # a tree of links, usable axes: what urdfdom lets through
         try:
             if base in _ROOT_JOINTS:
                 model = pin.buildModelFromUrdf(str(urdf), _ROOT_JOINTS[base]())
