@@ -190,6 +190,7 @@ def test_detect_reads_a_folder_of_photographs_and_a_video(method2, tmp_path):
         exact.append(renderer.exact_corners(pose))
     blank = np.full(shape, 128, dtype=np.uint8)
     cv2.imwrite(str(folder / "photo9_none.png"), blank)
+    cv2.imwrite(str(folder / "photo8_small.png"), blank[::2, ::2])  # another size: skipped
     video.release()
     for source, tolerance in ((folder, 1.0), (tmp_path / "clip.avi", 2.0)):
         result = servoqp("detect", source)
@@ -201,7 +202,20 @@ def test_detect_reads_a_folder_of_photographs_and_a_video(method2, tmp_path):
             found = np.array([float(v) for v in listed]).reshape(4, 2)
             assert np.abs(found - corners).max() < tolerance, (source, line)
             assert "||s - s*||" in line
-    assert "photo9_none.png: marker 0 (DICT_4X4_50) not found" in servoqp("detect", folder).stdout
+    listing = servoqp("detect", folder)
+    assert "photo9_none.png: marker 0 (DICT_4X4_50) not found" in listing.stdout
+    assert "skipped: photo8_small.png is 320 x 240 px; the scenario's camera is 640 x 480" in (
+        listing.stderr
+    )
+    assert "6 of 7 frames with the marker (1 image of another size skipped)." in listing.stdout
+    # A video cut short says so, and exits 3 (its data did not all come), after what it read.
+    clip = (tmp_path / "clip.avi").read_bytes()
+    (tmp_path / "cut.avi").write_bytes(clip[: len(clip) // 2])
+    cut = servoqp("detect", tmp_path / "cut.avi")
+    assert cut.returncode == 3, cut.stderr
+    assert "the video is truncated: " in cut.stderr
+    assert "of the 6 frames its header announces could be read" in cut.stderr
+    assert "frames with the marker." in cut.stdout
     wrong = servoqp("detect", tmp_path / "nothing")
     assert wrong.returncode == 2
     assert "neither a camera index, a video file nor a folder of images" in wrong.stderr

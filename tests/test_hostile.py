@@ -40,6 +40,8 @@ REFUSALS = {
     "rad_for_deg.yaml": "initial.joints.q1 = 90 is outside the limits of joint 'arm_joint_1'",
     "urdf_two_parents.yaml": "two_parents.urdf: link 'camera_optical_frame' has two parents, by"
     " joints 'camera_mount' and 'camera_on_base'",
+    "frame_rate_tiny.yaml": "sensors.camera.frame_rate_hz = 1e-09 Hz is a frame every 1e+09 s,"
+    " longer than the run (simulation.duration = 120 s)",
     "urdf_zero_axis.yaml": "zero_axis.urdf: joint 'pan_joint' (revolute): its axis is"
     ' xyz="0 0 0", of zero length',
 }

@@ -479,6 +479,10 @@ def schema(out: Path | None) -> None:
         click.echo(f"schema written to {out}")
 
 
+class TruncatedSourceError(ServoqpError):
+    """A video that ends before the frames its header announces (exit 3: data lost)."""
+
+
 def _frames(source: str) -> Any:
     """The frames of ``source``: a camera's index, a video file or a folder of images, in order.
 
@@ -512,18 +516,24 @@ def _frames(source: str) -> Any:
         )
     if not capture.isOpened():
         raise ServoqpError(f"detect {source}: OpenCV cannot open the {what}.")
+    announced = int(capture.get(cv2.CAP_PROP_FRAME_COUNT)) if path.is_file() else 0
     k = 0
     try:
         while True:
             ok, frame = capture.read()
             if not ok:
-                return
+                break
             if frame.ndim == 3:
                 frame = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY)
             yield f"frame {k}", frame
             k += 1
     finally:
         capture.release()
+    if k < announced:  # the file ended before the frames its header counts
+        raise TruncatedSourceError(
+            f"detect {source}: the video is truncated: {k} of the {announced} frames its header "
+            "announces could be read."
+        )
 
 
 @cli.command()
@@ -554,26 +564,38 @@ def detect(source: str, scenario: str, max_frames: int | None) -> None:
     detector = MarkerDetector(MarkerSpec(c.dictionary, c.id, c.border))
     intrinsics = camera.intrinsics
     s_star = built.interaction.s_star
-    seen = found = 0
-    for name, frame in _frames(source):
-        if frame.shape != (intrinsics.height, intrinsics.width):
-            raise ServoqpError(
-                f"detect {source}: {name} is {frame.shape[1]} x {frame.shape[0]} px; the "
-                f"scenario's camera is {intrinsics.width} x {intrinsics.height}."
-            )
-        seen += 1
-        corners = detector.detect(frame)
-        if corners is None:
-            click.echo(f"{name}: marker {c.id} ({c.dictionary}) not found")
-        else:
-            found += 1
-            s = intrinsics.to_normalized(corners)
-            error = float(np.linalg.norm(s - s_star))
-            listed = "  ".join(f"{u:.2f} {v:.2f}" for u, v in corners)
-            click.echo(f"{name}: corners (u v, px) {listed}; ||s - s*|| {error:.4f}")
-        if max_frames is not None and seen >= max_frames:
-            break
-    click.echo(f"{found} of {seen} frames with the marker.")
+    folder = Path(source).is_dir()
+    seen = found = skipped = 0
+    try:
+        for name, frame in _frames(source):
+            if frame.shape != (intrinsics.height, intrinsics.width):
+                size = (
+                    f"{name} is {frame.shape[1]} x {frame.shape[0]} px; the scenario's camera is "
+                    f"{intrinsics.width} x {intrinsics.height}"
+                )
+                if not folder:  # a camera's or a video's frames are all of one size
+                    raise ServoqpError(f"detect {source}: {size}.")
+                click.echo(f"skipped: {size}.", err=True)  # one odd image in a folder
+                skipped += 1
+                continue
+            seen += 1
+            corners = detector.detect(frame)
+            if corners is None:
+                click.echo(f"{name}: marker {c.id} ({c.dictionary}) not found")
+            else:
+                found += 1
+                s = intrinsics.to_normalized(corners)
+                error = float(np.linalg.norm(s - s_star))
+                listed = "  ".join(f"{u:.2f} {v:.2f}" for u, v in corners)
+                click.echo(f"{name}: corners (u v, px) {listed}; ||s - s*|| {error:.4f}")
+            if max_frames is not None and seen >= max_frames:
+                break
+    except TruncatedSourceError as exc:
+        click.echo(f"{found} of {seen} frames with the marker.")
+        click.echo(f"error: {exc}", err=True)
+        sys.exit(3)
+    also = f" ({skipped} image{'s' if skipped > 1 else ''} of another size skipped)"
+    click.echo(f"{found} of {seen} frames with the marker{also if skipped else ''}.")
 
 
 @cli.command()

@@ -662,6 +662,20 @@ class ScenarioConfig(StrictModel):
         return data
 
     @model_validator(mode="after")
+    def _camera_within_the_run(self) -> ScenarioConfig:
+        """A camera's frame period is bounded by the run: a second frame comes within it."""
+        camera = self.sensors.camera
+        rate = camera.frame_rate_hz if camera is not None else None
+        duration = self.simulation.duration
+        if rate is not None and 1.0 / rate > duration:
+            raise ValueError(
+                f"sensors.camera.frame_rate_hz = {rate:.4g} Hz is a frame every "
+                f"{1.0 / rate:.4g} s, longer than the run (simulation.duration = {duration:.4g} "
+                f"s): the whole run would use its first frame; at least {1.0 / duration:.4g} Hz"
+            )
+        return self
+
+    @model_validator(mode="after")
     def _fits_the_robot(self) -> ScenarioConfig:
         if isinstance(self.robot, PaperRobotConfig):
             for key, sensor in (("camera", self.sensors.camera), ("laser", self.sensors.laser)):
