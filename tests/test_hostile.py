@@ -42,6 +42,8 @@ REFUSALS = {
     " joints 'camera_mount' and 'camera_on_base'",
     "frame_rate_tiny.yaml": "sensors.camera.frame_rate_hz = 1e-09 Hz is a frame every 1e+09 s,"
     " longer than the run (simulation.duration = 120 s)",
+    "target_behind.yaml": "scene.target: at the initial configuration its point 0 [-5.0, 6.79,"
+    " 0.75] is behind the camera",
     "urdf_zero_axis.yaml": "zero_axis.urdf: joint 'pan_joint' (revolute): its axis is"
     ' xyz="0 0 0", of zero length',
 }

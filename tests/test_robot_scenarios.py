@@ -371,3 +371,55 @@ def test_every_sensor_a_type_declares_is_asked_of_the_scenario():
         registry = CONSTRAINTS if name in CONSTRAINTS else TASKS
         need = next(n for n in registry.needs(name) if n in needs)  # the first it lacks
         assert f"{where}: needs {NEEDS[need]}." in errors_of(data)
+
+
+def test_a_camera_task_behind_its_camera_at_the_start_is_refused():
+    """Points behind the camera: the task cannot be evaluated, so check and run refuse it (it
+    ran 'completed', its error 0, the robot still)."""
+    data = panda()
+    task = data["controller"]["tasks"][0]
+    task["points"] = [[x, y, 1.5] for x, y, _ in task["points"]]  # above the hand, looking down
+    task["desired_pose"] = {"position": [0.307, 0.0, 1.0], "rpy_deg": [0.0, 0.0, 0.0]}
+    message = errors_of(data)
+    assert "controller.tasks[0] (camera_points 'camera_points'): at the initial configuration" in (
+        message
+    )
+    assert "is behind camera frame 'panda_hand'" in message
+    assert "the task cannot be evaluated" in message
+
+
+def test_a_camera_task_that_becomes_unevaluable_ends_the_run_saying_so(tmp_path):
+    """The hand turned away (three joints, a level above the camera task): once a point is behind
+    the camera the run ends ``task_unevaluable``, exit 3, the task and the reason named."""
+    data = panda()
+    turn = [{"type": "joint", "joint": joint, "target": target, "gain": 1.0, "priority": 0}
+            for joint, target in (("panda_joint2", 1.0), ("panda_joint4", -0.5),
+                                  ("panda_joint6", 3.7))]  # fmt: skip
+    data["controller"]["tasks"] = [*turn, *[dict(t, priority=t["priority"] + 1)
+                                            for t in data["controller"]["tasks"]]]  # fmt: skip
+    file = tmp_path / "turning.yaml"
+    file.write_text(yaml.safe_dump(data))
+    result = servoqp("run", file, "--out", tmp_path / "out", "--quiet", "--no-figures")
+    assert result.returncode == 3, result.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    status = summary["metrics"]["status"]
+    assert status == "task_unevaluable", summary["metrics"]
+    assert "task 'camera_points': point " in summary["metrics"]["message"]
+    assert "is behind camera frame 'panda_hand'" in summary["metrics"]["message"]
+
+
+def test_a_target_out_of_view_ends_target_lost_on_the_paper_robot(tmp_path):
+    """The paper's robot turned away from the target, its points still in front but outside the
+    image: the run ends ``target_lost`` (exit 3) as a campaign judges it, not 'completed'."""
+    data = yaml.safe_load((CONFIGS / "paper_method2.yaml").read_text())
+    data["initial"]["theta_deg"] = 60.0
+    data["simulation"]["duration"] = 2.0
+    file = tmp_path / "away.yaml"
+    file.write_text(yaml.safe_dump(data))
+    result = servoqp("run", file, "--out", tmp_path / "out", "--quiet", "--no-figures")
+    assert result.returncode == 3, result.stderr
+    metrics = json.loads((tmp_path / "out" / "summary.json").read_text())["metrics"]
+    assert metrics["status"] == "target_lost"
+    assert "the target was never in the camera's image (200 of 200 steps out of view)" in (
+        metrics["message"]
+    )

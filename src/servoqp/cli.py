@@ -1,8 +1,8 @@
 """The ``servoqp`` command line.
 
 Exit codes: 0 on success, 2 on a user's mistake (bad file, bad value: a message, no traceback),
-3 for a run that did not complete (collided, solver_failed, control_error, sensor_fault: its
-outputs are written), 1 on an internal error.
+3 for a run that did not complete (collided, solver_failed, control_error, sensor_fault,
+target_lost, task_unevaluable, stalled: its outputs are written), 1 on an internal error.
 """
 
 from __future__ import annotations
@@ -276,7 +276,8 @@ def run(
 
 NOT_COMPLETED = 3
 """The exit code of a run that ends otherwise than ``completed`` (collided, solver_failed,
-control_error, sensor_fault): its outputs are written, and the status says why."""
+control_error, sensor_fault, target_lost, task_unevaluable, stalled): its outputs are written,
+and the status says why."""
 
 
 def _count(n: int, noun: str) -> str:

@@ -28,6 +28,7 @@ class _CommandFields(NamedTuple):
     phase: str = ""
     diagnostics: Mapping[str, float] = MappingProxyType({})
     failure: str = ""
+    unevaluable: str = ""
 
 
 class Command(_CommandFields):
@@ -42,6 +43,9 @@ class Command(_CommandFields):
         diagnostics: Further named scalars; those of :attr:`Controller.logged` are logged.
         failure: Why the controller could not compute this command (a failed solve; ``qdot``
             is then zero), empty when it could.
+        unevaluable: Which task could not be evaluated at this step, and why (a camera point
+            behind the camera): the run ends with status ``task_unevaluable``; empty when
+            every task could.
     """
 
     __slots__ = ()
@@ -54,13 +58,14 @@ class Command(_CommandFields):
         phase: str = "",
         diagnostics: Mapping[str, float] | None = None,
         failure: str = "",
+        unevaluable: str = "",
     ) -> Command:
         """Normalise ``qdot`` to a float vector."""
         if not (type(qdot) is np.ndarray and qdot.dtype is _FLOAT64 and qdot.ndim == 1):
             qdot = np.asarray(qdot, dtype=np.float64).reshape(-1)
         return super().__new__(
             cls, qdot, mu, det_JT, phase,
-            _NO_DIAGNOSTICS if diagnostics is None else diagnostics, failure,
+            _NO_DIAGNOSTICS if diagnostics is None else diagnostics, failure, unevaluable,
         )  # fmt: skip
 
 

@@ -195,7 +195,17 @@ class TaskStackController:
             for column, source in self._active_sources:
                 errors[column] = active.get(source, math.nan)
         failure = "" if status == "optimal" else status
-        return Command(qdot, mu, self._determinant(context), phase, errors, failure)
+        return Command(
+            qdot, mu, self._determinant(context), phase, errors, failure, self._lost(context)
+        )
+
+    def _lost(self, context: ControlContext) -> str:
+        """The tasks that could not be evaluated at this step, and why ("" when none)."""
+        return "; ".join(
+            f"task '{label}': {value.reason}"
+            for label, task in zip(self.labels, self.tasks, strict=True)
+            if (value := context.value_of(task)).reason
+        )
 
     def _determinant(self, context: ControlContext) -> float:
         """``det J`` of a single task as square as the inputs (``J_T`` of law (15)), else NaN."""
@@ -252,14 +262,16 @@ class CommandBlend:
         first = self.a.step(measurements)
         obstacle = measurements.obstacle
         mu = self.mu_of_d(obstacle.d) if isinstance(obstacle, ObstacleMeasurement) else 0.0
-        qdot, failure = first.qdot, first.failure
+        qdot, failure, lost = first.qdot, first.failure, first.unevaluable
         if mu > 0.0:
             second = self.b.step(measurements)
             qdot = (1.0 - mu) * first.qdot + mu * second.qdot
             failure = failure or second.failure
+            lost = lost or second.unevaluable
         if failure:
-            return Command(qdot=np.zeros(len(qdot)), mu=mu, phase="stopped", failure=failure)
-        return Command(qdot=qdot, mu=mu, phase=blend_phase(mu))
+            return Command(qdot=np.zeros(len(qdot)), mu=mu, phase="stopped", failure=failure,
+                           unevaluable=lost)  # fmt: skip
+        return Command(qdot=qdot, mu=mu, phase=blend_phase(mu), unevaluable=lost)
 
 
 def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> TaskStackController:

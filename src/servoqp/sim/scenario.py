@@ -375,6 +375,7 @@ def _paper_scenario(
             **_camera_faults(config),
         )
         q0 = _paper_initial_state(config, robot)
+        _check_target_in_front(sensors, target.points, q0)
         controller = build_controller(config, robot, interaction, scene, q0)
         params = SimulationParameters(
             dt=sim.dt,
@@ -395,6 +396,25 @@ def _paper_scenario(
     return Scenario(
         config, source, robot, scene, sensors, controller, params, q0, interaction, base
     )
+
+
+def _check_target_in_front(sensors: SensorSuite, points: FloatArray, q0: FloatArray) -> None:
+    """Refuse a target with a point behind the camera at the start: no visual task then.
+
+    Raises:
+        ConfigError: naming the point and its depth.
+    """
+    camera = sensors.camera
+    assert camera is not None  # the paper's robot carries its camera
+    depths = camera.camera.project(camera.pose(q0), points).depths
+    behind = int(np.argmin(depths))
+    if depths[behind] <= 0.0:
+        raise ConfigError(
+            f"scene.target: at the initial configuration its point {behind} "
+            f"{np.round(points[behind], 4).tolist()} is behind the camera (depth "
+            f"{depths[behind]:.3g} m): the visual task cannot be evaluated; turn the robot "
+            "(initial.theta_deg, initial.joints_deg) or move the target"
+        )
 
 
 def _scene(config: ScenarioConfig, camera_height: float) -> Scene:
@@ -515,9 +535,14 @@ def _robot_scenario(
         )
         for index, task in enumerate(controller.tasks):  # every frame and joint name checked
             try:
-                task.evaluate(context)
+                value = task.evaluate(context)
             except ServoqpError as exc:
                 raise ConfigError(f"controller.tasks[{index}] ({task.type_name}): {exc}") from None
+            if value.reason:  # it could do nothing from the start: the run would mislead
+                raise ConfigError(
+                    f"controller.tasks[{index}] ({task.type_name} '{task.name}'): at the initial "
+                    f"configuration {value.reason}; change initial or the task"
+                )
     except ServoqpError as exc:
         raise ConfigError(f"{where}: {exc}") from None
     try:

@@ -670,6 +670,8 @@ class Simulator:
             if laser is not None:
                 frame[:] = laser.robot.planar_pose(q, laser.frame)
             rows = k + 1
+            if command.unevaluable and status == "completed":  # a task could do nothing
+                status, message = "task_unevaluable", f"t = {t:.2f} s: {command.unevaluable}."
             if command.failure:
                 failures += 1
                 if failures == 1:
@@ -707,6 +709,16 @@ class Simulator:
             else:
                 message = f"{message}; {held}" if message else held
         log = writer.log(self.columns)
+        if status == "completed" and "visible" in log:  # as a campaign judges it: target_lost
+            out = np.flatnonzero(log["visible"] != 1.0)
+            if out.size:
+                status = "target_lost"
+                what = "was never in" if out.size == rows else "left"
+                message = (
+                    f"t = {float(log['t'][out[0]]):.2f} s: the target {what} the camera's image "
+                    f"({out.size} of {rows} steps out of view)"
+                    + (f"; {message}" if message else "")
+                )
         if progress is not None:
             progress(steps, steps)
         if status != "completed":

@@ -145,14 +145,18 @@ class TaskValue(NamedTuple):
         e: Error (k,), in the task's units.
         J: Jacobian (k x nu): ``edot = J qdot + de/dt``.
         feedforward: ``de/dt`` at fixed ``q`` (k,); ``None`` for a fixed target (zero).
-        active: False when the task cannot be evaluated now (e.g. no obstacle in range); an
-            inactive task contributes nothing.
+        active: False when the task contributes nothing now: idle (no obstacle in range, a
+            detour not engaged) or, with a :attr:`reason`, unevaluable.
+        reason: Why the task cannot be evaluated now (a camera point behind the camera), empty
+            when it can or is only idle. A run ends with status ``task_unevaluable`` on it,
+            and ``check`` refuses a scenario whose task has one at the start.
     """
 
     e: FloatArray
     J: FloatArray
     feedforward: FloatArray | None = None
     active: bool = True
+    reason: str = ""
 
     def rate(self) -> FloatArray:
         """``de/dt`` at fixed ``q`` as a vector (zeros for a fixed target)."""
@@ -169,8 +173,13 @@ class TaskValue(NamedTuple):
 
     @classmethod
     def inactive(cls, size: int, nu: int) -> TaskValue:
-        """A task that contributes nothing this step."""
+        """A task that contributes nothing this step (idle: nothing to do)."""
         return cls(np.zeros(size), np.zeros((size, nu)), active=False)
+
+    @classmethod
+    def unevaluable(cls, size: int, nu: int, reason: str) -> TaskValue:
+        """A task that cannot be evaluated this step, and why (it contributes nothing)."""
+        return cls(np.zeros(size), np.zeros((size, nu)), active=False, reason=reason)
 
 
 class Task(ABC):

@@ -92,7 +92,12 @@ class CameraPointsTask(Task):
         T_world_camera, J_frame = context.robot.frame_kinematics(context.q, self.frame)
         s, depths = project(T_world_camera, self.points)
         if np.any(depths <= 0.0):
-            return TaskValue.inactive(len(s), context.nu)
+            behind = int(np.argmin(depths))
+            return TaskValue.unevaluable(
+                len(s), context.nu,
+                f"point {behind} {self.points[behind].round(4).tolist()} is behind camera frame "
+                f"'{self.frame}' (depth {depths[behind]:.3g} m): the task cannot be evaluated",
+            )  # fmt: skip
         if self.mode is InteractionMode.DESIRED:
             L = self._L_star
         elif self.mode is InteractionMode.CURRENT:

@@ -51,6 +51,9 @@ class StackedTask(Task):
             else np.concatenate([v.rate() for v in values]),
         )
         if not all(v.active for v in values):
+            reason = next((v.reason for v in values if v.reason), "")
+            if reason:
+                return TaskValue.unevaluable(len(stacked.e), context.nu, reason)
             return TaskValue.inactive(len(stacked.e), context.nu)
         return stacked
 
@@ -98,6 +101,9 @@ class BlendedTask(Task):
         if not isinstance(obstacle, ObstacleMeasurement):
             return a
         b = self.task_b.evaluate(context)
+        for value in (a, b):
+            if value.reason:  # either cannot be evaluated: nor can the blend
+                return TaskValue.unevaluable(len(value.e), context.nu, value.reason)
         if a.e.shape != b.e.shape:
             raise ConfigError(
                 f"blend task: both tasks must have the same size, got {a.e.size} and {b.e.size}."
