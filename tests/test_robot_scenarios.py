@@ -420,6 +420,7 @@ def test_a_target_out_of_view_ends_target_lost_on_the_paper_robot(tmp_path):
     assert result.returncode == 3, result.stderr
     metrics = json.loads((tmp_path / "out" / "summary.json").read_text())["metrics"]
     assert metrics["status"] == "target_lost"
-    assert "the target was never in the camera's image (200 of 200 steps out of view)" in (
-        metrics["message"]
+    assert (
+        "the target was never in the camera's image (200 of 200 steps out of view)"
+        in (metrics["message"])
     )
