@@ -87,6 +87,17 @@ def test_a_spec_names_its_mistakes(tmp_path):
         plan(spec, base)
 
 
+@pytest.mark.parametrize("name", ["a/b", "../up", ".hidden", "x" * 65, "sp ace"])
+def test_a_name_that_cannot_be_a_file_name_is_refused_up_front(tmp_path, name):
+    """A controller or fault level named with '/' ran every scene, then failed writing its
+    reproducer (exit 2, no report)."""
+    controllers = {name: {"law": "hqp"}}
+    with pytest.raises(ConfigError, match=r"a name of letters, digits, '_', '-' and '\.'"):
+        load_campaign(write(tmp_path, controllers=controllers))
+    with pytest.raises(ConfigError, match=r"fault_levels\..*: a name of letters"):
+        load_campaign(write(tmp_path, fault_levels={name: {}}))
+
+
 @pytest.mark.parametrize("key", ["scenes", "controllers"])
 def test_a_key_given_twice_is_refused_naming_both_lines(tmp_path, key):
     """YAML keeps the last of two equal keys; a campaign refuses them (the base scenario too)."""

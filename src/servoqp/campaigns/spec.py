@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -144,6 +145,10 @@ def _no_faults() -> dict[str, dict[str, Any]]:
     return {"none": {}}
 
 
+NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9_.-]{0,63}")
+"""A controller's or a fault level's name: it becomes part of file names."""
+
+
 class CampaignSpec(StrictModel):
     """A campaign (see the module docstring)."""
 
@@ -181,6 +186,13 @@ class CampaignSpec(StrictModel):
 
     @model_validator(mode="after")
     def _controllers(self) -> CampaignSpec:
+        for key, names in (("controllers", self.controllers), ("fault_levels", self.fault_levels)):
+            for name in names:  # each names files (reproducers/<controller>-<level>-...)
+                if not NAME.fullmatch(str(name)):
+                    raise ValueError(
+                        f"{key}.{name}: a name of letters, digits, '_', '-' and '.' (at most 64, "
+                        "not starting with '.'): it names the reproducers' files"
+                    )
         if not self.controllers:
             raise ValueError("controllers: name at least one controller")
         for name, section in self.controllers.items():
