@@ -187,3 +187,29 @@ def test_a_bad_output_path_is_refused_up_front_in_one_line(
         assert "Traceback" not in err + out
     assert sorted(p.name for p in tmp_path.iterdir()) == ["adir", "afile"]  # nothing written
     assert afile.read_text() == "not a directory"
+
+
+def test_ctrl_c_during_a_run_exits_130_and_leaves_nothing(tmp_path):
+    """Ctrl-C is no internal error (exit 1): 128 + SIGINT, no traceback, no output directory."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "run"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "servoqp", "run", "paper_method2", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    deadline = time.monotonic() + 60
+    seen = ""
+    while "%" not in seen and time.monotonic() < deadline:
+        seen = process.stderr.readline()  # the simulation has started (its progress lines)
+    process.send_signal(signal.SIGINT)
+    code = process.wait(timeout=30)
+    err = process.stderr.read()
+    assert code == 130, err
+    assert "Stopped by SIGINT (Ctrl-C)." in err
+    assert "Traceback" not in err
+    assert not out.exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging left

@@ -676,7 +676,8 @@ def main() -> None:
     """Entry point: run the CLI, turning servoqp errors into a message and exit code 2.
 
     SIGTERM and SIGHUP end it as Ctrl-C does, through every ``finally`` (a meshcat server it
-    started is stopped), with the exit code ``128 + signal``.
+    started is stopped), with the exit code ``128 + signal`` (Ctrl-C: 130; 1 is an internal
+    error). Ctrl-C where a command waits for it (a viewer served until then) ends it with 0.
     """
     import signal
 
@@ -688,9 +689,9 @@ def main() -> None:
     except Terminated as exc:
         click.echo(f"Stopped by {signal.Signals(exc.signum).name}.", err=True)
         sys.exit(128 + exc.signum)
-    except click.exceptions.Abort:
-        click.echo("Aborted.", err=True)
-        sys.exit(1)
+    except (click.exceptions.Abort, KeyboardInterrupt):  # click's Abort is its Ctrl-C
+        click.echo("Stopped by SIGINT (Ctrl-C).", err=True)
+        sys.exit(128 + signal.SIGINT)
     except click.ClickException as exc:
         exc.show()
         sys.exit(2)
