@@ -196,10 +196,12 @@ def test_ctrl_c_during_a_run_exits_130_and_leaves_nothing(tmp_path):
     import sys
     import time
 
+    from test_viewer import default_sigint
+
     out = tmp_path / "run"
     process = subprocess.Popen(
         [sys.executable, "-m", "servoqp", "run", "paper_method2", "--out", str(out)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint,
     )  # fmt: skip
     deadline = time.monotonic() + 60
     seen = ""

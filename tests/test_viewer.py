@@ -225,6 +225,14 @@ def port_is_free(port):
     return True
 
 
+def default_sigint() -> None:
+    """In the child: Ctrl-C as at a terminal. A suite started in the background of a script
+    (``cmd &`` without job control) inherits SIGINT ignored, and Python keeps it so."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("signum", ["SIGINT", "SIGTERM", "SIGHUP"])
 def test_the_meshcat_server_ends_with_the_command_on_a_signal(tmp_path, signum):
     """``show --serve-for 60`` stopped by a signal: it exits at once, its meshcat server with it
@@ -241,7 +249,7 @@ def test_the_meshcat_server_ends_with_the_command_on_a_signal(tmp_path, signum):
     )
     process = subprocess.Popen(
         [sys.executable, "-m", "servoqp", "show", str(tmp_path / "run"), "--serve-for", "60"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint,
     )  # fmt: skip
     line = ""
     deadline = time.monotonic() + 60
