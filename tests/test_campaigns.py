@@ -87,6 +87,36 @@ def test_a_spec_names_its_mistakes(tmp_path):
         plan(spec, base)
 
 
+@pytest.mark.parametrize(
+    ("distribution", "message"),
+    [  # each allocated GiB in the passage search (or raised) before it was refused
+        (
+            {"target_distance": [1e5, 1e5]},
+            r"target_distance\[1\] = 100000\.0: Input should be less",
+        ),
+        ({"target_distance": [900.0, 900.0]}, r"the passage search's grid would hold up to "),
+        ({"obstacles": {"lateral": [-1e4, 1e4]}}, r"lateral\[0\] = -10000\.0: Input should be"),
+        ({"obstacles": {"lateral": [-400.0, 400.0]}}, r"at most 1e\+07: a smaller scene"),
+        (
+            {"obstacles": {"radius": [1e300, 1e300]}},
+            r"radius\[0\] = 1e\+300: Input should be less",
+        ),
+        ({"obstacles": {"passage": 100.0}}, r"passage 100 m\); at most 1e\+07"),
+    ],
+)
+def test_a_distribution_the_passage_search_cannot_hold_is_refused_up_front(
+    tmp_path, distribution, message
+):
+    with pytest.raises(ConfigError, match=message):
+        load_campaign(write(tmp_path, distribution=distribution))
+
+
+def test_a_large_scene_without_the_search_is_accepted(tmp_path):
+    spec, _ = load_campaign(write(tmp_path, distribution={
+        "target_distance": [900.0, 900.0], "obstacles": {"passage": None}}))  # fmt: skip
+    assert spec.distribution.passage_cells() == 0
+
+
 @pytest.mark.parametrize("name", ["a/b", "../up", ".hidden", "x" * 65, "sp ace"])
 def test_a_name_that_cannot_be_a_file_name_is_refused_up_front(tmp_path, name):
     """A controller or fault level named with '/' ran every scene, then failed writing its

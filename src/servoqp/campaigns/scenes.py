@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
-from servoqp.campaigns.spec import CampaignSpec
+from servoqp.campaigns.spec import PASSAGE_CELL, PASSAGE_MARGIN, CampaignSpec
 from servoqp.config.loader import load_yaml, scenario_from_mapping
 from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import build_scenario
@@ -29,12 +29,6 @@ BASE_RADIUS = 0.51
 TRIES = 200
 """Draws of one obstacle before the scene keeps fewer."""
 
-CELL = 0.02
-"""The grid of the passage search, m."""
-
-MARGIN = 3.0
-"""How far the passage search looks beyond the start, the goal and the obstacles, m."""
-
 
 def passable(
     circles: list[tuple[float, float, float]],
@@ -44,26 +38,27 @@ def passable(
 ) -> bool:
     """Whether a point can go from ``start`` to ``goal`` keeping ``clearance`` from every circle.
 
-    ``circles``: ``(x, y, radius)``, m. The free cells of a :data:`CELL` grid about them (a
-    cell is free if its centre is at least ``radius + clearance`` from every centre) are
+    ``circles``: ``(x, y, radius)``, m. The free cells of a grid about them
+    (:data:`~servoqp.campaigns.spec.PASSAGE_CELL`; a cell is free if its centre is at least
+    ``radius + clearance`` from every centre) are
     labelled into 8-connected regions; the way exists if ``start``'s cell and ``goal``'s are
     free and in one region.
     """
     points = [start, goal] + [(x, y) for x, y, _ in circles]
-    reach = max((r for _, _, r in circles), default=0.0) + clearance + MARGIN
+    reach = max((r for _, _, r in circles), default=0.0) + clearance + PASSAGE_MARGIN
     low_x = min(p[0] for p in points) - reach
     low_y = min(p[1] for p in points) - reach
     high_x = max(p[0] for p in points) + reach
     high_y = max(p[1] for p in points) + reach
-    xs = low_x + CELL * np.arange(math.ceil((high_x - low_x) / CELL) + 1)
-    ys = low_y + CELL * np.arange(math.ceil((high_y - low_y) / CELL) + 1)
+    xs = low_x + PASSAGE_CELL * np.arange(math.ceil((high_x - low_x) / PASSAGE_CELL) + 1)
+    ys = low_y + PASSAGE_CELL * np.arange(math.ceil((high_y - low_y) / PASSAGE_CELL) + 1)
     free = np.ones((len(ys), len(xs)), dtype=bool)
     for cx, cy, r in circles:
         free &= np.hypot(xs[None, :] - cx, ys[:, None] - cy) >= r + clearance
     regions, _ = ndimage.label(free, structure=np.ones((3, 3)))
 
     def region(p: tuple[float, float]) -> int:
-        i, j = round((p[1] - low_y) / CELL), round((p[0] - low_x) / CELL)
+        i, j = round((p[1] - low_y) / PASSAGE_CELL), round((p[0] - low_x) / PASSAGE_CELL)
         return int(regions[i, j])
 
     first = region(start)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import re
 from pathlib import Path
 from typing import Annotated, Any
@@ -33,6 +34,26 @@ MAX_SCENES = 1_000_000
 
 Interval = tuple[float, float]
 
+PASSAGE_CELL = 0.02
+"""The grid of the passage search, m."""
+
+PASSAGE_MARGIN = 3.0
+"""How far the passage search looks beyond the start, the goal and the obstacles, m."""
+
+MAX_PASSAGE_CELLS = 10_000_000
+"""The most cells the passage search's grid may have (a scene of the bundled campaign needs
+about 0.8 million; at this bound one search holds about 100 MB)."""
+
+ROBOT_REACH = 4.0
+"""How far the robot's start and goal (its base, its arm's base O0) lie from the camera's line,
+at most, m: room the passage search's grid keeps beside the obstacles."""
+
+LENGTH = Annotated[float, Field(gt=0.0, le=1000.0)]
+"""A distance of the distribution, m: finite and at most a kilometre."""
+
+OFFSET = Annotated[float, Field(ge=-1000.0, le=1000.0)]
+"""An offset of the distribution, m."""
+
 
 def _ordered(name: str, interval: tuple[float, float]) -> None:
     if interval[0] > interval[1]:
@@ -45,7 +66,7 @@ class ObstacleDistribution(StrictModel):
     count: tuple[Annotated[int, Field(ge=0, le=50)], Annotated[int, Field(ge=0, le=50)]] = Field(
         (1, 5), description="How many obstacles, [least, most] (uniform)."
     )
-    radius: tuple[PositiveFloat, PositiveFloat] = Field(
+    radius: tuple[LENGTH, LENGTH] = Field(
         (0.1, 0.4), description="Radius, [least, most], m (uniform)."
     )
     along: tuple[
@@ -55,20 +76,20 @@ class ObstacleDistribution(StrictModel):
         description="Where along the line from the base to the target, as a fraction of its "
         "length, [least, most] (uniform).",
     )
-    lateral: Interval = Field(
+    lateral: tuple[OFFSET, OFFSET] = Field(
         (-0.8, 0.8), description="Offset of the centre from the line, [least, most], m (uniform)."
     )
-    gap: NonNegativeFloat = Field(
+    gap: Annotated[float, Field(ge=0.0, le=1000.0)] = Field(
         0.1, description="Least free space between two obstacles, m (an obstacle closer is drawn "
         "again)."
     )  # fmt: skip
-    start_clearance: NonNegativeFloat = Field(
+    start_clearance: Annotated[float, Field(ge=0.0, le=1000.0)] = Field(
         0.5, description="Least free space between an obstacle and the robot's start, m."
     )
-    target_clearance: NonNegativeFloat = Field(
+    target_clearance: Annotated[float, Field(ge=0.0, le=1000.0)] = Field(
         1.5, description="Least distance from an obstacle's surface to the target, m."
     )
-    passage: NonNegativeFloat | None = Field(
+    passage: Annotated[float, Field(ge=0.0, le=1000.0)] | None = Field(
         0.6,
         description="A scene counts only if the arm's base O0 has a way from its start to its "
         "place at the goal that keeps this far from every obstacle (a search on a 2 cm grid); "
@@ -86,7 +107,7 @@ class ObstacleDistribution(StrictModel):
 class SceneDistribution(StrictModel):
     """The scenes: the target ahead of the camera, the base's heading, obstacles, noise."""
 
-    target_distance: tuple[PositiveFloat, PositiveFloat] = Field(
+    target_distance: tuple[LENGTH, LENGTH] = Field(
         (6.0, 14.0),
         description="The target's distance from the camera at the start, along its optical "
         "axis, [least, most], m (uniform).",
@@ -110,7 +131,27 @@ class SceneDistribution(StrictModel):
             _ordered(name, getattr(self, name))
         if not (self.heading_deg[0] > -90.0 and self.heading_deg[1] < 90.0):
             raise ValueError("heading_deg: within (-90, 90) deg, where the arm can aim")
+        cells = self.passage_cells()
+        if cells > MAX_PASSAGE_CELLS:
+            o = self.obstacles
+            raise ValueError(
+                f"the passage search's grid would hold up to {cells:.3g} cells of "
+                f"{100 * PASSAGE_CELL:g} cm (target_distance up to {self.target_distance[1]:g} m, "
+                f"lateral up to {max(map(abs, o.lateral)):g} m, radius up to {o.radius[1]:g} m, "
+                f"passage {o.passage:g} m); at most {MAX_PASSAGE_CELLS:.0e}: a smaller scene, or "
+                "passage: null (no search)"
+            )
         return self
+
+    def passage_cells(self) -> int:
+        """The most cells the passage search's grid of one scene can hold (0: no search)."""
+        o = self.obstacles
+        if o.passage is None:
+            return 0
+        reach = o.radius[1] + o.passage + PASSAGE_MARGIN + ROBOT_REACH
+        along = self.target_distance[1] + 2.0 * reach
+        across = 2.0 * (max(map(abs, o.lateral)) + reach)
+        return math.ceil(along / PASSAGE_CELL + 1) * math.ceil(across / PASSAGE_CELL + 1)
 
 
 class SuccessConfig(StrictModel):
