@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 import yaml
 
-from servoqp.campaigns.campaign import plan, run_campaign, wilson
+from servoqp.campaigns.campaign import WINDOW, plan, run_campaign, schedule, wilson
 from servoqp.campaigns.runs import evaluate, sign_changes_per_second
 from servoqp.campaigns.scenes import BASE_RADIUS, SceneSampler, passable
 from servoqp.campaigns.spec import CampaignSpec, SuccessConfig, load_campaign
@@ -85,6 +85,36 @@ def test_a_spec_names_its_mistakes(tmp_path):
     spec, base = load_campaign(write(tmp_path, controllers={"x": {"law": "hqp", "lamda": 1}}))
     with pytest.raises(ConfigError, match=r"controllers\.x: .*controller\.lamda: unknown key"):
         plan(spec, base)
+
+
+def test_a_million_scenes_are_drawn_as_their_runs_are_taken(tmp_path, monkeypatch):
+    """``scenes: 1000000`` drew every scene before the first run (nothing in --out after 120 s).
+    Scenes are now drawn as an engine takes their runs: the first runs need the first scenes."""
+    drawn = []
+    draw = SceneSampler.draw
+    monkeypatch.setattr(SceneSampler, "draw", lambda self, i: drawn.append(i) or draw(self, i))
+    spec, base = load_campaign(write(tmp_path, scenes=1_000_000, obstacle_free=3))
+    runs = schedule(spec, base)
+    assert runs.total == 2 * 1_000_000 + 2 * 3  # two controllers, three obstacle-free scenes
+    assert len(drawn) == 1 + len(runs.dropped)  # the first scene, its controllers checked
+    first = list(itertools.islice(runs, 2 * WINDOW))  # 4 runs a scene while obstacle-free
+    assert len({job.scene for job in first}) == 2 * WINDOW // 4
+    assert len(drawn) == 2 * WINDOW // 4 + len(runs.dropped)
+    rows = []
+    store = tmp_path / "out"
+
+    def jobs_seen(todo, workers, address):  # an engine that runs nothing: what is handed to it
+        for job in itertools.islice(todo, 5):
+            rows.append(job.key)
+            yield job.head() | {"success": 0, "reason": "", "status": "completed", "path": []}
+
+    monkeypatch.setitem(
+        __import__("servoqp.campaigns.campaign", fromlist=["ENGINE"]).ENGINE, "local", jobs_seen
+    )
+    drawn.clear()
+    run_campaign(spec, base, store, quiet=True).close()
+    assert len(rows) == 5
+    assert len(drawn) <= 12  # two scenes and the few dropped among them, not a million
 
 
 @pytest.mark.parametrize(

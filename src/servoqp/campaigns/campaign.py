@@ -10,16 +10,18 @@ no row lost or written twice, and gives the same rows on any engine.
 from __future__ import annotations
 
 import copy
+import itertools
 import math
 import os
 import traceback
 from collections.abc import Callable, Iterable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor
+from concurrent.futures import wait as futures_wait
 from pathlib import Path
 from typing import Any, NamedTuple
 
 from servoqp.campaigns.runs import Job, run_job
-from servoqp.campaigns.scenes import SceneSampler
+from servoqp.campaigns.scenes import Scene, SceneSampler
 from servoqp.campaigns.spec import CampaignSpec
 from servoqp.campaigns.store import CampaignStore
 from servoqp.config.loader import scenario_from_mapping
@@ -31,7 +33,7 @@ ENGINES = ("local", "dask", "ray")
 
 
 class Plan(NamedTuple):
-    """What a campaign runs.
+    """What a campaign runs, drawn whole (:func:`plan`).
 
     Attributes:
         jobs: Every run, scene by scene, controller by controller.
@@ -42,44 +44,58 @@ class Plan(NamedTuple):
     dropped: list[int]
 
 
-def plan(
-    spec: CampaignSpec,
-    base_dir: Path,
-    *,
-    scenes: int | None = None,
-    controllers: Sequence[str] | None = None,
-) -> Plan:
-    """Every run of the campaign, and the scenes dropped as impassable.
+class Schedule:
+    """What a campaign runs, drawn as it is taken.
 
-    ``scenes`` and ``controllers`` keep only the runs of the first ``scenes`` scenes, of
-    these controllers (default: all the file's): a part of the campaign, whose rows are
-    those of the whole.
+    The runs of a scene are made when an engine asks for them: no campaign holds more than a
+    scene's runs (and its engine's window, :data:`WINDOW`) ahead of the runs going on.
 
-    Raises:
-        ConfigError: if a controller section is not one the base scenario's robot takes
-            (checked on the first scene, before anything runs); if the distribution leaves
-            too few scenes a way through.
+    Attributes:
+        total: How many runs it holds.
+        dropped: The indices of the scenes dropped as impassable so far.
     """
-    sampler = SceneSampler(spec, base_dir)
-    found: list[Job] = []
-    where = str(sampler.base_file.parent)
-    levels = list(spec.fault_levels.items())
-    if scenes is not None and not 1 <= scenes <= spec.scenes:
-        raise ConfigError(f"--scenes {scenes}: the campaign has 1 to {spec.scenes} scenes.")
-    unknown = sorted(set(controllers or ()) - set(spec.controllers))
-    if unknown:
-        raise ConfigError(
-            f"--controllers: {', '.join(unknown)} not in the campaign "
-            f"(its controllers: {', '.join(spec.controllers)})."
+
+    def __init__(
+        self,
+        spec: CampaignSpec,
+        base_dir: Path,
+        scenes: int | None,
+        controllers: Sequence[str] | None,
+    ) -> None:
+        self._sampler = SceneSampler(spec, base_dir)
+        self._where = str(self._sampler.base_file.parent)
+        self._spec = spec
+        self._levels = list(spec.fault_levels.items())
+        if scenes is not None and not 1 <= scenes <= spec.scenes:
+            raise ConfigError(f"--scenes {scenes}: the campaign has 1 to {spec.scenes} scenes.")
+        unknown = sorted(set(controllers or ()) - set(spec.controllers))
+        if unknown:
+            raise ConfigError(
+                f"--controllers: {', '.join(unknown)} not in the campaign "
+                f"(its controllers: {', '.join(spec.controllers)})."
+            )
+        self._chosen = {
+            n: c for n, c in spec.controllers.items() if controllers is None or n in controllers
+        }
+        count = spec.scenes if scenes is None else scenes
+        self.total = len(self._chosen) * (
+            count * len(self._levels) + min(spec.free_scenes(), count)
         )
-    drawn, dropped = sampler.scenes(scenes)
-    chosen = {n: c for n, c in spec.controllers.items() if controllers is None or n in controllers}
-    free_scenes = spec.free_scenes()
-    for position, scene in enumerate(drawn):
-        index = scene.index
-        for name, section in chosen.items():
+        self.dropped: list[int] = []
+        self._scenes = self._sampler.iter_scenes(count, self.dropped)
+        self._first = self._jobs(0, next(self._scenes))  # every controller checked on it
+
+    def __iter__(self) -> Iterator[Job]:
+        yield from self._first
+        for position, scene in enumerate(self._scenes, start=1):
+            yield from self._jobs(position, scene)
+
+    def _jobs(self, position: int, scene: Scene) -> list[Job]:
+        """The runs of one scene (the first scene's controllers checked before any runs)."""
+        spec, levels, found = self._spec, self._levels, []
+        for name, section in self._chosen.items():
             variants = [(False, level) for level in levels]
-            if position < free_scenes:
+            if position < spec.free_scenes():
                 variants.append((True, levels[0]))
             for free, (level, overrides) in variants:
                 mapping = merged(scene.mapping, overrides)
@@ -93,13 +109,45 @@ def plan(
                     mapping["scene"]["obstacles"] = []
                 if position == 0 and not free:
                     _check(mapping, f"{name} ({level})" if len(levels) > 1 else name,
-                           sampler.base_file)  # fmt: skip
-                job = Job(
-                    index, name, free, level, mapping, where, scene.distance, scene.obstacles,
-                    spec.success,
-                )  # fmt: skip
-                found.append(job)
-    return Plan(found, dropped)
+                           self._sampler.base_file)  # fmt: skip
+                found.append(Job(
+                    scene.index, name, free, level, mapping, self._where, scene.distance,
+                    scene.obstacles, spec.success,
+                ))  # fmt: skip
+        return found
+
+
+def schedule(
+    spec: CampaignSpec,
+    base_dir: Path,
+    *,
+    scenes: int | None = None,
+    controllers: Sequence[str] | None = None,
+) -> Schedule:
+    """Every run of the campaign, drawn as it is taken (:class:`Schedule`).
+
+    ``scenes`` and ``controllers`` keep only the runs of the first ``scenes`` scenes, of
+    these controllers (default: all the file's): a part of the campaign, whose rows are
+    those of the whole.
+
+    Raises:
+        ConfigError: if a controller section is not one the base scenario's robot takes
+            (checked on the first scene, before anything runs); if the distribution leaves
+            too few scenes a way through (when it happens).
+    """
+    return Schedule(spec, base_dir, scenes, controllers)
+
+
+def plan(
+    spec: CampaignSpec,
+    base_dir: Path,
+    *,
+    scenes: int | None = None,
+    controllers: Sequence[str] | None = None,
+) -> Plan:
+    """Every run of the campaign drawn at once, and the scenes dropped (:func:`schedule`)."""
+    drawn = schedule(spec, base_dir, scenes=scenes, controllers=controllers)
+    return Plan(list(drawn), drawn.dropped)
 
 
 def merged(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
@@ -131,21 +179,46 @@ def _safe(job: Job) -> dict[str, Any]:
         return job.head() | {"success": 0, "reason": reason, "status": "error", "path": []}
 
 
-def _local(todo: list[Job], workers: int, _: str | None) -> Iterator[dict[str, Any]]:
+WINDOW = 4
+"""Runs handed to an engine per worker ahead of their results: the rest are drawn as these end."""
+
+
+def _windowed(
+    todo: Iterable[Job],
+    workers: int,
+    submit: Callable[[Job], Any],
+    wait: Callable[[set[Any]], tuple[set[Any], set[Any]]],
+    result: Callable[[Any], dict[str, Any]],
+) -> Iterator[dict[str, Any]]:
+    """Every job's row, at most ``WINDOW * workers`` submitted and not yet returned at a time."""
+    jobs = iter(todo)
+    pending = {submit(job) for job in itertools.islice(jobs, WINDOW * max(1, workers))}
+    while pending:
+        done, pending = wait(pending)
+        for future in done:
+            yield result(future)
+            job = next(jobs, None)
+            if job is not None:
+                pending.add(submit(job))
+
+
+def _local(todo: Iterable[Job], workers: int, _: str | None) -> Iterator[dict[str, Any]]:
     if workers <= 1:
         for job in todo:
             yield _safe(job)
         return
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = [pool.submit(_safe, job) for job in todo]
-        for future in as_completed(futures):
-            yield future.result()
+        yield from _windowed(
+            todo, workers, lambda job: pool.submit(_safe, job),
+            lambda pending: futures_wait(pending, return_when=FIRST_COMPLETED),
+            lambda future: future.result(),
+        )  # fmt: skip
 
 
-def _dask(todo: list[Job], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
+def _dask(todo: Iterable[Job], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
     try:
         from distributed import Client, LocalCluster
-        from distributed import as_completed as dask_completed
+        from distributed import wait as dask_wait
     except ImportError:
         raise ConfigError(
             "--engine dask needs Dask distributed (servoqp's cluster extra): pip install "
@@ -158,17 +231,23 @@ def _dask(todo: list[Job], workers: int, address: str | None) -> Iterator[dict[s
             dashboard_address=None,
         )  # fmt: skip
     client = Client(address if address is not None else cluster)  # type: ignore[no-untyped-call]
+
+    def first_done(pending: set[Any]) -> tuple[set[Any], set[Any]]:
+        done, rest = dask_wait(pending, return_when="FIRST_COMPLETED")  # type: ignore[no-untyped-call]
+        return set(done), set(rest)
+
     try:
-        futures = client.map(_safe, todo, pure=False)
-        for future in dask_completed(futures):  # type: ignore[no-untyped-call]
-            yield future.result()
+        yield from _windowed(
+            todo, workers, lambda job: client.submit(_safe, job, pure=False), first_done,
+            lambda future: future.result(),
+        )  # fmt: skip
     finally:
         client.close()  # type: ignore[no-untyped-call]
         if cluster is not None:
             cluster.close()
 
 
-def _ray(todo: list[Job], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
+def _ray(todo: Iterable[Job], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
     try:
         import ray
     except ImportError:
@@ -183,16 +262,18 @@ def _ray(todo: list[Job], workers: int, address: str | None) -> Iterator[dict[st
         ray.init(address=address, **options)
     try:
         remote = ray.remote(_safe)
-        pending = [remote.remote(job) for job in todo]
-        while pending:
-            done, pending = ray.wait(pending, num_returns=1)
-            yield ray.get(done[0])
+
+        def ray_wait(pending: set[Any]) -> tuple[set[Any], set[Any]]:
+            done, rest = ray.wait(list(pending), num_returns=1)
+            return set(done), set(rest)
+
+        yield from _windowed(todo, workers, remote.remote, ray_wait, ray.get)
     finally:
         if started:
             ray.shutdown()
 
 
-ENGINE: dict[str, Callable[[list[Job], int, str | None], Iterator[dict[str, Any]]]] = {
+ENGINE: dict[str, Callable[[Iterable[Job], int, str | None], Iterator[dict[str, Any]]]] = {
     "local": _local, "dask": _dask, "ray": _ray,
 }  # fmt: skip
 
@@ -250,16 +331,17 @@ def run_campaign(
         raise ConfigError(
             f"{out} holds a campaign already: --resume to go on with it, or another --out."
         )
-    todo = plan(spec, base_dir, scenes=scenes, controllers=controllers).jobs
+    runs = schedule(spec, base_dir, scenes=scenes, controllers=controllers)
     out.mkdir(parents=True, exist_ok=True)
     try:
         store = CampaignStore(db, spec.digest())
     except ValueError as exc:
         raise ConfigError(f"--resume: {exc}; give another --out.") from None
     done = store.keys()
-    todo = [job for job in todo if job.key not in done]
+    todo = (job for job in runs if job.key not in done)  # drawn as the engine takes them
     progress = Progress()
-    total = len(todo)
+    chosen = set(controllers or spec.controllers)
+    total = max(0, runs.total - sum(1 for key in done if key[1] in chosen))
     # a bar on a terminal; plain lines with the rates under a pipe or in CI (docs/campaigns.md)
     bar = progress_bar(total, spec.name, "run", enabled=not quiet)
     for row in ENGINE[engine](todo, workers, address):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -194,23 +195,34 @@ class SceneSampler:
             ConfigError: if fewer than one scene in ten is passable (the distribution leaves
                 no way through).
         """
-        kept: list[Scene] = []
         dropped: list[int] = []
+        return list(self.iter_scenes(count, dropped)), dropped
+
+    def iter_scenes(self, count: int | None, dropped: list[int]) -> Iterator[Scene]:
+        """:meth:`scenes` drawn one at a time, as they are taken.
+
+        A campaign of a million scenes holds none ahead of its runs; each index dropped is
+        appended to ``dropped``.
+
+        Raises:
+            ConfigError: as :meth:`scenes`, when it happens.
+        """
+        kept = 0
         index = 0
         count = self.spec.scenes if count is None else count
-        while len(kept) < count:
+        while kept < count:
             scene = self.draw(index)
             if scene.passable:
-                kept.append(scene)
+                kept += 1
+                yield scene
             else:
                 dropped.append(index)
             index += 1
-            if len(dropped) > 10 + 9 * max(1, len(kept)):
+            if len(dropped) > 10 + 9 * max(1, kept):
                 raise ConfigError(
                     f"distribution.obstacles.passage: {len(dropped)} of the first {index} "
                     "scenes have no way through; widen the distribution or lower passage."
                 )
-        return kept, dropped
 
     def _obstacles(
         self, rng: np.random.Generator, target: tuple[float, float], goal: tuple[float, float]
