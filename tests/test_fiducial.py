@@ -146,8 +146,27 @@ def test_detection_is_refused_where_it_cannot_render():
         build_scenario(scenario_from_mapping(data, "pioneer"), ROOT / "configs")
     data = yaml.safe_load((ROOT / "configs" / "paper_method2.yaml").read_text())
     data["sensors"]["camera"] = {"features": "detection", "marker": {"dictionary": "DICT_9"}}
-    with pytest.raises(ConfigError, match=r"sensors\.camera: camera\.marker\.dictionary: unknown"):
+    with pytest.raises(
+        ConfigError, match=r"sensors\.camera\.marker\.dictionary: unknown 'DICT_9'"
+    ):
         build_scenario(scenario_from_mapping(data, "x"), ROOT / "configs")
+
+
+def png_header(width, height):
+    """A PNG announcing ``width x height`` (its header chunk, valid CRCs) with a few bytes of
+    data: what a decoder would allocate for is the header's, not the file's, size."""
+    import struct
+    import zlib
+
+    def chunk(kind, data):
+        body = kind + data
+        return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body))
+
+    header = struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0)
+    data = zlib.compress(b"\x00" * 64)
+    return (
+        b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", data) + chunk(b"IEND", b"")
+    )
 
 
 def cluttered(shape, seed):
@@ -191,6 +210,7 @@ def test_detect_reads_a_folder_of_photographs_and_a_video(method2, tmp_path):
     blank = np.full(shape, 128, dtype=np.uint8)
     cv2.imwrite(str(folder / "photo9_none.png"), blank)
     cv2.imwrite(str(folder / "photo8_small.png"), blank[::2, ::2])  # another size: skipped
+    (folder / "photo7_huge.png").write_bytes(png_header(100_000, 100_000))  # never decoded
     video.release()
     for source, tolerance in ((folder, 1.0), (tmp_path / "clip.avi", 2.0)):
         result = servoqp("detect", source)
@@ -207,7 +227,9 @@ def test_detect_reads_a_folder_of_photographs_and_a_video(method2, tmp_path):
     assert "skipped: photo8_small.png is 320 x 240 px; the scenario's camera is 640 x 480" in (
         listing.stderr
     )
-    assert "6 of 7 frames with the marker (1 image of another size skipped)." in listing.stdout
+    assert "skipped: photo7_huge.png is 100000 x 100000 px" in listing.stderr
+    assert "6 of 7 frames with the marker (2 images of another size skipped)." in listing.stdout
+    assert "Traceback" not in listing.stderr
     # A video cut short says so, and exits 3 (its data did not all come), after what it read.
     clip = (tmp_path / "clip.avi").read_bytes()
     (tmp_path / "cut.avi").write_bytes(clip[: len(clip) // 2])
@@ -216,6 +238,18 @@ def test_detect_reads_a_folder_of_photographs_and_a_video(method2, tmp_path):
     assert "the video is truncated: " in cut.stderr
     assert "of the 6 frames its header announces could be read" in cut.stderr
     assert "frames with the marker." in cut.stdout
+    huge = servoqp("detect", folder / "photo7_huge.png")  # one image: refused by its header
+    assert huge.returncode == 2, huge.stderr
+    assert "the image is 100000 x 100000 px; the scenario's camera is 640 x 480" in huge.stderr
+    # A video of another size is refused before a frame is decoded.
+    small = cv2.VideoWriter(str(tmp_path / "small.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 10.0,
+                            (320, 240), False)  # fmt: skip
+    for _ in range(3):
+        small.write(blank[::2, ::2])
+    small.release()
+    other = servoqp("detect", tmp_path / "small.avi")
+    assert other.returncode == 2, other.stderr
+    assert "frames are 320 x 240 px; the scenario's camera is 640 x 480" in other.stderr
     wrong = servoqp("detect", tmp_path / "nothing")
     assert wrong.returncode == 2
     assert "neither a camera index, a video file nor a folder of images" in wrong.stderr

@@ -44,6 +44,13 @@ REFUSALS = {
     " longer than the run (simulation.duration = 120 s)",
     "target_behind.yaml": "scene.target: at the initial configuration its point 0 [-5.0, 6.79,"
     " 0.75] is behind the camera",
+    "detection_huge_image.yaml": "sensors.camera.intrinsics: 20000 x 20000 px is 4e+08 px to"
+    " render each frame (features: detection); at most 16777216",
+    "marker_id_999.yaml": "sensors.camera.marker.id = 999: DICT_4X4_50 holds the markers 0 to 49",
+    "blur_huge.yaml": "sensors.camera.image_blur_px = 1000000.0: Input should be less than or"
+    " equal to 50",
+    "obstacle_height_huge.yaml": "scene.obstacles[0].height = 1000000000.0: Input should be less"
+    " than or equal to 100",
     "urdf_zero_axis.yaml": "zero_axis.urdf: joint 'pan_joint' (revolute): its axis is"
     ' xyz="0 0 0", of zero length',
 }

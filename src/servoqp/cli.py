@@ -484,8 +484,30 @@ class TruncatedSourceError(ServoqpError):
     """A video that ends before the frames its header announces (exit 3: data lost)."""
 
 
-def _frames(source: str) -> Any:
+def _image_size(path: Path) -> tuple[int, int] | None:
+    """An image file's ``(width, height)`` from its header alone.
+
+    ``None``: not one Pillow reads (OpenCV then says whether it can).
+    """
+    from PIL import Image
+
+    limit = Image.MAX_IMAGE_PIXELS  # Pillow's guard refuses to name a huge image's size
+    Image.MAX_IMAGE_PIXELS = None
+    try:
+        with Image.open(path) as image:  # reads the header, decodes nothing
+            width, height = image.size
+            return int(width), int(height)
+    except (OSError, ValueError):
+        return None
+    finally:
+        Image.MAX_IMAGE_PIXELS = limit
+
+
+def _frames(source: str, expected: tuple[int, int]) -> Any:
     """The frames of ``source``: a camera's index, a video file or a folder of images, in order.
+
+    ``expected``: the camera's ``(width, height)``. A folder's image of another size is given
+    as its name and size (not decoded); a video or camera of another size is refused.
 
     Raises:
         ServoqpError: a source that cannot be opened, with what was tried.
@@ -500,6 +522,10 @@ def _frames(source: str) -> Any:
         if not images:
             raise ServoqpError(f"detect {source}: a folder without images (.png, .jpg, .bmp).")
         for image in images:
+            size = _image_size(image)  # from its header: an image of another size is not decoded
+            if size is not None and size != expected:
+                yield image.name, size
+                continue
             frame = cv2.imread(str(image), cv2.IMREAD_GRAYSCALE)
             if frame is None:
                 raise ServoqpError(f"detect {source}: {image.name} is not an image OpenCV reads.")
@@ -509,6 +535,12 @@ def _frames(source: str) -> Any:
         capture = cv2.VideoCapture(int(source))
         what = f"camera {source}"
     elif path.is_file():
+        size = _image_size(path)  # an image file: its size from its header, before decoding
+        if size is not None and size != expected:
+            raise ServoqpError(
+                f"detect {source}: the image is {size[0]} x {size[1]} px; the scenario's camera "
+                f"is {expected[0]} x {expected[1]}."
+            )
         capture = cv2.VideoCapture(str(path))
         what = f"video {path}"
     else:
@@ -517,6 +549,14 @@ def _frames(source: str) -> Any:
         )
     if not capture.isOpened():
         raise ServoqpError(f"detect {source}: OpenCV cannot open the {what}.")
+    width = int(capture.get(cv2.CAP_PROP_FRAME_WIDTH))
+    height = int(capture.get(cv2.CAP_PROP_FRAME_HEIGHT))
+    if width and height and (width, height) != expected:  # refused before a frame is decoded
+        capture.release()
+        raise ServoqpError(
+            f"detect {source}: the {what}'s frames are {width} x {height} px; the scenario's "
+            f"camera is {expected[0]} x {expected[1]}."
+        )
     announced = int(capture.get(cv2.CAP_PROP_FRAME_COUNT)) if path.is_file() else 0
     k = 0
     try:
@@ -568,10 +608,11 @@ def detect(source: str, scenario: str, max_frames: int | None) -> None:
     folder = Path(source).is_dir()
     seen = found = skipped = 0
     try:
-        for name, frame in _frames(source):
-            if frame.shape != (intrinsics.height, intrinsics.width):
+        for name, frame in _frames(source, (intrinsics.width, intrinsics.height)):
+            width, height = frame if isinstance(frame, tuple) else frame.shape[::-1]
+            if (width, height) != (intrinsics.width, intrinsics.height):
                 size = (
-                    f"{name} is {frame.shape[1]} x {frame.shape[0]} px; the scenario's camera is "
+                    f"{name} is {width} x {height} px; the scenario's camera is "
                     f"{intrinsics.width} x {intrinsics.height}"
                 )
                 if not folder:  # a camera's or a video's frames are all of one size

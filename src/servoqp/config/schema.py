@@ -32,6 +32,16 @@ class PaperRobotConfig(StrictModel):
 
 
 MAX_IMAGE_SIDE = 100_000
+
+MAX_RENDERED_PIXELS = 4096 * 4096
+"""The largest image the camera from pixels renders (features: detection), px: a frame of
+this size and its noise bank hold about 300 MB."""
+
+MAX_BLUR_PX = 50.0
+"""The widest Gaussian blur of a rendered image, px (its kernel spans six of these)."""
+
+MAX_OBSTACLE_HEIGHT = 100.0
+"""The tallest obstacle, m (the renderer draws its silhouette)."""
 """The widest and tallest image a camera may have, px."""
 
 MAX_BEAMS = 100_000
@@ -105,9 +115,10 @@ class CameraConfig(StrictModel):
     marker: MarkerConfig = Field(
         default_factory=lambda: MarkerConfig(), description="The marker (features: detection)."
     )
-    image_blur_px: NonNegativeFloat = Field(
-        0.0, description="Gaussian blur of the rendered image, px (features: detection)."
-    )
+    image_blur_px: Annotated[float, Field(ge=0.0, le=MAX_BLUR_PX)] = Field(
+        0.0, description="Gaussian blur of the rendered image, px (features: detection; at "
+        "most 50).",
+    )  # fmt: skip
     image_grey_noise: NonNegativeFloat = Field(
         0.0, description="Gaussian noise of the rendered image's grey levels, 0-255 "
         "(features: detection).",
@@ -206,7 +217,9 @@ class CircleConfig(StrictModel):
     type: Literal["circle"]
     center: Point2 = Field(description="Centre (x, y), m.")
     radius: PositiveFloat = Field(description="Radius, m.")
-    height: PositiveFloat = Field(0.35, description="Height, m (drawing only).")
+    height: Annotated[float, Field(gt=0.0, le=MAX_OBSTACLE_HEIGHT)] = Field(
+        0.35, description="Height, m (drawing and the camera's silhouettes; at most 100)."
+    )
 
 
 class PolygonConfig(StrictModel):
@@ -214,7 +227,9 @@ class PolygonConfig(StrictModel):
 
     type: Literal["polygon"]
     vertices: list[Point2] = Field(min_length=3, description="Corners (x, y) in order, m.")
-    height: PositiveFloat = Field(0.35, description="Height, m (drawing only).")
+    height: Annotated[float, Field(gt=0.0, le=MAX_OBSTACLE_HEIGHT)] = Field(
+        0.35, description="Height, m (drawing and the camera's silhouettes; at most 100)."
+    )
 
 
 ObstacleConfig = Annotated[CircleConfig | PolygonConfig, Field(discriminator="type")]
@@ -663,8 +678,16 @@ class ScenarioConfig(StrictModel):
 
     @model_validator(mode="after")
     def _camera_within_the_run(self) -> ScenarioConfig:
-        """A camera's frame period is bounded by the run: a second frame comes within it."""
+        """A camera's frame period is bounded by the run, its rendered image by memory."""
         camera = self.sensors.camera
+        if camera is not None and camera.features == "detection":
+            i = camera.intrinsics
+            if i.width * i.height > MAX_RENDERED_PIXELS:
+                raise ValueError(
+                    f"sensors.camera.intrinsics: {i.width} x {i.height} px is "
+                    f"{i.width * i.height:.3g} px to render each frame (features: detection); "
+                    f"at most {MAX_RENDERED_PIXELS} (4096 x 4096)"
+                )
         rate = camera.frame_rate_hz if camera is not None else None
         duration = self.simulation.duration
         if rate is not None and 1.0 / rate > duration:

@@ -71,7 +71,7 @@ def dictionary(name: str) -> Any:
     known = sorted(n for n in dir(cv2.aruco) if n.startswith("DICT_"))
     if name not in known:
         raise SensorConfigError(
-            f"camera.marker.dictionary: unknown {name!r}; one of {', '.join(known)}."
+            f"sensors.camera.marker.dictionary: unknown {name!r}; one of {', '.join(known)}."
         )
     return cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, name))
 
@@ -89,6 +89,15 @@ class MarkerSpec:
     dictionary: str = "DICT_4X4_50"
     marker_id: int = 0
     border: float = 0.25
+
+    def __post_init__(self) -> None:
+        """Refuse a marker its dictionary does not hold (OpenCV would raise when drawing it)."""
+        count = len(dictionary(self.dictionary).bytesList)
+        if not 0 <= self.marker_id < count:
+            raise SensorConfigError(
+                f"sensors.camera.marker.id = {self.marker_id}: {self.dictionary} holds the "
+                f"markers 0 to {count - 1}."
+            )
 
 
 class MarkerRenderer:

@@ -175,12 +175,13 @@ def _marker_camera(
     c = config.sensors.camera
     if c is None or c.features != "detection":
         return None
-    renderer = marker_renderer(config, camera, corners, scene)
-    marker = renderer.marker
     try:
-        return MarkerCamera(renderer, MarkerDetector(marker), c.max_jump_px)
-    except ServoqpError as exc:
-        raise ConfigError(f"sensors.camera: {exc}") from None
+        renderer = marker_renderer(config, camera, corners, scene)
+        return MarkerCamera(renderer, MarkerDetector(renderer.marker), c.max_jump_px)
+    except ServoqpError as exc:  # a key path in its message, or the camera's section named
+        message = str(exc)
+        where = "" if message.startswith("sensors.camera") else "sensors.camera: "
+        raise ConfigError(f"{where}{message}") from None
 
 
 def frame_period(config: ScenarioConfig, default_hz: float | None = None) -> int:
