@@ -7,6 +7,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
+import os
 import signal
 import sqlite3
 import subprocess
@@ -283,10 +284,53 @@ def test_a_killed_campaign_resumes_with_nothing_lost_or_repeated(reference, tmp_
 
     store = CampaignStore(db, spec.digest())
     assert comparable(store.rows()) == comparable(reference)  # in key order, once each
+    busy = servoqp("campaign", spec_file, "--out", out, "--resume")  # while this holds it
+    assert busy.returncode == 2
+    assert f"is in use by another campaign (pid {os.getpid()})" in busy.stderr
+    store.close()
     changed = write(tmp_path, seed=4)
     other = servoqp("campaign", changed, "--out", out, "--resume")
     assert other.returncode == 2
     assert "holds another campaign" in other.stderr
+
+
+@pytest.mark.parametrize(
+    ("kind", "message"),
+    [
+        ("truncated", "is not a campaign store SQLite can read"),
+        ("text", "is not a campaign store SQLite can read"),
+        ("directory", "is a directory, not a campaign store"),
+        ("foreign", "is an SQLite file of something else (its tables: photos)"),
+        ("layout", "holds runs of another layout (2 columns)"),
+    ],
+)
+def test_a_bad_store_is_refused_in_one_line(reference, tmp_path, kind, message):
+    """A store that is not one (it raised a traceback): one line naming it and what to do."""
+    spec_file = write(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    db = out / "campaign.sqlite"
+    if kind == "truncated":
+        good = tmp_path / "good"
+        assert servoqp("campaign", spec_file, "--out", good, "--quiet").returncode == 0
+        db.write_bytes((good / "campaign.sqlite").read_bytes()[:1500])
+    elif kind == "text":
+        db.write_text("not a database at all\n" * 100)
+    elif kind == "directory":
+        db.mkdir()
+    else:
+        with sqlite3.connect(db) as connection:
+            table = "photos (name TEXT)" if kind == "foreign" else "runs (scene, controller)"
+            connection.execute(f"CREATE TABLE {table}")
+            if kind == "layout":
+                connection.execute("CREATE TABLE meta (key, value)")
+    result = servoqp("campaign", spec_file, "--out", out, "--resume", "--quiet")
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert message in lines[0]
+    assert "move it away or give another --out" in lines[0]
+    assert "Traceback" not in result.stderr
 
 
 def test_dask_gives_the_rows_of_one_process(reference, tmp_path):

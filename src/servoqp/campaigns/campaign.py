@@ -23,7 +23,7 @@ from typing import Any, NamedTuple
 from servoqp.campaigns.runs import Job, run_job
 from servoqp.campaigns.scenes import Scene, SceneSampler
 from servoqp.campaigns.spec import CampaignSpec
-from servoqp.campaigns.store import CampaignStore
+from servoqp.campaigns.store import CampaignStore, StoreInUseError
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.progress import progress_bar
@@ -335,8 +335,10 @@ def run_campaign(
     out.mkdir(parents=True, exist_ok=True)
     try:
         store = CampaignStore(db, spec.digest())
+    except StoreInUseError as exc:
+        raise ConfigError(f"--out: {exc}.") from None
     except ValueError as exc:
-        raise ConfigError(f"--resume: {exc}; give another --out.") from None
+        raise ConfigError(f"--resume: {exc}; move it away or give another --out.") from None
     done = store.keys()
     todo = (job for job in runs if job.key not in done)  # drawn as the engine takes them
     progress = Progress()

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sqlite3
 from collections.abc import Iterable
 from pathlib import Path
@@ -48,25 +49,61 @@ class CampaignStore:
 
     def __init__(self, path: Path, digest: str) -> None:
         self.path = path
+        if path.is_dir():
+            raise ValueError(f"{path} is a directory, not a campaign store")
+        self._lock = _hold(path)  # one campaign writes a store at a time
+        try:
+            self._db = self._open(path, digest)
+        except BaseException:
+            self._lock.close()
+            raise
+
+    @staticmethod
+    def _open(path: Path, digest: str) -> sqlite3.Connection:
+        """The store's connection, its tables made or checked (ValueError: not a store)."""
         # WAL: a reader (an SQL tool, a script watching the campaign) never blocks the writer;
         # and a writer that meets a lock waits for it rather than failing
-        self._db = sqlite3.connect(path, timeout=BUSY_TIMEOUT_S)
-        self._db.execute("PRAGMA journal_mode=WAL")
-        columns = ", ".join(f"{name} {kind}" for name, kind in COLUMNS)
-        self._db.execute(
-            f"CREATE TABLE IF NOT EXISTS runs ({columns}, "
-            "PRIMARY KEY (scene, controller, obstacle_free, fault_level))"
-        )
-        self._db.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)")
-        found = self._db.execute("SELECT value FROM meta WHERE key = 'digest'").fetchone()
-        if found is None:
-            self._db.execute("INSERT INTO meta VALUES ('digest', ?)", (digest,))
-            self._db.commit()
-        elif found[0] != digest:
-            self._db.close()
-            raise ValueError(
-                f"{path} holds another campaign (digest {found[0]}, this one {digest})"
+        db = sqlite3.connect(path, timeout=BUSY_TIMEOUT_S)
+        try:
+            tables = {name for (name,) in db.execute("SELECT name FROM sqlite_master")}
+            if tables and not {"runs", "meta"} <= tables:
+                raise ValueError(
+                    f"{path} is an SQLite file of something else (its tables: "
+                    f"{', '.join(sorted(tables))}), not a campaign store"
+                )
+            if "runs" in tables:
+                found = [row[1] for row in db.execute("PRAGMA table_info(runs)")]
+                if tuple(found) != NAMES:
+                    raise ValueError(
+                        f"{path} holds runs of another layout ({len(found)} columns), not this "
+                        "servoqp's campaign store"
+                    )
+            db.execute("PRAGMA journal_mode=WAL")
+            columns = ", ".join(f"{name} {kind}" for name, kind in COLUMNS)
+            db.execute(
+                f"CREATE TABLE IF NOT EXISTS runs ({columns}, "
+                "PRIMARY KEY (scene, controller, obstacle_free, fault_level))"
             )
+            db.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)")
+            found_digest = db.execute("SELECT value FROM meta WHERE key = 'digest'").fetchone()
+        except sqlite3.DatabaseError as exc:
+            db.close()
+            raise ValueError(
+                f"{path} is not a campaign store SQLite can read ({exc}: truncated, or not a "
+                "database)"
+            ) from None
+        except ValueError:
+            db.close()
+            raise
+        if found_digest is None:
+            db.execute("INSERT INTO meta VALUES ('digest', ?)", (digest,))
+            db.commit()
+        elif found_digest[0] != digest:
+            db.close()
+            raise ValueError(
+                f"{path} holds another campaign (digest {found_digest[0]}, this one {digest})"
+            )
+        return db
 
     def keys(self) -> set[tuple[int, str, int, str]]:
         """The keys of the rows already written."""
@@ -99,8 +136,42 @@ class CampaignStore:
         return found
 
     def close(self) -> None:
-        """Close the file."""
+        """Close the file (and let another campaign write it)."""
         self._db.close()
+        self._lock.close()
+
+
+class StoreInUseError(ValueError):
+    """Another process writes this campaign store now."""
+
+
+def _hold(path: Path) -> Any:
+    """An exclusive lock on ``path``'s campaign, held until the returned file is closed.
+
+    A lock file beside the store (``campaign.sqlite.lock``), locked with ``flock``: the kernel
+    drops it when its process ends, killed or not, so nothing left behind ever blocks a rerun.
+
+    Raises:
+        StoreInUseError: another process holds it.
+    """
+    import fcntl
+
+    lock = (path.parent / f"{path.name}.lock").open("a+")
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        lock.seek(0)
+        owner = lock.read().strip() or "another process"
+        lock.close()
+        raise StoreInUseError(
+            f"{path} is in use by another campaign ({owner}); wait for it to end, or give "
+            "another --out"
+        ) from None
+    lock.seek(0)
+    lock.truncate()
+    lock.write(f"pid {os.getpid()}")
+    lock.flush()
+    return lock
 
 
 def without_paths(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
