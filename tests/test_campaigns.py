@@ -333,6 +333,27 @@ def test_a_bad_store_is_refused_in_one_line(reference, tmp_path, kind, message):
     assert "Traceback" not in result.stderr
 
 
+@pytest.mark.parametrize(
+    ("engine", "address", "message"),
+    [
+        ("ray", "127.0.0.1:1", "cannot reach the ray cluster (Connection refused"),
+        ("dask", "tcp://127.0.0.1:1", "cannot reach the dask cluster (Connection refused"),
+        ("ray", "nowhere", "HOST:PORT (ray) or tcp://HOST:PORT (dask)"),
+        ("local", "127.0.0.1:1", "for --engine dask or ray"),
+    ],
+)
+def test_an_unreachable_cluster_is_refused_and_leaves_nothing(tmp_path, engine, address, message):
+    """Ray hung past 150 s on a wrong address; Dask gave up after 30 s, leaving an empty store
+    that blocked a rerun. Refused in one line, before anything is written."""
+    out = tmp_path / "out"
+    result = servoqp("campaign", write(tmp_path), "--out", out, "--engine", engine,
+                     "--address", address, "--quiet")  # fmt: skip
+    assert result.returncode == 2, result.stderr
+    assert message in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
 def test_dask_gives_the_rows_of_one_process(reference, tmp_path):
     pytest.importorskip("distributed")
     from distributed import LocalCluster

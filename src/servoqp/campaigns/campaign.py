@@ -332,6 +332,8 @@ def run_campaign(
             f"{out} holds a campaign already: --resume to go on with it, or another --out."
         )
     runs = schedule(spec, base_dir, scenes=scenes, controllers=controllers)
+    if address is not None:  # before anything is written: a wrong address leaves no store
+        reachable(address, engine)
     out.mkdir(parents=True, exist_ok=True)
     try:
         store = CampaignStore(db, spec.digest())
@@ -353,6 +355,40 @@ def run_campaign(
         bar.update(1)
     bar.close()
     return store
+
+
+CONNECT_TIMEOUT_S = 10.0
+"""How long a cluster's address is tried before the campaign is refused, s."""
+
+
+def reachable(address: str, engine: str) -> None:
+    """Refuse a cluster address that does not answer within :data:`CONNECT_TIMEOUT_S`.
+
+    ``HOST:PORT`` (Ray), or with a scheme (Dask's ``tcp://HOST:PORT``): a TCP connection is
+    opened and closed, which neither engine bounds in time on its own (Ray tried past 150 s).
+
+    Raises:
+        ConfigError: naming the address, what was wrong, and the time tried.
+    """
+    import socket
+
+    if engine == "local":
+        raise ConfigError("--address: for --engine dask or ray (the local pool has none).")
+    where = address.split("://", 1)[-1]
+    host, _, port = where.rpartition(":")
+    if not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise ConfigError(
+            f"--address {address}: HOST:PORT (ray) or tcp://HOST:PORT (dask), a port 1-65535."
+        )
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=CONNECT_TIMEOUT_S):
+            pass
+    except OSError as exc:
+        reason = "no answer" if isinstance(exc, TimeoutError) else exc.strerror or str(exc)
+        raise ConfigError(
+            f"--address {address}: cannot reach the {engine} cluster ({reason}; tried for up "
+            f"to {CONNECT_TIMEOUT_S:g} s); nothing was written."
+        ) from None
 
 
 def default_workers() -> int:
