@@ -37,6 +37,10 @@ MAX_RENDERED_PIXELS = 4096 * 4096
 """The largest image the camera from pixels renders (features: detection), px: a frame of
 this size and its noise bank hold about 300 MB."""
 
+MAX_OBSTACLES = 1000
+"""The most obstacles a scene holds: a laser's scan costs beams x obstacles (10,000 obstacles
+made law (15) simulate 5 s in 73 s)."""
+
 MAX_BLUR_PX = 50.0
 """The widest Gaussian blur of a rendered image, px (its kernel spans six of these)."""
 
@@ -245,8 +249,9 @@ class SceneConfig(StrictModel):
     )
     obstacles: list[ObstacleConfig] = Field(
         default_factory=list,
+        max_length=MAX_OBSTACLES,
         description="Vertical circles and convex polygons on the world's xy plane; the laser "
-        "sees them.",
+        "sees them (at most 1000: each scan casts every beam against every obstacle).",
     )
 
 
