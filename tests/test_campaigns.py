@@ -354,6 +354,16 @@ def test_an_unreachable_cluster_is_refused_and_leaves_nothing(tmp_path, engine, 
     assert not out.exists()
 
 
+def test_workers_are_bounded_by_the_cores(tmp_path):
+    """--workers 100000 forked over 3,000 processes on a 2-core machine: refused up front."""
+    cores = os.cpu_count() or 1
+    out = tmp_path / "out"
+    result = servoqp("campaign", write(tmp_path), "--out", out, "--workers", cores + 1)
+    assert result.returncode == 2, result.stderr
+    assert f"--workers {cores + 1}: 1 to {cores}, the machine's {cores} cores" in result.stderr
+    assert not out.exists()
+
+
 def test_dask_gives_the_rows_of_one_process(reference, tmp_path):
     pytest.importorskip("distributed")
     from distributed import LocalCluster

@@ -653,8 +653,8 @@ def detect(source: str, scenario: str, max_frames: int | None) -> None:
     "--workers",
     type=click.IntRange(min=1),
     default=None,
-    help="Processes of the local pool, or of a local Dask or Ray cluster (default: "
-    "the machine's cores).",
+    help="Processes of the local pool, or of a local Dask or Ray cluster (default and most: "
+    "the machine's cores; with --address, at most 4096).",
 )
 @click.option(
     "--engine",

@@ -324,6 +324,16 @@ def run_campaign(
     """
     if engine not in ENGINES:
         raise ConfigError(f"--engine {engine!r}: one of {', '.join(ENGINES)}.")
+    cores = default_workers()
+    most = cores if address is None else MAX_REMOTE_WORKERS
+    if not 1 <= workers <= most:
+        where = (
+            f"the machine's {cores} cores (a local pool, or a local {engine} cluster: more "
+            "processes than cores only slow each run down)"
+            if address is None
+            else f"{MAX_REMOTE_WORKERS} for a cluster's address"
+        )
+        raise ConfigError(f"--workers {workers}: 1 to {most}, {where}.")
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out}: a file, not a directory.")
     db = out / "campaign.sqlite"
@@ -356,6 +366,10 @@ def run_campaign(
     bar.close()
     return store
 
+
+MAX_REMOTE_WORKERS = 4096
+"""The most workers a campaign keeps busy on a cluster's address (the runs in flight are
+:data:`WINDOW` times as many)."""
 
 CONNECT_TIMEOUT_S = 10.0
 """How long a cluster's address is tried before the campaign is refused, s."""
