@@ -23,7 +23,7 @@ from servoqp.campaigns.campaign import WINDOW, plan, run_campaign, schedule, wil
 from servoqp.campaigns.runs import evaluate, sign_changes_per_second
 from servoqp.campaigns.scenes import BASE_RADIUS, SceneSampler, passable
 from servoqp.campaigns.spec import CampaignSpec, SuccessConfig, load_campaign
-from servoqp.campaigns.store import without_paths
+from servoqp.campaigns.store import CampaignStore, without_paths
 from servoqp.exceptions import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -49,6 +49,16 @@ def write(tmp_path: Path, **changes) -> Path:
     file = tmp_path / "campaign.yaml"
     file.write_text(yaml.safe_dump(data, sort_keys=False))  # the levels in their order
     return file
+
+
+def stored(spec_file: Path, out: Path) -> list[dict]:
+    """The rows of the campaign of ``spec_file`` in ``out``'s store (closed again)."""
+    spec, base = load_campaign(spec_file)
+    store = CampaignStore(out / "campaign.sqlite", SceneSampler(spec, base).digest())
+    try:
+        return store.rows()
+    finally:
+        store.close()
 
 
 def comparable(rows):
@@ -279,10 +289,8 @@ def test_a_killed_campaign_resumes_with_nothing_lost_or_repeated(reference, tmp_
     assert "holds a campaign already: --resume" in again.stderr
     resumed = servoqp("campaign", spec_file, "--out", out, "--resume", "--quiet", "--workers", "1")
     assert resumed.returncode == 0, resumed.stderr
-    spec, _ = load_campaign(spec_file)
-    from servoqp.campaigns.store import CampaignStore
-
-    store = CampaignStore(db, spec.digest())
+    spec, base = load_campaign(spec_file)
+    store = CampaignStore(db, SceneSampler(spec, base).digest())
     assert comparable(store.rows()) == comparable(reference)  # in key order, once each
     busy = servoqp("campaign", spec_file, "--out", out, "--resume")  # while this holds it
     assert busy.returncode == 2
@@ -354,6 +362,39 @@ def test_an_unreachable_cluster_is_refused_and_leaves_nothing(tmp_path, engine, 
     assert not out.exists()
 
 
+def test_the_digest_holds_the_base_scenario_and_the_robot_files(tmp_path):
+    """--resume digested the campaign's text only: after the base was edited (v 0.9 to 0.1, dt
+    0.01 to 0.02) it mixed old and new rows. The digest now holds the base as resolved and the
+    robot's description files: an edit of either makes a resume refused (holds another)."""
+    base = tmp_path / "base.yaml"
+    original = (ROOT / "configs" / "paper_method2.yaml").read_text()
+    base.write_text(original)
+    spec, where = load_campaign(write(tmp_path, base=str(base)))
+    first = SceneSampler(spec, where).digest()
+    assert SceneSampler(spec, where).digest() == first  # the same base: the same campaign
+    for old, new in (("v: 0.9", "v: 0.1"), ("dt: 0.01", "dt: 0.02")):
+        assert old in original
+        base.write_text(original.replace(old, new, 1))
+        assert SceneSampler(spec, where).digest() != first, new
+    base.write_text(original)
+    files = SceneSampler(spec, where).robot_files()
+    assert any(f.suffix == ".urdf" for f in files), files
+    urdf = tmp_path / "robot.urdf"  # a copy of the robot's URDF, named by a planar config
+    source = next(f for f in files if f.suffix == ".urdf")
+    urdf.write_text(source.read_text())
+    planar = tmp_path / "planar.yaml"
+    planar_source = next(f for f in files if f.suffix == ".yaml")
+    planar.write_text(planar_source.read_text().replace(source.name, str(urdf)))
+    assert str(urdf) in planar.read_text()
+    data = yaml.safe_load(original)
+    data.setdefault("robot", {})["planar_config"] = str(planar)
+    base.write_text(yaml.safe_dump(data))
+    copied = SceneSampler(spec, where).digest()
+    assert urdf in SceneSampler(spec, where).robot_files()
+    urdf.write_text(source.read_text().replace("<robot", "<!-- edited -->\n<robot", 1))
+    assert SceneSampler(spec, where).digest() != copied  # the same base text, another URDF
+
+
 def test_workers_are_bounded_by_the_cores(tmp_path):
     """--workers 100000 forked over 3,000 processes on a 2-core machine: refused up front."""
     cores = os.cpu_count() or 1
@@ -395,12 +436,7 @@ def test_the_report_and_a_reproducer_that_replays_the_numbers(tmp_path):
     assert "not_converged 1" in report
     for figure in ("success", "min_clearance", "time_to_converge", "path_length", "gallery"):
         assert (out / "figures" / f"{figure}.png").stat().st_size > 1000
-    spec, _ = load_campaign(spec_file)
-    from servoqp.campaigns.store import CampaignStore
-
-    rows = {
-        r["controller"]: r for r in CampaignStore(out / "campaign.sqlite", spec.digest()).rows()
-    }
+    rows = {r["controller"]: r for r in stored(spec_file, out)}
     reproducer = out / "reproducers" / "scene00000-law15.yaml"
     replay = servoqp("run", reproducer, "--out", tmp_path / "replay", "--quiet", "--no-figures")
     assert replay.returncode == 0, replay.stderr
@@ -425,12 +461,7 @@ def test_fault_levels_each_run_every_scene_and_the_report_has_their_table(tmp_pa
     out = tmp_path / "out"
     result = servoqp("campaign", spec_file, "--out", out, "--quiet", "--workers", "2")
     assert result.returncode == 0, result.stderr
-    spec, _ = load_campaign(spec_file)
-    from servoqp.campaigns.store import CampaignStore
-
-    rows = {
-        r["fault_level"]: r for r in CampaignStore(out / "campaign.sqlite", spec.digest()).rows()
-    }
+    rows = {r["fault_level"]: r for r in stored(spec_file, out)}
     assert set(rows) == {"none", "frames"}
     assert rows["none"]["fault_fraction"] == 0.0
     assert abs(rows["frames"]["fault_fraction"] - 0.2) < 0.05

@@ -53,6 +53,7 @@ class Schedule:
     Attributes:
         total: How many runs it holds.
         dropped: The indices of the scenes dropped as impassable so far.
+        digest: A hash of all its rows depend on (:meth:`SceneSampler.digest`).
     """
 
     def __init__(
@@ -81,6 +82,7 @@ class Schedule:
         self.total = len(self._chosen) * (
             count * len(self._levels) + min(spec.free_scenes(), count)
         )
+        self.digest = self._sampler.digest()  # what a resumed store must have been run on
         self.dropped: list[int] = []
         self._scenes = self._sampler.iter_scenes(count, self.dropped)
         self._first = self._jobs(0, next(self._scenes))  # every controller checked on it
@@ -346,7 +348,7 @@ def run_campaign(
         reachable(address, engine)
     out.mkdir(parents=True, exist_ok=True)
     try:
-        store = CampaignStore(db, spec.digest())
+        store = CampaignStore(db, runs.digest)
     except StoreInUseError as exc:
         raise ConfigError(f"--out: {exc}.") from None
     except ValueError as exc:

@@ -10,6 +10,8 @@ start, to the base's place at the goal, to the target or to each other.
 from __future__ import annotations
 
 import copy
+import hashlib
+import json
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -113,6 +115,32 @@ class SceneSampler:
         target = config.scene.target
         self.side = target.side
         self.desired_distance = target.desired_distance
+
+    def digest(self) -> str:
+        """A hash of all a row depends on: a resumed campaign must be the same one.
+
+        The campaign's content, its base scenario as resolved (every default filled in, so an
+        edit of the base file shows), and the bytes of the robot's description files (its URDF,
+        its planar configuration or SRDF).
+        """
+        parts = [
+            json.dumps(self.spec.model_dump(mode="json"), sort_keys=True),
+            json.dumps(self._scenario.config.model_dump(mode="json"), sort_keys=True),
+        ]
+        for file in self.robot_files():
+            parts.append(f"{file.name}:{hashlib.sha256(file.read_bytes()).hexdigest()}")
+        return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:16]
+
+    def robot_files(self) -> list[Path]:
+        """The files the base scenario's robot was read from."""
+        robot = self._scenario.robot
+        config = getattr(robot, "config", None)
+        found = [
+            getattr(robot, "urdf_path", None),
+            getattr(config, "source", None),
+            getattr(robot, "source", None),
+        ]
+        return sorted({Path(f).resolve() for f in found if f and Path(f).is_file()})
 
     def camera(self, theta: float, q1: float) -> tuple[float, float]:
         """The camera's position in the plane at the start, m."""

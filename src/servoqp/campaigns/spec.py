@@ -8,8 +8,6 @@ number of scenes, the workers or the engine. docs/campaigns.md describes the key
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 import re
 from pathlib import Path
@@ -249,11 +247,6 @@ class CampaignSpec(StrictModel):
                     "simulation keys only"
                 )
         return self
-
-    def digest(self) -> str:
-        """A hash of the campaign's content: a resumed campaign must be the same one."""
-        text = json.dumps(self.model_dump(mode="json"), sort_keys=True)
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def load_campaign(path: str | Path) -> tuple[CampaignSpec, Path]:

@@ -43,8 +43,8 @@ class CampaignStore:
 
     Args:
         path: The SQLite file (created if missing).
-        digest: The campaign's :meth:`~servoqp.campaigns.spec.CampaignSpec.digest`: a store
-            of another campaign is refused.
+        digest: The campaign's :meth:`~servoqp.campaigns.scenes.SceneSampler.digest`: a
+            store of another campaign, or of this one on another base, is refused.
     """
 
     def __init__(self, path: Path, digest: str) -> None:
