@@ -215,3 +215,31 @@ def test_ctrl_c_during_a_run_exits_130_and_leaves_nothing(tmp_path):
     assert "Traceback" not in err
     assert not out.exists()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging left
+
+
+def test_duration_runs_a_short_trial_checked_as_its_key(tmp_path):
+    out = tmp_path / "short"
+    result = servoqp("run", "paper_method2", "--duration", "1.5", "--out", out, "--quiet",
+                     "--no-figures")  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert "completed after 1.5 s simulated" in result.stdout
+    resolved = yaml.safe_load((out / "config.resolved.yaml").read_text())
+    assert resolved["simulation"]["duration"] == 1.5
+    with (out / "log.csv").open() as log:
+        assert sum(1 for _ in log) == 1 + 150  # the header and 150 steps of 0.01 s
+    too_long = servoqp("run", "paper_method2", "--duration", "1e9", "--out", tmp_path / "long")
+    assert too_long.returncode == 2
+    assert "(--duration 1e+09): simulation: 1000000000.0 s at dt = 0.01 s is 1e+11 steps" in (
+        too_long.stderr
+    )
+    assert not (tmp_path / "long").exists()
+
+
+def test_an_out_the_system_refuses_is_found_before_simulating(tmp_path):
+    """--out /proc/x passed os.access as root and failed after the whole simulation, naming the
+    hidden staging path; it is now tried (a directory made and removed) before anything runs."""
+    result = servoqp("run", "paper_method2", "--out", "/proc/servoqp-x")
+    assert result.returncode == 2
+    assert result.stderr.startswith("error: --out /proc/servoqp-x: /proc cannot be written in (")
+    assert "%" not in result.stderr  # no step was simulated
+    assert ".servoqp-x." not in result.stderr

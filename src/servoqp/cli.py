@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -111,6 +112,12 @@ def checked_output(path: Path, option: str, kind: str) -> Path:
         raise ServoqpError(f"{option} {path}: {existing} is a file, not a directory.")
     if not os.access(existing, os.W_OK | os.X_OK):
         raise ServoqpError(f"{option} {path}: {existing} cannot be written in.")
+    try:  # as the outputs will be (os.access says yes to root on /proc, to a read-only mount)
+        os.rmdir(tempfile.mkdtemp(prefix=".servoqp-probe-", dir=existing))
+    except OSError as exc:
+        raise ServoqpError(
+            f"{option} {path}: {existing} cannot be written in ({exc.strerror or exc})."
+        ) from None
     return path
 
 
@@ -197,6 +204,13 @@ SERVE_FOR = click.option(
 @click.option("--no-figures", is_flag=True, help="Skip the figures.")
 @click.option("--quiet", is_flag=True, help="No progress bar, only the summary line.")
 @click.option(
+    "--duration",
+    type=float,
+    default=None,
+    metavar="SECONDS",
+    help="Simulate this long instead of the file's simulation.duration (a short trial).",
+)
+@click.option(
     "--frames",
     is_flag=True,
     help="Also write camera.mp4: the camera's frames with the features measured (green) and "
@@ -210,6 +224,7 @@ def run(
     realtime: bool,
     no_figures: bool,
     quiet: bool,
+    duration: float | None,
     frames: bool,
     serve_for: float | None,
 ) -> None:
@@ -219,7 +234,7 @@ def run(
 
     if out is not None:  # before the scenario is even read
         checked_output(out, "--out", "directory")
-    scenario = load(config)
+    scenario = load(config, duration=duration)
     name = scenario.config.name
     directory = (
         out if out is not None else checked_output(Path("runs") / name, "--out", "directory")

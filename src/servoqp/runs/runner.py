@@ -121,13 +121,24 @@ def _prepare(out: Path) -> None:
         )
 
 
-def load(path: Path | str) -> Scenario:
+def load(path: Path | str, *, duration: float | None = None) -> Scenario:
     """Read, validate and build a scenario file (of the paper's robot or of any robot), or a
-    bundled scenario by its name (``paper_method2``)."""
-    from servoqp.config.loader import find_file, load_scenario
+    bundled scenario by its name (``paper_method2``).
+
+    ``duration``: the simulated time instead of the file's ``simulation.duration``, s (checked
+    as that key is: a positive, finite time of at most 10 million steps).
+    """
+    from servoqp.config.loader import find_file, load_scenario, load_yaml, scenario_from_mapping
 
     file = find_file(path)
-    return build_scenario(load_scenario(file), file.parent, file)
+    if duration is None:
+        return build_scenario(load_scenario(file), file.parent, file)
+    data = load_yaml(file)
+    if not isinstance(data, dict):
+        return build_scenario(load_scenario(file), file.parent, file)  # its own error
+    simulation = data.get("simulation")
+    data["simulation"] = {**(simulation if isinstance(simulation, dict) else {}), "duration": duration}
+    return build_scenario(scenario_from_mapping(data, f"{file} (--duration {duration:g})"), file.parent, file)
 
 
 def read_states(directory: Path, scenario: Scenario) -> tuple[np.ndarray, float]:
