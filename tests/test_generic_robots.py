@@ -295,8 +295,12 @@ def test_bad_input_on_generic_robots(panda, tmp_path):
         RobotModel.from_example_robot_data("panda", locked_joints={"panda_finger_joint3": 0.0})
     with pytest.raises(RobotDescriptionError, match="URDF file not found"):
         RobotModel.from_urdf(tmp_path / "missing.urdf")
-    with pytest.raises(StateError, match="no reference configuration 'home'"):
+    with pytest.raises(StateError, match=r"no posture 'home'\. Known: neutral, default\."):
         panda.reference_configuration("home")
+    # One set of names everywhere (initial.posture, a posture task, the Python API): neutral
+    # and the SRDF's ('neutral' gave "Known: none" here, "known: initial" in a posture task).
+    np.testing.assert_array_equal(panda.reference_configuration("neutral"), panda.neutral())
+    assert panda.posture_names() == ["neutral", "default"]
     with pytest.raises(ConfigError, match=r"4 limits for a robot with 7 inputs"):
         VelocityBounds([1.0, 1.0, 1.0, 1.0]).bounds(ControlContext.at(panda, panda.neutral()))
 

@@ -424,3 +424,18 @@ def test_a_target_out_of_view_ends_target_lost_on_the_paper_robot(tmp_path):
         "the target was never in the camera's image (200 of 200 steps out of view)"
         in (metrics["message"])
     )
+
+
+def test_posture_names_are_one_set_everywhere():
+    """neutral and the SRDF's postures, in initial.posture and in a posture task alike."""
+    data = panda(initial={"posture": "neutral", "joints": {"panda_joint4": -1.0}})
+    data["controller"]["tasks"][1]["target"] = "neutral"
+    scenario = build(data)
+    expected = scenario.robot.neutral()
+    expected[scenario.robot.configuration_index("panda_joint4")] = -1.0  # 0 is beyond its limit
+    np.testing.assert_array_equal(scenario.q0, expected)
+    data["controller"]["tasks"][1]["target"] = "home"
+    assert "target: no posture 'home'; known: initial, neutral, default." in errors_of(data)
+    assert "posture: no posture 'home'; known: neutral, default." in errors_of(
+        panda(initial={"posture": "home"})
+    )

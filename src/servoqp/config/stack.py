@@ -313,8 +313,8 @@ class PostureSpec(TaskSpecBase):
     type: Literal["posture"]
     target: str = Field(
         "initial",
-        description="'initial' (the initial state) or a posture of the robot's SRDF (default, "
-        "half_sitting, ...).",
+        description="'initial' (the initial state), 'neutral' (Pinocchio's neutral "
+        "configuration) or a posture of the robot's SRDF (default, half_sitting, ...).",
     )
     joints: dict[str, float] = Field(
         default_factory=dict,
@@ -328,11 +328,11 @@ class PostureSpec(TaskSpecBase):
         if self.target == "initial":
             q = np.array(env.q0, dtype=np.float64)
         else:
-            postures = getattr(robot, "reference_configurations", {})
-            if self.target not in postures:
-                known = ", ".join(["initial", *sorted(postures)])
+            names = robot.posture_names() if hasattr(robot, "posture_names") else []
+            if self.target not in names:
+                known = ", ".join(["initial", *names])
                 raise ConfigError(f"target: no posture '{self.target}'; known: {known}.")
-            q = np.array(postures[self.target], dtype=np.float64)
+            q = np.array(robot.reference_configuration(self.target), dtype=np.float64)
         for joint, value in self.joints.items():
             q[robot.configuration_index(joint)] = value
         return {"target": q}

@@ -363,17 +363,27 @@ class RobotModel:
         """Pinocchio's neutral configuration (zero joint angles, identity base)."""
         return np.asarray(pin.neutral(self.model))
 
+    def posture_names(self) -> list[str]:
+        """The postures a scenario or a posture task may name.
+
+        ``neutral`` (Pinocchio's neutral configuration) and the SRDF's (``default``,
+        ``half_sitting``, ...); a posture task also takes ``initial``.
+        """
+        return ["neutral", *sorted(set(self.reference_configurations) - {"neutral"})]
+
     def reference_configuration(self, key: str) -> FloatArray:
-        """A named configuration from the SRDF (e.g. ``half_sitting``).
+        """A named posture: ``neutral``, or one from the SRDF (e.g. ``half_sitting``).
 
         Raises:
-            StateError: listing the known names.
+            StateError: listing the known names (:meth:`posture_names`).
         """
+        if key == "neutral" and key not in self.reference_configurations:
+            return self.neutral()
         if key not in self.reference_configurations:
-            known = self.reference_configurations
+            known = self.posture_names()
             raise StateError(
-                f"{self.source}: no reference configuration '{key}'.{did_you_mean(key, known)} "
-                f"Known: {', '.join(sorted(known)) or 'none'}."
+                f"{self.source}: no posture '{key}'.{did_you_mean(key, known)} "
+                f"Known: {', '.join(known)}."
             )
         reference: FloatArray = self.reference_configurations[key].copy()
         return reference

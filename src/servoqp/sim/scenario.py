@@ -603,13 +603,10 @@ def _load_model(config: ScenarioConfig, base: Path, where: str) -> RobotModel:
 def _initial_configuration(config: ScenarioConfig, robot: RobotModel) -> FloatArray:
     initial = config.initial
     posture = initial.posture or "neutral"
-    if posture == "neutral":
-        q = robot.neutral()
-    else:
-        if posture not in robot.reference_configurations:
-            known = ", ".join(["neutral", *sorted(robot.reference_configurations)])
-            raise ConfigError(f"posture: no posture '{posture}'; known: {known}.")
-        q = robot.reference_configuration(posture)
+    if posture not in robot.posture_names():
+        known = ", ".join(robot.posture_names())
+        raise ConfigError(f"posture: no posture '{posture}'; known: {known}.")
+    q = robot.reference_configuration(posture)
     q = np.array(q, dtype=np.float64)
     for joint, value in initial.joints.items():
         q[robot.configuration_index(joint)] = value
