@@ -439,3 +439,34 @@ def test_posture_names_are_one_set_everywhere():
     assert "posture: no posture 'home'; known: neutral, default." in errors_of(
         panda(initial={"posture": "home"})
     )
+
+
+def test_a_urdf_whose_meshes_are_missing_is_reported_by_check_and_refused_by_a_viewer(tmp_path):
+    """check passed it, then run --viewer html failed after the simulation with Pinocchio's
+    text. check now warns (the run itself needs no mesh); a viewer is refused up front."""
+    from pathlib import Path
+
+    source = Path(__file__).parents[1] / "robot_description" / "pioneer_pan.urdf"
+    urdf = tmp_path / "pioneer_meshes.urdf"
+    text = source.read_text()
+    link = text.index("<link", text.index("<robot"))
+    urdf.write_text(text[:link] + (
+        '<link name="decor"><visual><geometry><mesh filename="package://nowhere/base.stl"/>'
+        '</geometry></visual></link>\n'
+        '  <joint name="decor_mount" type="fixed"><parent link="base_link"/>'
+        '<child link="decor"/></joint>\n  '
+    ) + text[link:])  # fmt: skip
+    data = yaml.safe_load((CONFIGS / "pioneer_pan.yaml").read_text())
+    data["robot"]["urdf"] = str(urdf)
+    data["simulation"]["duration"] = 0.5
+    config = tmp_path / "meshes.yaml"
+    config.write_text(yaml.safe_dump(data))
+    checked = servoqp("check", config)
+    assert checked.returncode == 0, checked.stderr
+    assert "names 1 mesh file not on disk (first: package://nowhere/base.stl)" in checked.stderr
+    assert "robot.package_dirs" in checked.stderr
+    viewed = servoqp("run", config, "--out", tmp_path / "out", "--viewer", "html")
+    assert viewed.returncode == 2
+    assert viewed.stderr.startswith("error: --viewer html: ")
+    assert "%" not in viewed.stderr  # refused before a step was simulated
+    assert not (tmp_path / "out").exists()

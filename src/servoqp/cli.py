@@ -121,6 +121,23 @@ def checked_output(path: Path, option: str, kind: str) -> Path:
     return path
 
 
+def _meshes_missing(scenario: Any) -> str:
+    """What the viewer would miss of the robot's meshes, as a sentence ("" when none)."""
+    from servoqp.robot.description import missing_meshes
+
+    urdf = getattr(scenario.robot, "urdf_path", None)
+    if urdf is None:
+        return ""
+    missing = missing_meshes(Path(urdf), scenario.package_dirs)
+    if not missing:
+        return ""
+    return (
+        f"{urdf} names {_count(len(missing), 'mesh file')} not on disk (first: {missing[0]}): the "
+        "run simulates, but a viewer cannot draw the robot; give the directory holding its "
+        "package in robot.package_dirs."
+    )
+
+
 def _show(value: float | None, unit: str = "", digits: int = 3) -> str:
     return "n/a" if value is None else f"{value:.{digits}f}{unit}"
 
@@ -240,6 +257,10 @@ def run(
         out if out is not None else checked_output(Path("runs") / name, "--out", "directory")
     )
     chosen = viewer if viewer is not None else scenario.config.outputs.viewer
+    if chosen in ("html", "meshcat"):
+        meshes = _meshes_missing(scenario)
+        if meshes:  # before the simulation, not after it
+            raise ServoqpError(f"--viewer {chosen}: {meshes}")
     if realtime and chosen != "meshcat":
         raise click.UsageError("--realtime paces the live viewer: give it with --viewer meshcat.")
     if frames and (scenario.interaction is None or scenario.config.robot.type != "paper"):
@@ -406,6 +427,9 @@ def check(configs: tuple[Path, ...]) -> None:
             f"{path}: ok ({scenario.robot.name}, {law}, {scenario.params.steps} steps of "
             f"{scenario.params.dt} s, {_count(len(scenario.scene.obstacles), 'obstacle')})"
         )
+        meshes = _meshes_missing(scenario)
+        if meshes:  # it runs; the viewer cannot draw it
+            click.echo(f"{path}: warning: {meshes}", err=True)
     if failures:
         for failure in failures:
             click.echo(failure, err=True)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -194,6 +194,33 @@ def check_urdf_file(path: Path) -> None:
     if root.find("link") is None:
         raise RobotDescriptionError(f"{path}: the URDF has no <link> element.")
     _check_urdf_tree(root, path)
+
+
+def missing_meshes(urdf: Path, package_dirs: Sequence[Path] = ()) -> list[str]:
+    """The meshes a URDF names (visual and collision) that are not on disk.
+
+    Found as Pinocchio looks for them: ``package://NAME/rest`` as ``DIR/NAME/rest`` for each
+    of ``package_dirs`` and the URDF's ancestors; ``file://`` and absolute paths as they are; a
+    relative path beside the URDF.
+    """
+    try:
+        root = ET.parse(urdf).getroot()
+    except (OSError, ET.ParseError):
+        return []
+    dirs = [*package_dirs, *urdf.resolve().parents]
+    missing = []
+    for mesh in root.iter("mesh"):
+        name = mesh.get("filename", "")
+        if name.startswith("package://"):
+            rest = name[len("package://") :]
+            found = any((d / rest).is_file() for d in dirs)
+        elif name.startswith("file://"):
+            found = Path(name[len("file://") :]).is_file()
+        else:
+            found = (urdf.parent / name).is_file()
+        if name and not found and name not in missing:
+            missing.append(name)
+    return missing
 
 
 def _check_urdf_tree(root: ET.Element, path: Path) -> None:
