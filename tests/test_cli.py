@@ -243,3 +243,28 @@ def test_an_out_the_system_refuses_is_found_before_simulating(tmp_path):
     assert result.stderr.startswith("error: --out /proc/servoqp-x: /proc cannot be written in (")
     assert "%" not in result.stderr  # no step was simulated
     assert ".servoqp-x." not in result.stderr
+
+
+def test_info_shows_any_robot_in_tables():
+    """`servoqp info ROBOT`: a URDF or an example-robot-data name (it failed on any URDF but
+    the paper's, on its locked joints)."""
+    ur5 = servoqp("info", "ur5")
+    assert ur5.returncode == 0, ur5.stderr
+    lines = ur5.stdout.splitlines()
+    assert "Postures: neutral" in lines
+    assert any(line.split()[:5] == ["shoulder_pan_joint", "revolute", "z", "-6.283", "6.283"]
+               for line in lines)  # fmt: skip
+    assert "Collision geometry: 8 objects" in ur5.stdout
+    assert "/../" not in ur5.stdout  # paths shown normalised
+    tool = next(line for line in lines if line.split()[:1] == ["tool0"])
+    assert tool.split()[2:5] == ["+0.817", "+0.191", "-0.005"]  # its position at neutral, m
+    pioneer = servoqp("info", "robot_description/pioneer_pan.urdf", "--base", "unicycle")
+    assert pioneer.returncode == 0, pioneer.stderr
+    assert "inputs: 5 (v, omega, qdot_left_wheel_joint, qdot_pan_joint" in pioneer.stdout
+    assert "Collision geometry: none (the URDF has no <collision> elements)." in pioneer.stdout
+    wrong = servoqp("info", "pandas")
+    assert wrong.returncode == 2
+    assert "Did you mean 'panda'?" in wrong.stderr
+    posture = servoqp("info", "panda", "--posture", "home")
+    assert posture.returncode == 2
+    assert "no posture 'home'. Known: neutral, default." in posture.stderr

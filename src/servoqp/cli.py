@@ -11,6 +11,8 @@ import math
 import os
 import sys
 import tempfile
+import warnings
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -36,15 +38,46 @@ def cli() -> None:
 
 
 @cli.command()
-@click.option("--urdf", type=click.Path(path_type=Path), default=None, help="URDF file.")
+@click.argument("robot_name", metavar="[ROBOT]", required=False, default=None)
+@click.option(
+    "--base",
+    type=click.Choice(["fixed", "floating", "planar", "unicycle"]),
+    default=None,
+    help="With ROBOT: its base (default: fixed for a URDF, as example-robot-data says for its "
+    "robots).",
+)
+@click.option(
+    "--posture",
+    default="neutral",
+    show_default=True,
+    help="With ROBOT: the posture the frames are shown at (neutral or an SRDF's).",
+)
+@click.option(
+    "--urdf", type=click.Path(path_type=Path), default=None, help="The paper robot's URDF file."
+)
 @click.option(
     "--planar-config",
     type=click.Path(path_type=Path),
     default=None,
-    help="Planar-configuration YAML (default: robot_description/planar_config.yaml).",
+    help="The paper robot's planar-configuration YAML (default: "
+    "robot_description/planar_config.yaml).",
 )
-def info(urdf: Path | None, planar_config: Path | None) -> None:
-    """Show the robot: its parameters and its Jacobian at the home configuration."""
+def info(
+    robot_name: str | None,
+    base: str | None,
+    posture: str,
+    urdf: Path | None,
+    planar_config: Path | None,
+) -> None:
+    """Show a robot: ROBOT a URDF file or an example-robot-data name.
+
+    With ROBOT: its joints and limits, inputs, postures, frames (and where their z axes point)
+    and collision geometry, in tables. Without: the paper's robot, its parameters and its
+    Jacobian at the home configuration.
+    """
+    if robot_name is not None:
+        _robot_info(robot_name, base, posture)
+        return
     from servoqp.robot import INPUT_NAMES, load_robot
 
     robot = load_robot(urdf=urdf, planar_config=planar_config)
@@ -119,6 +152,98 @@ def checked_output(path: Path, option: str, kind: str) -> Path:
             f"{option} {path}: {existing} cannot be written in ({exc.strerror or exc})."
         ) from None
     return path
+
+
+def _robot_info(name: str, base: str | None, posture: str) -> None:
+    """``servoqp info ROBOT``: any robot, in tables."""
+    import pinocchio as pin
+
+    from servoqp.robot import RobotModel
+
+    path = Path(name)
+    if path.suffix == ".urdf" or path.exists():
+        robot = RobotModel.from_urdf(path, base=base or "fixed")  # type: ignore[arg-type]
+    else:
+        robot = RobotModel.from_example_robot_data(name, base=base)  # type: ignore[arg-type]
+    model = robot.model
+    q = robot.reference_configuration(posture)
+    click.echo(f"Robot: {robot.name} ({Path(robot.source).resolve()}), base: {robot.base}")
+    click.echo(
+        f"Configuration: nq = {robot.nq}; inputs: {robot.nu} ({', '.join(robot.input_names)})"
+    )
+    click.echo(f"Postures: {', '.join(robot.posture_names())}")
+    click.echo("")
+    rows = [("joint", "type", "lower", "upper", "velocity")]
+    first = 1 if robot.base == "fixed" else 2
+    for joint_id in range(first, model.njoints):
+        joint = model.joints[joint_id]
+        kind = _joint_kind(joint.shortname().removeprefix("JointModel"))
+        lower = model.lowerPositionLimit[joint.idx_q : joint.idx_q + joint.nq]
+        upper = model.upperPositionLimit[joint.idx_q : joint.idx_q + joint.nq]
+        velocity = model.velocityLimit[joint.idx_v : joint.idx_v + joint.nv]
+        limited = joint.nq == 1 and np.isfinite(lower[0]) and np.isfinite(upper[0])
+        rows.append((
+            str(model.names[joint_id]), kind,
+            f"{lower[0]:.4g}" if limited else "-", f"{upper[0]:.4g}" if limited else "-",
+            f"{velocity[0]:.4g}" if joint.nv == 1 else "-",
+        ))  # fmt: skip
+    click.echo("Joints (limits in rad or m, velocities in rad/s or m/s, from the URDF):")
+    click.echo(_table(rows))
+    click.echo("")
+    click.echo(f"Frames at posture '{posture}' (position in the world, m; z axis in the world):")
+    frames = [("frame", "type", "position", "z axis")]
+    for frame in model.frames:
+        if frame.type not in (pin.FrameType.BODY, pin.FrameType.OP_FRAME):
+            continue
+        placement = robot.frame_placement(q, frame.name)
+        z = placement.rotation[:, 2]
+        frames.append((
+            frame.name, "link" if frame.type == pin.FrameType.BODY else "frame",
+            " ".join(f"{v + 0.0:+.3f}" for v in placement.translation),
+            " ".join(f"{round(v, 2) + 0.0:+.2f}" for v in z),
+        ))  # fmt: skip
+    click.echo(_table(frames))
+    click.echo("")
+    urdf_file = robot.urdf_path
+    if urdf_file is None:
+        click.echo("Collision geometry: no URDF file to read it from.")
+        return
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            geometry = pin.buildGeomFromUrdf(
+                model, str(urdf_file), pin.GeometryType.COLLISION,
+                [str(p) for p in Path(urdf_file).resolve().parents],
+            )  # fmt: skip
+    except (RuntimeError, ValueError) as exc:
+        click.echo(f"Collision geometry: cannot be loaded ({exc}).")
+        return
+    if not geometry.geometryObjects:
+        click.echo("Collision geometry: none (the URDF has no <collision> elements).")
+        return
+    objects = [("collision object", "on frame", "shape")]
+    for item in geometry.geometryObjects:
+        shape = type(item.geometry).__name__ if item.geometry is not None else "?"
+        objects.append((item.name, str(model.frames[item.parentFrame].name), shape))
+    click.echo(f"Collision geometry: {len(geometry.geometryObjects)} objects")
+    click.echo(_table(objects))
+
+
+def _joint_kind(short: str) -> str:
+    """Pinocchio's joint type, in words: ``RZ`` revolute z, ``RUBY`` continuous y, ..."""
+    for prefix, word in (("RUB", "continuous"), ("R", "revolute"), ("P", "prismatic")):
+        if short.startswith(prefix) and short[len(prefix) :] in ("X", "Y", "Z", ""):
+            axis = short[len(prefix) :].lower()
+            return f"{word} {axis}" if axis else f"{word} (its axis)"
+    return short.lower()
+
+
+def _table(rows: Sequence[Sequence[str]]) -> str:
+    """Left-aligned columns, the first row a header."""
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    lines = ["  " + "  ".join(cell.ljust(w) for cell, w in zip(row, widths, strict=True))
+             for row in rows]  # fmt: skip
+    return "\n".join(line.rstrip() for line in lines)
 
 
 def _meshes_missing(scenario: Any) -> str:
