@@ -44,7 +44,7 @@ $(STAMP): pyproject.toml requirements/dev.lock | $(PY)
 
 run: $(RUN_STAMP)
 	$(VENV)/bin/servoqp info
-	$(VENV)/bin/servoqp run configs/paper_method2.yaml --out runs/paper_method2 --viewer html
+	$(VENV)/bin/servoqp run configs/paper_method2.yaml --out runs/paper_method2 --viewer html --force
 
 lint: $(STAMP)
 	$(call checks,$(VENV))

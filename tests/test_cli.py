@@ -268,3 +268,20 @@ def test_info_shows_any_robot_in_tables():
     posture = servoqp("info", "panda", "--posture", "home")
     assert posture.returncode == 2
     assert "no posture 'home'. Known: neutral, default." in posture.stderr
+
+
+def test_a_finished_run_is_kept_unless_force(tmp_path):
+    """A finished run's directory was replaced without a word; now refused, --force replaces."""
+    out = tmp_path / "run"
+    first = servoqp("run", "paper_method2", "--duration", "0.2", "--out", out, "--quiet",
+                    "--no-figures")  # fmt: skip
+    assert first.returncode == 0, first.stderr
+    before = (out / "summary.json").read_text()
+    again = servoqp("run", "paper_method2", "--duration", "0.3", "--out", out, "--quiet")
+    assert again.returncode == 2
+    assert "holds a finished run (summary.json); --force replaces it" in again.stderr
+    assert (out / "summary.json").read_text() == before  # kept
+    forced = servoqp("run", "paper_method2", "--duration", "0.3", "--out", out, "--quiet",
+                     "--no-figures", "--force")  # fmt: skip
+    assert forced.returncode == 0, forced.stderr
+    assert "completed after 0.3 s simulated" in forced.stdout

@@ -346,6 +346,12 @@ SERVE_FOR = click.option(
 @click.option("--no-figures", is_flag=True, help="Skip the figures.")
 @click.option("--quiet", is_flag=True, help="No progress bar, only the summary line.")
 @click.option(
+    "--force",
+    is_flag=True,
+    help="Replace the finished run already in the output directory (without it, such a "
+    "directory is refused and kept).",
+)
+@click.option(
     "--duration",
     type=float,
     default=None,
@@ -366,6 +372,7 @@ def run(
     realtime: bool,
     no_figures: bool,
     quiet: bool,
+    force: bool,
     duration: float | None,
     frames: bool,
     serve_for: float | None,
@@ -381,6 +388,13 @@ def run(
     directory = (
         out if out is not None else checked_output(Path("runs") / name, "--out", "directory")
     )
+    from servoqp.runs.runner import OUTPUT_MARKER
+
+    if (directory / OUTPUT_MARKER).is_file() and not force:  # a finished run is kept
+        raise ServoqpError(
+            f"--out {directory}: holds a finished run ({OUTPUT_MARKER}); --force replaces it, "
+            "or give another --out."
+        )
     chosen = viewer if viewer is not None else scenario.config.outputs.viewer
     if chosen in ("html", "meshcat"):
         meshes = _meshes_missing(scenario)
