@@ -286,3 +286,24 @@ def test_run_frames_writes_the_camera_s_images_with_what_was_measured(tmp_path):
     assert refused.returncode == 2
     assert "--frames: " in refused.stderr
     assert not (tmp_path / "p").exists()
+
+
+def test_the_marker_to_print_is_the_one_the_detector_finds(tmp_path):
+    """`servoqp marker`: the scenario's marker as a PNG at its print size (the target's side)."""
+    import cv2
+    from PIL import Image
+
+    from servoqp.sensors.fiducial import MarkerDetector
+    from test_run_outputs import servoqp
+
+    out = tmp_path / "marker.png"
+    result = servoqp("marker", "--out", out, "--dpi", "100")
+    assert result.returncode == 0, result.stderr
+    image = Image.open(out)
+    assert image.size == (2953, 2953)  # 0.5 m = 1969 px at 100 dpi, a quarter of it each side
+    assert round(image.info["dpi"][0]) == 100
+    small = cv2.resize(np.asarray(image), (320, 320), interpolation=cv2.INTER_AREA)
+    canvas = np.full((480, 640), 255, dtype=np.uint8)
+    canvas[80:400, 160:480] = small
+    assert MarkerDetector(MarkerSpec()).detect(canvas) is not None  # DICT_4X4_50, id 0
+    assert servoqp("marker", "--out", tmp_path / "x.png", "--dpi", "5000").returncode == 2

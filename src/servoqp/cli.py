@@ -819,6 +819,55 @@ def detect(source: str, scenario: str, max_frames: int | None) -> None:
 
 
 @cli.command()
+@click.option("--out", type=click.Path(path_type=Path), required=True, help="The PNG to write.")
+@click.option(
+    "--scenario",
+    default="paper_method2_detection",
+    show_default=True,
+    help="The scenario whose marker (sensors.camera.marker) and target side are printed.",
+)
+@click.option(
+    "--dpi",
+    type=click.IntRange(50, 1200),
+    default=300,
+    show_default=True,
+    help="Print resolution.",
+)
+def marker(out: Path, scenario: str, dpi: int) -> None:
+    """Write the scenario's marker as a PNG to print at 100 %: its square the target's side."""
+    from PIL import Image
+
+    from servoqp.runs.runner import load
+    from servoqp.sensors.fiducial import MarkerSpec
+
+    checked_output(out, "--out", "file")
+    built = load(scenario)
+    camera = built.config.sensors.camera
+    target = built.config.scene.target
+    if camera is None or target is None:
+        raise ServoqpError(f"marker --scenario {scenario}: a scenario with a camera's target.")
+    c = camera.marker
+    spec = MarkerSpec(c.dictionary, c.id, c.border)
+    side = round(target.side / 0.0254 * dpi)  # the target's side, m, at dpi dots per inch
+    if not 50 <= side <= MAX_MARKER_PIXELS:
+        raise ServoqpError(
+            f"marker: a {target.side:g} m square at {dpi} dpi is {side} px; 50 to "
+            f"{MAX_MARKER_PIXELS} px (another --dpi)."
+        )
+    sheet = spec.sheet(side)
+    Image.fromarray(sheet).save(out, dpi=(dpi, dpi))
+    click.echo(
+        f"{out}: {c.dictionary} id {c.id}, a {target.side:g} m square ({side} px) with a white "
+        f"border of {c.border:g} of its side round it, {sheet.shape[0]} px at {dpi} dpi: print "
+        "it at 100 % (no scaling to the page)."
+    )
+
+
+MAX_MARKER_PIXELS = 20_000
+"""The widest marker ``servoqp marker`` draws, px (a 0.5 m square at 1016 dpi)."""
+
+
+@cli.command()
 @click.argument("spec_file", metavar="SPEC", type=click.Path(path_type=Path))
 @click.option(
     "--out",

@@ -90,6 +90,15 @@ class MarkerSpec:
     marker_id: int = 0
     border: float = 0.25
 
+    def sheet(self, side: int) -> Any:
+        """The printed sheet: the marker ``side`` px square, its white border round it (uint8)."""
+        cv2 = _cv2()
+        pad = round(self.border * side)
+        image = cv2.aruco.generateImageMarker(dictionary(self.dictionary), self.marker_id, side)
+        sheet = np.full((side + 2 * pad, side + 2 * pad), 255, dtype=np.uint8)
+        sheet[pad : pad + side, pad : pad + side] = image
+        return sheet
+
     def __post_init__(self) -> None:
         """Refuse a marker its dictionary does not hold (OpenCV would raise when drawing it)."""
         count = len(dictionary(self.dictionary).bytesList)
@@ -126,7 +135,6 @@ class MarkerRenderer:
         seed: int = 0,
         background: np.ndarray | None = None,
     ) -> None:
-        cv2 = _cv2()
         i = camera.intrinsics
         if background is not None and background.shape != (i.height, i.width):
             raise SensorConfigError(
@@ -154,11 +162,7 @@ class MarkerRenderer:
         )  # fmt: skip
         side = MARKER_PIXELS
         pad = round(marker.border * side)
-        image = cv2.aruco.generateImageMarker(
-            dictionary(marker.dictionary), marker.marker_id, side
-        )
-        self.sheet = np.full((side + 2 * pad, side + 2 * pad), 255, dtype=np.uint8)
-        self.sheet[pad : pad + side, pad : pad + side] = image
+        self.sheet = marker.sheet(side)
         low, high = pad - 0.5, pad + side - 0.5  # the square's edges: OpenCV's pixel centres
         square = np.array([[low, low], [high, low], [high, high], [low, high]], dtype=np.float32)
         # the marker's own corners, in ArUco's order
