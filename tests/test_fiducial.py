@@ -307,3 +307,14 @@ def test_the_marker_to_print_is_the_one_the_detector_finds(tmp_path):
     canvas[80:400, 160:480] = small
     assert MarkerDetector(MarkerSpec()).detect(canvas) is not None  # DICT_4X4_50, id 0
     assert servoqp("marker", "--out", tmp_path / "x.png", "--dpi", "5000").returncode == 2
+
+
+def test_opencv_s_own_console_lines_are_kept_out():
+    """A camera that cannot be opened: servoqp's one line, not OpenCV's [ WARN ] lines first."""
+    from test_run_outputs import servoqp
+
+    result = servoqp("detect", "97")  # no camera has that index here
+    assert result.returncode == 2
+    assert result.stderr.strip().splitlines() == [
+        "error: detect 97: OpenCV cannot open the camera 97."
+    ]

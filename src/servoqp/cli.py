@@ -690,8 +690,9 @@ def _frames(source: str, expected: tuple[int, int]) -> Any:
     Raises:
         ServoqpError: a source that cannot be opened, with what was tried.
     """
-    import cv2
+    from servoqp.sensors.fiducial import opencv
 
+    cv2 = opencv()
     path = Path(source)
     if path.is_dir():
         images = sorted(

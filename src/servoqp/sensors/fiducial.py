@@ -50,7 +50,11 @@ NOISE_PAD = 64
 """How much larger than the image the noise images are, px."""
 
 
-def _cv2() -> Any:
+def opencv() -> Any:
+    """OpenCV, its own console logging limited to errors.
+
+    Its ``[ WARN ]`` lines are not a servoqp user's to read: servoqp says what failed.
+    """
     try:
         import cv2
     except ImportError as exc:  # pragma: no cover - a dependency of the package
@@ -58,6 +62,7 @@ def _cv2() -> Any:
             "camera.features: detection needs OpenCV (opencv-python-headless, a dependency of "
             f"servoqp): {exc}"
         ) from None
+    cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_ERROR)
     return cv2
 
 
@@ -67,7 +72,7 @@ def dictionary(name: str) -> Any:
     Raises:
         SensorConfigError: an unknown name, with the known ones.
     """
-    cv2 = _cv2()
+    cv2 = opencv()
     known = sorted(n for n in dir(cv2.aruco) if n.startswith("DICT_"))
     if name not in known:
         raise SensorConfigError(
@@ -92,7 +97,7 @@ class MarkerSpec:
 
     def sheet(self, side: int) -> Any:
         """The printed sheet: the marker ``side`` px square, its white border round it (uint8)."""
-        cv2 = _cv2()
+        cv2 = opencv()
         pad = round(self.border * side)
         image = cv2.aruco.generateImageMarker(dictionary(self.dictionary), self.marker_id, side)
         sheet = np.full((side + 2 * pad, side + 2 * pad), 255, dtype=np.uint8)
@@ -183,7 +188,7 @@ class MarkerRenderer:
 
     def render(self, pose: FloatArray) -> np.ndarray:
         """The grey image ``(height, width)`` uint8 seen from ``T_world_camera`` = ``pose``."""
-        cv2 = _cv2()
+        cv2 = opencv()
         i = self.intrinsics
         if self.background is None:
             image = np.full((i.height, i.width), BACKGROUND, dtype=np.uint8)
@@ -222,7 +227,7 @@ class MarkerRenderer:
         self, image: np.ndarray, pose: FloatArray, obstacle: object, height: float, depth: float
     ) -> None:
         """An obstacle's silhouette, where it stands between the camera and the target."""
-        cv2 = _cv2()
+        cv2 = opencv()
         if height <= 0.0:
             return
         if isinstance(obstacle, Circle):
@@ -257,7 +262,7 @@ class MarkerDetector:
     """
 
     def __init__(self, marker: MarkerSpec) -> None:
-        cv2 = _cv2()
+        cv2 = opencv()
         self.marker = marker
         parameters = cv2.aruco.DetectorParameters()
         parameters.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
@@ -355,7 +360,7 @@ def write_frames(
     Raises:
         SensorConfigError: OpenCV cannot write ``path``.
     """
-    cv2 = _cv2()
+    cv2 = opencv()
     i = renderer.intrinsics
     writer = cv2.VideoWriter(path, cv2.VideoWriter_fourcc(*"mp4v"), fps, (i.width, i.height))
     if not writer.isOpened():
