@@ -135,6 +135,7 @@ OUTPUTS = {
     ("compare", "--out"): ("directory", lambda p: ["compare", str(CONFIGS / "paper_method1.yaml"), "--out", p, "--quiet", "--no-figures"]),
     ("schema", "--out"): ("file", lambda p: ["schema", "--out", p]),
     ("campaign", "--out"): ("directory", lambda p: ["campaign", str(CONFIGS / "campaigns" / "clutter.yaml"), "--out", p, "--quiet"]),
+    ("marker", "--out"): ("file", lambda p: ["marker", "--out", p]),
 }  # fmt: skip
 
 

@@ -209,7 +209,7 @@ def test_a_missing_mesh_stops_an_html_run_before_it_starts(tmp_path):
     config.write_text(yaml.safe_dump(data))
     result = servoqp("run", config, "--out", tmp_path / "run", "--viewer", "html", "--quiet")
     assert result.returncode == 2
-    assert "cannot read its visual geometry" in result.stderr
+    assert "names 1 mesh file not on disk (first: package://nowhere/base.stl)" in result.stderr
     assert "robot.package_dirs" in result.stderr
     assert not (tmp_path / "run").exists()
     assert "Traceback" not in result.stderr
