@@ -58,8 +58,10 @@ def test_unknown_law_lists_the_allowed_ones():
     data = base()
     data["controller"]["law"] = "law17"
     (error,) = errors_of(data)
-    assert "controller:" in error
-    assert "'method1', 'law15', 'law16', 'paper15-qp', 'paper16-qp', 'hqp'" in error
+    assert "controller.law = 'law17': unknown. Did you mean 'law16'?" in error
+    # each law once (pydantic's message listed them, then servoqp again)
+    assert error.endswith("Allowed: method1, law15, law16, paper15-qp, paper16-qp, hqp, qp.")
+    assert error.count("law15") == 1
 
 
 def test_missing_required_key():

@@ -115,7 +115,7 @@ VISUAL = {"type": "visual_points"}
 @pytest.mark.parametrize(
     ("tasks", "expected"),
     [
-        ([{"type": "fram", "frame": "x"}], "controller.tasks[0]: Input tag 'fram' found"),
+        ([{"type": "fram", "frame": "x"}], "controller.tasks[0].type = 'fram': unknown."),
         ([{"type": "fram", "frame": "x"}], "Did you mean 'frame'?"),
         ([VISUAL, {"type": "damping", "gain": -1}], "controller.tasks[1].gain = -1"),
         ([VISUAL, {"type": "damping", "gian": 1}], "controller.tasks[1].gian: unknown key. Did you mean 'gain'?"),

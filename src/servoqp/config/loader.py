@@ -124,8 +124,11 @@ def _describe(error: Mapping[str, Any], root: type[BaseModel]) -> str:
         context = error.get("ctx", {})
         expected = str(context.get("expected_tags", ""))
         tag = context.get("tag")
-        hint = did_you_mean(str(tag), [t.strip(" '") for t in expected.split(",")]) if tag else ""
-        return f"{path}: {error['msg']}.{hint} Allowed: {expected}."
+        names = [t.strip(" '") for t in expected.split(",") if t.strip(" '")]
+        hint = did_you_mean(str(tag), names) if tag else ""
+        key = str(context.get("discriminator", "")).strip("'") or "type"
+        what = f" = {tag!r}: unknown" if tag else ": missing"
+        return f"{path}.{key}{what}.{hint} Allowed: {', '.join(names)}."
     field_doc = ""
     parent = _walk(root, loc[:-1])[1] if loc else None
     if parent is not None and loc:
