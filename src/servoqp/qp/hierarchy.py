@@ -201,8 +201,13 @@ def _zero_crosses(stacked: StackedHierarchy) -> bool:
     )
 
 
-def _crossing(stacked: StackedHierarchy, x: FloatArray) -> float:
-    """How far ``x`` crosses a hard bound or hard row (0 if it meets them all; inf if NaN)."""
+def _crossing(stacked: StackedHierarchy, x: FloatArray, *, certain: bool = False) -> float:
+    """How far ``x`` crosses a hard bound or hard row (0 if it meets them all; inf if NaN).
+
+    ``certain``: the most any evaluation can find, each row's crossing plus its round-off
+    (:func:`_row_round_off`; bounds compare exactly). On plain floats below 32 entries, as
+    :func:`_row_products`: a numpy call costs more than such a sum.
+    """
     values = x.tolist()
     if not math.isfinite(sum(values)):
         return math.inf
@@ -210,9 +215,21 @@ def _crossing(stacked: StackedHierarchy, x: FloatArray) -> float:
     excess: float = max(
         0.0, max(map(sub, stacked.lb.tolist(), values)), max(map(sub, values, stacked.ub.tolist()))
     )
-    if len(stacked.hard.h):
-        at_x = _row_products(stacked.hard.G, values, values, norms=False)[0]
-        excess = max(excess, max(map(sub, at_x, stacked.hard.h.tolist())))
+    if not len(stacked.hard.h):
+        return excess
+    G, h = stacked.hard.G, stacked.hard.h
+    if not certain:
+        at_x = _row_products(G, values, values, norms=False)[0]
+        return max(excess, max(map(sub, at_x, h.tolist())))
+    if G.size >= 32:
+        rows = G @ x - h + _row_round_off(stacked, x)
+        return max(excess, float(rows.max()))
+    scale = (len(values) + 1) * ROUND_OFF
+    sizes = [abs(v) for v in values]
+    for row, h_i in zip(G.tolist(), h.tolist(), strict=True):
+        row_x = sum(map(operator.mul, row, values))
+        size = sum(abs(g) * s for g, s in zip(row, sizes, strict=True))
+        excess = max(excess, row_x - h_i + scale * (size + abs(h_i)))
     return excess
 
 
@@ -226,18 +243,6 @@ def _row_round_off(stacked: StackedHierarchy, x: FloatArray) -> FloatArray:
     G, h = stacked.hard.G, stacked.hard.h
     bound: FloatArray = (len(x) + 1) * ROUND_OFF * (np.abs(G) @ np.abs(x) + np.abs(h))
     return bound
-
-
-def _certain_crossing(stacked: StackedHierarchy, x: FloatArray) -> float:
-    """The most any evaluation can find ``x`` across a hard bound or row.
-
-    Each row's crossing plus its round-off (:func:`_row_round_off`); bounds compare exactly.
-    """
-    crossing = _crossing(stacked, x)
-    if not len(stacked.hard.h) or not math.isfinite(crossing):
-        return crossing
-    rows = stacked.hard.G @ x - stacked.hard.h + _row_round_off(stacked, x)
-    return max(crossing, float(rows.max()))
 
 
 _ONE_VECTOR = np.ones(1)
@@ -815,7 +820,7 @@ class HierarchicalQP:
 
         Bounds alone: clipped (each input moves by its own crossing, no more; a bound then
         holds exactly). Hard rows: kept when no summation order can find them crossed by more
-        than :data:`BOUND_TOLERANCE` (:func:`_certain_crossing`); otherwise the nearest point
+        than :data:`BOUND_TOLERANCE` (:func:`_crossing`, ``certain``); otherwise the nearest point
         of the hard set held inward by each row's round-off, ``G x <= h - (n + 1) ROUND_OFF
         (|G| |x| + |h|)``, by DAQP (a strongly convex problem, solved exactly). The margin holds
         the guarantee on any numpy and BLAS: without it a command at ``|x| ~ 4e7`` met its row
@@ -825,7 +830,7 @@ class HierarchicalQP:
         if crossing == 0.0:
             return x, crossing
         x = np.clip(x, stacked.lb, stacked.ub)
-        crossing = _certain_crossing(stacked, x)
+        crossing = _crossing(stacked, x, certain=True)
         if crossing <= BOUND_TOLERANCE:
             return x, crossing
         n = len(x)
@@ -836,7 +841,7 @@ class HierarchicalQP:
         solution = clock.project(problem)
         if solution.x is not None:
             x = np.clip(solution.x, stacked.lb, stacked.ub)
-        return x, _certain_crossing(stacked, x)
+        return x, _crossing(stacked, x, certain=True)
 
     @staticmethod
     def _result(
