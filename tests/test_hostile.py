@@ -52,6 +52,8 @@ REFUSALS = {
     "obstacle_height_huge.yaml": "scene.obstacles[0].height = 1000000000.0: Input should be less"
     " than or equal to 100",
     "obstacles_too_many.yaml": "List should have at most 1000 items after validation, not 1001",
+    "task_module_missing.yaml": "controller.tasks[0].type = 'no_such_package_of_mine.tasks:"
+    "HeightTask': no module 'no_such_package_of_mine' to import",
     "urdf_zero_axis.yaml": "zero_axis.urdf: joint 'pan_joint' (revolute): its axis is"
     ' xyz="0 0 0", of zero length',
 }

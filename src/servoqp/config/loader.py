@@ -11,6 +11,7 @@ from typing import Annotated, Any, Literal, Union, get_args, get_origin
 import yaml
 from pydantic import BaseModel, ValidationError
 
+from servoqp.config import plugins
 from servoqp.config.schema import ScenarioConfig
 from servoqp.exceptions import ConfigError, did_you_mean
 
@@ -125,10 +126,14 @@ def _describe(error: Mapping[str, Any], root: type[BaseModel]) -> str:
         expected = str(context.get("expected_tags", ""))
         tag = context.get("tag")
         names = [t.strip(" '") for t in expected.split(",") if t.strip(" '")]
+        own = [name for name in names if name.startswith("Plugin")]  # your own class's member
+        names = [name for name in names if name not in own]
         hint = did_you_mean(str(tag), names) if tag else ""
-        key = str(context.get("discriminator", "")).strip("'") or "type"
+        key = str(context.get("discriminator", "")).strip("'")
+        key = "type" if not key or key.endswith("()") else key  # a function picks by type
         what = f" = {tag!r}: unknown" if tag else ": missing"
-        return f"{path}.{key}{what}.{hint} Allowed: {', '.join(names)}."
+        listing = f" Allowed: {', '.join(names)}" if names else ""
+        return f"{path}.{key}{what}.{hint}{listing}{f', {plugins.HINT}' if own else ''}."
     field_doc = ""
     parent = _walk(root, loc[:-1])[1] if loc else None
     if parent is not None and loc:

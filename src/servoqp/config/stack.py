@@ -11,6 +11,7 @@ the scene supplies (:class:`BuildEnvironment`).
 
 from __future__ import annotations
 
+import builtins
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -19,9 +20,10 @@ from typing import Annotated, Any, Literal, NamedTuple
 
 import numpy as np
 import pinocchio as pin
-from pydantic import Field, NonNegativeInt, PositiveFloat
+from pydantic import ConfigDict, Discriminator, Field, NonNegativeInt, PositiveFloat, Tag
 
 from servoqp._validation import FloatArray
+from servoqp.config import plugins
 from servoqp.config.base import StrictModel
 from servoqp.constraints import CONSTRAINTS
 from servoqp.constraints.field_of_view import FieldOfView, FrameFieldOfView
@@ -421,33 +423,94 @@ def _build_nested(spec: TaskSpecBase, env: BuildEnvironment, where: str) -> Task
         ) from None
 
 
+_BUILT_IN_TASKS = (VisualPointsSpec, PanCentringSpec, JointSpec, DistanceSpec,
+                   ObstacleDistanceSpec, FrameSpec, PostureSpec, DampingSpec, DetourSpec,
+                   CameraPointsSpec, StackSpec, BlendSpec)  # fmt: skip
+
+TASK_SPECS: dict[str, type[TaskSpecBase]] = {
+    cls.model_fields["type"].annotation.__args__[0]: cls  # type: ignore[union-attr]
+    for cls in _BUILT_IN_TASKS
+}
+"""The spec of each built-in YAML task type, by its registry name."""
+
+
+class PluginTaskSpec(TaskSpecBase):
+    """Your own task: ``type: package.module:Class``, or an entry point of ``servoqp.tasks``.
+
+    The class is a :class:`~servoqp.tasks.Task`; the entry's other keys are its constructor's
+    arguments, checked against its signature. docs/qp.md, "Your own task in YAML".
+    """
+
+    model_config = ConfigDict(extra="allow")
+    type: str = Field(
+        description="package.module:Class (a Task subclass), or the name of an entry point of "
+        "the group servoqp.tasks; the entry's other keys are its constructor's arguments.",
+        json_schema_extra={"not": {"enum": list(TASK_SPECS)}},  # one member per type
+    )
+
+    def task_class(self) -> builtins.type[Task]:
+        """The class the type names, which must be a :class:`~servoqp.tasks.Task`."""
+        cls = plugins.load_class(self.type, plugins.TASK_GROUP)
+        if not issubclass(cls, Task):
+            raise ConfigError(
+                f"type = '{self.type}': {cls.__name__} is not a task (a subclass of "
+                "servoqp.tasks.Task, with an evaluate(context) method)."
+            )
+        return cls
+
+    def needs(self) -> tuple[str, ...]:
+        """The class's ``needs`` (keys of :data:`~servoqp.tasks.registry.NEEDS`), if any."""
+        return plugins.needs_of(self.task_class(), self.type, NEEDS)
+
+    def build(self, env: BuildEnvironment) -> Task:
+        """The task, its arguments checked against its constructor."""
+        env.check(self.needs(), self)
+        cls = self.task_class()
+        given = plugins.arguments(cls, self.model_extra or {}, TASK_KEYS)
+        task: Task = cls(**given, **self.common())
+        if task.type_name == Task.type_name:  # not registered: its logs name the YAML type
+            task.type_name = self.type.rpartition(":")[2]
+            if self.name is None:
+                task.name = task.type_name
+        return task
+
+
+TASK_KEYS = frozenset(TaskSpecBase.model_fields) - {"type"}
+"""The keys every task has, which servoqp reads (not constructor arguments of your own)."""
+
+
+def _type_of(value: Any, built_in: Mapping[str, Any], group: str, plugin: str) -> Any:
+    """The union member a YAML entry's ``type`` picks: a built-in, or your own class."""
+    kind = value.get("type") if isinstance(value, Mapping) else getattr(value, "type", None)
+    if isinstance(kind, str) and kind not in built_in and plugins.is_plugin(kind, group):
+        return plugin
+    return kind
+
+
+def _task_type(value: Any) -> Any:
+    return _type_of(value, TASK_SPECS, plugins.TASK_GROUP, PluginTaskSpec.__name__)
+
+
 TaskSpec = Annotated[
-    VisualPointsSpec
-    | PanCentringSpec
-    | JointSpec
-    | DistanceSpec
-    | ObstacleDistanceSpec
-    | FrameSpec
-    | PostureSpec
-    | DampingSpec
-    | DetourSpec
-    | CameraPointsSpec
-    | StackSpec
-    | BlendSpec,
-    Field(discriminator="type"),
+    Annotated[VisualPointsSpec, Tag("visual_points")]
+    | Annotated[PanCentringSpec, Tag("pan_centring")]
+    | Annotated[JointSpec, Tag("joint")]
+    | Annotated[DistanceSpec, Tag("distance")]
+    | Annotated[ObstacleDistanceSpec, Tag("obstacle_distance")]
+    | Annotated[FrameSpec, Tag("frame")]
+    | Annotated[PostureSpec, Tag("posture")]
+    | Annotated[DampingSpec, Tag("damping")]
+    | Annotated[DetourSpec, Tag("detour")]
+    | Annotated[CameraPointsSpec, Tag("camera_points")]
+    | Annotated[StackSpec, Tag("stack")]
+    | Annotated[BlendSpec, Tag("blend")]
+    | Annotated[PluginTaskSpec, Tag(PluginTaskSpec.__name__)],
+    Discriminator(_task_type),
 ]
 """A task in YAML: the ``type`` key picks the spec."""
 
 StackSpec.model_rebuild()
 BlendSpec.model_rebuild()
-
-TASK_SPECS: dict[str, type[TaskSpecBase]] = {
-    cls.model_fields["type"].annotation.__args__[0]: cls  # type: ignore[union-attr]
-    for cls in (VisualPointsSpec, PanCentringSpec, JointSpec, DistanceSpec, ObstacleDistanceSpec,
-                FrameSpec, PostureSpec, DampingSpec, DetourSpec, CameraPointsSpec, StackSpec,
-                BlendSpec)
-}  # fmt: skip
-"""The spec of each YAML task type, by its registry name."""
 
 
 # --------------------------------------------------------------------------- constraints
@@ -611,22 +674,83 @@ class AccelerationBoundsSpec(LevelConstraintSpecBase):
         )
 
 
-ConstraintSpec = Annotated[
-    VelocityBoundsSpec
-    | JointLimitsSpec
-    | ObstacleDamperSpec
-    | FieldOfViewSpec
-    | AccelerationBoundsSpec,
-    Field(discriminator="type"),
-]
-"""A constraint in YAML: the ``type`` key picks the spec."""
-
 CONSTRAINT_SPECS: dict[str, type[ConstraintSpecBase]] = {
     cls.model_fields["type"].annotation.__args__[0]: cls  # type: ignore[union-attr]
     for cls in (VelocityBoundsSpec, JointLimitsSpec, ObstacleDamperSpec, FieldOfViewSpec,
                 AccelerationBoundsSpec)
 }  # fmt: skip
-"""The spec of each YAML constraint type, by its registry name."""
+"""The spec of each built-in YAML constraint type, by its registry name."""
+
+
+class PluginConstraintSpec(LevelConstraintSpecBase):
+    """Your own constraint: ``type: package.module:Class``, or an entry of ``servoqp.constraints``.
+
+    The class has ``bounds(context) -> Bounds | None`` (hard bounds on the inputs) or
+    ``inequality(context) -> Inequality | None`` (rows ``G u <= h``), or both; the entry's other
+    keys are its constructor's arguments, checked against its signature.
+    """
+
+    model_config = ConfigDict(extra="allow")
+    type: str = Field(
+        description="package.module:Class (with bounds(context) or inequality(context)), or the "
+        "name of an entry point of the group servoqp.constraints; the entry's other keys are its "
+        "constructor's arguments.",
+        json_schema_extra={"not": {"enum": list(CONSTRAINT_SPECS)}},  # one member per type
+    )
+
+    def constraint_class(self) -> Any:
+        """The class the type names."""
+        cls = plugins.load_class(self.type, plugins.CONSTRAINT_GROUP)
+        if not any(callable(getattr(cls, method, None)) for method in ("bounds", "inequality")):
+            raise ConfigError(
+                f"type = '{self.type}': {cls.__name__} is not a constraint: it has neither "
+                "bounds(context) nor inequality(context)."
+            )
+        return cls
+
+    def needs(self) -> tuple[str, ...]:
+        """The class's ``needs`` (keys of :data:`~servoqp.tasks.registry.NEEDS`), if any."""
+        return plugins.needs_of(self.constraint_class(), self.type, NEEDS)
+
+    def build(self, env: BuildEnvironment) -> BuiltConstraint:
+        """Its bounds (hard) and rows (hard, or of level ``priority``)."""
+        cls = self.constraint_class()
+        constraint = cls(**plugins.arguments(cls, self.model_extra or {}, CONSTRAINT_KEYS))
+        rows = getattr(constraint, "inequality", None)
+        if self.priority is not None and not callable(rows):
+            raise ConfigError(
+                "priority: a level holds rows, and this constraint has only bounds(context); "
+                "give it inequality(context), or leave priority null (hard)."
+            )
+        bounds = getattr(constraint, "bounds", None)
+        return BuiltConstraint(
+            bounds=bounds if callable(bounds) else None,
+            rows=rows if callable(rows) else None,
+            priority=self.priority,
+            all_obstacles=bool(getattr(constraint, "all_obstacles", False)),
+        )
+
+
+CONSTRAINT_KEYS = frozenset(LevelConstraintSpecBase.model_fields) - {"type"}
+"""The keys every constraint has, which servoqp reads (not constructor arguments)."""
+
+
+def _constraint_type(value: Any) -> Any:
+    return _type_of(
+        value, CONSTRAINT_SPECS, plugins.CONSTRAINT_GROUP, PluginConstraintSpec.__name__
+    )
+
+
+ConstraintSpec = Annotated[
+    Annotated[VelocityBoundsSpec, Tag("velocity_bounds")]
+    | Annotated[JointLimitsSpec, Tag("joint_limits")]
+    | Annotated[ObstacleDamperSpec, Tag("obstacle_damper")]
+    | Annotated[FieldOfViewSpec, Tag("field_of_view")]
+    | Annotated[AccelerationBoundsSpec, Tag("acceleration_bounds")]
+    | Annotated[PluginConstraintSpec, Tag(PluginConstraintSpec.__name__)],
+    Discriminator(_constraint_type),
+]
+"""A constraint in YAML: the ``type`` key picks the spec."""
 
 
 class TaskStackConfig(StrictModel):

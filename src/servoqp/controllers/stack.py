@@ -274,6 +274,15 @@ class CommandBlend:
         return Command(qdot=qdot, mu=mu, phase=blend_phase(mu), unevaluable=lost)
 
 
+def _located(where: str, type_name: str, exc: Exception) -> str:
+    """An error of a task or constraint with its key path.
+
+    ``where.type = ...`` when it is about the type itself, else ``where (type): ...``.
+    """
+    text = str(exc)
+    return f"{where}.{text}" if text.startswith("type = ") else f"{where} ({type_name}): {text}"
+
+
 def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> TaskStackController:
     """The controller of a ``law: qp`` section.
 
@@ -286,7 +295,7 @@ def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> Ta
         try:
             tasks.append(spec.build(env))
         except ServoqpError as exc:
-            raise ConfigError(f"{where} ({spec.type}): {exc}") from None
+            raise ConfigError(_located(where, spec.type, exc)) from None
         if config.mode == "weighted" and spec.priority != config.tasks[0].priority:
             raise ConfigError(
                 f"{where}.priority: tasks of different priorities need mode: hierarchy "
@@ -312,8 +321,8 @@ def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> Ta
             env.check(constraint.needs(), constraint)
             built = constraint.build(env)
         except ServoqpError as exc:
-            where = f"controller.constraints[{index}] ({constraint.type})"
-            raise ConfigError(f"{where}: {exc}") from None
+            where = f"controller.constraints[{index}]"
+            raise ConfigError(_located(where, constraint.type, exc)) from None
         if built.bounds is not None:
             bounds.append(built.bounds)
         if built.rows is not None:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import os
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -327,7 +328,7 @@ class RobotModel:
             )
         loader = known[robot]
         relative = Path(loader.path) / loader.urdf_subpath / loader.urdf_filename
-        root = Path(paths.getModelPath(str(relative)))
+        root = Path(os.path.normpath(paths.getModelPath(str(relative))))  # no site-packages/../..
         srdf = None
         if loader.srdf_filename:
             srdf = root / loader.path / loader.srdf_subpath / loader.srdf_filename

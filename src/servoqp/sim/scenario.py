@@ -54,7 +54,7 @@ from servoqp.sim.simulator import (
     SimulationParameters,
     Simulator,
 )
-from servoqp.tasks import ControlContext
+from servoqp.tasks import ControlContext, TaskValue
 
 
 @dataclass
@@ -537,8 +537,16 @@ def _robot_scenario(
         for index, task in enumerate(controller.tasks):  # every frame and joint name checked
             try:
                 value = task.evaluate(context)
+                _check_value(value, robot.nu)
             except ServoqpError as exc:
                 raise ConfigError(f"controller.tasks[{index}] ({task.type_name}): {exc}") from None
+            except Exception as exc:  # a task of your own module: its error, named, at load
+                if type(task).__module__.startswith("servoqp."):
+                    raise  # servoqp's own: an internal error, with its traceback
+                raise ConfigError(
+                    f"controller.tasks[{index}] ({task.type_name}): its evaluate(context) raised "
+                    f"{type(exc).__name__}: {exc}"
+                ) from None
             if value.reason:  # it could do nothing from the start: the run would mislead
                 raise ConfigError(
                     f"controller.tasks[{index}] ({task.type_name} '{task.name}'): at the initial "
@@ -623,6 +631,25 @@ def _initial_configuration(config: ScenarioConfig, robot: RobotModel) -> FloatAr
         theta = math.radians(theta_deg)
         q[0:4] = x, y, math.cos(theta), math.sin(theta)
     return robot.prepare(q)
+
+
+def _check_value(value: TaskValue, nu: int) -> None:
+    """A task's value has the shapes of a task of ``nu`` inputs, and finite numbers.
+
+    Raises:
+        ConfigError: naming what is wrong (a task of your own module may return anything).
+    """
+    e, J = np.asarray(value.e), np.asarray(value.J)
+    if e.ndim != 1 or J.shape != (len(e), nu):
+        raise ConfigError(
+            f"evaluate(context) gave e of shape {e.shape} and J of shape {J.shape}; a task of k "
+            f"rows gives e (k,) and J (k, {nu}) over the robot's {nu} inputs."
+        )
+    rate = value.rate()
+    if not (np.all(np.isfinite(e)) and np.all(np.isfinite(J)) and np.all(np.isfinite(rate))):
+        raise ConfigError("evaluate(context) gave a NaN or an infinity in e, J or de/dt.")
+    if len(rate) != len(e):
+        raise ConfigError(f"evaluate(context) gave de/dt of {len(rate)} rows for {len(e)} errors.")
 
 
 def _check_within_limits(
