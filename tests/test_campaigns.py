@@ -98,6 +98,25 @@ def test_a_spec_names_its_mistakes(tmp_path):
         plan(spec, base)
 
 
+def test_a_controller_mistake_is_said_once_with_the_file_by_campaign_and_check(tmp_path):
+    bad = {"hqp": {"law": "hqp"}, "law16": {"law": "law16", "d0": 0.6, "d_minus": 0.9}}
+    spec_file = write(tmp_path, controllers=bad)
+    said = "controllers.law16: controller: the envelopes need d_minus < d0"
+    for args, where in (
+        (("campaign", spec_file, "--out", tmp_path / "out", "--quiet"), f"error: {spec_file}: "),
+        (("check", spec_file), f"{spec_file}: invalid: "),
+    ):
+        result = servoqp(*args)
+        assert result.returncode == 2, result.stderr
+        assert "Traceback" not in result.stderr
+        assert f"{where}{said}" in result.stderr, result.stderr
+        assert result.stderr.count("controllers.law16") == 1, result.stderr
+    assert not (tmp_path / "out").exists()
+    result = servoqp("check", write(tmp_path))  # a good one: checked as a campaign, not a scenario
+    assert result.returncode == 0, result.stderr
+    assert "ok (campaign: 2 scenes x 2 controllers, 4 runs)" in result.stdout
+
+
 def test_a_million_scenes_are_drawn_as_their_runs_are_taken(tmp_path, monkeypatch):
     """``scenes: 1000000`` drew every scene before the first run (nothing in --out after 120 s).
     Scenes are now drawn as an engine takes their runs: the first runs need the first scenes."""

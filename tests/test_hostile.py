@@ -54,6 +54,14 @@ REFUSALS = {
     "obstacles_too_many.yaml": "List should have at most 1000 items after validation, not 1001",
     "task_module_missing.yaml": "controller.tasks[0].type = 'no_such_package_of_mine.tasks:"
     "HeightTask': no module 'no_such_package_of_mine' to import",
+    "urdf_no_limits.yaml": "no_limits.urdf: not a URDF Pinocchio can read: Joint [pan_joint] is"
+    " of type REVOLUTE but it does not specify limits",
+    "principal_point_outside.yaml": "sensors.camera.intrinsics: cx = 1000.0 px must lie in the"
+    " image, [0, width] = [0, 640] px",
+    "laser_min_above_max.yaml": "sensors.laser: min_range (20.0 m) must be below max_range (10.0"
+    " m)",
+    "polygon_not_convex.yaml": "scene.obstacles[0]: vertices must list the corners of a convex"
+    " polygon in order",
     "urdf_zero_axis.yaml": "zero_axis.urdf: joint 'pan_joint' (revolute): its axis is"
     ' xyz="0 0 0", of zero length',
 }

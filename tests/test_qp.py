@@ -14,6 +14,7 @@ from servoqp.config.schema import Paper15QPConfig, Paper16QPConfig
 from servoqp.controllers.qp_paper import paper15_qp
 from servoqp.exceptions import ConfigError
 from servoqp.qp import Bounds, WeightedQP, check_solver
+from servoqp.qp.backends import for_backend, solve_problem
 from servoqp.runs.runner import run_scenario
 from servoqp.sim.scenario import build_scenario
 from servoqp.tasks import ControlContext, DistanceTask, JointTask, VisualPointsTask
@@ -188,3 +189,19 @@ def test_qp_modes_run_from_yaml(law):
     output = run_scenario(built)
     assert output.result.status == "completed"
     assert output.summary["parameters"]["law"] == law
+
+
+def test_a_backend_prints_nothing_to_the_console(capfd):
+    """OSQP prints "Polishing not needed" from C after a solve with no active row, verbose off.
+
+    Unconstrained at its optimum (the bound far away), the problem makes it print that line.
+    """
+    problem = qpsolvers.Problem(
+        np.eye(2), np.ones(2), np.array([[1.0, 0.0]]), np.array([5.0]), lb=None, ub=None
+    )
+    solution = solve_problem(for_backend(problem, "osqp"), "osqp")
+    printed = capfd.readouterr()
+    assert solution.x is not None
+    np.testing.assert_allclose(solution.x, -1.0, atol=1e-8)
+    assert printed.out == ""
+    assert printed.err == ""

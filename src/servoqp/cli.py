@@ -19,7 +19,7 @@ from typing import Any
 import click
 import numpy as np
 
-from servoqp.exceptions import ServoqpError
+from servoqp.exceptions import ConfigError, ServoqpError
 
 
 def _matrix(name: str, matrix: np.ndarray, columns: tuple[str, ...], rows: tuple[str, ...]) -> str:
@@ -536,18 +536,47 @@ def show(directory: Path, html: Path | None, serve_for: float | None) -> None:
             stop_server(vis)
 
 
+def _is_campaign(path: Path) -> bool:
+    """Whether a file is a campaign's (its top-level keys base and controllers)."""
+    from servoqp.config.loader import find_file, load_yaml
+
+    data = load_yaml(find_file(path))
+    return isinstance(data, dict) and {"base", "controllers"} <= set(data)
+
+
+def _checked_campaign(path: Path) -> str:
+    """A campaign checked as ``servoqp campaign`` does before it runs: what it holds."""
+    from servoqp.campaigns.campaign import schedule
+    from servoqp.campaigns.spec import load_campaign
+
+    spec, base_dir = load_campaign(path)
+    try:
+        runs = schedule(spec, base_dir).total  # every controller built on the first scene
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+    return (
+        f"campaign: {_count(spec.scenes, 'scene')} x {_count(len(spec.controllers), 'controller')}"
+        f", {_count(runs, 'run')}"
+    )
+
+
 @cli.command()
 @click.argument("configs", nargs=-1, required=True, type=click.Path(path_type=Path))
 def check(configs: tuple[Path, ...]) -> None:
     """Validate each scenario CONFIG (schema, robot, sensors, controller) without running it.
 
-    Exit code 2, with every problem named by file and key path, if any is invalid.
+    A campaign file (its keys base and controllers) is checked as a campaign: its schema, its
+    base scenario, and every controller on its first scene. Exit code 2, with every problem
+    named by file and key path, if any is invalid.
     """
     from servoqp.runs.runner import load
 
     failures = []
     for path in configs:
         try:
+            if _is_campaign(path):
+                click.echo(f"{path}: ok ({_checked_campaign(path)})")
+                continue
             scenario = load(path)
         except ServoqpError as exc:
             message = str(exc)
@@ -926,11 +955,16 @@ def campaign(
 
     checked_output(out, "--out", "directory")
     spec, base_dir = load_campaign(spec_file)
-    store = run_campaign(
-        spec, base_dir, out, resume=resume, workers=workers or default_workers(),
-        engine=engine, address=address, quiet=quiet, scenes=scenes,
-        controllers=[c.strip() for c in controllers.split(",")] if controllers else None,
-    )  # fmt: skip
+    try:
+        store = run_campaign(
+            spec, base_dir, out, resume=resume, workers=workers or default_workers(),
+            engine=engine, address=address, quiet=quiet, scenes=scenes,
+            controllers=[c.strip() for c in controllers.split(",")] if controllers else None,
+        )  # fmt: skip
+    except ConfigError as exc:  # a mistake in the file, found as its scenes are drawn: name it
+        text = str(exc)
+        located = text if text.startswith(str(spec_file)) else f"{spec_file}: {text}"
+        raise ConfigError(located) from None
     rows = store.rows()
     store.close()
     report = write_report(spec, base_dir, rows, out)

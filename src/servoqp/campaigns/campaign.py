@@ -164,10 +164,13 @@ def merged(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
 
 
 def _check(mapping: dict[str, Any], name: str, base_file: Path) -> None:
+    """Build a controller's first scene: its mistakes said once, by their key path."""
+    where = f"controllers.{name}"
     try:
-        build_scenario(scenario_from_mapping(mapping, f"controllers.{name}"), base_file.parent)
+        build_scenario(scenario_from_mapping(mapping, where), base_file.parent)
     except ServoqpError as exc:
-        raise ConfigError(f"controllers.{name}: {exc}") from None
+        text = str(exc).removeprefix(f"{where}: ").removeprefix("scenario: ")
+        raise ConfigError(f"{where}: {text}") from None
 
 
 def _safe(job: Job) -> dict[str, Any]:

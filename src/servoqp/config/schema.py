@@ -9,10 +9,13 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
+import numpy as np
 from pydantic import Field, PositiveFloat, model_validator
 
 from servoqp.config.base import StrictModel
 from servoqp.config.stack import DetourParameters, TaskStackConfig
+from servoqp.exceptions import SensorConfigError
+from servoqp.sensors.laser import ConvexPolygon
 
 NonNegativeFloat = Annotated[float, Field(ge=0.0)]
 Point2 = tuple[float, float]
@@ -68,6 +71,16 @@ class IntrinsicsConfig(StrictModel):
     height: Annotated[int, Field(gt=0, le=MAX_IMAGE_SIDE)] = Field(
         480, description="Image height, px."
     )
+
+    @model_validator(mode="after")
+    def _principal_point_in_image(self) -> IntrinsicsConfig:
+        for name, value, size, side in (("cx", self.cx, self.width, "width"),
+                                        ("cy", self.cy, self.height, "height")):  # fmt: skip
+            if not 0.0 <= value <= size:
+                raise ValueError(
+                    f"{name} = {value} px must lie in the image, [0, {side}] = [0, {size}] px"
+                )
+        return self
 
 
 class MarkerConfig(StrictModel):
@@ -185,6 +198,10 @@ class LaserConfig(StrictModel):
 
     @model_validator(mode="after")
     def _beams(self) -> LaserConfig:
+        if self.min_range >= self.max_range:
+            raise ValueError(
+                f"min_range ({self.min_range} m) must be below max_range ({self.max_range} m)"
+            )
         if self.resolution_deg > self.fov_deg:
             raise ValueError(
                 f"the resolution ({self.resolution_deg} deg) is wider than the field of view "
@@ -234,6 +251,14 @@ class PolygonConfig(StrictModel):
     height: Annotated[float, Field(gt=0.0, le=MAX_OBSTACLE_HEIGHT)] = Field(
         0.35, description="Height, m (drawing and the camera's silhouettes; at most 100)."
     )
+
+    @model_validator(mode="after")
+    def _convex(self) -> PolygonConfig:
+        try:
+            ConvexPolygon(np.array(self.vertices))  # the obstacle's own check, said here
+        except SensorConfigError as exc:
+            raise ValueError(str(exc).removeprefix("ConvexPolygon.").rstrip(".")) from None
+        return self
 
 
 ObstacleConfig = Annotated[CircleConfig | PolygonConfig, Field(discriminator="type")]

@@ -2,11 +2,13 @@
 
 :func:`solve_problem` is the one place a backend is called. ``daqp`` is called through its own
 interface (the library qpsolvers calls, without the per-call conversions that dominate a small
-problem); every other backend goes through ``qpsolvers.solve_problem``.
+problem); every other backend goes through ``qpsolvers.solve_problem``, and what it prints to
+the console from compiled code is kept out of servoqp's output (logged at debug level).
 """
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Any, NamedTuple
@@ -16,8 +18,11 @@ import numpy as np
 import qpsolvers
 import scipy.sparse
 
+from servoqp._console import captured
 from servoqp._validation import FloatArray, all_finite
 from servoqp.exceptions import ConfigError, did_you_mean
+
+logger = logging.getLogger(__name__)
 
 SOLVER_SETTINGS: dict[str, dict[str, Any]] = {
     "daqp": {},
@@ -201,9 +206,12 @@ def solve_problem(
         if solver == "daqp" and type(problem.P) is np.ndarray:
             form = DaqpProblem(problem.P, problem.G, problem.h, problem.lb, problem.ub)
             return form.solve(problem.q, daqp_options, initvals)
-        solution = qpsolvers.solve_problem(
-            problem, solver=solver, initvals=initvals, **settings(solver)
-        )
+        with captured(1) as printed:  # OSQP prints "Polishing not needed", verbose or not
+            solution = qpsolvers.solve_problem(
+                problem, solver=solver, initvals=initvals, **settings(solver)
+            )
+        if printed:
+            logger.debug("%s printed: %s", solver, " | ".join(printed))
     except Exception as exc:  # a backend's own failure: reported, never NaN
         return BackendSolution(None, f"{solver} failed: {exc}")
     if not solution.found or solution.x is None:

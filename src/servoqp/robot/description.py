@@ -9,15 +9,23 @@ every error names the file and the key.
 from __future__ import annotations
 
 import math
+import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import pinocchio as pin
 import yaml
 
-from servoqp.exceptions import PlanarConfigError, RobotDescriptionError, did_you_mean
+from servoqp._console import captured
+from servoqp.exceptions import (
+    PlanarConfigError,
+    RobotDescriptionError,
+    ServoqpWarning,
+    did_you_mean,
+)
 
 DESCRIPTION_DIR = (Path(__file__).resolve().parent.parent / "robot_description").resolve()
 """Directory of the bundled robot description (``robot_description/`` of the repository)."""
@@ -194,6 +202,45 @@ def check_urdf_file(path: Path) -> None:
     if root.find("link") is None:
         raise RobotDescriptionError(f"{path}: the URDF has no <link> element.")
     _check_urdf_tree(root, path)
+
+
+def _urdfdom_errors(lines: list[str]) -> str:
+    """What urdfdom said, without its source locations: ``Joint [j1] ...; joint xml ...``."""
+    said = [
+        line.split(":", 1)[1].strip() for line in lines if line.startswith(("Error:", "Warning:"))
+    ]
+    return "; ".join(said)
+
+
+def read_urdf(path: Path, root_joint: Any = None) -> pin.Model:
+    """The Pinocchio model of a URDF, checked first (:func:`check_urdf_file`).
+
+    Args:
+        path: The URDF file.
+        root_joint: A Pinocchio joint model for the root (a free flyer, a planar joint), or
+            ``None``: the URDF's own root, fixed.
+
+    Raises:
+        RobotDescriptionError: naming the file and what urdfdom found wrong (the joint), where
+            urdfdom would have printed its own lines to the console.
+    """
+    check_urdf_file(path)  # a tree of links, usable axes: what urdfdom lets through
+    with captured(2) as printed:  # urdfdom prints its errors there
+        try:
+            if root_joint is None:
+                model = pin.buildModelFromUrdf(str(path))
+            else:
+                model = pin.buildModelFromUrdf(str(path), root_joint)
+            error = None
+        except (RuntimeError, ValueError) as exc:
+            error = exc
+    said = _urdfdom_errors(printed) or " ".join(" ".join(printed).split())
+    if error is not None:
+        reason = said or str(error).strip()
+        raise RobotDescriptionError(f"{path}: not a URDF Pinocchio can read: {reason}.")
+    if said:
+        warnings.warn(f"{path}: urdfdom: {said}", ServoqpWarning, stacklevel=2)
+    return model
 
 
 def missing_meshes(urdf: Path, package_dirs: Sequence[Path] = ()) -> list[str]:

@@ -24,9 +24,9 @@ from servoqp._validation import FloatArray, as_vector
 from servoqp.exceptions import PlanarConfigError, RobotDescriptionError, did_you_mean
 from servoqp.robot.description import (
     PlanarConfig,
-    check_urdf_file,
     load_planar_config,
     planar_config_from_mapping,
+    read_urdf,
 )
 from servoqp.robot.kinematics import REFERENCE_FRAMES, PositionLimits
 from servoqp.robot.model import RobotModel
@@ -777,11 +777,4 @@ def load_robot(
         config = load_planar_config(planar_config)
     if urdf is not None:
         config = dataclasses.replace(config, urdf=Path(urdf))
-    check_urdf_file(config.urdf)
-    try:
-        full_model = pin.buildModelFromUrdf(str(config.urdf), pin.JointModelPlanar())
-    except (RuntimeError, ValueError) as exc:
-        raise RobotDescriptionError(
-            f"{config.urdf}: Pinocchio could not parse the URDF: {exc}"
-        ) from exc
-    return MobileManipulator(full_model, config)
+    return MobileManipulator(read_urdf(config.urdf, pin.JointModelPlanar()), config)

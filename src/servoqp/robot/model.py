@@ -28,7 +28,7 @@ import pinocchio as pin
 
 from servoqp._validation import FloatArray, as_vector, index_or_slice
 from servoqp.exceptions import RobotDescriptionError, ServoqpWarning, StateError, did_you_mean
-from servoqp.robot.description import check_urdf_file
+from servoqp.robot.description import read_urdf
 from servoqp.robot.kinematics import REFERENCE_FRAMES, PositionLimits
 from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP, Wheels
 
@@ -230,14 +230,7 @@ class RobotModel:
                 f"equal_limits must be 'unlimited' or 'locked', got {equal_limits!r}."
             )
         urdf = Path(path)
-        check_urdf_file(urdf)  # a tree of links, usable axes: what urdfdom lets through
-        try:
-            if base in _ROOT_JOINTS:
-                model = pin.buildModelFromUrdf(str(urdf), _ROOT_JOINTS[base]())
-            else:
-                model = pin.buildModelFromUrdf(str(urdf))
-        except (RuntimeError, ValueError) as exc:
-            raise RobotDescriptionError(f"{urdf}: Pinocchio cannot read it: {exc}") from exc
+        model = read_urdf(urdf, _ROOT_JOINTS[base]() if base in _ROOT_JOINTS else None)
         references: dict[str, FloatArray] = {}
         if srdf is not None:
             if not Path(srdf).is_file():
