@@ -7,6 +7,7 @@ the refusal must say.
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -67,6 +68,9 @@ REFUSALS = {
 }
 """Every file of the corpus, and what its refusal says."""
 
+INTERNAL_NAME = re.compile(r"\b[A-Z][a-z]+(?:[A-Z][a-z]+)+\.\w")
+"""A class's attribute (``CameraIntrinsics.cx``, ``LaserScanner.min_range``): never a message's."""
+
 TIME_LIMIT = 60.0
 """Seconds any one command may take (a hang fails the test instead of the suite)."""
 
@@ -92,6 +96,7 @@ def test_check_refuses_each_file_in_one_line():
     for file, line in zip(files, lines, strict=True):
         assert line.startswith(f"{file}: invalid: "), line
         assert REFUSALS[file.name] in line, line
+        assert not INTERNAL_NAME.search(line), line  # a key path, not servoqp's class
 
 
 @pytest.mark.parametrize("name", sorted(REFUSALS))
