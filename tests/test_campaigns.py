@@ -463,6 +463,24 @@ def test_the_report_and_a_reproducer_that_replays_the_numbers(tmp_path):
     assert metrics["final_feature_error"] == rows["law15"]["final_error"]
     assert metrics["min_clearance"] == rows["law15"]["min_clearance"]
     assert without_paths([rows["law15"]])[0]["reason"] == "not_converged"
+    # the figures read as counts and plans: whole runs on a histogram's axis (one run each
+    # here, where the axis would count in fifths), the gallery's scene filling its panel
+    import matplotlib.pyplot as plt
+
+    from servoqp.campaigns.report import _gallery_figure, _histogram_figure
+
+    by_controller = {name: [rows[name]] for name in rows}
+    histogram = _histogram_figure(list(rows), by_controller, "path_length", "path length, m")
+    ticks = histogram.axes[0].get_yticks()
+    assert len(ticks) >= 2
+    assert np.all(ticks == np.round(ticks))
+    spec, base = load_campaign(spec_file)
+    jobs = {job.key: job for job in plan(spec, base, scenes=1)[0]}
+    gallery = _gallery_figure(list(rows.values()), jobs)
+    for ax in gallery.axes:
+        low, high = ax.get_ylim()
+        assert ax.dataLim.height > 0.6 * (high - low)  # no empty band above or below
+    plt.close("all")
 
 
 @pytest.mark.parametrize("name", ["clutter", "clutter_faults"])

@@ -11,6 +11,7 @@ import yaml
 from test_run_outputs import servoqp
 
 from paper_runs import CONFIGS
+from pictures import PADDING_ROWS, blank_rows
 
 BUNDLED = sorted(CONFIGS.glob("*.yaml"))
 
@@ -115,6 +116,8 @@ def test_compare_writes_a_table_figures_and_each_run(tmp_path):
         "paths.png",
         "error_e_prime.png",  # paper15-qp is a task stack: its task e' of (14)
     }
+    # a long, flat path at equal scale: no empty band above or below it
+    assert blank_rows(out / "figures" / "paths.png") <= PADDING_ROWS
 
 
 def test_compare_checks_every_config_before_running_any(tmp_path):

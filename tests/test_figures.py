@@ -15,6 +15,7 @@ from servoqp.viz import style
 from servoqp.viz.figures import active_set, hierarchy_levels, run_figures
 
 from paper_runs import scenario
+from pictures import PADDING_ROWS, blank_rows
 
 matplotlib.use("Agg")
 
@@ -30,9 +31,17 @@ def test_a_hierarchy_gets_its_own_figures_and_no_empty_panel(slalom):
     figures = run_figures(built, result)
     assert {"levels", "active_set", "commands", "distance"} <= set(figures)
     assert not {"fig11_mu", "fig12_det_JT"} & set(figures)  # hqp has neither
-    assert hierarchy_levels(built.controller) == (("level 1", ("visual",)), ("level 2", ("q5",)))
+    # each level named by its priority as a scenario file writes it (from 0 at the top), and
+    # its residual's column of the log (r_level<k>, k from 1 at the top)
+    priorities = [task.priority for task in built.controller.tasks]
+    assert priorities == [0, 1]
+    assert hierarchy_levels(built.controller) == (
+        ("priority 0", ("visual",)), ("priority 1", ("q5",))
+    )  # fmt: skip
     levels = figures["levels"].axes[:2]  # each level's residual axis (its task errors: twins)
-    assert [ax.get_ylabel() for ax in levels] == ["level 1\nresidual", "level 2\nresidual"]
+    assert [ax.get_ylabel() for ax in levels] == [
+        "priority 0\nresidual (r_level1)", "priority 1\nresidual (r_level2)"
+    ]  # fmt: skip
     # the residuals are logged. The visual task is met at every step, the damper's rows
     # binding or not (the arm compensates: the camera keeps to its rail); q5's level is met far
     # from the obstacles and gives way on the envelope, where the arm turns
@@ -123,3 +132,47 @@ def test_each_envelope_has_one_colour_and_style_in_every_figure(slalom):
     from servoqp.viz import meshcat_scene
 
     assert "_ENVELOPES" not in vars(meshcat_scene)  # the viewer reads style's table too
+
+
+def test_a_bound_is_labelled_with_its_unit(slalom):
+    built, result = slalom
+    figures = run_figures(built, result)
+    labels = {ax.get_ylabel(): [t.get_text() for t in ax.get_legend().get_texts()]
+              for ax in figures["commands"].axes}  # fmt: skip
+    bounds = built.config.bounds
+    assert f"bound \u00b1{bounds['v']:g} m/s" in labels["v (m/s)"]
+    assert f"bound \u00b1{bounds['omega']:g} rad/s" in labels["omega (rad/s)"]
+    fig13 = [t.get_text() for t in figures["fig13_v"].axes[0].get_legend().get_texts()]
+    assert f"bound \u00b1{bounds['v']:g} m/s" in fig13
+
+
+def test_envelopes_are_named_as_the_scenario_file_names_them_and_drawn_by_role():
+    """A damper's ``d_security`` is labelled ``d_security`` (not the paper's ``d0``) on a URDF
+    robot's figures, in the colour and line style of the distance kept."""
+    built = scenario("pioneer_pan", simulation=SimulationConfig(dt=0.05, duration=2.0))
+    result = built.simulator().run(built.q0)
+    declared = envelopes(built)
+    assert {"d_influence", "d_security"} <= set(declared)
+    assert list(declared.values()) == sorted(declared.values(), reverse=True)  # outermost first
+    figure = run_figures(built, result)["base"]
+    drawn = {line.get_label(): line for ax in figure.axes for line in ax.get_lines()}
+    for name in ("d_influence", "d_security"):
+        line = drawn[f"{name} = {declared[name]:g} m"]
+        assert (
+            matplotlib.colors.to_hex(line.get_color()).upper()
+            == style.envelope_colour(name).upper()
+        )
+    assert style.envelope_colour("d_security") == style.envelope_colour("d0")
+    assert style.envelope_style("d_influence") == style.envelope_style("d+")
+    assert not any(label.startswith(("d0 ", "d+ ")) for label in drawn)
+
+
+def test_a_plan_at_equal_scale_leaves_no_empty_band(slalom, tmp_path):
+    """Figure 9 of a long, flat path is cropped to what it draws (it had a fifth of its
+    height blank above the plot)."""
+    from servoqp.viz.figures import save_figures
+
+    built, result = slalom
+    figures = run_figures(built, result)
+    (png,) = save_figures({"fig09_trajectory": figures["fig09_trajectory"]}, tmp_path)
+    assert blank_rows(png) <= PADDING_ROWS  # 150 rows untrimmed

@@ -263,6 +263,6 @@ def test_the_hqp_command_is_the_lexicographic_optimum_at_every_step(slalom):
         optima = conditional_optima(stacked, x)
         for level, least in zip(stacked.levels, optima, strict=True):
             assert level_objective(level, x) <= least + 1e-6 * (1.0 + least)
-        damped += any(o.d < controller.envelopes["d+"] for o in m.obstacles)
+        damped += any(o.d < controller.envelopes["d_influence"] for o in m.obstacles)
         np.testing.assert_array_equal(controller.step(m).qdot, x)  # the step is this cascade
     assert damped > 50  # the damper rows were exercised (76 of the 100 steps)

@@ -16,7 +16,10 @@ def test_the_five_notebooks_are_there():
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
-def test_notebook_runs_top_to_bottom(path, tmp_path):
+def test_notebook_runs_top_to_bottom(path, tmp_path, monkeypatch):
+    scratch = tmp_path / "tmp"  # the kernel's temporary directory, to see what it leaves
+    scratch.mkdir()
+    monkeypatch.setenv("TMPDIR", str(scratch))
     book = nbformat.read(path, as_version=4)
     for cell in book.cells:
         if cell.cell_type == "code":
@@ -33,3 +36,5 @@ def test_notebook_runs_top_to_bottom(path, tmp_path):
         if output.output_type == "error"
     ]
     assert not errors
+    # the kernel has stopped: the notebook's outputs went with it, nothing left behind
+    assert not list(scratch.glob("servoqp-notebook-*"))

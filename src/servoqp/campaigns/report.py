@@ -21,7 +21,9 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 from matplotlib.patches import Circle as CirclePatch
+from matplotlib.ticker import MaxNLocator
 
 from servoqp.campaigns.campaign import plan, unique, wilson
 from servoqp.campaigns.runs import Job
@@ -283,6 +285,15 @@ def _rates_figure(names: list[str], rows: dict[str, list[dict[str, Any]]], path:
 def _histogram(
     names: list[str], rows: dict[str, list[dict[str, Any]]], column: str, label: str, path: Path
 ) -> None:
+    fig = _histogram_figure(names, rows, column, label)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _histogram_figure(
+    names: list[str], rows: dict[str, list[dict[str, Any]]], column: str, label: str
+) -> Figure:
+    """The distribution of ``column`` per controller; counts of runs, whole numbers on the axis."""
     fig, ax = plt.subplots(figsize=(5.5, 3.2), layout="constrained")
     values = {n: [r[column] for r in rows[n] if math.isfinite(r[column])] for n in names}
     everything = [v for vs in values.values() for v in vs]
@@ -292,34 +303,74 @@ def _histogram(
             if values[name]:
                 ax.hist(values[name], bins=bins, histtype="step", linewidth=1.5, label=name)
         ax.legend()
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # a count of runs: never 2.5
     ax.set_xlabel(label)
     ax.set_ylabel("runs")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return fig
 
 
 def _gallery(worst: list[dict[str, Any]], jobs_by_key: dict[Any, Job], path: Path) -> None:
-    columns = min(3, len(worst))
-    rows = math.ceil(len(worst) / columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.2 * rows),
-                             layout="constrained", squeeze=False)  # fmt: skip
-    for ax, row in zip(axes.flat, worst, strict=False):
+    fig = _gallery_figure(worst, jobs_by_key)
+    fig.savefig(path, dpi=110, bbox_inches="tight", pad_inches=0.1)
+    plt.close(fig)
+
+
+def _gallery_figure(worst: list[dict[str, Any]], jobs_by_key: dict[Any, Job]) -> Figure:
+    """The worst runs' paths among their obstacles, on one extent (the panels compare).
+
+    Each panel is as tall as that extent at equal scale: no empty band above or below a scene.
+    """
+    drawn = []
+    for row in worst:
         job = jobs_by_key.get(_key(row))
-        if job is not None:
-            scene = job.mapping["scene"]
+        scene = job.mapping["scene"] if job is not None else None
+        path_xy = np.array(row["path"], dtype=float).reshape(-1, 2)
+        drawn.append((row, scene, path_xy))
+    x0, x1, y0, y1 = _gallery_extent(drawn)
+    flat = (x1 - x0) / (y1 - y0) > 3.0  # long scenes: two wider panels a row
+    columns = min(2 if flat else 3, len(worst))
+    rows = math.ceil(len(worst) / columns)
+    width = 12.6 / max(columns, 2)
+    height = min(max(0.85 * width * (y1 - y0) / (x1 - x0), 0.5), 4.0) + 0.8
+    fig, axes = plt.subplots(rows, columns, figsize=(width * columns, height * rows),
+                             layout="constrained", squeeze=False)  # fmt: skip
+    for ax, (row, scene, path_xy) in zip(axes.flat, drawn, strict=False):
+        if scene is not None:
             for o in scene["obstacles"]:
                 ax.add_patch(CirclePatch(o["center"], o["radius"], color="#55555F"))
             tx, ty = scene["target"]["center"]
             ax.plot([tx, tx], [ty - 0.25, ty + 0.25], color="#C44E52", linewidth=3)
-        path_xy = np.array(row["path"]) if row["path"] else np.zeros((0, 2))
         if len(path_xy):
             ax.plot(path_xy[:, 0], path_xy[:, 1], color="#4C72B0")
-        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
+        ax.set_aspect("equal", adjustable="box")
         ax.set_xlabel("x, m", fontsize=8)
         ax.set_ylabel("y, m", fontsize=8)
         ax.set_title(f"scene {row['scene']}, {row['controller']}: {row['reason'] or 'success'}",
                      fontsize=9)  # fmt: skip
     for ax in list(axes.flat)[len(worst) :]:
         ax.axis("off")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return fig
+
+
+def _gallery_extent(
+    drawn: list[tuple[dict[str, Any], dict[str, Any] | None, np.ndarray]],
+) -> tuple[float, float, float, float]:
+    """``(x_min, x_max, y_min, y_max)`` round every panel's obstacles, target and path, m."""
+    xs: list[float] = [0.0]
+    ys: list[float] = [0.0]
+    for _row, scene, path_xy in drawn:
+        if scene is not None:
+            for o in scene["obstacles"]:
+                (cx, cy), r = o["center"], o["radius"]
+                xs += [cx - r, cx + r]
+                ys += [cy - r, cy + r]
+            tx, ty = scene["target"]["center"]
+            xs.append(tx)
+            ys += [ty - 0.25, ty + 0.25]
+        xs += path_xy[:, 0].tolist()
+        ys += path_xy[:, 1].tolist()
+    mx = 0.04 * (max(xs) - min(xs)) + 0.1  # each axis its own margin: a long, flat scene
+    my = 0.04 * (max(ys) - min(ys)) + 0.1  # keeps its height
+    return min(xs) - mx, max(xs) + mx, min(ys) - my, max(ys) + my

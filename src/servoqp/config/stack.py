@@ -610,7 +610,7 @@ class ObstacleDamperSpec(LevelConstraintSpecBase):
         damper = self.constraint_class()(self.d_influence, self.d_security, self.xi)
         return BuiltConstraint(
             rows=damper.inequality, priority=self.priority, all_obstacles=True,
-            envelopes={"d+": self.d_influence, "d0": self.d_security},
+            envelopes={"d_influence": self.d_influence, "d_security": self.d_security},
         )  # fmt: skip
 
 

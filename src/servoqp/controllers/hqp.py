@@ -67,6 +67,6 @@ def hqp(
         ],
         inequalities=hard,
         uses_all_obstacles=True,
-        envelopes={"d+": p.d_influence, "d0": p.d_security},
+        envelopes={"d_influence": p.d_influence, "d_security": p.d_security},
         name="hqp",
     )

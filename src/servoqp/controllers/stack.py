@@ -26,6 +26,7 @@ from servoqp.qp.weighted import WeightedQP
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.tasks import BlendedTask, ControlContext, Task
+from servoqp.tasks.base import envelope_role
 
 
 def _length(e: FloatArray) -> float:
@@ -52,9 +53,10 @@ class TaskStackController:
         distance_reference: The base point of the laser distance (paper robot).
         uses_all_obstacles: Ask the laser for every obstacle in view (the obstacle damper's
             rows), not only the closest.
-        envelopes: The constraints' distances to the obstacles (``d+``, ``d0``), m; the tasks'
-            own come first (:attr:`envelopes`). Without a blended task, the phase is
-            ``avoidance`` while the measured obstacle is within ``d+``.
+        envelopes: The constraints' distances to the obstacles, m, by name (``d_influence``,
+            ``d_security``: :data:`~servoqp.tasks.base.ENVELOPE_ROLES`); the tasks' own come
+            first (:attr:`envelopes`). Without a blended task, the phase is ``avoidance`` while
+            the measured obstacle is within the widest envelope of the role ``d+``.
         name: The controller's name (a preset's: ``hqp``, ``paper15-qp``).
     """
 
@@ -92,7 +94,8 @@ class TaskStackController:
             found |= task.envelopes
         self.envelopes = found
         """The distances to the obstacles the controller acts at, by name, m."""
-        self._influence = found.get("d+", -math.inf) if self.blend is None else -math.inf
+        influence = [d for name, d in found.items() if envelope_role(name) == "d+"]
+        self._influence = max(influence, default=-math.inf) if self.blend is None else -math.inf
         self._logged_tasks = list(zip([f"e_{label}" for label in self.labels], self.tasks,
                                       strict=True))  # fmt: skip
         self._residuals: list[str] = []
@@ -228,8 +231,8 @@ class CommandBlend:
         b: The controller near them.
         d_start: ``mu = 0`` beyond this distance, m.
         d_end: ``mu = 1`` below it, m.
-        envelopes: The envelopes to draw, by name (default ``d_start`` as ``d0`` and ``d_end``
-            as ``d-``, the names of (16)).
+        envelopes: The envelopes to draw, by name (default ``d_start`` and ``d_end``; a
+            preset of the paper passes its own names, ``d0`` and ``d-`` of (16)).
         name: The controller's name (a preset's: ``paper16-qp``).
     """
 
@@ -250,7 +253,9 @@ class CommandBlend:
         self.mu_of_d = Smoothstep(d_start, d_end)
         self.distance_reference = a.distance_reference
         self.uses_all_obstacles = a.uses_all_obstacles or b.uses_all_obstacles
-        self.envelopes = envelopes if envelopes is not None else {"d0": d_start, "d-": d_end}
+        self.envelopes = (
+            envelopes if envelopes is not None else {"d_start": d_start, "d_end": d_end}
+        )
 
     def reset(self) -> None:
         """Reset both controllers."""

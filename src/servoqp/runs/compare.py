@@ -230,5 +230,6 @@ def _overlay(
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(directory / "paths.png", dpi=110)
+    # tight: the plan is drawn at equal scale, and leaves no empty band round it
+    fig.savefig(directory / "paths.png", dpi=110, bbox_inches="tight", pad_inches=0.1)
     plt.close(fig)

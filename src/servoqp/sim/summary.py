@@ -36,17 +36,15 @@ def _max(values: np.ndarray) -> float | None:
     return float(np.max(finite)) if finite.size else None
 
 
-ENVELOPES = ("d+", "d0", "d-")
-"""The envelopes' names, outermost first: ``xi_+``, ``xi_0``, ``xi_-`` of the paper."""
-
-
 def envelopes(scenario: Scenario) -> dict[str, float]:
     """The distances to the obstacles the controller acts at, outermost first, m.
 
-    By name (``d+``, ``d0``, ``d-``): what the law itself declares (``Controller.envelopes``).
+    By the name the controller declares (``Controller.envelopes``): the paper's ``d+``, ``d0``,
+    ``d-`` (``xi_+``, ``xi_0``, ``xi_-``) for its laws, the keys of the scenario file for a task
+    stack (``d_influence``, ``d_security``, ``d_start``, ``d_end``, ``d_follow``).
     """
     declared = getattr(scenario.controller, "envelopes", {})
-    return {name: declared[name] for name in ENVELOPES if name in declared}
+    return dict(sorted(declared.items(), key=lambda item: -item[1]))
 
 
 def distance_reference(scenario: Scenario) -> str | None:

@@ -27,6 +27,27 @@ from servoqp.sensors.camera import REDUCED_SIGNS
 from servoqp.sensors.measurements import Measurements
 from servoqp.terms import Equality, Objective
 
+ENVELOPE_ROLES: dict[str, str] = {
+    "d+": "d+",
+    "d0": "d0",
+    "d-": "d-",
+    "d_influence": "d+",
+    "d_security": "d0",
+    "d_start": "d+",
+    "d_end": "d0",
+    "d_follow": "d_follow",
+}
+"""What each envelope's name stands for: the paper's ``d+`` (where an avoidance starts acting),
+``d0`` (the distance kept) and ``d-`` (where the avoidance is fully on), or the detour's
+``d_follow``. An envelope is named by the key the user wrote (the paper laws' ``d+``, ``d0``,
+``d-``; a damper's ``d_influence`` and ``d_security``; a blend's ``d_start`` and ``d_end``), and
+drawn by its role."""
+
+
+def envelope_role(name: str) -> str:
+    """The role of the envelope ``name`` (:data:`ENVELOPE_ROLES`); its own name if unknown."""
+    return ENVELOPE_ROLES.get(name, name)
+
 
 class ControlContext:
     """What tasks read at one control step, and what is computed once for all of them.
@@ -220,7 +241,10 @@ class Task(ABC):
 
     @property
     def envelopes(self) -> dict[str, float]:
-        """The distances to the obstacles the task acts at, by name (``d+``, ``d0``), m."""
+        """The distances to the obstacles the task acts at, m, by the name its user wrote.
+
+        (``d0``, ``d_start``, ...; :data:`ENVELOPE_ROLES` says what each stands for.)
+        """
         return {}
 
     def reset(self) -> None:  # noqa: B027 (most tasks have no memory: nothing to forget)

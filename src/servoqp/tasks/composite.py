@@ -84,9 +84,11 @@ class BlendedTask(Task):
 
     @property
     def envelopes(self) -> dict[str, float]:
-        """``d+`` where ``mu`` starts rising, ``d0`` where it reaches 1, and its tasks' others."""
+        """``d_start`` where ``mu`` starts rising, ``d_end`` where it reaches 1, and its tasks'."""
         return (
-            self.task_b.envelopes | self.task_a.envelopes | {"d+": self.d_start, "d0": self.d_end}
+            self.task_b.envelopes
+            | self.task_a.envelopes
+            | {"d_start": self.d_start, "d_end": self.d_end}
         )
 
     def mu(self, context: ControlContext) -> float:

@@ -269,13 +269,18 @@ Line = tuple[float, str, str, str]
 """A horizontal line of a time plot: its value, label, colour and line style."""
 
 
-def _draw_bound(ax: Axes, bound: float, scale: float = 1.0) -> None:
-    """``+-bound`` (times ``scale``) as dashed lines, labelled once; none where it is infinite."""
+def _draw_bound(ax: Axes, bound: float, unit: str, scale: float = 1.0) -> None:
+    """``+-bound`` (times ``scale``, in ``unit``) as dashed lines, labelled once with its unit.
+
+    None where it is infinite.
+    """
     if not math.isfinite(bound):
         return
     for sign in (1, -1):
         ax.axhline(sign * bound * scale, color="#C44E52", ls="--", lw=0.8)
-    ax.plot([], [], color="#C44E52", ls="--", lw=0.8, label=f"bound {bound:g}")
+    ax.plot(
+        [], [], color="#C44E52", ls="--", lw=0.8, label=f"bound \u00b1{bound * scale:g} {unit}"
+    )
 
 
 def _time_figure(
@@ -286,6 +291,7 @@ def _time_figure(
     figure_number: int | None,
     *,
     bound: float | None = None,
+    unit: str = "",
     commanded: str | None = None,
     degrees: bool = False,
     lines: Sequence[Line] = (),
@@ -299,7 +305,7 @@ def _time_figure(
         ax.plot(t, log[commanded] * scale, color="#999999", lw=0.8, label="commanded")
     ax.plot(t, values * scale, color=_BASE, lw=1.4, label="applied" if commanded else None)
     if bound is not None:
-        _draw_bound(ax, bound, scale)
+        _draw_bound(ax, bound, unit, scale)
     for value, text, colour, line in lines:
         ax.axhline(value * scale, color=colour, ls=line, lw=0.9)
         ax.plot([], [], color=colour, ls=line, lw=0.9, label=text)
@@ -365,8 +371,10 @@ def levels_figure(
 ) -> Figure:
     """A hierarchy, one panel per level from the top: its residual and its tasks' ``||e||``.
 
-    The residual is ``||A_k qdot + b_k||`` at the command sent (``r_level<k>`` of the log): zero
-    where the level is met, the price of the levels above and of the hard rows where it is not.
+    The residual is ``||A_k qdot + b_k||`` at the command sent (``r_level<k>`` of the log, ``k``
+    counting the levels from 1 at the top; the panel is named by the level's ``priority`` as the
+    scenario file writes it): zero where the level is met, the price of the levels above and of
+    the hard rows where it is not.
     """
     fig, axes = plt.subplots(
         len(levels), 1, figsize=(7.5, 1.9 * len(levels) + 0.8), sharex=True,
@@ -382,7 +390,7 @@ def levels_figure(
                 ax.set_ylim(-0.05 * MET, MET)
                 ax.text(0.02, 0.5, f"met at every step (largest {largest:.1e})", fontsize=8,
                         transform=ax.transAxes, va="center")  # fmt: skip
-        ax.set_ylabel(f"{name}\nresidual")
+        ax.set_ylabel(f"{name}\nresidual ({residual})")
         ax.grid(alpha=0.3)
         errors = ax.twinx()
         for i, label in enumerate(labels):
@@ -465,7 +473,7 @@ def commands_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
     for ax, name in zip(axes[:, 0], names, strict=True):
         ax.plot(t, log[f"{name}_cmd"], color="#999999", lw=0.8, label="commanded")
         ax.plot(t, log[name], color=_BASE, lw=1.1, label="applied")
-        _draw_bound(ax, ctx.bounds.get(name, math.inf))
+        _draw_bound(ax, ctx.bounds.get(name, math.inf), units[name])
         ax.set_ylabel(f"{name} ({units[name]})")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper right", ncol=3)
@@ -487,10 +495,17 @@ def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
             "fig04_trajectory": trajectory_figure(log, ctx, 4),
             "fig05_features": features_figure(log, ctx.intrinsics, ctx.s_star, ctx.title, 5),
             "fig06_v": _time_figure(
-                log, ctx, "v", "v (m/s)", 6, bound=b.get("v"), commanded="v_cmd"
+                log, ctx, "v", "v (m/s)", 6, bound=b.get("v"), unit="m/s", commanded="v_cmd"
             ),
             "fig07_omega": _time_figure(
-                log, ctx, "omega", "omega (rad/s)", 7, bound=b.get("omega"), commanded="omega_cmd"
+                log,
+                ctx,
+                "omega",
+                "omega (rad/s)",
+                7,
+                bound=b.get("omega"),
+                unit="rad/s",
+                commanded="omega_cmd",
             ),
             "fig08_q1": _time_figure(
                 log,
@@ -513,9 +528,18 @@ def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
             log, ctx, "det_JT", "det(J_T)", 12, lines=[(0.0, "det(J_T) = 0", "#8172B3", ":")]
         )
     figures |= {
-        "fig13_v": _time_figure(log, ctx, "v", "v (m/s)", 13, bound=b.get("v"), commanded="v_cmd"),
+        "fig13_v": _time_figure(
+            log, ctx, "v", "v (m/s)", 13, bound=b.get("v"), unit="m/s", commanded="v_cmd"
+        ),
         "fig14_omega": _time_figure(
-            log, ctx, "omega", "omega (rad/s)", 14, bound=b.get("omega"), commanded="omega_cmd"
+            log,
+            ctx,
+            "omega",
+            "omega (rad/s)",
+            14,
+            bound=b.get("omega"),
+            unit="rad/s",
+            commanded="omega_cmd",
         ),
         "fig15_q1": _time_figure(log, ctx, "q1", "q1 (deg)", 15, degrees=True),
         "fig16_q5": _time_figure(log, ctx, "q5", "q5 (deg)", 16, degrees=True),
@@ -536,7 +560,8 @@ def save_figures(figures: dict[str, Figure], directory: Path) -> list[Path]:
     paths = []
     for stem, fig in figures.items():
         path = directory / f"{stem}.png"
-        fig.savefig(path, dpi=110)
+        # tight: a plan drawn at equal scale leaves no empty band round it
+        fig.savefig(path, dpi=110, bbox_inches="tight", pad_inches=0.1)
         plt.close(fig)
         paths.append(path)
     return paths
@@ -576,7 +601,8 @@ def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figur
 def hierarchy_levels(controller: object) -> tuple[tuple[str, tuple[str, ...]], ...]:
     """A strict hierarchy's levels from the top, each its name and its tasks' labels.
 
-    None for a controller that is not a hierarchy.
+    A level is named by its ``priority`` as the scenario file writes it (``priority 0`` at the
+    top); none for a controller that is not a hierarchy.
     """
     from servoqp.controllers.stack import TaskStackController
 
@@ -584,14 +610,14 @@ def hierarchy_levels(controller: object) -> tuple[tuple[str, tuple[str, ...]], .
         return ()
     return tuple(
         (
-            f"level {i + 1}",
+            f"priority {priority}",
             tuple(
                 label
                 for label, task in zip(controller.labels, controller.tasks, strict=True)
                 if task.priority == priority
             ),
         )
-        for i, priority in enumerate(controller.levels)
+        for priority in controller.levels
     )
 
 

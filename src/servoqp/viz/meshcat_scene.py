@@ -33,6 +33,7 @@ from servoqp.exceptions import RobotDescriptionError
 from servoqp.robot import MobileManipulator, RobotModel
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon
+from servoqp.tasks.base import envelope_role
 from servoqp.viz import style
 from servoqp.viz.figures import offset_outline
 
@@ -232,7 +233,7 @@ class SceneViewer:
                 outline = offset_outline(obstacle, distance)
                 ring = np.column_stack([outline, np.full(len(outline), 0.01)])
                 self.vis[f"{ROOT}/envelopes/{name}/{key}/{index}"].set_object(
-                    _loop(ring, style.ENVELOPE_COLOURS.get(key, style.OTHER))
+                    _loop(ring, style.ENVELOPE_COLOURS.get(envelope_role(key), style.OTHER))
                 )
             if height <= 0.0:
                 continue

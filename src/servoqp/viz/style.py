@@ -1,12 +1,15 @@
 """One look for every figure and the 3-D viewer: the same colour for the same thing everywhere.
 
-The envelopes by name: ``d+`` (where an avoidance starts acting) green, ``d0`` (the distance
-kept, the security distance) red, ``d-`` (where the avoidance law is fully on) purple,
-``d_follow`` (the detour's) brown; each with its own line style in the plots, so that they
-read apart in grey too.
+The envelopes by role (:data:`servoqp.tasks.base.ENVELOPE_ROLES`: a damper's ``d_influence`` is
+a ``d+``, its ``d_security`` a ``d0``): ``d+`` (where an avoidance starts acting) green, ``d0``
+(the distance kept, the security distance) red, ``d-`` (where the avoidance law is fully on)
+purple, ``d_follow`` (the detour's) brown; each with its own line style in the plots, so that
+they read apart in grey too.
 """
 
 from __future__ import annotations
+
+from servoqp.tasks.base import envelope_role
 
 ENVELOPE_COLOURS: dict[str, int] = {
     "d+": 0x55A868,
@@ -51,10 +54,10 @@ def hex_colour(colour: int) -> str:
 
 
 def envelope_colour(name: str) -> str:
-    """The envelope's colour for matplotlib."""
-    return hex_colour(ENVELOPE_COLOURS.get(name, OTHER))
+    """The colour of the envelope ``name`` (by its role) for matplotlib."""
+    return hex_colour(ENVELOPE_COLOURS.get(envelope_role(name), OTHER))
 
 
 def envelope_style(name: str) -> str:
-    """The envelope's line style for matplotlib."""
-    return ENVELOPE_STYLES.get(name, "--")
+    """The line style of the envelope ``name`` (by its role) for matplotlib."""
+    return ENVELOPE_STYLES.get(envelope_role(name), "--")
