@@ -189,3 +189,37 @@ class TestLaw16:
         blend = log["mu"] > 0.05
         before = (log["t"] > 5.0) & (log["t"] < log["t"][np.argmax(blend)])
         assert np.mean(np.abs(log["v"][blend])) < np.mean(np.abs(log["v"][before]))
+
+
+def _reproduction_script():
+    import importlib.util
+
+    path = CONFIGS.parent / "scripts" / "reproduce_paper.py"
+    spec = importlib.util.spec_from_file_location("reproduce_paper", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _row(name: str, metrics: dict, columns) -> str:
+    cells = ["n/a" if metrics.get(key) is None else fmt.format(metrics[key])
+             for _, key, fmt in columns]  # fmt: skip
+    return f"| {name} | " + " | ".join(cells) + " |"
+
+
+def test_the_reproduction_table_is_what_the_runs_give():
+    """docs/reproduction.md's table is docs/figures/metrics.json's, and that is what the bundled
+    scenarios give today (the table once said ``completed`` where the run stalls)."""
+    import json
+
+    script = _reproduction_script()
+    docs = CONFIGS.parent / "docs"
+    table = (docs / "reproduction.md").read_text()
+    stored = json.loads((docs / "figures" / "metrics.json").read_text())
+    assert list(stored) == [name for name, _, _ in script.variants()]
+    for name, metrics in stored.items():
+        assert _row(name, metrics, script.COLUMNS) in table, name
+    for name in ("paper_method1", "paper_method2", "paper_law16"):  # as bundled, run again
+        assert _row(name, paper_run(name)[1].summary["metrics"], script.COLUMNS) == _row(
+            name, stored[name], script.COLUMNS
+        )
