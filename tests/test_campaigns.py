@@ -421,7 +421,12 @@ def test_workers_are_bounded_by_the_cores(tmp_path):
     result = servoqp("campaign", write(tmp_path), "--out", out, "--workers", cores + 1)
     assert result.returncode == 2, result.stderr
     assert f"--workers {cores + 1}: 1 to {cores}, the machine's {cores} cores" in result.stderr
+    assert "(a local process pool: more processes than cores" in result.stderr
     assert not out.exists()
+    dask = servoqp("campaign", write(tmp_path), "--out", out, "--workers", cores + 1,
+                   "--engine", "dask")  # fmt: skip
+    assert dask.returncode == 2
+    assert "(a local dask cluster: more processes than cores" in dask.stderr
 
 
 def test_dask_gives_the_rows_of_one_process(reference, tmp_path):

@@ -332,9 +332,10 @@ def run_campaign(
     cores = default_workers()
     most = cores if address is None else MAX_REMOTE_WORKERS
     if not 1 <= workers <= most:
+        pool = "a local process pool" if engine == "local" else f"a local {engine} cluster"
         where = (
-            f"the machine's {cores} cores (a local pool, or a local {engine} cluster: more "
-            "processes than cores only slow each run down)"
+            f"the machine's {cores} cores ({pool}: more processes than cores only slow each "
+            "run down)"
             if address is None
             else f"{MAX_REMOTE_WORKERS} for a cluster's address"
         )
