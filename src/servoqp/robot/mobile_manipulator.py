@@ -28,9 +28,9 @@ from servoqp.robot.description import (
     planar_config_from_mapping,
     read_urdf,
 )
-from servoqp.robot.kinematics import REFERENCE_FRAMES, PositionLimits
+from servoqp.robot.kinematics import PositionLimits
 from servoqp.robot.model import RobotModel
-from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP, integrate_unicycle
+from servoqp.robot.unicycle import integrate_unicycle
 
 STATE_NAMES = ("x", "y", "theta", "q1", "q5")
 """Names of the state components, units m, m, rad, rad, rad."""
@@ -100,15 +100,16 @@ class MobileManipulator:
     """Kinematic model of the paper's robot (section 2): a preset of any robot's model.
 
     Its Pinocchio model is :class:`~servoqp.robot.RobotModel`'s reading of its URDF with
-    ``base="unicycle"`` and its planar configuration's locked joints (:attr:`robot_model`);
-    on top of it, the paper's state ``[x, y, theta, q1, q5]``, its sensors' frames and the
-    closed forms of eq. (1). Use :func:`load_robot` to build one. The object keeps one
-    ``pin.Data``; it is not meant to be shared between threads.
+    ``base="unicycle"`` and its planar configuration's locked joints (:attr:`robot_model`),
+    and every pose and Jacobian is that model's, at the Pinocchio configuration of the state
+    (one ``pin.Data``, the robot model's, and its cache). On top of it: the paper's state
+    ``[x, y, theta, q1, q5]``, its sensors' frames and the closed forms of eq. (1). Use
+    :func:`load_robot` to build one; it is not meant to be shared between threads.
 
     Attributes:
         robot_model: The robot as any robot (Pinocchio's configuration, the same model).
         model: Its reduced Pinocchio model (planar root joint, ``q1``, ``q5``).
-        data: Its ``pin.Data`` (this object's own).
+        data: The robot model's ``pin.Data`` (the kinematics at the last state asked).
         full_model: The unreduced model (all six arm joints).
         config: The planar configuration the model was built with.
         urdf_path: The URDF file.
@@ -129,32 +130,31 @@ class MobileManipulator:
         )
         self.model = self.robot_model.model
         _check_order(self.model, config)
-        self.data = self.model.createData()
+        self.data = self.robot_model.data
         self._camera_id = self._frame_id(config.camera_frame, "frames.camera")
         self._base_id = self._frame_id(config.base_frame, "frames.base")
         self._laser_id = self._frame_id(config.laser_frame, "frames.laser")
         self._q1_id = self.model.getJointId(config.q1_joint)
         self._q5_id = self.model.getJointId(config.q5_joint)
         self._elbow_frame = self._frame_id(config.elbow_joint, "joints.elbow")
-        # Pinocchio velocity (vx, vy, omega, q1dot, q5dot) from the inputs.
-        self._input_map = np.zeros((self.model.nv, self.nu))
-        self._input_map[0:3, 0:2] = UNICYCLE_INPUT_MAP
-        self._input_map[self.model.joints[self._q1_id].idx_v, 2] = 1.0
-        self._input_map[self.model.joints[self._q5_id].idx_v, 3] = 1.0
+        # Pinocchio velocity (vx, vy, omega, q1dot, q5dot) from the inputs: the robot model's
+        # (v, omega, then the joints' rates in the chain's order, q1 before q5)
+        self._input_map = self.robot_model.input_map
+        if self.robot_model.nu != self.nu:  # _check_planar locks every other joint
+            raise RobotDescriptionError(
+                f"{self.urdf_path}: the paper's robot takes {self.nu} inputs (v, omega, q1dot, "
+                f"q5dot); its model has {', '.join(self.robot_model.input_names)}."
+            )
         self._input_columns = [int(np.flatnonzero(column)[0]) for column in self._input_map.T]
         # Flat indices (C order) of rows 0, 2, 4 and the input columns of a 6 x nv Jacobian.
         nv = self.model.nv
         self._reduced_inputs = np.array(
             [row * nv + col for row in REDUCED_TWIST_ROWS for col in self._input_columns]
         )
-        if not np.array_equal(self._input_map, np.eye(self.model.nv)[:, self._input_columns]):
-            raise RobotDescriptionError(f"{self.urdf_path}: the input map must select velocities.")
         self._q1_iq = self.model.joints[self._q1_id].idx_q
         self._q5_iq = self.model.joints[self._q5_id].idx_q
         self._q_pin = np.zeros(self.model.nq)  # the buffer of :meth:`_configuration`
-        # The state whose placements and joint Jacobians ``data`` holds.
-        self._placed: list[float] | None = None
-        self._frames_placed = False
+        self._state: list[float] | None = None  # the state ``_q_pin`` holds
         _check_conventions(self)
         self._parameters = self._read_parameters()
         # A laser fixed on the base moves with the root joint only: its pose is closed-form.
@@ -282,21 +282,21 @@ class MobileManipulator:
         )
 
     # ------------------------------------------------------------------ kinematics
-    def _placements(self, q: Any, frames: bool = True) -> None:
-        """Bring ``data`` (placements and joint Jacobians) to the state ``q``, once per state.
+    def _placements(self, q: Any) -> FloatArray:
+        """Bring the robot model's ``data`` to the state ``q``; its Pinocchio configuration.
 
-        One ``computeJointJacobians`` serves every pose and Jacobian asked at the same state;
-        the frames' placements are updated when first needed (a frame Jacobian needs only the
-        joints').
+        The robot model computes the kinematics once per configuration, for every pose and
+        Jacobian asked at it.
         """
+        return self.robot_model.prepare(self._pinocchio(q))
+
+    def _pinocchio(self, q: Any) -> FloatArray:
+        """The Pinocchio configuration of the state ``q`` (checked), in a buffer reused."""
         state = self.check_state(q).tolist()
-        if state != self._placed:
-            pin.computeJointJacobians(self.model, self.data, self._configuration(state))
-            self._placed = state
-            self._frames_placed = False
-        if frames and not self._frames_placed:
-            pin.updateFramePlacements(self.model, self.data)
-            self._frames_placed = True
+        if state != self._state:
+            self._configuration(state)
+            self._state = state
+        return self._q_pin
 
     def _configuration(self, state: list[float]) -> FloatArray:
         """:meth:`pinocchio_configuration` of a checked state, as a list."""
@@ -307,16 +307,9 @@ class MobileManipulator:
         values[self._q5_iq] = q5
         return values
 
-    def _local_jacobian(self, q: Any, frame_id: int) -> FloatArray:
-        """6 x nv LOCAL Jacobian of a frame; leaves ``data.oMf`` up to date for ``q``."""
-        self._placements(q)
-        return np.asarray(pin.getFrameJacobian(self.model, self.data, frame_id, pin.LOCAL))
-
     def frame_pose(self, q: Any, frame: str) -> FloatArray:
         """4x4 world pose ``T_world_frame`` of any frame of the model."""
-        frame_id = self._frame_id(frame, "frame")
-        self._placements(q)
-        return np.array(self.data.oMf[frame_id].homogeneous)
+        return self.robot_model.frame_pose(self._pinocchio(q), frame)
 
     def camera_pose(self, q: Any) -> FloatArray:
         """4x4 world pose ``T_world_camera`` of the camera optical frame.
@@ -325,7 +318,7 @@ class MobileManipulator:
         left of the optical axis; the heading of ``z_c`` is ``theta + q1 - q5 - pi/2``.
         """
         self._placements(q)
-        return np.array(self.data.oMf[self._camera_id].homogeneous)
+        return np.array(self.robot_model.data.oMf[self._camera_id].homogeneous)
 
     def laser_pose(self, q: Any) -> FloatArray:
         """Planar world pose ``(x, y, yaw)`` of the laser scan frame, m and rad."""
@@ -335,7 +328,7 @@ class MobileManipulator:
             c, s = math.cos(q[2]), math.sin(q[2])
             return np.array([q[0] + c * lx - s * ly, q[1] + s * lx + c * ly, q[2] + lyaw])
         self._placements(q)
-        placement = self.data.oMf[self._laser_id]
+        placement = self.robot_model.data.oMf[self._laser_id]
         rotation = placement.rotation
         return np.array(
             [
@@ -348,7 +341,7 @@ class MobileManipulator:
     def arm_base_position(self, q: Any) -> FloatArray:
         """``O0 = M + Dx x_M``, the foot of the joint-1 axis, in the world plane, m (2,)."""
         self._placements(q)
-        return np.array(self.data.oMi[self._q1_id].translation[:2])
+        return np.array(self.robot_model.data.oMi[self._q1_id].translation[:2])
 
     def camera_twist_jacobian(self, q: Any) -> FloatArray:
         """6x4 map from ``qdot`` to the camera twist ``(V, Omega)`` expressed in ``F_C``.
@@ -356,7 +349,7 @@ class MobileManipulator:
         Pinocchio's LOCAL frame Jacobian of the camera frame (linear first, angular second)
         times the input map.
         """
-        return np.asarray(self._local_jacobian(q, self._camera_id) @ self._input_map)
+        return self.robot_model.frame_jacobian(self._pinocchio(q), self.config.camera_frame)
 
     def camera_jacobian(self, q: Any) -> FloatArray:
         """``J_arm``, 3x4: ``T_red = [V_xc, V_zc, Omega_yc] = J_arm qdot``, from Pinocchio.
@@ -365,8 +358,8 @@ class MobileManipulator:
         to eq. (1) of the paper (:meth:`paper_jacobian`) under the conventions of
         docs/conventions.md.
         """
-        self._placements(q, frames=False)
-        local = pin.getFrameJacobian(self.model, self.data, self._camera_id, pin.LOCAL)
+        self._placements(q)
+        local = pin.getFrameJacobian(self.model, self.robot_model.data, self._camera_id, pin.LOCAL)
         # The input map's columns are unit vectors: (vx, omega, q1dot, q5dot) of the velocity.
         if not local.flags.c_contiguous:
             local = np.ascontiguousarray(local)
@@ -374,10 +367,7 @@ class MobileManipulator:
 
     def point_position(self, q: Any, frame: str, point: Any = (0.0, 0.0, 0.0)) -> FloatArray:
         """World position (3,) of a point given by its coordinates ``point`` in ``frame``, m."""
-        frame_id = self._frame_id(frame, "frame")
-        offset = as_vector(point, 3, "point")
-        self._placements(q)
-        return np.asarray(self.data.oMf[frame_id].act(offset))
+        return self.robot_model.point_position(self._pinocchio(q), frame, point)
 
     def point_jacobian(self, q: Any, frame: str, point: Any = (0.0, 0.0, 0.0)) -> FloatArray:
         """3x4 map from ``qdot`` to the world velocity of a point rigidly attached to ``frame``.
@@ -390,32 +380,20 @@ class MobileManipulator:
         Returns:
             ``J_p`` with ``pdot = J_p qdot`` in world coordinates, m/s per input.
         """
-        frame_id = self._frame_id(frame, "frame")
-        offset = as_vector(point, 3, "point")
-        jacobian = self._local_jacobian(q, frame_id)
-        rotation = self.data.oMf[frame_id].rotation
-        linear_local = jacobian[:3] - pin.skew(offset) @ jacobian[3:]
-        return np.asarray(rotation @ linear_local @ self._input_map)
+        return self.robot_model.point_jacobian(self._pinocchio(q), frame, point)
 
     # ------------------------------------------------------------------ Kinematics protocol
     def frame_placement(self, q: Any, frame: str) -> pin.SE3:
         """``T_world_frame`` of any frame of the model, as a ``pin.SE3`` (a copy)."""
-        frame_id = self._frame_id(frame, "frame")
-        self._placements(q)
-        return pin.SE3(self.data.oMf[frame_id])
+        return self.robot_model.frame_placement(self._pinocchio(q), frame)
 
     def frame_jacobian(self, q: Any, frame: str, reference: str = "local") -> FloatArray:
         """6x4 map from ``qdot = [v, omega, q1dot, q5dot]`` to the frame's twist ``(v, omega)``.
 
         Pinocchio's frame Jacobian in ``reference`` (``local``, ``world`` or
-        ``local_world_aligned``) times the unicycle input map.
+        ``local_world_aligned``) over the unicycle's inputs.
         """
-        frame_id = self._frame_id(frame, "frame")
-        self._placements(q)
-        jacobian = pin.getFrameJacobian(
-            self.model, self.data, frame_id, REFERENCE_FRAMES[reference]
-        )
-        return np.asarray(jacobian @ self._input_map)
+        return self.robot_model.frame_jacobian(self._pinocchio(q), frame, reference)
 
     def prepare(self, q: Any) -> FloatArray:
         """Check the state ``q`` (the kinematics are computed when first asked).
@@ -430,9 +408,7 @@ class MobileManipulator:
 
         The placement is Pinocchio's own, valid until the next state: read it, do not keep it.
         """
-        frame_id = self._frame_id(frame, "frame")
-        jacobian = self._local_jacobian(q, frame_id) @ self._input_map
-        return self.data.oMf[frame_id], np.asarray(jacobian)
+        return self.robot_model.frame_kinematics(self._pinocchio(q), frame)
 
     def posture_error(self, q: Any, q_ref: Any) -> tuple[FloatArray, FloatArray]:
         """``(q1 - q1_ref, q5 - q5_ref)`` and its Jacobian, the rows of ``q1dot`` and ``q5dot``.
@@ -566,13 +542,14 @@ class MobileManipulator:
         # Reference state: base at the origin, q1 = q5 = 0 so that the world frame is F_M and
         # the F0 coordinates of a world vector w are Rot(pi/2) w.
         self._placements(np.zeros(5))
-        o0 = self.data.oMi[self._q1_id].translation
-        o5 = self.data.oMi[self._q5_id].translation
-        elbow = self.data.oMf[self._elbow_frame].translation
-        camera = self.data.oMf[self._camera_id].translation
-        laser = self.data.oMf[self._laser_id].translation
-        laser_rotation = self.data.oMf[self._laser_id].rotation
-        base = self.data.oMf[self._base_id].translation
+        data = self.robot_model.data
+        o0 = data.oMi[self._q1_id].translation
+        o5 = data.oMi[self._q5_id].translation
+        elbow = data.oMf[self._elbow_frame].translation
+        camera = data.oMf[self._camera_id].translation
+        laser = data.oMf[self._laser_id].translation
+        laser_rotation = data.oMf[self._laser_id].rotation
+        base = data.oMf[self._base_id].translation
         to_f0 = _rot2(math.pi / 2)
         offset = to_f0 @ (camera - o5)[:2]
         return PaperParameters(
@@ -667,7 +644,7 @@ def _check_order(reduced: pin.Model, config: PlanarConfig) -> None:
 
 def _joint_axis_world(robot: MobileManipulator, joint_id: int, q: FloatArray) -> FloatArray:
     """Unit rotation axis of a revolute joint in world coordinates."""
-    model, data = robot.model, robot.data
+    model, data = robot.model, robot.robot_model.data
     robot._placements(q)
     column = pin.getJointJacobian(model, data, joint_id, pin.LOCAL_WORLD_ALIGNED)[
         3:, model.joints[joint_id].idx_v
@@ -722,8 +699,8 @@ def _check_conventions(robot: MobileManipulator) -> None:
                 "q1 - pi/2 from x_M)."
             )
         robot._placements(q)
-        o0 = robot.data.oMi[robot._q1_id].translation
-        o5 = robot.data.oMi[robot._q5_id].translation
+        o0 = robot.robot_model.data.oMi[robot._q1_id].translation
+        o5 = robot.robot_model.data.oMi[robot._q5_id].translation
         arm = o5[:2] - o0[:2]
         phi = q[2] + q[3] - math.pi / 2
         lateral = -math.sin(phi) * arm[0] + math.cos(phi) * arm[1]
@@ -733,7 +710,7 @@ def _check_conventions(robot: MobileManipulator) -> None:
                 f"q1 - pi/2 from x_M); it is {lateral:.6g} m to the side of x1 at "
                 f"q = {np.round(q, 3).tolist()}."
             )
-        base = robot.data.oMf[robot._base_id]
+        base = robot.robot_model.data.oMf[robot._base_id]
         o0_base = base.actInv(o0)
         if abs(o0_base[1]) > 1e-9:
             raise RobotDescriptionError(
