@@ -16,6 +16,7 @@ from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import build_scenario
 from servoqp.tasks import ControlContext, DetourTask
+from test_tasks import paper_detour
 
 ROOT = Path(__file__).resolve().parents[1]
 CLUTTER = ROOT / "configs" / "clutter.yaml"
@@ -101,7 +102,7 @@ def test_at_a_corner_of_two_envelopes_the_side_is_the_one_that_leads_out():
 
 
 def test_the_side_is_kept_until_the_detour_ends_and_forgotten_after():
-    task = DetourTask(interaction=scenario([]).interaction)
+    task = paper_detour(scenario([]))
     task.side, task.active = -1, True
     task.reset()
     assert (task.side, task.active) == (0, False)
@@ -109,9 +110,9 @@ def test_the_side_is_kept_until_the_detour_ends_and_forgotten_after():
 
 def test_a_detour_refuses_what_it_cannot_do():
     with pytest.raises(ConfigError, match="d_follow <= d_engage <= d_release"):
-        DetourTask(d_engage=0.7, d_follow=0.8, interaction=scenario([]).interaction)
+        paper_detour(scenario([]), d_engage=0.7, d_follow=0.8)
     with pytest.raises(ConfigError, match="interaction model"):
-        DetourTask()
+        DetourTask(laser_frame="base_link", camera_frame="camera_optical_frame")
     data = yaml.safe_load((ROOT / "configs" / "panda_camera.yaml").read_text())
     data["controller"]["tasks"].append({"type": "detour", "priority": 0})
     with pytest.raises(ConfigError, match=r"controller\.tasks\[\d+\] \(detour\): needs"):
@@ -168,3 +169,49 @@ def test_an_obstacle_met_again_at_once_is_passed_on_the_same_side():
     assert result.status == "completed"
     assert result.log["feature_error"][-1] < 0.05
     assert len(set(sides)) == 1  # one side, through every detour of the run
+
+
+TIAGO = ROOT / "configs" / "tiago_clutter.yaml"
+
+
+def tiago(duration: float, **changes):
+    """configs/tiago_clutter.yaml run for ``duration`` s, with changes of its controller."""
+    data = yaml.safe_load(TIAGO.read_text())
+    data["simulation"]["duration"] = duration
+    data["controller"].update(changes)
+    return build_scenario(scenario_from_mapping(data, "tiago"), TIAGO.parent)
+
+
+def test_the_detour_takes_any_robot_round_the_wall():
+    """TIAGo (a unicycle base, a head camera, a laser on its base) before the wall of
+    configs/clutter.yaml: its detour level goes round, the damper keeps d_security, and the
+    head camera reaches its desired image (33.9 s); without the level, the base stops on the
+    wall (the damper alone: stalled)."""
+    built = tiago(45.0)
+    result = built.simulator().run(built.q0)
+    log = result.log
+    assert result.status == "completed", result.message
+    assert log["feature_error"][-1] < 0.05
+    assert np.nanmin(log["d"]) > 0.6 - 2e-3  # the damper's d_security, from P
+    engaged = log["e_detour"] > 0.0
+    assert engaged.sum() > 200  # going round for several seconds
+    assert np.all(log["visible"] == 1.0)  # the pan kept the target in view
+    # the base went round the wall's end, not through it (the obstacles at x = 4.5 m, y
+    # 6.45-7.65 m, radius 0.25 m), and on to the far side
+    alongside = np.abs(log["x"] - 4.5) < 0.25
+    assert alongside.any()
+    assert np.all((log["y"][alongside] < 6.45 - 0.25) | (log["y"][alongside] > 7.65 + 0.25))
+    assert log["x"][-1] > 9.0
+    stack = yaml.safe_load(TIAGO.read_text())["controller"]["tasks"]
+    plain = tiago(45.0, tasks=[{**t, "priority": t["priority"] - 1} for t in stack[1:]])
+    alone = plain.simulator().run(plain.q0)
+    assert alone.status == "stalled"
+    assert np.max(alone.log["x"]) < 4.5 - 0.25 - 0.6 + 0.2  # before the wall's envelope
+
+
+def test_a_detour_point_on_the_wheels_axis_is_refused():
+    """P must move sideways with the base, as the paper's O0: on a unicycle's axle it cannot."""
+    data = yaml.safe_load(TIAGO.read_text())
+    data["sensors"]["laser"]["reference_point"] = [-0.2, 0.0]  # the base's centre
+    with pytest.raises(ConfigError, match=r"detour\): .*cannot move sideways .*reference_point"):
+        build_scenario(scenario_from_mapping(data, "tiago"), TIAGO.parent)

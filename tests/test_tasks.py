@@ -70,11 +70,18 @@ FACTORIES = {
         w.scene.desired_camera_pose(),
         interaction="current",
     ),
-    "detour": lambda w: DetourTask(interaction=w.interaction),
+    "detour": lambda w: paper_detour(w),
     "gradient": lambda w: GradientTask(
         lambda c: np.array([0.0, 0.0, *(c.measurements.q[3:5] - 1.0)]), beta=0.7
     ),
 }
+
+
+def paper_detour(world, **arguments):
+    """A detour task on the paper robot: its laser's obstacles are in F_M, its camera's frame."""
+    frames = world.robot.config
+    return DetourTask(interaction=world.interaction, laser_frame=frames.base_frame,
+                      camera_frame=frames.camera_frame, **arguments)  # fmt: skip
 
 
 def test_every_registered_task_has_a_test():
@@ -125,7 +132,7 @@ def check_detour_rows(world, rng):
         # Just before the obstacle (3.5, 6.55), heading at it: in the way, within d_engage.
         q = np.array([2.75 + rng.uniform(-0.05, 0.05), 6.55 + rng.uniform(-0.1, 0.1),
                       rng.uniform(-0.3, 0.3), math.pi / 2 + rng.uniform(-0.4, 0.4), 0.0])  # fmt: skip
-        task = DetourTask(interaction=world.interaction)
+        task = paper_detour(world)
         value = error_at_all(world, task, q)
         if not value.active:
             continue

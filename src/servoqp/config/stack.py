@@ -58,6 +58,10 @@ class BuildEnvironment:
         dt: The control period, s.
         laser: Whether a laser measures the obstacles (the paper robot's, or one on a frame
             of any robot).
+        laser_frame: The frame the laser's measurements are in (its obstacles' points), if
+            there is a laser.
+        laser_reference: The point ``P`` its distances are measured from, ``(x, y)`` in
+            ``laser_frame``, m.
         camera: A camera on a frame of any robot: its frame, intrinsics and axes.
         target_camera: On any robot with a camera and a scene target: the camera's frame and
             its axes, which the visual tasks read.
@@ -73,6 +77,8 @@ class BuildEnvironment:
     velocity_limits: FloatArray | None = None
     dt: float = 0.01
     laser: bool = False
+    laser_frame: str | None = None
+    laser_reference: tuple[float, float] = (0.0, 0.0)
     camera: tuple[str, CameraIntrinsics, str] | None = None
     target_camera: tuple[str, str] | None = None
 
@@ -273,15 +279,38 @@ class DetourParameters(StrictModel):
 
 
 class DetourSpec(DetourParameters, TaskSpecBase):
-    """Go round an obstacle in the way on one side kept (the paper robot, a laser, a target)."""
+    """Go round an obstacle in the way on one side kept.
+
+    On a base that moves in the plane, with a laser, a camera and its target.
+    """
 
     type: Literal["detour"]
 
     def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
         """The constructor arguments of this type."""
-        if env.interaction is None:
-            raise ConfigError("the detour task drives the paper robot's base (robot.type: paper).")
-        return self.arguments() | {"interaction": env.interaction}
+        base = getattr(env.robot, "base", "fixed")
+        if base not in ("unicycle", "planar"):
+            raise ConfigError(
+                f"the detour task drives a base that moves in the plane (robot.base: unicycle "
+                f"or planar); this robot's base is {base}."
+            )
+        assert env.interaction is not None  # its needs
+        assert env.target_camera is not None
+        assert env.laser_frame is not None
+        J_P = env.robot.planar_point_jacobian(env.q0, env.laser_frame, env.laser_reference)
+        if np.linalg.matrix_rank(J_P, tol=1e-9) < 2:
+            x, y = env.laser_reference
+            raise ConfigError(
+                f"the detour task steers the laser's point P = ({x:g}, {y:g}) m of frame "
+                f"'{env.laser_frame}', which cannot move sideways (it is on the wheels' axis); "
+                "choose sensors.laser.reference_point ahead of the axle (the paper's O0 is Dx "
+                "ahead of M)."
+            )
+        frame, axes = env.target_camera
+        return self.arguments() | {
+            "interaction": env.interaction, "laser_frame": env.laser_frame,
+            "camera_frame": frame, "camera_axes": axes,
+        }  # fmt: skip
 
 
 Axis = Literal["x", "y", "z", "rx", "ry", "rz"]

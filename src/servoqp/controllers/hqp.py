@@ -49,7 +49,12 @@ def hqp(
     hard = [damper.inequality] + ([field_of_view.inequality] if field_of_view else [])
     tasks: list[Task] = []
     if p.detour is not None:
-        tasks.append(DetourTask(**p.detour.arguments(), interaction=interaction, name="detour"))
+        tasks.append(
+            DetourTask(
+                **p.detour.arguments(), interaction=interaction, name="detour",
+                laser_frame=robot.config.base_frame, camera_frame=robot.config.camera_frame,
+            )
+        )  # fmt: skip
     top = len(tasks)
     tasks += [
         VisualPointsTask(interaction, gain=p.lam, priority=top, name="visual"),

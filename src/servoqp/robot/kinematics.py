@@ -65,6 +65,15 @@ class Kinematics(Protocol):
     def point_jacobian(self, q: Any, frame: str, point: Any = (0.0, 0.0, 0.0)) -> FloatArray:
         """3 x nu: inputs to the world velocity of a point fixed in ``frame``."""
 
+    def planar_pose(self, q: Any, frame: str) -> tuple[float, float, float]:
+        """``(x, y, yaw)`` of a frame in the world plane (m, m, rad)."""
+
+    def planar_point_jacobian(self, q: Any, frame: str, point: Any = (0.0, 0.0)) -> FloatArray:
+        """2 x nu: inputs to the planar velocity of a point ``(x, y)`` fixed in ``frame``.
+
+        In the frame's axes (a laser's reference point).
+        """
+
     def posture_error(self, q: Any, q_ref: Any) -> tuple[FloatArray, FloatArray]:
         """``q ⊖ q_ref`` on the joints, and its Jacobian over the inputs."""
 

@@ -382,6 +382,18 @@ class MobileManipulator:
         """
         return self.robot_model.point_jacobian(self._pinocchio(q), frame, point)
 
+    def planar_point_jacobian(self, q: Any, frame: str, point: Any = (0.0, 0.0)) -> FloatArray:
+        """2x4 map from ``qdot`` to the planar velocity of a point ``(x, y)`` fixed in ``frame``.
+
+        In the frame's own axes (:meth:`RobotModel.planar_point_jacobian`); on the base frame
+        ``M`` in closed form, the unicycle's ``[[1, -y, 0, 0], [0, x, 0, 0]]``.
+        """
+        if frame != self.config.base_frame:
+            return self.robot_model.planar_point_jacobian(self._pinocchio(q), frame, point)
+        self.check_state(q)
+        x, y = as_vector(point, 2, "point").tolist()
+        return np.array([[1.0, -y, 0.0, 0.0], [0.0, x, 0.0, 0.0]])
+
     # ------------------------------------------------------------------ Kinematics protocol
     def frame_placement(self, q: Any, frame: str) -> pin.SE3:
         """``T_world_frame`` of any frame of the model, as a ``pin.SE3`` (a copy)."""

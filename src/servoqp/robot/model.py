@@ -580,6 +580,19 @@ class RobotModel:
         rotation = self._oMf[frame_id].rotation
         return np.asarray(rotation @ (local[:3] - pin.skew(offset) @ local[3:]))
 
+    def planar_point_jacobian(self, q: Any, frame: str, point: Any = (0.0, 0.0)) -> FloatArray:
+        """2 x nu map from the inputs to the velocity in the plane of a point fixed in ``frame``.
+
+        The point is ``(x, y)`` in ``frame``; its velocity is expressed in the frame's own axes
+        (its ``x``, ``y`` turned by the frame's yaw): what a laser on that frame sees its
+        reference point move by. :meth:`point_jacobian`'s first two rows, turned by the yaw.
+        """
+        x, y = as_vector(point, 2, "point").tolist()
+        world = self.point_jacobian(q, frame, np.array([x, y, 0.0]))[:2]
+        _, _, yaw = self.planar_pose(q, frame)
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.asarray(np.array([[c, s], [-s, c]]) @ world)
+
     # ------------------------------------------------------------------ joints
     def _joint_velocity_indices(self) -> list[tuple[int, int, str]]:
         """``(idx_q, idx_v, name)`` of every 1-dof joint below the root.

@@ -17,8 +17,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
-import numpy as np
-
 from servoqp._validation import FloatArray, as_vector
 from servoqp.exceptions import SensorConfigError
 from servoqp.sensors.laser import (
@@ -140,9 +138,7 @@ class MountedLaser:
             found = ()
         if not self.jacobians or not closest.detected:
             return closest, found
-        world = self.robot.point_jacobian(q, self.frame, np.array([*point.tolist(), 0.0]))[:2]
-        c, s = math.cos(yaw), math.sin(yaw)
-        in_frame = np.array([[c, s], [-s, c]]) @ world  # the planar velocity of P, frame axes
+        in_frame = self.robot.planar_point_jacobian(q, self.frame, point)  # P's, frame axes
         if every:
             found = tuple(replace(o, jacobian=o.normal @ in_frame) for o in found)
             return found[0], found

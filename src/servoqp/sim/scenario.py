@@ -262,6 +262,9 @@ def build_controller(
             velocity_limits=input_bounds(config, robot),
             dt=config.simulation.dt,
             laser=True,
+            laser_frame=robot.config.base_frame,  # the obstacles' points are in F_M
+            laser_reference=(robot.parameters.Dx, 0.0),  # O0
+            target_camera=(robot.config.camera_frame, "paper"),
         )
         return build_stack_controller(c, env)
     if isinstance(c, Method1Config):
@@ -519,7 +522,10 @@ def _robot_scenario(
     )  # fmt: skip
     env = BuildEnvironment(
         robot=robot, q0=q0, obstacles=obstacles, dt=sim.dt,
-        laser=laser is not None, camera=camera, interaction=interaction,
+        laser=laser is not None, laser_frame=None if laser is None else laser.frame,
+        laser_reference=(0.0, 0.0) if laser is None
+        else tuple(laser.references[laser.default_reference].tolist()),
+        camera=camera, interaction=interaction,
         intrinsics=None if camera is None else camera[1],
         target_points=None if scene.target is None else scene.target.points,
         desired_camera_pose=None if interaction is None else scene.desired_camera_pose(),

@@ -127,19 +127,6 @@ class ControlContext:
             value = self._cache[task] = task.evaluate(self)
         return value
 
-    def paper_robot(self) -> MobileManipulator:
-        """The robot, which must be the paper's (its camera and laser).
-
-        Raises:
-            ControlError: for any other robot.
-        """
-        if not isinstance(self.robot, MobileManipulator):
-            raise ControlError(
-                f"this task needs the paper's mobile manipulator (camera, laser), not "
-                f"{type(self.robot).__name__}."
-            )
-        return self.robot
-
     def camera_jacobian(self, frame: str | None = None, axes: str = "paper") -> FloatArray:
         """``J_arm`` (3 x nu) at the measured state, computed once per step.
 
@@ -151,7 +138,13 @@ class ControlContext:
         key = ("J_arm", frame, axes)
         if key not in self._cache:
             if frame is None:
-                self._cache[key] = self.paper_robot().camera_jacobian(self.q)
+                own = getattr(self.robot, "camera_jacobian", None)  # the paper robot's camera
+                if own is None:
+                    raise ControlError(
+                        "this task reads a camera: name its frame (the scenario's "
+                        "sensors.camera.frame)."
+                    )
+                self._cache[key] = own(self.q)
             else:
                 local = self.robot.frame_jacobian(self.q, frame, "local")
                 reduced = local[list(REDUCED_TWIST_ROWS)]

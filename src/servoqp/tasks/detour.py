@@ -24,8 +24,15 @@ visual task and under the hard damper:
 
 ``g`` comes from the image and the arm's encoders alone: the target's centre in the camera
 frame is the mean of its points ``Z_i (X_i, Y_i, 1)`` (their depths; on a real camera, from the
-target's known size), placed in the base frame by the camera's pose on the robot.
+target's known size), placed in the laser's frame by the camera's pose on the robot.
 Outside a detour the task is inactive and the hierarchy below it is unchanged.
+
+On any robot whose base moves in the plane (``unicycle`` or ``planar``), with a laser and a
+camera: the obstacles are the laser frame's (their points in its axes), ``J_P`` is the planar
+velocity of ``P`` in those axes over the robot's inputs
+(:meth:`~servoqp.robot.RobotModel.planar_point_jacobian`: through the base's input map, and on
+the paper's robot in closed form, ``[[1, -P_y, 0, 0], [0, P_x, 0, 0]]``), and the centring row
+is the camera frame's Jacobian of that robot.
 """
 
 from __future__ import annotations
@@ -36,7 +43,8 @@ from typing import Any
 import numpy as np
 
 from servoqp._validation import FloatArray
-from servoqp.exceptions import ConfigError, ControlError
+from servoqp.exceptions import ConfigError
+from servoqp.sensors.camera import CameraAxes, in_paper_axes
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.visual import InteractionModel, pan_selector
 from servoqp.tasks.base import ControlContext, Task, TaskValue
@@ -47,9 +55,12 @@ SAME_OBSTACLE = 0.5
 round the same side: met again at once, an obstacle is not passed the other way."""
 
 
-def world(context: ControlContext, obstacle: ObstacleMeasurement) -> FloatArray:
-    """The obstacle's closest point in the world plane (from the base's pose), m."""
-    x, y, theta = float(context.q[0]), float(context.q[1]), float(context.q[2])
+def world(pose: tuple[float, float, float], obstacle: ObstacleMeasurement) -> FloatArray:
+    """The obstacle's closest point in the world plane, m.
+
+    From the laser frame's planar pose ``(x, y, yaw)`` (the measurements' axes).
+    """
+    x, y, theta = pose
     px, py = obstacle.closest_point.tolist()
     c, s = math.cos(theta), math.sin(theta)
     return np.array([x + c * px - s * py, y + s * px + c * py])
@@ -71,6 +82,11 @@ class DetourTask(Task):
         leave_angle_deg: The detour ends once the target is this far on the free side of
             every obstacle within ``d_engage``, deg.
         d_release: The side is forgotten once every obstacle is farther than this, m.
+        interaction: The target's ``s*`` and interaction matrix.
+        centring_gain: The gain of the target's centring in the image meanwhile, 1/s.
+        laser_frame: The frame the laser's measurements are in (the obstacles' points, ``P``).
+        camera_frame: The camera's frame (its axes ``camera_axes``: ``paper`` or ``opencv``).
+        camera_axes: The axes of ``camera_frame``.
         **kwargs: ``weight``, ``priority``, ``name`` (:class:`Task`).
     """
 
@@ -87,11 +103,18 @@ class DetourTask(Task):
         d_release: float = 1.2,
         interaction: InteractionModel | None = None,
         centring_gain: float = 1.0,
+        *,
+        laser_frame: str,
+        camera_frame: str,
+        camera_axes: CameraAxes = "paper",
         **kwargs: Any,
     ) -> None:
         super().__init__(**kwargs)
         if interaction is None:
             raise ConfigError("detour task: needs the target's interaction model (s*, Z*).")
+        self.laser_frame = laser_frame
+        self.camera_frame = camera_frame
+        self.camera_axes: CameraAxes = camera_axes
         if not centring_gain > 0.0:
             raise ConfigError(
                 f"detour task: centring_gain must be > 0 (1/s), got {centring_gain}."
@@ -135,10 +158,16 @@ class DetourTask(Task):
         """``d_follow``, the distance kept while going round."""
         return {"d_follow": self.d_follow}
 
-    def target_direction(self, context: ControlContext, point: FloatArray) -> FloatArray | None:
-        """The unit direction from ``point`` (base frame) to the target's centre, in the plane.
+    def target_direction(
+        self,
+        context: ControlContext,
+        point: FloatArray,
+        pose: tuple[float, float, float] | None = None,
+    ) -> FloatArray | None:
+        """The unit direction from ``point`` (laser frame) to the target's centre, in the plane.
 
-        ``None`` where the depths are not known or the target is at ``point``.
+        ``pose`` is the laser frame's planar pose (default: at ``context.q``). ``None`` where the
+        depths are not known or the target is at ``point``.
         """
         m = context.sensed
         depths = np.asarray(m.depths, dtype=np.float64)
@@ -148,9 +177,13 @@ class DetourTask(Task):
         centre = np.array(
             [float(depths @ s[:, 0]), float(depths @ s[:, 1]), float(depths.sum())]
         ) / len(depths)
-        pose = context.paper_robot().camera_pose(context.q)
-        world = pose[:2, :3] @ centre + pose[:2, 3]
-        x, y, theta = float(context.q[0]), float(context.q[1]), float(context.q[2])
+        camera = in_paper_axes(
+            context.robot.frame_pose(context.q, self.camera_frame), self.camera_axes
+        )
+        world = camera[:2, :3] @ centre + camera[:2, 3]
+        if pose is None:
+            pose = context.robot.planar_pose(context.q, self.laser_frame)
+        x, y, theta = pose
         c, s_ = math.cos(theta), math.sin(theta)
         dx, dy = world[0] - x, world[1] - y
         gx, gy = c * dx + s_ * dy - point[0], -s_ * dx + c * dy - point[1]
@@ -214,7 +247,8 @@ class DetourTask(Task):
             self.side, self.active, self._left = 0, False, None
             return TaskValue.inactive(3, nu)
         closest = seen[0]
-        g = self.target_direction(context, closest.reference_point)
+        pose = context.robot.planar_pose(context.q, self.laser_frame)
+        g = self.target_direction(context, closest.reference_point, pose)
         reach = self.d_release if self.active else self.d_engage
         near = [o for o in seen if o.d < reach]
         if g is None or not near:
@@ -228,7 +262,7 @@ class DetourTask(Task):
         elif min(facing) < 0.0:
             self.active = True
             blocking = near[int(np.argmin(facing))]
-            if self._left is not None and _distance(world(context, blocking), self._left[1]) < (
+            if self._left is not None and _distance(world(pose, blocking), self._left[1]) < (
                 SAME_OBSTACLE
             ):  # the obstacle just left, met again: on the same side
                 self.side = self._left[0]
@@ -239,16 +273,17 @@ class DetourTask(Task):
             self.side = 0
             return TaskValue.inactive(3, nu)
         followed = self._followed([o for o in near if o.d < self.d_engage] or near[:1])
-        self._followed_at = world(context, followed)
+        self._followed_at = world(pose, followed)
         n = followed.normal
         tangent = self.side * np.array([-n[1], n[0]])
         u = tangent + self.normal_gain * (self.d_follow - followed.d) * n
         u = u / math.hypot(u[0], u[1])
-        px, py = followed.reference_point.tolist()
-        if nu != 4:
-            raise ControlError("detour task: needs the paper robot's inputs (v, omega, q1, q5).")
         e1 = float(self.l_vec @ (m.s - self.interaction.s_star))
-        centring = self.l_vec @ self.interaction.L_red(m.s, m.depths) @ context.camera_jacobian()
-        J = np.array([[1.0, -py, 0.0, 0.0], [0.0, px, 0.0, 0.0], centring.tolist()])
+        J_arm = context.camera_jacobian(self.camera_frame, self.camera_axes)
+        centring = self.l_vec @ self.interaction.L_red(m.s, m.depths) @ J_arm
+        J_P = context.robot.planar_point_jacobian(
+            context.q, self.laser_frame, followed.reference_point
+        )
+        J = np.vstack([J_P, centring])
         e = np.array([-self.speed * u[0], -self.speed * u[1], self.centring_gain * e1])
         return TaskValue(e / self.gain, J)
