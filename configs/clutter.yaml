@@ -34,6 +34,7 @@ controller:                        # configs/campaigns/clutter.yaml's "clutter"
     d_follow: 0.65                 # m: the distance kept while going round
     speed: 0.3                     # m/s: O0's speed along the envelope
     normal_gain: 5.0               # 1/m: the pull back onto d_follow
+    engage_angle_deg: 5.0          # deg: ... and the target this far into it (not grazing it)
     leave_angle_deg: 10.0          # deg: the target this far clear of every obstacle ends it
     d_release: 1.2                 # m: obstacles within this keep a detour going
     centring_gain: 1.0             # 1/s: the arm keeps the target centred meanwhile

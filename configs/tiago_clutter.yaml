@@ -70,7 +70,8 @@ controller:
       d_follow: 0.65               # m: the distance kept while going round
       speed: 0.3                   # m/s: P's speed along the envelope
       normal_gain: 5.0             # 1/m
-      leave_angle_deg: 10.0        # deg
+      engage_angle_deg: 5.0        # deg: the target this far into the obstacle starts it
+      leave_angle_deg: 10.0        # deg: this far clear of every obstacle ends it
       d_release: 1.2               # m: obstacles within this keep a detour going
       centring_gain: 1.0           # 1/s: the pan keeps the target centred meanwhile
       priority: 0

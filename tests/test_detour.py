@@ -215,3 +215,45 @@ def test_a_detour_point_on_the_wheels_axis_is_refused():
     data["sensors"]["laser"]["reference_point"] = [-0.2, 0.0]  # the base's centre
     with pytest.raises(ConfigError, match=r"detour\): .*cannot move sideways .*reference_point"):
         build_scenario(scenario_from_mapping(data, "tiago"), TIAGO.parent)
+
+
+def run_case(name: str, duration: float | None = None):
+    """A reproducer of tests/cases/, run (``duration`` s: default its own), and its row as the
+    clutter campaign judges it."""
+    from servoqp.campaigns.runs import evaluate
+    from servoqp.campaigns.spec import load_campaign
+    from servoqp.config.loader import load_scenario
+
+    case = ROOT / "tests" / "cases" / f"{name}.yaml"
+    config = load_scenario(case)
+    if duration is not None:
+        simulation = config.simulation.model_copy(update={"duration": duration})
+        config = config.model_copy(update={"simulation": simulation})
+    built = build_scenario(config, case.parent, case)
+    result = built.simulator().run(built.q0)
+    spec, _ = load_campaign("clutter")
+    return result, evaluate(result.log, result.status, built.params.dt, spec.success, "O0")
+
+
+def test_an_obstacle_beside_the_goal_starts_no_detour_and_the_run_converges():
+    """tests/cases/clutter_obstacle_by_goal_cycle.yaml: the base slides along an obstacle's
+    envelope by the goal, the target straight ahead (``g . n`` about 0): no detour engages on
+    an obstacle the target only grazes, and the error settles (it cycled, 0.02 to 0.09)."""
+    result, row = run_case("clutter_obstacle_by_goal_cycle", duration=130.0)  # of its 240
+    assert result.status == "completed", result.message
+    assert row["reason"] == "", row
+    error = result.log["feature_error"]
+    late = result.log["t"] > 90.0
+    assert np.nanmax(error[late]) < 0.05  # no saw-tooth
+    assert np.nanmin(result.log["d"]) > 0.6 - 1e-3
+
+
+def test_a_corner_on_the_edge_of_d_engage_is_passed_without_chattering():
+    """tests/cases/clutter_narrow_pair_stall.yaml (a scene the project had not seen): the
+    followed envelope flipped with an obstacle on the edge of ``d_engage`` at every step and the
+    base chattered, stalled; judged as the clutter campaign judges a run, it now succeeds."""
+    result, row = run_case("clutter_narrow_pair_stall")
+    assert result.status == "completed", result.message
+    assert row["reason"] == "", row
+    assert row["success"] == 1
+    assert np.nanmin(result.log["d"]) > 0.6 - 1e-3  # d_security, from O0

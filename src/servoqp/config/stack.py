@@ -261,6 +261,11 @@ class DetourParameters(StrictModel):
         5.0, description="The pull back onto d_follow: the direction t + normal_gain (d_follow - "
         "d) n, 1/m.",
     )  # fmt: skip
+    engage_angle_deg: NonNegativeFloat = Field(
+        5.0, lt=90.0, description="A detour starts on an obstacle in the way by more than this: "
+        "the target's direction this far into it (an obstacle the target only grazes, beside "
+        "the way, is left to the damper), deg.",
+    )  # fmt: skip
     leave_angle_deg: NonNegativeFloat = Field(
         10.0, lt=90.0, description="The detour ends once the target is this far on the free side "
         "of every obstacle within d_release, deg.",

@@ -6,8 +6,11 @@ envelope following (its ``xi_0``, the obstacle's tangent) as a hierarchy level a
 visual task and under the hard damper:
 
 - **Engage** when an obstacle within ``d_engage`` of the laser's reference point ``P`` blocks
-  the way to the target: the direction ``g`` from ``P`` to the target points into it
-  (``g . n < 0``, ``n`` the obstacle's normal from its closest point ``Q`` towards ``P``).
+  the way to the target: the direction ``g`` from ``P`` to the target points into it by more
+  than ``engage_angle_deg`` (``g . n < -sin(engage_angle)``, ``n`` the obstacle's normal from
+  its closest point ``Q`` towards ``P``); the obstacle a detour has just left, by more than
+  ``leave_angle_deg``. An obstacle the target only grazes (``g . n`` about 0: the base sliding
+  along its envelope, the target straight ahead) is the damper's.
 - **Pass on one side, chosen once** (Remark 1 of the paper): of the two tangents
   ``sigma R(pi/2) n`` of the blocking obstacle, the one that points the more towards the target,
   among those that do not lead into another obstacle within reach (at a corner between two
@@ -79,6 +82,7 @@ class DetourTask(Task):
         d_follow: The distance from ``P`` to the obstacle kept while going round it, m.
         speed: ``P``'s speed along the envelope, m/s.
         normal_gain: ``k`` of the direction ``t + k (d_follow - d) n``, 1/m.
+        engage_angle_deg: A detour starts on an obstacle in the way by more than this, deg.
         leave_angle_deg: The detour ends once the target is this far on the free side of
             every obstacle within ``d_engage``, deg.
         d_release: The side is forgotten once every obstacle is farther than this, m.
@@ -100,6 +104,7 @@ class DetourTask(Task):
         speed: float = 0.3,
         normal_gain: float = 5.0,
         leave_angle_deg: float = 10.0,
+        engage_angle_deg: float = 5.0,
         d_release: float = 1.2,
         interaction: InteractionModel | None = None,
         centring_gain: float = 1.0,
@@ -131,15 +136,17 @@ class DetourTask(Task):
             raise ConfigError(f"detour task: speed must be > 0 (m/s), got {speed}.")
         if not normal_gain >= 0.0:
             raise ConfigError(f"detour task: normal_gain must be >= 0 (1/m), got {normal_gain}.")
-        if not 0.0 <= leave_angle_deg < 90.0:
-            raise ConfigError(
-                f"detour task: leave_angle_deg must be in [0, 90) deg, got {leave_angle_deg}."
-            )
+        for key, angle in (("leave", leave_angle_deg), ("engage", engage_angle_deg)):
+            if not 0.0 <= angle < 90.0:
+                raise ConfigError(
+                    f"detour task: {key}_angle_deg must be in [0, 90) deg, got {angle}."
+                )
         self.d_engage = float(d_engage)
         self.d_follow = float(d_follow)
         self.speed = float(speed)
         self.normal_gain = float(normal_gain)
         self.leave_sine = math.sin(math.radians(leave_angle_deg))
+        self.engage_sine = math.sin(math.radians(engage_angle_deg))
         self.d_release = float(d_release)
         self.reset()
 
@@ -216,18 +223,23 @@ class DetourTask(Task):
                 best, best_key = side, key
         return best
 
-    def _followed(self, near: list[ObstacleMeasurement]) -> ObstacleMeasurement:
+    def _followed(
+        self, near: list[ObstacleMeasurement], around: list[ObstacleMeasurement]
+    ) -> ObstacleMeasurement:
         """The obstacle whose envelope is followed, of those within ``d_engage`` (``near``).
 
-        The closest whose tangent leads away from every other one (at a corner between two
-        envelopes, the next one); else the one whose tangent approaches them the least.
+        The closest whose tangent leads away from every other one within ``d_release``
+        (``around``: at a corner between two envelopes, the next one); else the one whose
+        tangent approaches them the least. The others are those within ``d_release``, not
+        ``d_engage``: an obstacle on the edge of ``d_engage`` would otherwise count one step and
+        not the next, and the followed envelope, and the command, flip at every step.
         """
         best, best_score = near[0], -math.inf
         for o in near:
             n = o.normal
             tx, ty = -self.side * n[1], self.side * n[0]
             score = min(
-                (float(tx * k.normal[0] + ty * k.normal[1]) for k in near if k is not o),
+                (float(tx * k.normal[0] + ty * k.normal[1]) for k in around if k is not o),
                 default=0.0,
             )
             if score >= 0.0:
@@ -259,12 +271,19 @@ class DetourTask(Task):
             self.active = min(facing) < self.leave_sine
             if not self.active and self._followed_at is not None:
                 self._left = (self.side, self._followed_at)
-        elif min(facing) < 0.0:
-            self.active = True
+        elif min(facing) < -self.engage_sine:
             blocking = near[int(np.argmin(facing))]
-            if self._left is not None and _distance(world(pose, blocking), self._left[1]) < (
-                SAME_OBSTACLE
-            ):  # the obstacle just left, met again: on the same side
+            again = self._left is not None and (
+                _distance(world(pose, blocking), self._left[1]) < SAME_OBSTACLE
+            )  # the obstacle just left, met again
+            # ... is gone round again only if the target is as far into it as a detour leaves
+            # it clear: the base sliding along its envelope turns g slowly towards it, and each
+            # crossing of the engaging angle would go round once more (by a goal: a cycle)
+            self.active = not again or min(facing) < -self.leave_sine
+            if not self.active:
+                pass
+            elif again:  # on the same side
+                assert self._left is not None
                 self.side = self._left[0]
             else:
                 around = [o for o in seen if o.d < self.d_release]
@@ -272,7 +291,10 @@ class DetourTask(Task):
         if not self.active:
             self.side = 0
             return TaskValue.inactive(3, nu)
-        followed = self._followed([o for o in near if o.d < self.d_engage] or near[:1])
+        followed = self._followed(
+            [o for o in near if o.d < self.d_engage] or near[:1],
+            [o for o in seen if o.d < self.d_release],
+        )
         self._followed_at = world(pose, followed)
         n = followed.normal
         tangent = self.side * np.array([-n[1], n[0]])
