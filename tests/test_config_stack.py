@@ -198,3 +198,22 @@ def test_the_key_reference_page_is_the_schema():
         [sys.executable, str(script), "--check"], capture_output=True, text=True, check=False
     )
     assert result.returncode == 0, result.stderr
+
+
+def test_the_damper_speed_has_one_default():
+    """The obstacle damper's ``xi``: 0.05 m/s in the schema, wherever a scenario omits it (the
+    ``hqp`` preset, an ``obstacle_damper`` constraint); the Python class has none of its own
+    (it had 0.5, ten times the schema's)."""
+    import inspect
+
+    from servoqp.config.base import DAMPER_XI
+    from servoqp.config.schema import HQPConfig
+    from servoqp.config.stack import ObstacleDamperSpec
+    from servoqp.constraints import ObstacleDamper
+
+    assert DAMPER_XI == 0.05
+    assert HQPConfig().xi == DAMPER_XI
+    spec = ObstacleDamperSpec(type="obstacle_damper", d_influence=0.7, d_security=0.6)
+    assert spec.xi == DAMPER_XI
+    xi = inspect.signature(ObstacleDamper).parameters["xi"]
+    assert xi.default is inspect.Parameter.empty

@@ -15,3 +15,8 @@ class StrictModel(BaseModel):
     model_config = ConfigDict(
         extra="forbid", frozen=True, populate_by_name=True, allow_inf_nan=False
     )
+
+
+DAMPER_XI = 0.05
+"""The obstacle damper's speed ``xi`` where a scenario gives none, m/s: its one default (the
+``hqp`` preset's and an ``obstacle_damper`` constraint's; the Python class takes it given)."""

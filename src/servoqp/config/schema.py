@@ -12,7 +12,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import Field, PositiveFloat, model_validator
 
-from servoqp.config.base import StrictModel
+from servoqp.config.base import DAMPER_XI, StrictModel
 from servoqp.config.stack import DetourParameters, TaskStackConfig
 from servoqp.exceptions import SensorConfigError
 from servoqp.sensors.laser import ConvexPolygon
@@ -424,7 +424,7 @@ class HQPConfig(StrictModel):
     q5_gain: PositiveFloat = Field(0.5, description="Gain of the joint-5 regularisation, 1/s.")
     d_influence: PositiveFloat = Field(0.7, description="The damper acts below this d, m.")
     d_security: PositiveFloat = Field(0.6, description="The distance never crossed, m.")
-    xi: PositiveFloat = Field(0.05, description="Damper speed, m/s.")
+    xi: PositiveFloat = Field(DAMPER_XI, description="Damper speed, m/s.")
     joint_limit_gain: PositiveFloat = Field(1.0, description="Velocity-level joint limits, 1/s.")
     field_of_view_margin_px: NonNegativeFloat | None = Field(
         None,

@@ -24,7 +24,7 @@ from pydantic import ConfigDict, Discriminator, Field, NonNegativeInt, PositiveF
 
 from servoqp._validation import FloatArray
 from servoqp.config import plugins
-from servoqp.config.base import StrictModel
+from servoqp.config.base import DAMPER_XI, StrictModel
 from servoqp.constraints import CONSTRAINTS
 from servoqp.constraints.field_of_view import FieldOfView, FrameFieldOfView
 from servoqp.exceptions import ConfigError, ServoqpError
@@ -637,7 +637,7 @@ class ObstacleDamperSpec(LevelConstraintSpecBase):
     type: Literal["obstacle_damper"]
     d_influence: PositiveFloat = Field(description="The damper acts below this d, m.")
     d_security: PositiveFloat = Field(description="The distance never crossed, m.")
-    xi: PositiveFloat = Field(0.05, description="Damper speed, m/s.")
+    xi: PositiveFloat = Field(DAMPER_XI, description="Damper speed, m/s.")
 
     def build(self, env: BuildEnvironment) -> BuiltConstraint:
         """One row per obstacle within ``d_influence``, from the laser."""

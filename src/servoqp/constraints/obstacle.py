@@ -21,10 +21,11 @@ class ObstacleDamper:
     Args:
         d_influence: ``d_i``, distance below which the row is active, m.
         d_security: ``d_s``, the distance never to cross, m (``< d_i``).
-        xi: Convergence speed, m/s (> 0).
+        xi: Convergence speed, m/s (> 0); a scenario's default is the schema's
+            (:data:`servoqp.config.base.DAMPER_XI`, 0.05 m/s).
     """
 
-    def __init__(self, d_influence: float, d_security: float, xi: float = 0.5) -> None:
+    def __init__(self, d_influence: float, d_security: float, xi: float) -> None:
         if not 0.0 < d_security < d_influence:
             raise ConfigError(
                 f"obstacle damper: need 0 < d_security < d_influence (m), got {d_security}, "
