@@ -273,21 +273,17 @@ class DetourTask(Task):
                 self._left = (self.side, self._followed_at)
         elif min(facing) < -self.engage_sine:
             blocking = near[int(np.argmin(facing))]
-            again = self._left is not None and (
-                _distance(world(pose, blocking), self._left[1]) < SAME_OBSTACLE
-            )  # the obstacle just left, met again
-            # ... is gone round again only if the target is as far into it as a detour leaves
-            # it clear: the base sliding along its envelope turns g slowly towards it, and each
-            # crossing of the engaging angle would go round once more (by a goal: a cycle)
-            self.active = not again or min(facing) < -self.leave_sine
-            if not self.active:
-                pass
-            elif again:  # on the same side
-                assert self._left is not None
-                self.side = self._left[0]
-            else:
+            left = self._left  # the obstacle just left, if it is this one, met again
+            if left is not None and _distance(world(pose, blocking), left[1]) >= SAME_OBSTACLE:
+                left = None
+            # ... is gone round again (on the same side) only if the target is as far into it
+            # as a detour leaves it clear: the base sliding along its envelope turns g slowly
+            # towards it, and each crossing of the engaging angle would go round once more (by
+            # a goal: a cycle)
+            self.active = left is None or min(facing) < -self.leave_sine
+            if self.active:
                 around = [o for o in seen if o.d < self.d_release]
-                self.side = self._side(blocking, around, g)
+                self.side = left[0] if left is not None else self._side(blocking, around, g)
         if not self.active:
             self.side = 0
             return TaskValue.inactive(3, nu)
