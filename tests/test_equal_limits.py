@@ -36,7 +36,9 @@ def test_equal_limits_are_unlimited_by_default_with_one_warning():
 def test_equal_limits_can_be_locked_where_the_urdf_puts_them():
     with pytest.warns(EqualLimitsWarning, match="locked there") as seen:
         robot = RobotModel.from_example_robot_data("centauro", equal_limits="locked")
-    assert len(seen) == 1
+    # one warning of servoqp's names them (another library may warn in the block too, once
+    # per process: on a fresh machine, its first import in that test worker)
+    assert sum(issubclass(w.category, EqualLimitsWarning) for w in seen) == 1
     names = [f"j_wheel_{i}" for i in range(1, 5)]
     assert all(name not in robot.joint_names for name in names)
     assert robot.locked_joints == dict.fromkeys(names, 0.0)
