@@ -13,7 +13,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from servoqp import load_robot
+from servoqp import PaperShape, load_robot
 from servoqp.sensors import (
     Camera,
     Circle,
@@ -41,8 +41,8 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=5000, help="calls per measurement")
     args = parser.parse_args()
 
-    robot = load_robot()
-    q = np.array([0.3, -0.2, 0.1, 1.4, 0.2])
+    robot = PaperShape(load_robot())
+    q = robot.configuration([0.3, -0.2, 0.1, 1.4, 0.2])
     camera = Camera()
     target = PointTarget.square([6.0, 0.0, robot.parameters.camera_height], math.pi, 0.5)
     scanner = LaserScanner(resolution=math.radians(0.5))

@@ -60,8 +60,17 @@ SCENARIO = ROOT / "configs" / "hqp_three_obstacles.yaml"
 KERNEL_REVISION = "db17756"
 """The last revision with ``controllers/hqp_kernel.py``."""
 
-MOVED = {"from servoqp.qp.types import": "from servoqp.terms import"}
-"""Imports of an earlier module and where their names are today."""
+MOVED = {
+    "from servoqp.qp.types import": "from servoqp.terms import",
+    # the paper robot's class is now a RobotModel read by its PaperShape (configuration
+    # [x, y, cos theta, sin theta, q1, q5]): the kernel is given the shape
+    "from servoqp.robot import MobileManipulator": (
+        "from servoqp.robot import PaperShape as MobileManipulator"
+    ),
+    "limits = robot.position_limits()": "limits = robot.robot.position_limits()",
+    "_, _, _, q1, q5 = m.q.tolist()": "_, _, _, _, q1, q5 = m.q.tolist()",
+}
+"""What an earlier module named that has changed since, and its name today."""
 
 
 def module_at(revision: str, path: str, name: str) -> ModuleType:
@@ -93,7 +102,7 @@ def kernel_step(kernel: Any, d_influence: float) -> Callable[[Any], Command]:
         phase = "stopped" if not fast.ok else ("avoidance" if near else "visual")
         failure = "" if fast.ok else f"failed: {fast.reason}"
         diagnostics = {"visual_residual": fast.visual_residual}
-        return Command(fast.qdot, math.nan, math.nan, phase, diagnostics, failure)
+        return Command(fast.qdot, math.nan, phase, diagnostics, failure)
 
     return step
 
@@ -105,7 +114,7 @@ def arithmetic_step(scenario: Any, params: Any, bounds: Any) -> Callable[[Any], 
     least-norm point and the ``q5`` level along the null vector, as the cascade computes them
     where no row binds; no damper rows, no check, no QP: what the layers cost is the difference.
     """
-    robot, interaction = scenario.robot, scenario.interaction
+    robot, shape, interaction = scenario.robot, scenario.shape, scenario.interaction
     CL, C, s_star = interaction.CL_star, interaction.C, interaction.s_star
     limits = robot.position_limits()
     low, high = (
@@ -116,18 +125,18 @@ def arithmetic_step(scenario: Any, params: Any, bounds: Any) -> Callable[[Any], 
     q5_star = math.radians(params.q5_star_deg)
 
     def step(m: Any) -> Command:
-        J = CL @ robot.camera_jacobian(m.q)
+        J = CL @ shape.camera_jacobian(m.q)
         b = params.lam * (C @ (m.s - s_star))
-        q = m.q.tolist()
-        lb = [-v, -w, max(-a1, low[0] - q[3]), max(-a5, low[1] - q[4])]
-        ub = [v, w, min(a1, high[0] - q[3]), min(a5, high[1] - q[4])]
+        q1, q5 = shape.q1(m.q), shape.q5(m.q)
+        lb = [-v, -w, max(-a1, low[0] - q1), max(-a5, low[1] - q5)]
+        ub = [v, w, min(a1, high[0] - q1), min(a5, high[1] - q5)]
         u, sigma, vt, _ = lapack.dgesdd(J, compute_uv=1, full_matrices=1)
         x = (((-1.0 / sigma) * (b @ u)) @ vt[:3]).tolist()
         n = vt[3].tolist()
-        y = -(x[3] + params.q5_gain * (q[4] - q5_star)) / n[3]
+        y = -(x[3] + params.q5_gain * (q5 - q5_star)) / n[3]
         x = [x_i + y * n_i for x_i, n_i in zip(x, n, strict=True)]
         inside = all(lo <= x_i <= up for x_i, lo, up in zip(x, lb, ub, strict=True))
-        return Command(np.array(x), math.nan, math.nan, "visual" if inside else "stopped")
+        return Command(np.array(x), math.nan, "visual" if inside else "stopped")
 
     return step
 
@@ -144,7 +153,7 @@ def main() -> None:
     scenario = build_scenario(load_scenario(SCENARIO))
     result = scenario.simulator().run(scenario.q0)
     log = result.log
-    states = np.column_stack([log[c] for c in ("x", "y", "theta", "q1", "q5")])[:: args.every]
+    states = log.block(scenario.robot.configuration_names)[:: args.every]
     measurements = [
         scenario.sensors.measure(q, float(t), "O0", all_obstacles=True)
         for q, t in zip(states, log["t"][:: args.every], strict=True)
@@ -158,9 +167,9 @@ def main() -> None:
         f" rounds, solver {args.solver}"
     )
     kernels = module_at(args.kernel_at, "src/servoqp/controllers/hqp_kernel.py", "kernel_then")
-    kernel = kernels.PaperHQPKernel(scenario.robot, scenario.interaction, params, list(bounds))
-    plain = hqp(scenario.robot, scenario.interaction, params, bounds)
-    viewed = hqp(scenario.robot, scenario.interaction, params, bounds,
+    kernel = kernels.PaperHQPKernel(scenario.shape, scenario.interaction, params, list(bounds))
+    plain = hqp(scenario.shape, scenario.interaction, params, bounds)
+    viewed = hqp(scenario.shape, scenario.interaction, params, bounds,
                  FieldOfView(intrinsics, 20.0))  # fmt: skip
 
     def stack(controller: Any) -> Callable[[Any], Any]:

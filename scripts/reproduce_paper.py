@@ -78,8 +78,8 @@ COLUMNS = (
 
 def camera_track(scenario: Any, log: Any) -> np.ndarray:
     """Camera positions (world plane) at every logged state."""
-    states = np.column_stack([log[c] for c in ("x", "y", "theta", "q1", "q5")])
-    return np.array([scenario.robot.camera_pose(q)[:2, 3] for q in states])
+    states = log.block(scenario.robot.configuration_names)
+    return np.array([scenario.shape.camera_pose(q)[:2, 3] for q in states])
 
 
 def claims(runs: dict[str, Any]) -> list[str]:
@@ -141,7 +141,7 @@ def claims(runs: dict[str, Any]) -> list[str]:
     )
     lines.append(
         f"M2 det(J_T) in [{np.nanmin(log['det_JT']):.3f}, {np.nanmax(log['det_JT']):.3f}]"
-        f" (-Dx = {-scenario.robot.parameters.Dx:.3f} when mu = 0)"
+        f" (-Dx = {-scenario.shape.parameters.Dx:.3f} when mu = 0)"
     )
     free_scenario, free_output = runs["method2_no_obstacle"]
     with_obstacle = camera_track(scenario, log)

@@ -95,39 +95,41 @@ def test_interaction_modes():
         current.L_red()
 
 
-def test_features_along_the_robot_motion_follow_l_red_times_j_arm(robot):
+def test_features_along_the_robot_motion_follow_l_red_times_j_arm(robot, shape):
     """sdot = L_red(s, Z) J_arm qdot: the chain of sec. 3, against finite differences."""
     rng = np.random.default_rng(22)
     camera = Camera()
-    height = robot.paper_parameters()["camera_height"]
+    height = shape.paper_parameters()["camera_height"]
     target = PointTarget.square([4.0, 0.5, height], facing=math.pi, side=0.5)
     for _ in range(30):
         q = np.array(
             [rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-0.3, 0.3), math.pi / 2, 0.0]
         )
         q[3:] += rng.uniform(-0.3, 0.3, 2)
-        projection = camera.project(robot.camera_pose(q), target.points)
+        q = shape.configuration(q)
+        projection = camera.project(shape.camera_pose(q), target.points)
         L_red = reduced_interaction_matrix(projection.s, projection.depths)
         for u in random_inputs(rng, 3):
-            plus = camera.project(robot.camera_pose(robot.integrate(q, u, 1e-5)), target.points).s
+            plus = camera.project(shape.camera_pose(robot.integrate(q, u, 1e-5)), target.points).s
             minus = camera.project(
-                robot.camera_pose(robot.integrate(q, u, -1e-5)), target.points
+                shape.camera_pose(robot.integrate(q, u, -1e-5)), target.points
             ).s
             np.testing.assert_allclose(
-                L_red @ robot.camera_jacobian(q) @ u, (plus - minus) / 2e-5, atol=1e-6
+                L_red @ shape.camera_jacobian(q) @ u, (plus - minus) / 2e-5, atol=1e-6
             )
 
 
-def test_vertical_coordinates_of_a_centred_square_average_to_zero(robot):
+def test_vertical_coordinates_of_a_centred_square_average_to_zero(robot, shape):
     """With the target centred at camera height, mean(Y_i) = 0 at any pose."""
     rng = np.random.default_rng(23)
-    height = robot.paper_parameters()["camera_height"]
+    height = shape.paper_parameters()["camera_height"]
     target = PointTarget.square([6.0, 0.0, height], facing=math.pi, side=0.5)
     for _ in range(20):
         q = np.array(
             [rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-0.5, 0.5), math.pi / 2, 0.0]
         )
-        s = Camera().project(robot.camera_pose(q), target.points).s
+        q = shape.configuration(q)
+        s = Camera().project(shape.camera_pose(q), target.points).s
         assert s[1::2].mean() == pytest.approx(0.0, abs=1e-12)
 
 

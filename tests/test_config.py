@@ -133,8 +133,9 @@ def test_a_paper_scenario_is_told_what_does_not_fit_its_robot(change, expected):
          "sensors.laser.frame: the laser's frame on the robot is needed"),
         (lambda d: d["initial"].update(base_pose=[0.0, 0.0, 0.0]),
          "initial.base_pose: moved to initial.x, initial.y, initial.theta_deg"),
-        (lambda d: d["simulation"].update(integrator="euler"),
-         "simulation.integrator: euler is for the paper's robot only"),
+        (lambda d: (d["robot"].update(base="fixed"), d["robot"].pop("wheels", None),
+                    d["simulation"].update(integrator="euler")),
+         "simulation.integrator: euler (first order) is for a planar or unicycle base"),
         (lambda d: (d["sensors"].pop("camera"),
                     d["scene"].update(target={"center": [3.0, 0.0], "facing_deg": 180.0})),
          "scene.target: a camera sees it: give sensors.camera (its frame)"),
@@ -177,9 +178,9 @@ def test_the_paper_robot_s_joints_by_their_urdf_names():
 
     robot = load_robot()
     data = base()
-    data["initial"]["joints_deg"] = {robot.config.q1_joint: 80.0, robot.config.q5_joint: 5.0}
+    data["initial"]["joints_deg"] = {"arm_joint_1": 80.0, "arm_joint_5": 5.0}
     by_urdf = build_scenario(scenario_from_mapping(data), CONFIGS, robot=robot).q0
     data["initial"]["joints_deg"] = {"q1": 80.0, "q5": 5.0}
     by_paper = build_scenario(scenario_from_mapping(data), CONFIGS, robot=robot).q0
     assert by_urdf.tolist() == by_paper.tolist()
-    assert by_paper[3] == pytest.approx(math.radians(80.0))
+    assert by_paper[robot.configuration_index("q1")] == pytest.approx(math.radians(80.0))

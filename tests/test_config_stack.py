@@ -120,7 +120,7 @@ VISUAL = {"type": "visual_points"}
         ([VISUAL, {"type": "damping", "gain": -1}], "controller.tasks[1].gain = -1"),
         ([VISUAL, {"type": "damping", "gian": 1}], "controller.tasks[1].gian: unknown key. Did you mean 'gain'?"),
         ([{"type": "joint", "joint": "q3", "target_deg": 0}],
-         "controller.tasks[0] (joint): joint: no joint 'q3' in the state; the joints are q1 and q5 (arm_joint_1, arm_joint_5)."),
+         "servoqp_mobile_manipulator.urdf: no joint 'q3' among the inputs. Joints: q1 (arm_joint_1), q5 (arm_joint_5)."),
         ([{"type": "joint", "joint": "q5"}],
          "controller.tasks[0] (joint): give exactly one of target_deg and target."),
         ([{"type": "blend", "d_start": 0.7, "d_end": 0.6, "a": VISUAL, "b": {"type": "distance"}}],

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
-from servoqp import load_robot
+from servoqp import PaperShape, load_robot
 from servoqp.exceptions import PlanarConfigError, RobotDescriptionError, ServoqpError, StateError
 from servoqp.robot import DESCRIPTION_DIR
 
@@ -174,35 +174,37 @@ class TestPlanarConfig:
         data = yaml.safe_load(PLANAR.read_text())
         data["urdf"] = str(URDF)
         robot = load_robot(planar_config=data)
-        assert robot.paper_parameters()["Dx"] == pytest.approx(0.30)
+        assert PaperShape(robot).paper_parameters()["Dx"] == pytest.approx(0.30)
 
 
 class TestState:
     @pytest.mark.parametrize(
         ("q", "message"),
         [
-            ([0.0, 0.0, 0.0, 1.0], r"length 5, got shape \(4,\)"),
-            ([0.0, 0.0, 0.0, 1.0, 0.0, 0.0], r"length 5, got shape \(6,\)"),
-            ([0.0, math.nan, 0.0, 1.0, 0.0], r"NaN or infinite values at index \[1\]"),
-            ([0.0, 0.0, math.inf, 1.0, 0.0], r"NaN or infinite values at index \[2\]"),
-            ("abc", "must be a vector of 5 numbers"),
-            (np.zeros((5, 1)), r"got shape \(5, 1\)"),
+            ([0.0, 0.0, 1.0, 0.0, 1.0], r"length 6, got shape \(5,\)"),
+            ([0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0], r"length 6, got shape \(7,\)"),
+            ([0.0, math.nan, 1.0, 0.0, 1.0, 0.0], r"NaN or infinite values at index \[1\]"),
+            ([0.0, 0.0, math.inf, 0.0, 1.0, 0.0], r"NaN or infinite values at index \[2\]"),
+            ("abc", "must be a vector of 6 numbers"),
+            (np.zeros((6, 1)), r"got shape \(6, 1\)"),
         ],
     )
-    def test_bad_state(self, robot, q, message):
+    def test_bad_state(self, robot, q, message, shape):
         for method in (
-            robot.camera_pose,
-            robot.camera_jacobian,
-            robot.paper_jacobian,
-            robot.arm_base_position,
+            shape.camera_pose,
+            shape.camera_jacobian,
+            shape.paper_jacobian,
+            shape.arm_base_position,
         ):
             with pytest.raises(StateError, match=message) as info:
                 method(q)
-            assert "q = [x, y, theta, q1, q5]" in str(info.value)
+            assert "configuration of servoqp_mobile_manipulator (nq = 6)" in str(info.value)
 
-    def test_bad_input_vector(self, robot):
-        with pytest.raises(StateError, match=r"qdot = \[v, omega, q1dot, q5dot\].*NaN"):
-            robot.integrate(robot.home_configuration(), [0.1, math.nan, 0.0, 0.0], 0.01)
+    def test_bad_input_vector(self, robot, shape):
+        with pytest.raises(
+            StateError, match=r"input of servoqp_mobile_manipulator \(nu = 4\).*NaN"
+        ):
+            robot.integrate(shape.home(), [0.1, math.nan, 0.0, 0.0], 0.01)
 
     def test_errors_share_a_base_class(self):
         assert issubclass(StateError, ServoqpError)
@@ -235,7 +237,8 @@ class TestCommandLine:
 
 
 def test_footprint_comes_from_the_description(robot, description):
-    assert robot.config.footprint == ((-0.20, -0.29), (0.42, -0.29), (0.42, 0.29), (-0.20, 0.29))
+    corners = [[-0.20, -0.29], [0.42, -0.29], [0.42, 0.29], [-0.20, 0.29]]
+    np.testing.assert_array_equal(robot.footprint, corners)
     _, planar = description
     edit_yaml(planar, lambda d: d.update({"footprint": [[0, 0], [1, "a"]]}))
     with pytest.raises(

@@ -25,6 +25,7 @@ from servoqp.sensors.fiducial import (
 from servoqp.sensors.laser import Circle
 from servoqp.sim.scenario import build_scenario
 
+from conftest import moved
 from paper_runs import scenario
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -39,8 +40,8 @@ def poses(world, count, seed=0):
     """Camera poses along and about the approach to the target (0 to 5.5 m of the 6 m)."""
     rng = np.random.default_rng(seed)
     for _ in range(count):
-        q = world.q0 + [rng.uniform(0.0, 5.5), rng.uniform(-0.2, 0.2), rng.uniform(-0.15, 0.15),
-                        rng.uniform(-0.15, 0.15), 0.0]  # fmt: skip
+        q = moved(world.q0, [rng.uniform(0.0, 5.5), rng.uniform(-0.2, 0.2),
+                             rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15), 0.0])  # fmt: skip
         yield world.sensors.camera.pose(q)
 
 
@@ -77,10 +78,10 @@ def test_the_corners_come_in_the_target_s_order(method2):
 def test_a_foreign_marker_a_missing_one_and_an_occluded_one_are_not_found(method2):
     camera = method2.sensors.camera
     points = method2.scene.target.points
-    pose = camera.pose(method2.q0 + [3.0, 0.0, 0.0, 0.0, 0.0])
+    pose = camera.pose(moved(method2.q0, [3.0, 0.0, 0.0, 0.0, 0.0]))
     other = MarkerRenderer(MarkerSpec(marker_id=7), camera.camera, points)
     assert MarkerDetector(MarkerSpec()).detect(other.render(pose)) is None
-    away = camera.pose(method2.q0 + [3.0, 0.0, math.pi, 0.0, 0.0])  # looking back
+    away = camera.pose(moved(method2.q0, [3.0, 0.0, math.pi, 0.0, 0.0]))  # looking back
     assert MarkerDetector(MarkerSpec()).detect(other.render(away)) is None
     # a tall pillar between the camera and the target's centre hides the marker
     middle = points.mean(axis=0)
@@ -98,7 +99,7 @@ def test_a_jump_is_rejected_and_counted(method2):
     camera = method2.sensors.camera
     renderer = MarkerRenderer(MarkerSpec(), camera.camera, method2.scene.target.points)
     marker = MarkerCamera(renderer, MarkerDetector(MarkerSpec()), max_jump_px=5.0)
-    near = camera.pose(method2.q0 + [4.0, 0.0, 0.0, 0.0, 0.0])
+    near = camera.pose(moved(method2.q0, [4.0, 0.0, 0.0, 0.0, 0.0]))
     far = camera.pose(method2.q0)
     assert marker.measure(far)[1] == ""
     corners, fault = marker.measure(near)  # the corners move by tens of pixels at once
@@ -106,7 +107,7 @@ def test_a_jump_is_rejected_and_counted(method2):
     assert fault == JUMPED
     assert marker.rejected == 1
     assert marker.measure(far)[1] == ""  # the last accepted is still the far one
-    away = camera.pose(method2.q0 + [3.0, 0.0, math.pi, 0.0, 0.0])
+    away = camera.pose(moved(method2.q0, [3.0, 0.0, math.pi, 0.0, 0.0]))
     assert marker.measure(away)[1] == NOT_DETECTED
     assert (marker.frames, marker.lost) == (4, 1)
 

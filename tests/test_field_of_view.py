@@ -15,6 +15,7 @@ from servoqp.qp import WeightedQP
 from servoqp.sim.simulator import Simulator
 from servoqp.tasks import ControlContext, JointTask
 
+from conftest import moved
 from paper_runs import scenario
 
 
@@ -27,15 +28,11 @@ def test_rows_are_the_image_velocities(world):
     fov = FieldOfView(world.sensors.camera.intrinsics, margin=20.0, gain=1.0)
     rng = np.random.default_rng(90)
     for _ in range(10):
-        q = world.q0 + np.array(
-            [
-                rng.uniform(0, 2),
-                rng.uniform(-0.2, 0.2),
-                rng.uniform(-0.2, 0.2),
-                rng.uniform(-0.3, 0.3),
-                rng.uniform(-0.3, 0.3),
-            ]
-        )
+        q = moved(
+            world.q0,
+            [rng.uniform(0, 2), rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2),
+             rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)],
+        )  # fmt: skip
         rows = fov.inequality(ControlContext(world.robot, world.sensors.measure(q, 0.0, "O0"))).G[
             :8
         ]

@@ -81,7 +81,7 @@ def test_the_damper_binds_where_the_distance_falls_at_its_rate(slalom):
     d_i, d_s, xi = damper.d_influence, damper.d_security, damper.xi
     # the true distance from O0 to each obstacle: where one alone is within reach, the laser's
     # d is its, and a binding row is its row
-    Dx = built.robot.parameters.Dx
+    Dx = built.shape.parameters.Dx
     o0 = np.column_stack(
         (log["x"] + Dx * np.cos(log["theta"]), log["y"] + Dx * np.sin(log["theta"]))
     )

@@ -142,7 +142,7 @@ def test_hqp_passes_the_mirror_scene_where_law_15_goes_singular():
     The first 50 s hold the whole avoidance (the obstacle is met at about 20 s, left by 45 s).
     """
     built = scenario("paper_method2_mirror", simulation=SimulationConfig(dt=0.01, duration=50.0))
-    controller = hqp(built.robot, built.interaction, HQPConfig(), built.params.bounds.limits)
+    controller = hqp(built.shape, built.interaction, HQPConfig(), built.params.bounds.limits)
     result = Simulator(
         built.robot, built.sensors, controller, built.params, built.interaction
     ).run(built.q0)
@@ -167,11 +167,12 @@ def test_the_damper_has_a_row_per_obstacle(make_context):
     from servoqp.sensors import Circle, LaserScanner, ObstacleExtractor
 
     built = scenario("paper_method2")
-    q = np.array([3.3, 7.1, 0.0, math.pi / 2, 0.0])
-    extractor = ObstacleExtractor(laser_mount=built.robot.parameters.laser_mount)
+    shape = built.shape
+    q = shape.configuration([3.3, 7.1, 0.0, math.pi / 2, 0.0])
+    extractor = ObstacleExtractor(laser_mount=shape.parameters.laser_mount)
     obstacles = [Circle([3.6, 6.5], 0.2), Circle([3.7, 7.7], 0.2), Circle([9.0, 9.0], 0.2)]
-    scan = LaserScanner().scan(built.robot.laser_pose(q), obstacles)
-    seen = tuple(extractor.measure_all(scan, (built.robot.parameters.Dx, 0.0)))
+    scan = LaserScanner().scan(shape.laser_pose(q), obstacles)
+    seen = tuple(extractor.measure_all(scan, (shape.parameters.Dx, 0.0)))
     m = Measurements(0.0, q, np.zeros(8), np.ones(4), True, seen[0], seen)
     rows = ObstacleDamper(0.7, 0.6, xi=0.05).inequality(ControlContext(built.robot, m))
     assert rows is not None
@@ -251,7 +252,7 @@ def test_the_hqp_command_is_the_lexicographic_optimum_at_every_step(slalom):
     controller = built.controller
     qp = controller.qp
     assert isinstance(qp, HierarchicalQP)
-    states = np.column_stack([log[c] for c in ("x", "y", "theta", "q1", "q5")])[::72]
+    states = log.block(built.robot.configuration_names)[::72]
     damped = 0
     for q, t in zip(states, log["t"][::72], strict=True):
         m = built.sensors.measure(q, float(t), "O0", all_obstacles=True)

@@ -184,10 +184,10 @@ class TestDistanceJacobian:
     @pytest.mark.parametrize(
         "center", [[2.0, 1.6], [2.0, -1.6], [1.0, 2.5], [-1.5, -2.0], [3.5, 0.3]]
     )
-    def test_against_finite_differences_of_the_true_distance(self, robot, center):
+    def test_against_finite_differences_of_the_true_distance(self, robot, center, shape):
         circle = Circle(center, 0.8)
-        Dx = robot.paper_parameters()["Dx"]
-        extractor = ObstacleExtractor(laser_mount=robot.parameters.laser_mount)
+        Dx = shape.paper_parameters()["Dx"]
+        extractor = ObstacleExtractor(laser_mount=shape.parameters.laser_mount)
         scanner = LaserScanner(resolution=RESOLUTION)
         rng = np.random.default_rng(30)
         for q in np.column_stack(
@@ -198,25 +198,26 @@ class TestDistanceJacobian:
                 np.zeros(6),
             )
         ):
-            m = extractor.measure(scanner.scan(robot.laser_pose(q), [circle]), (Dx, 0.0))
-            assert m.d == pytest.approx(circle.distance(robot.arm_base_position(q)), abs=1e-8)
+            q = shape.configuration(q)
+            m = extractor.measure(scanner.scan(shape.laser_pose(q), [circle]), (Dx, 0.0))
+            assert m.d == pytest.approx(circle.distance(shape.arm_base_position(q)), abs=1e-8)
             J_d = m.distance_jacobian()
             np.testing.assert_allclose(
                 J_d, m.side * np.array([math.sin(m.alpha), -Dx * math.cos(m.alpha), 0, 0])
             )
             for u in np.eye(4):
-                plus = circle.distance(robot.arm_base_position(robot.integrate(q, u, 1e-6)))
-                minus = circle.distance(robot.arm_base_position(robot.integrate(q, u, -1e-6)))
+                plus = circle.distance(shape.arm_base_position(robot.integrate(q, u, 1e-6)))
+                minus = circle.distance(shape.arm_base_position(robot.integrate(q, u, -1e-6)))
                 assert J_d @ u == pytest.approx((plus - minus) / 2e-6, abs=1e-6)
 
-    def test_both_sides_occur(self, robot):
-        Dx = robot.paper_parameters()["Dx"]
-        extractor = ObstacleExtractor(laser_mount=robot.parameters.laser_mount)
-        q = np.array([0.0, 0.0, 0.0, math.pi / 2, 0.0])
+    def test_both_sides_occur(self, robot, shape):
+        Dx = shape.paper_parameters()["Dx"]
+        extractor = ObstacleExtractor(laser_mount=shape.parameters.laser_mount)
+        q = shape.home()
         sides = set()
         for center in ([2.0, 1.6], [2.0, -1.6]):
             m = extractor.measure(
-                LaserScanner().scan(robot.laser_pose(q), [Circle(center, 0.8)]), (Dx, 0.0)
+                LaserScanner().scan(shape.laser_pose(q), [Circle(center, 0.8)]), (Dx, 0.0)
             )
             sides.add(m.side)
         assert sides == {-1, 1}
@@ -262,8 +263,8 @@ def test_a_rotated_and_offset_laser_mount():
     assert m.side == side
 
 
-def test_robot_laser_mount_matches_the_urdf(robot):
-    assert robot.parameters.laser_mount == pytest.approx((0.42, 0.0, 0.0), abs=1e-12)
+def test_robot_laser_mount_matches_the_urdf(robot, shape):
+    assert shape.parameters.laser_mount == pytest.approx((0.42, 0.0, 0.0), abs=1e-12)
 
 
 def test_closed_form_smallest_eigenvector_matches_eigh():

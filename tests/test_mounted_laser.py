@@ -16,16 +16,15 @@ import pytest
 
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ServoqpError
-from servoqp.robot import DESCRIPTION_DIR, RobotModel, load_robot
+from servoqp.robot import DESCRIPTION_DIR, RobotModel
 from servoqp.runs.runner import load, run_scenario
 from servoqp.sensors import Circle, LaserScanner, MountedLaser, ObstacleExtractor
 from servoqp.sim.scenario import build_scenario
 
-from conftest import random_states
+from conftest import PAPER, random_coordinates
 
 URDF = DESCRIPTION_DIR / "servoqp_mobile_manipulator.urdf"
-PAPER = load_robot()
-LOCKED = dict(PAPER.config.locked_joints)
+LOCKED = dict(PAPER.robot.locked_joints)
 OBSTACLES = [Circle(np.array([1.6, 0.5]), 0.3), Circle(np.array([0.4, -1.4]), 0.25)]
 
 
@@ -42,18 +41,20 @@ def o0_in_laser_frame():
 
 
 def states(count, seed=3):
-    return random_states(np.random.default_rng(seed), count, position=0.3)
+    return random_coordinates(np.random.default_rng(seed), count, position=0.3)
 
 
 def test_the_mounted_laser_is_the_paper_robot_s(robot):
     scanner = LaserScanner(max_range=6.0)
-    mounted = MountedLaser(robot, PAPER.config.laser_frame, scanner, 0.25, o0_in_laser_frame())
+    mounted = MountedLaser(robot, PAPER.frames.laser, scanner, 0.25, o0_in_laser_frame())
     paper = ObstacleExtractor(laser_mount=PAPER.parameters.laser_mount, window=0.25)
     o0 = np.array([PAPER.parameters.Dx, 0.0])
     for state in states(20):
-        q = PAPER.pinocchio_configuration(state)
+        q = PAPER.configuration(state)
         closest, seen = mounted.measure(q, OBSTACLES)
-        expected = paper.measure_all(scanner.scan(PAPER.laser_pose(state), OBSTACLES), o0)
+        expected = paper.measure_all(
+            scanner.scan(PAPER.laser_pose(PAPER.configuration(state)), OBSTACLES), o0
+        )
         assert len(seen) == len(expected) > 0
         for ours, theirs in zip(seen, expected, strict=True):
             assert ours.d == pytest.approx(theirs.d, abs=1e-12)
@@ -66,10 +67,10 @@ def test_the_mounted_laser_is_the_paper_robot_s(robot):
 
 def test_the_distance_jacobian_matches_finite_differences(robot):
     scanner = LaserScanner(max_range=6.0, resolution=math.radians(0.05))  # dense: a smooth d
-    mounted = MountedLaser(robot, PAPER.config.laser_frame, scanner, 0.25, (0.1, 0.05))
+    mounted = MountedLaser(robot, PAPER.frames.laser, scanner, 0.25, (0.1, 0.05))
     h = 1e-5
     for state in states(5, seed=8):
-        q = PAPER.pinocchio_configuration(state)
+        q = PAPER.configuration(state)
         closest, _ = mounted.measure(q, OBSTACLES)
         J = closest.distance_jacobian()
         for i in range(robot.nu):
@@ -91,7 +92,7 @@ def scenario(damper: bool):
         "robot": {"type": "urdf", "urdf": str(URDF), "base": "unicycle", "locked_joints": LOCKED},
         "initial": {"joints": {"arm_joint_1": 1.5}},
         "scene": {"obstacles": [{"type": "circle", "center": [1.5, 0.05], "radius": 0.3}]},
-        "sensors": {"laser": {"frame": PAPER.config.laser_frame, "max_range": 4.0}},
+        "sensors": {"laser": {"frame": PAPER.frames.laser, "max_range": 4.0}},
         "controller": {"law": "qp", "mode": "hierarchy", "tasks": [
             {"type": "frame", "frame": "base_link", "axes": ["x", "y"], "gain": 0.5,
              "target": {"position": [3.0, 0.0, 0.0]}, "priority": 0},
@@ -174,7 +175,7 @@ def test_the_blend_on_any_robot_is_the_paper_robot_s(robot):
     from servoqp.tasks import BlendedTask, ControlContext, DistanceTask, JointTask
 
     scanner = LaserScanner(max_range=6.0)
-    mounted = MountedLaser(robot, PAPER.config.laser_frame, scanner, 0.25, o0_in_laser_frame())
+    mounted = MountedLaser(robot, PAPER.frames.laser, scanner, 0.25, o0_in_laser_frame())
     paper = ObstacleExtractor(laser_mount=PAPER.parameters.laser_mount, window=0.25)
     o0 = np.array([PAPER.parameters.Dx, 0.0])
     ours = BlendedTask(JointTask("arm_joint_1", 1.0), DistanceTask(0.6), 2.0, 0.6)
@@ -182,12 +183,14 @@ def test_the_blend_on_any_robot_is_the_paper_robot_s(robot):
     sensors = SensorSuite(robot, OBSTACLES, laser=mounted)
     blended = 0
     for state in states(20):
-        q = PAPER.pinocchio_configuration(state)
+        q = PAPER.configuration(state)
         sensed = ControlContext(robot, sensors.measure(q, 0.0, all_obstacles=True))
         mine = ours.evaluate(sensed)
-        closest = paper.measure(scanner.scan(PAPER.laser_pose(state), OBSTACLES), o0)
+        closest = paper.measure(
+            scanner.scan(PAPER.laser_pose(PAPER.configuration(state)), OBSTACLES), o0
+        )
         empty = np.zeros(0)
-        context = ControlContext(PAPER, Measurements(0.0, state, empty, empty, False, closest))
+        context = ControlContext(PAPER.robot, Measurements(0.0, q, empty, empty, False, closest))
         reference = theirs.evaluate(context)
         np.testing.assert_allclose(mine.e, reference.e, atol=1e-12)
         np.testing.assert_allclose(mine.J, reference.J, atol=1e-12)

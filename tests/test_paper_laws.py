@@ -30,22 +30,26 @@ from servoqp.sensors import (
 from servoqp.sensors.measurements import Measurements
 from servoqp.sensors.visual import InteractionModel, pan_selector
 
+from conftest import PAPER, at
 from equations import smoothstep
 
 
 @pytest.fixture(scope="module")
-def world(robot):
-    height = robot.parameters.camera_height
+def world(shape):
+    height = shape.parameters.camera_height
     target = PointTarget.square([6.0, 0.1, height], math.pi, 0.5)
     star = Camera().project(desired_camera_pose(target, math.pi, 1.0), target.points)
     return target, InteractionModel(star.s, star.depths)
 
 
-def measure(robot, target, q, obstacles, reference):
-    projection = Camera().project(robot.camera_pose(q), target.points)
-    extractor = ObstacleExtractor(laser_mount=robot.parameters.laser_mount)
-    point = (0.0, 0.0) if reference == "M" else (robot.parameters.Dx, 0.0)
-    obstacle = extractor.measure(LaserScanner().scan(robot.laser_pose(q), obstacles), point)
+def measure(target, coordinates, obstacles, reference):
+    """The measurements at the paper's coordinates ``[x, y, theta, q1, q5]``."""
+    q = at(*coordinates)
+    shape = PAPER
+    projection = Camera().project(shape.camera_pose(q), target.points)
+    extractor = ObstacleExtractor(laser_mount=shape.parameters.laser_mount)
+    point = (0.0, 0.0) if reference == "M" else (shape.parameters.Dx, 0.0)
+    obstacle = extractor.measure(LaserScanner().scan(shape.laser_pose(q), obstacles), point)
     return Measurements(0.0, q, projection.s, projection.depths, projection.visible, obstacle)
 
 
@@ -57,27 +61,27 @@ def random_state(rng):
 class TestLaw15:
     params = Law15Config(lam=0.1, q5_star_deg=math.degrees(0.05), d0=0.6, d_plus=0.7)
 
-    def test_against_the_printed_equations(self, robot, world):
+    def test_against_the_printed_equations(self, world, shape):
         target, interaction = world
-        controller = MixedTaskController(robot, interaction, self.params)
+        controller = MixedTaskController(shape, interaction, self.params)
         rng = np.random.default_rng(50)
         checked_blend = 0
         for _ in range(300):
             q = random_state(rng)
-            o0 = robot.arm_base_position(q)
+            o0 = shape.arm_base_position(at(*q))
             angle = rng.uniform(-math.pi, math.pi)
             centre = o0 + (0.2 + rng.uniform(0.55, 0.85)) * np.array(
                 [math.cos(angle), math.sin(angle)]
             )
-            m = measure(robot, target, q, [Circle(centre, 0.2)], "O0")
+            m = measure(target, q, [Circle(centre, 0.2)], "O0")
             command = controller.step(m)
             # (10)-(15), written out.
             e = interaction.C @ (m.s - interaction.s_star)
-            CLJ = interaction.C @ interaction.L_star @ robot.paper_jacobian(q)
+            CLJ = interaction.C @ interaction.L_star @ shape.paper_jacobian(at(*q))
             J_d = m.obstacle.side * np.array(
                 [
                     math.sin(m.obstacle.alpha),
-                    -robot.parameters.Dx * math.cos(m.obstacle.alpha),
+                    -shape.parameters.Dx * math.cos(m.obstacle.alpha),
                     0,
                     0,
                 ]
@@ -91,19 +95,19 @@ class TestLaw15:
             e_prime = (1 - mu) * e_VS + mu * e_AV
             np.testing.assert_allclose(J_T @ command.qdot, -self.params.lam * e_prime, atol=1e-12)
             assert command.mu == pytest.approx(mu, abs=1e-12)
-            assert command.det_JT == pytest.approx(np.linalg.det(J_T), rel=1e-9)
+            assert command.diagnostics["det_JT"] == pytest.approx(np.linalg.det(J_T), rel=1e-9)
             checked_blend += 0.0 < mu < 1.0
         assert checked_blend > 30  # the J_mu term was exercised
 
-    def test_without_obstacle_it_is_the_visual_law(self, robot, world):
+    def test_without_obstacle_it_is_the_visual_law(self, world, shape):
         target, interaction = world
-        controller = MixedTaskController(robot, interaction, self.params)
+        controller = MixedTaskController(shape, interaction, self.params)
         q = random_state(np.random.default_rng(51))
-        m = measure(robot, target, q, [], "O0")
+        m = measure(target, q, [], "O0")
         assert isinstance(m.obstacle, NoObstacle)
         command = controller.step(m)
         J_VS = np.vstack(
-            (interaction.C @ interaction.L_star @ robot.paper_jacobian(q), [0, 0, 0, 1])
+            (interaction.C @ interaction.L_star @ shape.paper_jacobian(at(*q)), [0, 0, 0, 1])
         )
         e_VS = np.append(
             interaction.C @ (m.s - interaction.s_star),
@@ -114,35 +118,35 @@ class TestLaw15:
         )
         assert command.mu == 0.0
 
-    def test_fulfilled_task_gives_zero_velocity(self, robot, world):
+    def test_fulfilled_task_gives_zero_velocity(self, world, shape):
         """At s = s* and q5 = q5*, far from obstacles: qdot = 0."""
         target, interaction = world
-        controller = MixedTaskController(robot, interaction, Law15Config(q5_star_deg=0.0))
+        controller = MixedTaskController(shape, interaction, Law15Config(q5_star_deg=0.0))
         q = np.array([0.0, 0.0, 0.0, math.pi / 2, 0.0])
         goal = desired_camera_pose(target, math.pi, 1.0)
-        q[0] += goal[0, 3] - robot.camera_pose(q)[0, 3]
-        q[1] += goal[1, 3] - robot.camera_pose(q)[1, 3]
-        m = measure(robot, target, q, [], "O0")
+        q[0] += goal[0, 3] - shape.camera_pose(at(*q))[0, 3]
+        q[1] += goal[1, 3] - shape.camera_pose(at(*q))[1, 3]
+        m = measure(target, q, [], "O0")
         np.testing.assert_allclose(m.s, interaction.s_star, atol=1e-12)
         np.testing.assert_allclose(controller.step(m).qdot, 0.0, atol=1e-12)
 
-    def test_the_law_reads_only_the_sensors_and_the_arm_joints(self, robot, world):
+    def test_the_law_reads_only_the_sensors_and_the_arm_joints(self, world, shape):
         """Same features, laser reading, q1 and q5: same command, wherever the base is."""
         target, interaction = world
-        controller = MixedTaskController(robot, interaction, self.params)
-        m = measure(
-            robot, target, random_state(np.random.default_rng(52)), [Circle([1.2, 0.5], 0.2)], "O0"
-        )
+        controller = MixedTaskController(shape, interaction, self.params)
+        coordinates = random_state(np.random.default_rng(52))
+        m = measure(target, coordinates, [Circle([1.2, 0.5], 0.2)], "O0")
         moved = Measurements(
-            m.t, m.q + [5.0, -3.0, 1.0, 0.0, 0.0], m.s, m.depths, m.visible, m.obstacle
-        )
+            m.t, at(*(coordinates + [5.0, -3.0, 1.0, 0.0, 0.0])), m.s, m.depths, m.visible,
+            m.obstacle,
+        )  # fmt: skip
         np.testing.assert_allclose(
             controller.step(moved).qdot, controller.step(m).qdot, atol=1e-12
         )
 
-    def test_a_singular_J_T_is_a_control_error(self, robot, world):
+    def test_a_singular_J_T_is_a_control_error(self, world, shape):
         target, interaction = world
-        m = measure(robot, target, random_state(np.random.default_rng(53)), [], "O0")
+        m = measure(target, random_state(np.random.default_rng(53)), [], "O0")
 
         class Frozen:
             """A robot whose camera does not move: J_arm = 0, so J_T is singular."""
@@ -150,10 +154,13 @@ class TestLaw15:
             def camera_jacobian(self, q):
                 return np.zeros((3, 4))
 
+            def q5(self, q):
+                return PAPER.q5(q)
+
         with pytest.raises(ControlError, match="J_T is singular"):
             MixedTaskController(Frozen(), interaction, self.params).step(m)  # type: ignore[arg-type]
         assert np.all(
-            np.isfinite(MixedTaskController(robot, interaction, self.params).step(m).qdot)
+            np.isfinite(MixedTaskController(shape, interaction, self.params).step(m).qdot)
         )
 
     def test_bad_parameters(self):
@@ -169,20 +176,20 @@ class TestLaw16:
         q1_star_deg=math.degrees(1.5), q5_star_deg=math.degrees(0.1),
     )  # fmt: skip
 
-    def test_against_the_printed_equations(self, robot, world):
+    def test_against_the_printed_equations(self, world, shape):
         target, interaction = world
-        controller = RedundancyController(robot, interaction, self.params)
+        controller = RedundancyController(shape, interaction, self.params)
         rng = np.random.default_rng(54)
         for _ in range(200):
             q = random_state(rng)
-            o0 = robot.arm_base_position(q)
+            o0 = shape.arm_base_position(at(*q))
             angle = rng.uniform(-math.pi, math.pi)
             centre = o0 + (0.2 + rng.uniform(0.45, 0.65)) * np.array(
                 [math.cos(angle), math.sin(angle)]
             )
-            m = measure(robot, target, q, [Circle(centre, 0.2)], "O0")
+            m = measure(target, q, [Circle(centre, 0.2)], "O0")
             qdot = controller.step(m).qdot
-            J = robot.paper_jacobian(q)
+            J = shape.paper_jacobian(at(*q))
             L = interaction.L_star
             W_VS = interaction.C @ L @ J
             e = interaction.C @ (m.s - interaction.s_star)
@@ -198,16 +205,14 @@ class TestLaw16:
             mu, _ = smoothstep(m.obstacle.d, 0.6, 0.5)
             np.testing.assert_allclose(qdot, (1 - mu) * -0.2 * e_VS + mu * -1.5 * e_AV, atol=1e-12)
 
-    def test_primary_tasks_are_realised(self, robot, world):
+    def test_primary_tasks_are_realised(self, world, shape):
         """W_VS qdot_VS = -lambda_VS e and J_d qdot_AV = -lambda_AV (d - d0): the projectors work."""
         target, interaction = world
-        controller = RedundancyController(robot, interaction, self.params)
+        controller = RedundancyController(shape, interaction, self.params)
         q = random_state(np.random.default_rng(55))
-        m = measure(
-            robot, target, q, [Circle(robot.arm_base_position(q) + [0.0, 0.75], 0.2)], "O0"
-        )
+        m = measure(target, q, [Circle(shape.arm_base_position(at(*q)) + [0.0, 0.75], 0.2)], "O0")
         terms = controller.terms(m)
-        W_VS = interaction.C @ interaction.L_star @ robot.paper_jacobian(q)
+        W_VS = interaction.C @ interaction.L_star @ shape.paper_jacobian(at(*q))
         np.testing.assert_allclose(
             W_VS @ terms.qdot_VS, -0.2 * interaction.C @ (m.s - interaction.s_star), atol=1e-12
         )
@@ -224,20 +229,20 @@ class TestMethod1:
         s = np.array([1.0, 10.0, 2.0, 20.0, 3.0, 30.0, 4.0, 40.0])
         assert l_vec @ s == pytest.approx(2.5)
 
-    def test_laws_7_and_8_against_the_printed_equations(self, robot, world):
+    def test_laws_7_and_8_against_the_printed_equations(self, world, shape):
         target, interaction = world
-        controller = PanPlatformController(robot, interaction, self.params)
-        Dx = robot.parameters.Dx
+        controller = PanPlatformController(shape, interaction, self.params)
+        Dx = shape.parameters.Dx
         rng = np.random.default_rng(56)
         for t in (0.0, 0.4, 3.0, 20.0):
             q = random_state(rng)
             q[4] = 0.0
-            m = measure(robot, target, q, [], "M")
+            m = measure(target, q, [], "M")
             m = Measurements(t, m.q, m.s, m.depths, m.visible, m.obstacle)
             controller.reset()
             command = controller.step(m)
             v, omega, q1dot, q5dot = command.qdot
-            J_p1 = robot.paper_jacobian(q)[:, :3]
+            J_p1 = shape.paper_jacobian(at(*q))[:, :3]
             K2 = pan_selector(4) @ interaction.L_star @ J_p1
             e1 = pan_selector(4) @ (m.s - interaction.s_star)
             phi = q[3] - math.pi / 2
@@ -249,8 +254,8 @@ class TestMethod1:
             assert v == pytest.approx(0.9 * (1 - math.exp(-t / 1.0)), abs=1e-12)
             assert q5dot == 0.0
 
-    def test_external_velocity_profile(self, robot, world):
-        controller = PanPlatformController(robot, world[1], self.params)
+    def test_external_velocity_profile(self, world, shape):
+        controller = PanPlatformController(shape, world[1], self.params)
         assert controller.linear_velocity(100.0, math.inf) == pytest.approx(0.9)
         assert controller.linear_velocity(100.0, 5.0) == pytest.approx(0.9)
         assert controller.linear_velocity(100.0, 2.0) == pytest.approx(0.5)
@@ -260,22 +265,22 @@ class TestMethod1:
             0.9 * (1 - math.exp(-0.5))
         )
 
-    def test_printed_reading_of_phi_bar(self, robot, world):
+    def test_printed_reading_of_phi_bar(self, world, shape):
         target, interaction = world
-        controller = PanPlatformController(robot, interaction, Method1Config(phi_bar="printed"))
+        controller = PanPlatformController(shape, interaction, Method1Config(phi_bar="printed"))
         q = np.array([0.0, 0.0, 0.0, 1.2, 0.0])
-        m = measure(robot, target, q, [], "M")
-        m = Measurements(0.5, q, m.s, m.depths, m.visible, m.obstacle)
+        m = measure(target, q, [], "M")
+        m = Measurements(0.5, at(*q), m.s, m.depths, m.visible, m.obstacle)
         v, omega, _, _ = controller.step(m).qdot
         assert omega == pytest.approx(
-            v / robot.parameters.Dx * math.tan((1 - math.exp(-0.5)) * (1.2 - math.pi / 2))
+            v / shape.parameters.Dx * math.tan((1 - math.exp(-0.5)) * (1.2 - math.pi / 2))
         )
 
-    def test_q5_must_stay_locked(self, robot, world):
+    def test_q5_must_stay_locked(self, world, shape):
         target, interaction = world
-        m = measure(robot, target, np.array([0.0, 0.0, 0.0, 1.5, 0.1]), [], "M")
+        m = measure(target, np.array([0.0, 0.0, 0.0, 1.5, 0.1]), [], "M")
         with pytest.raises(ControlError, match="locks q5 at 0"):
-            PanPlatformController(robot, interaction, self.params).step(m)
+            PanPlatformController(shape, interaction, self.params).step(m)
 
     def test_bad_parameters(self):
         with pytest.raises(ValidationError, match="d_minus < d0 < d_plus"):

@@ -99,7 +99,7 @@ class TestMethod2:
     def test_no_bound_is_active(self, run):
         assert run[1].summary["metrics"]["saturated_fraction"] == 0.0
 
-    def test_every_logged_command_satisfies_law_15(self, run, robot):
+    def test_every_logged_command_satisfies_law_15(self, run, robot, shape):
         """J_T qdot = -lambda e', J_T and e' rebuilt here from the log and the printed equations."""
         _, output = run
         log = output.result.log
@@ -107,15 +107,15 @@ class TestMethod2:
         Z_star = np.array(output.summary["parameters"]["Z_star"])
         L = interaction_rows(s_star, Z_star)
         C = np.linalg.pinv(L)
-        Dx = robot.parameters.Dx
+        Dx = shape.parameters.Dx
         worst = 0.0
         for k in range(len(log)):
-            q = log.block(("x", "y", "theta", "q1", "q5"))[k]
+            q = log.block(shape.robot.configuration_names)[k]
             s = log.block([f"s{i}" for i in range(8)])[k]
             qdot = log.block(("v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd"))[k]
-            CLJ = C @ L @ robot.paper_jacobian(q)
+            CLJ = C @ L @ shape.paper_jacobian(q)
             e = C @ (s - s_star)
-            e_VS = np.append(e, q[4])
+            e_VS = np.append(e, log["q5"][k])
             J_VS = np.vstack((CLJ, [0, 0, 0, 1]))
             d, alpha, side = log["d"][k], log["alpha"][k], log["side"][k]
             if math.isfinite(d):

@@ -20,6 +20,7 @@ from servoqp.sim.scenario import build_scenario
 from servoqp.tasks import ControlContext, DistanceTask, JointTask, VisualPointsTask
 from test_dependencies import REQUIRED_SOLVERS
 
+from conftest import at
 from paper_runs import paper_run, scenario
 
 SOLVERS = sorted(REQUIRED_SOLVERS | {"quadprog", "clarabel"})
@@ -41,8 +42,9 @@ def context_at(world, q):
 
 
 def near_obstacle(rng):
-    return np.array([3.0 + rng.uniform(-0.3, 0.3), 7.05 + rng.uniform(-0.05, 0.1), rng.uniform(-0.3, 0.3),
-                     math.pi / 2 + rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3)])  # fmt: skip
+    """A configuration near the obstacle of paper_method2 (x and y at indices 0 and 1)."""
+    return at(3.0 + rng.uniform(-0.3, 0.3), 7.05 + rng.uniform(-0.05, 0.1), rng.uniform(-0.3, 0.3),
+              math.pi / 2 + rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3))  # fmt: skip
 
 
 def test_build_is_the_sum_of_the_weighted_task_costs(world):
@@ -94,7 +96,7 @@ def test_kkt_conditions_with_bounds(world, solver):
 
 def test_law_15_through_the_qp_equals_the_closed_form_on_1000_states(world):
     same = Paper15QPConfig(**world.controller.params.model_dump(exclude={"law"}))
-    qp_controller = paper15_qp(world.robot, world.interaction, same)
+    qp_controller = paper15_qp(world.shape, world.interaction, same)
     rng = np.random.default_rng(72)
     worst = 0.0
     blends = 0
@@ -106,7 +108,8 @@ def test_law_15_through_the_qp_equals_the_closed_form_on_1000_states(world):
         command = qp_controller.step(m)
         worst = max(worst, float(np.max(np.abs(command.qdot - closed.qdot))))
         assert command.mu == pytest.approx(closed.mu, abs=1e-15)
-        assert command.det_JT == pytest.approx(closed.det_JT, rel=1e-9)
+        det_JT = command.diagnostics["det_JT"]
+        assert det_JT == pytest.approx(closed.diagnostics["det_JT"], rel=1e-9)
         blends += 0.0 < closed.mu < 1.0
     assert worst < 1e-9
     assert blends > 30  # the J_mu term of (15) is exercised
@@ -156,7 +159,7 @@ def test_variant_16_through_two_hierarchies_equals_the_closed_form_on_1000_state
 
     world = scenario("paper_law16")
     same = Paper16QPConfig(**world.controller.params.model_dump(exclude={"law"}))
-    qp_controller = paper16_qp(world.robot, world.interaction, same)
+    qp_controller = paper16_qp(world.shape, world.interaction, same)
     rng = np.random.default_rng(73)
     worst = 0.0
     blends = 0

@@ -15,7 +15,7 @@ import pytest
 from servoqp.exceptions import PlanarConfigError
 from servoqp.robot import UNICYCLE_INPUT_MAP, integrate_unicycle
 
-from conftest import random_inputs, random_states
+from conftest import at, random_coordinates, random_inputs, random_states
 
 H = 1e-5
 
@@ -28,66 +28,70 @@ def body_twist_fd(robot, q, u, frame_pose):
     return (pin.log6(T0.actInv(T_plus)).vector - pin.log6(T0.actInv(T_minus)).vector) / (2 * H)
 
 
-def test_camera_jacobian_equals_eq1_on_1000_states(robot):
+def test_camera_jacobian_equals_eq1_on_1000_states(robot, shape):
     rng = np.random.default_rng(2)
     worst = 0.0
     for q in random_states(rng, 1000):
         worst = max(
-            worst, float(np.max(np.abs(robot.camera_jacobian(q) - robot.paper_jacobian(q))))
+            worst, float(np.max(np.abs(shape.camera_jacobian(q) - shape.paper_jacobian(q))))
         )
     assert worst < 1e-10
 
 
-def test_camera_jacobian_against_finite_differences_through_input_map(robot):
+def test_camera_jacobian_against_finite_differences_through_input_map(robot, shape):
     rng = np.random.default_rng(3)
     for q in random_states(rng, 60):
-        J = robot.camera_jacobian(q)
+        J = shape.camera_jacobian(q)
         for u in np.vstack((np.eye(4), random_inputs(rng, 2))):
-            twist = body_twist_fd(robot, q, u, robot.camera_pose)
+            twist = body_twist_fd(robot, q, u, shape.camera_pose)
             # Linear first, angular second; the reduced rows are V_xc, V_zc, Omega_yc.
             np.testing.assert_allclose(J @ u, twist[[0, 2, 4]], atol=1e-6)
             # Planar motion: the other three components of the camera twist vanish.
             np.testing.assert_allclose(twist[[1, 3, 5]], 0.0, atol=1e-6)
 
 
-def test_full_camera_twist_jacobian_against_finite_differences(robot):
+def test_full_camera_twist_jacobian_against_finite_differences(robot, shape):
     rng = np.random.default_rng(4)
     for q in random_states(rng, 20):
         u = random_inputs(rng, 1)[0]
-        twist = body_twist_fd(robot, q, u, robot.camera_pose)
-        np.testing.assert_allclose(robot.camera_twist_jacobian(q) @ u, twist, atol=1e-6)
+        twist = body_twist_fd(robot, q, u, shape.camera_pose)
+        np.testing.assert_allclose(
+            robot.frame_jacobian(q, "camera_optical_frame") @ u, twist, atol=1e-6
+        )
 
 
-def test_det_of_base_and_q1_columns_is_minus_dx(robot):
+def test_det_of_base_and_q1_columns_is_minus_dx(robot, shape):
     """Footnote 3: det(J_VS) = -Dx, which is det(J_arm[:, :3])."""
-    Dx = robot.paper_parameters()["Dx"]
+    Dx = shape.paper_parameters()["Dx"]
     rng = np.random.default_rng(5)
     for q in random_states(rng, 1000):
-        assert np.linalg.det(robot.camera_jacobian(q)[:, :3]) == pytest.approx(-Dx, abs=1e-10)
+        assert np.linalg.det(shape.camera_jacobian(q)[:, :3]) == pytest.approx(-Dx, abs=1e-10)
 
 
-def test_pan_jacobian_equals_reduced_eq1_and_finite_differences(robot):
+def test_pan_jacobian_equals_reduced_eq1_and_finite_differences(robot, shape):
     rng = np.random.default_rng(6)
-    for q in random_states(rng, 300):
-        q[4] = 0.0
-        J_p1 = robot.pan_jacobian(q)
+    for c in random_coordinates(rng, 300):
+        c[4] = 0.0
+        q = at(*c)
+        J_p1 = shape.pan_jacobian(q)
         assert J_p1.shape == (3, 3)
-        np.testing.assert_allclose(J_p1, robot.paper_pan_jacobian(q), atol=1e-10)
-        np.testing.assert_allclose(J_p1, robot.paper_jacobian(q)[:, :3], atol=1e-10)
-    for q in random_states(rng, 20):
-        q[4] = 0.0
+        np.testing.assert_allclose(J_p1, shape.paper_pan_jacobian(q), atol=1e-10)
+        np.testing.assert_allclose(J_p1, shape.paper_jacobian(q)[:, :3], atol=1e-10)
+    for c in random_coordinates(rng, 20):
+        c[4] = 0.0
+        q = at(*c)
         u = np.append(random_inputs(rng, 1)[0][:3], 0.0)
-        twist = body_twist_fd(robot, q, u, robot.camera_pose)
-        np.testing.assert_allclose(robot.pan_jacobian(q) @ u[:3], twist[[0, 2, 4]], atol=1e-6)
+        twist = body_twist_fd(robot, q, u, shape.camera_pose)
+        np.testing.assert_allclose(shape.pan_jacobian(q) @ u[:3], twist[[0, 2, 4]], atol=1e-6)
 
 
-def test_pan_jacobian_refuses_a_state_with_q5(robot):
+def test_pan_jacobian_refuses_a_state_with_q5(robot, shape):
     with pytest.raises(PlanarConfigError, match="locks q5 at 0"):
-        robot.pan_jacobian([0.0, 0.0, 0.0, 1.0, 0.2])
+        shape.pan_jacobian(at(0.0, 0.0, 0.0, 1.0, 0.2))
 
 
-def test_paper_parameters_match_the_robot_description_readme(robot):
-    params = robot.paper_parameters()
+def test_paper_parameters_match_the_robot_description_readme(robot, shape):
+    params = shape.paper_parameters()
     # Values stated in robot_description/README.md.
     assert params["Dx"] == pytest.approx(0.30, abs=1e-12)
     assert params["d1"] == pytest.approx(0.45, abs=1e-12)
@@ -118,14 +122,15 @@ def test_point_jacobian_against_finite_differences(robot, frame, point):
             np.testing.assert_allclose(J @ u, (plus - minus) / (2 * H), atol=1e-7)
 
 
-def test_arm_base_position_and_its_jacobian(robot):
+def test_arm_base_position_and_its_jacobian(robot, shape):
     """O0 = M + Dx x_M; its velocity is v x_M + omega Dx y_M (a holonomic point)."""
-    Dx = robot.paper_parameters()["Dx"]
+    Dx = shape.paper_parameters()["Dx"]
     rng = np.random.default_rng(8)
-    for q in random_states(rng, 50):
-        x, y, theta = q[:3]
+    for c in random_coordinates(rng, 50):
+        q = at(*c)
+        x, y, theta = c[:3]
         np.testing.assert_allclose(
-            robot.arm_base_position(q),
+            shape.arm_base_position(q),
             [x + Dx * math.cos(theta), y + Dx * math.sin(theta)],
             atol=1e-12,
         )
@@ -139,7 +144,7 @@ def test_unicycle_cannot_slide_sideways(robot):
     rng = np.random.default_rng(9)
     for q in random_states(rng, 50):
         J_M = robot.point_jacobian(q, "base_link")
-        lateral = np.array([-math.sin(q[2]), math.cos(q[2]), 0.0])
+        lateral = np.array([-q[3], q[2], 0.0])  # -sin theta, cos theta
         np.testing.assert_allclose(lateral @ J_M, 0.0, atol=1e-12)
     np.testing.assert_array_equal(UNICYCLE_INPUT_MAP, [[1, 0], [0, 0], [0, 1]])
 
@@ -150,10 +155,8 @@ def test_exact_integration_matches_pinocchio_planar_exponential(robot):
         u = random_inputs(rng, 1)[0]
         dt = rng.uniform(0.01, 2.0)
         q_next = robot.integrate(q, u, dt)
-        q_pin = pin.integrate(
-            robot.model, robot.pinocchio_configuration(q), robot.input_map @ u * dt
-        )
-        np.testing.assert_allclose(robot.pinocchio_configuration(q_next), q_pin, atol=1e-12)
+        q_pin = pin.integrate(robot.model, q, robot.input_map @ u * dt)
+        np.testing.assert_allclose(q_next, q_pin, atol=1e-12)
 
 
 def test_integration_follows_the_unicycle_equations():
@@ -175,81 +178,82 @@ def test_integration_follows_the_unicycle_equations():
 class TestConventions:
     """The frame conventions of docs/conventions.md, one assertion per sign convention."""
 
-    def test_home_camera_looks_forward_upright(self, robot):
-        T = robot.camera_pose(robot.home_configuration())
+    def test_home_camera_looks_forward_upright(self, robot, shape):
+        T = shape.camera_pose(shape.home())
         np.testing.assert_allclose(T[:3, 2], [1, 0, 0], atol=1e-12)  # z_c forward
         np.testing.assert_allclose(T[:3, 1], [0, 0, 1], atol=1e-12)  # y_c up
         np.testing.assert_allclose(T[:3, 0], [0, 1, 0], atol=1e-12)  # x_c left
 
-    def test_camera_heading_is_theta_plus_q1_minus_q5_minus_half_pi(self, robot):
+    def test_camera_heading_is_theta_plus_q1_minus_q5_minus_half_pi(self, robot, shape):
         rng = np.random.default_rng(11)
-        for q in random_states(rng, 100):
-            z_c = robot.camera_pose(q)[:3, 2]
-            expected = q[2] + q[3] - q[4] - math.pi / 2
+        for c in random_coordinates(rng, 100):
+            z_c = shape.camera_pose(at(*c))[:3, 2]
+            expected = c[2] + c[3] - c[4] - math.pi / 2
             assert math.remainder(
                 math.atan2(z_c[1], z_c[0]) - expected, 2 * math.pi
             ) == pytest.approx(0.0, abs=1e-12)
 
-    def test_q1_turns_the_arm_left_and_q5_turns_the_camera_right(self, robot):
-        q = robot.home_configuration()
-        o0 = robot.arm_base_position(q)
-        arm = robot.point_position(q + [0, 0, 0, 0.1, 0], "arm_link_5")[:2] - o0
+    def test_q1_turns_the_arm_left_and_q5_turns_the_camera_right(self, robot, shape):
+        q = shape.home()
+        o0 = shape.arm_base_position(q)
+        arm = robot.point_position(at(0, 0, 0, math.pi / 2 + 0.1, 0), "arm_link_5")[:2] - o0
         assert arm[1] > 0  # q1 > pi/2 turns the arm to the left (counter-clockwise)
-        z_c = robot.camera_pose(q + [0, 0, 0, 0, 0.1])[:3, 2]
+        z_c = shape.camera_pose(at(0, 0, 0, math.pi / 2, 0.1))[:3, 2]
         assert z_c[1] < 0  # q5 > 0 turns the camera clockwise (joint 5 about -z)
 
-    def test_arm_points_along_x1_at_angle_q1_minus_half_pi(self, robot):
-        Dx, d1, d2 = (robot.paper_parameters()[k] for k in ("Dx", "d1", "d2"))
+    def test_arm_points_along_x1_at_angle_q1_minus_half_pi(self, robot, shape):
+        Dx, d1, d2 = (shape.paper_parameters()[k] for k in ("Dx", "d1", "d2"))
         rng = np.random.default_rng(12)
-        for q in random_states(rng, 50):
-            phi = q[2] + q[3] - math.pi / 2
+        for c in random_coordinates(rng, 50):
+            q = at(*c)
+            phi = c[2] + c[3] - math.pi / 2
             o5 = robot.point_position(q, "arm_link_5")[:2]
-            expected = robot.arm_base_position(q) + (d1 + d2) * np.array(
+            expected = shape.arm_base_position(q) + (d1 + d2) * np.array(
                 [math.cos(phi), math.sin(phi)]
             )
             np.testing.assert_allclose(o5, expected, atol=1e-12)
         assert Dx > 0
 
-    def test_camera_offset_in_f0_depends_on_q1_minus_q5(self, robot):
-        c = np.array(robot.paper_parameters()["camera_offset"])
-        q = np.array([0.0, 0.0, 0.0, 0.7, 0.2])
+    def test_camera_offset_in_f0_depends_on_q1_minus_q5(self, robot, shape):
+        c = np.array(shape.paper_parameters()["camera_offset"])
+        q = at(0.0, 0.0, 0.0, 0.7, 0.2)
         angle = 0.5
         expected = [[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]] @ c
-        np.testing.assert_allclose(robot.camera_offset_in_f0(q), expected, atol=1e-15)
+        np.testing.assert_allclose(shape.camera_offset_in_f0(q), expected, atol=1e-15)
 
-    def test_camera_height_is_constant(self, robot):
+    def test_camera_height_is_constant(self, robot, shape):
         rng = np.random.default_rng(13)
-        heights = [robot.camera_pose(q)[2, 3] for q in random_states(rng, 50)]
-        np.testing.assert_allclose(heights, robot.paper_parameters()["camera_height"], atol=1e-12)
+        heights = [shape.camera_pose(q)[2, 3] for q in random_states(rng, 50)]
+        np.testing.assert_allclose(heights, shape.paper_parameters()["camera_height"], atol=1e-12)
 
 
-def test_joint_limits_come_from_the_urdf(robot):
-    limits = robot.joint_limits()
+def test_joint_limits_come_from_the_urdf(robot, shape):
+    limits = shape.joint_limits()
     np.testing.assert_allclose(limits.lower, [-1.3962634015954636, -2.0])
     np.testing.assert_allclose(limits.upper, [4.537856055185257, 2.0])
     np.testing.assert_allclose(limits.velocity, [2.0, 2.0])
 
 
-def test_cached_kinematics_follow_the_state(robot):
+def test_cached_kinematics_follow_the_state(robot, shape):
     """Poses and Jacobians asked in any order at alternating states are those of each state."""
     rng = np.random.default_rng(14)
     states = random_states(rng, 2)
-    expected = [(robot.paper_jacobian(q), robot.camera_pose(q)) for q in states]
+    expected = [(shape.paper_jacobian(q), shape.camera_pose(q)) for q in states]
     for _ in range(3):
         for q, (J, T) in zip(states, expected, strict=True):
-            np.testing.assert_allclose(robot.camera_jacobian(q), J, atol=1e-12)
-            np.testing.assert_allclose(robot.camera_pose(q), T, atol=1e-12)
-            np.testing.assert_allclose(robot.camera_jacobian(q.copy()), J, atol=1e-12)
+            np.testing.assert_allclose(shape.camera_jacobian(q), J, atol=1e-12)
+            np.testing.assert_allclose(shape.camera_pose(q), T, atol=1e-12)
+            np.testing.assert_allclose(shape.camera_jacobian(q.copy()), J, atol=1e-12)
 
 
-def test_closed_form_laser_pose_matches_pinocchio(robot):
+def test_laser_pose_is_the_laser_frames_at_every_state(robot, shape):
     rng = np.random.default_rng(15)
     laser = robot.model.getFrameId("laser_frame")
     data = robot.model.createData()  # not robot.data, whose kinematics the robot caches
     for q in random_states(rng, 50):
-        pin.framesForwardKinematics(robot.model, data, robot.pinocchio_configuration(q))
+        pin.framesForwardKinematics(robot.model, data, q)
         placement = data.oMf[laser]
         yaw = math.atan2(placement.rotation[1, 0], placement.rotation[0, 0])
-        x, y, laser_yaw = robot.laser_pose(q)
+        x, y, laser_yaw = shape.laser_pose(q)
         np.testing.assert_allclose([x, y], placement.translation[:2], atol=1e-12)
         assert math.remainder(laser_yaw - yaw, 2 * math.pi) == pytest.approx(0.0, abs=1e-12)

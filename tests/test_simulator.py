@@ -49,11 +49,13 @@ def test_constant_inputs_follow_the_exact_arc():
     q0 = built.q0
     t = log["t"][-1] + 0.01
     radius = 0.3 / 0.2
-    expected_x = q0[0] + radius * (math.sin(q0[2] + 0.2 * t) - math.sin(q0[2]))
+    theta0 = math.atan2(q0[3], q0[2])
+    expected_x = q0[0] + radius * (math.sin(theta0 + 0.2 * t) - math.sin(theta0))
     # The log row of step k holds the state at the start of the step; integrate the last one.
-    final = built.robot.integrate(log.data[-1, 1:6], [0.3, 0.2, 0.1, -0.05], 0.01)
+    final = built.robot.integrate(log.data[-1, 1:7], [0.3, 0.2, 0.1, -0.05], 0.01)
     assert final[0] == pytest.approx(expected_x, abs=1e-9)
-    assert final[3] == pytest.approx(q0[3] + 0.1 * t, abs=1e-9)
+    assert final[4] == pytest.approx(q0[4] + 0.1 * t, abs=1e-9)
+    assert log["theta"][-1] == pytest.approx(theta0 + 0.2 * (t - 0.01), abs=1e-9)
 
 
 def test_clip_saturates_each_actuator():
@@ -94,7 +96,9 @@ def test_log_columns_and_non_applicable_values():
     built, sim = simulator_with(Constant([0.1, 0.0, 0.0, 0.0]))
     log = sim.run(built.q0).log
     assert log.data.shape[1] == len(sim.columns)
-    assert sim.columns[:6] == ("t", "x", "y", "theta", "q1", "q5")
-    assert np.all(np.isnan(log["det_JT"]))  # this controller has no J_T
+    assert sim.columns[:8] == ("t", "x", "y", "cos_theta", "sin_theta", "q1", "q5", "theta")
+    np.testing.assert_allclose(np.cos(log["theta"]), log["cos_theta"], atol=1e-15)
+    np.testing.assert_allclose(np.sin(log["theta"]), log["sin_theta"], atol=1e-15)
+    assert "det_JT" not in log  # a law's own terms are that law's: this controller has none
     assert np.all(np.isfinite(log["d"]))  # the obstacle is within range
     np.testing.assert_allclose(log["d"], log["d_true_O0"], atol=1e-9)  # scan-based = truth

@@ -32,6 +32,7 @@ from servoqp.tasks import (
     VisualPointsTask,
 )
 
+from conftest import PAPER, at, moved
 from paper_runs import scenario
 
 
@@ -54,9 +55,9 @@ FACTORIES = {
     ),
     "frame": lambda w: FrameTask(
         "camera_optical_frame",
-        w.robot.frame_placement(w.q0 + [1.0, 0.5, 0.2, 0.1, 0.1], "camera_optical_frame"),
+        w.robot.frame_placement(moved(w.q0, [1.0, 0.5, 0.2, 0.1, 0.1]), "camera_optical_frame"),
     ),
-    "posture": lambda w: PostureTask(w.q0 + [0.0, 0.0, 0.0, 0.3, -0.2]),
+    "posture": lambda w: PostureTask(moved(w.q0, [0.0, 0.0, 0.0, 0.3, -0.2])),
     "damping": lambda w: DampingTask(),
     "pan_centring": lambda w: PanCentringTask(w.interaction),
     "obstacle_distance": lambda w: ObstacleDistanceTask(
@@ -72,16 +73,15 @@ FACTORIES = {
     ),
     "detour": lambda w: paper_detour(w),
     "gradient": lambda w: GradientTask(
-        lambda c: np.array([0.0, 0.0, *(c.measurements.q[3:5] - 1.0)]), beta=0.7
+        lambda c: np.array([0.0, 0.0, *(c.measurements.q[4:6] - 1.0)]), beta=0.7
     ),
 }
 
 
 def paper_detour(world, **arguments):
     """A detour task on the paper robot: its laser's obstacles are in F_M, its camera's frame."""
-    frames = world.robot.config
-    return DetourTask(interaction=world.interaction, laser_frame=frames.base_frame,
-                      camera_frame=frames.camera_frame, **arguments)  # fmt: skip
+    return DetourTask(interaction=world.interaction, laser_frame=PAPER.frames.base,
+                      camera_frame=PAPER.frames.camera, **arguments)  # fmt: skip
 
 
 def test_every_registered_task_has_a_test():
@@ -102,17 +102,17 @@ def test_jacobian_against_finite_differences(world, name):
         return
     if not task.is_task_function:
         # A velocity target: J selects the inputs; gradient asks qdot = -gain beta g, damping 0.
-        q = world.q0 + [0.0, 0.0, 0.0, 0.2, -0.1]
+        q = moved(world.q0, [0.0, 0.0, 0.0, 0.2, -0.1])
         value = error_at(world, task, q)
         np.testing.assert_array_equal(value.J, np.eye(4))
-        beta_g = 0.7 * np.array([0, 0, q[3] - 1, q[4] - 1]) if name == "gradient" else 0.0
+        beta_g = 0.7 * np.array([0, 0, q[4] - 1, q[5] - 1]) if name == "gradient" else 0.0
         np.testing.assert_allclose(task.target_rate(value), -task.gain * beta_g)
         return
     checked = 0
     for _ in range(40):
         # Near the obstacle, in the blending zone of xi_+ .. xi_0 for most samples.
-        q = np.array([3.0 + rng.uniform(-0.3, 0.3), 7.05 + rng.uniform(-0.05, 0.1),
-                      rng.uniform(-0.3, 0.3), math.pi / 2 + rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3)])  # fmt: skip
+        q = at(3.0 + rng.uniform(-0.3, 0.3), 7.05 + rng.uniform(-0.05, 0.1),
+               rng.uniform(-0.3, 0.3), math.pi / 2 + rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3))  # fmt: skip
         value = error_at(world, task, q)
         if not value.active:
             continue
@@ -130,22 +130,22 @@ def check_detour_rows(world, rng):
     checked = 0
     for _ in range(40):
         # Just before the obstacle (3.5, 6.55), heading at it: in the way, within d_engage.
-        q = np.array([2.75 + rng.uniform(-0.05, 0.05), 6.55 + rng.uniform(-0.1, 0.1),
-                      rng.uniform(-0.3, 0.3), math.pi / 2 + rng.uniform(-0.4, 0.4), 0.0])  # fmt: skip
+        q = at(2.75 + rng.uniform(-0.05, 0.05), 6.55 + rng.uniform(-0.1, 0.1),
+               rng.uniform(-0.3, 0.3), math.pi / 2 + rng.uniform(-0.4, 0.4), 0.0)  # fmt: skip
         task = paper_detour(world)
         value = error_at_all(world, task, q)
         if not value.active:
             continue
         for u in np.eye(4):
-            moved = [world.robot.integrate(q, u, h) for h in (1e-6, -1e-6)]
-            c, s_ = math.cos(q[2]), math.sin(q[2])
-            o0 = [world.robot.arm_base_position(m) for m in moved]
+            shifted = [world.robot.integrate(q, u, h) for h in (1e-6, -1e-6)]
+            c, s_ = q[2], q[3]  # cos theta, sin theta
+            o0 = [PAPER.arm_base_position(m) for m in shifted]
             world_velocity = (o0[0] - o0[1]) / 2e-6
             in_base = np.array([c * world_velocity[0] + s_ * world_velocity[1],
                                 -s_ * world_velocity[0] + c * world_velocity[1]])  # fmt: skip
             np.testing.assert_allclose(value.J[:2] @ u, in_base, atol=1e-6)
             e1 = [task.l_vec @ (world.sensors.measure(m, 0.0, "O0").s - task.interaction.s_star)
-                  for m in moved]  # fmt: skip
+                  for m in shifted]  # fmt: skip
             np.testing.assert_allclose(value.J[2] @ u, (e1[0] - e1[1]) / 2e-6, atol=2e-6)
         checked += 1
     assert checked >= 20
@@ -162,7 +162,7 @@ def test_blend_covers_the_transition(world):
     for y in np.linspace(7.2, 7.6, 41):
         context = ControlContext(
             world.robot,
-            world.sensors.measure(np.array([3.3, y, 0.0, math.pi / 2, 0.0]), 0.0, "O0"),
+            world.sensors.measure(at(3.3, y, 0.0, math.pi / 2, 0.0), 0.0, "O0"),
         )
         mus.append(task.mu(context))
     assert min(mus) == 0.0
@@ -173,18 +173,18 @@ def test_blend_covers_the_transition(world):
 def test_fulfilled_tasks_have_zero_error(world):
     q = world.q0.copy()
     goal = world.scene.desired_camera_pose()
-    pose = world.robot.camera_pose(q)
+    pose = PAPER.camera_pose(q)
     q[0] += goal[0, 3] - pose[0, 3]
     q[1] += goal[1, 3] - pose[1, 3]
     context = ControlContext(world.robot, world.sensors.measure(q, 0.0, "O0"))
     np.testing.assert_allclose(
         VisualPointsTask(world.interaction).evaluate(context).e, 0.0, atol=1e-12
     )
-    assert JointTask("q1", q[3]).evaluate(context).e[0] == 0.0
+    assert JointTask("q1", q[4]).evaluate(context).e[0] == 0.0
 
 
 def test_distance_task_is_inactive_without_obstacle(world):
-    far = np.array([30.0, 30.0, 0.0, math.pi / 2, 0.0])
+    far = at(30.0, 30.0, 0.0, math.pi / 2, 0.0)
     value = error_at(world, DistanceTask(0.6), far)
     assert not value.active
     context = ControlContext(world.robot, world.sensors.measure(far, 0.0, "O0"))
@@ -231,7 +231,7 @@ def test_the_context_cache_is_not_fooled_by_recycled_objects(world):
     context = ControlContext(world.robot, world.sensors.measure(world.q0, 0.0, "O0"))
     for target in np.linspace(-1.0, 1.0, 50):
         task = JointTask("q5", float(target))  # the previous task is freed each time
-        assert context.value_of(task).e[0] == pytest.approx(world.q0[4] - target)
+        assert context.value_of(task).e[0] == pytest.approx(PAPER.q5(world.q0) - target)
 
 
 def test_pan_centring_is_method_1s_e1_and_K2(world):
@@ -242,17 +242,15 @@ def test_pan_centring_is_method_1s_e1_and_K2(world):
     task = PanCentringTask(world.interaction)
     l_vec = pan_selector(4)
     for _ in range(20):
-        q = world.q0 + [
-            rng.uniform(0, 2),
-            rng.uniform(-0.3, 0.3),
-            rng.uniform(-0.2, 0.2),
-            rng.uniform(-0.3, 0.3),
-            0.0,
-        ]
+        q = moved(
+            world.q0,
+            [rng.uniform(0, 2), rng.uniform(-0.3, 0.3), rng.uniform(-0.2, 0.2),
+             rng.uniform(-0.3, 0.3), 0.0],
+        )  # fmt: skip
         m = world.sensors.measure(q, 0.0, "O0")
         value = task.evaluate(ControlContext(world.robot, m))
         assert value.e[0] == pytest.approx(l_vec @ (m.s - world.interaction.s_star), abs=1e-15)
-        K2 = l_vec @ world.interaction.L_red(m.s, m.depths) @ world.robot.pan_jacobian(q)
+        K2 = l_vec @ world.interaction.L_red(m.s, m.depths) @ PAPER.pan_jacobian(q)
         np.testing.assert_allclose(value.J[0, :3], K2, atol=1e-14)
 
 
@@ -264,8 +262,8 @@ def test_obstacle_distance_from_geometry_is_the_lasers_d_from_O0(world):
     rng = np.random.default_rng(62)
     compared = 0
     for _ in range(20):
-        q = np.array([3.0 + rng.uniform(-0.4, 0.2), 7.05 + rng.uniform(-0.1, 0.1),
-                      rng.uniform(-0.3, 0.3), math.pi / 2, 0.0])  # fmt: skip
+        q = at(3.0 + rng.uniform(-0.4, 0.2), 7.05 + rng.uniform(-0.1, 0.1),
+               rng.uniform(-0.3, 0.3), math.pi / 2, 0.0)  # fmt: skip
         m = world.sensors.measure(q, 0.0, "O0")
         if not m.obstacle.detected:
             continue
@@ -279,7 +277,7 @@ def test_obstacle_distance_from_geometry_is_the_lasers_d_from_O0(world):
 def test_camera_task_sees_what_the_simulated_camera_sees(world):
     """The generic camera task on the paper robot: the features of the simulated camera."""
     task = FACTORIES["camera_points"](world)
-    for q in (world.q0, world.q0 + [1.0, -0.1, 0.1, 0.2, -0.3]):
+    for q in (world.q0, moved(world.q0, [1.0, -0.1, 0.1, 0.2, -0.3])):
         measurements = world.sensors.measure(q, 0.0, "O0")
         value = task.evaluate(ControlContext(world.robot, measurements))
         np.testing.assert_allclose(value.e + task.s_star, measurements.s, atol=1e-12)

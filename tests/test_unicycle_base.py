@@ -16,15 +16,14 @@ import pytest
 
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import RobotDescriptionError, ServoqpError
-from servoqp.robot import DESCRIPTION_DIR, RobotModel, Wheels, load_robot
+from servoqp.robot import DESCRIPTION_DIR, RobotModel, Wheels, integrate_unicycle, load_robot
 from servoqp.runs.runner import load, run_scenario
 from servoqp.sim.scenario import build_scenario
 
-from conftest import random_states
+from conftest import PAPER, random_coordinates
 
 URDF = DESCRIPTION_DIR / "servoqp_mobile_manipulator.urdf"
-PAPER = load_robot()
-LOCKED = dict(PAPER.config.locked_joints)
+LOCKED = dict(PAPER.robot.locked_joints)
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +32,7 @@ def unicycle():
 
 
 def states(count, seed=3):
-    return random_states(np.random.default_rng(seed), count, position=2.0)
+    return random_coordinates(np.random.default_rng(seed), count, position=2.0)
 
 
 def test_the_inputs_are_v_omega_and_the_joints(unicycle):
@@ -49,28 +48,34 @@ def test_the_inputs_are_v_omega_and_the_joints(unicycle):
 
 def test_the_paper_robot_is_a_urdf_on_a_unicycle_base(unicycle):
     for state in states(20):
-        q = PAPER.pinocchio_configuration(state)
-        local = unicycle.frame_jacobian(q, PAPER.config.camera_frame, "local")
+        q = PAPER.configuration(state)
+        local = unicycle.frame_jacobian(q, PAPER.frames.camera, "local")
         assert local.shape == (6, 4)
         # rows vx, vz, wy of the camera twist: the paper's T_red = J_arm qdot, eq. (1)
-        np.testing.assert_allclose(local[[0, 2, 4]], PAPER.camera_jacobian(state), atol=1e-12)
-        np.testing.assert_allclose(local[[0, 2, 4]], PAPER.paper_jacobian(state), atol=1e-12)
+        np.testing.assert_allclose(
+            local[[0, 2, 4]], PAPER.camera_jacobian(PAPER.configuration(state)), atol=1e-12
+        )
+        np.testing.assert_allclose(
+            local[[0, 2, 4]], PAPER.paper_jacobian(PAPER.configuration(state)), atol=1e-12
+        )
 
 
 def test_integration_is_the_exact_unicycle_arc(unicycle):
     u = np.array([0.4, 0.7, -0.3, 0.2])
     for state in states(10):
-        q = PAPER.pinocchio_configuration(state)
+        q = PAPER.configuration(state)
         for dt in (0.01, 0.5, 2.0):  # long steps: the arc, not a first-order step
-            expected = PAPER.pinocchio_configuration(PAPER.integrate(state, u, dt))
+            x, y, theta = integrate_unicycle(*state[:3], u[0], u[1], dt)
+            arm = state[3:] + dt * u[2:]
+            expected = PAPER.configuration([x, y, theta, *arm])
             np.testing.assert_allclose(unicycle.integrate(q, u, dt), expected, atol=1e-12)
 
 
 def test_jacobians_over_the_inputs_match_finite_differences(unicycle):
-    frame = PAPER.config.camera_frame
+    frame = PAPER.frames.camera
     h = 1e-6
     for state in states(5, seed=11):
-        q = PAPER.pinocchio_configuration(state)
+        q = PAPER.configuration(state)
         J = unicycle.frame_jacobian(q, frame, "local")
         placement = unicycle.frame_placement(q, frame)
         columns = []
@@ -91,7 +96,7 @@ def test_jacobians_over_the_inputs_match_finite_differences(unicycle):
 
 
 def test_a_sideways_velocity_is_no_input(unicycle):
-    q = PAPER.pinocchio_configuration(np.array([0.0, 0.0, 0.3, 1.0, 0.0]))
+    q = PAPER.configuration(np.array([0.0, 0.0, 0.3, 1.0, 0.0]))
     J = unicycle.point_jacobian(q, "base_link")
     heading = np.array([math.cos(0.3), math.sin(0.3), 0.0])
     np.testing.assert_allclose(J[:, 0], heading, atol=1e-12)  # v moves the base forward only
@@ -255,7 +260,7 @@ def test_frames_added_to_a_urdf():
         URDF, base="unicycle", locked_joints=LOCKED,
         frames=[AddedFrame("tool", "camera_optical_frame", offset)],
     )  # fmt: skip
-    q = PAPER.pinocchio_configuration(np.array([0.3, -0.2, 0.4, 1.2, 0.3]))
+    q = PAPER.configuration(np.array([0.3, -0.2, 0.4, 1.2, 0.3]))
     expected = robot.frame_placement(q, "camera_optical_frame") * offset
     np.testing.assert_allclose(robot.frame_pose(q, "tool"), expected.homogeneous, atol=1e-12)
     # it moves with its parent: the same point Jacobian as the offset point of the parent
@@ -299,14 +304,15 @@ def test_the_field_of_view_on_any_robot_is_the_paper_robot_s(unicycle):
     intrinsics = scene.sensors.camera.intrinsics
     theirs = FieldOfView(intrinsics, 20.0, 1.5)
     ours = FrameFieldOfView(
-        intrinsics, PAPER.config.camera_frame, scene.scene.target.points, 20.0, 1.5, "paper"
+        intrinsics, PAPER.frames.camera, scene.scene.target.points, 20.0, 1.5, "paper"
     )
     for offset in states(10, seed=4):
-        state = scene.q0 + 0.05 * offset  # near the start: the target ahead
+        # near the start: the target ahead
+        state = PAPER.configuration(PAPER.state(scene.q0) + 0.05 * offset)
         expected = theirs.inequality(
-            ControlContext(PAPER, scene.sensors.measure(state, 0.0, "O0"))
+            ControlContext(scene.robot, scene.sensors.measure(state, 0.0, "O0"))
         )
-        got = ours.inequality(ControlContext.at(unicycle, PAPER.pinocchio_configuration(state)))
+        got = ours.inequality(ControlContext.at(unicycle, state))
         np.testing.assert_allclose(got.G, expected.G, atol=1e-12)
         np.testing.assert_allclose(got.h, expected.h, atol=1e-12)
 
@@ -356,15 +362,17 @@ def test_pan_centring_on_any_robot_is_the_paper_robot_s(unicycle):
         load_scenario(Path(__file__).parents[1] / "configs" / "paper_method1.yaml")
     )
     camera = CameraPointsTask(
-        PAPER.config.camera_frame, scene.scene.target.points, scene.scene.desired_camera_pose(),
+        PAPER.frames.camera, scene.scene.target.points, scene.scene.desired_camera_pose(),
         interaction="desired",
     )  # fmt: skip
     ours, theirs = PanCentringTask(camera=camera), PanCentringTask(scene.interaction)
     for offset in states(10, seed=6):
-        state = scene.q0 + 0.05 * offset  # near the start: the target in view
-        expected = theirs.evaluate(ControlContext(PAPER, scene.sensors.measure(state, 0.0, "M")))
+        # near the start: the target in view
+        state = PAPER.configuration(PAPER.state(scene.q0) + 0.05 * offset)
+        sensed = scene.sensors.measure(state, 0.0, "M")
+        expected = theirs.evaluate(ControlContext(scene.robot, sensed))
         assert abs(expected.e[0]) > 1e-3
-        got = ours.evaluate(ControlContext.at(unicycle, PAPER.pinocchio_configuration(state)))
+        got = ours.evaluate(ControlContext.at(unicycle, state))
         np.testing.assert_allclose(got.e, expected.e, atol=1e-12)
         np.testing.assert_allclose(got.J, expected.J, atol=1e-12)
 
@@ -397,12 +405,12 @@ def _as_any_robot(paper: dict, camera: dict, frames: list) -> dict:
         "robot": {"type": "urdf", "urdf": str(URDF), "base": "unicycle", "locked_joints": LOCKED,
                   "frames": frames},
         "sensors": {"camera": camera,
-                    "laser": {**paper["sensors"]["laser"], "frame": PAPER.config.laser_frame,
+                    "laser": {**paper["sensors"]["laser"], "frame": PAPER.frames.laser,
                               "reference_point": o0_in_laser()}},
         "scene": paper["scene"],
         "initial": {"x": paper["initial"]["x"], "y": paper["initial"]["y"],
                     "theta_deg": paper["initial"]["theta_deg"],
-                    "joints_deg": {PAPER.config.q1_joint: 90.0, PAPER.config.q5_joint: 0.0}},
+                    "joints_deg": {PAPER.frames.q1: 90.0, PAPER.frames.q5: 0.0}},
         "bounds": {},
         "simulation": paper["simulation"],
     }  # fmt: skip
@@ -419,9 +427,9 @@ def o0_in_laser() -> list[float]:
 @pytest.mark.parametrize(
     ("camera", "frames"),
     [
-        ({"frame": PAPER.config.camera_frame, "axes": "paper"}, []),
+        ({"frame": PAPER.frames.camera, "axes": "paper"}, []),
         ({"frame": "opencv_camera", "axes": "opencv"},  # the same camera, x right and y down
-         [{"name": "opencv_camera", "parent": PAPER.config.camera_frame,
+         [{"name": "opencv_camera", "parent": PAPER.frames.camera,
            "rpy_deg": [0.0, 0.0, 180.0]}]),
     ],
     ids=["paper axes", "opencv axes"],
@@ -436,7 +444,7 @@ def test_the_paper_s_visual_task_on_any_robot_is_the_paper_robot_s(camera, frame
     paper = yaml.safe_load(
         (Path(__file__).parents[1] / "configs" / "paper_method2.yaml").read_text()
     )
-    q5 = PAPER.config.q5_joint
+    q5 = PAPER.frames.q5
     blend = lambda joint: {  # noqa: E731
         "type": "blend", "d_start": 0.7, "d_end": 0.6, "gain": 0.1,
         "a": {"type": "stack", "tasks": [{"type": "visual_points"},
@@ -457,7 +465,7 @@ def test_the_paper_s_visual_task_on_any_robot_is_the_paper_robot_s(camera, frame
     assert np.nanmax(theirs["mu"]) > 0.5  # the blend is in play
     features = [f"s{i}" for i in range(8)]
     np.testing.assert_allclose(ours.block(features), theirs.block(features), rtol=0, atol=1e-11)
-    commands = ["v_cmd", "omega_cmd", f"qdot_{PAPER.config.q1_joint}_cmd", f"qdot_{q5}_cmd"]
+    commands = ["v_cmd", "omega_cmd", f"qdot_{PAPER.frames.q1}_cmd", f"qdot_{q5}_cmd"]
     np.testing.assert_allclose(
         ours.block(commands), theirs.block(["v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd"]),
         rtol=0, atol=1e-11,
@@ -465,16 +473,39 @@ def test_the_paper_s_visual_task_on_any_robot_is_the_paper_robot_s(camera, frame
 
 
 def test_the_paper_robot_is_a_preset_of_any_robot_s_model():
-    """``load_robot()``'s model is RobotModel's reading of its URDF (base unicycle, the planar
-    configuration's locked joints): the same Pinocchio model, so the same placements and camera
-    Jacobian, bit for bit, at every state; the paper's class adds its state chart and eq. (1)."""
-    generic = PAPER.robot_model
-    assert isinstance(generic, RobotModel)
-    assert generic.base == "unicycle"
-    assert PAPER.model is generic.model
+    """``load_robot()`` is RobotModel's reading of its URDF (base unicycle, the planar
+    configuration's locked joints), named by its description: the same placements and camera
+    Jacobian as the URDF read as any robot, bit for bit, at every state; the paper's shape
+    reads J_arm off it."""
+    paper = load_robot()
+    generic = RobotModel.from_urdf(URDF, base="unicycle", locked_joints=LOCKED)
+    assert isinstance(paper, RobotModel)
+    assert paper.base == "unicycle"
+    assert paper.configuration_names == ["x", "y", "cos_theta", "sin_theta", "q1", "q5"]
+    assert paper.input_names == ["v", "omega", "q1dot", "q5dot"]
+    assert paper.joint_names == generic.joint_names == ["arm_joint_1", "arm_joint_5"]
     for state in states(10, seed=8):
-        q = PAPER.pinocchio_configuration(state)
-        for frame in (PAPER.config.camera_frame, PAPER.config.laser_frame):
-            assert np.array_equal(PAPER.frame_pose(state, frame), generic.frame_pose(q, frame))
-        local = generic.frame_jacobian(q, PAPER.config.camera_frame, "local")
-        assert np.array_equal(PAPER.camera_jacobian(state), local[[0, 2, 4]])
+        q = PAPER.configuration(state)
+        for frame in (PAPER.frames.camera, PAPER.frames.laser):
+            assert np.array_equal(paper.frame_pose(q, frame), generic.frame_pose(q, frame))
+        local = generic.frame_jacobian(q, PAPER.frames.camera, "local")
+        assert np.array_equal(PAPER.camera_jacobian(q), local[[0, 2, 4]])
+
+
+def test_the_first_order_integrator_holds_the_heading_over_a_step(unicycle):
+    """``integrate_euler``: x += dt v cos(theta), y += dt v sin(theta), theta += dt omega, the
+    joints as by the exact motion; the two agree to first order in dt."""
+    u = np.array([0.4, 0.7, -0.3, 0.2])
+    for state in states(10, seed=12):
+        q = PAPER.configuration(state)
+        x, y, theta, q1, q5 = state
+        dt = 0.3
+        moved = PAPER.state(unicycle.integrate_euler(q, u, dt))
+        expected = [x + dt * 0.4 * math.cos(theta), y + dt * 0.4 * math.sin(theta),
+                    math.remainder(theta + dt * 0.7, 2 * math.pi), q1 - dt * 0.3, q5 + dt * 0.2]  # fmt: skip
+        np.testing.assert_allclose(moved, expected, atol=1e-12)
+        exact = PAPER.state(unicycle.integrate(q, u, 1e-4))
+        first = PAPER.state(unicycle.integrate_euler(q, u, 1e-4))
+        np.testing.assert_allclose(first, exact, atol=1e-8)
+    with pytest.raises(ServoqpError, match="planar or unicycle base"):
+        RobotModel.from_urdf(URDF, locked_joints=LOCKED).integrate_euler(np.zeros(2), [0, 0], 0.1)

@@ -55,7 +55,7 @@ def test_the_drawn_robot_is_the_controlled_model(name):
     assert len(visual.visual_model.geometryObjects) > 3
     for _ in range(5):
         q = scenario.q0 + (rng.normal(0, 0.2, len(scenario.q0)) if name == "paper_method2" else 0)
-        pin.framesForwardKinematics(visual.model, data, visual.configuration(q))
+        pin.framesForwardKinematics(visual.model, data, q)
         checked = 0
         for frame in robot.model.frames:
             if not visual.model.existFrame(frame.name):
@@ -83,7 +83,7 @@ def test_the_animation_follows_the_run(vis, tmp_path):
     for frame, index in enumerate(replay.indices):
         assert camera.frames[frame] == frame
         np.testing.assert_allclose(
-            camera.values[frame], scenario.robot.camera_pose(states[index])[:3, 3], atol=1e-12
+            camera.values[frame], scenario.shape.camera_pose(states[index])[:3, 3], atol=1e-12
         )
     visual = viewer.visual
     data = visual.model.createData()
@@ -91,7 +91,7 @@ def test_the_animation_follows_the_run(vis, tmp_path):
     bodies = [c for p, c in clips.items() if p.startswith(f"meshcat/{ROOT}/robot/visuals/")]
     assert len(bodies) == len(visual.visual_model.geometryObjects)
     frame = 100
-    pin.forwardKinematics(visual.model, data, visual.configuration(states[replay.indices[frame]]))
+    pin.forwardKinematics(visual.model, data, states[replay.indices[frame]])
     pin.updateGeometryPlacements(visual.model, data, visual.visual_model, geometry_data)
     for index, geometry in enumerate(visual.visual_model.geometryObjects):
         track = clips[f"meshcat/{ROOT}/robot/visuals/{geometry.name}"].tracks["position"]

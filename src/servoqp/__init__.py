@@ -6,8 +6,15 @@ laser range finder) are simulated, and the tasks are solved as QPs.
 """
 
 from servoqp.exceptions import ServoqpError, ServoqpWarning
-from servoqp.robot import MobileManipulator, load_robot
+from servoqp.robot import PaperShape, RobotModel, load_robot
 
 __version__ = "0.1.0"
 
-__all__ = ["MobileManipulator", "ServoqpError", "ServoqpWarning", "__version__", "load_robot"]
+__all__ = [
+    "PaperShape",
+    "RobotModel",
+    "ServoqpError",
+    "ServoqpWarning",
+    "__version__",
+    "load_robot",
+]

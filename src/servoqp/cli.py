@@ -78,16 +78,17 @@ def info(
     if robot_name is not None:
         _robot_info(robot_name, base, posture)
         return
-    from servoqp.robot import INPUT_NAMES, load_robot
+    from servoqp.robot import PaperShape, load_robot
 
-    robot = load_robot(urdf=urdf, planar_config=planar_config)
+    model = load_robot(urdf=urdf, planar_config=planar_config)
+    robot = PaperShape(model)
     params = robot.parameters
-    q = robot.home_configuration()
-    click.echo(f"Robot: {robot.urdf_path}")
-    click.echo(f"Planar configuration: {robot.config.where}")
-    locked = ", ".join(f"{k} = {v:.4f} rad" for k, v in robot.config.locked_joints.items())
+    q = robot.home()
+    click.echo(f"Robot: {model.urdf_path}")
+    click.echo(f"Planar configuration: {model.description_file}")
+    locked = ", ".join(f"{k} = {v:.4f} rad" for k, v in model.locked_joints.items())
     click.echo(f"Locked joints: {locked}")
-    click.echo(f"Controlled joints: q1 = {robot.config.q1_joint}, q5 = {robot.config.q5_joint}")
+    click.echo(f"Controlled joints: q1 = {robot.frames.q1}, q5 = {robot.frames.q5}")
     click.echo("")
     click.echo("Parameters of eq. (1) (m):")
     click.echo(f"  Dx = {params.Dx:.4f}   d1 = {params.d1:.4f}   d2 = {params.d2:.4f}")
@@ -103,11 +104,17 @@ def info(
             f" |{joint}dot| <= {limits.velocity[i]:.2f} rad/s"
         )
     click.echo("")
-    click.echo(f"Home configuration q = [x, y, theta, q1, q5] = {np.round(q, 4).tolist()}")
+    state = np.round(robot.state(q), 4).tolist()
+    click.echo(f"Home configuration [x, y, theta, q1, q5] = {state}")
     rows = ("V_xc", "V_zc", "Omega_yc")
     J = robot.camera_jacobian(q)
     click.echo(
-        _matrix("J_arm from Pinocchio (LOCAL frame Jacobian x input map)", J, INPUT_NAMES, rows)
+        _matrix(
+            "J_arm from Pinocchio (LOCAL frame Jacobian x input map)",
+            J,
+            tuple(model.input_names),
+            rows,
+        )
     )
     gap = float(np.max(np.abs(J - robot.paper_jacobian(q))))
     click.echo(f"max |J_pinocchio - J_eq.(1)| = {gap:.2e}")
@@ -402,7 +409,10 @@ def run(
             raise ServoqpError(f"--viewer {chosen}: {meshes}")
     if realtime and chosen != "meshcat":
         raise click.UsageError("--realtime paces the live viewer: give it with --viewer meshcat.")
-    if frames and (scenario.interaction is None or scenario.config.robot.type != "paper"):
+    from servoqp.config.schema import URDFRobotConfig
+
+    on_urdf = isinstance(scenario.config.robot, URDFRobotConfig)
+    if frames and (scenario.interaction is None or on_urdf):
         raise ServoqpError(
             f"--frames: {config} is not a scenario of the paper's robot and its target (the "
             "frames render the target's marker)."

@@ -23,7 +23,8 @@ from scipy import ndimage
 
 from servoqp.campaigns.spec import PASSAGE_CELL, PASSAGE_MARGIN, CampaignSpec
 from servoqp.config.loader import load_yaml, scenario_from_mapping
-from servoqp.exceptions import ConfigError
+from servoqp.exceptions import ConfigError, ServoqpError
+from servoqp.robot import PaperShape
 from servoqp.sim.scenario import build_scenario
 
 BASE_RADIUS = 0.51
@@ -104,14 +105,20 @@ class SceneSampler:
         base_file = (base_dir / spec.base).resolve()
         data = load_yaml(base_file)
         config = scenario_from_mapping(data, str(base_file))
-        if config.robot.type != "paper" or config.scene.target is None:
+        if config.scene.target is None:
             raise ConfigError(
-                f"{base_file}: a campaign's base is a scenario of the paper's robot with a "
-                "target (its robot, sensors, bounds and period are kept)."
+                f"{base_file}: a campaign's base is a scenario with a target (its robot, "
+                "sensors, bounds and period are kept)."
             )
         self.base = dict(data)
         self.base_file = base_file
         self._scenario = build_scenario(config, base_file.parent, base_file)
+        try:
+            self._shape = PaperShape(self._scenario.robot)
+        except ServoqpError as exc:
+            raise ConfigError(
+                f"{base_file}: a campaign draws its scenes for a robot of the paper's shape: {exc}"
+            ) from None
         target = config.scene.target
         self.side = target.side
         self.desired_distance = target.desired_distance
@@ -134,17 +141,12 @@ class SceneSampler:
     def robot_files(self) -> list[Path]:
         """The files the base scenario's robot was read from."""
         robot = self._scenario.robot
-        config = getattr(robot, "config", None)
-        found = [
-            getattr(robot, "urdf_path", None),
-            getattr(config, "source", None),
-            getattr(robot, "source", None),
-        ]
+        found = [robot.urdf_path, robot.description_file, robot.source]
         return sorted({Path(f).resolve() for f in found if f and Path(f).is_file()})
 
     def camera(self, theta: float, q1: float) -> tuple[float, float]:
         """The camera's position in the plane at the start, m."""
-        q = np.array([0.0, 0.0, theta, q1, 0.0])
+        q = self._shape.configuration([0.0, 0.0, theta, q1, 0.0])
         pose = self._scenario.sensors.camera.pose(q)  # type: ignore[union-attr]
         return float(pose[0, 3]), float(pose[1, 3])
 
@@ -165,7 +167,7 @@ class SceneSampler:
         passage = d.obstacles.passage
         if passage is not None and obstacles:
             # O0, Dx ahead of the base: at the start, and at the goal facing the target
-            ahead = self._scenario.robot.parameters.Dx
+            ahead = self._shape.parameters.Dx
             start = (ahead * math.cos(heading), ahead * math.sin(heading))
             circles = [(o["center"][0], o["center"][1], o["radius"]) for o in obstacles]
             way = passable(circles, start, (goal[0] + ahead, goal[1]), passage)

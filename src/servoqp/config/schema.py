@@ -469,7 +469,7 @@ class SimulationConfig(StrictModel):
     integrator: Literal["exact", "euler"] = Field(
         "exact",
         description="exact: the robot's exact motion at the command (the unicycle arc); euler: "
-        "first order (the paper's robot only).",
+        "first order, the heading held over a period (a planar or unicycle base).",
     )
     saturation: Literal["clip", "scale"] = Field(
         "clip", description="clip: each input at its bound; scale: the whole command."
@@ -762,6 +762,9 @@ class ScenarioConfig(StrictModel):
                 raise ValueError(f"sensors.{key}.frame: the {key}'s frame on the robot is needed")
         if self.scene.target is not None and self.sensors.camera is None:
             raise ValueError("scene.target: a camera sees it: give sensors.camera (its frame)")
-        if self.simulation.integrator != "exact":
-            raise ValueError("simulation.integrator: euler is for the paper's robot only")
+        if self.simulation.integrator != "exact" and self.robot.base not in ("planar", "unicycle"):
+            raise ValueError(
+                "simulation.integrator: euler (first order) is for a planar or unicycle base "
+                "(robot.base)"
+            )
         return self

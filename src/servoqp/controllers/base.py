@@ -24,7 +24,6 @@ _NO_DIAGNOSTICS: Mapping[str, float] = MappingProxyType({})
 class _CommandFields(NamedTuple):
     qdot: FloatArray
     mu: float = math.nan
-    det_JT: float = math.nan
     phase: str = ""
     diagnostics: Mapping[str, float] = MappingProxyType({})
     failure: str = ""
@@ -38,7 +37,6 @@ class Command(_CommandFields):
         qdot: Requested input, one value per input of the robot (the paper's robot: ``[v,
             omega, q1dot, q5dot]``, m/s and rad/s), finite.
         mu: The blending value used, or NaN where the law has none.
-        det_JT: ``det(J_T)`` for law (15), or NaN.
         phase: A short label of the law's phase (``"visual"``, ``"avoidance"``, ...).
         diagnostics: Further named scalars; those of :attr:`Controller.logged` are logged.
         failure: Why the controller could not compute this command (a failed solve; ``qdot``
@@ -54,7 +52,6 @@ class Command(_CommandFields):
         cls,
         qdot: Any,
         mu: float = math.nan,
-        det_JT: float = math.nan,
         phase: str = "",
         diagnostics: Mapping[str, float] | None = None,
         failure: str = "",
@@ -64,7 +61,7 @@ class Command(_CommandFields):
         if not (type(qdot) is np.ndarray and qdot.dtype is _FLOAT64 and qdot.ndim == 1):
             qdot = np.asarray(qdot, dtype=np.float64).reshape(-1)
         return super().__new__(
-            cls, qdot, mu, det_JT, phase,
+            cls, qdot, mu, phase,
             _NO_DIAGNOSTICS if diagnostics is None else diagnostics, failure, unevaluable,
         )  # fmt: skip
 

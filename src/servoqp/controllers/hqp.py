@@ -18,13 +18,13 @@ from servoqp._validation import FloatArray
 from servoqp.config.schema import HQPConfig
 from servoqp.constraints import FieldOfView, JointPositionLimits, ObstacleDamper, VelocityBounds
 from servoqp.controllers.stack import TaskStackController
-from servoqp.robot import MobileManipulator
+from servoqp.robot import PaperShape
 from servoqp.sensors.visual import InteractionModel
 from servoqp.tasks import DetourTask, JointTask, Task, VisualPointsTask
 
 
 def hqp(
-    robot: MobileManipulator,
+    shape: PaperShape,
     interaction: InteractionModel,
     params: HQPConfig | None = None,
     bounds: Sequence[float] | FloatArray = (math.inf, math.inf, math.inf, math.inf),
@@ -33,7 +33,7 @@ def hqp(
     """The preset ``hqp`` (see the module docstring).
 
     Args:
-        robot: The robot.
+        shape: The robot, of the paper's shape.
         interaction: ``s*``, the interaction-matrix choice and ``C``.
         params: Gains, damper, QP backend (the schema's, defined there with their defaults and
             units; default: those defaults).
@@ -52,7 +52,7 @@ def hqp(
         tasks.append(
             DetourTask(
                 **p.detour.arguments(), interaction=interaction, name="detour",
-                laser_frame=robot.config.base_frame, camera_frame=robot.config.camera_frame,
+                laser_frame=shape.frames.base, camera_frame=shape.frames.camera,
             )
         )  # fmt: skip
     top = len(tasks)
@@ -60,6 +60,7 @@ def hqp(
         VisualPointsTask(interaction, gain=p.lam, priority=top, name="visual"),
         JointTask("q5", math.radians(p.q5_star_deg), gain=p.q5_gain, priority=top + 1, name="q5"),
     ]
+    robot = shape.robot
     return TaskStackController(
         robot,
         tasks,

@@ -21,7 +21,7 @@ from servoqp.blending import Smoothstep
 from servoqp.config.schema import Law15Config
 from servoqp.controllers.base import Command, blend_phase
 from servoqp.exceptions import ControlError
-from servoqp.robot import MobileManipulator
+from servoqp.robot import PaperShape
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
 from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.sensors.visual import InteractionModel
@@ -136,7 +136,7 @@ class MixedTaskController:
     """Law (15): the visual task (2) mixed with the avoidance task ``d - d0`` (sec. 5).
 
     Args:
-        robot: The robot (its ``camera_jacobian`` gives ``J_arm``).
+        shape: The robot, of the paper's shape (its ``camera_jacobian`` gives ``J_arm``).
         interaction: ``s*``, the interaction matrix choice and ``C``.
         params: Gains and envelopes (the schema's, defined there with their defaults and units;
             default: those defaults).
@@ -144,16 +144,16 @@ class MixedTaskController:
 
     name = "law15"
     distance_reference: DistanceReference = "O0"
-    logged: tuple[str, ...] = ("e_av",)
+    logged: tuple[str, ...] = ("e_av", "det_JT")
 
     def __init__(
         self,
-        robot: MobileManipulator,
+        shape: PaperShape,
         interaction: InteractionModel,
         params: Law15Config | None = None,
     ) -> None:
         params = params if params is not None else Law15Config()
-        self.robot = robot
+        self.shape = shape
         self.interaction = interaction
         self.params = params
         self.envelopes = {"d+": params.d_plus, "d0": params.d0}
@@ -165,11 +165,11 @@ class MixedTaskController:
     def terms(self, measurements: Measurements) -> Law15Terms:
         """All the terms of (10)-(15) for these measurements."""
         CL = self.interaction.CL(measurements.s, measurements.depths)
-        CLJ = CL @ self.robot.camera_jacobian(measurements.q)
+        CLJ = CL @ self.shape.camera_jacobian(measurements.q)
         return law15_terms(
             e=self.interaction.task_error(measurements.s),
             CLJ=CLJ,
-            q5=float(measurements.q[4]),
+            q5=self.shape.q5(measurements.q),
             obstacle=measurements.obstacle,
             params=self.params,
             mu_of_d=self.mu_of_d,
@@ -181,7 +181,9 @@ class MixedTaskController:
         return Command(
             qdot=terms.qdot,
             mu=terms.mu,
-            det_JT=float(np.linalg.det(terms.J_T)),
             phase=blend_phase(terms.mu),
-            diagnostics={"e_av": terms.e_av_last if terms.mu > 0 else math.nan},
+            diagnostics={
+                "e_av": terms.e_av_last if terms.mu > 0 else math.nan,
+                "det_JT": float(np.linalg.det(terms.J_T)),
+            },
         )

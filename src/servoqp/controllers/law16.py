@@ -22,7 +22,7 @@ from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
 from servoqp.config.schema import Law16Config
 from servoqp.controllers.base import Command, blend_phase
-from servoqp.robot import MobileManipulator
+from servoqp.robot import PaperShape
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
 from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.sensors.visual import InteractionModel
@@ -97,7 +97,7 @@ class RedundancyController:
     """The variant (16) of sec. 5: two redundancy-formalism tasks blended by (9).
 
     Args:
-        robot: The robot.
+        shape: The robot, of the paper's shape.
         interaction: ``s*``, the interaction matrix choice and ``C``.
         params: Gains, weights and envelopes (the schema's, defined there with their defaults
             and units; default: those defaults).
@@ -109,12 +109,12 @@ class RedundancyController:
 
     def __init__(
         self,
-        robot: MobileManipulator,
+        shape: PaperShape,
         interaction: InteractionModel,
         params: Law16Config | None = None,
     ) -> None:
         params = params if params is not None else Law16Config()
-        self.robot = robot
+        self.shape = shape
         self.interaction = interaction
         self.params = params
         self.envelopes = {"d0": params.d0, "d-": params.d_minus}
@@ -127,12 +127,13 @@ class RedundancyController:
         """All the terms of (16) and (9) for these measurements."""
         s = measurements.s
         L_red = self.interaction.L_red(s, measurements.depths)
-        J_arm = self.robot.camera_jacobian(measurements.q)
+        q = measurements.q
+        J_arm = self.shape.camera_jacobian(q)
         return law16_terms(
             e=self.interaction.task_error(s),
             W_VS=self.interaction.C @ L_red @ J_arm,
             g_AV=J_arm.T @ L_red.T @ (s - self.interaction.s_star),
-            q_arm=measurements.q[3:5],
+            q_arm=np.array([self.shape.q1(q), self.shape.q5(q)]),
             obstacle=measurements.obstacle,
             params=self.params,
             mu_of_d=self.mu_of_d,

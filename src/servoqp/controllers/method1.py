@@ -41,7 +41,7 @@ from servoqp.blending import Smoothstep
 from servoqp.config.schema import Method1Config
 from servoqp.controllers.base import Command, blend_phase
 from servoqp.exceptions import ControlError
-from servoqp.robot import MobileManipulator
+from servoqp.robot import PaperShape
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.measurements import DistanceReference, Measurements
 from servoqp.sensors.visual import InteractionModel, pan_selector
@@ -101,17 +101,17 @@ class PanPlatformController:
 
     def __init__(
         self,
-        robot: MobileManipulator,
+        shape: PaperShape,
         interaction: InteractionModel,
         params: Method1Config | None = None,
     ) -> None:
         params = params if params is not None else Method1Config()
-        self.robot = robot
+        self.shape = shape
         self.interaction = interaction
         self.params = params
         self.envelopes = {"d+": params.d_plus, "d0": params.d0, "d-": params.d_minus}
         self._phi_end = math.radians(params.phi_end_deg)
-        self.Dx = robot.parameters.Dx
+        self.Dx = shape.parameters.Dx
         self.l_vec = pan_selector(len(interaction.Z_star))
         self.mu_of_d = Smoothstep(params.d0, params.d_minus)
         self.slowdown = Smoothstep(params.d_plus, params.d_minus)
@@ -136,10 +136,11 @@ class PanPlatformController:
         """(9) of laws (7) and (8), or task (2) once close to the target."""
         p = self.params
         t, q, s = measurements.t, measurements.q, measurements.s
-        if abs(q[4]) > 1e-9:
-            raise ControlError(f"method 1 locks q5 at 0; the state has q5 = {q[4]} rad.")
+        q5 = self.shape.q5(q)
+        if abs(q5) > 1e-9:
+            raise ControlError(f"method 1 locks q5 at 0; the configuration has q5 = {q5} rad.")
         L_red = self.interaction.L_red(s, measurements.depths)
-        J_p1 = self.robot.pan_jacobian(q)
+        J_p1 = self.shape.pan_jacobian(q)
         e = self.interaction.task_error(s)
         if self._final or float(np.linalg.norm(e)) < p.final_switch_error:
             self._final = True
@@ -156,7 +157,7 @@ class PanPlatformController:
         e1 = float(self.l_vec @ (s - self.interaction.s_star))
         K2 = self.l_vec @ L_red @ J_p1
         v = self.linear_velocity(t, d)
-        phi = q[3] - 0.5 * math.pi
+        phi = self.shape.q1(q) - 0.5 * math.pi
         phi_bar = (1.0 - _BAR_FACTOR[p.phi_bar] * math.exp(-t)) * phi
         visual = pan_law(e1=e1, K2=K2, v=v, direction=phi_bar, lambda2=p.lambda2, Dx=self.Dx)
 

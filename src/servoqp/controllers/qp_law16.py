@@ -16,13 +16,13 @@ from servoqp._validation import FloatArray
 from servoqp.config.schema import Paper16QPConfig
 from servoqp.controllers.law16 import arm_target
 from servoqp.controllers.stack import CommandBlend, TaskStackController
-from servoqp.robot import MobileManipulator
+from servoqp.robot import PaperShape
 from servoqp.sensors.visual import InteractionModel
 from servoqp.tasks import ControlContext, DistanceTask, GradientTask, Task, VisualPointsTask
 
 
 def paper16_qp(
-    robot: MobileManipulator,
+    shape: PaperShape,
     interaction: InteractionModel,
     params: Paper16QPConfig | None = None,
 ) -> CommandBlend:
@@ -31,15 +31,16 @@ def paper16_qp(
     The preset ``paper16-qp``: each stack is a strict hierarchy, exact (no damping).
 
     Args:
-        robot: The robot.
+        shape: The robot, of the paper's shape.
         interaction: ``s*``, the interaction-matrix choice and ``C``.
         params: Gains, weights, envelopes and the QP backend of (16) (the schema's).
     """
     p = params if params is not None else Paper16QPConfig()
     q_star = np.array(arm_target(p))
+    arm = [shape.q1_index, shape.q5_index]
 
     def g_vs(context: ControlContext) -> FloatArray:
-        return np.concatenate(([0.0, 0.0], context.q[3:5] - q_star))
+        return np.concatenate(([0.0, 0.0], context.q[arm] - q_star))
 
     def g_av(context: ControlContext) -> FloatArray:
         m = context.sensed
@@ -47,7 +48,9 @@ def paper16_qp(
         return np.asarray(context.camera_jacobian().T @ L_red.T @ (m.s - interaction.s_star))
 
     def stack(tasks: list[Task]) -> TaskStackController:
-        return TaskStackController(robot, tasks, mode="hierarchy", solver=p.solver, damping=0.0)
+        return TaskStackController(
+            shape.robot, tasks, mode="hierarchy", solver=p.solver, damping=0.0
+        )
 
     vs = stack(
         [

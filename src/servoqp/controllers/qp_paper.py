@@ -13,7 +13,7 @@ import math
 
 from servoqp.config.schema import Law15Config, Paper15QPConfig
 from servoqp.controllers.stack import TaskStackController
-from servoqp.robot import MobileManipulator
+from servoqp.robot import PaperShape
 from servoqp.sensors.visual import InteractionModel
 from servoqp.tasks import (
     BlendedTask,
@@ -34,7 +34,7 @@ def law15_task(interaction: InteractionModel, params: Law15Config) -> BlendedTas
 
 
 def paper15_qp(
-    robot: MobileManipulator,
+    shape: PaperShape,
     interaction: InteractionModel,
     params: Paper15QPConfig | None = None,
 ) -> TaskStackController:
@@ -44,12 +44,12 @@ def paper15_qp(
     damping, the backend's solution refined).
 
     Args:
-        robot: The robot.
+        shape: The robot, of the paper's shape.
         interaction: ``s*``, the interaction-matrix choice and ``C``.
         params: Gains, envelopes and the QP backend of law (15) (the schema's).
     """
     params = params if params is not None else Paper15QPConfig()
     return TaskStackController(
-        robot, [law15_task(interaction, params)], mode="weighted", solver=params.solver,
+        shape.robot, [law15_task(interaction, params)], mode="weighted", solver=params.solver,
         damping=0.0, refine=True, name="paper15-qp",
     )  # fmt: skip

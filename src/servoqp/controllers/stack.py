@@ -135,14 +135,17 @@ class TaskStackController:
         than :data:`~servoqp.qp.sources.MASK_INPUTS` inputs). NaN where the solve failed."""
         self._active_sources = [(column, column.removeprefix("active_"))
                                 for column in self.active_columns]  # fmt: skip
+        self._square = len(self.tasks) == 1  # its one task's det J is logged (J_T of (15))
         self.logged = (
             tuple(name for name, _ in self._logged_tasks)
             + tuple(self._residuals)
             + tuple(self.active_columns)
+            + (("det_JT",) if self._square else ())
         )
         """What the log records of each step: each task's ``||e||`` (``e_<label>``); in a
         hierarchy, each level's residual ``||A_k qdot + b_k||`` (``r_level<k>``, from 1); what
-        of the hard set binds (:attr:`active_columns`)."""
+        of the hard set binds (:attr:`active_columns`); a stack of one task, the determinant of
+        its Jacobian where it is square (``det_JT``: ``J_T`` of law (15) for ``paper15-qp``)."""
 
     def reset(self) -> None:
         """Forget the last command (acceleration bounds) and the tasks' memories."""
@@ -198,9 +201,9 @@ class TaskStackController:
             for column, source in self._active_sources:
                 errors[column] = active.get(source, math.nan)
         failure = "" if status == "optimal" else status
-        return Command(
-            qdot, mu, self._determinant(context), phase, errors, failure, self._lost(context)
-        )
+        if self._square:
+            errors["det_JT"] = self._determinant(context)
+        return Command(qdot, mu, phase, errors, failure, self._lost(context))
 
     def _lost(self, context: ControlContext) -> str:
         """The tasks that could not be evaluated at this step, and why ("" when none)."""
@@ -211,9 +214,7 @@ class TaskStackController:
         )
 
     def _determinant(self, context: ControlContext) -> float:
-        """``det J`` of a single task as square as the inputs (``J_T`` of law (15)), else NaN."""
-        if len(self.tasks) != 1:
-            return float("nan")
+        """``det J`` of the single task where it is as square as the inputs, else NaN."""
         value = context.value_of(self.tasks[0])
         if value.J.shape != (context.nu, context.nu):
             return float("nan")

@@ -1,9 +1,10 @@
-"""Robot models: any URDF (:class:`RobotModel`) and the paper's robot (:class:`MobileManipulator`).
+"""Robot models: any URDF read by Pinocchio (:class:`RobotModel`), the paper's among them.
 
-Both implement :class:`Kinematics`: frame placements and Jacobians over the inputs, postures,
-limits. The paper's robot adds the planar configuration, the unicycle input map and eq. (1).
+:func:`load_robot` reads the paper's robot from its bundled description; :class:`PaperShape`
+reads the geometry of eq. (1) off any robot of that shape, for the paper's closed-form laws.
 """
 
+from servoqp.robot.bundled import load_robot
 from servoqp.robot.description import (
     DEFAULT_PLANAR_CONFIG,
     DESCRIPTION_DIR,
@@ -11,33 +12,32 @@ from servoqp.robot.description import (
     load_planar_config,
 )
 from servoqp.robot.kinematics import REFERENCE_FRAMES, Kinematics, PositionLimits
-from servoqp.robot.mobile_manipulator import (
-    INPUT_NAMES,
-    STATE_NAMES,
-    JointLimits,
-    MobileManipulator,
-    PaperParameters,
-    load_robot,
-)
 from servoqp.robot.model import AddedFrame, EqualLimitsWarning, RobotModel
+from servoqp.robot.paper_shape import (
+    PAPER_COORDINATES,
+    JointLimits,
+    PaperParameters,
+    PaperShape,
+    ShapeFrames,
+)
 from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP, Wheels, integrate_unicycle
 
 __all__ = [
     "DEFAULT_PLANAR_CONFIG",
     "DESCRIPTION_DIR",
-    "INPUT_NAMES",
+    "PAPER_COORDINATES",
     "REFERENCE_FRAMES",
-    "STATE_NAMES",
     "UNICYCLE_INPUT_MAP",
     "AddedFrame",
     "EqualLimitsWarning",
     "JointLimits",
     "Kinematics",
-    "MobileManipulator",
     "PaperParameters",
+    "PaperShape",
     "PlanarConfig",
     "PositionLimits",
     "RobotModel",
+    "ShapeFrames",
     "Wheels",
     "integrate_unicycle",
     "load_planar_config",

@@ -1,8 +1,8 @@
 """What tasks and constraints read from a robot, whatever its base: :class:`Kinematics`.
 
-Two models implement it: :class:`~servoqp.robot.RobotModel` (any URDF; inputs are Pinocchio's
-velocity) and :class:`~servoqp.robot.MobileManipulator` (the paper's robot; inputs
-``[v, omega, q1dot, q5dot]`` through the unicycle map). Every Jacobian is over the inputs.
+:class:`~servoqp.robot.RobotModel` implements it (any URDF, the paper's robot among them; its
+inputs are Pinocchio's velocity, through the unicycle map on a unicycle base); a model of your
+own may too. Every Jacobian is over the inputs.
 """
 
 from __future__ import annotations

@@ -6,10 +6,9 @@ unicycle (a planar joint driven by ``(v, omega)``: differential drive, no sidewa
 inputs are the model's generalised velocity (``nu = nv``; a free flyer's six velocities, in its
 LOCAL frame, first), but for a unicycle: ``v = S u`` with ``S`` the unicycle map on the base and
 the identity on the joints (``nu = nv - 1``), so that every Jacobian over the inputs is
-``J S``. The paper's wheeled robot, whose inputs go through the unicycle map, is
-:class:`~servoqp.robot.MobileManipulator`; both offer the same kinematic methods
-(:class:`~servoqp.robot.kinematics.Kinematics`), so one frame, posture or limit definition
-serves both.
+``J S``. The paper's wheeled robot is one of them, read from its bundled description
+(:func:`~servoqp.robot.load_robot`); the closed-form laws read its geometry through
+:class:`~servoqp.robot.PaperShape`.
 """
 
 from __future__ import annotations
@@ -178,8 +177,23 @@ class RobotModel:
         self._reference_checked: bytes | None = None
         self.urdf_path: Path | None = None
         """The URDF the model was read from (set by :meth:`from_urdf`), for the viewer."""
+        self.description_file: Path | None = None
+        """The YAML file that says how the URDF was read, if any (the paper robot's)."""
         self.locked_joints: dict[str, float] = {}
         """The joints fixed when it was read, by name."""
+        self.joint_aliases: dict[str, str] = {}
+        """Short names of joints, by short name (``q1: arm_joint_1``): what the robot's
+        description calls them; the logs and the inputs use them (``q1``, ``q1dot``)."""
+        self.named_frames: dict[str, str] = {}
+        """Frames (and joints) by their role in the robot's description (``camera``,
+        ``laser``, ``base``, ...): where its sensors are unless a scenario says otherwise."""
+        self.camera_axes = "opencv"
+        """The axes of the ``camera`` of :attr:`named_frames`: ``paper`` (x left, y up) or
+        ``opencv``."""
+        self.default_posture = "neutral"
+        """The posture a scenario starts from unless it names one."""
+        self.footprint: FloatArray | None = None
+        """The base's outline in its frame (corners, m) for collision checks, if known."""
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -414,6 +428,31 @@ class RobotModel:
         u = self.check_input(u)
         return np.asarray(pin.integrate(self.model, q, self.velocity(u) * float(dt)))
 
+    def integrate_euler(self, q: Any, u: Any, dt: float) -> FloatArray:
+        """:meth:`integrate` to first order on a planar or unicycle base, for comparison.
+
+        The heading is held over ``dt`` (``x += dt (vx cos theta - vy sin theta)``, ...); the
+        joints move as in :meth:`integrate`.
+
+        Raises:
+            StateError: on any other base.
+        """
+        if self.base not in ("planar", "unicycle"):
+            raise StateError(
+                f"{self.source}: the first-order (euler) integrator is for a planar or unicycle "
+                f"base; this robot's base is {self.base}."
+            )
+        q = self.check_configuration(q)
+        step = self.velocity(u) * float(dt)
+        moved = np.asarray(pin.integrate(self.model, q, step))
+        c, s = float(q[2]), float(q[3])
+        vx, vy, turn = step[:3].tolist()
+        theta = math.atan2(s, c) + turn
+        moved[0] = q[0] + c * vx - s * vy
+        moved[1] = q[1] + s * vx + c * vy
+        moved[2], moved[3] = math.cos(theta), math.sin(theta)
+        return moved
+
     def velocity(self, u: Any) -> FloatArray:
         """The generalised velocity ``S u`` (``nv``,) of the inputs ``u`` (``nu``,)."""
         checked = self.check_input(u)
@@ -516,9 +555,6 @@ class RobotModel:
         if self.base not in ("planar", "unicycle"):
             return None
         return float(q[0]), float(q[1]), math.atan2(float(q[3]), float(q[2]))
-
-    footprint: FloatArray | None = None
-    """The base's outline for collision checks (none is read from a URDF)."""
 
     def frame_pose(self, q: Any, frame: str) -> FloatArray:
         """``T_world_frame`` as a 4x4 homogeneous matrix."""
@@ -629,6 +665,9 @@ class RobotModel:
         first = 1 if self.base == "fixed" else 2
         for joint_id in range(first, self.model.njoints):
             joint, name = self.model.joints[joint_id], str(self.model.names[joint_id])
+            if name in self._alias_of:
+                names.append(self._alias_of[name])
+                continue
             names += [f"q_{name}"] if joint.nq == 1 else [f"q_{name}_cos", f"q_{name}_sin"]
         return names
 
@@ -643,7 +682,37 @@ class RobotModel:
             "fixed": [], "floating": ["vx", "vy", "vz", "wx", "wy", "wz"],
             "planar": ["vx", "vy", "omega"], "unicycle": ["v", "omega"],
         }[self.base]  # fmt: skip
-        return names + [f"qdot_{name}" for _, _, name in self._posture_v]
+        alias = self._alias_of
+        joints = [name for _, _, name in self._posture_v]
+        return names + [f"{alias[n]}dot" if n in alias else f"qdot_{n}" for n in joints]
+
+    @property
+    def _alias_of(self) -> dict[str, str]:
+        """The short name of each aliased joint, by joint."""
+        return {joint: alias for alias, joint in self.joint_aliases.items()}
+
+    def name_joints(self, aliases: Mapping[str, str]) -> None:
+        """Give joints short names (:attr:`joint_aliases`), e.g. ``{"q1": "arm_joint_1"}``.
+
+        Raises:
+            RobotDescriptionError: for a joint that is not one of :attr:`joint_names`, or a
+                short name that is another joint's name.
+        """
+        for alias, joint in aliases.items():
+            if joint not in self.joint_names:
+                raise RobotDescriptionError(
+                    f"{self.source}: joints.{alias}: no joint '{joint}' among the inputs."
+                    f"{did_you_mean(joint, self.joint_names)}"
+                )
+            if alias in self.joint_names and alias != joint:
+                raise RobotDescriptionError(
+                    f"{self.source}: joints.{alias}: '{alias}' is the name of another joint."
+                )
+        self.joint_aliases = dict(aliases)
+
+    def _joint(self, joint: str) -> str:
+        """The joint a name or a short name (:attr:`joint_aliases`) names."""
+        return self.joint_aliases.get(joint, joint)
 
     def _driven_wheels(self, wheels: Wheels) -> dict[int, FloatArray]:
         """The velocity index of each wheel joint, with its rates per ``(v, omega)``."""
@@ -673,12 +742,14 @@ class RobotModel:
         Raises:
             RobotDescriptionError: with a "did you mean" among :attr:`joint_names`.
         """
+        wanted = self._joint(joint)
         for index, _, name in self._posture_v:
-            if name == joint:
+            if name == wanted:
                 return index
+        known = [*self.joint_names, *self.joint_aliases]
         raise RobotDescriptionError(
-            f"{self.source}: no joint '{joint}' below the root."
-            f"{did_you_mean(joint, self.joint_names)}"
+            f"{self.source}: no joint '{joint}' below the root.{did_you_mean(joint, known)} "
+            f"Joints: {self._joint_list()}."
         )
 
     def joint_input(self, joint: str) -> tuple[int, int]:
@@ -688,17 +759,29 @@ class RobotModel:
             RobotDescriptionError: for a joint that is not an input (a "did you mean"), or a
                 continuous one (its angle is a point on a circle: use a posture task).
         """
+        wanted = self._joint(joint)
         for iq, iv, name in self._posture_v:
-            if name == joint:
+            if name == wanted:
                 if self.model.joints[self.model.getJointId(name)].nq != 1:
                     raise RobotDescriptionError(
                         f"{self.source}: '{joint}' is a continuous joint; a joint task needs "
                         "a revolute or prismatic one (a posture task takes any)."
                     )
                 return iq, self._input_of_velocity[iv]
+        known = [*self.joint_names, *self.joint_aliases]
         raise RobotDescriptionError(
-            f"{self.source}: no joint '{joint}' among the inputs."
-            f"{did_you_mean(joint, self.joint_names)}"
+            f"{self.source}: no joint '{joint}' among the inputs.{did_you_mean(joint, known)} "
+            f"Joints: {self._joint_list()}."
+        )
+
+    def _joint_list(self) -> str:
+        """The joints below the root, each with its short name if it has one."""
+        alias = self._alias_of
+        return (
+            ", ".join(
+                f"{alias[name]} ({name})" if name in alias else name for name in self.joint_names
+            )
+            or "none"
         )
 
     def posture_error(self, q: Any, q_ref: Any) -> tuple[FloatArray, FloatArray]:

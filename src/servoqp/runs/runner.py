@@ -80,7 +80,7 @@ def resolved_config(scenario: Scenario) -> dict[str, Any]:
             str(resolve_path(p, scenario.base_dir).resolve()) for p in robot["package_dirs"]
         ]
     else:
-        source = scenario.robot.config.source
+        source = scenario.robot.description_file
         data["robot"] = {
             "type": "paper",
             "urdf": str(scenario.robot.urdf_path),

@@ -1,14 +1,16 @@
 """From a validated scenario config to the objects of a run: robot, scene, sensors, controller.
 
-One schema (:class:`ScenarioConfig`) and one :class:`Scenario` for every robot: the paper's
-(``robot.type: paper``) or any URDF (``robot.type: urdf``). Both give the same pieces to the
-same :class:`~servoqp.sim.simulator.Simulator`.
+One schema (:class:`ScenarioConfig`), one builder and one :class:`Scenario` for every robot:
+the paper's, read from its bundled description (``robot.type: paper``), or any URDF
+(``robot.type: urdf``); both are a :class:`~servoqp.robot.RobotModel`, and the same
+:class:`~servoqp.sim.simulator.Simulator` runs them.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -40,7 +42,8 @@ from servoqp.controllers.qp_law16 import paper16_qp
 from servoqp.controllers.qp_paper import paper15_qp
 from servoqp.controllers.stack import build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError, did_you_mean
-from servoqp.robot import AddedFrame, MobileManipulator, RobotModel, Wheels, load_robot
+from servoqp.robot import AddedFrame, PaperShape, RobotModel, Wheels, load_robot
+from servoqp.robot.paper_shape import laser_references
 from servoqp.sensors.camera import Camera, CameraIntrinsics, PointTarget
 from servoqp.sensors.fiducial import MarkerCamera, MarkerDetector, MarkerRenderer, MarkerSpec
 from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner, Obstacle
@@ -64,8 +67,7 @@ class Scenario:
     Attributes:
         config: The validated configuration.
         source: The YAML file it came from, if any.
-        robot: The robot (:class:`~servoqp.robot.MobileManipulator` for the paper's,
-            :class:`~servoqp.robot.RobotModel` for any URDF).
+        robot: The robot (:class:`~servoqp.robot.RobotModel`).
         scene: Obstacles and, for the paper's camera, the target.
         sensors: The robot's sensors in the scene.
         controller: The law or the task stack.
@@ -93,6 +95,17 @@ class Scenario:
     def name(self) -> str:
         """The scenario's name."""
         return self.config.name
+
+    @cached_property
+    def shape(self) -> PaperShape | None:
+        """The robot read as the paper's shape, or ``None`` if it is not of it.
+
+        A :class:`~servoqp.robot.PaperShape`: what the paper's closed forms need.
+        """
+        try:
+            return PaperShape(self.robot)
+        except ServoqpError:
+            return None
 
     @property
     def task_labels(self) -> list[str]:
@@ -240,39 +253,33 @@ def input_bounds(config: ScenarioConfig, robot: Any) -> FloatArray:
 
 def build_controller(
     config: ScenarioConfig,
-    robot: MobileManipulator,
-    interaction: InteractionModel,
-    scene: Scene | None = None,
-    q0: FloatArray | None = None,
+    robot: RobotModel,
+    interaction: InteractionModel | None,
+    env: BuildEnvironment,
 ) -> Controller:
-    """The controller of a paper scenario's ``controller`` (``scene`` and ``q0`` for ``qp``)."""
+    """The controller of a scenario's ``controller``: a task stack, or a closed-form law.
+
+    The closed-form laws (method 1, law (15), the variant (16) and their QP forms, ``hqp``)
+    need a robot of the paper's shape (:class:`~servoqp.robot.PaperShape`) and a target.
+
+    Raises:
+        ConfigError: a law the robot or the scene cannot take, saying what is missing.
+    """
     c = config.controller
     if isinstance(c, TaskStackConfig):
-        if scene is None or q0 is None or scene.target is None:
-            raise ConfigError("controller: law qp needs the scene and the initial state.")
-        intrinsics = CameraIntrinsics(**_camera(config).intrinsics.model_dump())
-        env = BuildEnvironment(
-            robot=robot,
-            q0=q0,
-            obstacles=list(scene.obstacles),
-            interaction=interaction,
-            intrinsics=intrinsics,
-            target_points=scene.target.points,
-            desired_camera_pose=scene.desired_camera_pose(),
-            velocity_limits=input_bounds(config, robot),
-            dt=config.simulation.dt,
-            laser=True,
-            laser_frame=robot.config.base_frame,  # the obstacles' points are in F_M
-            laser_reference=(robot.parameters.Dx, 0.0),  # O0
-            target_camera=(robot.config.camera_frame, "paper"),
-        )
         return build_stack_controller(c, env)
+    if interaction is None:
+        raise ConfigError(f"controller.law: {c.law} servos the camera on scene.target; give one.")
+    try:
+        shape = PaperShape(robot)
+    except ServoqpError as exc:
+        raise ConfigError(f"controller.law: {c.law}: {exc}") from None
     if isinstance(c, Method1Config):
-        return PanPlatformController(robot, interaction, c)
+        return PanPlatformController(shape, interaction, c)
     if isinstance(c, Paper15QPConfig):  # law (15) as a QP (before law (15): a subclass)
-        return paper15_qp(robot, interaction, c)
+        return paper15_qp(shape, interaction, c)
     if isinstance(c, Law15Config):
-        return MixedTaskController(robot, interaction, c)
+        return MixedTaskController(shape, interaction, c)
     if isinstance(c, HQPConfig):
         field_of_view = None
         if c.field_of_view_margin_px is not None:
@@ -280,17 +287,17 @@ def build_controller(
             field_of_view = FieldOfView(
                 intrinsics, c.field_of_view_margin_px, c.field_of_view_gain
             )
-        return hqp(robot, interaction, c, input_bounds(config, robot), field_of_view)
+        return hqp(shape, interaction, c, input_bounds(config, robot), field_of_view)
     if isinstance(c, Paper16QPConfig):  # the variant (16) as QPs
-        return paper16_qp(robot, interaction, c)
+        return paper16_qp(shape, interaction, c)
     if isinstance(c, Law16Config):
-        return RedundancyController(robot, interaction, c)
+        return RedundancyController(shape, interaction, c)
     raise ConfigError(f"controller.law: unknown law {c!r}.")  # pragma: no cover (schema)
 
 
 def _camera(config: ScenarioConfig) -> Any:
     camera = config.sensors.camera
-    assert camera is not None  # the schema gives the paper's robot its camera
+    assert camera is not None  # a scene's target is seen by a camera (the schema)
     return camera
 
 
@@ -298,15 +305,15 @@ def build_scenario(
     config: ScenarioConfig,
     base_dir: Path | None = None,
     source: Path | None = None,
-    robot: MobileManipulator | None = None,
+    robot: RobotModel | None = None,
 ) -> Scenario:
-    """Build the objects of a run, of the paper's robot or of any robot.
+    """Build the objects of a run: the robot, its sensors in the scene, the controller.
 
     Args:
         config: A validated scenario.
         base_dir: Directory relative paths are resolved against (default: the current one).
         source: The YAML file, for error messages.
-        robot: The paper's robot already loaded from the same description (saves loading it
+        robot: The robot already loaded from the same ``robot`` section (saves loading it
             again).
 
     Raises:
@@ -316,90 +323,202 @@ def build_scenario(
     """
     where = str(source) if source is not None else "scenario"
     base = base_dir if base_dir is not None else Path.cwd()
-    if isinstance(config.robot, URDFRobotConfig):
-        camera = config.sensors.camera
-        if camera is not None and camera.features == "detection":
-            raise ConfigError(
-                f"{where}: sensors.camera.features: detection renders the paper robot's target "
-                "square as a marker; on any robot, use projection."
-            )
-        return _robot_scenario(config, base, source, where)
-    return _paper_scenario(config, base, source, where, robot)
-
-
-def _paper_scenario(
-    config: ScenarioConfig,
-    base: Path,
-    source: Path | None,
-    where: str,
-    robot: MobileManipulator | None,
-) -> Scenario:
-    """The paper's robot, its camera on the target, its laser on the base."""
+    camera = config.sensors.camera
+    urdf = isinstance(config.robot, URDFRobotConfig)
+    if urdf and camera is not None and camera.features == "detection":
+        raise ConfigError(
+            f"{where}: sensors.camera.features: detection renders the paper robot's target "
+            "square as a marker; on any robot, use projection."
+        )
+    if robot is None:
+        robot = _load_model(config, base, where)
     try:
-        if robot is None:
-            r = config.robot
-            assert isinstance(r, PaperRobotConfig)
-            robot = load_robot(
-                urdf=None if r.urdf is None else resolve_path(r.urdf, base),
-                planar_config=None
-                if r.planar_config is None
-                else resolve_path(r.planar_config, base),
-            )
-        camera = Camera(CameraIntrinsics(**_camera(config).intrinsics.model_dump()))
-        scene = _scene(config, robot.parameters.camera_height)
-        obstacles = list(scene.obstacles)
-        target = scene.target
-        assert target is not None  # the schema asks the paper's robot for one
-        interaction = scene.interaction_model(camera, InteractionMode(_camera(config).interaction))
-        sim = config.simulation
-        sensed = config.sensors.laser
-        assert sensed is not None  # the schema gives the paper's robot its laser
-        laser = MountedLaser(
-            robot, robot.config.base_frame, _scanner(sensed, sim.seed), sensed.window,
-            mount=robot.parameters.laser_mount,
-            references={"M": (0.0, 0.0), "O0": (robot.parameters.Dx, 0.0)},
-            jacobians=False,  # eq. (13) gives J_d in closed form
-            min_echoes=sensed.min_echoes,
-        )  # fmt: skip
-        sensors = SensorSuite(
-            robot,
-            obstacles,
-            camera=CameraSensor(
-                robot,
-                robot.config.camera_frame,
-                camera,
-                target.points,
-                image_noise_px=sim.image_noise_px,
-                seed=sim.seed + 1,
-            ),
-            laser=laser,
-            seed=sim.seed,
-            marker=_marker_camera(config, camera, target.points, scene),
-            frame_period=frame_period(config),
-            **_camera_faults(config),
-        )
-        q0 = _paper_initial_state(config, robot)
-        _check_target_in_front(sensors, target.points, q0)
-        controller = build_controller(config, robot, interaction, scene, q0)
-        params = SimulationParameters(
-            dt=sim.dt,
-            duration=sim.duration,
-            bounds=Bounds(input_bounds(config, robot)),
-            saturation=sim.saturation,
-            integrator=sim.integrator,
-            stop_on_collision=sim.stop_on_collision,
-            stop_on_failure=sim.stop_on_failure,
-            **_fault_parameters(config, robot),
-        )
+        return _build(config, base, source, robot)
     except ConfigError as exc:
         raise ConfigError(f"{where}: {exc}") from None
     except ServoqpError as exc:
         raise type(exc)(f"{where}: {exc}") from None
-    if isinstance(controller, PanPlatformController) and q0[4] != 0.0:
-        raise ConfigError(f"{where}: initial.joints_deg.q5 must be 0 for method 1 (q5 is locked).")
+
+
+def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: RobotModel) -> Scenario:
+    """:func:`build_scenario` on a loaded robot (errors without the file's name)."""
+    try:
+        q0 = _initial_configuration(config, robot)
+    except ServoqpError as exc:
+        raise ConfigError(f"initial: {exc}") from None
+    _check_within_limits(config, robot, q0)
+    sim = config.simulation
+    camera = _camera_on(config, robot)
+    height = 0.0 if camera is None else float(robot.frame_pose(q0, camera[0])[2, 3])
+    scene = _scene(config, height)
+    obstacles = list(scene.obstacles)
+    interaction = None
+    seen = None
+    marker = None
+    if camera is not None and scene.target is not None:
+        pinhole = Camera(camera[1])
+        mode = InteractionMode(_camera(config).interaction)
+        try:
+            interaction = scene.interaction_model(pinhole, mode)
+        except ServoqpError as exc:
+            raise ConfigError(f"scene.target: {exc}") from None
+        seen = CameraSensor(
+            robot, camera[0], pinhole, scene.target.points,
+            image_noise_px=sim.image_noise_px, seed=sim.seed + 1, axes=camera[2],
+        )  # fmt: skip
+        marker = _marker_camera(config, pinhole, scene.target.points, scene)
+    laser = _laser_on(config, robot, q0)
+    sensors = SensorSuite(
+        robot, obstacles, camera=seen, laser=laser, joint_noise_std=sim.joint_noise_std,
+        noisy_coordinates=[robot.configuration_index(n) for n in robot.joint_names],
+        seed=sim.seed, marker=marker, frame_period=frame_period(config),
+        **_camera_faults(config),
+    )  # fmt: skip
+    if seen is not None and scene.target is not None:
+        _check_target_in_front(sensors, scene.target.points, q0)
+    reference = None
+    if laser is not None:
+        distance_from = getattr(config.controller, "distance_from", None)
+        reference = laser.references[laser.reference_name(distance_from)]
+    env = BuildEnvironment(
+        robot=robot, q0=q0, obstacles=obstacles, dt=sim.dt,
+        laser=laser is not None, laser_frame=None if laser is None else laser.frame,
+        laser_reference=(0.0, 0.0) if reference is None else tuple(reference.tolist()),
+        camera=camera, interaction=interaction,
+        intrinsics=None if camera is None else camera[1],
+        target_points=None if scene.target is None else scene.target.points,
+        desired_camera_pose=None if interaction is None else scene.desired_camera_pose(),
+        target_camera=None if interaction is None else (camera[0], camera[2]),  # type: ignore[index]
+        velocity_limits=input_bounds(config, robot),
+    )  # fmt: skip
+    controller = build_controller(config, robot, interaction, env)
+    if isinstance(controller, PanPlatformController) and controller.shape.q5(q0) != 0.0:
+        raise ConfigError("initial.joints_deg.q5 must be 0 for method 1 (q5 is locked).")
+    _check_tasks(controller, robot, obstacles, seen, laser, q0)
+    params = SimulationParameters(
+        dt=sim.dt, duration=sim.duration, saturation=sim.saturation,
+        bounds=Bounds(input_bounds(config, robot)) if config.bounds else None,
+        integrator=sim.integrator, stop_on_failure=sim.stop_on_failure,
+        stop_on_collision=sim.stop_on_collision, **_fault_parameters(config, robot),
+    )  # fmt: skip
+    packages = []
+    if isinstance(config.robot, URDFRobotConfig):
+        packages = [resolve_path(p, base) for p in config.robot.package_dirs]
+    packages += list(Path(robot.source).parents)
     return Scenario(
-        config, source, robot, scene, sensors, controller, params, q0, interaction, base
+        config, source, robot, scene, sensors, controller, params, q0, interaction, base,
+        packages,
+    )  # fmt: skip
+
+
+def _camera_on(
+    config: ScenarioConfig, robot: RobotModel
+) -> tuple[str, CameraIntrinsics, str] | None:
+    """``sensors.camera`` on the robot: its frame, intrinsics and axes (or ``None``).
+
+    Where it names no frame, the camera the robot's description names, in its axes.
+
+    Raises:
+        ConfigError: a frame the robot has not, or none named anywhere.
+    """
+    c = config.sensors.camera
+    if c is None:
+        return None
+    frame = c.frame or robot.named_frames.get("camera")
+    if frame is None:
+        raise ConfigError(
+            "sensors.camera.frame: the robot's description names no camera; give its frame."
+        )
+    try:
+        robot.frame_id(frame)
+    except ServoqpError as exc:
+        raise ConfigError(f"sensors.camera: {exc}") from None
+    axes = c.axes or (robot.camera_axes if c.frame is None else "opencv")
+    return frame, CameraIntrinsics(**c.intrinsics.model_dump()), axes
+
+
+def _laser_on(config: ScenarioConfig, robot: RobotModel, q0: FloatArray) -> MountedLaser | None:
+    """``sensors.laser`` on the robot, or ``None``.
+
+    On a frame it names, measuring from its ``reference_point``. Where it names none: the
+    laser the robot's description names, its measurements in the description's base frame
+    ``F_M``, from ``M`` (the base frame's origin) and, on a robot of the paper's shape, from
+    ``O0`` (the joint-1 axis); their ``J_d`` the closed form of eq. (13).
+
+    Raises:
+        ConfigError: a frame the robot has not, or one that is not level.
+    """
+    mounted = config.sensors.laser
+    if mounted is None:
+        return None
+    scanner = _scanner(mounted, config.simulation.seed)
+    try:
+        if mounted.frame is not None:
+            laser = MountedLaser(
+                robot, mounted.frame, scanner, mounted.window,
+                mounted.reference_point or (0.0, 0.0), min_echoes=mounted.min_echoes,
+            )  # fmt: skip
+        else:
+            named = robot.named_frames
+            if "laser" not in named or "base" not in named:
+                raise ConfigError(
+                    "sensors.laser.frame: the robot's description names no laser on its base; "
+                    "give it."
+                )
+            shape = PaperShape(robot)
+            laser = MountedLaser(
+                robot, named["base"], scanner, mounted.window,
+                mount=shape.parameters.laser_mount, references=laser_references(shape),
+                jacobians=False, min_echoes=mounted.min_echoes,
+            )  # fmt: skip
+        laser.check_upright(q0)
+    except ConfigError:
+        raise
+    except ServoqpError as exc:
+        raise ConfigError(f"sensors.laser: {exc}") from None
+    return laser
+
+
+def _check_tasks(
+    controller: Controller,
+    robot: RobotModel,
+    obstacles: list[Obstacle],
+    camera: CameraSensor | None,
+    laser: MountedLaser | None,
+    q0: FloatArray,
+) -> None:
+    """Evaluate a task stack's tasks at the start: every frame and joint name checked.
+
+    Raises:
+        ConfigError: a task that cannot be evaluated, or could do nothing from the start.
+    """
+    tasks = getattr(controller, "tasks", None)
+    if tasks is None or not hasattr(controller, "distance_reference"):
+        return
+    context = ControlContext(
+        robot,
+        SensorSuite(robot, obstacles, camera=camera, laser=laser).measure(
+            q0, 0.0, controller.distance_reference, all_obstacles=True
+        ),
     )
+    for index, task in enumerate(tasks):
+        try:
+            value = task.evaluate(context)
+            _check_value(value, robot.nu)
+        except ServoqpError as exc:
+            raise ConfigError(f"controller.tasks[{index}] ({task.type_name}): {exc}") from None
+        except Exception as exc:  # a task of your own module: its error, named, at load
+            if type(task).__module__.startswith("servoqp."):
+                raise  # servoqp's own: an internal error, with its traceback
+            raise ConfigError(
+                f"controller.tasks[{index}] ({task.type_name}): its evaluate(context) raised "
+                f"{type(exc).__name__}: {exc}"
+            ) from None
+        if value.reason:  # it could do nothing from the start: the run would mislead
+            raise ConfigError(
+                f"controller.tasks[{index}] ({task.type_name} '{task.name}'): at the initial "
+                f"configuration {value.reason}; change initial or the task"
+            )
 
 
 def _check_target_in_front(sensors: SensorSuite, points: FloatArray, q0: FloatArray) -> None:
@@ -409,7 +528,7 @@ def _check_target_in_front(sensors: SensorSuite, points: FloatArray, q0: FloatAr
         ConfigError: naming the point and its depth.
     """
     camera = sensors.camera
-    assert camera is not None  # the paper's robot carries its camera
+    assert camera is not None  # called with a camera
     depths = camera.camera.project(camera.pose(q0), points).depths
     behind = int(np.argmin(depths))
     if depths[behind] <= 0.0:
@@ -437,151 +556,18 @@ def _scene(config: ScenarioConfig, camera_height: float) -> Scene:
     )  # fmt: skip
 
 
-def _paper_initial_state(config: ScenarioConfig, robot: MobileManipulator) -> FloatArray:
-    """``[x, y, theta, q1, q5]`` from ``initial``: the robot's home, and what it changes.
-
-    Raises:
-        ConfigError: naming ``initial`` and the key that is wrong.
-    """
-    initial = config.initial
-    if initial.posture not in (None, "home"):
-        raise ConfigError(
-            f"initial.posture: the paper's robot has one posture, home (q1 = 90 deg); got "
-            f"'{initial.posture}'."
-        )
-    q0 = robot.home_configuration()
-    q0[0] = 0.0 if initial.x is None else initial.x
-    q0[1] = 0.0 if initial.y is None else initial.y
-    q0[2] = 0.0 if initial.theta_deg is None else math.radians(initial.theta_deg)
-    try:
-        for joint, value in initial.joints.items():
-            q0[robot.configuration_index(joint)] = value
-        for joint, value in initial.joints_deg.items():
-            q0[robot.configuration_index(joint)] = math.radians(value)
-    except ServoqpError as exc:
-        raise ConfigError(f"initial: {exc}") from None
-    _check_within_limits(config, robot, q0)
-    return q0
-
-
-def _robot_scenario(
-    config: ScenarioConfig, base: Path, source: Path | None, where: str
-) -> Scenario:
-    """Any URDF: its base, its laser (if any), the task stack."""
-    robot = _load_model(config, base, where)
-    try:
-        q0 = _initial_configuration(config, robot)
-    except ServoqpError as exc:
-        raise ConfigError(f"{where}: initial: {exc}") from None
-    try:
-        _check_within_limits(config, robot, q0)
-    except ConfigError as exc:
-        raise ConfigError(f"{where}: {exc}") from None
-    sim = config.simulation
-    camera = None
-    if config.sensors.camera is not None:
-        c = config.sensors.camera
-        assert c.frame is not None  # the schema asks any robot's camera for its frame
-        try:
-            robot.frame_id(c.frame)
-        except ServoqpError as exc:
-            raise ConfigError(f"{where}: sensors.camera: {exc}") from None
-        camera = (c.frame, CameraIntrinsics(**c.intrinsics.model_dump()), c.axes or "opencv")
-    height = 0.0 if camera is None else float(robot.frame_pose(q0, camera[0])[2, 3])
-    scene = _scene(config, height)
-    obstacles = list(scene.obstacles)
-    interaction = None
-    seen = None
-    if camera is not None and scene.target is not None:
-        pinhole = Camera(camera[1])
-        mode = InteractionMode(_camera(config).interaction)
-        try:
-            interaction = scene.interaction_model(pinhole, mode)
-        except ServoqpError as exc:
-            raise ConfigError(f"{where}: scene.target: {exc}") from None
-        seen = CameraSensor(
-            robot, camera[0], pinhole, scene.target.points,
-            image_noise_px=sim.image_noise_px, seed=sim.seed + 1, axes=camera[2],
-        )  # fmt: skip
-    laser = None
-    if config.sensors.laser is not None:
-        mounted = config.sensors.laser
-        assert mounted.frame is not None  # the schema asks any robot's laser for its frame
-        try:
-            laser = MountedLaser(
-                robot, mounted.frame, _scanner(mounted, sim.seed), mounted.window,
-                mounted.reference_point or (0.0, 0.0), min_echoes=mounted.min_echoes,
-            )  # fmt: skip
-            laser.check_upright(q0)
-        except ServoqpError as exc:
-            raise ConfigError(f"{where}: sensors.laser: {exc}") from None
-    sensors = SensorSuite(
-        robot, obstacles, camera=seen, laser=laser, joint_noise_std=sim.joint_noise_std,
-        noisy_coordinates=[robot.configuration_index(n) for n in robot.joint_names],
-        seed=sim.seed, **_camera_faults(config),
-    )  # fmt: skip
-    env = BuildEnvironment(
-        robot=robot, q0=q0, obstacles=obstacles, dt=sim.dt,
-        laser=laser is not None, laser_frame=None if laser is None else laser.frame,
-        laser_reference=(0.0, 0.0) if laser is None
-        else tuple(laser.references[laser.default_reference].tolist()),
-        camera=camera, interaction=interaction,
-        intrinsics=None if camera is None else camera[1],
-        target_points=None if scene.target is None else scene.target.points,
-        desired_camera_pose=None if interaction is None else scene.desired_camera_pose(),
-        target_camera=None if interaction is None else (camera[0], camera[2]),  # type: ignore[index]
-    )  # fmt: skip
-    try:
-        assert isinstance(config.controller, TaskStackConfig)  # the schema: law qp
-        controller = build_stack_controller(config.controller, env)
-        context = ControlContext(
-            robot,
-            SensorSuite(robot, obstacles, camera=seen, laser=laser).measure(
-                q0, 0.0, controller.distance_reference, all_obstacles=True
-            ),
-        )
-        for index, task in enumerate(controller.tasks):  # every frame and joint name checked
-            try:
-                value = task.evaluate(context)
-                _check_value(value, robot.nu)
-            except ServoqpError as exc:
-                raise ConfigError(f"controller.tasks[{index}] ({task.type_name}): {exc}") from None
-            except Exception as exc:  # a task of your own module: its error, named, at load
-                if type(task).__module__.startswith("servoqp."):
-                    raise  # servoqp's own: an internal error, with its traceback
-                raise ConfigError(
-                    f"controller.tasks[{index}] ({task.type_name}): its evaluate(context) raised "
-                    f"{type(exc).__name__}: {exc}"
-                ) from None
-            if value.reason:  # it could do nothing from the start: the run would mislead
-                raise ConfigError(
-                    f"controller.tasks[{index}] ({task.type_name} '{task.name}'): at the initial "
-                    f"configuration {value.reason}; change initial or the task"
-                )
-    except ServoqpError as exc:
-        raise ConfigError(f"{where}: {exc}") from None
-    try:
-        limits = input_bounds(config, robot)
-    except ConfigError as exc:
-        raise ConfigError(f"{where}: {exc}") from None
-    params = SimulationParameters(
-        dt=sim.dt, duration=sim.duration, saturation=sim.saturation,
-        bounds=Bounds(limits) if config.bounds else None,
-        stop_on_failure=sim.stop_on_failure, stop_on_collision=sim.stop_on_collision,
-        **_fault_parameters(config, robot),
-    )  # fmt: skip
-    assert isinstance(config.robot, URDFRobotConfig)
-    packages = [resolve_path(p, base) for p in config.robot.package_dirs]
-    packages += list(Path(robot.source).parents)
-    return Scenario(
-        config, source, robot, scene, sensors, controller, params, q0, interaction, base,
-        packages,
-    )  # fmt: skip
-
-
 def _load_model(config: ScenarioConfig, base: Path, where: str) -> RobotModel:
     r = config.robot
-    assert isinstance(r, URDFRobotConfig)
+    if isinstance(r, PaperRobotConfig):  # the bundled description, or a description of it
+        try:
+            return load_robot(
+                urdf=None if r.urdf is None else resolve_path(r.urdf, base),
+                planar_config=None
+                if r.planar_config is None
+                else resolve_path(r.planar_config, base),
+            )
+        except ServoqpError as exc:
+            raise type(exc)(f"{where}: {exc}") from None
     wheels = None if r.wheels is None else Wheels(**r.wheels.model_dump())
     frames = [
         AddedFrame(
@@ -616,7 +602,7 @@ def _load_model(config: ScenarioConfig, base: Path, where: str) -> RobotModel:
 
 def _initial_configuration(config: ScenarioConfig, robot: RobotModel) -> FloatArray:
     initial = config.initial
-    posture = initial.posture or "neutral"
+    posture = initial.posture or robot.default_posture
     if posture not in robot.posture_names():
         known = ", ".join(robot.posture_names())
         raise ConfigError(f"posture: no posture '{posture}'; known: {known}.")
@@ -658,9 +644,7 @@ def _check_value(value: TaskValue, nu: int) -> None:
         raise ConfigError(f"evaluate(context) gave de/dt of {len(rate)} rows for {len(e)} errors.")
 
 
-def _check_within_limits(
-    config: ScenarioConfig, robot: RobotModel | MobileManipulator, q: FloatArray
-) -> None:
+def _check_within_limits(config: ScenarioConfig, robot: RobotModel, q: FloatArray) -> None:
     """Refuse an initial configuration outside the URDF's position limits (every robot).
 
     The message names the key that set the joint (``joints`` in rad or m, ``joints_deg`` in

@@ -535,9 +535,8 @@ class Simulator:
     """Runs a controller on a robot in a scene, with its sensors in the loop.
 
     Args:
-        robot: The robot (:class:`~servoqp.robot.RobotModel` or the paper's
-            :class:`~servoqp.robot.MobileManipulator`): ``prepare``, ``integrate``, its
-            configuration's and inputs' names.
+        robot: The robot (:class:`~servoqp.robot.RobotModel`): ``prepare``, ``integrate``,
+            its configuration's and inputs' names.
         sensors: What it senses.
         controller: Any :class:`~servoqp.controllers.base.Controller`.
         params: Period, duration, bounds, saturation.
@@ -564,11 +563,12 @@ class Simulator:
             footprint = Footprint(robot.footprint)
         self.footprint = footprint
         if params.integrator == "euler" and not hasattr(robot, "integrate_euler"):
-            raise ConfigError("simulation.integrator: euler is for the paper's robot only.")
+            raise ConfigError("simulation.integrator: euler needs a robot with integrate_euler.")
         self._integrate: Callable[[FloatArray, FloatArray, float], FloatArray] = (
             robot.integrate if params.integrator == "exact" else robot.integrate_euler
         )
         self._logged = tuple(getattr(controller, "logged", ()))
+        self._heading = getattr(robot, "base", None) in ("planar", "unicycle")
         self.columns = self._columns()
 
     @property
@@ -579,21 +579,23 @@ class Simulator:
     def _columns(self) -> tuple[str, ...]:
         """The log's columns, in order.
 
-        ``t``; the configuration and the applied inputs by name, the commanded ones
+        ``t``; the configuration by name (on a planar or unicycle base, its heading
+        ``theta`` in ``(-pi, pi]`` after it, rad); the applied inputs by name, the commanded ones
         (``<input>_cmd``), ``saturated``; with a laser, the closest obstacle's ``d, alpha,
         chi, side``, the true distance from each reference point ``d_true_<name>`` and, with a
-        footprint, its ``clearance``; the law's ``mu``, ``det_JT`` and its own diagnostics
+        footprint, its ``clearance``; the law's ``mu`` and its own diagnostics
         (``Controller.logged``); with a camera, ``e = C (s - s*)`` (with an interaction model),
         ``feature_error``, ``s``, the depths ``Z`` and ``visible``; ``phase`` last.
         """
         inputs = list(self.robot.input_names)
-        names = ["t", *self.robot.configuration_names, *inputs]
+        names = ["t", *self.robot.configuration_names]
+        names += ["theta", *inputs] if self._heading else inputs
         names += [f"{n}_cmd" for n in inputs] + ["saturated"]
         laser = self.sensors.laser
         if laser is not None:
             names += ["d", "alpha", "chi", "side", *[f"d_true_{r}" for r in laser.references]]
             names += ["clearance"]
-        names += ["mu", "det_JT", *self._logged]
+        names += ["mu", *self._logged]
         camera = self.sensors.camera
         if camera is not None:
             n = len(camera.points)
@@ -733,7 +735,9 @@ class Simulator:
         if self.interaction is not None and len(measurements.s):
             offset = measurements.s - self.interaction.s_star
             return math.sqrt(float(offset @ offset))
-        values = [command.diagnostics.get(name, math.nan) for name in self._logged]
+        values = [
+            command.diagnostics.get(name, math.nan) for name in self._logged if name != "det_JT"
+        ]
         return float(sum(values)) if values else math.nan
 
     def _stalled(
@@ -793,7 +797,10 @@ class Simulator:
         clearance is computed here, since a collision ends the run.
         """
         nan = math.nan
-        values = [t, *q.tolist(), *applied.tolist(), *command.qdot.tolist(), nan]
+        values = [t, *q.tolist()]
+        if self._heading:
+            values.append(math.atan2(q[3], q[2]))
+        values += [*applied.tolist(), *command.qdot.tolist(), nan]
         clearance = nan
         laser = self.sensors.laser
         if laser is not None:
@@ -808,7 +815,7 @@ class Simulator:
                 clearance = min(self.footprint.clearance(x, y, theta, o) for o in obstacles)
             values += [nan] * len(laser.references) + [clearance]
         diagnostics = command.diagnostics
-        values += [command.mu, command.det_JT]
+        values.append(command.mu)
         values += [diagnostics.get(name, nan) for name in self._logged]
         camera = self.sensors.camera
         if camera is not None:

@@ -92,8 +92,9 @@ def summarise(scenario: Scenario, result: SimulationResult) -> dict[str, Any]:
             "q0": scenario.q0.tolist(),
         }
     )
-    if hasattr(robot, "parameters"):  # the paper's robot: its eq. (1) geometry
-        parameters["Dx"] = robot.parameters.Dx
+    shape = scenario.shape
+    if shape is not None:  # a robot of the paper's shape: its eq. (1) geometry
+        parameters["Dx"] = shape.parameters.Dx
     if scenario.interaction is not None:
         parameters.update(
             {
@@ -136,7 +137,7 @@ def summarise(scenario: Scenario, result: SimulationResult) -> dict[str, Any]:
             "min_joint_limit_margin": margin,
             "max_velocity_ratio": ratio,
             "max_mu": _max(log["mu"]),
-            "min_abs_det_JT": _min(np.abs(log["det_JT"])),
+            "min_abs_det_JT": _min(np.abs(log["det_JT"])) if "det_JT" in log else None,
         }
     )
     if "visible" in log:

@@ -21,8 +21,8 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError, ControlError
-from servoqp.robot import MobileManipulator, RobotModel
-from servoqp.robot.mobile_manipulator import REDUCED_TWIST_ROWS
+from servoqp.robot import RobotModel
+from servoqp.robot.paper_shape import REDUCED_TWIST_ROWS
 from servoqp.sensors.camera import REDUCED_SIGNS
 from servoqp.sensors.measurements import Measurements
 from servoqp.terms import Equality, Objective
@@ -52,15 +52,14 @@ def envelope_role(name: str) -> str:
 class ControlContext:
     """What tasks read at one control step, and what is computed once for all of them.
 
-    Build it from the paper robot's sensor measurements, ``ControlContext(robot,
-    measurements)``, or for any robot from a configuration alone, ``ControlContext.at(robot,
-    q)``.
+    Build it from the sensors' measurements, ``ControlContext(robot, measurements)``, or
+    from a configuration alone, ``ControlContext.at(robot, q)``.
 
     Args:
-        robot: The robot model (:class:`~servoqp.robot.RobotModel` or
-            :class:`~servoqp.robot.MobileManipulator`).
-        measurements: Joint angles, image features, obstacles (the paper robot's sensors), or
-            ``None`` when only the configuration is known.
+        robot: The robot model (:class:`~servoqp.robot.RobotModel`, or a model of your own
+            with its :class:`~servoqp.robot.Kinematics`).
+        measurements: Joint angles, image features, obstacles, or ``None`` when only the
+            configuration is known.
         q: The configuration, when there are no measurements (checked by :meth:`at`).
         t: Time, s, when there are no measurements.
 
@@ -73,7 +72,7 @@ class ControlContext:
 
     def __init__(
         self,
-        robot: RobotModel | MobileManipulator,
+        robot: RobotModel,
         measurements: Measurements | None = None,
         q: FloatArray | None = None,
         t: float = 0.0,
@@ -89,7 +88,7 @@ class ControlContext:
         self._cache: dict[Any, Any] = {}
 
     @classmethod
-    def at(cls, robot: RobotModel | MobileManipulator, q: Any, t: float = 0.0) -> ControlContext:
+    def at(cls, robot: RobotModel, q: Any, t: float = 0.0) -> ControlContext:
         """A context from the configuration alone (no camera, no laser).
 
         Raises:
@@ -131,24 +130,27 @@ class ControlContext:
         """``J_arm`` (3 x nu) at the measured state, computed once per step.
 
         The rows ``V_x, V_z, Omega_y`` of the camera's twist in the paper's camera axes (x left,
-        y up, z forward: ``T_red`` of the paper) over the inputs: of the paper robot's camera
-        (``frame=None``), or of a camera ``frame`` of any robot whose own axes are ``axes``
-        (``paper`` or ``opencv``).
+        y up, z forward: ``T_red`` of the paper) over the inputs: of a camera ``frame`` whose
+        own axes are ``axes`` (``paper`` or ``opencv``), or (``frame=None``) of the camera the
+        robot's description names (:attr:`~servoqp.robot.RobotModel.named_frames`), in its
+        axes.
+
+        Raises:
+            ControlError: ``frame=None`` on a robot whose description names no camera.
         """
+        if frame is None:
+            frame = getattr(self.robot, "named_frames", {}).get("camera")
+            if frame is None:
+                raise ControlError(
+                    "this task reads a camera: name its frame (the scenario's "
+                    "sensors.camera.frame)."
+                )
+            axes = self.robot.camera_axes
         key = ("J_arm", frame, axes)
         if key not in self._cache:
-            if frame is None:
-                own = getattr(self.robot, "camera_jacobian", None)  # the paper robot's camera
-                if own is None:
-                    raise ControlError(
-                        "this task reads a camera: name its frame (the scenario's "
-                        "sensors.camera.frame)."
-                    )
-                self._cache[key] = own(self.q)
-            else:
-                local = self.robot.frame_jacobian(self.q, frame, "local")
-                reduced = local[list(REDUCED_TWIST_ROWS)]
-                self._cache[key] = REDUCED_SIGNS[axes][:, None] * reduced
+            local = self.robot.frame_jacobian(self.q, frame, "local")
+            reduced = local[list(REDUCED_TWIST_ROWS)]
+            self._cache[key] = REDUCED_SIGNS[axes][:, None] * reduced
         return np.asarray(self._cache[key])
 
 

@@ -21,8 +21,7 @@ class PostureTask(Task):
     desired``).
 
     Args:
-        target: A configuration of the robot (``nq``; the paper robot's state
-            ``[x, y, theta, q1, q5]``); only its joint coordinates are read.
+        target: A configuration of the robot (``nq``); only its joint coordinates are read.
         **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
     """
 

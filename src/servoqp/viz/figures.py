@@ -29,7 +29,7 @@ from matplotlib.patches import Circle as CirclePatch
 from matplotlib.patches import Polygon as PolygonPatch
 
 from servoqp._validation import FloatArray
-from servoqp.robot import MobileManipulator
+from servoqp.robot import PaperShape
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon, Obstacle
 from servoqp.sim.scenario import Scenario
@@ -80,7 +80,7 @@ class FigureContext:
     s_star: FloatArray
     bounds: dict[str, float]
     title: str
-    robot: MobileManipulator
+    robot: PaperShape
     levels: tuple[tuple[str, tuple[str, ...]], ...] = ()
     active: dict[str, str] | None = None
 
@@ -210,8 +210,8 @@ def _extent(log: SimulationLog, ctx: FigureContext) -> tuple[float, float, float
 
 def _camera_track(log: SimulationLog, ctx: FigureContext) -> FloatArray:
     """Camera positions in the world plane at every logged state, m."""
-    states = log.block(("x", "y", "theta", "q1", "q5"))
-    return np.array([ctx.robot.camera_pose(q)[:2, 3] for q in states])
+    configurations = log.block(ctx.robot.robot.configuration_names)
+    return np.array([ctx.robot.camera_pose(q)[:2, 3] for q in configurations])
 
 
 def features_figure(
@@ -523,7 +523,7 @@ def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
     }
     if np.any(np.isfinite(log["mu"])):
         figures["fig11_mu"] = _time_figure(log, ctx, "mu", "mu", 11)
-    if np.any(np.isfinite(log["det_JT"])):
+    if "det_JT" in log and np.any(np.isfinite(log["det_JT"])):
         figures["fig12_det_JT"] = _time_figure(
             log, ctx, "det_JT", "det(J_T)", 12, lines=[(0.0, "det(J_T) = 0", "#8172B3", ":")]
         )
@@ -548,7 +548,7 @@ def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
     if ctx.levels:
         figures["levels"] = levels_figure(log, ctx.levels, ctx.title)
     if ctx.active:
-        inputs = ctx.robot.input_names
+        inputs = ctx.robot.robot.input_names
         figures["active_set"] = active_set_figure(log, ctx.active, inputs, ctx.title)
         figures["commands"] = commands_figure(log, ctx)
     return figures
@@ -571,13 +571,13 @@ def save_figures(figures: dict[str, Figure], directory: Path) -> list[Path]:
 def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figure]:
     """A run's figures, by file stem.
 
-    The paper's robot: the paper's figure set for the law (:func:`paper_figures`). Any other
-    robot: :func:`robot_figures`.
+    A robot of the paper's shape (:class:`~servoqp.robot.PaperShape`) with its camera on a
+    target and its laser: the paper's figure set for the law (:func:`paper_figures`). Any other
+    robot or scene: :func:`robot_figures`.
     """
-    if not isinstance(scenario.robot, MobileManipulator):
+    shape, camera, interaction = scenario.shape, scenario.sensors.camera, scenario.interaction
+    if shape is None or camera is None or interaction is None or scenario.sensors.laser is None:
         return robot_figures(scenario, result)
-    assert scenario.interaction is not None  # the paper's robot sees its target
-    assert scenario.sensors.camera is not None
     robot = scenario.robot
     limits = scenario.params.bounds.limits.tolist() if scenario.params.bounds else []
     ctx = FigureContext(
@@ -585,13 +585,13 @@ def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figur
         scene=scenario.scene,
         envelopes=envelopes(scenario),
         distance_from=distance_reference(scenario) or "",
-        Dx=robot.parameters.Dx,
+        Dx=shape.parameters.Dx,
         footprint=Footprint(robot.footprint) if robot.footprint is not None else None,
-        intrinsics=scenario.sensors.camera.intrinsics,
-        s_star=scenario.interaction.s_star,
+        intrinsics=camera.intrinsics,
+        s_star=interaction.s_star,
         bounds=dict(zip(robot.input_names, limits, strict=False)),
         title=scenario.config.name,
-        robot=robot,
+        robot=shape,
         levels=hierarchy_levels(scenario.controller),
         active=getattr(scenario.controller, "active_columns", None),
     )

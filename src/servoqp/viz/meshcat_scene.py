@@ -30,7 +30,7 @@ from pinocchio.visualize import MeshcatVisualizer
 
 from servoqp._validation import FloatArray
 from servoqp.exceptions import RobotDescriptionError
-from servoqp.robot import MobileManipulator, RobotModel
+from servoqp.robot import RobotModel
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon
 from servoqp.tasks.base import envelope_role
@@ -84,17 +84,13 @@ class RobotVisual:
     Attributes:
         model: The controlled robot's Pinocchio model.
         visual_model: Its visual geometry.
-        configuration: Maps a state of the robot to ``model``'s configuration.
     """
 
     model: pin.Model
     visual_model: pin.GeometryModel
-    configuration: Callable[[FloatArray], FloatArray]
 
 
-def robot_visual(
-    robot: MobileManipulator | RobotModel, package_dirs: Sequence[Path] = ()
-) -> RobotVisual:
+def robot_visual(robot: RobotModel, package_dirs: Sequence[Path] = ()) -> RobotVisual:
     """The robot's visual geometry from its URDF, on the controlled model itself.
 
     Pinocchio places each body by its link's frame, which the reduced model keeps for the locked
@@ -107,9 +103,6 @@ def robot_visual(
     urdf = robot.urdf_path
     if urdf is None:
         raise RobotDescriptionError("the robot has no URDF file to draw it from.")
-    configuration: Callable[[FloatArray], FloatArray] = (
-        robot.pinocchio_configuration if isinstance(robot, MobileManipulator) else np.asarray
-    )
     dirs = [str(p) for p in [*package_dirs, *urdf.parents] if p.is_dir()]
     try:
         with warnings.catch_warnings():  # Pinocchio warns of package_dirs given twice
@@ -120,7 +113,7 @@ def robot_visual(
             f"{urdf}: cannot read its visual geometry ({exc}); if a mesh it names is missing, "
             "give the directory holding its package in robot.package_dirs."
         ) from exc
-    return RobotVisual(robot.model, visual, configuration)
+    return RobotVisual(robot.model, visual)
 
 
 def _prism(vertices: FloatArray, height: float) -> g.TriangularMeshGeometry:
@@ -192,7 +185,7 @@ class SceneViewer:
     def __init__(
         self,
         vis: meshcat.Visualizer,
-        robot: MobileManipulator | RobotModel,
+        robot: RobotModel,
         package_dirs: Sequence[Path] = (),
         visual: RobotVisual | None = None,
     ) -> None:
@@ -424,7 +417,7 @@ class SceneViewer:
     # ---------------------------------------------------------------- motion
     def _place(self, target: Any, state: FloatArray) -> None:
         self.pin_viz.viewer = target
-        self.pin_viz.display(self.visual.configuration(state))
+        self.pin_viz.display(np.asarray(state))
         for name, pose in self.cameras:
             target[f"{ROOT}/{name}"].set_transform(np.asarray(pose(state)))
         if self.image is not None:
