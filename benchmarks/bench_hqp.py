@@ -102,7 +102,7 @@ def kernel_step(kernel: Any, d_influence: float) -> Callable[[Any], Command]:
         phase = "stopped" if not fast.ok else ("avoidance" if near else "visual")
         failure = "" if fast.ok else f"failed: {fast.reason}"
         diagnostics = {"visual_residual": fast.visual_residual}
-        return Command(fast.qdot, math.nan, phase, diagnostics, failure)
+        return Command(fast.qdot, phase, diagnostics, failure)
 
     return step
 
@@ -136,7 +136,7 @@ def arithmetic_step(scenario: Any, params: Any, bounds: Any) -> Callable[[Any], 
         y = -(x[3] + params.q5_gain * (q5 - q5_star)) / n[3]
         x = [x_i + y * n_i for x_i, n_i in zip(x, n, strict=True)]
         inside = all(lo <= x_i <= up for x_i, lo, up in zip(x, lb, ub, strict=True))
-        return Command(np.array(x), math.nan, "visual" if inside else "stopped")
+        return Command(np.array(x), "visual" if inside else "stopped")
 
     return step
 

@@ -94,7 +94,7 @@ class TestLaw15:
             J_T = (1 - mu) * J_VS + mu * J_AV + np.outer(e_AV - e_VS, dmu * J_d)
             e_prime = (1 - mu) * e_VS + mu * e_AV
             np.testing.assert_allclose(J_T @ command.qdot, -self.params.lam * e_prime, atol=1e-12)
-            assert command.mu == pytest.approx(mu, abs=1e-12)
+            assert command.diagnostics["mu"] == pytest.approx(mu, abs=1e-12)
             assert command.diagnostics["det_JT"] == pytest.approx(np.linalg.det(J_T), rel=1e-9)
             checked_blend += 0.0 < mu < 1.0
         assert checked_blend > 30  # the J_mu term was exercised
@@ -116,7 +116,7 @@ class TestLaw15:
         np.testing.assert_allclose(
             command.qdot, -self.params.lam * np.linalg.solve(J_VS, e_VS), atol=1e-12
         )
-        assert command.mu == 0.0
+        assert command.diagnostics["mu"] == 0.0
 
     def test_fulfilled_task_gives_zero_velocity(self, world, shape):
         """At s = s* and q5 = q5*, far from obstacles: qdot = 0."""

@@ -107,10 +107,10 @@ def test_law_15_through_the_qp_equals_the_closed_form_on_1000_states(world):
         closed = world.controller.step(m)
         command = qp_controller.step(m)
         worst = max(worst, float(np.max(np.abs(command.qdot - closed.qdot))))
-        assert command.mu == pytest.approx(closed.mu, abs=1e-15)
+        assert command.diagnostics["mu"] == pytest.approx(closed.diagnostics["mu"], abs=1e-15)
         det_JT = command.diagnostics["det_JT"]
         assert det_JT == pytest.approx(closed.diagnostics["det_JT"], rel=1e-9)
-        blends += 0.0 < closed.mu < 1.0
+        blends += 0.0 < closed.diagnostics["mu"] < 1.0
     assert worst < 1e-9
     assert blends > 30  # the J_mu term of (15) is exercised
 
@@ -169,7 +169,7 @@ def test_variant_16_through_two_hierarchies_equals_the_closed_form_on_1000_state
         m = world.sensors.measure(q, 0.0, "O0")
         closed = world.controller.step(m)
         worst = max(worst, float(np.max(np.abs(qp_controller.step(m).qdot - closed.qdot))))
-        blends += 0.0 < closed.mu < 1.0
+        blends += 0.0 < closed.diagnostics["mu"] < 1.0
     assert worst < 1e-9
     assert blends > 100
 

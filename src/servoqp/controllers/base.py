@@ -7,7 +7,6 @@ so they all run in the same simulator and the same plots.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Any, NamedTuple, Protocol
@@ -23,7 +22,6 @@ _NO_DIAGNOSTICS: Mapping[str, float] = MappingProxyType({})
 
 class _CommandFields(NamedTuple):
     qdot: FloatArray
-    mu: float = math.nan
     phase: str = ""
     diagnostics: Mapping[str, float] = MappingProxyType({})
     failure: str = ""
@@ -36,7 +34,6 @@ class Command(_CommandFields):
     Attributes:
         qdot: Requested input, one value per input of the robot (the paper's robot: ``[v,
             omega, q1dot, q5dot]``, m/s and rad/s), finite.
-        mu: The blending value used, or NaN where the law has none.
         phase: A short label of the law's phase (``"visual"``, ``"avoidance"``, ...).
         diagnostics: Further named scalars; those of :attr:`Controller.logged` are logged.
         failure: Why the controller could not compute this command (a failed solve; ``qdot``
@@ -51,7 +48,6 @@ class Command(_CommandFields):
     def __new__(
         cls,
         qdot: Any,
-        mu: float = math.nan,
         phase: str = "",
         diagnostics: Mapping[str, float] | None = None,
         failure: str = "",
@@ -61,7 +57,7 @@ class Command(_CommandFields):
         if not (type(qdot) is np.ndarray and qdot.dtype is _FLOAT64 and qdot.ndim == 1):
             qdot = np.asarray(qdot, dtype=np.float64).reshape(-1)
         return super().__new__(
-            cls, qdot, mu, phase,
+            cls, qdot, phase,
             _NO_DIAGNOSTICS if diagnostics is None else diagnostics, failure, unevaluable,
         )  # fmt: skip
 

@@ -144,7 +144,7 @@ class MixedTaskController:
 
     name = "law15"
     distance_reference: DistanceReference = "O0"
-    logged: tuple[str, ...] = ("e_av", "det_JT")
+    logged: tuple[str, ...] = ("mu", "e_av", "det_JT")
 
     def __init__(
         self,
@@ -180,9 +180,9 @@ class MixedTaskController:
         terms = self.terms(measurements)
         return Command(
             qdot=terms.qdot,
-            mu=terms.mu,
             phase=blend_phase(terms.mu),
             diagnostics={
+                "mu": terms.mu,
                 "e_av": terms.e_av_last if terms.mu > 0 else math.nan,
                 "det_JT": float(np.linalg.det(terms.J_T)),
             },

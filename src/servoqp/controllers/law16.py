@@ -105,7 +105,7 @@ class RedundancyController:
 
     name = "law16"
     distance_reference: DistanceReference = "O0"
-    logged: tuple[str, ...] = ()
+    logged: tuple[str, ...] = ("mu",)
 
     def __init__(
         self,
@@ -142,4 +142,4 @@ class RedundancyController:
     def step(self, measurements: Measurements) -> Command:
         """(9) of the two controllers of (16)."""
         terms = self.terms(measurements)
-        return Command(qdot=terms.qdot, mu=terms.mu, phase=blend_phase(terms.mu))
+        return Command(qdot=terms.qdot, phase=blend_phase(terms.mu), diagnostics={"mu": terms.mu})

@@ -97,7 +97,7 @@ class PanPlatformController:
 
     name = "method1"
     distance_reference: DistanceReference = "M"
-    logged: tuple[str, ...] = ("e_pan",)
+    logged: tuple[str, ...] = ("mu", "e_pan")
 
     def __init__(
         self,
@@ -150,7 +150,7 @@ class PanPlatformController:
                 raise ControlError(
                     "method 1: C L_red J_p1 is singular in the final task."
                 ) from exc
-            return Command(qdot=np.append(qdot_p, 0.0), mu=0.0, phase="final")
+            return Command(qdot=np.append(qdot_p, 0.0), phase="final", diagnostics={"mu": 0.0})
 
         obstacle = measurements.obstacle
         d = obstacle.d
@@ -192,7 +192,6 @@ class PanPlatformController:
             phase = "after_avoidance"
         return Command(
             qdot=np.array([v, qdot_reduced[0], qdot_reduced[1], 0.0]),
-            mu=mu,
             phase=phase,
-            diagnostics={"e_pan": e1, "v_ext": v, "alpha_used": alpha, "phi": phi},
+            diagnostics={"mu": mu, "e_pan": e1, "v_ext": v, "alpha_used": alpha, "phi": phi},
         )

@@ -137,12 +137,14 @@ class TaskStackController:
                                 for column in self.active_columns]  # fmt: skip
         self._square = len(self.tasks) == 1  # its one task's det J is logged (J_T of (15))
         self.logged = (
-            tuple(name for name, _ in self._logged_tasks)
+            (("mu",) if self.blend is not None else ())
+            + tuple(name for name, _ in self._logged_tasks)
             + tuple(self._residuals)
             + tuple(self.active_columns)
             + (("det_JT",) if self._square else ())
         )
-        """What the log records of each step: each task's ``||e||`` (``e_<label>``); in a
+        """What the log records of each step: with a blended task, its ``mu``; each task's
+        ``||e||`` (``e_<label>``); in a
         hierarchy, each level's residual ``||A_k qdot + b_k||`` (``r_level<k>``, from 1); what
         of the hard set binds (:attr:`active_columns`); a stack of one task, the determinant of
         its Jacobian where it is square (``det_JT``: ``J_T`` of law (15) for ``paper15-qp``)."""
@@ -201,9 +203,11 @@ class TaskStackController:
             for column, source in self._active_sources:
                 errors[column] = active.get(source, math.nan)
         failure = "" if status == "optimal" else status
+        if self.blend is not None:
+            errors["mu"] = mu
         if self._square:
             errors["det_JT"] = self._determinant(context)
-        return Command(qdot, mu, phase, errors, failure, self._lost(context))
+        return Command(qdot, phase, errors, failure, self._lost(context))
 
     def _lost(self, context: ControlContext) -> str:
         """The tasks that could not be evaluated at this step, and why ("" when none)."""
@@ -237,7 +241,7 @@ class CommandBlend:
         name: The controller's name (a preset's: ``paper16-qp``).
     """
 
-    logged: tuple[str, ...] = ()
+    logged: tuple[str, ...] = ("mu",)
 
     def __init__(
         self,
@@ -275,9 +279,9 @@ class CommandBlend:
             failure = failure or second.failure
             lost = lost or second.unevaluable
         if failure:
-            return Command(qdot=np.zeros(len(qdot)), mu=mu, phase="stopped", failure=failure,
-                           unevaluable=lost)  # fmt: skip
-        return Command(qdot=qdot, mu=mu, phase=blend_phase(mu), unevaluable=lost)
+            return Command(qdot=np.zeros(len(qdot)), phase="stopped", diagnostics={"mu": mu},
+                           failure=failure, unevaluable=lost)  # fmt: skip
+        return Command(qdot=qdot, phase=blend_phase(mu), diagnostics={"mu": mu}, unevaluable=lost)
 
 
 def _located(where: str, type_name: str, exc: Exception) -> str:

@@ -583,9 +583,10 @@ class Simulator:
         ``theta`` in ``(-pi, pi]`` after it, rad); the applied inputs by name, the commanded ones
         (``<input>_cmd``), ``saturated``; with a laser, the closest obstacle's ``d, alpha,
         chi, side``, the true distance from each reference point ``d_true_<name>`` and, with a
-        footprint, its ``clearance``; the law's ``mu`` and its own diagnostics
-        (``Controller.logged``); with a camera, ``e = C (s - s*)`` (with an interaction model),
-        ``feature_error``, ``s``, the depths ``Z`` and ``visible``; ``phase`` last.
+        footprint, its ``clearance``; the law's own terms (:attr:`Controller.logged`: a
+        blend's ``mu``, law (15)'s ``det_JT``, a stack's task errors); with a camera,
+        ``e = C (s - s*)`` (with an interaction model), ``feature_error``, ``s``, the depths
+        ``Z`` and ``visible``; ``fault`` and ``phase`` last.
         """
         inputs = list(self.robot.input_names)
         names = ["t", *self.robot.configuration_names]
@@ -595,7 +596,7 @@ class Simulator:
         if laser is not None:
             names += ["d", "alpha", "chi", "side", *[f"d_true_{r}" for r in laser.references]]
             names += ["clearance"]
-        names += ["mu", *self._logged]
+        names += list(self._logged)
         camera = self.sensors.camera
         if camera is not None:
             n = len(camera.points)
@@ -736,7 +737,9 @@ class Simulator:
             offset = measurements.s - self.interaction.s_star
             return math.sqrt(float(offset @ offset))
         values = [
-            command.diagnostics.get(name, math.nan) for name in self._logged if name != "det_JT"
+            command.diagnostics.get(name, math.nan)
+            for name in self._logged
+            if name.startswith("e_")
         ]
         return float(sum(values)) if values else math.nan
 
@@ -815,7 +818,6 @@ class Simulator:
                 clearance = min(self.footprint.clearance(x, y, theta, o) for o in obstacles)
             values += [nan] * len(laser.references) + [clearance]
         diagnostics = command.diagnostics
-        values.append(command.mu)
         values += [diagnostics.get(name, nan) for name in self._logged]
         camera = self.sensors.camera
         if camera is not None:

@@ -136,7 +136,7 @@ def summarise(scenario: Scenario, result: SimulationResult) -> dict[str, Any]:
             "saturated_fraction": float(np.mean(log["saturated"])) if len(log) else 0.0,
             "min_joint_limit_margin": margin,
             "max_velocity_ratio": ratio,
-            "max_mu": _max(log["mu"]),
+            "max_mu": _max(log["mu"]) if "mu" in log else None,
             "min_abs_det_JT": _min(np.abs(log["det_JT"])) if "det_JT" in log else None,
         }
     )

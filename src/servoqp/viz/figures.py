@@ -521,7 +521,7 @@ def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
         "fig09_trajectory": trajectory_figure(log, ctx, 9),
         "fig10_features": features_figure(log, ctx.intrinsics, ctx.s_star, ctx.title, 10),
     }
-    if np.any(np.isfinite(log["mu"])):
+    if "mu" in log and np.any(np.isfinite(log["mu"])):
         figures["fig11_mu"] = _time_figure(log, ctx, "mu", "mu", 11)
     if "det_JT" in log and np.any(np.isfinite(log["det_JT"])):
         figures["fig12_det_JT"] = _time_figure(
