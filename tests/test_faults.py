@@ -20,8 +20,9 @@ import pytest
 import yaml
 
 from servoqp.config.loader import scenario_from_mapping
+from servoqp.sensors.suite import FAULTS, LOST_FRAME, OUT_OF_IMAGE
 from servoqp.sim.scenario import build_scenario
-from servoqp.sim.simulator import FAULTS, LOST_FRAME, OUT_OF_IMAGE, PHASES
+from servoqp.sim.simulator import PHASES
 from servoqp.sim.summary import summarise
 
 from paper_runs import CONFIGS

@@ -171,7 +171,7 @@ def test_the_blend_on_any_robot_is_the_paper_robot_s(robot):
     """(1 - mu(d)) e_a + mu(d) e_b and its J_mu term from a mounted laser: the paper robot's
     blend of the same tasks from its own laser, to 1e-12 (e and J), inside the blend region."""
     from servoqp.sensors.measurements import Measurements
-    from servoqp.sim.simulator import SensorSuite
+    from servoqp.sensors.suite import SensorSuite
     from servoqp.tasks import BlendedTask, ControlContext, DistanceTask, JointTask
 
     scanner = LaserScanner(max_range=6.0)

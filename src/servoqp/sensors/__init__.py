@@ -1,7 +1,8 @@
 """Sensors: the pinhole camera and its interaction matrices, the 2-D laser range finder.
 
-The laser is the paper robot's, on its base, or one on a frame of any robot
-(:class:`MountedLaser`).
+The camera and the laser sit on frames of any robot (:class:`CameraSensor`,
+:class:`MountedLaser`); :class:`SensorSuite` is what a robot senses at each step, with the
+faults of real sensors.
 """
 
 from servoqp.sensors.camera import (
@@ -24,6 +25,7 @@ from servoqp.sensors.laser import (
     ObstacleReading,
 )
 from servoqp.sensors.mounted import MountedLaser
+from servoqp.sensors.suite import FAULTS, CameraSensor, SensorSuite
 from servoqp.sensors.visual import (
     REDUCED_COLUMNS,
     InteractionMode,
@@ -33,9 +35,11 @@ from servoqp.sensors.visual import (
 )
 
 __all__ = [
+    "FAULTS",
     "REDUCED_COLUMNS",
     "Camera",
     "CameraIntrinsics",
+    "CameraSensor",
     "Circle",
     "ConvexPolygon",
     "InteractionMode",
@@ -50,6 +54,7 @@ __all__ = [
     "ObstacleReading",
     "PointTarget",
     "Projection",
+    "SensorSuite",
     "camera_looking_at",
     "desired_camera_pose",
     "interaction_matrix",

@@ -48,15 +48,10 @@ from servoqp.sensors.camera import Camera, CameraIntrinsics, PointTarget
 from servoqp.sensors.fiducial import MarkerCamera, MarkerDetector, MarkerRenderer, MarkerSpec
 from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner, Obstacle
 from servoqp.sensors.mounted import MountedLaser
+from servoqp.sensors.suite import CameraSensor, SensorSuite
 from servoqp.sensors.visual import InteractionMode, InteractionModel
 from servoqp.sim.scene import Scene
-from servoqp.sim.simulator import (
-    Bounds,
-    CameraSensor,
-    SensorSuite,
-    SimulationParameters,
-    Simulator,
-)
+from servoqp.sim.simulator import Bounds, SimulationParameters, Simulator
 from servoqp.tasks import ControlContext, TaskValue
 
 

@@ -12,8 +12,9 @@ from typing import Any
 
 import numpy as np
 
+from servoqp.sensors.suite import FAULTS
 from servoqp.sim.scenario import Scenario
-from servoqp.sim.simulator import FAULTS, SimulationResult
+from servoqp.sim.simulator import SimulationResult
 
 
 def _finite(value: float) -> float | None:
