@@ -126,9 +126,6 @@ def test_a_paper_scenario_is_told_what_does_not_fit_its_robot(change, expected):
 @pytest.mark.parametrize(
     ("change", "expected"),
     [
-        (lambda d: d.update(controller={"law": "law15"}),
-         "controller.law: law15 is a law of the paper's robot (robot.type: paper); any robot runs "
-         "law: qp"),
         (lambda d: d["sensors"]["laser"].pop("frame"),
          "sensors.laser.frame: the laser's frame on the robot is needed"),
         (lambda d: d["initial"].update(base_pose=[0.0, 0.0, 0.0]),

@@ -157,6 +157,9 @@ class TestLaw15:
             def q5(self, q):
                 return PAPER.q5(q)
 
+            def require_q5(self, law):
+                return PAPER.require_q5(law)
+
         with pytest.raises(ControlError, match="J_T is singular"):
             MixedTaskController(Frozen(), interaction, self.params).step(m)  # type: ignore[arg-type]
         assert np.all(

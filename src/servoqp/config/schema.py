@@ -646,7 +646,9 @@ class SensorsConfig(StrictModel):
 
 
 PAPER_LAWS = ("method1", "law15", "law16", "paper15-qp", "paper16-qp", "hqp")
-"""The laws written for the paper's robot (eq. (1)); any robot runs ``law: qp``."""
+"""The laws written for the paper's robot (eq. (1)): they run on any robot of its shape
+(:class:`~servoqp.robot.PaperShape`; a pan platform takes ``method1``); any robot runs
+``law: qp``."""
 
 
 class ScenarioConfig(StrictModel):
@@ -752,11 +754,6 @@ class ScenarioConfig(StrictModel):
             if self.scene.target is None:
                 raise ValueError("scene.target: the paper's robot servoes on a target; give one")
             return self
-        if self.controller.law in PAPER_LAWS:
-            raise ValueError(
-                f"controller.law: {self.controller.law} is a law of the paper's robot "
-                "(robot.type: paper); any robot runs law: qp, its tasks and constraints"
-            )
         for key, sensor in (("camera", self.sensors.camera), ("laser", self.sensors.laser)):
             if sensor is not None and sensor.frame is None:
                 raise ValueError(f"sensors.{key}.frame: the {key}'s frame on the robot is needed")

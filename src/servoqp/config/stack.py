@@ -29,7 +29,8 @@ from servoqp.constraints import CONSTRAINTS
 from servoqp.constraints.field_of_view import FieldOfView, FrameFieldOfView
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.qp.sources import BoundsSource, InequalitySource
-from servoqp.sensors.camera import CameraIntrinsics, in_paper_axes
+from servoqp.robot.kinematics import in_paper_axes
+from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon
 from servoqp.sensors.visual import InteractionModel
 from servoqp.tasks import TASKS, Task

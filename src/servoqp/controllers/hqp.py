@@ -45,6 +45,7 @@ def hqp(
     ``avoidance`` phase while an obstacle is within ``d_influence``.
     """
     p = params if params is not None else HQPConfig()
+    shape.require_q5("hqp")
     damper = ObstacleDamper(p.d_influence, p.d_security, p.xi)
     hard = [damper.inequality] + ([field_of_view.inequality] if field_of_view else [])
     tasks: list[Task] = []

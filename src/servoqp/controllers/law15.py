@@ -153,6 +153,7 @@ class MixedTaskController:
         params: Law15Config | None = None,
     ) -> None:
         params = params if params is not None else Law15Config()
+        shape.require_q5("law15")
         self.shape = shape
         self.interaction = interaction
         self.params = params

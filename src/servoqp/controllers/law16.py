@@ -114,6 +114,7 @@ class RedundancyController:
         params: Law16Config | None = None,
     ) -> None:
         params = params if params is not None else Law16Config()
+        shape.require_q5("law16")
         self.shape = shape
         self.interaction = interaction
         self.params = params

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -125,6 +126,10 @@ class PanPlatformController:
         self._avoidance_done = False
         self._final = False
 
+    def _inputs(self, pan: Any) -> FloatArray:
+        """``(v, omega, q1dot)``, and ``q5dot = 0`` where the robot has ``q5``."""
+        return np.append(pan, 0.0) if self.shape.has_q5 else np.asarray(pan, dtype=np.float64)
+
     def linear_velocity(self, t: float, d: float) -> float:
         """The externally defined ``v``: start-up ramp, lowered near obstacles, m/s."""
         p = self.params
@@ -150,7 +155,7 @@ class PanPlatformController:
                 raise ControlError(
                     "method 1: C L_red J_p1 is singular in the final task."
                 ) from exc
-            return Command(qdot=np.append(qdot_p, 0.0), phase="final", diagnostics={"mu": 0.0})
+            return Command(qdot=self._inputs(qdot_p), phase="final", diagnostics={"mu": 0.0})
 
         obstacle = measurements.obstacle
         d = obstacle.d
@@ -191,7 +196,7 @@ class PanPlatformController:
         elif self._avoidance_done:
             phase = "after_avoidance"
         return Command(
-            qdot=np.array([v, qdot_reduced[0], qdot_reduced[1], 0.0]),
+            qdot=self._inputs([v, qdot_reduced[0], qdot_reduced[1]]),
             phase=phase,
             diagnostics={"mu": mu, "e_pan": e1, "v_ext": v, "alpha_used": alpha, "phi": phi},
         )

@@ -37,7 +37,7 @@ def paper16_qp(
     """
     p = params if params is not None else Paper16QPConfig()
     q_star = np.array(arm_target(p))
-    arm = [shape.q1_index, shape.q5_index]
+    arm = [shape.q1_index, shape.require_q5("paper16-qp")]
 
     def g_vs(context: ControlContext) -> FloatArray:
         return np.concatenate(([0.0, 0.0], context.q[arm] - q_star))

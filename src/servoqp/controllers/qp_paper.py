@@ -49,6 +49,7 @@ def paper15_qp(
         params: Gains, envelopes and the QP backend of law (15) (the schema's).
     """
     params = params if params is not None else Paper15QPConfig()
+    shape.require_q5("paper15-qp")
     return TaskStackController(
         shape.robot, [law15_task(interaction, params)], mode="weighted", solver=params.solver,
         damping=0.0, refine=True, name="paper15-qp",

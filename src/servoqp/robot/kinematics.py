@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from servoqp._validation import FloatArray
+from servoqp.exceptions import SensorConfigError
 
 REFERENCE_FRAMES = {
     "local": pin.LOCAL,
@@ -88,3 +89,25 @@ class Kinematics(Protocol):
 
     def velocity_limits(self) -> FloatArray:
         """``|u_i|`` bounds (nu,), ``inf`` where none."""
+
+
+CameraAxes = str
+"""A camera frame's ``x`` and ``y`` (``z`` is the optical axis in both): ``paper`` (x left,
+y up: docs/conventions.md) or ``opencv`` (x right, y down)."""
+
+REDUCED_SIGNS: dict[str, FloatArray] = {
+    "paper": np.array([1.0, 1.0, 1.0]),
+    "opencv": np.array([-1.0, 1.0, -1.0]),
+}
+"""``(V_x, V_z, Omega_y)`` in the paper's axes from those of a frame with these axes."""
+
+
+def in_paper_axes(pose: FloatArray, axes: CameraAxes) -> FloatArray:
+    """A camera pose (4x4) with the paper's axes: an OpenCV frame turned by pi about ``z``."""
+    if axes == "paper":
+        return pose
+    if axes != "opencv":
+        raise SensorConfigError(f"camera axes must be 'paper' or 'opencv', got {axes!r}.")
+    turned = np.array(pose, dtype=np.float64, copy=True)
+    turned[:3, :2] = -turned[:3, :2]
+    return turned

@@ -185,28 +185,6 @@ def desired_camera_pose(target: PointTarget, facing: float, distance: float) -> 
     return camera_looking_at(target.center + d * direction, facing + math.pi)
 
 
-CameraAxes = str
-"""A camera frame's ``x`` and ``y`` (``z`` is the optical axis in both): ``paper`` (x left,
-y up: docs/conventions.md) or ``opencv`` (x right, y down)."""
-
-REDUCED_SIGNS: dict[str, FloatArray] = {
-    "paper": np.array([1.0, 1.0, 1.0]),
-    "opencv": np.array([-1.0, 1.0, -1.0]),
-}
-"""``(V_x, V_z, Omega_y)`` in the paper's axes from those of a frame with these axes."""
-
-
-def in_paper_axes(pose: FloatArray, axes: CameraAxes) -> FloatArray:
-    """A camera pose (4x4) with the paper's axes: an OpenCV frame turned by pi about ``z``."""
-    if axes == "paper":
-        return pose
-    if axes != "opencv":
-        raise SensorConfigError(f"camera axes must be 'paper' or 'opencv', got {axes!r}.")
-    turned = np.array(pose, dtype=np.float64, copy=True)
-    turned[:3, :2] = -turned[:3, :2]
-    return turned
-
-
 class Camera:
     """A pinhole camera: projects world points into normalised and pixel coordinates.
 

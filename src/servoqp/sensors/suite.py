@@ -19,7 +19,8 @@ import numpy as np
 
 from servoqp._validation import FloatArray, all_finite
 from servoqp.exceptions import ConfigError
-from servoqp.sensors.camera import Camera, in_paper_axes
+from servoqp.robot.kinematics import in_paper_axes
+from servoqp.sensors.camera import Camera
 from servoqp.sensors.fiducial import JUMPED, NOT_DETECTED, MarkerCamera
 from servoqp.sensors.laser import NoObstacle, Obstacle
 from servoqp.sensors.measurements import FeatureFilter, Measurements

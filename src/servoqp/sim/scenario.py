@@ -42,7 +42,7 @@ from servoqp.controllers.qp_law16 import paper16_qp
 from servoqp.controllers.qp_paper import paper15_qp
 from servoqp.controllers.stack import build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError, did_you_mean
-from servoqp.robot import AddedFrame, PaperShape, RobotModel, Wheels, load_robot
+from servoqp.robot import AddedFrame, PaperShape, RobotModel, ShapeFrames, Wheels, load_robot
 from servoqp.robot.paper_shape import laser_references
 from servoqp.sensors.camera import Camera, CameraIntrinsics, PointTarget
 from servoqp.sensors.fiducial import MarkerCamera, MarkerDetector, MarkerRenderer, MarkerSpec
@@ -97,8 +97,11 @@ class Scenario:
 
         A :class:`~servoqp.robot.PaperShape`: what the paper's closed forms need.
         """
+        camera = self.sensors.camera
         try:
-            return PaperShape(self.robot)
+            if camera is None:
+                return PaperShape(self.robot)
+            return PaperShape(self.robot, ShapeFrames.of(self.robot, camera.frame, camera.axes))
         except ServoqpError:
             return None
 
@@ -266,7 +269,10 @@ def build_controller(
     if interaction is None:
         raise ConfigError(f"controller.law: {c.law} servos the camera on scene.target; give one.")
     try:
-        shape = PaperShape(robot)
+        frames = ShapeFrames.of(robot, *(env.camera[0::2] if env.camera is not None else ()))
+        shape = PaperShape(robot, frames)
+        if not isinstance(c, Method1Config):
+            shape.require_q5(c.law)
     except ServoqpError as exc:
         raise ConfigError(f"controller.law: {c.law}: {exc}") from None
     if isinstance(c, Method1Config):
@@ -362,7 +368,7 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
             image_noise_px=sim.image_noise_px, seed=sim.seed + 1, axes=camera[2],
         )  # fmt: skip
         marker = _marker_camera(config, pinhole, scene.target.points, scene)
-    laser = _laser_on(config, robot, q0)
+    laser = _laser_on(config, robot, q0, camera)
     sensors = SensorSuite(
         robot, obstacles, camera=seen, laser=laser, joint_noise_std=sim.joint_noise_std,
         noisy_coordinates=[robot.configuration_index(n) for n in robot.joint_names],
@@ -432,16 +438,23 @@ def _camera_on(
     return frame, CameraIntrinsics(**c.intrinsics.model_dump()), axes
 
 
-def _laser_on(config: ScenarioConfig, robot: RobotModel, q0: FloatArray) -> MountedLaser | None:
+def _laser_on(
+    config: ScenarioConfig,
+    robot: RobotModel,
+    q0: FloatArray,
+    camera: tuple[str, CameraIntrinsics, str] | None,
+) -> MountedLaser | None:
     """``sensors.laser`` on the robot, or ``None``.
 
-    On a frame it names, measuring from its ``reference_point``. Where it names none: the
-    laser the robot's description names, its measurements in the description's base frame
-    ``F_M``, from ``M`` (the base frame's origin) and, on a robot of the paper's shape, from
-    ``O0`` (the joint-1 axis); their ``J_d`` the closed form of eq. (13).
+    On a frame it names, measuring from its ``reference_point`` (``P``) and, under a law of the
+    paper (on a robot of its shape), from ``M`` and ``O0`` too, as the law asks. Where it names
+    none: the laser the robot's description names, its measurements in the description's base
+    frame ``F_M``, from ``M`` (the base frame's origin) and ``O0`` (the joint-1 axis); their
+    ``J_d`` the closed form of eq. (13).
 
     Raises:
-        ConfigError: a frame the robot has not, or one that is not level.
+        ConfigError: a frame the robot has not, one that is not level, or (under a law of the
+            paper) one that is not on the base.
     """
     mounted = config.sensors.laser
     if mounted is None:
@@ -449,9 +462,14 @@ def _laser_on(config: ScenarioConfig, robot: RobotModel, q0: FloatArray) -> Moun
     scanner = _scanner(mounted, config.simulation.seed)
     try:
         if mounted.frame is not None:
+            point = mounted.reference_point or (0.0, 0.0)
+            references = {"P": point}
+            if not isinstance(config.controller, TaskStackConfig):  # a law of the paper
+                law = str(config.controller.law)
+                references.update(_base_points(robot, mounted.frame, camera, law))
             laser = MountedLaser(
-                robot, mounted.frame, scanner, mounted.window,
-                mounted.reference_point or (0.0, 0.0), min_echoes=mounted.min_echoes,
+                robot, mounted.frame, scanner, mounted.window, references=references,
+                min_echoes=mounted.min_echoes,
             )  # fmt: skip
         else:
             named = robot.named_frames
@@ -472,6 +490,42 @@ def _laser_on(config: ScenarioConfig, robot: RobotModel, q0: FloatArray) -> Moun
     except ServoqpError as exc:
         raise ConfigError(f"sensors.laser: {exc}") from None
     return laser
+
+
+def _base_points(
+    robot: RobotModel, frame: str, camera: tuple[str, CameraIntrinsics, str] | None, law: str
+) -> dict[str, tuple[float, float]]:
+    """``M`` and ``O0`` in a laser frame on the base, for a law of the paper (by those names).
+
+    Raises:
+        ConfigError: a robot not of the paper's shape, or a laser not fixed to its base, or
+            turned from its axes (the laws read the obstacle's direction in ``F_M``).
+    """
+    try:
+        shape = PaperShape(robot, ShapeFrames.of(robot, *(camera[0::2] if camera else ())))
+    except ServoqpError as exc:
+        raise ConfigError(f"controller.law: {law}: {exc}") from None
+    model = robot.model
+    if model.frames[robot.frame_id(frame)].parentJoint != 1:
+        raise ConfigError(
+            f"sensors.laser.frame: '{frame}' moves with joint "
+            f"'{model.names[model.frames[robot.frame_id(frame)].parentJoint]}'; the paper's laws "
+            "measure d with a laser fixed to the base."
+        )
+    base = robot.frame_placement(robot.neutral(), shape.frames.base)
+    laser = base.actInv(robot.frame_placement(robot.neutral(), frame))
+    yaw = math.atan2(laser.rotation[1, 0], laser.rotation[0, 0])
+    if abs(yaw) > 1e-9:
+        raise ConfigError(
+            f"sensors.laser.frame: '{frame}' is turned {math.degrees(yaw):.3g} deg from the "
+            f"base's x axis; the paper's laws read the obstacle's direction in the base's axes "
+            f"('{shape.frames.base}'): choose a frame aligned with them."
+        )
+    points = {"M": np.zeros(3), "O0": np.array([shape.parameters.Dx, 0.0, 0.0])}
+    return {
+        name: (float(p[0]), float(p[1]))
+        for name, p in ((name, laser.actInv(point)) for name, point in points.items())
+    }
 
 
 def _check_tasks(

@@ -22,8 +22,8 @@ import numpy as np
 from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError, ControlError
 from servoqp.robot import RobotModel
+from servoqp.robot.kinematics import REDUCED_SIGNS
 from servoqp.robot.paper_shape import REDUCED_TWIST_ROWS
-from servoqp.sensors.camera import REDUCED_SIGNS
 from servoqp.sensors.measurements import Measurements
 from servoqp.terms import Equality, Objective
 

@@ -47,7 +47,7 @@ import numpy as np
 
 from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError
-from servoqp.sensors.camera import CameraAxes, in_paper_axes
+from servoqp.robot.kinematics import CameraAxes, in_paper_axes
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.visual import InteractionModel, pan_selector
 from servoqp.tasks.base import ControlContext, Task, TaskValue

@@ -580,6 +580,7 @@ def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figur
         return robot_figures(scenario, result)
     robot = scenario.robot
     limits = scenario.params.bounds.limits.tolist() if scenario.params.bounds else []
+    inputs = PAPER_INPUTS[: len(robot.input_names)]
     ctx = FigureContext(
         law=scenario.config.controller.law,
         scene=scenario.scene,
@@ -589,13 +590,43 @@ def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figur
         footprint=Footprint(robot.footprint) if robot.footprint is not None else None,
         intrinsics=camera.intrinsics,
         s_star=interaction.s_star,
-        bounds=dict(zip(robot.input_names, limits, strict=False)),
+        bounds=dict(zip(inputs, limits, strict=False)),
         title=scenario.config.name,
         robot=shape,
         levels=hierarchy_levels(scenario.controller),
         active=getattr(scenario.controller, "active_columns", None),
     )
-    return paper_figures(result.log, ctx)
+    return paper_figures(paper_log(result.log, shape), ctx)
+
+
+PAPER_INPUTS = ("v", "omega", "q1dot", "q5dot")
+"""The paper's names of the inputs of a robot of its shape, in order."""
+
+
+def paper_log(log: SimulationLog, shape: PaperShape) -> SimulationLog:
+    """The log with the paper's names for what a robot of its shape logs under its own.
+
+    ``q1`` and ``q5`` (the paper's angles, :meth:`~servoqp.robot.PaperShape.state`; ``q5 = 0``
+    on a pan platform) and the inputs ``q1dot``, ``q5dot`` (and ``_cmd``), where the robot's
+    joints have other names (a pan head's ``q_pan_joint``); the log itself where it has them.
+    """
+    robot = shape.robot
+    extra: dict[str, FloatArray] = {}
+    if "q1" not in log or "q5" not in log:
+        states = np.array([shape.state(q) for q in log.block(robot.configuration_names)])
+        states = states.reshape(-1, 5)
+        extra["q1"], extra["q5"] = states[:, 3], states[:, 4]
+    for own, paper in zip(robot.input_names, PAPER_INPUTS, strict=False):
+        for suffix in ("", "_cmd"):
+            if f"{paper}{suffix}" not in log:
+                extra[f"{paper}{suffix}"] = log[f"{own}{suffix}"]
+    if not shape.has_q5:
+        for suffix in ("", "_cmd"):
+            extra[f"q5dot{suffix}"] = np.zeros(len(log))
+    if not extra:
+        return log
+    data = np.column_stack([log.data, *extra.values()])
+    return SimulationLog((*log.columns, *extra), data)
 
 
 def hierarchy_levels(controller: object) -> tuple[tuple[str, tuple[str, ...]], ...]:
