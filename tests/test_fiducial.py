@@ -143,7 +143,9 @@ def test_method2_servoes_on_what_the_detector_found():
 def test_detection_is_refused_where_it_cannot_render():
     data = yaml.safe_load((ROOT / "configs" / "pioneer_pan.yaml").read_text())
     data["sensors"]["camera"]["features"] = "detection"
-    with pytest.raises(ConfigError, match="features: detection renders the paper robot's"):
+    with pytest.raises(
+        ConfigError, match=r"features: detection renders the marker of scene\.target"
+    ):
         build_scenario(scenario_from_mapping(data, "pioneer"), ROOT / "configs")
     data = yaml.safe_load((ROOT / "configs" / "paper_method2.yaml").read_text())
     data["sensors"]["camera"] = {"features": "detection", "marker": {"dictionary": "DICT_9"}}
@@ -256,8 +258,20 @@ def test_detect_reads_a_folder_of_photographs_and_a_video(method2, tmp_path):
     assert "neither a camera index, a video file nor a folder of images" in wrong.stderr
 
 
-def test_run_frames_writes_the_camera_s_images_with_what_was_measured(tmp_path):
+def video_frames(path):
+    """Every frame of a video file, as OpenCV reads it."""
     import cv2
+
+    video = cv2.VideoCapture(str(path))
+    frames = []
+    while True:
+        ok, frame = video.read()
+        if not ok:
+            return frames
+        frames.append(frame)
+
+
+def test_run_frames_writes_the_camera_s_images_with_what_was_measured(tmp_path):
 
     from test_run_outputs import servoqp
 
@@ -270,13 +284,7 @@ def test_run_frames_writes_the_camera_s_images_with_what_was_measured(tmp_path):
                      "--no-figures")  # fmt: skip
     assert result.returncode == 0, result.stderr
     assert "camera.mp4" in result.stdout
-    video = cv2.VideoCapture(str(tmp_path / "run" / "camera.mp4"))
-    frames = []
-    while True:
-        ok, frame = video.read()
-        if not ok:
-            break
-        frames.append(frame)
+    frames = video_frames(tmp_path / "run" / "camera.mp4")
     assert len(frames) == 30  # 3 s at 10 Hz
     assert frames[0].shape == (480, 640, 3)
     b, g, r = (frames[0][..., i].astype(int) for i in range(3))
@@ -319,3 +327,48 @@ def test_opencv_s_own_console_lines_are_kept_out():
     assert result.stderr.strip().splitlines() == [
         "error: detect 97: OpenCV cannot open the camera 97."
     ]
+
+
+def test_tiago_s_head_camera_servoes_on_detections_as_on_the_projection():
+    """The camera from pixels on any robot: TIAGo's head camera (OpenCV axes, its intrinsics)
+    renders the marker and detects it at 30 Hz; the stack ends where it ends on the exact
+    projection, within 5 mm, its true error as small."""
+    from pathlib import Path
+
+    from servoqp.config.loader import load_scenario
+    from servoqp.runs.runner import run_scenario
+    from servoqp.sim.scenario import build_scenario
+
+    ends = {}
+    for name in ("tiago_pan_camera_detection", "tiago_pan_camera"):
+        path = Path(__file__).resolve().parent.parent / "configs" / f"{name}.yaml"
+        built = build_scenario(load_scenario(path), path.parent, path)
+        output = run_scenario(built)
+        assert output.result.status == "completed", output.result.message
+        camera, q = built.sensors.camera, output.result.final_q
+        true = camera.camera.project(camera.pose(q), camera.points).s
+        ends[name] = (q[:2], float(np.linalg.norm(true - built.interaction.s_star)))
+        if name == "tiago_pan_camera_detection":
+            assert built.sensors.marker is not None  # the features are detections
+            assert output.summary["metrics"]["fault_steps"] == 0
+            assert np.all(output.result.log["feature_age"] <= 0.02 + 1e-12)  # 30 Hz
+    (detected, error), (projected, reference) = ends.values()
+    assert np.linalg.norm(detected - projected) < 5e-3
+    assert error < 1e-3
+    assert reference < 1e-3
+
+
+def test_run_frames_writes_any_robot_s_camera_images(tmp_path):
+    """``--frames`` on TIAGo: its head camera's frames (its own resolution), as it saw them."""
+
+    from test_run_outputs import servoqp
+
+    config = ROOT / "configs" / "tiago_pan_camera_detection.yaml"
+    result = servoqp("run", config, "--out", tmp_path / "run", "--frames", "--quiet",
+                     "--no-figures", "--duration", "1.0")  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    frames = video_frames(tmp_path / "run" / "camera.mp4")
+    assert len(frames) == 34  # a frame every round(1 / (30 Hz x 0.01 s)) = 3 of the 100 steps
+    assert frames[0].shape == (480, 640, 3)
+    b, g, r = (frames[0][..., i].astype(int) for i in range(3))
+    assert ((g > 150) & (r < 120) & (b < 120)).sum() > 20  # the detected corners, green

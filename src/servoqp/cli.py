@@ -409,13 +409,10 @@ def run(
             raise ServoqpError(f"--viewer {chosen}: {meshes}")
     if realtime and chosen != "meshcat":
         raise click.UsageError("--realtime paces the live viewer: give it with --viewer meshcat.")
-    from servoqp.config.schema import URDFRobotConfig
-
-    on_urdf = isinstance(scenario.config.robot, URDFRobotConfig)
-    if frames and (scenario.interaction is None or on_urdf):
+    if frames and (scenario.interaction is None or scenario.sensors.camera is None):
         raise ServoqpError(
-            f"--frames: {config} is not a scenario of the paper's robot and its target (the "
-            "frames render the target's marker)."
+            f"--frames: {config} has no camera on a target (scene.target, sensors.camera): the "
+            "frames render the target's marker as the camera sees it."
         )
     figures = scenario.config.outputs.figures and not no_figures
     live = None

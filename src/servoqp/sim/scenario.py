@@ -324,13 +324,6 @@ def build_scenario(
     """
     where = str(source) if source is not None else "scenario"
     base = base_dir if base_dir is not None else Path.cwd()
-    camera = config.sensors.camera
-    urdf = isinstance(config.robot, URDFRobotConfig)
-    if urdf and camera is not None and camera.features == "detection":
-        raise ConfigError(
-            f"{where}: sensors.camera.features: detection renders the paper robot's target "
-            "square as a marker; on any robot, use projection."
-        )
     if robot is None:
         robot = _load_model(config, base, where)
     try:
@@ -352,6 +345,13 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
     camera = _camera_on(config, robot)
     height = 0.0 if camera is None else float(robot.frame_pose(q0, camera[0])[2, 3])
     scene = _scene(config, height)
+    c = config.sensors.camera
+    if c is not None and c.features == "detection" and scene.target is None:
+        raise ConfigError(
+            "sensors.camera.features: detection renders the marker of scene.target, and this "
+            "scenario has none (a camera task's points are no marker): give scene.target, or "
+            "use projection"
+        )
     obstacles = list(scene.obstacles)
     interaction = None
     seen = None
