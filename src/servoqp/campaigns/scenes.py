@@ -23,9 +23,8 @@ from scipy import ndimage
 
 from servoqp.campaigns.spec import PASSAGE_CELL, PASSAGE_MARGIN, CampaignSpec
 from servoqp.config.loader import load_yaml, scenario_from_mapping
-from servoqp.exceptions import ConfigError, ServoqpError
-from servoqp.robot import PaperShape
-from servoqp.sim.scenario import build_scenario
+from servoqp.exceptions import ConfigError
+from servoqp.sim.scenario import build_scenario, read_shape
 
 BASE_RADIUS = 0.51
 """The radius of a circle about the paper robot's footprint (0.62 x 0.58 m about its axle), m."""
@@ -113,12 +112,13 @@ class SceneSampler:
         self.base = dict(data)
         self.base_file = base_file
         self._scenario = build_scenario(config, base_file.parent, base_file)
-        try:
-            self._shape = PaperShape(self._scenario.robot)
-        except ServoqpError as exc:
+        shape = self._scenario.shape
+        if shape is None:  # why it is not: the reading without a camera
             raise ConfigError(
-                f"{base_file}: a campaign draws its scenes for a robot of the paper's shape: {exc}"
-            ) from None
+                f"{base_file}: a campaign draws its scenes for a robot of the paper's shape: "
+                f"{read_shape(self._scenario.robot, None)}"
+            )
+        self._shape = shape
         target = config.scene.target
         self.side = target.side
         self.desired_distance = target.desired_distance

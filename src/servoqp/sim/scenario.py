@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -72,6 +71,8 @@ class Scenario:
             where the scene has one.
         base_dir: The directory the scenario's relative paths are resolved against.
         package_dirs: Where the viewer looks for ``package://`` meshes.
+        shape: The robot read as the paper's shape (:class:`~servoqp.robot.PaperShape`: what
+            the paper's closed forms need), or ``None`` if it is not of it.
     """
 
     config: ScenarioConfig
@@ -85,25 +86,12 @@ class Scenario:
     interaction: InteractionModel | None = None
     base_dir: Path = field(default_factory=Path.cwd)
     package_dirs: list[Path] = field(default_factory=list)
+    shape: PaperShape | None = None
 
     @property
     def name(self) -> str:
         """The scenario's name."""
         return self.config.name
-
-    @cached_property
-    def shape(self) -> PaperShape | None:
-        """The robot read as the paper's shape, or ``None`` if it is not of it.
-
-        A :class:`~servoqp.robot.PaperShape`: what the paper's closed forms need.
-        """
-        camera = self.sensors.camera
-        try:
-            if camera is None:
-                return PaperShape(self.robot)
-            return PaperShape(self.robot, ShapeFrames.of(self.robot, camera.frame, camera.axes))
-        except ServoqpError:
-            return None
 
     @property
     def task_labels(self) -> list[str]:
@@ -254,6 +242,7 @@ def build_controller(
     robot: RobotModel,
     interaction: InteractionModel | None,
     env: BuildEnvironment,
+    shape: PaperShape | ServoqpError,
 ) -> Controller:
     """The controller of a scenario's ``controller``: a task stack, or a closed-form law.
 
@@ -262,6 +251,9 @@ def build_controller(
 
     Raises:
         ConfigError: a law the robot or the scene cannot take, saying what is missing.
+
+    ``shape`` is the robot read as the paper's shape, or why it is not of it
+    (:func:`read_shape`).
     """
     c = config.controller
     if isinstance(c, TaskStackConfig):
@@ -269,8 +261,8 @@ def build_controller(
     if interaction is None:
         raise ConfigError(f"controller.law: {c.law} servos the camera on scene.target; give one.")
     try:
-        frames = ShapeFrames.of(robot, *(env.camera[0::2] if env.camera is not None else ()))
-        shape = PaperShape(robot, frames)
+        if isinstance(shape, ServoqpError):
+            raise shape
         if not isinstance(c, Method1Config):
             shape.require_q5(c.law)
     except ServoqpError as exc:
@@ -368,7 +360,8 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
             image_noise_px=sim.image_noise_px, seed=sim.seed + 1, axes=camera[2],
         )  # fmt: skip
         marker = _marker_camera(config, pinhole, scene.target.points, scene)
-    laser = _laser_on(config, robot, q0, camera)
+    shape = read_shape(robot, camera)
+    laser = _laser_on(config, robot, q0, shape)
     sensors = SensorSuite(
         robot, obstacles, camera=seen, laser=laser, joint_noise_std=sim.joint_noise_std,
         noisy_coordinates=[robot.configuration_index(n) for n in robot.joint_names],
@@ -392,7 +385,7 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
         target_camera=None if interaction is None else (camera[0], camera[2]),  # type: ignore[index]
         velocity_limits=input_bounds(config, robot),
     )  # fmt: skip
-    controller = build_controller(config, robot, interaction, env)
+    controller = build_controller(config, robot, interaction, env, shape)
     if isinstance(controller, PanPlatformController) and controller.shape.q5(q0) != 0.0:
         raise ConfigError("initial.joints_deg.q5 must be 0 for method 1 (q5 is locked).")
     _check_tasks(controller, robot, obstacles, seen, laser, q0)
@@ -408,7 +401,7 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
     packages += list(Path(robot.source).parents)
     return Scenario(
         config, source, robot, scene, sensors, controller, params, q0, interaction, base,
-        packages,
+        packages, None if isinstance(shape, ServoqpError) else shape,
     )  # fmt: skip
 
 
@@ -442,9 +435,9 @@ def _laser_on(
     config: ScenarioConfig,
     robot: RobotModel,
     q0: FloatArray,
-    camera: tuple[str, CameraIntrinsics, str] | None,
+    shape: PaperShape | ServoqpError,
 ) -> MountedLaser | None:
-    """``sensors.laser`` on the robot, or ``None``.
+    """``sensors.laser`` on the robot, or ``None`` (``shape``: :func:`read_shape`).
 
     On a frame it names, measuring from its ``reference_point`` (``P``) and, under a law of the
     paper (on a robot of its shape), from ``M`` and ``O0`` too, as the law asks. Where it names
@@ -466,7 +459,7 @@ def _laser_on(
             references = {"P": point}
             if not isinstance(config.controller, TaskStackConfig):  # a law of the paper
                 law = str(config.controller.law)
-                references.update(_base_points(robot, mounted.frame, camera, law))
+                references.update(_base_points(robot, mounted.frame, shape, law))
             laser = MountedLaser(
                 robot, mounted.frame, scanner, mounted.window, references=references,
                 min_echoes=mounted.min_echoes,
@@ -478,7 +471,8 @@ def _laser_on(
                     "sensors.laser.frame: the robot's description names no laser on its base; "
                     "give it."
                 )
-            shape = PaperShape(robot)
+            if isinstance(shape, ServoqpError):
+                raise shape
             laser = MountedLaser(
                 robot, named["base"], scanner, mounted.window,
                 mount=shape.parameters.laser_mount, references=laser_references(shape),
@@ -492,8 +486,21 @@ def _laser_on(
     return laser
 
 
+def read_shape(
+    robot: RobotModel, camera: tuple[str, CameraIntrinsics, str] | None
+) -> PaperShape | ServoqpError:
+    """The robot read as the paper's shape, with its camera (frame, axes); else why it is not.
+
+    Read once per scenario: the laser, the controller and the figures share it.
+    """
+    try:
+        return PaperShape(robot, ShapeFrames.of(robot, *(camera[0::2] if camera else ())))
+    except ServoqpError as exc:
+        return exc
+
+
 def _base_points(
-    robot: RobotModel, frame: str, camera: tuple[str, CameraIntrinsics, str] | None, law: str
+    robot: RobotModel, frame: str, shape: PaperShape | ServoqpError, law: str
 ) -> dict[str, tuple[float, float]]:
     """``M`` and ``O0`` in a laser frame on the base, for a law of the paper (by those names).
 
@@ -501,10 +508,8 @@ def _base_points(
         ConfigError: a robot not of the paper's shape, or a laser not fixed to its base, or
             turned from its axes (the laws read the obstacle's direction in ``F_M``).
     """
-    try:
-        shape = PaperShape(robot, ShapeFrames.of(robot, *(camera[0::2] if camera else ())))
-    except ServoqpError as exc:
-        raise ConfigError(f"controller.law: {law}: {exc}") from None
+    if isinstance(shape, ServoqpError):
+        raise ConfigError(f"controller.law: {law}: {shape}") from None
     model = robot.model
     if model.frames[robot.frame_id(frame)].parentJoint != 1:
         raise ConfigError(
