@@ -57,6 +57,9 @@ class Kinematics(Protocol):
     def frame_jacobian(self, q: Any, frame: str, reference: str = "local") -> FloatArray:
         """6 x nu: inputs to the frame's twist ``(v, omega)`` in ``reference``."""
 
+    def frame_jacobian_rows(self, q: Any, frame: str, rows: tuple[int, ...]) -> FloatArray:
+        """Rows of the LOCAL frame Jacobian over the inputs (``len(rows) x nu``)."""
+
     def frame_kinematics(self, q: Any, frame: str) -> tuple[pin.SE3, FloatArray]:
         """``T_world_frame`` (read it, do not keep it) and the LOCAL Jacobian, in one call."""
 

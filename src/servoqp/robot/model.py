@@ -167,6 +167,7 @@ class RobotModel:
         }
         self._placed: bytes | None = None
         self._frame_ids: dict[str, int] = {}
+        self._gathers: dict[tuple[int, ...], np.ndarray] = {}  # of frame_jacobian_rows
         self._posture_v = self._joint_velocity_indices()
         self._posture_iv = np.array([v for _, v, _ in self._posture_v], dtype=int)
         posture_inputs = [self._input_of_velocity[v] for _, v, _ in self._posture_v]
@@ -596,6 +597,27 @@ class RobotModel:
         frame_id = self.frame_id(frame)
         self._placements(q)
         return np.asarray(self._frame_jacobian(frame_id, REFERENCE_FRAMES[reference]))
+
+    def frame_jacobian_rows(self, q: Any, frame: str, rows: tuple[int, ...]) -> FloatArray:
+        """``rows`` of the LOCAL frame Jacobian over the inputs (``len(rows) x nu``).
+
+        A camera's ``(V_x, V_z, Omega_y)`` (rows 0, 2, 4) at every control step: the entries are
+        taken from Pinocchio's Jacobian in one gather (indices kept per rows), not by selecting
+        columns then rows.
+        """
+        frame_id = self.frame_id(frame)
+        self._placements(q)
+        if self._input_matrix is not None or self.nv == 1:  # the wheels mix the velocities
+            return np.asarray(self._frame_jacobian(frame_id, pin.LOCAL)[list(rows)])
+        flat = self._gathers.get(rows)
+        if flat is None:
+            columns = range(self.nv) if self._input_columns is None else self._input_columns
+            flat = np.array([row * self.nv + int(c) for row in rows for c in columns])
+            self._gathers[rows] = flat
+        local = pin.getFrameJacobian(self.model, self.data, frame_id, pin.LOCAL)
+        if not local.flags.c_contiguous:
+            local = np.ascontiguousarray(local)
+        return np.asarray(local.take(flat).reshape(len(rows), self.nu))
 
     def point_position(self, q: Any, frame: str, point: Any = (0.0, 0.0, 0.0)) -> FloatArray:
         """World position (3,) of a point given by its coordinates ``point`` in ``frame``, m."""

@@ -233,10 +233,6 @@ class PaperShape:
         """The index of ``q5`` in the configuration (``None`` on a pan platform)."""
         self._signs = REDUCED_SIGNS[f.camera_axes][:, None]
         self._paper_axes = f.camera_axes == "paper"
-        # Flat indices (C order) of rows 0, 2, 4 and the inputs' columns of a 6 x nv Jacobian.
-        columns = [int(np.flatnonzero(column)[0]) for column in robot.input_map.T]
-        nv = model.nv
-        self._reduced = np.array([row * nv + col for row in REDUCED_TWIST_ROWS for col in columns])
         self.q1_offset = self._heading_offset()
         self._check_conventions()
         self.parameters = self._read_parameters()
@@ -319,12 +315,7 @@ class PaperShape:
         q5dot``), in the paper's camera axes; equal to eq. (1) (:meth:`paper_jacobian`) under
         docs/conventions.md.
         """
-        robot = self.robot
-        robot.prepare(q)
-        local = pin.getFrameJacobian(robot.model, robot.data, self._camera_id, pin.LOCAL)
-        if not local.flags.c_contiguous:
-            local = np.ascontiguousarray(local)
-        reduced = np.asarray(local.take(self._reduced).reshape(3, self.nu))
+        reduced = self.robot.frame_jacobian_rows(q, self.frames.camera, REDUCED_TWIST_ROWS)
         return reduced if self._paper_axes else np.asarray(self._signs * reduced)
 
     def pan_jacobian(self, q: Any) -> FloatArray:

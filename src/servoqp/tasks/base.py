@@ -148,9 +148,10 @@ class ControlContext:
             axes = self.robot.camera_axes
         key = ("J_arm", frame, axes)
         if key not in self._cache:
-            local = self.robot.frame_jacobian(self.q, frame, "local")
-            reduced = local[list(REDUCED_TWIST_ROWS)]
-            self._cache[key] = REDUCED_SIGNS[axes][:, None] * reduced
+            reduced = self.robot.frame_jacobian_rows(self.q, frame, REDUCED_TWIST_ROWS)
+            if axes != "paper":  # the paper's axes: the rows as they are
+                reduced = REDUCED_SIGNS[axes][:, None] * reduced
+            self._cache[key] = reduced
         return np.asarray(self._cache[key])
 
 
