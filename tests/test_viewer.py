@@ -333,8 +333,8 @@ def test_the_robot_the_obstacle_the_trail_and_the_image_read_at_three_steps(tmp_
     Chromium from the default view. Each object's pixels are looked for where the browser's
     camera projects it (:func:`on_screen`): the base's grey at the base, and nowhere it is at
     the other two steps; the arm's orange along the arm; each obstacle's grey at its middle,
-    gone when the obstacles are taken away; the trail's dark line along the path; and the
-    camera image's white pane."""
+    gone when the obstacles are taken away; the trail's dark line along the path, wherever the
+    robot (0.6 m round its base) does not stand over it; and the camera image's white pane."""
     from servoqp.viz import style
 
     built = load(CONFIGS / "clutter.yaml")
@@ -378,8 +378,9 @@ def test_the_robot_the_obstacle_the_trail_and_the_image_read_at_three_steps(tmp_
         assert orange(disc(image, on_screen(middle, view)[0], 6)).sum() > 15, f"step {k}: arm"
         for j, centre in enumerate(middles):
             assert grey(disc(image, centre, 3)).mean() > 0.9, f"step {k}: obstacle {j} unseen"
-        seen = np.array([dark(disc(image, point, 2)).any() for point in trail])
-        assert seen.mean() > 0.9, f"step {k}: the trail seen at {seen.mean():.0%} of the path"
+        bare_ground = np.linalg.norm(path[every] - states[k][:2], axis=1) > 0.6  # robot not over
+        seen = np.array([dark(disc(image, point, 3)).any() for point in trail[bare_ground]])
+        assert seen.mean() > 0.95, f"step {k}: the trail seen at {seen.mean():.0%} of the path"
         white = np.min(image, axis=2) > 225
         assert white.sum() > 2000, f"step {k}: no camera image pane"
     without = screenshot(bare, tmp_path / "bare.png", tmp_path).astype(int)
