@@ -7,7 +7,8 @@
                      the camera, 0.065 m above the pan head on its axis; z optical axis, x right,
                      y down (OpenCV's axes); at pan = 0 it looks along x of the base.
     laser_frame      a 2-D laser at the front, 0.14 m ahead of the axle, 0.20 m up; x forward.
-  Drive wheels: radius 0.0975 m, track 0.33 m.
+  Drive wheels: radius 0.0975 m, track 0.33 m. The chassis and the wheels have collision
+  geometry (as drawn): the base's outline, 0.44 x 0.38 m from 0.25 m behind the axle.
 -->
 <robot name="pioneer_pan">
   <material name="red"><color rgba="0.75 0.10 0.10 1.0"/></material>
@@ -20,6 +21,10 @@
       <geometry><box size="0.44 0.38 0.17"/></geometry>
       <material name="red"/>
     </visual>
+    <collision>
+      <origin xyz="-0.03 0 0.18" rpy="0 0 0"/>
+      <geometry><box size="0.44 0.38 0.17"/></geometry>
+    </collision>
     <inertial>
       <origin xyz="-0.03 0 0.18" rpy="0 0 0"/>
       <mass value="9.0"/>
@@ -33,6 +38,10 @@
       <geometry><cylinder radius="0.0975" length="0.04"/></geometry>
       <material name="black"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.0975" length="0.04"/></geometry>
+    </collision>
     <inertial><mass value="0.5"/><inertia ixx="0.0012" ixy="0" ixz="0" iyy="0.0024" iyz="0" izz="0.0012"/></inertial>
   </link>
   <joint name="left_wheel_joint" type="continuous">
@@ -48,6 +57,10 @@
       <geometry><cylinder radius="0.0975" length="0.04"/></geometry>
       <material name="black"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.0975" length="0.04"/></geometry>
+    </collision>
     <inertial><mass value="0.5"/><inertia ixx="0.0012" ixy="0" ixz="0" iyy="0.0024" iyz="0" izz="0.0012"/></inertial>
   </link>
   <joint name="right_wheel_joint" type="continuous">

@@ -8,6 +8,7 @@ import itertools
 import json
 import math
 import os
+import re
 import signal
 import sqlite3
 import subprocess
@@ -21,10 +22,12 @@ import yaml
 
 from servoqp.campaigns.campaign import WINDOW, plan, run_campaign, schedule, wilson
 from servoqp.campaigns.runs import evaluate, sign_changes_per_second
-from servoqp.campaigns.scenes import BASE_RADIUS, SceneSampler, passable
+from servoqp.campaigns.scenes import SceneSampler, passable
 from servoqp.campaigns.spec import CampaignSpec, SuccessConfig, load_campaign
 from servoqp.campaigns.store import CampaignStore, without_paths
+from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ConfigError
+from servoqp.sim.scenario import build_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -219,7 +222,7 @@ def test_each_scene_is_its_own_seed_and_keeps_its_clearances(tmp_path):
             (np.array(c["center"]), c["radius"]) for c in scene.mapping["scene"]["obstacles"]
         ]
         for i, (centre, r) in enumerate(circles):
-            assert np.linalg.norm(centre) >= r + BASE_RADIUS + o.start_clearance - 1e-6
+            assert np.linalg.norm(centre) >= r + sampler.base_radius + o.start_clearance - 1e-6
             assert np.linalg.norm(centre - target) >= r + o.target_clearance - 1e-6
             for other, s in circles[:i]:
                 assert np.linalg.norm(centre - other) >= r + s + o.gap - 1e-6
@@ -488,7 +491,9 @@ def test_the_report_and_a_reproducer_that_replays_the_numbers(tmp_path):
     plt.close("all")
 
 
-@pytest.mark.parametrize("name", ["clutter", "clutter_faults"])
+@pytest.mark.parametrize(
+    "name", ["clutter", "clutter_faults", "clutter_hard", "tiago_clutter", "pioneer_clutter"]
+)
 def test_the_bundled_campaigns_are_valid(name):
     spec, base = load_campaign(name)  # by name, as a user would
     assert isinstance(spec, CampaignSpec)
@@ -627,3 +632,65 @@ def test_the_rates_figure_takes_every_run_succeeding_or_failing(tmp_path):
     rows = {"all": [{"success": 1}] * 10, "none": [{"success": 0}] * 10}
     _rates_figure(["all", "none"], rows, tmp_path / "success.png")
     assert (tmp_path / "success.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize("name", ["tiago_clutter", "pioneer_clutter"])
+def test_scenes_on_any_robot_of_the_shape_point_its_camera_and_keep_its_footprint_clear(name):
+    """TIAGo (its head's pan) and the Pioneer (its pan head): at each drawn start the camera
+    looks along +x at the target, the base turned by the drawn heading, and no obstacle is
+    nearer the base's origin than the footprint's circle and the start clearance."""
+    pytest.importorskip("example_robot_data")
+    spec, base = load_campaign(name)
+    sampler = SceneSampler(spec, base)
+    robot = sampler._scenario.robot
+    assert sampler.base_radius == pytest.approx(float(np.max(np.hypot(*robot.footprint.T))))
+    o = spec.distribution.obstacles
+    for index in range(12):
+        scene = sampler.draw(index)
+        controller = next(iter(spec.controllers.values()))
+        config = scenario_from_mapping(scene.mapping | {"controller": controller}, name)
+        built = build_scenario(config, sampler.base_file.parent)
+        q0 = built.q0
+        pose = built.sensors.camera.pose(q0)
+        axis = pose[:3, 2]  # the optical axis (OpenCV's z) of both cameras
+        assert axis[0] == pytest.approx(1.0, abs=1e-6)
+        heading = math.radians(scene.mapping["initial"]["theta_deg"])
+        low, high = spec.distribution.heading_deg
+        assert math.radians(low) <= heading <= math.radians(high)
+        assert robot.base_pose(q0)[2] == pytest.approx(heading)
+        target = np.array(scene.mapping["scene"]["target"]["center"])
+        assert target[1] == pytest.approx(pose[1, 3], abs=1e-6)  # straight ahead of it
+        assert target[0] - pose[0, 3] == pytest.approx(scene.distance, abs=1e-6)
+        for c in scene.mapping["scene"]["obstacles"]:
+            clear = np.hypot(*c["center"]) - c["radius"] - sampler.base_radius
+            assert clear >= o.start_clearance - 1e-6
+
+
+def test_headings_beyond_the_camera_joint_are_refused_naming_it(tmp_path):
+    pytest.importorskip("example_robot_data")
+    data = yaml.safe_load((ROOT / "configs" / "campaigns" / "tiago_clutter.yaml").read_text())
+    data["base"] = str(ROOT / "configs" / "tiago_clutter.yaml")
+    data["distribution"]["heading_deg"] = [-80.0, 10.0]
+    file = tmp_path / "campaign.yaml"
+    file.write_text(yaml.safe_dump(data))
+    spec, base = load_campaign(file)
+    with pytest.raises(
+        ConfigError,
+        match=r"heading_deg -80 turns head_1_joint to 80.0 deg .* "
+        r"limits are \[-75.0, 75.0\] deg: headings within \[-75.0, 75.0\]",
+    ):
+        SceneSampler(spec, base)
+
+
+def test_a_robot_without_a_footprint_is_refused(tmp_path):
+    """The Pioneer's URDF without its collision elements: no outline to keep clear."""
+    urdf = (ROOT / "robot_description" / "pioneer_pan.urdf").read_text()
+    bare = tmp_path / "pioneer.urdf"
+    bare.write_text(re.sub(r"<collision>.*?</collision>", "", urdf, flags=re.S))
+    scenario = yaml.safe_load((ROOT / "configs" / "pioneer_method1.yaml").read_text())
+    scenario["robot"]["urdf"] = str(bare)
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump(scenario))
+    file = write(tmp_path, base="base.yaml", controllers={"method1": {"law": "method1"}})
+    spec, base = load_campaign(file)
+    with pytest.raises(ConfigError, match=r"has no collision geometry: declare robot\.footprint"):
+        SceneSampler(spec, base)

@@ -265,7 +265,13 @@ def test_info_shows_any_robot_in_tables():
     pioneer = servoqp("info", "robot_description/pioneer_pan.urdf", "--base", "unicycle")
     assert pioneer.returncode == 0, pioneer.stderr
     assert "inputs: 5 (v, omega, qdot_left_wheel_joint, qdot_pan_joint" in pioneer.stdout
-    assert "Collision geometry: none (the URDF has no <collision> elements)." in pioneer.stdout
+    assert "Collision geometry: 3 objects" in pioneer.stdout  # its chassis and wheels
+    assert (
+        "Footprint (the base's outline, m): 4 corners, x -0.250 to +0.190, y -0.190 to +0.190, "
+        "within 0.314 of the base's origin" in pioneer.stdout
+    )
+    bare = servoqp("info", "robot_description/servoqp_mobile_manipulator.urdf")
+    assert "Collision geometry: none (the URDF has no <collision> elements)." in bare.stdout
     wrong = servoqp("info", "pandas")
     assert wrong.returncode == 2
     assert "Did you mean 'panda'?" in wrong.stderr

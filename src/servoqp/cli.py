@@ -211,6 +211,15 @@ def _robot_info(name: str, base: str | None, posture: str) -> None:
         ))  # fmt: skip
     click.echo(_table(frames))
     click.echo("")
+    if robot.footprint is not None:
+        corners = robot.footprint
+        low, high = corners.min(axis=0), corners.max(axis=0)
+        click.echo(
+            f"Footprint (the base's outline, m): {len(corners)} corners, x {low[0]:+.3f} to "
+            f"{high[0]:+.3f}, y {low[1]:+.3f} to {high[1]:+.3f}, within "
+            f"{float(np.max(np.hypot(*corners.T))):.3f} of the base's origin"
+        )
+        click.echo("")
     urdf_file = robot.urdf_path
     if urdf_file is None:
         click.echo("Collision geometry: no URDF file to read it from.")

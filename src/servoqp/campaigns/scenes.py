@@ -1,10 +1,14 @@
 """Random scenes of a campaign: each a complete scenario mapping, drawn from its own seed.
 
-The paper's robot starts at the origin, its base turned ``heading`` from the camera's line of
-sight and its arm's first joint pointing the camera along ``+x``; the target faces it
+The base scenario's robot is one of the paper's shape (:class:`~servoqp.robot.PaperShape`: a
+unicycle base, a joint ``q1`` that turns the camera about the vertical; the paper's robot, a
+Pioneer with a pan head, TIAGo's head). It starts at the origin, its base turned ``heading``
+from the camera's line of sight and ``q1`` pointing the camera along ``+x`` (``q5`` at 0 where
+the robot has one; its other joints as the base scenario says); the target faces it
 ``target_distance`` m ahead of the camera; the obstacles are circles about the straight line
 from the base to the target, none closer than the distribution's clearances to the robot's
-start, to the base's place at the goal, to the target or to each other.
+footprint (its outline's circumscribed circle) at the start and at the base's place at the goal,
+to the target or to each other.
 """
 
 from __future__ import annotations
@@ -25,9 +29,6 @@ from servoqp.campaigns.spec import PASSAGE_CELL, PASSAGE_MARGIN, CampaignSpec
 from servoqp.config.loader import load_yaml, scenario_from_mapping
 from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import build_scenario, read_shape
-
-BASE_RADIUS = 0.51
-"""The radius of a circle about the paper robot's footprint (0.62 x 0.58 m about its axle), m."""
 
 TRIES = 200
 """Draws of one obstacle before the scene keeps fewer."""
@@ -96,7 +97,9 @@ class SceneSampler:
         base_dir: The directory the campaign's paths are relative to.
 
     Raises:
-        ConfigError: if the base scenario is not the paper robot's, or cannot be read.
+        ConfigError: if the base scenario cannot be read, or its robot is not of the paper's
+            shape, has no footprint, or cannot turn its camera over the distribution's
+            headings.
     """
 
     def __init__(self, spec: CampaignSpec, base_dir: Path) -> None:
@@ -119,9 +122,36 @@ class SceneSampler:
                 f"{read_shape(self._scenario.robot, None)}"
             )
         self._shape = shape
+        robot = self._scenario.robot
+        if robot.footprint is None:
+            raise ConfigError(
+                f"{base_file}: a campaign keeps its obstacles off the robot's footprint and "
+                f"counts its collisions; {robot.name}'s base has no collision geometry: declare "
+                "robot.footprint (its outline's corners, m)."
+            )
+        self.base_radius = float(np.max(np.hypot(*robot.footprint.T)))
+        """The radius of the circle about the base's origin that holds its footprint, m."""
+        self._check_headings(base_file)
         target = config.scene.target
         self.side = target.side
         self.desired_distance = target.desired_distance
+
+    def _check_headings(self, base_file: Path) -> None:
+        """``q1`` reaches, within its limits, every heading the distribution draws."""
+        limits = self._shape.joint_limits()
+        low, high = float(limits.lower[0]), float(limits.upper[0])
+        for heading in self.spec.distribution.heading_deg:
+            q1 = math.pi / 2.0 - math.radians(heading)
+            if not low - 1e-9 <= q1 <= high + 1e-9:
+                joint = self._shape.frames.q1
+                offset = self._shape.q1_offset
+                raise ConfigError(
+                    f"{base_file}: distribution.heading_deg {heading:g} turns {joint} to "
+                    f"{math.degrees(q1 - offset):.1f} deg to point the camera along the line "
+                    f"of sight; its limits are [{math.degrees(low - offset):.1f}, "
+                    f"{math.degrees(high - offset):.1f}] deg: headings within "
+                    f"[{90.0 - math.degrees(high):.1f}, {90.0 - math.degrees(low):.1f}] deg."
+                )
 
     def digest(self) -> str:
         """A hash of all a row depends on: a resumed campaign must be the same one.
@@ -192,12 +222,7 @@ class SceneSampler:
             },
             "obstacles": obstacles,
         }
-        mapping["initial"] = {
-            "x": 0.0,
-            "y": 0.0,
-            "theta_deg": round(math.degrees(heading), 9),
-            "joints_deg": {"q1": round(math.degrees(q1), 9), "q5": 0.0},
-        }
+        mapping["initial"] = self._initial(heading, q1)
         simulation = dict(mapping.get("simulation") or {})
         dt = float(simulation.get("dt", 0.01))
         budget = spec.success.budget(distance)
@@ -210,11 +235,31 @@ class SceneSampler:
         )
         mapping["simulation"] = simulation
         sensors = dict(mapping.get("sensors") or {})
-        laser = dict(sensors.get("laser") or {})
-        laser["noise_std"] = round(laser_noise, 9)
-        sensors["laser"] = laser
+        if "laser" in sensors or self._scenario.sensors.laser is not None:
+            laser = dict(sensors.get("laser") or {})
+            laser["noise_std"] = round(laser_noise, 9)
+            sensors["laser"] = laser
         mapping["sensors"] = sensors
         return Scene(index, mapping, distance, len(obstacles), way)
+
+    def _initial(self, heading: float, q1: float) -> dict[str, Any]:
+        """The start: the base at the origin turned ``heading``, ``q1`` and ``q5 = 0``.
+
+        ``q1`` is the paper's angle; the joints by their short names where the robot gives
+        them; the base scenario's other joints kept.
+        """
+        robot, shape = self._scenario.robot, self._shape
+        alias = {joint: short for short, joint in robot.joint_aliases.items()}
+        initial = dict(self.base.get("initial") or {})
+        joints = dict(initial.get("joints_deg") or {})
+        joints[alias.get(shape.frames.q1, shape.frames.q1)] = round(
+            math.degrees(q1 - shape.q1_offset), 9
+        )
+        if shape.frames.q5 is not None:
+            joints[alias.get(shape.frames.q5, shape.frames.q5)] = 0.0
+        initial.update(x=0.0, y=0.0, theta_deg=round(math.degrees(heading), 9))
+        initial["joints_deg"] = joints
+        return initial
 
     def scenes(self, count: int | None = None) -> tuple[list[Scene], list[int]]:
         """The first ``count`` passable scenes (default: ``scenes``), and the indices dropped.
@@ -270,8 +315,9 @@ class SceneSampler:
                 w = float(rng.uniform(*o.lateral))
                 x, y = s * ux - w * uy, s * uy + w * ux
                 keep = (
-                    math.hypot(x, y) >= r + BASE_RADIUS + o.start_clearance
-                    and math.hypot(x - goal[0], y - goal[1]) >= r + BASE_RADIUS + o.start_clearance
+                    math.hypot(x, y) >= r + self.base_radius + o.start_clearance
+                    and math.hypot(x - goal[0], y - goal[1])
+                    >= r + self.base_radius + o.start_clearance
                     and math.hypot(x - target[0], y - target[1]) >= r + o.target_clearance
                     and all(math.hypot(x - a, y - b) >= r + c + o.gap for a, b, c in placed)
                 )

@@ -1,6 +1,7 @@
 """A campaign's YAML: the scene distribution, its seed, the controllers, what success is.
 
-A campaign draws ``scenes`` random scenes of the paper's robot from :class:`SceneDistribution`
+A campaign draws ``scenes`` random scenes of a robot of the paper's shape (the paper's, a
+Pioneer with a pan head, TIAGo) from :class:`SceneDistribution`
 and runs each under every controller of ``controllers``. Scene ``i`` is drawn from its own
 generator (``numpy.random.SeedSequence(seed).spawn``), so that it is the same whatever the
 number of scenes, the workers or the engine. docs/campaigns.md describes the keys.
@@ -89,8 +90,9 @@ class ObstacleDistribution(StrictModel):
     )
     passage: Annotated[float, Field(ge=0.0, le=1000.0)] | None = Field(
         0.6,
-        description="A scene counts only if the arm's base O0 has a way from its start to its "
-        "place at the goal that keeps this far from every obstacle (a search on a 2 cm grid); "
+        description="A scene counts only if O0 (the camera joint's axis: the paper's arm base) "
+        "has a way from its start to its place at the goal that keeps this far from every "
+        "obstacle (a search on a 2 cm grid); "
         "a scene without one is dropped, the next index drawn, and the report counts the "
         "dropped ones, m (null: keep every scene).",
     )
@@ -113,7 +115,7 @@ class SceneDistribution(StrictModel):
     heading_deg: Interval = Field(
         (-45.0, 45.0),
         description="The base's heading from the camera's line of sight, [least, most], deg "
-        "(uniform); the arm's first joint points the camera at the target.",
+        "(uniform); the joint that turns the camera (the paper's q1) points it at the target.",
     )
     obstacles: ObstacleDistribution = Field(default_factory=ObstacleDistribution)
     image_noise_px: tuple[NonNegativeFloat, NonNegativeFloat] = Field(
@@ -194,8 +196,9 @@ class CampaignSpec(StrictModel):
     name: str = Field(description="The campaign's name.")
     description: str = Field("", description="What it measures.")
     base: str = Field(
-        description="A paper-robot scenario file (robot, sensors, bounds, simulation's dt) the "
-        "scenes are drawn on, relative to this file."
+        description="A scenario file (robot, sensors, bounds, simulation's dt) the scenes are "
+        "drawn on, relative to this file: a robot of the paper's shape (a unicycle base, a "
+        "joint that turns the camera about the vertical) with a footprint."
     )
     seed: Annotated[int, Field(ge=0, lt=2**63)] = Field(0, description="The campaign's seed.")
     scenes: Annotated[int, Field(ge=1, le=MAX_SCENES)] = Field(100, description="How many scenes.")

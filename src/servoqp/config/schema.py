@@ -613,8 +613,16 @@ class URDFRobotConfig(StrictModel):
     )
     package_dirs: list[str] = Field(
         default_factory=list,
-        description="Where package:// meshes are found (viewer only), relative to the scenario "
-        "file; the URDF's own ancestors are always searched.",
+        description="Where package:// meshes are found (the viewer's, the footprint's), "
+        "relative to the scenario file; the URDF's own ancestors are always searched.",
+    )
+    footprint: list[tuple[float, float]] | None = Field(
+        None,
+        min_length=3,
+        description="A planar or unicycle base's outline in its frame (the URDF's root link): "
+        "corners [x, y], m, whose convex hull meets the obstacles in the collision test and "
+        "the campaigns' scene search. Default: the hull of the collision geometry of the base's "
+        "links and wheels, seen from above (none if they have none).",
     )
 
     @model_validator(mode="after")
@@ -623,6 +631,9 @@ class URDFRobotConfig(StrictModel):
             raise ValueError("give exactly one of urdf and example_robot_data")
         if self.wheels is not None and self.base != "unicycle":
             raise ValueError("wheels need base: unicycle")
+        if self.footprint is not None and self.base not in ("planar", "unicycle"):
+            raise ValueError("footprint: the outline of a planar or unicycle base (base: "
+                             f"{self.base or 'the default'})")  # fmt: skip
         return self
 
 

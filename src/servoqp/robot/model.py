@@ -28,6 +28,7 @@ import pinocchio as pin
 from servoqp._validation import FloatArray, as_vector, index_or_slice
 from servoqp.exceptions import RobotDescriptionError, ServoqpWarning, StateError, did_you_mean
 from servoqp.robot.description import read_urdf
+from servoqp.robot.footprint import collision_footprint, outline
 from servoqp.robot.kinematics import REFERENCE_FRAMES, PositionLimits
 from servoqp.robot.unicycle import UNICYCLE_INPUT_MAP, Wheels
 
@@ -209,8 +210,10 @@ class RobotModel:
         equal_limits: EqualLimits = "unlimited",
         wheels: Wheels | None = None,
         frames: Sequence[AddedFrame] = (),
+        footprint: Sequence[Sequence[float]] | None = None,
+        package_dirs: Sequence[Path] = (),
     ) -> RobotModel:
-        """Load the kinematic tree of a URDF (no meshes are read).
+        """Load the kinematic tree of a URDF (no visual meshes are read).
 
         Args:
             path: The URDF file.
@@ -226,6 +229,12 @@ class RobotModel:
                 (rolling without slipping; they are no inputs); or lock them.
             frames: Frames to add, each fixed to a frame of the model (a camera on a wrist, a
                 laser on a base the URDF has none on).
+            footprint: A planar or unicycle base's outline in its frame, corners ``(x, y)``
+                in m (their convex hull); default: the hull of the collision geometry of the
+                base's links and wheels, seen from above
+                (:func:`~servoqp.robot.footprint.collision_footprint`), None if they have none.
+            package_dirs: Where that geometry's ``package://`` meshes are, besides the
+                URDF's ancestors.
             equal_limits: What a 1-dof joint whose URDF limits are equal becomes (a wheel
                 written ``lower = upper = 0``, as centauro's, or a pendulum's joints):
                 ``unlimited`` (no position limit, as Pink reads it) or ``locked`` (fixed at
@@ -288,6 +297,16 @@ class RobotModel:
         )
         robot.urdf_path = urdf
         robot.locked_joints = locked
+        if footprint is not None and base not in ("planar", "unicycle"):
+            raise RobotDescriptionError(
+                f"{urdf}: a footprint is the outline of a planar or unicycle base (base: {base})."
+            )
+        if footprint is not None:
+            corners = np.asarray(footprint, dtype=np.float64)
+            robot.footprint = outline(corners, f"{urdf}: footprint")
+        elif base in ("planar", "unicycle"):
+            drive = () if wheels is None else (wheels.left, wheels.right)
+            robot.footprint = collision_footprint(urdf, drive, package_dirs)
         return robot
 
     @classmethod
@@ -300,6 +319,7 @@ class RobotModel:
         base: Base | None = None,
         wheels: Wheels | None = None,
         frames: Sequence[AddedFrame] = (),
+        footprint: Sequence[Sequence[float]] | None = None,
     ) -> RobotModel:
         """Load a robot shipped by the ``example-robot-data`` package, from the installed files.
 
@@ -315,6 +335,8 @@ class RobotModel:
                 for talos, fixed for panda).
             wheels: A unicycle's drive wheels (see :meth:`from_urdf`).
             frames: Frames to add (see :meth:`from_urdf`).
+            footprint: A planar or unicycle base's outline (see :meth:`from_urdf`); default
+                its collision geometry's.
 
         Raises:
             RobotDescriptionError: if the package is not installed (with the install command)
@@ -349,6 +371,7 @@ class RobotModel:
             equal_limits=equal_limits,
             wheels=wheels,
             frames=frames,
+            footprint=footprint,
         )
 
     # ------------------------------------------------------------------ configurations

@@ -639,6 +639,7 @@ def _load_model(config: ScenarioConfig, base: Path, where: str) -> RobotModel:
                 base=r.base,
                 wheels=wheels,
                 frames=frames,
+                footprint=r.footprint,
             )
         assert r.urdf is not None  # the schema asks for one of the two
         return RobotModel.from_urdf(
@@ -649,6 +650,8 @@ def _load_model(config: ScenarioConfig, base: Path, where: str) -> RobotModel:
             equal_limits=r.equal_limits,
             wheels=wheels,
             frames=frames,
+            footprint=r.footprint,
+            package_dirs=[resolve_path(p, base) for p in r.package_dirs],
         )
     except ServoqpError as exc:
         raise type(exc)(f"{where}: robot: {exc}") from None

@@ -72,6 +72,8 @@ class Footprint:
     vertices: FloatArray
 
     _box: tuple[float, float, float, float] | None = field(init=False, repr=False, compare=False)
+    _edges: FloatArray = field(init=False, repr=False, compare=False)
+    _edge_norms: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         v = np.asarray(self.vertices, dtype=np.float64)
@@ -84,6 +86,9 @@ class Footprint:
             if np.all(np.isin(v[:, 0], (x_min, x_max)) & np.isin(v[:, 1], (y_min, y_max))):
                 box = (x_min, x_max, y_min, y_max)
         object.__setattr__(self, "_box", box)
+        edges = np.roll(v, -1, axis=0) - v  # for a circle's distance, in F_M
+        object.__setattr__(self, "_edges", edges)
+        object.__setattr__(self, "_edge_norms", np.einsum("ij,ij->i", edges, edges))
 
     @classmethod
     def rectangle(cls, x_min: float, x_max: float, half_width: float) -> Footprint:
@@ -104,6 +109,34 @@ class Footprint:
         c, s = math.cos(theta), math.sin(theta)
         return np.asarray(self.vertices @ np.array([[c, s], [-s, c]]) + np.array([x, y]))
 
+    def least_clearance(
+        self, x: float, y: float, theta: float, obstacles: list[Obstacle]
+    ) -> float:
+        """The least :meth:`clearance` to ``obstacles``, m.
+
+        One numpy pass over the circles, for an outline that is not a rectangle.
+        """
+        circles = [o for o in obstacles if isinstance(o, Circle)]
+        if self._box is not None or len(circles) < 2:
+            return min(self.clearance(x, y, theta, o) for o in obstacles)
+        others = [self.clearance(x, y, theta, o) for o in obstacles if not isinstance(o, Circle)]
+        return min([float(self._circle_clearances(x, y, theta, circles).min()), *others])
+
+    def _circle_clearances(
+        self, x: float, y: float, theta: float, circles: list[Circle]
+    ) -> FloatArray:
+        """Each circle's distance to the outline: its centre in ``F_M`` against the edges."""
+        c, s = math.cos(theta), math.sin(theta)
+        centres = np.array([o.center for o in circles], dtype=np.float64) - (x, y)
+        local = centres @ np.array([[c, -s], [s, c]])  # (m, 2): R(theta)^T (centre - base)
+        p = local[:, None, :] - self.vertices[None, :, :]  # (m, k, 2)
+        along = np.clip(np.einsum("mkj,kj->mk", p, self._edges) / self._edge_norms, 0.0, 1.0)
+        gap = np.sqrt(np.min(np.sum((p - along[..., None] * self._edges) ** 2, axis=2), axis=1))
+        outward = self._edges[:, 1] * p[..., 0] - self._edges[:, 0] * p[..., 1]
+        radii = np.array([o.radius for o in circles], dtype=np.float64)
+        clearances: FloatArray = np.where(np.all(outward <= 0.0, axis=1), -gap, gap) - radii
+        return clearances
+
     def clearance(self, x: float, y: float, theta: float, obstacle: Obstacle) -> float:
         """Distance from the footprint to ``obstacle``, m; ``<= 0`` when they touch or overlap."""
         if isinstance(obstacle, Circle) and self._box is not None:
@@ -118,6 +151,8 @@ class Footprint:
                 inside = min(px - x_min, x_max - px, py - y_min, y_max - py)
                 return -float(inside) - float(obstacle.radius)
             return math.hypot(ox, oy) - float(obstacle.radius)
+        if isinstance(obstacle, Circle):
+            return float(self._circle_clearances(x, y, theta, [obstacle])[0])
         corners = self.in_world(x, y, theta)
         outline = ConvexPolygon(corners)
         if isinstance(obstacle, Circle):

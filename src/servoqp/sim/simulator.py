@@ -630,7 +630,7 @@ class Simulator:
             obstacles = self.sensors.obstacles
             if obstacles and self.footprint is not None:
                 x, y, theta = self.robot.base_pose(q)
-                clearance = min(self.footprint.clearance(x, y, theta, o) for o in obstacles)
+                clearance = self.footprint.least_clearance(x, y, theta, obstacles)
             values += [nan] * len(laser.references) + [clearance]
         diagnostics = command.diagnostics
         values += [diagnostics.get(name, nan) for name in self._logged]
