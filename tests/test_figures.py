@@ -14,7 +14,7 @@ from servoqp.sim.summary import envelopes
 from servoqp.viz import style
 from servoqp.viz.figures import active_set, hierarchy_levels, run_figures
 
-from paper_runs import scenario
+from paper_runs import CONFIGS, scenario
 from pictures import PADDING_ROWS, blank_rows
 
 matplotlib.use("Agg")
@@ -176,3 +176,54 @@ def test_a_plan_at_equal_scale_leaves_no_empty_band(slalom, tmp_path):
     figures = run_figures(built, result)
     (png,) = save_figures({"fig09_trajectory": figures["fig09_trajectory"]}, tmp_path)
     assert blank_rows(png) <= PADDING_ROWS  # 150 rows untrimmed
+
+
+def _tiago(without_laser: bool = False):
+    """configs/tiago_clutter.yaml for 2 s; without its laser (and what needs one) if asked."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+
+    path = CONFIGS / "tiago_clutter.yaml"
+    data = yaml.safe_load(path.read_text())
+    data["simulation"]["duration"] = 2.0
+    if without_laser:
+        del data["sensors"]["laser"]
+        controller = data["controller"]
+        controller["tasks"] = [t for t in controller["tasks"] if t["type"] != "detour"]
+        controller["constraints"] = [
+            c for c in controller["constraints"] if c["type"] != "obstacle_damper"
+        ]
+    built = build_scenario(scenario_from_mapping(data, str(path)), path.parent, path)
+    return built, built.simulator().run(built.q0)
+
+
+def test_each_panel_appears_where_the_run_has_what_it_draws():
+    """TIAGo's head (a pan platform of the paper's shape, no q5) under a task stack: the
+    paper's set without q5's panel, with the stack's task errors and joints; without its
+    laser, no distance panel and no envelope on the trajectory, the rest kept."""
+    pytest.importorskip("example_robot_data")
+    built, result = _tiago()
+    figures = set(run_figures(built, result))
+    assert {"fig09_trajectory", "fig10_features", "fig13_v", "fig14_omega", "fig15_q1",
+            "distance", "task_errors", "joints", "levels", "active_set"} <= figures  # fmt: skip
+    assert not {"fig16_q5", "fig11_mu", "fig12_det_JT"} & figures  # no q5, no blend, no J_T
+    built, result = _tiago(without_laser=True)
+    drawn = run_figures(built, result)
+    assert "distance" not in drawn
+    assert {"fig09_trajectory", "fig10_features", "task_errors"} <= set(drawn)
+    labels = [line.get_label() for ax in drawn["fig09_trajectory"].axes for line in ax.get_lines()]
+    assert not any(" = " in label and label.endswith(" m") for label in labels)  # no envelope
+
+
+def test_a_base_figure_draws_the_footprint_the_collisions_are_tested_with():
+    built = scenario("pioneer_pan", simulation=SimulationConfig(dt=0.05, duration=2.0))
+    result = built.simulator().run(built.q0)
+    ax = run_figures(built, result)["base"].axes[0]
+    outlines = [p for p in ax.patches if isinstance(p, matplotlib.patches.Polygon)]
+    assert len(outlines) == 8
+    first = outlines[0].get_xy()[:-1]  # closed: the first corner again at the end
+    expected = built.robot.footprint + built.q0[:2]  # at the start, theta = 0
+    assert sorted(map(tuple, np.round(first, 9))) == sorted(map(tuple, np.round(expected, 9)))
+    assert "footprint" in [t.get_text() for t in ax.get_legend().get_texts()]

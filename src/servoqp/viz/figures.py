@@ -32,6 +32,8 @@ from servoqp._validation import FloatArray
 from servoqp.robot import PaperShape
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon, Obstacle
+from servoqp.sensors.suite import CameraSensor
+from servoqp.sensors.visual import InteractionModel
 from servoqp.sim.scenario import Scenario
 from servoqp.sim.scene import Footprint, Scene
 from servoqp.sim.simulator import SimulationLog, SimulationResult
@@ -485,13 +487,15 @@ def commands_figure(log: SimulationLog, ctx: FigureContext) -> Figure:
 def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
     """The paper's figure set for ``ctx.law``, by file stem, and the distance plot.
 
-    ``mu`` and ``det(J_T)`` only where the law has them; a hierarchy's levels (``levels``); a
-    task stack's active set and commands (``active_set``, ``commands``).
+    Each panel where the run has what it draws: the distance where there is a laser
+    (``ctx.distance_from``), ``q5`` where the robot has the joint, ``mu`` and ``det(J_T)``
+    where the law logs them; a hierarchy's levels (``levels``); a task stack's active set and
+    commands (``active_set``, ``commands``).
     """
     b = ctx.bounds
+    distance = {"distance": distance_figure(log, ctx)} if ctx.distance_from else {}
     if ctx.law == "method1":
-        return {
-            "distance": distance_figure(log, ctx),
+        return distance | {
             "fig04_trajectory": trajectory_figure(log, ctx, 4),
             "fig05_features": features_figure(log, ctx.intrinsics, ctx.s_star, ctx.title, 5),
             "fig06_v": _time_figure(
@@ -542,9 +546,10 @@ def paper_figures(log: SimulationLog, ctx: FigureContext) -> dict[str, Figure]:
             commanded="omega_cmd",
         ),
         "fig15_q1": _time_figure(log, ctx, "q1", "q1 (deg)", 15, degrees=True),
-        "fig16_q5": _time_figure(log, ctx, "q5", "q5 (deg)", 16, degrees=True),
-        "distance": distance_figure(log, ctx),
     }
+    if ctx.robot.has_q5:
+        figures["fig16_q5"] = _time_figure(log, ctx, "q5", "q5 (deg)", 16, degrees=True)
+    figures |= distance
     if ctx.levels:
         figures["levels"] = levels_figure(log, ctx.levels, ctx.title)
     if ctx.active:
@@ -569,22 +574,40 @@ def save_figures(figures: dict[str, Figure], directory: Path) -> list[Path]:
 
 # --------------------------------------------------------------------------- any robot
 def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figure]:
-    """A run's figures, by file stem.
+    """A run's figures, by file stem: each panel where the run has what it draws.
 
     A robot of the paper's shape (:class:`~servoqp.robot.PaperShape`) with its camera on a
-    target and its laser: the paper's figure set for the law (:func:`paper_figures`). Any other
-    robot or scene: :func:`robot_figures`.
+    target: the paper's figure set for the law (:func:`paper_figures`: the distance and the
+    envelopes where it has a laser, ``q5`` where it has the joint, ``mu`` and ``det(J_T)``
+    where the law logs them), and a task stack's task errors and joints. Any other robot or
+    scene: :func:`robot_figures` (the image where there is a target, the base where it moves
+    in the plane, the laser's distance where it has one).
     """
     shape, camera, interaction = scenario.shape, scenario.sensors.camera, scenario.interaction
-    if shape is None or camera is None or interaction is None or scenario.sensors.laser is None:
+    if shape is None or camera is None or interaction is None:
         return robot_figures(scenario, result)
+    figures = _paper_set(scenario, result, shape, camera, interaction)
+    if scenario.task_labels:  # a task stack: its tasks and the joints it drives
+        figures["task_errors"] = _task_errors_figure(scenario, result)
+        figures["joints"] = _joints_figure(scenario, result)
+    return figures
+
+
+def _paper_set(
+    scenario: Scenario,
+    result: SimulationResult,
+    shape: PaperShape,
+    camera: CameraSensor,
+    interaction: InteractionModel,
+) -> dict[str, Figure]:
+    """:func:`paper_figures` of a run on a robot of the paper's shape."""
     robot = scenario.robot
     limits = scenario.params.bounds.limits.tolist() if scenario.params.bounds else []
     inputs = PAPER_INPUTS[: len(robot.input_names)]
     ctx = FigureContext(
         law=scenario.config.controller.law,
         scene=scenario.scene,
-        envelopes=envelopes(scenario),
+        envelopes=envelopes(scenario) if scenario.sensors.laser is not None else {},
         distance_from=distance_reference(scenario) or "",
         Dx=shape.parameters.Dx,
         footprint=Footprint(robot.footprint) if robot.footprint is not None else None,
@@ -666,7 +689,21 @@ def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Fig
         )
     title = scenario.config.name
     figures["task_errors"] = _task_errors_figure(scenario, result)
+    figures["joints"] = _joints_figure(scenario, result)
+    if scenario.robot.base in ("planar", "unicycle"):
+        figures["base"] = _base_figure(scenario, result)
+    levels = hierarchy_levels(scenario.controller)
+    if levels:
+        figures["levels"] = levels_figure(result.log, levels, title)
+    active = getattr(scenario.controller, "active_columns", None)
+    if active:
+        figures["active_set"] = active_set_figure(result.log, active, result.input_names, title)
+    return figures
 
+
+def _joints_figure(scenario: Scenario, result: SimulationResult) -> Figure:
+    """The joints within their position limits, and the inputs within their velocity limits."""
+    title = scenario.config.name
     robot = scenario.robot
     limits = robot.position_limits()
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(7.0, 5.6), constrained_layout=True)
@@ -696,16 +733,7 @@ def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Fig
         bottom.legend(fontsize=6, ncol=min(len(inputs), 5), loc="upper right")
     bottom.set_xlabel("t (s)")
     bottom.grid(alpha=0.3)
-    figures["joints"] = fig
-    if robot.base in ("planar", "unicycle"):
-        figures["base"] = _base_figure(scenario, result)
-    levels = hierarchy_levels(scenario.controller)
-    if levels:
-        figures["levels"] = levels_figure(result.log, levels, title)
-    active = getattr(scenario.controller, "active_columns", None)
-    if active:
-        figures["active_set"] = active_set_figure(result.log, active, result.input_names, title)
-    return figures
+    return fig
 
 
 UNITS = {
@@ -759,6 +787,16 @@ def _base_figure(scenario: Scenario, result: SimulationResult) -> Figure:
     path = result.states[:, :2]
     ax = axes[0, 0]
     draw_obstacles(ax, scenario.scene.obstacles)
+    footprint = scenario.robot.footprint
+    if footprint is not None:  # the outline the collision test meets the obstacles with
+        outline = Footprint(footprint)
+        x, y, theta = (result.log[c] for c in ("x", "y", "theta"))
+        for i, k in enumerate(np.linspace(0, len(theta) - 1, 8).astype(int)):
+            ax.add_patch(PolygonPatch(
+                outline.in_world(float(x[k]), float(y[k]), float(theta[k])),
+                closed=True, fill=False, ec=_BASE, lw=0.7, alpha=0.7,
+                label="footprint" if i == 0 else None,
+            ))  # fmt: skip
     ax.plot(path[:, 0], path[:, 1], color=_BASE, lw=1.4, label="base")
     ax.plot(*path[0], "o", color=_BASE, ms=5, label="start")
     ax.plot(*path[-1], "s", color=_BASE, ms=5, label="end")
