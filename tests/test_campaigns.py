@@ -694,3 +694,22 @@ def test_a_robot_without_a_footprint_is_refused(tmp_path):
     spec, base = load_campaign(file)
     with pytest.raises(ConfigError, match=r"has no collision geometry: declare robot\.footprint"):
         SceneSampler(spec, base)
+
+
+def test_the_drawn_joints_replace_the_base_scenarios_in_either_unit(tmp_path):
+    """A base scenario that starts TIAGo's head in radians: the scene says the drawn angle
+    once, in degrees (both would be refused as the same joint given twice)."""
+    pytest.importorskip("example_robot_data")
+    scenario = yaml.safe_load((ROOT / "configs" / "tiago_clutter.yaml").read_text())
+    scenario["initial"] = {"x": 1.0, "joints": {"head_1_joint": 0.3}}
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump(scenario))
+    data = yaml.safe_load((ROOT / "configs" / "campaigns" / "tiago_clutter.yaml").read_text())
+    data["base"] = "base.yaml"
+    (tmp_path / "campaign.yaml").write_text(yaml.safe_dump(data))
+    spec, base = load_campaign(tmp_path / "campaign.yaml")
+    scene = SceneSampler(spec, base).draw(0)
+    initial = scene.mapping["initial"]
+    assert initial["joints"] == {}
+    assert initial["x"] == 0.0  # the start at the origin
+    heading = initial["theta_deg"]
+    assert initial["joints_deg"] == {"head_1_joint": pytest.approx(-heading, abs=1e-6)}

@@ -251,12 +251,15 @@ class SceneSampler:
         robot, shape = self._scenario.robot, self._shape
         alias = {joint: short for short, joint in robot.joint_aliases.items()}
         initial = dict(self.base.get("initial") or {})
-        joints = dict(initial.get("joints_deg") or {})
-        joints[alias.get(shape.frames.q1, shape.frames.q1)] = round(
-            math.degrees(q1 - shape.q1_offset), 9
-        )
+        drawn = {shape.frames.q1: round(math.degrees(q1 - shape.q1_offset), 9)}
         if shape.frames.q5 is not None:
-            joints[alias.get(shape.frames.q5, shape.frames.q5)] = 0.0
+            drawn[shape.frames.q5] = 0.0
+        named = {*drawn, *(alias[joint] for joint in drawn if joint in alias)}
+        if "joints" in initial:  # the drawn joints said once, in degrees
+            initial["joints"] = {k: v for k, v in initial["joints"].items() if k not in named}
+        joints = {k: v for k, v in (initial.get("joints_deg") or {}).items() if k not in named}
+        for joint, value in drawn.items():
+            joints[alias.get(joint, joint)] = value
         initial.update(x=0.0, y=0.0, theta_deg=round(math.degrees(heading), 9))
         initial["joints_deg"] = joints
         return initial
