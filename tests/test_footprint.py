@@ -15,6 +15,7 @@ from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ConfigError, RobotDescriptionError
 from servoqp.robot import RobotModel
 from servoqp.robot.footprint import collision_footprint
+from servoqp.robot.model import FootprintWarning
 from servoqp.sensors.laser import Circle, ConvexPolygon
 from servoqp.sim.scenario import build_scenario
 from servoqp.sim.scene import Footprint
@@ -81,6 +82,11 @@ def test_a_mesh_that_is_not_found_is_said_with_what_to_do(tmp_path):
     urdf.write_text(text)
     with pytest.raises(RobotDescriptionError, match=r"package://nowhere/base\.stl is not found"):
         collision_footprint(urdf)
+    # The kinematics still load, the base without a footprint, and the warning says so.
+    with pytest.warns(FootprintWarning, match=r"collisions with the obstacles are not tested"):
+        robot = RobotModel.from_urdf(urdf, base="unicycle")
+    assert robot.footprint is None
+    assert robot.nu == 5  # v, omega, the two wheels (not driven here) and the pan
 
 
 def test_least_clearance_is_the_polygon_distance():

@@ -12,7 +12,7 @@ from servoqp.robot.description import (
     load_planar_config,
 )
 from servoqp.robot.kinematics import REFERENCE_FRAMES, Kinematics, PositionLimits
-from servoqp.robot.model import AddedFrame, EqualLimitsWarning, RobotModel
+from servoqp.robot.model import AddedFrame, EqualLimitsWarning, FootprintWarning, RobotModel
 from servoqp.robot.paper_shape import (
     PAPER_COORDINATES,
     JointLimits,
@@ -30,6 +30,7 @@ __all__ = [
     "UNICYCLE_INPUT_MAP",
     "AddedFrame",
     "EqualLimitsWarning",
+    "FootprintWarning",
     "JointLimits",
     "Kinematics",
     "PaperParameters",

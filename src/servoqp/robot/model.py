@@ -68,6 +68,13 @@ class EqualLimitsWarning(ServoqpWarning):
     """Joints of a URDF have equal lower and upper position limits (said once, at load)."""
 
 
+class FootprintWarning(ServoqpWarning):
+    """A mobile base's collision geometry cannot be read, so it has no footprint.
+
+    Its collisions are not tested; the warning, given at load, says what to do.
+    """
+
+
 def _equal_limit_joints(model: pin.Model) -> dict[str, float]:
     """The 1-dof joints whose finite URDF position limits are equal, with that position."""
     lower = _finite_or_inf(model.lowerPositionLimit)
@@ -232,7 +239,8 @@ class RobotModel:
             footprint: A planar or unicycle base's outline in its frame, corners ``(x, y)``
                 in m (their convex hull); default: the hull of the collision geometry of the
                 base's links and wheels, seen from above
-                (:func:`~servoqp.robot.footprint.collision_footprint`), None if they have none.
+                (:func:`~servoqp.robot.footprint.collision_footprint`), None if they have none
+                (or it cannot be read: a :class:`FootprintWarning` says why).
             package_dirs: Where that geometry's ``package://`` meshes are, besides the
                 URDF's ancestors.
             equal_limits: What a 1-dof joint whose URDF limits are equal becomes (a wheel
@@ -306,7 +314,15 @@ class RobotModel:
             robot.footprint = outline(corners, f"{urdf}: footprint")
         elif base in ("planar", "unicycle"):
             drive = () if wheels is None else (wheels.left, wheels.right)
-            robot.footprint = collision_footprint(urdf, drive, package_dirs)
+            try:
+                robot.footprint = collision_footprint(urdf, drive, package_dirs)
+            except RobotDescriptionError as exc:  # the kinematics load without it
+                warnings.warn(
+                    f"{exc} The base has no footprint: its collisions with the obstacles are "
+                    "not tested.",
+                    FootprintWarning,
+                    stacklevel=2,
+                )
         return robot
 
     @classmethod
