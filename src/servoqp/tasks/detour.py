@@ -11,17 +11,24 @@ visual task and under the hard damper:
   its closest point ``Q`` towards ``P``); the obstacle a detour has just left, by more than
   ``leave_angle_deg``. An obstacle the target only grazes (``g . n`` about 0: the base sliding
   along its envelope, the target straight ahead) is the damper's.
-- **Pass on one side, chosen once** (Remark 1 of the paper): of the two tangents
-  ``sigma R(pi/2) n`` of the blocking obstacle, the one that points the more towards the target,
-  among those that do not lead into another obstacle within reach (at a corner between two
-  envelopes, one of them does). The side is kept for this obstacle and the ones met while going
-  round it, until the detour ends; a detour that starts again at once, within 0.5 m of where
-  the last one ended (the same obstacle, met again), keeps the side of the last.
+- **Pass on one side, chosen once** (Remark 1 of the paper): of the two sides, the one whose
+  envelope to follow (below: on each side, the closest within ``d_release`` whose tangent
+  ``sigma R(pi/2) n`` leads away from every other) has a tangent that points the more towards
+  the target, among the sides on which one leads away (at a corner between two envelopes,
+  on each side one of the two does). The side is kept for this obstacle and the ones met
+  while going round it, until the detour ends; a detour that starts again at once, within
+  0.5 m of where the last one ended (the same obstacle, met again), keeps the side of the last.
 - **Follow** the closest obstacle's envelope: ``P`` moves at ``speed`` along
   ``t + k (d_follow - d) n`` (normalised), ``t`` the kept side's tangent. Two rows,
   ``J_P qdot = speed u``, which fix the base's ``(v, omega)``; a third keeps the target
-  centred in the image by the arm, method 1's ``e1`` (3): ``l^T L_red J_arm qdot =
-  -centring_gain e1``. The visual task takes what the arm has left, at the level below.
+  centred in the image by the arm, method 1's ``e1`` (3): ``c qdot = -centring_gain e1``,
+  ``c = l^T L_red J_arm``, taken in the null space of the first two (``c - c J_P^+ J_P``,
+  its right-hand side less ``c J_P^+`` times theirs): the arm makes up for the base's motion
+  that the path fixes, and where it cannot (a pan at its limit) the row leaves the path
+  alone. Without this the level's least squares trades the path for the centring: a base
+  turned away from its target, its head at the limit, slows and turns back into the
+  envelope, where the damper stops it (a deadlock). The visual task takes what the arm has
+  left, at the level below.
 - **Leave** when no obstacle within ``d_release`` blocks the target by more than
   ``leave_angle_deg`` (``g . n >= sin(leave_angle)`` for each), or none is within ``d_release``.
 
@@ -200,33 +207,35 @@ class DetourTask(Task):
         return np.array([gx / size, gy / size])
 
     @staticmethod
-    def _side(
-        blocking: ObstacleMeasurement, around: list[ObstacleMeasurement], g: FloatArray
-    ) -> int:
-        """The side to pass ``blocking`` on.
+    def _side(around: list[ObstacleMeasurement], g: FloatArray) -> int:
+        """The side to pass on, judged on the obstacles within ``d_release`` (``around``).
 
-        Of its two tangents, those that lead away from every other obstacle within
-        ``d_release`` (``around``; at a corner between two envelopes, one tangent leads into
-        the other); of those the one towards the target (of both, if neither or both do).
+        Of the two, the one on which an envelope leads away from every other
+        (:meth:`_followed`, closest first); of those, the one whose envelope's tangent points
+        the more towards the target (of both, if neither or both lead away).
+
+        At a corner between two envelopes one tangent of each leads into the other, and on each
+        side the base goes on along the one that leads out: the side is judged by that
+        envelope, not by the blocking obstacle's tangent, which on the side towards the target
+        may lead into the next envelope, the one the base would follow from there.
         """
-        n = blocking.normal
         best, best_key = 1, (False, -math.inf)
         for side in (1, -1):
-            tx, ty = -side * n[1], side * n[0]
-            clear = all(
-                float(tx * k.normal[0] + ty * k.normal[1]) >= 0.0
-                for k in around
-                if k is not blocking
-            )
-            key = (clear, float(tx * g[0] + ty * g[1]))
+            followed, score = DetourTask._followed(side, around, around)
+            n = followed.normal
+            key = (score >= 0.0, float(side * (n[0] * g[1] - n[1] * g[0])))
             if key > best_key:
                 best, best_key = side, key
         return best
 
+    @staticmethod
     def _followed(
-        self, near: list[ObstacleMeasurement], around: list[ObstacleMeasurement]
-    ) -> ObstacleMeasurement:
-        """The obstacle whose envelope is followed, of those within ``d_engage`` (``near``).
+        side: int, near: list[ObstacleMeasurement], around: list[ObstacleMeasurement]
+    ) -> tuple[ObstacleMeasurement, float]:
+        """The obstacle whose envelope is followed on ``side``, and its score.
+
+        Of those in ``near`` (within ``d_engage``); its score is how far its tangent leads away
+        from the others (``>= 0``: from every one).
 
         The closest whose tangent leads away from every other one within ``d_release``
         (``around``: at a corner between two envelopes, the next one); else the one whose
@@ -237,16 +246,16 @@ class DetourTask(Task):
         best, best_score = near[0], -math.inf
         for o in near:
             n = o.normal
-            tx, ty = -self.side * n[1], self.side * n[0]
+            tx, ty = -side * n[1], side * n[0]
             score = min(
                 (float(tx * k.normal[0] + ty * k.normal[1]) for k in around if k is not o),
                 default=0.0,
             )
             if score >= 0.0:
-                return o
+                return o, score
             if score > best_score:
                 best, best_score = o, score
-        return best
+        return best, best_score
 
     def evaluate(self, context: ControlContext) -> TaskValue:
         """``J_P`` and ``-speed u / gain`` while going round, else inactive."""
@@ -283,11 +292,12 @@ class DetourTask(Task):
             self.active = left is None or min(facing) < -self.leave_sine
             if self.active:
                 around = [o for o in seen if o.d < self.d_release]
-                self.side = left[0] if left is not None else self._side(blocking, around, g)
+                self.side = left[0] if left is not None else self._side(around, g)
         if not self.active:
             self.side = 0
             return TaskValue.inactive(3, nu)
-        followed = self._followed(
+        followed, _ = self._followed(
+            self.side,
             [o for o in near if o.d < self.d_engage] or near[:1],
             [o for o in seen if o.d < self.d_release],
         )
@@ -302,6 +312,11 @@ class DetourTask(Task):
         J_P = context.robot.planar_point_jacobian(
             context.q, self.laser_frame, followed.reference_point
         )
-        J = np.vstack([J_P, centring])
-        e = np.array([-self.speed * u[0], -self.speed * u[1], self.centring_gain * e1])
+        path = -self.speed * u  # the path's rows: J_P qdot = -gain e_path
+        # the centring row in the path's null space: the share of it the path fixes (the base's
+        # part, through J_P^+) moved to its right-hand side. Where the path is met, the same
+        # rows; where the arm cannot centre (a pan at its limit), no trade of the path for it
+        carried = centring @ np.linalg.pinv(J_P)
+        J = np.vstack([J_P, centring - carried @ J_P])
+        e = np.array([path[0], path[1], self.centring_gain * e1 - float(carried @ path)])
         return TaskValue(e / self.gain, J)
