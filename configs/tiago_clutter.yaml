@@ -81,9 +81,5 @@ controller:
     - {type: velocity_bounds, limits: [0.5, 1.0, 1.5]}   # m/s, rad/s, rad/s
     - {type: joint_limits, gain: 5.0}                    # 1/s
     - {type: obstacle_damper, d_influence: 0.7, d_security: 0.6, xi: 0.05}   # m, m, m/s: from P, the base's radius 0.27 m about a centre 0.2 m behind it
-    - {type: field_of_view, margin_px: 20.0}   # the target's points 20 px inside the image, hard
-                                   # rows: the head turns 75 deg each way, and a detour that would
-                                   # turn the base farther from the target than the head and the
-                                   # image reach is held where the target stays in view
 
 simulation: {dt: 0.01, duration: 120.0}

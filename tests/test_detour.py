@@ -185,7 +185,7 @@ def tiago(duration: float, **changes):
 def test_the_detour_takes_any_robot_round_the_wall():
     """TIAGo (a unicycle base, a head camera, a laser on its base) before the wall of
     configs/clutter.yaml: its detour level goes round, the damper keeps d_security, and the
-    head camera reaches its desired image (33.9 s); without the level, the base stops on the
+    head camera reaches its desired image (31.8 s); without the level, the base stops on the
     wall (the damper alone: stalled)."""
     built = tiago(45.0)
     result = built.simulator().run(built.q0)
@@ -257,3 +257,81 @@ def test_a_corner_on_the_edge_of_d_engage_is_passed_without_chattering():
     assert row["reason"] == "", row
     assert row["success"] == 1
     assert np.nanmin(result.log["d"]) > 0.6 - 1e-3  # d_security, from O0
+
+
+def test_the_side_is_judged_by_the_envelope_the_base_would_follow():
+    """O0 at (1.0, 7.0) just below an obstacle that is a little in the way of the target (east),
+    a second one beyond it towards the target, their envelopes overlapping (TIAGo's scene 24 of
+    its clutter campaign). The first obstacle's tangent towards the target leads into the
+    second's envelope, and the base would go on along that one, still towards the target: the
+    detour goes east. Judged by the first tangent alone it went back west, round the whole
+    cluster, into the corner between it and the obstacle behind (a stall)."""
+    sc = scenario([((1.10, 7.85), 0.2), ((1.80, 7.89), 0.2)])
+    task, m, command = step(sc)
+    assert task.active
+    assert m.obstacles[0].d < task.d_engage < m.obstacles[1].d < task.d_release
+    u = o0_velocity(m, command.qdot)
+    assert math.hypot(*u) == pytest.approx(task.speed, rel=1e-6)
+    assert u[0] > 0.9 * task.speed  # east, towards the target
+
+
+def tiago_scene(index: int, duration: float | None = None):
+    """Scene ``index`` of configs/campaigns/tiago_clutter.yaml under its clutter stack."""
+    from servoqp.campaigns.campaign import plan
+    from servoqp.campaigns.spec import load_campaign
+
+    spec, base = load_campaign(ROOT / "configs" / "campaigns" / "tiago_clutter.yaml")
+    job = next(
+        j
+        for j in plan(spec, base, scenes=index + 1, controllers=["clutter"]).jobs
+        if j.scene == index and not j.obstacle_free
+    )
+    mapping = copy.deepcopy(job.mapping)
+    if duration is not None:
+        mapping["simulation"]["duration"] = duration
+    return build_scenario(scenario_from_mapping(mapping, f"scene {index}"), base)
+
+
+def test_a_head_at_its_limit_leaves_the_detour_its_path():
+    """Where TIAGo stalled in its clutter campaign's scene 6: the base turned 79 deg from the
+    target, going round a cluster at d_security, its head's pan at its -75 deg limit. The
+    detour level's centring row could then only turn the base, and the level's least squares
+    traded the path for it: the command was zero. The row in the path's null space leaves the
+    path alone: P moves along the envelope, the target still in the image."""
+    sc = tiago_scene(6)
+    q = sc.q0.copy()
+    theta = 1.3823  # rad, the stalled run's pose
+    q[:5] = [1.0638, 0.0328, math.cos(theta), math.sin(theta), -1.309]
+    assert sc.robot.input_names[2] == "qdot_head_1_joint"
+    limits = sc.robot.position_limits()
+    assert limits.names == ("head_1_joint",)
+    assert q[4] == pytest.approx(limits.lower[0], abs=1e-3)  # -75 deg
+    m = sc.sensors.measure(q, 0.0, sc.controller.distance_reference, True)
+    task = next(t for t in sc.controller.tasks if isinstance(t, DetourTask))
+    task.active, task.side = True, -1  # going round, on the stalled run's side
+    command = sc.controller.step(m)
+    assert m.visible
+    obstacle = m.obstacles[0]
+    assert obstacle.d == pytest.approx(0.6, abs=1e-3)  # at d_security
+    e1 = float(task.l_vec @ (m.s - task.interaction.s_star))
+    assert abs(e1) > 0.05  # not centred, and the pan cannot centre it
+    n = obstacle.normal
+    u = task.side * np.array([-n[1], n[0]]) + task.normal_gain * (task.d_follow - obstacle.d) * n
+    u /= np.linalg.norm(u)
+    J_P = sc.robot.planar_point_jacobian(q, task.laser_frame, obstacle.reference_point)
+    moved = J_P @ command.qdot
+    assert np.linalg.norm(moved) > 0.9 * task.speed  # the stalled run's: 2e-5 m/s
+    assert float(moved @ u) > 0.99 * np.linalg.norm(moved)  # along the path
+    assert command.qdot[2] >= -1e-9  # the pan not pushed past its limit
+
+
+def test_tiago_goes_round_where_its_head_stopped_it():
+    """Scene 6 of TIAGo's clutter campaign ran into the deadlock above at 8.7 s and stalled
+    (28.7 s); it now goes round the cluster, the target in view throughout."""
+    sc = tiago_scene(6, duration=45.0)
+    result = sc.simulator().run(sc.q0)
+    log = result.log
+    assert result.status == "completed", result.message
+    assert np.all(log["visible"] == 1.0)
+    assert np.nanmin(log["d"]) > 0.6 - 2e-3
+    assert log["x"][-1] > 3.63 + 0.11  # past the farthest obstacle

@@ -40,7 +40,6 @@ controllers:
       - {type: velocity_bounds, limits: [0.5, 1.0, 1.5]}   # m/s, rad/s, rad/s
       - {type: joint_limits, gain: 5.0}
       - {type: obstacle_damper, d_influence: 0.7, d_security: 0.6, xi: 0.05}   # m, m, m/s
-      - {type: field_of_view, margin_px: 20.0}   # the target's points in the image, hard
   hqp:                             # the same without its detour level
     law: qp
     mode: hierarchy
@@ -53,4 +52,3 @@ controllers:
       - {type: velocity_bounds, limits: [0.5, 1.0, 1.5]}
       - {type: joint_limits, gain: 5.0}
       - {type: obstacle_damper, d_influence: 0.7, d_security: 0.6, xi: 0.05}
-      - {type: field_of_view, margin_px: 20.0}
