@@ -217,9 +217,11 @@ def test_a_detour_point_on_the_wheels_axis_is_refused():
         build_scenario(scenario_from_mapping(data, "tiago"), TIAGO.parent)
 
 
-def run_case(name: str, duration: float | None = None):
-    """A reproducer of tests/cases/, run (``duration`` s: default its own), and its row as the
-    clutter campaign judges it."""
+def run_case(
+    name: str, duration: float | None = None, campaign: str = "clutter", reference: str = "O0"
+):
+    """A reproducer of tests/cases/, run (``duration`` s: default its own), and its row as
+    ``campaign`` judges it (``d`` measured from the laser's ``reference``)."""
     from servoqp.campaigns.runs import evaluate
     from servoqp.campaigns.spec import load_campaign
     from servoqp.config.loader import load_scenario
@@ -231,8 +233,8 @@ def run_case(name: str, duration: float | None = None):
         config = config.model_copy(update={"simulation": simulation})
     built = build_scenario(config, case.parent, case)
     result = built.simulator().run(built.q0)
-    spec, _ = load_campaign("clutter")
-    return result, evaluate(result.log, result.status, built.params.dt, spec.success, "O0")
+    spec, _ = load_campaign(campaign)
+    return result, evaluate(result.log, result.status, built.params.dt, spec.success, reference)
 
 
 def test_an_obstacle_beside_the_goal_starts_no_detour_and_the_run_converges():
@@ -335,3 +337,19 @@ def test_tiago_goes_round_where_its_head_stopped_it():
     assert np.all(log["visible"] == 1.0)
     assert np.nanmin(log["d"]) > 0.6 - 2e-3
     assert log["x"][-1] > 3.63 + 0.11  # past the farthest obstacle
+
+
+def test_a_slot_too_narrow_for_the_detour_is_reported_stalled():
+    """tests/cases/tiago_clutter_slot_stall.yaml, TIAGo's one failure on the first 100 scenes of
+    its clutter campaign, left as it is (docs/campaigns.md): the followed envelope flips
+    between the two sides of a slot narrower than twice d_follow. The run must say it: ended
+    ``stalled`` by the progress test, its reason in the message, and the campaign's row a
+    failure that chatters, never a success."""
+    result, row = run_case("tiago_clutter_slot_stall", 45.0, "tiago_clutter", "P")
+    assert result.status == "stalled"
+    assert "no progress for 20 s" in result.message
+    assert result.log["t"][-1] < 41.0
+    assert row["success"] == 0
+    assert row["reason"] == "stalled"
+    assert row["chatter_per_s"] > 5.0  # the campaign's bound
+    assert np.nanmin(result.log["d"]) > 0.6 - 2e-3  # held at d_security, no collision
