@@ -89,6 +89,16 @@ def test_a_mesh_that_is_not_found_is_said_with_what_to_do(tmp_path):
     assert robot.nu == 5  # v, omega, the two wheels (not driven here) and the pan
 
 
+def test_a_malformed_collision_element_is_named(tmp_path):
+    """A box whose size is not three numbers: the element and its text named (it was a
+    ValueError's traceback)."""
+    text = PIONEER.read_text().replace('<box size="0.44 0.38 0.17"/>', '<box size="0.44 x"/>')
+    urdf = tmp_path / "robot.urdf"
+    urdf.write_text(text)
+    with pytest.raises(RobotDescriptionError, match=r'<box size="0.44 x">: 3 finite number'):
+        collision_footprint(urdf)
+
+
 def test_least_clearance_is_the_polygon_distance():
     """On random poses, circles and a polygon obstacle: the least distance from the outline,
     as an independent polygon (the outline placed in the world) measures it."""

@@ -29,13 +29,28 @@ CIRCLE_POINTS = 32
 ``r (1 - cos(pi / 32))``, 0.5 % of the radius, inside it)."""
 
 
-def _origin(element: ET.Element | None) -> pin.SE3:
+def _numbers(element: ET.Element, key: str, default: str, count: int, urdf: Path) -> FloatArray:
+    """The attribute ``key`` of ``element``: ``count`` finite numbers, or a clear error."""
+    text = element.get(key, default)
+    try:
+        values = np.array([float(v) for v in text.split()])
+    except ValueError:
+        values = np.array([])
+    if len(values) != count or not np.all(np.isfinite(values)):
+        raise RobotDescriptionError(
+            f'{urdf}: <{element.tag} {key}="{text}">: {count} finite number(s) expected; '
+            "fix the URDF, or declare robot.footprint."
+        )
+    return values
+
+
+def _origin(element: ET.Element | None, urdf: Path) -> pin.SE3:
     """An ``<origin xyz rpy>`` as a placement (the identity if absent)."""
     if element is None:
         return pin.SE3.Identity()
-    xyz = [float(v) for v in element.get("xyz", "0 0 0").split()]
-    rpy = [float(v) for v in element.get("rpy", "0 0 0").split()]
-    return pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.array(xyz))
+    xyz = _numbers(element, "xyz", "0 0 0", 3, urdf)
+    rpy = _numbers(element, "rpy", "0 0 0", 3, urdf)
+    return pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
 
 
 def _circle(radius: float, z: float) -> FloatArray:
@@ -67,21 +82,22 @@ def _points(geometry: ET.Element, search: Sequence[Path], urdf: Path) -> FloatAr
     """Points whose hull is the shape's (in its own frame)."""
     kind = geometry.tag
     if kind == "box":
-        half = np.array([float(v) for v in geometry.get("size", "0 0 0").split()]) / 2.0
+        half = _numbers(geometry, "size", "0 0 0", 3, urdf) / 2.0
         signs = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)])
         return np.asarray(signs * half, dtype=np.float64)
     if kind == "cylinder":
-        radius, length = float(geometry.get("radius", 0)), float(geometry.get("length", 0))
+        radius = float(_numbers(geometry, "radius", "0", 1, urdf)[0])
+        length = float(_numbers(geometry, "length", "0", 1, urdf)[0])
         return np.vstack([_circle(radius, -length / 2.0), _circle(radius, length / 2.0)])
     if kind == "sphere":
-        return _circle(float(geometry.get("radius", 0)), 0.0)
+        return _circle(float(_numbers(geometry, "radius", "0", 1, urdf)[0]), 0.0)
     if kind == "mesh":
         try:  # Pinocchio's collision library, installed with it (hpp-fcl before pin 3.3)
             import coal
         except ImportError:  # pragma: no cover - an older pin
             import hppfcl as coal
 
-        scale = np.array([float(v) for v in geometry.get("scale", "1 1 1").split()])
+        scale = _numbers(geometry, "scale", "1 1 1", 3, urdf)
         file = _mesh_file(geometry.get("filename", ""), search, urdf)
         try:
             mesh = coal.MeshLoader().load(str(file), scale)
@@ -136,12 +152,12 @@ def collision_footprint(
             geometry = collision.find("geometry")
             if geometry is None or len(geometry) == 0:
                 continue
-            local = placement * _origin(collision.find("origin"))
+            local = placement * _origin(collision.find("origin"), urdf)
             shape = _points(geometry[0], search, urdf)
             points.append(shape @ local.rotation.T + local.translation)
         for joint, link in children.get(name, []):
             if joint.get("type") == "fixed" or joint.get("name") in wheels:
-                todo.append((link, placement * _origin(joint.find("origin"))))
+                todo.append((link, placement * _origin(joint.find("origin"), urdf)))
     if not points:
         return None
     return outline(np.vstack(points)[:, :2], f"{urdf}: the base's collision geometry")
