@@ -126,7 +126,8 @@ def test_jacobian_against_finite_differences(world, name):
 
 def check_detour_rows(world, rng):
     """The detour's rows: the first two are the velocity of ``P`` (``O0``) in the base frame
-    (not the derivative of its error, a velocity target), the third the derivative of ``e1``."""
+    (not the derivative of its error, a velocity target), the third the derivative of ``e1``,
+    ``c``, in their null space: ``c - c J_P^+ J_P``, its error less ``c J_P^+`` times theirs."""
     checked = 0
     for _ in range(40):
         # Just before the obstacle (3.5, 6.55), heading at it: in the way, within d_engage.
@@ -136,7 +137,8 @@ def check_detour_rows(world, rng):
         value = error_at_all(world, task, q)
         if not value.active:
             continue
-        for u in np.eye(4):
+        centring = np.zeros(4)  # d e1 / d u, by finite differences
+        for k, u in enumerate(np.eye(4)):
             shifted = [world.robot.integrate(q, u, h) for h in (1e-6, -1e-6)]
             c, s_ = q[2], q[3]  # cos theta, sin theta
             o0 = [PAPER.arm_base_position(m) for m in shifted]
@@ -146,7 +148,16 @@ def check_detour_rows(world, rng):
             np.testing.assert_allclose(value.J[:2] @ u, in_base, atol=1e-6)
             e1 = [task.l_vec @ (world.sensors.measure(m, 0.0, "O0").s - task.interaction.s_star)
                   for m in shifted]  # fmt: skip
-            np.testing.assert_allclose(value.J[2] @ u, (e1[0] - e1[1]) / 2e-6, atol=2e-6)
+            centring[k] = (e1[0] - e1[1]) / 2e-6
+        J_P = value.J[:2]
+        carried = centring @ np.linalg.pinv(J_P)
+        np.testing.assert_allclose(value.J[2], centring - carried @ J_P, atol=2e-6)
+        np.testing.assert_allclose(value.J[2] @ np.linalg.pinv(J_P), 0.0, atol=1e-9)
+        m = world.sensors.measure(q, 0.0, "O0")
+        e1 = float(task.l_vec @ (m.s - task.interaction.s_star))
+        e = value.e * task.gain
+        expected = task.centring_gain * e1 - carried @ e[:2]
+        assert e[2] == pytest.approx(expected, abs=2e-6)
         checked += 1
     assert checked >= 20
 
