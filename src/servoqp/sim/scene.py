@@ -155,8 +155,6 @@ class Footprint:
             return float(self._circle_clearances(x, y, theta, [obstacle])[0])
         corners = self.in_world(x, y, theta)
         outline = ConvexPolygon(corners)
-        if isinstance(obstacle, Circle):
-            return outline.distance(obstacle.center) - obstacle.radius
         if not _separated(corners, obstacle.vertices):
             return 0.0
         return min(
