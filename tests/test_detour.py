@@ -49,6 +49,23 @@ def o0_velocity(measurements, qdot):
     return np.array([qdot[0] - py * qdot[1], px * qdot[1]])
 
 
+def campaign_scene(campaign: str, index: int, duration: float | None = None):
+    """Scene ``index`` of configs/campaigns/<campaign>.yaml under its clutter controller."""
+    from servoqp.campaigns.campaign import plan
+    from servoqp.campaigns.spec import load_campaign
+
+    spec, base = load_campaign(ROOT / "configs" / "campaigns" / f"{campaign}.yaml")
+    job = next(
+        j
+        for j in plan(spec, base, scenes=index + 1, controllers=["clutter"]).jobs
+        if j.scene == index and not j.obstacle_free
+    )
+    mapping = copy.deepcopy(job.mapping)
+    if duration is not None:
+        mapping["simulation"]["duration"] = duration
+    return build_scenario(scenario_from_mapping(mapping, f"scene {index}"), base)
+
+
 def test_an_obstacle_beside_the_way_starts_no_detour():
     # O0 at (1.0, 7.0): an obstacle 0.65 m away on its left, a little behind; the target ahead
     sc = scenario([((0.8, 7.0 + 0.62 + 0.2), 0.2)])
@@ -144,16 +161,7 @@ def test_an_obstacle_met_again_at_once_is_passed_on_the_same_side():
     lower one and starts again at once on it; choosing the side afresh there sent the base back
     round the whole cluster, where the pan joint reached its limit and the run stalled. Kept, the
     side takes it past, and the run converges."""
-    from servoqp.campaigns.campaign import plan
-    from servoqp.campaigns.spec import load_campaign
-
-    spec, base = load_campaign(ROOT / "configs" / "campaigns" / "clutter.yaml")
-    job = next(
-        j
-        for j in plan(spec, base, scenes=75, controllers=["clutter"]).jobs
-        if j.scene == 74 and not j.obstacle_free
-    )
-    sc = build_scenario(scenario_from_mapping(job.mapping, "scene 74"), base)
+    sc = campaign_scene("clutter", 74)
     task = next(t for t in sc.controller.tasks if isinstance(t, DetourTask))
     sides = []
     original = task.evaluate
@@ -277,30 +285,13 @@ def test_the_side_is_judged_by_the_envelope_the_base_would_follow():
     assert u[0] > 0.9 * task.speed  # east, towards the target
 
 
-def tiago_scene(index: int, duration: float | None = None):
-    """Scene ``index`` of configs/campaigns/tiago_clutter.yaml under its clutter stack."""
-    from servoqp.campaigns.campaign import plan
-    from servoqp.campaigns.spec import load_campaign
-
-    spec, base = load_campaign(ROOT / "configs" / "campaigns" / "tiago_clutter.yaml")
-    job = next(
-        j
-        for j in plan(spec, base, scenes=index + 1, controllers=["clutter"]).jobs
-        if j.scene == index and not j.obstacle_free
-    )
-    mapping = copy.deepcopy(job.mapping)
-    if duration is not None:
-        mapping["simulation"]["duration"] = duration
-    return build_scenario(scenario_from_mapping(mapping, f"scene {index}"), base)
-
-
 def test_a_head_at_its_limit_leaves_the_detour_its_path():
     """Where TIAGo stalled in its clutter campaign's scene 6: the base turned 79 deg from the
     target, going round a cluster at d_security, its head's pan at its -75 deg limit. The
     detour level's centring row could then only turn the base, and the level's least squares
     traded the path for it: the command was zero. The row in the path's null space leaves the
     path alone: P moves along the envelope, the target still in the image."""
-    sc = tiago_scene(6)
+    sc = campaign_scene("tiago_clutter", 6)
     q = sc.q0.copy()
     theta = 1.3823  # rad, the stalled run's pose
     q[:5] = [1.0638, 0.0328, math.cos(theta), math.sin(theta), -1.309]
@@ -330,7 +321,7 @@ def test_a_head_at_its_limit_leaves_the_detour_its_path():
 def test_tiago_goes_round_where_its_head_stopped_it():
     """Scene 6 of TIAGo's clutter campaign ran into the deadlock above at 8.7 s and stalled
     (28.7 s); it now goes round the cluster, the target in view throughout."""
-    sc = tiago_scene(6, duration=45.0)
+    sc = campaign_scene("tiago_clutter", 6, duration=45.0)
     result = sc.simulator().run(sc.q0)
     log = result.log
     assert result.status == "completed", result.message
