@@ -73,7 +73,6 @@ controller:
       engage_angle_deg: 5.0        # deg: the target this far into the obstacle starts it
       leave_angle_deg: 10.0        # deg: this far clear of every obstacle ends it
       d_release: 1.2               # m: obstacles within this keep a detour going
-      centring_gain: 1.0           # 1/s: the pan keeps the target centred meanwhile
       priority: 0
     - {type: pan_centring, gain: 1.0, priority: 1}    # e1 of (3): the target centred, 1/s
     - {type: visual_points, gain: 0.2, priority: 2}   # C (s - s*) of (2), 1/s

@@ -102,6 +102,27 @@ def test_the_bundled_task_stack_is_the_hqp_mode():
         np.testing.assert_array_equal(b.log[column], a.log[column])  # the same cascade
 
 
+def test_the_clutter_controller_written_task_by_task():
+    """configs/clutter.yaml's hqp with a detour, as a YAML stack: the detour's path, the
+    centring below it live only during the detour (``during``), then qp_task_stack.yaml's."""
+    hqp, mine = load("clutter"), load("clutter")
+    detour = {"type": "detour", **hqp["controller"]["detour"], "priority": 0}
+    gain = detour.pop("centring_gain")
+    mine["controller"] = load("qp_task_stack")["controller"]
+    for task in mine["controller"]["tasks"]:
+        task["priority"] += 2
+    mine["controller"]["tasks"][:0] = [
+        detour,
+        {"type": "pan_centring", "gain": gain, "priority": 1, "during": "detour"},
+    ]
+    a, b = run(hqp, 45.0), run(mine, 45.0)
+    assert np.sum(a.log["e_detour"] > 0.0) > 300  # 3 s of detour at least
+    assert np.sum(a.log["e_centring"] == 0.0) > 300  # ... and of centring idle, outside it
+    for column in ("v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd"):
+        np.testing.assert_array_equal(b.log[column], a.log[column])
+    np.testing.assert_array_equal(b.log["e_pan_centring"], a.log["e_centring"])
+
+
 def stack(*tasks, constraints=(), mode="hierarchy"):
     data = load("paper_method2")
     data["controller"] = {"law": "qp", "mode": mode, "tasks": list(tasks),
@@ -127,6 +148,8 @@ VISUAL = {"type": "visual_points"}
          "controller.tasks[0].b.d0: missing"),
         ([{"type": "stack", "tasks": [VISUAL, {"type": "frame", "frame": "f", "target": {"position": [1, 2]}}]}],
          "controller.tasks[0].tasks[1].target.position"),
+        ([{"type": "detour", "centring_gain": 1.0}, VISUAL],
+         "centring_gain: the detour task holds the path alone; the target's centring is a level"),
     ],
 )  # fmt: skip
 def test_schema_errors_name_the_key_path(tasks, expected):
@@ -153,6 +176,13 @@ def test_schema_errors_name_the_key_path(tasks, expected):
          "controller.constraints[0].priority: soft rows need mode: hierarchy"),
         (stack({"type": "blend", "d_start": 0.6, "d_end": 0.7, "a": VISUAL, "b": VISUAL}),
          "controller.tasks[0] (blend): d_end (0.7 m) must be < d_start (0.6 m)."),
+        (stack(VISUAL, {"type": "pan_centring", "priority": 1, "during": "detuor"}),
+         "controller.tasks[1].during: no other task of the stack is named 'detuor' (the "
+         "others: 'visual_points';"),
+        (stack(VISUAL, {"type": "pan_centring", "priority": 1, "during": "pan_centring"}),
+         "controller.tasks[1].during: no other task of the stack is named 'pan_centring'"),
+        (stack({"type": "stack", "tasks": [VISUAL, {**VISUAL, "during": "visual_points"}]}),
+         "tasks[1].during: only a task of the stack's own list may be gated on another"),
     ],
 )  # fmt: skip
 def test_build_errors_name_the_key_path(data, expected):

@@ -15,7 +15,7 @@ import yaml
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import build_scenario
-from servoqp.tasks import ControlContext, DetourTask
+from servoqp.tasks import ControlContext, DetourTask, PanCentringTask
 from test_tasks import paper_detour
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -92,15 +92,36 @@ def test_an_obstacle_in_the_way_is_passed_on_the_side_towards_the_target():
     assert u[1] > 0.0  # left, where the target is (the obstacle's centre is right of the line)
 
 
-def test_the_arm_centres_the_target_during_a_detour():
+def test_the_arm_centres_the_target_during_a_detour_one_level_below_its_path():
     sc = scenario([((1.0 + 0.65 + 0.2, 6.95), 0.2)], joints_deg={"q1": 80.0, "q5": 0.0})
     task, m, command = step(sc)
     assert task.active
-    e1 = float(task.l_vec @ (m.s - task.interaction.s_star))
+    centring = centring_task(sc)
+    assert (task.priority, centring.priority) == (0, 1)
+    assert centring.during is task
+    e1 = float(centring.l_vec @ (m.s - centring.interaction.s_star))
     assert abs(e1) > 0.01
     context = ControlContext(sc.robot, m)
-    row = task.l_vec @ task.interaction.L_red(m.s, m.depths) @ context.camera_jacobian()
-    assert float(row @ command.qdot) == pytest.approx(-task.centring_gain * e1, rel=1e-6)
+    row = centring.l_vec @ centring.interaction.L_red(m.s, m.depths) @ context.camera_jacobian()
+    assert float(row @ command.qdot) == pytest.approx(-centring.gain * e1, rel=1e-6)
+    u = o0_velocity(m, command.qdot)  # and the path above it met as asked
+    assert math.hypot(*u) == pytest.approx(task.speed, rel=1e-6)
+
+
+def test_outside_a_detour_the_centring_level_is_idle_and_the_stack_is_hqps():
+    # no obstacle in the way: the centring contributes nothing, the command is hqp's own
+    far = [((1.0, 7.0 + 2.5), 0.2)]
+    sc = scenario(far, joints_deg={"q1": 80.0, "q5": 0.0})
+    task, m, command = step(sc)
+    assert not task.active
+    assert not ControlContext(sc.robot, m).value_of(centring_task(sc)).active
+    plain = scenario(far, detour=False, joints_deg={"q1": 80.0, "q5": 0.0})
+    np.testing.assert_array_equal(command.qdot, plain.controller.step(m).qdot)
+
+
+def centring_task(sc):
+    """The clutter controller's centring level, below its detour."""
+    return next(t for t in sc.controller.tasks if isinstance(t, PanCentringTask))
 
 
 def test_at_a_corner_of_two_envelopes_the_side_is_the_one_that_leads_out():
@@ -128,8 +149,6 @@ def test_the_side_is_kept_until_the_detour_ends_and_forgotten_after():
 def test_a_detour_refuses_what_it_cannot_do():
     with pytest.raises(ConfigError, match="d_follow <= d_engage <= d_release"):
         paper_detour(scenario([]), d_engage=0.7, d_follow=0.8)
-    with pytest.raises(ConfigError, match="interaction model"):
-        DetourTask(laser_frame="base_link", camera_frame="camera_optical_frame")
     data = yaml.safe_load((ROOT / "configs" / "panda_camera.yaml").read_text())
     data["controller"]["tasks"].append({"type": "detour", "priority": 0})
     with pytest.raises(ConfigError, match=r"controller\.tasks\[\d+\] \(detour\): needs"):
@@ -289,8 +308,8 @@ def test_a_head_at_its_limit_leaves_the_detour_its_path():
     """Where TIAGo stalled in its clutter campaign's scene 6: the base turned 79 deg from the
     target, going round a cluster at d_security, its head's pan at its -75 deg limit. The
     detour level's centring row could then only turn the base, and the level's least squares
-    traded the path for it: the command was zero. The row in the path's null space leaves the
-    path alone: P moves along the envelope, the target still in the image."""
+    traded the path for it: the command was zero. The path alone at its level, the centring
+    below it, the path is met: P moves along the envelope, the target still in the image."""
     sc = campaign_scene("tiago_clutter", 6)
     q = sc.q0.copy()
     theta = 1.3823  # rad, the stalled run's pose
@@ -306,7 +325,8 @@ def test_a_head_at_its_limit_leaves_the_detour_its_path():
     assert m.visible
     obstacle = m.obstacles[0]
     assert obstacle.d == pytest.approx(0.6, abs=1e-3)  # at d_security
-    e1 = float(task.l_vec @ (m.s - task.interaction.s_star))
+    centring = centring_task(sc)
+    e1 = float(centring.l_vec @ (m.s - centring.interaction.s_star))
     assert abs(e1) > 0.05  # not centred, and the pan cannot centre it
     n = obstacle.normal
     u = task.side * np.array([-n[1], n[0]]) + task.normal_gain * (task.d_follow - obstacle.d) * n

@@ -80,8 +80,8 @@ FACTORIES = {
 
 def paper_detour(world, **arguments):
     """A detour task on the paper robot: its laser's obstacles are in F_M, its camera's frame."""
-    return DetourTask(interaction=world.interaction, laser_frame=PAPER.frames.base,
-                      camera_frame=PAPER.frames.camera, **arguments)  # fmt: skip
+    return DetourTask(laser_frame=PAPER.frames.base, camera_frame=PAPER.frames.camera,
+                      **arguments)  # fmt: skip
 
 
 def test_every_registered_task_has_a_test():
@@ -125,9 +125,8 @@ def test_jacobian_against_finite_differences(world, name):
 
 
 def check_detour_rows(world, rng):
-    """The detour's rows: the first two are the velocity of ``P`` (``O0``) in the base frame
-    (not the derivative of its error, a velocity target), the third the derivative of ``e1``,
-    ``c``, in their null space: ``c - c J_P^+ J_P``, its error less ``c J_P^+`` times theirs."""
+    """The detour's rows, its path alone: the velocity of ``P`` (``O0``) in the base frame (not
+    the derivative of its error, a velocity target), asked ``speed u``, ``u`` a unit vector."""
     checked = 0
     for _ in range(40):
         # Just before the obstacle (3.5, 6.55), heading at it: in the way, within d_engage.
@@ -137,27 +136,17 @@ def check_detour_rows(world, rng):
         value = error_at_all(world, task, q)
         if not value.active:
             continue
-        centring = np.zeros(4)  # d e1 / d u, by finite differences
-        for k, u in enumerate(np.eye(4)):
+        assert value.J.shape == (2, 4)
+        for u in np.eye(4):
             shifted = [world.robot.integrate(q, u, h) for h in (1e-6, -1e-6)]
             c, s_ = q[2], q[3]  # cos theta, sin theta
             o0 = [PAPER.arm_base_position(m) for m in shifted]
             world_velocity = (o0[0] - o0[1]) / 2e-6
             in_base = np.array([c * world_velocity[0] + s_ * world_velocity[1],
                                 -s_ * world_velocity[0] + c * world_velocity[1]])  # fmt: skip
-            np.testing.assert_allclose(value.J[:2] @ u, in_base, atol=1e-6)
-            e1 = [task.l_vec @ (world.sensors.measure(m, 0.0, "O0").s - task.interaction.s_star)
-                  for m in shifted]  # fmt: skip
-            centring[k] = (e1[0] - e1[1]) / 2e-6
-        J_P = value.J[:2]
-        carried = centring @ np.linalg.pinv(J_P)
-        np.testing.assert_allclose(value.J[2], centring - carried @ J_P, atol=2e-6)
-        np.testing.assert_allclose(value.J[2] @ np.linalg.pinv(J_P), 0.0, atol=1e-9)
-        m = world.sensors.measure(q, 0.0, "O0")
-        e1 = float(task.l_vec @ (m.s - task.interaction.s_star))
-        e = value.e * task.gain
-        expected = task.centring_gain * e1 - carried @ e[:2]
-        assert e[2] == pytest.approx(expected, abs=2e-6)
+            np.testing.assert_allclose(value.J @ u, in_base, atol=1e-6)
+        asked = task.target_rate(value)  # J_P qdot = speed u
+        assert np.linalg.norm(asked) == pytest.approx(task.speed, rel=1e-12)
         checked += 1
     assert checked >= 20
 

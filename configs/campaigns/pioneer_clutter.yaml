@@ -31,7 +31,7 @@ controllers:
     damping: 1.0e-3
     tasks:
       - {type: detour, d_engage: 0.55, d_follow: 0.5, speed: 0.25, normal_gain: 5.0,
-         engage_angle_deg: 5.0, leave_angle_deg: 10.0, d_release: 1.0, centring_gain: 1.0,
+         engage_angle_deg: 5.0, leave_angle_deg: 10.0, d_release: 1.0,
          priority: 0}
       - {type: pan_centring, gain: 1.0, priority: 1}
       - {type: visual_points, gain: 0.2, priority: 2}

@@ -32,7 +32,7 @@ controllers:
     damping: 1.0e-3
     tasks:
       - {type: detour, d_engage: 0.7, d_follow: 0.65, speed: 0.3, normal_gain: 5.0,
-         engage_angle_deg: 5.0, leave_angle_deg: 10.0, d_release: 1.2, centring_gain: 1.0,
+         engage_angle_deg: 5.0, leave_angle_deg: 10.0, d_release: 1.2,
          priority: 0}
       - {type: pan_centring, gain: 1.0, priority: 1}
       - {type: visual_points, gain: 0.2, priority: 2}

@@ -116,7 +116,6 @@ controller:
     engage_angle_deg: 5.0
     leave_angle_deg: 10.0
     d_release: 1.2
-    centring_gain: 1.0
     priority: 0
   - type: pan_centring
     gain: 1.0

@@ -13,7 +13,7 @@ import numpy as np
 from pydantic import Field, PositiveFloat, model_validator
 
 from servoqp.config.base import DAMPER_XI, StrictModel
-from servoqp.config.stack import DetourParameters, TaskStackConfig
+from servoqp.config.stack import HQPDetourParameters, TaskStackConfig
 from servoqp.exceptions import SensorConfigError
 from servoqp.sensors.laser import ConvexPolygon
 
@@ -432,7 +432,7 @@ class HQPConfig(StrictModel):
         "(null: no field-of-view constraint).",
     )
     field_of_view_gain: PositiveFloat = Field(1.0, description="Field-of-view rows' gain, 1/s.")
-    detour: DetourParameters | None = Field(
+    detour: HQPDetourParameters | None = Field(
         None,
         description="Go round an obstacle in the way, on one side kept, as a level above the "
         "visual task (null: no detour; {} its defaults).",

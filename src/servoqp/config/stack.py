@@ -20,7 +20,15 @@ from typing import Annotated, Any, Literal, NamedTuple
 
 import numpy as np
 import pinocchio as pin
-from pydantic import ConfigDict, Discriminator, Field, NonNegativeInt, PositiveFloat, Tag
+from pydantic import (
+    ConfigDict,
+    Discriminator,
+    Field,
+    NonNegativeInt,
+    PositiveFloat,
+    Tag,
+    model_validator,
+)
 
 from servoqp._validation import FloatArray
 from servoqp.config import plugins
@@ -140,6 +148,10 @@ class TaskSpecBase(StrictModel):
     priority: NonNegativeInt = Field(
         0, description="Level in a strict hierarchy, 0 the highest (mode: hierarchy)."
     )
+    during: str | None = Field(
+        None, description="Live only while the stack's task of this name is active (null: "
+        "always): e.g. a pan_centring below a detour, centring only while it goes round.",
+    )  # fmt: skip
 
     def common(self) -> dict[str, Any]:
         """The keyword arguments of :class:`~servoqp.tasks.Task`."""
@@ -275,13 +287,19 @@ class DetourParameters(StrictModel):
         1.2, description="A detour under way goes on while an obstacle within this distance "
         "blocks the target, m.",
     )  # fmt: skip
-    centring_gain: PositiveFloat = Field(
-        1.0, description="Gain of the target's centring in the image during a detour, 1/s."
-    )
 
     def arguments(self) -> dict[str, Any]:
         """The constructor arguments of :class:`~servoqp.tasks.DetourTask`."""
         return {name: getattr(self, name) for name in DetourParameters.model_fields}
+
+
+class HQPDetourParameters(DetourParameters):
+    """The ``hqp`` preset's detour: its path, and the target's centring one level below it."""
+
+    centring_gain: PositiveFloat = Field(
+        1.0, description="Gain of the target's centring in the image by the arm during a "
+        "detour, the level below the detour's path, 1/s.",
+    )  # fmt: skip
 
 
 class DetourSpec(DetourParameters, TaskSpecBase):
@@ -291,6 +309,17 @@ class DetourSpec(DetourParameters, TaskSpecBase):
     """
 
     type: Literal["detour"]
+
+    @model_validator(mode="before")
+    @classmethod
+    def _centring_is_its_own_level(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "centring_gain" in data:
+            raise ValueError(
+                "centring_gain: the detour task holds the path alone; the target's centring "
+                "is a level of its own below it, {type: pan_centring, gain: 1.0} (with "
+                "during: <the detour's name> to centre only while it goes round)"
+            )
+        return data
 
     def parameters(self, env: BuildEnvironment) -> dict[str, Any]:
         """The constructor arguments of this type."""
@@ -314,8 +343,7 @@ class DetourSpec(DetourParameters, TaskSpecBase):
             )
         frame, axes = env.target_camera
         return self.arguments() | {
-            "interaction": env.interaction, "laser_frame": env.laser_frame,
-            "camera_frame": frame, "camera_axes": axes,
+            "laser_frame": env.laser_frame, "camera_frame": frame, "camera_axes": axes,
         }  # fmt: skip
 
 
@@ -450,6 +478,11 @@ class BlendSpec(TaskSpecBase):
 
 
 def _build_nested(spec: TaskSpecBase, env: BuildEnvironment, where: str) -> Task:
+    if spec.during is not None:
+        raise ConfigError(
+            f"{where}.during: only a task of the stack's own list may be gated on another "
+            "(a part of a stack or blend is evaluated by it)."
+        )
     try:
         return spec.build(env)
     except ConfigError as exc:

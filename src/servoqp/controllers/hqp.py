@@ -3,7 +3,9 @@
 Hard: the actuator velocity bounds, the URDF joint limits (velocity level), the obstacle
 velocity damper on the laser distance from ``O0`` (a row per obstacle within ``d_influence``)
 and, if asked, the camera's field of view. Level 1: the visual task (2). Level 2: the joint-5
-regularisation ``q5 -> q5*``. Unlike law (15), nothing here is inverted: where the visual task
+regularisation ``q5 -> q5*``. With ``detour``, two levels above them: the detour's path, and
+the target's centring in the image by the arm (``e1`` of (3)), live only while the detour goes
+round. Unlike law (15), nothing here is inverted: where the visual task
 and the avoidance conflict (the singularity of ``J_T``), the damper wins and the visual task is
 met as well as it can be, with bounded velocities. ``hqp`` is this task stack (:func:`hqp`),
 solved by the generic :class:`~servoqp.qp.hierarchy.HierarchicalQP` (exact: no damping).
@@ -20,7 +22,7 @@ from servoqp.constraints import FieldOfView, JointPositionLimits, ObstacleDamper
 from servoqp.controllers.stack import TaskStackController
 from servoqp.robot import PaperShape
 from servoqp.sensors.visual import InteractionModel
-from servoqp.tasks import DetourTask, JointTask, Task, VisualPointsTask
+from servoqp.tasks import DetourTask, JointTask, PanCentringTask, Task, VisualPointsTask
 
 
 def hqp(
@@ -50,12 +52,15 @@ def hqp(
     hard = [damper.inequality] + ([field_of_view.inequality] if field_of_view else [])
     tasks: list[Task] = []
     if p.detour is not None:
-        tasks.append(
-            DetourTask(
-                **p.detour.arguments(), interaction=interaction, name="detour",
-                laser_frame=shape.frames.base, camera_frame=shape.frames.camera,
-            )
+        detour = DetourTask(
+            **p.detour.arguments(), name="detour",
+            laser_frame=shape.frames.base, camera_frame=shape.frames.camera,
         )  # fmt: skip
+        centring = PanCentringTask(
+            interaction, frame=shape.frames.camera, gain=p.detour.centring_gain, priority=1,
+            name="centring", during=detour,
+        )  # fmt: skip
+        tasks += [detour, centring]
     top = len(tasks)
     tasks += [
         VisualPointsTask(interaction, gain=p.lam, priority=top, name="visual"),

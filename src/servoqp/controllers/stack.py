@@ -293,6 +293,27 @@ def _located(where: str, type_name: str, exc: Exception) -> str:
     return f"{where}.{text}" if text.startswith("type = ") else f"{where} ({type_name}): {text}"
 
 
+def _gate(config: TaskStackConfig, tasks: list[Task]) -> None:
+    """Each task's ``during``: the stack's task of that name, which it is live with.
+
+    Raises:
+        ConfigError: a name that no other task of the stack has, or that two have.
+    """
+    for index, spec in enumerate(config.tasks):
+        if spec.during is None:
+            continue
+        named = [task for task in tasks if task.name == spec.during and task is not tasks[index]]
+        if len(named) != 1:
+            names = ", ".join(f"'{task.name}'" for task in tasks if task is not tasks[index])
+            how = "no other task" if not named else f"{len(named)} tasks"
+            raise ConfigError(
+                f"controller.tasks[{index}].during: {how} of the stack is named "
+                f"'{spec.during}' (the others: {names}; give the one to follow a name of "
+                "its own)."
+            )
+        tasks[index].during = named[0]
+
+
 def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> TaskStackController:
     """The controller of a ``law: qp`` section.
 
@@ -311,6 +332,7 @@ def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> Ta
                 f"{where}.priority: tasks of different priorities need mode: hierarchy "
                 "(mode: weighted has one level)."
             )
+    _gate(config, tasks)
     bounds: list[BoundsSource] = []
     hard: list[InequalitySource] = []
     soft: dict[int, list[InequalitySource]] = {}

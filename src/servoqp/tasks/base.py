@@ -116,14 +116,17 @@ class ControlContext:
         return self.measurements
 
     def value_of(self, task: Task) -> TaskValue:
-        """``task.evaluate(self)``, computed once per step.
+        """``task.evaluate(self)``, computed once per step; inactive while its ``during`` is.
 
         Keyed by the task object itself (not its ``id``), which the cache keeps alive, so that
         a context is never confused by a new task at a recycled address.
         """
         value: TaskValue | None = self._cache.get(task)
         if value is None:
-            value = self._cache[task] = task.evaluate(self)
+            value = task.evaluate(self)
+            if task.during is not None and not self.value_of(task.during).active:
+                value = TaskValue.inactive(len(value.e), self.nu)
+            self._cache[task] = value
         return value
 
     def camera_jacobian(self, frame: str | None = None, axes: str = "paper") -> FloatArray:
@@ -207,6 +210,9 @@ class Task(ABC):
         weight: Weight of the task's cost in a weighted QP (> 0).
         priority: Level in a strict hierarchy, 0 the highest.
         name: A label for results and logs (default: the registered type name).
+        during: Live only while this other task is active (``None``: always): the level below
+            a :class:`~servoqp.tasks.DetourTask` that keeps the target centred only while the
+            detour goes round. Read through :meth:`ControlContext.value_of`.
     """
 
     type_name = "task"
@@ -221,7 +227,13 @@ class Task(ABC):
     as :class:`~servoqp.tasks.gradient.GradientTask`, whose ``J`` selects the inputs)."""
 
     def __init__(
-        self, *, gain: float = 1.0, weight: float = 1.0, priority: int = 0, name: str | None = None
+        self,
+        *,
+        gain: float = 1.0,
+        weight: float = 1.0,
+        priority: int = 0,
+        name: str | None = None,
+        during: Task | None = None,
     ) -> None:
         if not gain > 0.0:
             raise ConfigError(f"{type(self).__name__}: gain must be > 0 (1/s), got {gain}.")
@@ -233,6 +245,9 @@ class Task(ABC):
         self.weight = float(weight)
         self.priority = int(priority)
         self.name = name if name is not None else self.type_name
+        if during is self:
+            raise ConfigError(f"task '{self.name}': during names the task itself.")
+        self.during = during
         self._scaled: tuple[FloatArray, FloatArray] | None = None
 
     @property

@@ -20,15 +20,15 @@ visual task and under the hard damper:
   0.5 m of where the last one ended (the same obstacle, met again), keeps the side of the last.
 - **Follow** the closest obstacle's envelope: ``P`` moves at ``speed`` along
   ``t + k (d_follow - d) n`` (normalised), ``t`` the kept side's tangent. Two rows,
-  ``J_P qdot = speed u``, which fix the base's ``(v, omega)``; a third keeps the target
-  centred in the image by the arm, method 1's ``e1`` (3): ``c qdot = -centring_gain e1``,
-  ``c = l^T L_red J_arm``, taken in the null space of the first two (``c - c J_P^+ J_P``,
-  its right-hand side less ``c J_P^+`` times theirs): the arm makes up for the base's motion
-  that the path fixes, and where it cannot (a pan at its limit) the row leaves the path
-  alone. Without this the level's least squares trades the path for the centring: a base
-  turned away from its target, its head at the limit, slows and turns back into the
+  ``J_P qdot = speed u``, which fix the base's ``(v, omega)``, alone at their level. The target
+  is kept centred in the image by the arm one level below (method 1's ``e1`` (3), a
+  :class:`~servoqp.tasks.PanCentringTask`; the ``hqp`` preset adds it, live only during a
+  detour, ``during``): the arm then makes up for the motion the base is actually commanded,
+  the path as the hard damper lets it be met, and where it cannot (a pan at its limit) the
+  path is left alone. In one level the least squares would trade the path for the centring:
+  a base turned away from its target, its head at the limit, slows and turns back into the
   envelope, where the damper stops it (a deadlock). The visual task takes what the arm has
-  left, at the level below.
+  left, at the level below that.
 - **Leave** when no obstacle within ``d_release`` blocks the target by more than
   ``leave_angle_deg`` (``g . n >= sin(leave_angle)`` for each), or none is within ``d_release``.
 
@@ -41,8 +41,8 @@ On any robot whose base moves in the plane (``unicycle`` or ``planar``), with a 
 camera: the obstacles are the laser frame's (their points in its axes), ``J_P`` is the planar
 velocity of ``P`` in those axes over the robot's inputs
 (:meth:`~servoqp.robot.RobotModel.planar_point_jacobian`: through the base's input map, and on
-the paper's robot in closed form, ``[[1, -P_y, 0, 0], [0, P_x, 0, 0]]``), and the centring row
-is the camera frame's Jacobian of that robot.
+the paper's robot in closed form, ``[[1, -P_y, 0, 0], [0, P_x, 0, 0]]``), and the target's
+direction is read through the camera frame of that robot.
 """
 
 from __future__ import annotations
@@ -56,7 +56,6 @@ from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError
 from servoqp.robot.kinematics import CameraAxes, in_paper_axes
 from servoqp.sensors.laser import ObstacleMeasurement
-from servoqp.sensors.visual import InteractionModel, pan_selector
 from servoqp.tasks.base import ControlContext, Task, TaskValue
 from servoqp.tasks.registry import TASKS
 
@@ -93,8 +92,6 @@ class DetourTask(Task):
         leave_angle_deg: The detour ends once the target is this far on the free side of
             every obstacle within ``d_engage``, deg.
         d_release: The side is forgotten once every obstacle is farther than this, m.
-        interaction: The target's ``s*`` and interaction matrix.
-        centring_gain: The gain of the target's centring in the image meanwhile, 1/s.
         laser_frame: The frame the laser's measurements are in (the obstacles' points, ``P``).
         camera_frame: The camera's frame (its axes ``camera_axes``: ``paper`` or ``opencv``).
         camera_axes: The axes of ``camera_frame``.
@@ -113,8 +110,6 @@ class DetourTask(Task):
         leave_angle_deg: float = 10.0,
         engage_angle_deg: float = 5.0,
         d_release: float = 1.2,
-        interaction: InteractionModel | None = None,
-        centring_gain: float = 1.0,
         *,
         laser_frame: str,
         camera_frame: str,
@@ -122,18 +117,9 @@ class DetourTask(Task):
         **kwargs: Any,
     ) -> None:
         super().__init__(**kwargs)
-        if interaction is None:
-            raise ConfigError("detour task: needs the target's interaction model (s*, Z*).")
         self.laser_frame = laser_frame
         self.camera_frame = camera_frame
         self.camera_axes: CameraAxes = camera_axes
-        if not centring_gain > 0.0:
-            raise ConfigError(
-                f"detour task: centring_gain must be > 0 (1/s), got {centring_gain}."
-            )
-        self.interaction = interaction
-        self.centring_gain = float(centring_gain)
-        self.l_vec = pan_selector(len(interaction.Z_star))
         if not 0.0 < d_follow <= d_engage <= d_release:
             raise ConfigError(
                 "detour task: need 0 < d_follow <= d_engage <= d_release (m), got "
@@ -266,7 +252,7 @@ class DetourTask(Task):
         nu = context.nu
         if not seen or seen[0].d >= self.d_release:
             self.side, self.active, self._left = 0, False, None
-            return TaskValue.inactive(3, nu)
+            return TaskValue.inactive(2, nu)
         closest = seen[0]
         pose = context.robot.planar_pose(context.q, self.laser_frame)
         g = self.target_direction(context, closest.reference_point, pose)
@@ -274,7 +260,7 @@ class DetourTask(Task):
         near = [o for o in seen if o.d < reach]
         if g is None or not near:
             self.active = False
-            return TaskValue.inactive(3, nu)
+            return TaskValue.inactive(2, nu)
         facing = [float(o.normal @ g) for o in near]
         if self.active:
             self.active = min(facing) < self.leave_sine
@@ -295,7 +281,7 @@ class DetourTask(Task):
                 self.side = left[0] if left is not None else self._side(around, g)
         if not self.active:
             self.side = 0
-            return TaskValue.inactive(3, nu)
+            return TaskValue.inactive(2, nu)
         followed, _ = self._followed(
             self.side,
             [o for o in near if o.d < self.d_engage] or near[:1],
@@ -306,17 +292,8 @@ class DetourTask(Task):
         tangent = self.side * np.array([-n[1], n[0]])
         u = tangent + self.normal_gain * (self.d_follow - followed.d) * n
         u = u / math.hypot(u[0], u[1])
-        e1 = float(self.l_vec @ (m.s - self.interaction.s_star))
-        J_arm = context.camera_jacobian(self.camera_frame, self.camera_axes)
-        centring = self.l_vec @ self.interaction.L_red(m.s, m.depths) @ J_arm
         J_P = context.robot.planar_point_jacobian(
             context.q, self.laser_frame, followed.reference_point
         )
-        path = -self.speed * u  # the path's rows: J_P qdot = -gain e_path
-        # the centring row in the path's null space: the share of it the path fixes (the base's
-        # part, through J_P^+) moved to its right-hand side. Where the path is met, the same
-        # rows; where the arm cannot centre (a pan at its limit), no trade of the path for it
-        carried = centring @ np.linalg.pinv(J_P)
-        J = np.vstack([J_P, centring - carried @ J_P])
-        e = np.array([path[0], path[1], self.centring_gain * e1 - float(carried @ path)])
-        return TaskValue(e / self.gain, J)
+        path = -self.speed * u  # J_P qdot = -gain e = speed u
+        return TaskValue(path / self.gain, J_P)
