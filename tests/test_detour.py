@@ -350,17 +350,24 @@ def test_tiago_goes_round_where_its_head_stopped_it():
     assert log["x"][-1] > 3.63 + 0.11  # past the farthest obstacle
 
 
-def test_a_slot_too_narrow_for_the_detour_is_reported_stalled():
+def test_the_detour_goes_through_a_gap_its_envelopes_close():
     """tests/cases/tiago_clutter_slot_stall.yaml, TIAGo's one failure on the first 100 scenes of
-    its clutter campaign, left as it is (docs/campaigns.md): the followed envelope flips
-    between the two sides of a slot narrower than twice d_follow. The run must say it: ended
-    ``stalled`` by the progress test, its reason in the message, and the campaign's row a
-    failure that chatters, never a success."""
-    result, row = run_case("tiago_clutter_slot_stall", 45.0, "tiago_clutter", "P")
-    assert result.status == "stalled"
-    assert "no progress for 20 s" in result.message
-    assert result.log["t"][-1] < 41.0
-    assert row["success"] == 0
-    assert row["reason"] == "stalled"
-    assert row["chatter_per_s"] > 5.0  # the campaign's bound
-    assert np.nanmin(result.log["d"]) > 0.6 - 2e-3  # held at d_security, no collision
+    its clutter campaign: past a cluster the laser's point comes between two obstacles whose
+    envelopes overlap (their surfaces 1.27 m apart: passable at d_security, 0.6 m, not at
+    d_follow, 0.65 m). Their normals at P nearly oppose, and the envelope followed flipped
+    between them at every step (a third obstacle on the edge of d_release decided which one's
+    tangent led away), the base chattering to a stall at 37.6 s. The detour now keeps to the
+    envelope it follows through such a gap: the run converges, judged as the campaign judges
+    it, without chattering, the point held beyond d_security."""
+    result, row = run_case("tiago_clutter_slot_stall", 60.0, "tiago_clutter", "P")
+    assert result.status == "completed", result.message
+    assert row["success"] == 1, row
+    assert row["chatter_per_s"] == 0.0
+    assert np.nanmin(result.log["d"]) > 0.6 - 2e-3  # d_security, from P
+    # through the gap: the base crosses the segment between the two obstacles' centres
+    a, b = np.array([4.092351, 0.78692]), np.array([4.969257, -0.700303])
+    path = np.column_stack([result.log["x"], result.log["y"]])
+    side = np.sign((b[0] - a[0]) * (path[:, 1] - a[1]) - (b[1] - a[1]) * (path[:, 0] - a[0]))
+    crossing = np.flatnonzero(side[:-1] != side[1:])
+    along = [float((path[k] - a) @ (b - a) / ((b - a) @ (b - a))) for k in crossing]
+    assert any(0.0 < t < 1.0 for t in along), along

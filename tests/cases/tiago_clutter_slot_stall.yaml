@@ -1,12 +1,13 @@
-# A deadlock of TIAGo's clutter stack on scene 61 of configs/campaigns/tiago_clutter.yaml, left
-# as it is: past a cluster, a detour takes the laser's point into a slot between two obstacles'
-# envelopes 0.07 m wide at d_security (0.6 m), narrower than twice d_follow. There the two
-# obstacles' normals nearly oppose, and so do their tangents on the kept side: each leads
-# away from the other by turns as the point moves by a hair, the envelope followed flips
-# between them at every step, and the command chatters (99 sign changes a second) while the
-# damper holds the point at the slot: stalled at 39.8 s, error 0.53. The paper's robot met a
-# slot too narrow in scene 892 of its clutter campaign (docs/campaigns.md). `servoqp run`
-# replays it; tests/test_detour.py checks the run says so.
+# A deadlock of TIAGo's clutter stack on scene 61 of configs/campaigns/tiago_clutter.yaml:
+# past a cluster, a detour takes the laser's point between two obstacles whose envelopes
+# overlap (their surfaces 1.27 m apart, passable at d_security, 0.6 m, not at d_follow,
+# 0.65 m). There the two obstacles' normals nearly oppose, and so do their tangents on the
+# kept side: the envelope followed flipped between them at every step (a third obstacle on
+# the edge of d_release decided which one led away), and the command chattered (99 sign
+# changes a second) while the damper held the point: stalled at 37.6 s, error 0.5. The detour
+# now keeps to the envelope it follows through such a gap, and the run converges. The paper's
+# robot met the same in scene 892 of its clutter campaign (docs/campaigns.md). `servoqp run`
+# replays it; tests/test_detour.py checks it.
 name: tiago_clutter_slot_stall
 robot:
   type: urdf

@@ -18,6 +18,13 @@ visual task and under the hard damper:
   on each side one of the two does). The side is kept for this obstacle and the ones met
   while going round it, until the detour ends; a detour that starts again at once, within
   0.5 m of where the last one ended (the same obstacle, met again), keeps the side of the last.
+- **Keep to the envelope through a gap**: an obstacle whose normal at ``P`` is more than
+  150 deg from the followed one's is the far side of a gap between the two (their envelopes
+  overlap there, the surfaces still wider apart than about twice ``0.95 d_follow``), not a
+  corner to turn at: its tangent would turn the base back. The detour keeps to the envelope
+  it followed at the last step and goes through; choosing afresh, a third obstacle on the
+  edge of ``d_release`` decided which of the two led away, and the envelope followed
+  flipped between them at every step (a chattering stall).
 - **Follow** the closest obstacle's envelope: ``P`` moves at ``speed`` along
   ``t + k (d_follow - d) n`` (normalised), ``t`` the kept side's tangent. Two rows,
   ``J_P qdot = speed u``, which fix the base's ``(v, omega)``, alone at their level. The target
@@ -77,6 +84,15 @@ def world(pose: tuple[float, float, float], obstacle: ObstacleMeasurement) -> Fl
 
 def _distance(a: FloatArray, b: FloatArray) -> float:
     return math.hypot(float(a[0] - b[0]), float(a[1] - b[1]))
+
+
+GAP_COSINE = math.cos(math.radians(30.0))
+"""Two envelopes whose normals at ``P`` are more than 150 deg apart are the two sides of a gap
+the base passes through (their surfaces farther apart than twice about 0.95 ``d_follow``),
+not a corner between them to turn: the detour keeps to the envelope it follows."""
+
+SAME_POINT = 0.05
+"""The closest point of the obstacle followed moves less than this (m, world) in a step."""
 
 
 @TASKS.register("detour", needs=("laser", "target"))
@@ -151,7 +167,7 @@ class DetourTask(Task):
         """Whether a detour is under way."""
         self._left: tuple[int, FloatArray] | None = None
         # the side of the detour last ended, and where (the world point last followed)
-        self._followed_at: FloatArray | None = None
+        self._last: FloatArray | None = None  # the world point followed at the last step
 
     @property
     def envelopes(self) -> dict[str, float]:
@@ -191,6 +207,19 @@ class DetourTask(Task):
         if size == 0.0:
             return None
         return np.array([gx / size, gy / size])
+
+    def _still_followed(
+        self, pose: tuple[float, float, float], near: list[ObstacleMeasurement]
+    ) -> ObstacleMeasurement | None:
+        """The obstacle of ``near`` followed at the last step, if the detour followed one.
+
+        Its closest point is within ``SAME_POINT`` (world) of the one followed then.
+        """
+        if self._last is None:
+            return None
+        last = self._last
+        found = min(near, key=lambda o: _distance(world(pose, o), last))
+        return found if _distance(world(pose, found), last) < SAME_POINT else None
 
     @staticmethod
     def _side(around: list[ObstacleMeasurement], g: FloatArray) -> int:
@@ -251,7 +280,7 @@ class DetourTask(Task):
         )
         nu = context.nu
         if not seen or seen[0].d >= self.d_release:
-            self.side, self.active, self._left = 0, False, None
+            self.side, self.active, self._left, self._last = 0, False, None, None
             return TaskValue.inactive(2, nu)
         closest = seen[0]
         pose = context.robot.planar_pose(context.q, self.laser_frame)
@@ -259,13 +288,13 @@ class DetourTask(Task):
         reach = self.d_release if self.active else self.d_engage
         near = [o for o in seen if o.d < reach]
         if g is None or not near:
-            self.active = False
+            self.active, self._last = False, None
             return TaskValue.inactive(2, nu)
         facing = [float(o.normal @ g) for o in near]
         if self.active:
             self.active = min(facing) < self.leave_sine
-            if not self.active and self._followed_at is not None:
-                self._left = (self.side, self._followed_at)
+            if not self.active and self._last is not None:
+                self._left = (self.side, self._last)
         elif min(facing) < -self.engage_sine:
             blocking = near[int(np.argmin(facing))]
             left = self._left  # the obstacle just left, if it is this one, met again
@@ -280,14 +309,18 @@ class DetourTask(Task):
                 around = [o for o in seen if o.d < self.d_release]
                 self.side = left[0] if left is not None else self._side(around, g)
         if not self.active:
-            self.side = 0
+            self.side, self._last = 0, None
             return TaskValue.inactive(2, nu)
+        candidates = [o for o in near if o.d < self.d_engage] or near[:1]
         followed, _ = self._followed(
-            self.side,
-            [o for o in near if o.d < self.d_engage] or near[:1],
-            [o for o in seen if o.d < self.d_release],
+            self.side, candidates, [o for o in seen if o.d < self.d_release]
         )
-        self._followed_at = world(pose, followed)
+        kept = self._still_followed(pose, candidates)
+        if kept is not None and kept is not followed:
+            n_new, n_kept = followed.normal, kept.normal
+            if float(n_new @ n_kept) < -GAP_COSINE:  # the far side of a gap, not a corner
+                followed = kept
+        self._last = world(pose, followed)
         n = followed.normal
         tangent = self.side * np.array([-n[1], n[0]])
         u = tangent + self.normal_gain * (self.d_follow - followed.d) * n
