@@ -7,15 +7,18 @@ file against this schema and reports every error with the file, the key path and
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+import math
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field, PositiveFloat, model_validator
 
 from servoqp.config.base import DAMPER_XI, StrictModel
 from servoqp.config.stack import HQPDetourParameters, TaskStackConfig
-from servoqp.exceptions import SensorConfigError
-from servoqp.sensors.laser import ConvexPolygon
+from servoqp.exceptions import ConfigError, SensorConfigError, ServoqpError
+from servoqp.robot import RobotModel
+from servoqp.sensors.camera import CameraIntrinsics
+from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner
 
 NonNegativeFloat = Annotated[float, Field(ge=0.0)]
 Point2 = tuple[float, float]
@@ -157,6 +160,43 @@ class CameraConfig(StrictModel):
         "they lag by 1 / (pi f) s. Smooths the pixels' noise (null: none).",
     )
 
+    def suite_arguments(self, dt: float) -> dict[str, Any]:
+        """The sensor suite's arguments for this camera, at control steps of ``dt`` s.
+
+        Its lost frames, its filter and its frame rate (:class:`~servoqp.sensors.SensorSuite`).
+        """
+        return {"camera_dropout": self.dropout, "lose_points_outside": self.lose_points_outside,
+                "feature_filter_hz": self.feature_filter_hz,
+                "frame_period": self.frame_period(dt)}  # fmt: skip
+
+    def frame_period(self, dt: float, default_hz: float | None = None) -> int:
+        """Control steps (of ``dt`` s) between two frames, at ``frame_rate_hz``.
+
+        Without one: at ``default_hz``, or every step.
+        """
+        rate = self.frame_rate_hz if self.frame_rate_hz is not None else default_hz
+        return 1 if rate is None else max(1, round(1.0 / (rate * dt)))
+
+    def on(self, robot: RobotModel) -> tuple[str, CameraIntrinsics, str]:
+        """The camera on ``robot``: its frame, intrinsics and axes.
+
+        Where it names no frame, the camera the robot's description names, in its axes.
+
+        Raises:
+            ConfigError: a frame the robot has not, or none named anywhere.
+        """
+        frame = self.frame or robot.named_frames.get("camera")
+        if frame is None:
+            raise ConfigError(
+                "sensors.camera.frame: the robot's description names no camera; give its frame."
+            )
+        try:
+            robot.frame_id(frame)
+        except ServoqpError as exc:
+            raise ConfigError(f"sensors.camera: {exc}") from None
+        axes = self.axes or (robot.camera_axes if self.frame is None else "opencv")
+        return frame, CameraIntrinsics(**self.intrinsics.model_dump()), axes
+
 
 class LaserConfig(StrictModel):
     """A 2-D laser range finder on a frame of the robot; it scans the frame's level xy plane."""
@@ -195,6 +235,14 @@ class LaserConfig(StrictModel):
         description="Probability that a beam returns a spurious echo, its range uniform in "
         "[min_range, max_range] (each beam, each scan).",
     )
+
+    def scanner(self, seed: int) -> LaserScanner:
+        """The scanner of this laser, its noise seeded by ``seed``."""
+        return LaserScanner(
+            fov=math.radians(self.fov_deg), resolution=math.radians(self.resolution_deg),
+            max_range=self.max_range, min_range=self.min_range, noise_std=self.noise_std,
+            seed=seed, dropout=self.dropout, spurious=self.spurious,
+        )  # fmt: skip
 
     @model_validator(mode="after")
     def _beams(self) -> LaserConfig:
@@ -242,6 +290,10 @@ class CircleConfig(StrictModel):
         0.35, description="Height, m (drawing and the camera's silhouettes; at most 100)."
     )
 
+    def build(self) -> Circle:
+        """The obstacle the laser sees."""
+        return Circle(np.array(self.center), self.radius)
+
 
 class PolygonConfig(StrictModel):
     """A vertical prism on a convex polygon."""
@@ -259,6 +311,10 @@ class PolygonConfig(StrictModel):
         except SensorConfigError as exc:
             raise ValueError(str(exc).removeprefix("ConvexPolygon.").rstrip(".")) from None
         return self
+
+    def build(self) -> ConvexPolygon:
+        """The obstacle the laser sees."""
+        return ConvexPolygon(np.array(self.vertices))
 
 
 ObstacleConfig = Annotated[CircleConfig | PolygonConfig, Field(discriminator="type")]

@@ -27,7 +27,6 @@ from servoqp.exceptions import ConfigError
 from servoqp.sim.scenario import (
     Scenario,
     build_scenario,
-    frame_period,
     marker_renderer,
     resolve_path,
 )
@@ -274,7 +273,7 @@ def camera_frames(scenario: Scenario, result: SimulationResult, directory: Path)
     target = scenario.scene.target
     if camera is None or scenario.interaction is None or config is None or target is None:
         raise ConfigError("--frames: the paper robot's camera and target.")
-    period = frame_period(scenario.config, FRAMES_RATE)
+    period = config.frame_period(scenario.config.simulation.dt, FRAMES_RATE)
     renderer = marker_renderer(scenario.config, camera.camera, target.points, scenario.scene)
     steps = range(0, len(result.log), period)
     states = result.q

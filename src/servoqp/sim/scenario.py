@@ -18,12 +18,10 @@ import pinocchio as pin
 
 from servoqp._validation import FloatArray
 from servoqp.config.schema import (
-    CircleConfig,
     HQPConfig,
     Law15Config,
     Law16Config,
     Method1Config,
-    ObstacleConfig,
     Paper15QPConfig,
     Paper16QPConfig,
     PaperRobotConfig,
@@ -45,7 +43,7 @@ from servoqp.robot import AddedFrame, PaperShape, RobotModel, ShapeFrames, Wheel
 from servoqp.robot.paper_shape import laser_references
 from servoqp.sensors.camera import Camera, CameraIntrinsics, PointTarget
 from servoqp.sensors.fiducial import MarkerCamera, MarkerDetector, MarkerRenderer, MarkerSpec
-from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner, Obstacle
+from servoqp.sensors.laser import Obstacle
 from servoqp.sensors.mounted import MountedLaser
 from servoqp.sensors.suite import CameraSensor, SensorSuite
 from servoqp.sensors.visual import InteractionMode, InteractionModel
@@ -109,38 +107,6 @@ def resolve_path(path: str, base: Path) -> Path:
     return candidate if candidate.is_absolute() else base / candidate
 
 
-def _obstacles(configs: list[ObstacleConfig]) -> list[Obstacle]:
-    return [
-        Circle(np.array(o.center), o.radius)
-        if isinstance(o, CircleConfig)
-        else ConvexPolygon(np.array(o.vertices))
-        for o in configs
-    ]
-
-
-def _scanner(c: Any, seed: int) -> LaserScanner:
-    """The scanner of a ``laser`` section."""
-    return LaserScanner(
-        fov=math.radians(c.fov_deg), resolution=math.radians(c.resolution_deg),
-        max_range=c.max_range, min_range=c.min_range, noise_std=c.noise_std, seed=seed,
-        dropout=c.dropout, spurious=c.spurious,
-    )  # fmt: skip
-
-
-def _camera_faults(config: ScenarioConfig) -> dict[str, Any]:
-    """The sensor suite's faults and filter.
-
-    The camera's lost frames, the simulation's latency, the features' low-pass.
-    """
-    camera = config.sensors.camera
-    return {
-        "camera_dropout": camera.dropout if camera is not None else 0.0,
-        "lose_points_outside": camera.lose_points_outside if camera is not None else False,
-        "latency_steps": config.simulation.latency_steps,
-        "feature_filter_hz": camera.feature_filter_hz if camera is not None else None,
-    }
-
-
 def marker_renderer(
     config: ScenarioConfig, camera: Camera, corners: FloatArray, scene: Scene
 ) -> MarkerRenderer:
@@ -181,18 +147,6 @@ def _marker_camera(
         message = str(exc)
         where = "" if message.startswith("sensors.camera") else "sensors.camera: "
         raise ConfigError(f"{where}{message}") from None
-
-
-def frame_period(config: ScenarioConfig, default_hz: float | None = None) -> int:
-    """Control steps between two camera frames, at ``camera.frame_rate_hz``.
-
-    Without one: at ``default_hz``, or every step.
-    """
-    c = config.sensors.camera
-    rate = c.frame_rate_hz if c is not None and c.frame_rate_hz is not None else default_hz
-    if rate is None:
-        return 1
-    return max(1, round(1.0 / (rate * config.simulation.dt)))
 
 
 def _fault_parameters(config: ScenarioConfig, robot: Any) -> dict[str, Any]:
@@ -334,7 +288,7 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
         raise ConfigError(f"initial: {exc}") from None
     _check_within_limits(config, robot, q0)
     sim = config.simulation
-    camera = _camera_on(config, robot)
+    camera = config.sensors.camera.on(robot) if config.sensors.camera is not None else None
     height = 0.0 if camera is None else float(robot.frame_pose(q0, camera[0])[2, 3])
     scene = _scene(config, height)
     c = config.sensors.camera
@@ -365,8 +319,8 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
     sensors = SensorSuite(
         robot, obstacles, camera=seen, laser=laser, joint_noise_std=sim.joint_noise_std,
         noisy_coordinates=[robot.configuration_index(n) for n in robot.joint_names],
-        seed=sim.seed, marker=marker, frame_period=frame_period(config),
-        **_camera_faults(config),
+        seed=sim.seed, marker=marker, latency_steps=sim.latency_steps,
+        **({} if c is None else c.suite_arguments(sim.dt)),
     )  # fmt: skip
     if seen is not None and scene.target is not None:
         _check_target_in_front(sensors, scene.target.points, q0)
@@ -405,32 +359,6 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
     )  # fmt: skip
 
 
-def _camera_on(
-    config: ScenarioConfig, robot: RobotModel
-) -> tuple[str, CameraIntrinsics, str] | None:
-    """``sensors.camera`` on the robot: its frame, intrinsics and axes (or ``None``).
-
-    Where it names no frame, the camera the robot's description names, in its axes.
-
-    Raises:
-        ConfigError: a frame the robot has not, or none named anywhere.
-    """
-    c = config.sensors.camera
-    if c is None:
-        return None
-    frame = c.frame or robot.named_frames.get("camera")
-    if frame is None:
-        raise ConfigError(
-            "sensors.camera.frame: the robot's description names no camera; give its frame."
-        )
-    try:
-        robot.frame_id(frame)
-    except ServoqpError as exc:
-        raise ConfigError(f"sensors.camera: {exc}") from None
-    axes = c.axes or (robot.camera_axes if c.frame is None else "opencv")
-    return frame, CameraIntrinsics(**c.intrinsics.model_dump()), axes
-
-
 def _laser_on(
     config: ScenarioConfig,
     robot: RobotModel,
@@ -452,7 +380,7 @@ def _laser_on(
     mounted = config.sensors.laser
     if mounted is None:
         return None
-    scanner = _scanner(mounted, config.simulation.seed)
+    scanner = mounted.scanner(config.simulation.seed)
     try:
         if mounted.frame is not None:
             point = mounted.reference_point or (0.0, 0.0)
@@ -596,7 +524,7 @@ def _check_target_in_front(sensors: SensorSuite, points: FloatArray, q0: FloatAr
 
 def _scene(config: ScenarioConfig, camera_height: float) -> Scene:
     """The obstacles and the target, if the scenario has one (at the camera's height)."""
-    obstacles = _obstacles(list(config.scene.obstacles))
+    obstacles = [o.build() for o in config.scene.obstacles]
     heights = [o.height for o in config.scene.obstacles]
     t = config.scene.target
     if t is None:
