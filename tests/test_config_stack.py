@@ -183,6 +183,8 @@ def test_schema_errors_name_the_key_path(tasks, expected):
          "controller.tasks[1].during: no other task of the stack is named 'pan_centring'"),
         (stack({"type": "stack", "tasks": [VISUAL, {**VISUAL, "during": "visual_points"}]}),
          "tasks[1].during: only a task of the stack's own list may be gated on another"),
+        (stack({**VISUAL, "name": "a", "during": "b"}, {**VISUAL, "name": "b", "during": "a"}),
+         "during: the tasks wait on each other ('a' -> 'b' -> 'a'); break the cycle."),
     ],
 )  # fmt: skip
 def test_build_errors_name_the_key_path(data, expected):

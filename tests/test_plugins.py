@@ -197,7 +197,7 @@ POSTURE = {"type": "posture", "target": "neutral"}
         ({"type": "{m}:Rows"}, "Rows is not a task (a subclass of servoqp.tasks.Task"),
         ({"type": "a b:C"}, "'a b:C': not an import path"),
         ({"type": "{m}:Shape", "rwos": 2}, "controller.tasks[0] ({m}:Shape): rwos: unknown key. "
-         "Did you mean 'rows'? Allowed keys here: rows, nan, fail, gain, name, priority, weight."),
+         "Did you mean 'rows'? Allowed keys here: rows, nan, fail, during, gain, name, priority, weight."),
         ({"type": "{m}:Shape", "rows": "many"}, "rows = 'many': Input should be a valid integer"),
         ({"type": "{m}:Shape", "gain": -1}, "controller.tasks[0].gain = -1: Input should be "
          "greater than 0"),

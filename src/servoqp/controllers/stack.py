@@ -80,6 +80,8 @@ class TaskStackController:
     ) -> None:
         if not tasks:
             raise ConfigError("qp controller: needs at least one task.")
+        for task in tasks:
+            _check_gates(task)
         self.name = name
         self.robot = robot
         self.tasks = list(tasks)
@@ -291,6 +293,20 @@ def _located(where: str, type_name: str, exc: Exception) -> str:
     """
     text = str(exc)
     return f"{where}.{text}" if text.startswith("type = ") else f"{where} ({type_name}): {text}"
+
+
+def _check_gates(task: Task) -> None:
+    """Refuse a ``during`` chain that comes back to a task of it (each would wait on the other).
+
+    Raises:
+        ConfigError: naming the tasks of the cycle.
+    """
+    chain = [task]
+    while (gate := chain[-1].during) is not None:
+        if gate in chain:
+            names = " -> ".join(f"'{t.name}'" for t in [*chain, gate])
+            raise ConfigError(f"during: the tasks wait on each other ({names}); break the cycle.")
+        chain.append(gate)
 
 
 def _gate(config: TaskStackConfig, tasks: list[Task]) -> None:

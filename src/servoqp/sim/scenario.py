@@ -485,7 +485,7 @@ def _check_tasks(
     )
     for index, task in enumerate(tasks):
         try:
-            value = task.evaluate(context)
+            value = context.value_of(task)  # a task gated off (its during idle) is idle
             _check_value(value, robot.nu)
         except ServoqpError as exc:
             raise ConfigError(f"controller.tasks[{index}] ({task.type_name}): {exc}") from None

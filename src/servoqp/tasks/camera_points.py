@@ -44,7 +44,7 @@ class CameraPointsTask(Task):
         desired_pose: ``T_world_camera`` at which the points are seen as desired (``pin.SE3``
             or 4x4): ``s*`` and the desired depths are the projection from there.
         interaction: ``desired``, ``current`` or ``mean``.
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
 
     Raises:
         ConfigError: for points behind the desired camera, or a bad shape.

@@ -22,8 +22,8 @@ class StackedTask(Task):
 
     Args:
         tasks: The tasks, in order.
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`); the tasks' own
-            gains are not used.
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`);
+            the tasks' own gains are not used.
     """
 
     def __init__(self, tasks: Sequence[Task], **kwargs: Any) -> None:
@@ -71,7 +71,7 @@ class BlendedTask(Task):
         task_b: The task near them (``e_AV``); same size as ``task_a``.
         d_start: ``mu = 0`` beyond, m (``d+`` in law (15)).
         d_end: ``mu = 1`` below, m (``d0`` in law (15)).
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
     """
 
     def __init__(

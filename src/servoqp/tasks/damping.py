@@ -19,7 +19,7 @@ class DampingTask(Task):
     damped least squares). Not a task function (``J`` is not the derivative of ``e``).
 
     Args:
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
     """
 
     is_task_function = False

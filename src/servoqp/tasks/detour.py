@@ -111,7 +111,7 @@ class DetourTask(Task):
         laser_frame: The frame the laser's measurements are in (the obstacles' points, ``P``).
         camera_frame: The camera's frame (its axes ``camera_axes``: ``paper`` or ``opencv``).
         camera_axes: The axes of ``camera_frame``.
-        **kwargs: ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
     """
 
     is_task_function = False

@@ -19,7 +19,7 @@ class DistanceTask(Task):
 
     Args:
         d0: The distance to keep, m.
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
     """
 
     def __init__(self, d0: float, **kwargs: Any) -> None:

@@ -58,7 +58,7 @@ class FrameTask(Task):
         axes: ``"all"``, or the components to regulate among ``x, y, z, rx, ry, rz`` (e.g.
             ``["x", "y", "z"]``: position and free orientation, for a target whose orientation
             is the frame's).
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
     """
 
     def __init__(

@@ -22,7 +22,7 @@ class GradientTask(Task):
     Args:
         gradient: ``g(context)``, the gradient of the cost over the inputs (4,).
         beta: Its weight, > 0.
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
     """
 
     is_task_function = False

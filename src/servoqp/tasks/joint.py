@@ -19,7 +19,7 @@ class JointTask(Task):
         joint: A revolute or prismatic joint of the robot, by name: on the paper robot ``q1``
             or ``q5`` (or their URDF names), on any other robot a joint of its URDF.
         target: Desired position, rad or m.
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
 
     The joint is looked up on the robot of the first context it is evaluated in
     (``robot.joint_input``); an unknown name is refused there, with a "did you mean".

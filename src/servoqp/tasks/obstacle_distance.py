@@ -28,7 +28,7 @@ class ObstacleDistanceTask(Task):
         d0: The distance to keep, m.
         frame: The robot frame the point is fixed in.
         point: The point's coordinates in ``frame``, m.
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
     """
 
     def __init__(

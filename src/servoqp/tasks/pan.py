@@ -32,7 +32,7 @@ class PanCentringTask(Task):
         frame: With ``interaction`` on any robot: the camera's frame (``None``: the paper
             robot's camera).
         axes: That frame's axes, ``paper`` or ``opencv``.
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
     """
 
     def __init__(

@@ -22,7 +22,7 @@ class PostureTask(Task):
 
     Args:
         target: A configuration of the robot (``nq``); only its joint coordinates are read.
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
     """
 
     def __init__(self, target: Any, **kwargs: Any) -> None:

@@ -26,7 +26,7 @@ class VisualPointsTask(Task):
         interaction: ``s*``, ``Z*``, the interaction-matrix choice and ``C``.
         frame: The camera's frame on any robot (``None``: the paper robot's camera).
         axes: That frame's axes, ``paper`` or ``opencv``.
-        **kwargs: ``gain``, ``weight``, ``priority``, ``name`` (:class:`Task`).
+        **kwargs: ``gain``, ``weight``, ``priority``, ``name``, ``during`` (:class:`Task`).
     """
 
     def __init__(
