@@ -116,16 +116,22 @@ class ControlContext:
         return self.measurements
 
     def value_of(self, task: Task) -> TaskValue:
-        """``task.evaluate(self)``, computed once per step; inactive while its ``during`` is.
+        """``task.evaluate(self)``, computed once per step; idle while its ``during`` is.
+
+        A task whose ``during`` is idle is not evaluated (its size read once, at the first such
+        step): idle, with as many rows of zeros.
 
         Keyed by the task object itself (not its ``id``), which the cache keeps alive, so that
         a context is never confused by a new task at a recycled address.
         """
         value: TaskValue | None = self._cache.get(task)
         if value is None:
-            value = task.evaluate(self)
             if task.during is not None and not self.value_of(task.during).active:
-                value = TaskValue.inactive(len(value.e), self.nu)
+                if task._idle_rows is None:  # its size, read once
+                    task._idle_rows = len(task.evaluate(self).e)
+                value = TaskValue.inactive(task._idle_rows, self.nu)
+            else:
+                value = task.evaluate(self)
             self._cache[task] = value
         return value
 
@@ -212,7 +218,8 @@ class Task(ABC):
         name: A label for results and logs (default: the registered type name).
         during: Live only while this other task is active (``None``: always): the level below
             a :class:`~servoqp.tasks.DetourTask` that keeps the target centred only while the
-            detour goes round. Read through :meth:`ControlContext.value_of`.
+            detour goes round. Read through :meth:`ControlContext.value_of`, which does not
+            evaluate the task while that one is idle.
     """
 
     type_name = "task"
@@ -248,6 +255,7 @@ class Task(ABC):
         if during is self:
             raise ConfigError(f"task '{self.name}': during names the task itself.")
         self.during = during
+        self._idle_rows: int | None = None  # the rows of a gated task, once read
         self._scaled: tuple[FloatArray, FloatArray] | None = None
 
     @property
