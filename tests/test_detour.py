@@ -63,7 +63,7 @@ def campaign_scene(campaign: str, index: int, duration: float | None = None):
     mapping = copy.deepcopy(job.mapping)
     if duration is not None:
         mapping["simulation"]["duration"] = duration
-    return build_scenario(scenario_from_mapping(mapping, f"scene {index}"), base)
+    return build_scenario(scenario_from_mapping(mapping, f"scene {index}"), Path(job.base_dir))
 
 
 def test_an_obstacle_beside_the_way_starts_no_detour():
@@ -336,6 +336,27 @@ def test_a_head_at_its_limit_leaves_the_detour_its_path():
     assert np.linalg.norm(moved) > 0.9 * task.speed  # the stalled run's: 2e-5 m/s
     assert float(moved @ u) > 0.99 * np.linalg.norm(moved)  # along the path
     assert command.qdot[2] >= -1e-9  # the pan not pushed past its limit
+
+
+def test_the_pioneer_keeps_its_target_in_view_where_the_damper_bends_the_path():
+    """Scene 69 of the Pioneer's clutter campaign lost its target for 0.3 s while going round:
+    a damper row bent the detour's path (the level's residual up to 0.11), and the centring
+    row, in the same level in the path's null space, made up for the motion the path asked,
+    not the one the base was given. A level below the path it makes up for the latter: the
+    target stays in the image throughout, and the run converges."""
+    from servoqp.campaigns.runs import evaluate
+    from servoqp.campaigns.spec import load_campaign
+
+    sc = campaign_scene("pioneer_clutter", 69, duration=40.0)
+    result = sc.simulator().run(sc.q0)
+    log = result.log
+    going_round = log["e_detour"] > 0.0
+    bent = going_round & (log["active_obstacle_damper"] > 0.0) & (log["r_level1"] > 0.05)
+    assert np.sum(bent) > 10  # the case: the path not met, a damper row binding
+    assert np.all(log["visible"] == 1.0)
+    spec, _ = load_campaign(ROOT / "configs" / "campaigns" / "pioneer_clutter.yaml")
+    row = evaluate(log, result.status, sc.params.dt, spec.success, "P")
+    assert row["success"] == 1, row
 
 
 def test_tiago_goes_round_where_its_head_stopped_it():
