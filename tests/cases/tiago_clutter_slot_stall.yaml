@@ -5,8 +5,7 @@
 # kept side: the envelope followed flipped between them at every step (a third obstacle on
 # the edge of d_release decided which one led away), and the command chattered (99 sign
 # changes a second) while the damper held the point: stalled at 37.6 s, error 0.5. The detour
-# now keeps to the envelope it follows through such a gap, and the run converges. The paper's
-# robot met the same in scene 892 of its clutter campaign (docs/campaigns.md). `servoqp run`
+# now keeps to the envelope it follows through such a gap, and the run converges. `servoqp run`
 # replays it; tests/test_detour.py checks it.
 name: tiago_clutter_slot_stall
 robot:

@@ -20,11 +20,11 @@ visual task and under the hard damper:
   0.5 m of where the last one ended (the same obstacle, met again), keeps the side of the last.
 - **Keep to the envelope through a gap**: an obstacle whose normal at ``P`` is more than
   150 deg from the followed one's is the far side of a gap between the two (their envelopes
-  overlap there, the surfaces still wider apart than about twice ``0.95 d_follow``), not a
-  corner to turn at: its tangent would turn the base back. The detour keeps to the envelope
-  it followed at the last step and goes through; choosing afresh, a third obstacle on the
-  edge of ``d_release`` decided which of the two led away, and the envelope followed
-  flipped between them at every step (a chattering stall).
+  overlap there, the surfaces still wider apart than about twice ``0.95 d_follow`` for radii
+  of 0.1-0.4 m), not a corner to turn at: its tangent would turn the base back. The detour
+  keeps to the envelope it followed at the last step and goes through; choosing afresh, a
+  third obstacle on the edge of ``d_release`` decided which of the two led away, and the
+  envelope followed flipped between them at every step (a chattering stall).
 - **Follow** the closest obstacle's envelope: ``P`` moves at ``speed`` along
   ``t + k (d_follow - d) n`` (normalised), ``t`` the kept side's tangent. Two rows,
   ``J_P qdot = speed u``, which fix the base's ``(v, omega)``, alone at their level. The target
