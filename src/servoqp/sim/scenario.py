@@ -288,10 +288,10 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
         raise ConfigError(f"initial: {exc}") from None
     _check_within_limits(config, robot, q0)
     sim = config.simulation
-    camera = config.sensors.camera.on(robot) if config.sensors.camera is not None else None
+    c = config.sensors.camera
+    camera = c.on(robot) if c is not None else None
     height = 0.0 if camera is None else float(robot.frame_pose(q0, camera[0])[2, 3])
     scene = _scene(config, height)
-    c = config.sensors.camera
     if c is not None and c.features == "detection" and scene.target is None:
         raise ConfigError(
             "sensors.camera.features: detection renders the marker of scene.target, and this "

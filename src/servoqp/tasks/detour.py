@@ -218,8 +218,8 @@ class DetourTask(Task):
         if self._last is None:
             return None
         last = self._last
-        found = min(near, key=lambda o: _distance(world(pose, o), last))
-        return found if _distance(world(pose, found), last) < SAME_POINT else None
+        gap, found = min((_distance(world(pose, o), last), k) for k, o in enumerate(near))
+        return near[found] if gap < SAME_POINT else None
 
     @staticmethod
     def _side(around: list[ObstacleMeasurement], g: FloatArray) -> int:
