@@ -267,19 +267,6 @@ def test_robot_laser_mount_matches_the_urdf(robot, shape):
     assert shape.parameters.laser_mount == pytest.approx((0.42, 0.0, 0.0), abs=1e-12)
 
 
-def test_closed_form_smallest_eigenvector_matches_eigh():
-    from servoqp.sensors.laser import _smallest_eigenvector
-
-    rng = np.random.default_rng(40)
-    for _ in range(500):
-        A = rng.normal(size=(6, 3)) * rng.uniform(0.01, 10, 3)
-        M = A.T @ A
-        values, vectors = np.linalg.eigh(M)
-        v = np.array(_smallest_eigenvector(M))
-        assert abs(abs(v @ vectors[:, 0]) - 1.0) < 1e-8
-        np.testing.assert_allclose(M @ v, values[0] * v, atol=1e-9 * values[-1])
-
-
 def test_sector_casting_on_circles_matches_casting_every_beam():
     """The scanner casts only the beams of a circle's sector; Circle.ray_distances casts all."""
     rng = np.random.default_rng(41)

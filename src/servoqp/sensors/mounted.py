@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import replace
 from typing import Any
 
 from servoqp._validation import FloatArray, as_vector
@@ -127,20 +126,19 @@ class MountedLaser:
             reference: The reference point's name (default: :attr:`default_reference`).
             every: Measure every obstacle in view; else only the closest (one fit).
         """
-        x, y, yaw = self.robot.planar_pose(q, self.frame)
-        scan = self.scanner.scan(self._scanner_pose(x, y, yaw), obstacles)
+        scan = self.scanner.cast(
+            *self._scanner_pose(*self.robot.planar_pose(q, self.frame)), obstacles
+        )
         point = self.references[self.reference_name(reference)]
-        if every:
-            found = tuple(self.extractor.measure_all(scan, point))
-            closest: ObstacleReading = found[0] if found else NoObstacle(scan.max_range)
-        else:
-            closest = self.extractor.measure(scan, point)
-            found = ()
-        if not self.jacobians or not closest.detected:
-            return closest, found
-        in_frame = self.robot.planar_point_jacobian(q, self.frame, point)  # P's, frame axes
-        if every:
-            found = tuple(replace(o, jacobian=o.normal @ in_frame) for o in found)
-            return found[0], found
-        assert isinstance(closest, ObstacleMeasurement)
-        return replace(closest, jacobian=closest.normal @ in_frame), ()
+        rows = self.extractor.fits(scan, point, every)
+        if not len(rows):
+            return NoObstacle(scan.max_range), ()
+        in_frame = (
+            self.robot.planar_point_jacobian(q, self.frame, point) if self.jacobians else None
+        )
+        if not every:
+            return self.extractor.measurement(rows[0], point, in_frame), ()
+        found = sorted(
+            (self.extractor.measurement(row, point, in_frame) for row in rows), key=lambda m: m.d
+        )
+        return found[0], tuple(found)

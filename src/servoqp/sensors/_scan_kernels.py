@@ -1,0 +1,553 @@
+"""The laser's per-beam arithmetic, compiled (numba).
+
+Ray casting on circles, the scan's cleaning, its runs of echoes, and the local fit of an
+obstacle's closest point.
+
+:mod:`servoqp.sensors.laser` states what each step means and holds the public API; these functions
+are its loops over beams, written once, in the order of operations documented there. They take
+arrays and scalars only and check nothing: their callers validated every input where it entered.
+Compiled on first use and cached beside this file (``cache=True``), so that a process pays for
+the compilation once per installation, not once per run.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numba import njit, types
+from numba.extending import intrinsic
+
+if TYPE_CHECKING:
+
+    def fma(a: float, b: float, c: float) -> float:
+        """``a b + c`` rounded once."""
+        ...
+
+else:
+
+    @intrinsic
+    def fma(typingctx, a, b, c):  # pragma: no cover - compiled
+        """``a b + c`` rounded once (LLVM's ``llvm.fma.f64``, exact on every CPU)."""
+
+        def codegen(context, builder, signature, args):
+            return builder.fma(*args)
+
+        return types.float64(types.float64, types.float64, types.float64), codegen
+
+
+@njit(cache=True)
+def hypot(x: float, y: float) -> float:  # pragma: no cover - compiled
+    """``sqrt(x^2 + y^2)`` correctly rounded, by the same steps as Python's ``math.hypot``.
+
+    Scaled to the larger magnitude's binade, the squares summed with their rounding errors
+    kept (exact products by :func:`fma`, compensated sums), then one step of differential
+    correction of the root. (The C library's ``hypot`` differs in the last bit of about 1 in
+    200 results.)
+    """
+    ax, ay = abs(x), abs(y)
+    if math.isinf(ax) or math.isinf(ay):
+        return math.inf
+    largest = max(ax, ay)
+    if math.isnan(largest) or largest == 0.0:
+        return largest
+    exponent = math.frexp(largest)[1]
+    if exponent < -1021:  # subnormal inputs: no extra precision needed
+        return math.hypot(ax, ay)
+    scale = math.ldexp(1.0, -exponent)
+    csum, frac1, frac2 = 1.0, 0.0, 0.0
+    for value in (ax, ay):
+        value *= scale
+        square = value * value
+        frac1 += fma(value, value, -square)
+        total = csum + square
+        frac2 += (csum - total) + square
+        csum = total
+    h = math.sqrt(csum - 1.0 + (frac1 + frac2))
+    square = -h * h
+    frac1 += fma(-h, h, -square)
+    total = csum + square
+    frac2 += (csum - total) + square
+    csum = total
+    h += (csum - 1.0 + (frac1 + frac2)) / (2.0 * h)
+    return h / scale
+
+
+@njit(cache=True)
+def pairwise_sum(values: np.ndarray) -> float:  # pragma: no cover - compiled
+    """The sum of ``values`` in numpy's pairwise order, to the last bit of ``np.add.reduce``.
+
+    Below 8 values one by one; up to 128, eight partial sums; above, the two halves apart.
+    """
+    n = len(values)
+    if n < 8:
+        total = 0.0
+        for i in range(n):
+            total += values[i]
+        return total
+    if n <= 128:
+        r = values[:8].copy()
+        i = 8
+        while i < n - n % 8:
+            for j in range(8):
+                r[j] += values[i + j]
+            i += 8
+        total = float(((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7])))
+        while i < n:
+            total += values[i]
+            i += 1
+        return total
+    half = n // 2
+    half -= half % 8
+    return pairwise_sum(values[:half]) + pairwise_sum(values[half:])
+
+
+@njit(cache=True)
+def cast_circles(  # pragma: no cover - compiled
+    circles: np.ndarray,
+    x: float,
+    y: float,
+    c: float,
+    s: float,
+    first: float,
+    step: float,
+    full_circle: bool,
+    directions: np.ndarray,
+    ranges: np.ndarray,
+) -> None:
+    """Lower ``ranges`` where the beams hit each circle ``(cx, cy, radius)`` of ``circles``.
+
+    Only the beams of a circle's sector (within ``asin(R / rho)`` of its centre's bearing) are
+    cast; on a full-circle scan the sector may cross the seam at ``-pi``. A laser inside a
+    circle sees nothing beyond it: every range 0.
+    """
+    count = len(ranges)
+    for k in range(len(circles)):
+        wx, wy = circles[k, 0] - x, circles[k, 1] - y
+        radius = circles[k, 2]
+        fx, fy = c * wx + s * wy, -s * wx + c * wy  # centre in the laser frame
+        rho = hypot(fx, fy)
+        if rho <= radius:
+            ranges[:] = 0.0
+            return
+        half = math.asin(radius / rho)
+        bearing = math.atan2(fy, fx)
+        lo = math.ceil((bearing - half - first) / step - 1e-9)
+        hi = math.floor((bearing + half - first) / step + 1e-9) + 1
+        if full_circle and lo < 0:
+            lo, hi = lo + count, hi + count
+        if not full_circle:
+            lo, hi = max(lo, 0), min(hi, count)
+        c_sq = rho * rho - radius * radius
+        for i in range(lo, hi):
+            beam = i - count if i >= count else i
+            b = fma(directions[beam, 0], fx, directions[beam, 1] * fy)  # as a matrix product
+            t = b - math.sqrt(max(b * b - c_sq, 0.0))
+            if t < ranges[beam]:
+                ranges[beam] = t
+
+
+@njit(cache=True)
+def runs(  # pragma: no cover - compiled
+    ranges: np.ndarray,
+    directions: np.ndarray,
+    beams: np.ndarray,
+    full_circle: bool,
+    window: float,
+    missing_beams: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The runs of the echoes of ``beams``, one per obstacle, as ``(order, bounds)``.
+
+    Run ``j`` is the positions ``order[bounds[j]:bounds[j + 1]]`` in ``beams``. Consecutive
+    echoes belong to one run while at most ``missing_beams`` beams without an echo lie
+    between them and they are at most ``2 window`` apart; on a full-circle scan whose first and
+    last beams both return an echo, the last run continues into the first (it is listed first).
+    """
+    n = len(beams)
+    count = len(ranges)
+    gap_sq = (2.0 * window) ** 2
+    starts = np.empty(n + 1, dtype=np.int64)
+    m = 0
+    if n:
+        starts[0] = 0
+        m = 1
+    for i in range(1, n):
+        a, b = beams[i - 1], beams[i]
+        dx = ranges[b] * directions[b, 0] - ranges[a] * directions[a, 0]
+        dy = ranges[b] * directions[b, 1] - ranges[a] * directions[a, 1]
+        if b - a > 1 + missing_beams or dx * dx + dy * dy > gap_sq:
+            starts[m] = i
+            m += 1
+    order = np.arange(n)
+    bounds = np.empty(m + 1, dtype=np.int64)
+    bounds[:m] = starts[:m]
+    bounds[m] = n
+    if full_circle and m > 1 and beams[0] == 0 and beams[n - 1] == count - 1:
+        a, b = beams[0], beams[n - 1]
+        dx = ranges[a] * directions[a, 0] - ranges[b] * directions[b, 0]
+        dy = ranges[a] * directions[a, 1] - ranges[b] * directions[b, 1]
+        if dx * dx + dy * dy <= gap_sq:  # the last run, then the first, as one
+            last = bounds[m - 1]
+            tail = n - last
+            order = np.concatenate((order[last:], order[:last]))
+            merged = np.empty(m, dtype=np.int64)
+            merged[0] = 0
+            for j in range(1, m):
+                merged[j] = bounds[j] + tail
+            merged[m - 1] = n
+            bounds = merged
+    return order, bounds
+
+
+@njit(cache=True)
+def clean(  # pragma: no cover - compiled
+    ranges: np.ndarray,
+    hit: np.ndarray,
+    directions: np.ndarray,
+    full_circle: bool,
+    window: float,
+    min_echoes: int,
+    spike_gap: float,
+    missing_beams: int,
+) -> np.ndarray:
+    """The beams whose echoes are no obstacle: spikes, then runs shorter than ``min_echoes``.
+
+    A spike is an echo farther than ``spike_gap`` from both its neighbours while they are
+    closer to each other; the runs are those of :func:`runs` over the echoes left.
+    """
+    beams = np.flatnonzero(hit)
+    n = len(beams)
+    drop = np.zeros(n, dtype=np.bool_)
+    px = ranges[beams] * directions[beams, 0]
+    py = ranges[beams] * directions[beams, 1]
+    for i in range(1, n - 1):
+        before = math.sqrt((px[i] - px[i - 1]) ** 2 + (py[i] - py[i - 1]) ** 2)
+        after = math.sqrt((px[i + 1] - px[i]) ** 2 + (py[i + 1] - py[i]) ** 2)
+        across = math.sqrt((px[i + 1] - px[i - 1]) ** 2 + (py[i + 1] - py[i - 1]) ** 2)
+        nearest = min(before, after)
+        drop[i] = nearest > spike_gap and across < nearest
+    kept = np.flatnonzero(~drop)
+    order, bounds = runs(ranges, directions, beams[kept], full_circle, window, missing_beams)
+    for j in range(len(bounds) - 1):
+        if bounds[j + 1] - bounds[j] < min_echoes:
+            for i in range(bounds[j], bounds[j + 1]):
+                drop[kept[order[i]]] = True
+    return beams[drop]
+
+
+@njit(cache=True)
+def smallest_eigenvector(  # pragma: no cover - compiled
+    m00: float, m01: float, m02: float, m11: float, m12: float, m22: float
+) -> tuple[float, float, float]:
+    """Unit eigenvector of the smallest eigenvalue of a symmetric positive semi-definite 3x3.
+
+    Closed form: the eigenvalue by the trigonometric solution of the characteristic cubic, the
+    vector as the largest cross product of two rows of ``M - lambda I`` (the eigenvalue must be
+    simple, which it is for three or more distinct points).
+    """
+    off = m01 * m01 + m02 * m02 + m12 * m12
+    mean = (m00 + m11 + m22) / 3.0
+    d0, d1, d2 = m00 - mean, m11 - mean, m22 - mean
+    spread = math.sqrt((d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * off) / 6.0)
+    if spread == 0.0:
+        return (1.0, 0.0, 0.0)
+    det = (
+        d0 * (d1 * d2 - m12 * m12) - m01 * (m01 * d2 - m12 * m02) + m02 * (m01 * m12 - d1 * m02)
+    ) / math.pow(spread, 3.0)
+    phi = math.acos(min(max(0.5 * det, -1.0), 1.0)) / 3.0
+    lam = mean + 2.0 * spread * math.cos(phi + 2.0 * math.pi / 3.0)
+    a0, a1, a2 = m00 - lam, m01, m02
+    b0, b1, b2 = m01, m11 - lam, m12
+    c0, c1, c2 = m02, m12, m22 - lam
+    best0, best1, best2, size = 1.0, 0.0, 0.0, -1.0
+    for pair in range(3):
+        if pair == 0:
+            u0, u1, u2, w0, w1, w2 = a0, a1, a2, b0, b1, b2
+        elif pair == 1:
+            u0, u1, u2, w0, w1, w2 = a0, a1, a2, c0, c1, c2
+        else:
+            u0, u1, u2, w0, w1, w2 = b0, b1, b2, c0, c1, c2
+        v0, v1, v2 = u1 * w2 - u2 * w1, u2 * w0 - u0 * w2, u0 * w1 - u1 * w0
+        norm = v0 * v0 + v1 * v1 + v2 * v2
+        if norm > size:
+            best0, best1, best2, size = v0, v1, v2, norm
+    root = math.sqrt(size)
+    return (best0 / root, best1 / root, best2 / root)
+
+
+@njit(cache=True)
+def fit_local(  # pragma: no cover - compiled
+    px: np.ndarray, py: np.ndarray, rx: float, ry: float
+) -> tuple[float, float, float, float]:
+    """``(distance, nx, ny, curvature)`` from ``(rx, ry)`` to the curve through the points.
+
+    The distance, the unit normal at its foot (towards the reference) and the signed curvature.
+
+    Fits ``F(p) = a |p|^2 + b px + c py + e = 0`` by Taubin's method (exact on noise-free
+    circles, and a line when ``a = 0``): on data centred at its mean it is the smallest
+    eigenvector of a 3x3 symmetric problem. ``F`` is then scaled to Pratt's normalisation
+    ``b^2 + c^2 - 4 a e = 1`` and signed so that ``F(reference) > 0``; the distance is then
+    ``2F / (1 + sqrt(1 + 4 a F))`` (exact for circles and lines) and the signed curvature ``2a``.
+    One point: the distance to it, no curvature; two: the line through them.
+    """
+    n = len(px)
+    if n == 1:
+        ox, oy = rx - px[0], ry - py[0]
+        norm = hypot(ox, oy)
+        return norm, ox / norm, oy / norm, 0.0
+    # Coordinates relative to the middle point and scaled, for conditioning.
+    ox, oy = px[n // 2], py[n // 2]
+    squares = np.empty(2 * n)
+    for i in range(n):
+        squares[2 * i] = (px[i] - ox) * (px[i] - ox)
+        squares[2 * i + 1] = (py[i] - oy) * (py[i] - oy)
+    scale = math.sqrt(pairwise_sum(squares) / n)
+    if scale == 0.0:
+        scale = 1.0
+    ux = (px - ox) / scale
+    uy = (py - oy) / scale
+    rx, ry = (rx - ox) / scale, (ry - oy) / scale
+    if n == 2:
+        dx, dy = ux[1] - ux[0], uy[1] - uy[0]
+        norm = hypot(dx, dy)
+        a, b, c = 0.0, -dy / norm, dx / norm
+        e = -(b * ux[0] + c * uy[0])
+    else:
+        # The moments of Z = [x, y, x^2 + y^2]: Z^T Z as a matrix product accumulates them
+        # (each product added by one fused multiply-add, in order).
+        sx = sy = sz = sxx = sxy = sxz = syy = syz = szz = 0.0
+        for i in range(n):
+            xi, yi = ux[i], uy[i]
+            zi = xi * xi + yi * yi
+            sx += xi
+            sy += yi
+            sz += zi
+            sxx = fma(xi, xi, sxx)
+            sxy = fma(xi, yi, sxy)
+            sxz = fma(xi, zi, sxz)
+            syy = fma(yi, yi, syy)
+            syz = fma(yi, zi, syz)
+            szz = fma(zi, zi, szz)
+        mx, my, mz = sx / n, sy / n, sz / n
+        # Centre at the mean: x' = x - mx, z' = |p - m|^2 - mean = z - 2 mx x - 2 my y + k0.
+        cxx, cyy, cxy = sxx / n - mx * mx, syy / n - my * my, sxy / n - mx * my
+        czz_raw = szz / n - mz * mz
+        cxz_raw, cyz_raw = sxz / n - mx * mz, syz / n - my * mz
+        cxz = cxz_raw - 2.0 * (mx * cxx + my * cxy)
+        cyz = cyz_raw - 2.0 * (mx * cxy + my * cyy)
+        czz = (
+            czz_raw
+            - 4.0 * (mx * cxz_raw + my * cyz_raw)
+            + 4.0 * (mx * mx * cxx + 2.0 * mx * my * cxy + my * my * cyy)
+        )
+        z_mean = cxx + cyy  # mean of |p - m|^2
+        # Taubin: minimise sum F_i^2 subject to 4 a^2 z_mean + b^2 + c^2 = 1, with e fixed by
+        # the centring; scaling a by k = 2 sqrt(z_mean) makes the problem symmetric.
+        k = 2.0 * math.sqrt(z_mean)
+        a, b, c = smallest_eigenvector(czz / (k * k), cxz / k, cyz / k, cxx, cxy, cyy)
+        a /= k
+        # Back from the centred coordinates: F = a |p - m|^2 + b (x - mx) + c (y - my) - a z_mean.
+        e = a * (mx * mx + my * my - z_mean) - b * mx - c * my
+        b, c = b - 2.0 * a * mx, c - 2.0 * a * my
+        root = math.sqrt(b * b + c * c - 4.0 * a * e)
+        a, b, c, e = a / root, b / root, c / root, e / root
+    F = a * (rx * rx + ry * ry) + b * rx + c * ry + e
+    if F < 0.0:
+        a, b, c, e, F = -a, -b, -c, -e, -F
+    distance = 2.0 * F / (1.0 + math.sqrt(max(1.0 + 4.0 * a * F, 0.0)))
+    gx, gy = 2.0 * a * rx + b, 2.0 * a * ry + c
+    norm = hypot(gx, gy)
+    return distance * scale, gx / norm, gy / norm, 2.0 * a / scale
+
+
+@njit(cache=True)
+def _run(keep: np.ndarray, centre: int) -> tuple[int, int]:  # pragma: no cover - compiled
+    """First and last positions of the run of kept positions around ``centre``."""
+    lo = centre
+    while lo > 0 and keep[lo - 1]:
+        lo -= 1
+    hi = centre
+    if keep[centre]:
+        while hi + 1 < len(keep) and keep[hi + 1]:
+            hi += 1
+    else:
+        hi = centre - 1
+    return lo, hi
+
+
+@njit(cache=True)
+def neighbourhood(  # pragma: no cover - compiled
+    ranges: np.ndarray,
+    hit: np.ndarray,
+    directions: np.ndarray,
+    step: float,
+    full_circle: bool,
+    beam: int,
+    window: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The echoes around ``beam`` that the local fit uses, ``(px, py)`` in the laser frame.
+
+    The run of consecutive beams that return an echo within ``window`` of the echo of ``beam``
+    (on a full-circle scan the last and first beams are neighbours). When that run holds fewer
+    than 3 echoes, the nearest consecutive echoes make it up to 3. Two obstacles closer to each
+    other than ``window`` are seen as one.
+    """
+    count = len(ranges)
+    spacing = max(ranges[beam] * step, 1e-6)
+    # Echoes within the window are at most window / (r res) beams apart (normal incidence).
+    half = min(int(window / spacing) + 3, (count - 1) // 2)
+    lo, hi = beam - half, beam + half + 1
+    if full_circle and (lo < 0 or hi > count):
+        index = np.arange(lo, hi) % count
+        centre = half
+    else:
+        lo, hi = max(lo, 0), min(hi, count)
+        index = np.arange(lo, hi)
+        centre = beam - lo
+    size = len(index)
+    px = np.empty(size)
+    py = np.empty(size)
+    keep = np.empty(size, dtype=np.bool_)
+    echo = np.empty(size, dtype=np.bool_)
+    for i in range(size):
+        b = index[i]
+        px[i] = ranges[b] * directions[b, 0]
+        py[i] = ranges[b] * directions[b, 1]
+    window_sq = window * window
+    for i in range(size):
+        echo[i] = hit[index[i]]
+        dx, dy = px[i] - px[centre], py[i] - py[centre]
+        keep[i] = echo[i] and dx * dx + dy * dy <= window_sq
+    lo, hi = _run(keep, centre)
+    if hi - lo < 2:
+        lo, hi = _run(echo, centre)
+        if hi - lo >= 2:
+            lo, hi = max(lo, min(centre - 1, hi - 2)), min(hi, max(centre + 1, lo + 2))
+    return px[lo : hi + 1].copy(), py[lo : hi + 1].copy()
+
+
+@njit(cache=True)
+def seen_through(  # pragma: no cover - compiled
+    ranges: np.ndarray,
+    hit: np.ndarray,
+    first: float,
+    step: float,
+    last: float,
+    full_circle: bool,
+    x: float,
+    y: float,
+    margin: float,
+) -> bool:
+    """Whether the beams towards ``(x, y)`` (laser frame) pass it by more than ``margin``.
+
+    The beam nearest to its direction and its two neighbours: if none returns an echo before
+    ``|point| + margin``, the laser sees through the point. A point outside the field of view
+    is not seen through.
+    """
+    count = len(ranges)
+    if count < 2:
+        return False
+    offset = (math.atan2(y, x) - first) % (2.0 * math.pi)
+    beam = round(offset / step)
+    reach = hypot(x, y) + margin
+    if not full_circle and (beam > count - 1 + 0.5 or offset > last - first + 0.5 * step):
+        return False
+    for k in range(-1, 2):
+        b = beam + k
+        if full_circle:
+            b %= count
+        elif b < 0 or b >= count:
+            continue
+        if hit[b] and ranges[b] <= reach:
+            return False
+    return True
+
+
+@njit(cache=True)
+def measure_at(  # pragma: no cover - compiled
+    ranges: np.ndarray,
+    hit: np.ndarray,
+    directions: np.ndarray,
+    first: float,
+    step: float,
+    last: float,
+    full_circle: bool,
+    beam: int,
+    rx: float,
+    ry: float,
+    window: float,
+) -> tuple[float, float, float, float, int]:
+    """``(distance, nx, ny, curvature, n_points)`` of the obstacle whose nearest echo is ``beam``.
+
+    The echo nearest to the reference ``(rx, ry)`` (laser frame); the normal in the laser frame.
+
+    A fit whose foot point lies beyond its echoes, in space the laser sees as free (a few echoes
+    at an obstacle's edge fitted by a wide circle), is false: the nearest echo decides. A foot in
+    a closer obstacle's shadow (an edge continued) is kept.
+    """
+    px, py = neighbourhood(ranges, hit, directions, step, full_circle, beam, window)
+    distance, nx, ny, curvature = fit_local(px, py, rx, ry)
+    fx, fy = rx - distance * nx, ry - distance * ny
+    nearest, best = math.inf, 0
+    for i in range(len(px)):
+        gap = (px[i] - fx) ** 2 + (py[i] - fy) ** 2
+        if gap < nearest:
+            nearest = gap
+    if nearest > window * window and seen_through(
+        ranges, hit, first, step, last, full_circle, fx, fy, window
+    ):
+        nearest = math.inf
+        for i in range(len(px)):
+            gap = (rx - px[i]) ** 2 + (ry - py[i]) ** 2
+            if gap < nearest:
+                nearest, best = gap, i
+        ox, oy = rx - px[best], ry - py[best]
+        norm = hypot(ox, oy)
+        distance, nx, ny, curvature = norm, ox / norm, oy / norm, 0.0
+    return distance, nx, ny, curvature, len(px)
+
+
+@njit(cache=True)
+def measure_runs(  # pragma: no cover - compiled
+    ranges: np.ndarray,
+    hit: np.ndarray,
+    directions: np.ndarray,
+    first: float,
+    step: float,
+    last: float,
+    full_circle: bool,
+    rx: float,
+    ry: float,
+    window: float,
+    every: bool,
+    missing_beams: int,
+) -> np.ndarray:
+    """Each obstacle's ``(distance, nx, ny, curvature, n_points)``, one row per obstacle.
+
+    ``every``: one obstacle per run of :func:`runs` (so no fit straddles two obstacles), in the
+    runs' order; else the one whose echo is the nearest to the reference (one row). The echo
+    nearest to ``P``: ``|r u - P|^2 = r (r - 2 u . P) + |P|^2``.
+    """
+    beams = np.flatnonzero(hit)
+    n = len(beams)
+    square = np.empty(n)
+    for i in range(n):
+        b = beams[i]
+        r = ranges[b]
+        square[i] = r * (r - 2.0 * fma(directions[b, 0], rx, directions[b, 1] * ry))
+    if every:
+        order, bounds = runs(ranges, directions, beams, full_circle, window, missing_beams)
+    else:
+        order, bounds = np.arange(n), np.array([0, n])
+    found = np.empty((len(bounds) - 1 if n else 0, 5))
+    for j in range(len(found)):
+        best, nearest = order[bounds[j]], math.inf
+        for i in range(bounds[j], bounds[j + 1]):
+            if square[order[i]] < nearest:
+                nearest, best = square[order[i]], order[i]
+        d, nx, ny, chi, points = measure_at(
+            ranges, hit, directions, first, step, last, full_circle, beams[best], rx, ry, window
+        )
+        found[j, 0], found[j, 1], found[j, 2], found[j, 3], found[j, 4] = d, nx, ny, chi, points
+    return found

@@ -1,0 +1,94 @@
+"""The laser's compiled loops: their arithmetic against Python's and numpy's, and the fit against
+an independent least-squares fit."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from servoqp.sensors import Circle, LaserScanner, ObstacleExtractor
+from servoqp.sensors import _scan_kernels as kernels
+
+
+def test_hypot_is_pythons_to_the_last_bit():
+    rng = np.random.default_rng(50)
+    pairs = rng.normal(size=(20000, 2)) * 10.0 ** rng.uniform(-12, 12, (20000, 1))
+    special = [(0.0, 0.0), (0.0, -3.0), (math.inf, 1.0), (1.0, -math.inf), (5e-324, 1e-320)]
+    for x, y in [*pairs.tolist(), *special]:
+        assert kernels.hypot(x, y) == math.hypot(x, y), (x, y)
+    assert math.isnan(kernels.hypot(math.nan, 1.0))
+
+
+@pytest.mark.parametrize("n", [0, 1, 7, 8, 9, 16, 127, 128, 129, 255, 256, 257, 1000])
+def test_pairwise_sum_is_numpys_to_the_last_bit(n):
+    rng = np.random.default_rng(n)
+    values = rng.normal(size=n) * 10.0 ** rng.uniform(-8, 8, n)
+    assert kernels.pairwise_sum(values) == np.add.reduce(values)
+
+
+def test_closed_form_smallest_eigenvector_matches_eigh():
+    rng = np.random.default_rng(40)
+    for _ in range(500):
+        A = rng.normal(size=(6, 3)) * rng.uniform(0.01, 10, 3)
+        M = A.T @ A
+        values, vectors = np.linalg.eigh(M)
+        v = np.array(kernels.smallest_eigenvector(*M[np.triu_indices(3)]))
+        assert abs(abs(v @ vectors[:, 0]) - 1.0) < 1e-8
+        np.testing.assert_allclose(M @ v, values[0] * v, atol=1e-9 * values[-1])
+
+
+def taubin_reference(points, reference):
+    """Taubin's circle through ``points`` by a generalised eigenproblem (numpy), then the
+    distance from ``reference`` along the normal: an independent implementation."""
+    centre = points.mean(axis=0)
+    u = points - centre
+    z = np.einsum("ij,ij->i", u, u)
+    Z = np.column_stack((z - z.mean(), u))
+    # minimise |Z w|^2 subject to w^T N w = 1, N = diag(4 mean z, 1, 1).
+    N = np.diag([4.0 * z.mean(), 1.0, 1.0])
+    values, vectors = np.linalg.eig(np.linalg.solve(N, Z.T @ Z))
+    a, b, c = np.real(vectors[:, np.argmin(np.real(values))])
+    if abs(a) < 1e-14:  # a line
+        normal = np.array([b, c]) / math.hypot(b, c)
+        distance = float((reference - centre) @ normal)
+        return abs(distance), math.copysign(1.0, distance) * normal, 0.0
+    circle_centre = centre - np.array([b, c]) / (2.0 * a)
+    radius = math.sqrt((b * b + c * c) / (4.0 * a * a) + z.mean())
+    away = reference - circle_centre
+    rho = float(np.linalg.norm(away))
+    if rho > radius:  # outside: a convex obstacle
+        return rho - radius, away / rho, 1.0 / radius
+    return radius - rho, -away / rho, -1.0 / radius
+
+
+def test_fit_matches_an_independent_taubin_fit_on_noisy_arcs():
+    rng = np.random.default_rng(51)
+    for _ in range(300):
+        radius = rng.uniform(0.1, 3.0)
+        start, span = rng.uniform(-math.pi, math.pi), rng.uniform(0.2, 1.5)
+        n = int(rng.integers(3, 400))  # beyond 256 points too (a surface a few cm away)
+        angles = start + span * np.sort(rng.uniform(size=n))
+        points = radius * np.column_stack((np.cos(angles), np.sin(angles)))
+        points += rng.normal(0.0, 0.002 * radius, points.shape)
+        middle = start + 0.5 * span
+        reference = (radius + rng.uniform(0.2, 2.0)) * np.array(
+            [math.cos(middle), math.sin(middle)]
+        )
+        d, nx, ny, chi = kernels.fit_local(points[:, 0].copy(), points[:, 1].copy(), *reference)
+        d_ref, n_ref, chi_ref = taubin_reference(points, reference)
+        assert d == pytest.approx(d_ref, rel=1e-8, abs=1e-10)
+        np.testing.assert_allclose((nx, ny), n_ref, atol=1e-8)
+        assert chi == pytest.approx(chi_ref, rel=1e-7, abs=1e-9)
+
+
+def test_a_circle_a_few_centimetres_away_is_fitted_exactly():
+    """Hundreds of echoes in the window (the scanner's 0.25 deg at 5 cm): the exact circle."""
+    scanner = LaserScanner(resolution=math.radians(0.25), max_range=5.0, min_range=0.0)
+    circle = Circle((0.35, 0.0), 0.3)
+    scan = scanner.scan((0.0, 0.0, 0.0), [circle])
+    measurement = ObstacleExtractor(window=0.25).measure(scan, (0.0, 0.0))
+    assert measurement.n_points > 256
+    assert measurement.d == pytest.approx(0.05, abs=1e-9)
+    assert measurement.chi == pytest.approx(1.0 / 0.3, rel=1e-6)
