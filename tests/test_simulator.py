@@ -83,6 +83,14 @@ def test_a_non_finite_command_stops_the_robot():
     assert np.all(result.log.block(("v", "omega", "q1dot", "q5dot"))[0] == 0.0)
 
 
+def test_a_command_of_the_wrong_size_stops_the_robot_and_says_the_inputs():
+    built, sim = simulator_with(Constant([0.1, 0.0, 0.0]))
+    result = sim.run(built.q0)
+    assert result.status == "control_error"
+    assert "a command of 3 inputs; the robot has 4 (v, omega, q1dot, q5dot)" in result.message
+    assert len(result.log) == 1
+
+
 def test_a_collision_ends_the_run():
     built, sim = simulator_with(Constant([0.5, 0.0, 0.0, 0.0]), duration=30.0)
     # Straight ahead at y = 7: the base's right side (y = 6.71) meets the obstacle (up to y = 6.75).

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from servoqp._lapack import solve_det
 from servoqp._validation import FloatArray
 from servoqp.blending import Smoothstep
 from servoqp.config.schema import Law15Config
@@ -48,6 +49,7 @@ class Law15Terms:
         mu: ``mu(d)``.
         e_prime: (14) (4,).
         J_T: the matrix of (15) (4x4).
+        det_JT: ``det(J_T)``.
         qdot: ``-lambda J_T^{-1} e'`` (4,).
     """
 
@@ -60,6 +62,7 @@ class Law15Terms:
     mu: float
     e_prime: FloatArray
     J_T: FloatArray
+    det_JT: float
     qdot: FloatArray
 
     @property
@@ -126,10 +129,12 @@ def law15_terms(
         J_T[3] = J_Q5
         e_prime[3] = e_vs_last
     try:
-        qdot = np.asarray(-params.lam * np.linalg.solve(J_T, e_prime), dtype=np.float64)
+        x, det_JT = solve_det(J_T, e_prime)
     except np.linalg.LinAlgError as exc:
         raise ControlError(f"law (15): J_T is singular (mu = {mu:.3f}).") from exc
-    return Law15Terms(e, CLJ, e_vs_last, e_av_last, J_d, J_mu, mu, e_prime, J_T, qdot)
+    return Law15Terms(
+        e, CLJ, e_vs_last, e_av_last, J_d, J_mu, mu, e_prime, J_T, det_JT, -params.lam * x
+    )
 
 
 class MixedTaskController:
@@ -185,6 +190,6 @@ class MixedTaskController:
             diagnostics={
                 "mu": terms.mu,
                 "e_av": terms.e_av_last if terms.mu > 0 else math.nan,
-                "det_JT": float(np.linalg.det(terms.J_T)),
+                "det_JT": terms.det_JT,
             },
         )

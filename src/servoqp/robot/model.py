@@ -464,9 +464,14 @@ class RobotModel:
         ``pin.integrate`` of ``S u dt``: exact on the Lie group of every joint (a unicycle's
         arc of circle, on its planar joint).
         """
-        q = self.check_configuration(q)
-        u = self.check_input(u)
-        return np.asarray(pin.integrate(self.model, q, self.velocity(u) * float(dt)))
+        return self.advance(self.check_configuration(q), self.check_input(u), dt)
+
+    def advance(self, q: FloatArray, u: FloatArray, dt: float) -> FloatArray:
+        """:meth:`integrate` of a configuration and an input already checked (the simulator's).
+
+        ``q`` must be ``nq`` finite floats and ``u`` ``nu``: nothing is checked again.
+        """
+        return np.asarray(pin.integrate(self.model, q, self._generalised(u) * dt))
 
     def integrate_euler(self, q: Any, u: Any, dt: float) -> FloatArray:
         """:meth:`integrate` to first order on a planar or unicycle base, for comparison.
@@ -482,8 +487,11 @@ class RobotModel:
                 f"{self.source}: the first-order (euler) integrator is for a planar or unicycle "
                 f"base; this robot's base is {self.base}."
             )
-        q = self.check_configuration(q)
-        step = self.velocity(u) * float(dt)
+        return self.advance_euler(self.check_configuration(q), self.check_input(u), dt)
+
+    def advance_euler(self, q: FloatArray, u: FloatArray, dt: float) -> FloatArray:
+        """:meth:`integrate_euler` of a configuration and an input already checked."""
+        step = self._generalised(u) * dt
         moved = np.asarray(pin.integrate(self.model, q, step))
         c, s = float(q[2]), float(q[3])
         vx, vy, turn = step[:3].tolist()
@@ -495,7 +503,10 @@ class RobotModel:
 
     def velocity(self, u: Any) -> FloatArray:
         """The generalised velocity ``S u`` (``nv``,) of the inputs ``u`` (``nu``,)."""
-        checked = self.check_input(u)
+        return self._generalised(self.check_input(u))
+
+    def _generalised(self, checked: FloatArray) -> FloatArray:
+        """:meth:`velocity` of inputs already checked."""
         if self._input_matrix is not None:
             mixed: FloatArray = self._input_matrix @ checked
             return mixed

@@ -14,11 +14,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from servoqp._validation import FloatArray, as_points, as_vector, positive
 from servoqp.exceptions import SensorConfigError
+from servoqp.sensors import _kernels
 
 _MIN_DEPTH = 1e-9
 
@@ -87,6 +89,14 @@ class CameraIntrinsics:
         return np.column_stack(
             ((self.cx - uv[:, 0]) / self.fx, (self.cy - uv[:, 1]) / self.fy)
         ).ravel()
+
+    @cached_property
+    def bounds(self) -> FloatArray:
+        """``(x_min, x_max, y_min, y_max)``: the image in normalised coordinates (no margin)."""
+        x_max, y_max = (self.cx - 0.0) / self.fx, (self.cy - 0.0) / self.fy
+        x_min = (self.cx - self.width + 0.0) / self.fx
+        y_min = (self.cy - self.height + 0.0) / self.fy
+        return np.array([x_min, x_max, y_min, y_max])
 
     def in_image(self, s: FloatArray, margin: float = 0.0) -> np.ndarray:
         """Per point: is it inside the image with ``margin`` pixels to spare on each side?
@@ -203,14 +213,11 @@ class Camera:
         """
         pose = np.asarray(T_world_camera, dtype=np.float64)
         points = np.asarray(points_world, dtype=np.float64)
-        p_c = (points - pose[:3, 3]) @ pose[:3, :3]
-        depths = p_c[:, 2]
-        if np.logical_or.reduce(np.abs(depths) < _MIN_DEPTH):
+        s, depths, in_image, flat = _kernels.project(
+            pose, points, self.intrinsics.bounds, _MIN_DEPTH
+        )
+        if flat:
             raise SensorConfigError(
                 "A target point lies in the camera's focal plane (depth 0 m); it has no image."
             )
-        s = (p_c[:, :2] / depths[:, None]).ravel()
-        in_front = depths > 0.0
-        return Projection(
-            s=s, depths=depths, in_front=in_front, in_image=in_front & self.intrinsics.in_image(s)
-        )
+        return Projection(s=s, depths=depths, in_front=depths > 0.0, in_image=in_image)

@@ -33,9 +33,10 @@ from servoqp._validation import (
     positive,
 )
 from servoqp.exceptions import SensorConfigError
-from servoqp.sensors import _scan_kernels as _kernels
+from servoqp.sensors import _kernels as _kernels
 
 _NO_HIT = math.inf
+_NO_DRAWS = np.zeros(0)
 
 
 @dataclass(frozen=True)
@@ -287,32 +288,23 @@ class LaserScanner:
         A circle's beams are only those of its sector, within ``asin(R / rho)`` of its centre's
         bearing; a polygon's are every beam.
         """
-        c, s = math.cos(yaw), math.sin(yaw)
         circles, polygons = self._shapes(obstacles)
-        ranges = np.full(len(self.angles), _NO_HIT)
-        if len(circles):
-            _kernels.cast_circles(
-                circles, x, y, c, s, self._first, self._step, self.full_circle,
-                self._directions, ranges,
-            )  # fmt: skip
+        floor = _NO_DRAWS
         if polygons:
+            c, s = math.cos(yaw), math.sin(yaw)
             origin = np.array([x, y])
             directions = self._directions @ np.array([[c, s], [-s, c]])
-            for polygon in polygons:
-                ranges = np.minimum(ranges, polygon.ray_distances(origin, directions))
-        hit = (ranges >= self.min_range) & (ranges <= self.max_range)
-        if self.noise_std > 0.0:
-            noisy = ranges + self._rng.normal(0.0, self.noise_std, size=ranges.shape)
-            ranges = np.where(hit, np.maximum(noisy, self.min_range), ranges)
-        if self.dropout > 0.0:  # echoes lost
-            hit = hit & (self._rng.random(len(hit)) >= self.dropout)
-        if self.spurious > 0.0:  # echoes from nothing
-            ghost = self._rng.random(len(hit)) < self.spurious
-            ranges = np.where(
-                ghost, self._rng.uniform(self.min_range, self.max_range, len(hit)), ranges
-            )
-            hit = hit | ghost
-        ranges[~hit] = self.max_range
+            floor = np.min([p.ray_distances(origin, directions) for p in polygons], axis=0)
+        count, rng, none = len(self.angles), self._rng, _NO_DRAWS
+        noise = rng.normal(0.0, self.noise_std, size=count) if self.noise_std > 0.0 else none
+        lost = rng.random(count) if self.dropout > 0.0 else none  # echoes lost
+        ghosts = rng.random(count) if self.spurious > 0.0 else none  # echoes from nothing
+        ghost_ranges = rng.uniform(self.min_range, self.max_range, count) if len(ghosts) else none
+        ranges, hit = _kernels.scan(
+            count, circles, floor, x, y, yaw, self._first, self._step, self.full_circle,
+            self._directions, self.min_range, self.max_range, noise, lost, self.dropout, ghosts,
+            self.spurious, ghost_ranges,
+        )  # fmt: skip
         return LaserScan(
             self.angles, ranges, hit, self.max_range, self.full_circle, self._directions
         )
@@ -448,14 +440,14 @@ class ObstacleExtractor:
         most :data:`MISSING_BEAMS` beams without an echo inside one, and its echoes at most
         ``2 window`` apart (on a full-circle scan the last and first beams are neighbours).
         """
-        scan = self.clean(scan)
         rx, ry = self._laser_reference(reference)
-        step = float(scan.angles[1] - scan.angles[0]) if len(scan.angles) > 1 else 0.0
+        angles = scan.angles
+        step = float(angles[1] - angles[0]) if len(angles) > 1 else 0.0
         return np.asarray(
-            _kernels.measure_runs(
-                scan.ranges, scan.hit, scan.directions, float(scan.angles[0]), step,
-                float(scan.angles[-1]), scan.full_circle, rx, ry, self.window, every,
-                MISSING_BEAMS,
+            _kernels.extract(
+                scan.ranges, scan.hit, scan.directions, float(angles[0]), step,
+                float(angles[-1]), scan.full_circle, rx, ry, self.window, every,
+                self.min_echoes, SPIKE_GAP, MISSING_BEAMS, scan.max_range,
             )
         )  # fmt: skip
 

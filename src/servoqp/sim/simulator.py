@@ -377,10 +377,16 @@ class Simulator:
         if footprint is None and getattr(robot, "footprint", None) is not None:
             footprint = Footprint(robot.footprint)
         self.footprint = footprint
-        if params.integrator == "euler" and not hasattr(robot, "integrate_euler"):
-            raise ConfigError("simulation.integrator: euler needs a robot with integrate_euler.")
+        base = getattr(robot, "base", None)
+        if params.integrator == "euler" and base not in ("planar", "unicycle"):
+            raise ConfigError(
+                "simulation.integrator: euler (first order) is for a planar or unicycle base; "
+                f"this robot's base is {base}."
+            )
+        # The loop's q and command are checked where they enter (q0, each command): the
+        # integration takes them as they are.
         self._integrate: Callable[[FloatArray, FloatArray, float], FloatArray] = (
-            robot.integrate if params.integrator == "exact" else robot.integrate_euler
+            robot.advance if params.integrator == "exact" else robot.advance_euler
         )
         self._logged = tuple(getattr(controller, "logged", ()))
         self._heading = getattr(robot, "base", None) in ("planar", "unicycle")
@@ -469,6 +475,11 @@ class Simulator:
                 missing = 0
                 try:
                     command = self.controller.step(measurements)
+                    if len(command.qdot) != nu:
+                        raise ControlError(
+                            f"{self.controller.name}: a command of {len(command.qdot)} inputs; "
+                            f"the robot has {nu} ({', '.join(self.robot.input_names)})."
+                        )
                     if not all_finite(command.qdot):
                         raise ControlError(
                             f"{self.controller.name}: non-finite command {command.qdot}."

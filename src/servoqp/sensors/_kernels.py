@@ -1,13 +1,14 @@
-"""The laser's per-beam arithmetic, compiled (numba).
+"""The sensors' per-beam and per-point arithmetic, compiled (numba).
 
-Ray casting on circles, the scan's cleaning, its runs of echoes, and the local fit of an
-obstacle's closest point.
+The laser's ray casting on circles, its echoes, the scan's cleaning, its runs of echoes and the
+local fit of an obstacle's closest point; the camera's projection of the target's points.
 
 :mod:`servoqp.sensors.laser` states what each step means and holds the public API; these functions
 are its loops over beams, written once, in the order of operations documented there. They take
 arrays and scalars only and check nothing: their callers validated every input where it entered.
 Compiled on first use and cached beside this file (``cache=True``), so that a process pays for
-the compilation once per installation, not once per run.
+the compilation once per installation, not once per run; a division by zero gives ``inf`` or
+NaN as in numpy (``error_model="numpy"``), never an exception from inside a loop.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ else:
         return types.float64(types.float64, types.float64, types.float64), codegen
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def hypot(x: float, y: float) -> float:  # pragma: no cover - compiled
     """``sqrt(x^2 + y^2)`` correctly rounded, by the same steps as Python's ``math.hypot``.
 
@@ -74,7 +75,7 @@ def hypot(x: float, y: float) -> float:  # pragma: no cover - compiled
     return h / scale
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pairwise_sum(values: np.ndarray) -> float:  # pragma: no cover - compiled
     """The sum of ``values`` in numpy's pairwise order, to the last bit of ``np.add.reduce``.
 
@@ -103,8 +104,9 @@ def pairwise_sum(values: np.ndarray) -> float:  # pragma: no cover - compiled
     return pairwise_sum(values[:half]) + pairwise_sum(values[half:])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def cast_circles(  # pragma: no cover - compiled
+    count: int,
     circles: np.ndarray,
     x: float,
     y: float,
@@ -114,15 +116,14 @@ def cast_circles(  # pragma: no cover - compiled
     step: float,
     full_circle: bool,
     directions: np.ndarray,
-    ranges: np.ndarray,
-) -> None:
-    """Lower ``ranges`` where the beams hit each circle ``(cx, cy, radius)`` of ``circles``.
+) -> np.ndarray:
+    """The ``count`` beams' ranges to the circles ``(cx, cy, radius)``, ``inf`` where none is hit.
 
     Only the beams of a circle's sector (within ``asin(R / rho)`` of its centre's bearing) are
     cast; on a full-circle scan the sector may cross the seam at ``-pi``. A laser inside a
     circle sees nothing beyond it: every range 0.
     """
-    count = len(ranges)
+    ranges = np.full(count, np.inf)
     for k in range(len(circles)):
         wx, wy = circles[k, 0] - x, circles[k, 1] - y
         radius = circles[k, 2]
@@ -130,7 +131,7 @@ def cast_circles(  # pragma: no cover - compiled
         rho = hypot(fx, fy)
         if rho <= radius:
             ranges[:] = 0.0
-            return
+            return ranges
         half = math.asin(radius / rho)
         bearing = math.atan2(fy, fx)
         lo = math.ceil((bearing - half - first) / step - 1e-9)
@@ -146,9 +147,118 @@ def cast_circles(  # pragma: no cover - compiled
             t = b - math.sqrt(max(b * b - c_sq, 0.0))
             if t < ranges[beam]:
                 ranges[beam] = t
+    return ranges
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def echoes(  # pragma: no cover - compiled
+    ranges: np.ndarray,
+    min_range: float,
+    max_range: float,
+    noise: np.ndarray,
+    lost: np.ndarray,
+    dropout: float,
+    ghosts: np.ndarray,
+    spurious: float,
+    ghost_ranges: np.ndarray,
+) -> np.ndarray:
+    """Which beams return an echo; ``ranges`` made the measured ranges in place.
+
+    A beam whose surface lies within ``[min_range, max_range]`` echoes; its range gets the
+    noise (``noise``, one draw per beam, or none), not below ``min_range``. Faults, each from
+    one uniform draw per beam (or none): a beam whose ``lost`` draw is below ``dropout`` loses
+    its echo; one whose ``ghosts`` draw is below ``spurious`` echoes at ``ghost_ranges``. A
+    beam without an echo reads ``max_range``.
+    """
+    count = len(ranges)
+    hit = np.empty(count, dtype=np.bool_)
+    for i in range(count):
+        r = ranges[i]
+        echo = min_range <= r <= max_range
+        if echo and len(noise):
+            r = max(r + noise[i], min_range)
+        if len(lost) and lost[i] < dropout:
+            echo = False
+        if len(ghosts) and ghosts[i] < spurious:
+            r, echo = ghost_ranges[i], True
+        hit[i] = echo
+        ranges[i] = r if echo else max_range
+    return hit
+
+
+@njit(cache=True, error_model="numpy")
+def scan(  # pragma: no cover - compiled
+    count: int,
+    circles: np.ndarray,
+    floor: np.ndarray,
+    x: float,
+    y: float,
+    yaw: float,
+    first: float,
+    step: float,
+    full_circle: bool,
+    directions: np.ndarray,
+    min_range: float,
+    max_range: float,
+    noise: np.ndarray,
+    lost: np.ndarray,
+    dropout: float,
+    ghosts: np.ndarray,
+    spurious: float,
+    ghost_ranges: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """One scan from the pose ``(x, y, yaw)``: the ranges and which beams echo.
+
+    :func:`cast_circles`, then no farther than ``floor`` (the other obstacles' ranges, or
+    none), then :func:`echoes`.
+    """
+    ranges = cast_circles(
+        count, circles, x, y, math.cos(yaw), math.sin(yaw), first, step, full_circle, directions
+    )
+    for i in range(len(floor)):
+        ranges[i] = min(ranges[i], floor[i])
+    hit = echoes(
+        ranges, min_range, max_range, noise, lost, dropout, ghosts, spurious, ghost_ranges
+    )
+    return ranges, hit
+
+
+@njit(cache=True, error_model="numpy")
+def project(  # pragma: no cover - compiled
+    pose: np.ndarray, points: np.ndarray, bounds: np.ndarray, min_depth: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    """The points' normalised coordinates ``s`` (2n,), depths, and which are in the image.
+
+    ``p_c = R^T (p - t)`` for the camera pose ``(R, t)`` (the matrix product's fused
+    multiply-adds, in order), ``s = (X / Z, Y / Z)``; a point is in the image when in front
+    (``Z > 0``) and within ``bounds = (x_min, x_max, y_min, y_max)``. The last value: whether a
+    point lies within ``min_depth`` of the focal plane (no image).
+    """
+    n = len(points)
+    s = np.empty(2 * n)
+    depths = np.empty(n)
+    in_image = np.empty(n, dtype=np.bool_)
+    flat = False
+    for i in range(n):
+        wx, wy, wz = (
+            points[i, 0] - pose[0, 3],
+            points[i, 1] - pose[1, 3],
+            points[i, 2] - pose[2, 3],
+        )
+        c = np.empty(3)
+        for j in range(3):
+            c[j] = fma(wz, pose[2, j], fma(wy, pose[1, j], wx * pose[0, j]))
+        depths[i] = c[2]
+        flat = flat or abs(c[2]) < min_depth
+        x, y = c[0] / c[2], c[1] / c[2]
+        s[2 * i], s[2 * i + 1] = x, y
+        in_image[i] = (
+            c[2] > 0.0 and bounds[0] <= x and bounds[1] >= x and bounds[2] <= y and bounds[3] >= y
+        )
+    return s, depths, in_image, flat
+
+
+@njit(cache=True, error_model="numpy")
 def runs(  # pragma: no cover - compiled
     ranges: np.ndarray,
     directions: np.ndarray,
@@ -200,7 +310,7 @@ def runs(  # pragma: no cover - compiled
     return order, bounds
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def clean(  # pragma: no cover - compiled
     ranges: np.ndarray,
     hit: np.ndarray,
@@ -236,7 +346,7 @@ def clean(  # pragma: no cover - compiled
     return beams[drop]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def smallest_eigenvector(  # pragma: no cover - compiled
     m00: float, m01: float, m02: float, m11: float, m12: float, m22: float
 ) -> tuple[float, float, float]:
@@ -276,7 +386,7 @@ def smallest_eigenvector(  # pragma: no cover - compiled
     return (best0 / root, best1 / root, best2 / root)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def fit_local(  # pragma: no cover - compiled
     px: np.ndarray, py: np.ndarray, rx: float, ry: float
 ) -> tuple[float, float, float, float]:
@@ -361,7 +471,7 @@ def fit_local(  # pragma: no cover - compiled
     return distance * scale, gx / norm, gy / norm, 2.0 * a / scale
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _run(keep: np.ndarray, centre: int) -> tuple[int, int]:  # pragma: no cover - compiled
     """First and last positions of the run of kept positions around ``centre``."""
     lo = centre
@@ -376,7 +486,7 @@ def _run(keep: np.ndarray, centre: int) -> tuple[int, int]:  # pragma: no cover 
     return lo, hi
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def neighbourhood(  # pragma: no cover - compiled
     ranges: np.ndarray,
     hit: np.ndarray,
@@ -427,7 +537,7 @@ def neighbourhood(  # pragma: no cover - compiled
     return px[lo : hi + 1].copy(), py[lo : hi + 1].copy()
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def seen_through(  # pragma: no cover - compiled
     ranges: np.ndarray,
     hit: np.ndarray,
@@ -464,7 +574,7 @@ def seen_through(  # pragma: no cover - compiled
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def measure_at(  # pragma: no cover - compiled
     ranges: np.ndarray,
     hit: np.ndarray,
@@ -508,7 +618,40 @@ def measure_at(  # pragma: no cover - compiled
     return distance, nx, ny, curvature, len(px)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def extract(  # pragma: no cover - compiled
+    ranges: np.ndarray,
+    hit: np.ndarray,
+    directions: np.ndarray,
+    first: float,
+    step: float,
+    last: float,
+    full_circle: bool,
+    rx: float,
+    ry: float,
+    window: float,
+    every: bool,
+    min_echoes: int,
+    spike_gap: float,
+    missing_beams: int,
+    max_range: float,
+) -> np.ndarray:
+    """:func:`measure_runs` on the scan without the echoes :func:`clean` leaves out."""
+    if min_echoes > 1:
+        dropped = clean(
+            ranges, hit, directions, full_circle, window, min_echoes, spike_gap, missing_beams
+        )
+        if len(dropped):
+            ranges, hit = ranges.copy(), hit.copy()
+            ranges[dropped] = max_range
+            hit[dropped] = False
+    return measure_runs(
+        ranges, hit, directions, first, step, last, full_circle, rx, ry, window, every,
+        missing_beams,
+    )  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
 def measure_runs(  # pragma: no cover - compiled
     ranges: np.ndarray,
     hit: np.ndarray,

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from servoqp.sensors import Circle, LaserScanner, ObstacleExtractor
-from servoqp.sensors import _scan_kernels as kernels
+from servoqp.sensors import _kernels as kernels
 
 
 def test_hypot_is_pythons_to_the_last_bit():
@@ -92,3 +92,28 @@ def test_a_circle_a_few_centimetres_away_is_fitted_exactly():
     assert measurement.n_points > 256
     assert measurement.d == pytest.approx(0.05, abs=1e-9)
     assert measurement.chi == pytest.approx(1.0 / 0.3, rel=1e-6)
+
+
+def test_the_projection_is_the_matrix_product_to_the_last_bit():
+    """``p_c = (p - t) @ R`` as numpy computes it; ``s = (X/Z, Y/Z)``; in the image or not."""
+    from servoqp.sensors.camera import Camera
+
+    camera, rng = Camera(), np.random.default_rng(52)
+    for _ in range(500):
+        pose = np.eye(4)
+        pose[:3, :3] = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+        pose[:3, 3] = rng.normal(size=3) * 3.0
+        points = rng.normal(size=(4, 3)) * 3.0
+        projection = camera.project(pose, points)
+        p_c = (points - pose[:3, 3]) @ pose[:3, :3]
+        assert np.array_equal(projection.depths, p_c[:, 2])
+        assert np.array_equal(projection.s, (p_c[:, :2] / p_c[:, 2:]).ravel())
+        x_min, x_max, y_min, y_max = camera.intrinsics.bounds
+        xy = projection.s.reshape(-1, 2)
+        inside = (
+            (x_min <= xy[:, 0]) & (xy[:, 0] <= x_max) & (y_min <= xy[:, 1]) & (xy[:, 1] <= y_max)
+        )
+        assert np.array_equal(projection.in_image, (p_c[:, 2] > 0.0) & inside)
+        assert np.array_equal(
+            projection.in_image, projection.in_front & camera.intrinsics.in_image(projection.s)
+        )
