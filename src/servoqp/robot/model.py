@@ -174,6 +174,7 @@ class RobotModel:
             for key, value in (reference_configurations or {}).items()
         }
         self._placed: bytes | None = None
+        self._planar_poses: dict[int, tuple[float, float, float]] = {}
         self._frame_ids: dict[str, int] = {}
         self._gathers: dict[tuple[int, ...], np.ndarray] = {}  # of frame_jacobian_rows
         self._posture_v = self._joint_velocity_indices()
@@ -581,6 +582,7 @@ class RobotModel:
         pin.computeJointJacobians(self.model, self.data, checked)
         pin.updateFramePlacements(self.model, self.data)
         self._placed = checked.tobytes()
+        self._planar_poses.clear()
         return checked
 
     def frame_placement(self, q: Any, frame: str) -> pin.SE3:
@@ -590,16 +592,21 @@ class RobotModel:
         return pin.SE3(self.data.oMf[frame_id])
 
     def planar_pose(self, q: Any, frame: str) -> tuple[float, float, float]:
-        """``(x, y, yaw)`` of a frame in the world plane (m, m, rad)."""
+        """``(x, y, yaw)`` of a frame in the world plane (m, m, rad).
+
+        Kept until the configuration changes (the laser and the log ask for the same frame).
+        """
         frame_id = self.frame_id(frame)
         self._placements(q)
-        placement = self.data.oMf[frame_id]
-        rotation, position = placement.rotation, placement.translation
-        return (
-            float(position[0]),
-            float(position[1]),
-            math.atan2(float(rotation[1, 0]), float(rotation[0, 0])),
-        )
+        pose = self._planar_poses.get(frame_id)
+        if pose is None:
+            placement = self._oMf[frame_id]
+            (x, y, _), ((c, *_), (s, *_), _) = (
+                placement.translation.tolist(),
+                placement.rotation.tolist(),
+            )
+            pose = self._planar_poses[frame_id] = (x, y, math.atan2(s, c))
+        return pose
 
     def base_pose(self, q: Any) -> tuple[float, float, float] | None:
         """``(x, y, theta)`` of a planar or unicycle base, from ``q``; ``None`` for others."""
@@ -608,8 +615,10 @@ class RobotModel:
         return float(q[0]), float(q[1]), math.atan2(float(q[3]), float(q[2]))
 
     def frame_pose(self, q: Any, frame: str) -> FloatArray:
-        """``T_world_frame`` as a 4x4 homogeneous matrix."""
-        return np.asarray(self.frame_placement(q, frame).homogeneous)
+        """``T_world_frame`` as a 4x4 homogeneous matrix (a new array)."""
+        frame_id = self.frame_id(frame)
+        self._placements(q)
+        return np.asarray(self._oMf[frame_id].homogeneous)
 
     def frame_kinematics(self, q: Any, frame: str) -> tuple[pin.SE3, FloatArray]:
         """``T_world_frame`` and the LOCAL frame Jacobian (6 x nu), in one call.

@@ -1,7 +1,8 @@
 """The sensors' per-beam and per-point arithmetic, compiled (numba).
 
 The laser's ray casting on circles, its echoes, the scan's cleaning, its runs of echoes and the
-local fit of an obstacle's closest point; the camera's projection of the target's points.
+local fit of an obstacle's closest point; the camera's projection of the target's points; the
+circles' clearance to the base's outline.
 
 :mod:`servoqp.sensors.laser` states what each step means and holds the public API; these functions
 are its loops over beams, written once, in the order of operations documented there. They take
@@ -221,6 +222,41 @@ def scan(  # pragma: no cover - compiled
         ranges, min_range, max_range, noise, lost, dropout, ghosts, spurious, ghost_ranges
     )
     return ranges, hit
+
+
+@njit(cache=True, error_model="numpy")
+def circle_clearances(  # pragma: no cover - compiled
+    x: float,
+    y: float,
+    theta: float,
+    circles: np.ndarray,
+    vertices: np.ndarray,
+    edges: np.ndarray,
+    edge_norms: np.ndarray,
+) -> np.ndarray:
+    """Each circle's ``(cx, cy, radius)`` distance to a convex outline (negative inside).
+
+    The outline is at the pose ``(x, y, theta)``. The circle's centre in the outline's frame
+    (``R(theta)^T (c - p)``, as the matrix product's fused multiply-adds), its distance to the
+    nearest point of each edge, signed by whether it lies inside every edge, less the radius.
+    """
+    c, s = math.cos(theta), math.sin(theta)
+    count = len(vertices)
+    out = np.empty(len(circles))
+    for i in range(len(circles)):
+        dx, dy = circles[i, 0] - x, circles[i, 1] - y
+        lx, ly = fma(dy, s, dx * c), fma(dy, c, dx * -s)
+        nearest, inside = math.inf, True
+        for k in range(count):
+            px, py = lx - vertices[k, 0], ly - vertices[k, 1]
+            ex, ey = edges[k, 0], edges[k, 1]
+            along = min(max((px * ex + py * ey) / edge_norms[k], 0.0), 1.0)
+            gx, gy = px - along * ex, py - along * ey
+            nearest = min(nearest, gx * gx + gy * gy)
+            inside = inside and ey * px - ex * py <= 0.0
+        gap = math.sqrt(nearest)
+        out[i] = (-gap if inside else gap) - circles[i, 2]
+    return out
 
 
 @njit(cache=True, error_model="numpy")

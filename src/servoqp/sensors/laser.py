@@ -264,17 +264,18 @@ class LaserScanner:
         self._step = float(self.angles[1] - self.angles[0]) if count > 1 else 2.0 * math.pi
         self._rng = np.random.default_rng(seed)
         self._shapes_key: tuple[int, ...] | None = None
+        self._shapes_held: tuple[Obstacle, ...] = ()
         self._circles = np.zeros((0, 3))
         self._polygons: list[ConvexPolygon] = []
 
     def _shapes(self, obstacles: Sequence[Obstacle]) -> tuple[FloatArray, list[ConvexPolygon]]:
         """The circles as rows ``(cx, cy, radius)`` and the polygons (cached per obstacle list)."""
         key = tuple(map(id, obstacles))
-        if key != self._shapes_key:
+        if key != self._shapes_key:  # (the obstacles held: their ids stay theirs)
             circles = [(*o.center.tolist(), o.radius) for o in obstacles if isinstance(o, Circle)]
             self._circles = np.array(circles, dtype=np.float64).reshape(-1, 3)
             self._polygons = [o for o in obstacles if not isinstance(o, Circle)]
-            self._shapes_key = key
+            self._shapes_key, self._shapes_held = key, tuple(obstacles)
         return self._circles, self._polygons
 
     def scan(self, pose: VectorLike, obstacles: Sequence[Obstacle]) -> LaserScan:

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from servoqp._validation import FloatArray
+from servoqp.sensors import _kernels
 from servoqp.sensors.camera import Camera, PointTarget, desired_camera_pose
 from servoqp.sensors.laser import Circle, ConvexPolygon, Obstacle
 from servoqp.sensors.visual import InteractionMode, InteractionModel
@@ -74,6 +75,9 @@ class Footprint:
     _box: tuple[float, float, float, float] | None = field(init=False, repr=False, compare=False)
     _edges: FloatArray = field(init=False, repr=False, compare=False)
     _edge_norms: FloatArray = field(init=False, repr=False, compare=False)
+    _circle_rows: dict[tuple[int, ...], tuple[tuple[Circle, ...], FloatArray]] = field(
+        init=False, repr=False, compare=False, default_factory=dict
+    )
 
     def __post_init__(self) -> None:
         v = np.asarray(self.vertices, dtype=np.float64)
@@ -126,16 +130,18 @@ class Footprint:
         self, x: float, y: float, theta: float, circles: list[Circle]
     ) -> FloatArray:
         """Each circle's distance to the outline: its centre in ``F_M`` against the edges."""
-        c, s = math.cos(theta), math.sin(theta)
-        centres = np.array([o.center for o in circles], dtype=np.float64) - (x, y)
-        local = centres @ np.array([[c, -s], [s, c]])  # (m, 2): R(theta)^T (centre - base)
-        p = local[:, None, :] - self.vertices[None, :, :]  # (m, k, 2)
-        along = np.clip(np.einsum("mkj,kj->mk", p, self._edges) / self._edge_norms, 0.0, 1.0)
-        gap = np.sqrt(np.min(np.sum((p - along[..., None] * self._edges) ** 2, axis=2), axis=1))
-        outward = self._edges[:, 1] * p[..., 0] - self._edges[:, 0] * p[..., 1]
-        radii = np.array([o.radius for o in circles], dtype=np.float64)
-        clearances: FloatArray = np.where(np.all(outward <= 0.0, axis=1), -gap, gap) - radii
-        return clearances
+        key = tuple(map(id, circles))
+        held = self._circle_rows.get(key)
+        if held is None:  # (the circles held with their rows: their ids stay theirs)
+            rows = np.array([(*o.center.tolist(), o.radius) for o in circles]).reshape(-1, 3)
+            self._circle_rows.clear()  # one list of obstacles at a time
+            held = self._circle_rows[key] = (tuple(circles), rows)
+        rows = held[1]
+        return np.asarray(
+            _kernels.circle_clearances(
+                x, y, theta, rows, self.vertices, self._edges, self._edge_norms
+            )
+        )
 
     def clearance(self, x: float, y: float, theta: float, obstacle: Obstacle) -> float:
         """Distance from the footprint to ``obstacle``, m; ``<= 0`` when they touch or overlap."""
