@@ -65,6 +65,54 @@ def test_the_mounted_laser_is_the_paper_robot_s(robot):
         assert closest is seen[0]
 
 
+def test_a_reach_keeps_the_obstacles_nearer_and_the_closest(robot):
+    """``reach``: the records of the obstacles nearer than it, and the closest whatever its
+    distance: those of the whole scan, the same values, in the same order."""
+    scanner = LaserScanner(max_range=6.0)
+    mounted = MountedLaser(robot, PAPER.frames.laser, scanner, 0.25, o0_in_laser_frame())
+    many = [*OBSTACLES, Circle(np.array([-1.5, 0.8]), 0.2), Circle(np.array([2.5, -1.0]), 0.3)]
+    for state in states(20, seed=4):
+        q = PAPER.configuration(state)
+        closest, every = mounted.measure(q, many)
+        assert len(every) >= 3
+        for reach in (0.0, every[1].d, every[1].d + 1e-9, math.inf):
+            near_closest, near = mounted.measure(q, many, reach=reach)
+            expected = [every[0], *(o for o in every[1:] if o.d < reach)]
+            assert [o.d for o in near] == [o.d for o in expected]
+            assert [o.alpha for o in near] == [o.alpha for o in expected]
+            assert near_closest.d == closest.d
+
+
+def test_a_controller_reads_obstacles_as_far_as_its_tasks_and_constraints_do():
+    from servoqp.constraints.obstacle import ObstacleDamper
+    from servoqp.controllers.stack import TaskStackController
+    from servoqp.tasks import DetourTask, PostureTask
+
+    robot = RobotModel.from_urdf(URDF, base="unicycle", locked_joints=LOCKED)
+    damper = ObstacleDamper(0.7, 0.6, 0.05)
+    posture = PostureTask(robot.neutral())
+    plain = TaskStackController(
+        robot,
+        [posture],
+        inequalities=[damper.inequality],
+        uses_all_obstacles=True,
+        obstacle_reach=damper.obstacle_reach,
+    )
+    assert plain.obstacle_reach == 0.7
+    detour = DetourTask(
+        d_release=1.2, laser_frame=PAPER.frames.laser, camera_frame=PAPER.frames.camera
+    )
+    both = TaskStackController(
+        robot,
+        [posture, detour],
+        inequalities=[damper.inequality],
+        uses_all_obstacles=True,
+        obstacle_reach=0.7,
+    )
+    assert both.obstacle_reach == 1.2
+    assert TaskStackController(robot, [posture]).obstacle_reach == 0.0
+
+
 def test_the_distance_jacobian_matches_finite_differences(robot):
     scanner = LaserScanner(max_range=6.0, resolution=math.radians(0.05))  # dense: a smooth d
     mounted = MountedLaser(robot, PAPER.frames.laser, scanner, 0.25, (0.1, 0.05))

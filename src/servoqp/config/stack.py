@@ -591,6 +591,7 @@ class BuiltConstraint(NamedTuple):
         priority: ``None``: the rows are hard; ``k``: rows of level ``k``.
         recorder: A constraint to tell of each command sent (acceleration bounds).
         all_obstacles: Whether the laser must report every obstacle it sees.
+        obstacle_reach: With ``all_obstacles``: the farthest obstacle the constraint reads, m.
         envelopes: The distances to the obstacles it acts at, by name (``d+``, ``d0``), m.
     """
 
@@ -599,6 +600,7 @@ class BuiltConstraint(NamedTuple):
     priority: int | None = None
     recorder: Any = None
     all_obstacles: bool = False
+    obstacle_reach: float = math.inf
     envelopes: Mapping[str, float] = MappingProxyType({})
 
 
@@ -678,6 +680,7 @@ class ObstacleDamperSpec(LevelConstraintSpecBase):
         damper = self.constraint_class()(self.d_influence, self.d_security, self.xi)
         return BuiltConstraint(
             rows=damper.inequality, priority=self.priority, all_obstacles=True,
+            obstacle_reach=damper.obstacle_reach,
             envelopes={"d_influence": self.d_influence, "d_security": self.d_security},
         )  # fmt: skip
 
@@ -796,6 +799,7 @@ class PluginConstraintSpec(LevelConstraintSpecBase):
             rows=rows if callable(rows) else None,
             priority=self.priority,
             all_obstacles=bool(getattr(constraint, "all_obstacles", False)),
+            obstacle_reach=float(getattr(constraint, "obstacle_reach", math.inf)),
         )
 
 

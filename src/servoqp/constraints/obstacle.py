@@ -36,6 +36,8 @@ class ObstacleDamper:
         self.d_influence = float(d_influence)
         self.d_security = float(d_security)
         self.xi = float(xi)
+        self.obstacle_reach = self.d_influence
+        """The farthest obstacle the damper reads, m (its rows are those within ``d_i``)."""
 
     def inequality(self, context: ControlContext) -> Inequality | None:
         """One damper row per obstacle within ``d_i``, or ``None``.

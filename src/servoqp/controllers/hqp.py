@@ -79,6 +79,7 @@ def hqp(
         ],
         inequalities=hard,
         uses_all_obstacles=True,
+        obstacle_reach=p.d_influence,
         envelopes={"d_influence": p.d_influence, "d_security": p.d_security},
         name="hqp",
     )

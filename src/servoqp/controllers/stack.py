@@ -53,6 +53,8 @@ class TaskStackController:
         distance_reference: The base point of the laser distance (paper robot).
         uses_all_obstacles: Ask the laser for every obstacle in view (the obstacle damper's
             rows), not only the closest.
+        obstacle_reach: With ``uses_all_obstacles``: the farthest obstacle the constraints
+            read, m (the tasks' own reaches, :attr:`Task.obstacle_reach`, are added).
         envelopes: The constraints' distances to the obstacles, m, by name (``d_influence``,
             ``d_security``: :data:`~servoqp.tasks.base.ENVELOPE_ROLES`); the tasks' own come
             first (:attr:`envelopes`). Without a blended task, the phase is ``avoidance`` while
@@ -74,6 +76,7 @@ class TaskStackController:
         acceleration: Sequence[AccelerationBounds] = (),
         distance_reference: DistanceReference = "O0",
         uses_all_obstacles: bool = False,
+        obstacle_reach: float = math.inf,
         envelopes: dict[str, float] | None = None,
         refine: bool | None = None,
         name: str = "qp",
@@ -88,6 +91,11 @@ class TaskStackController:
         self.mode = mode
         self.distance_reference = distance_reference
         self.uses_all_obstacles = uses_all_obstacles or any(t.all_obstacles for t in tasks)
+        reaches = [t.obstacle_reach for t in tasks if t.all_obstacles]
+        self.obstacle_reach = max(([obstacle_reach] if uses_all_obstacles else []) + reaches,
+                                  default=0.0)  # fmt: skip
+        """The farthest obstacle a task or constraint reads, m: the laser gives no record of
+        any farther (the closest one always)."""
         self.acceleration = list(acceleration)
         self.blend = next((t for t in self.tasks if isinstance(t, BlendedTask)), None)
         self.labels = unique_labels([task.name for task in self.tasks])
@@ -260,6 +268,7 @@ class CommandBlend:
         self.mu_of_d = Smoothstep(d_start, d_end)
         self.distance_reference = a.distance_reference
         self.uses_all_obstacles = a.uses_all_obstacles or b.uses_all_obstacles
+        self.obstacle_reach = max(a.obstacle_reach, b.obstacle_reach)
         self.envelopes = (
             envelopes if envelopes is not None else {"d_start": d_start, "d_end": d_end}
         )
@@ -353,7 +362,7 @@ def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> Ta
     hard: list[InequalitySource] = []
     soft: dict[int, list[InequalitySource]] = {}
     acceleration: list[AccelerationBounds] = []
-    all_obstacles = False
+    all_obstacles, reach = False, 0.0
     envelopes: dict[str, float] = {}
     for index, constraint in enumerate(config.constraints):
         if (
@@ -381,12 +390,15 @@ def build_stack_controller(config: TaskStackConfig, env: BuildEnvironment) -> Ta
         if built.recorder is not None:
             acceleration.append(built.recorder)
         all_obstacles = all_obstacles or built.all_obstacles
+        if built.all_obstacles:
+            reach = max(reach, built.obstacle_reach)
         envelopes = dict(built.envelopes) | envelopes
     try:
         return TaskStackController(
             env.robot, tasks, mode=config.mode, solver=config.solver, damping=config.damping,
             bounds=bounds, inequalities=hard, level_inequalities=soft, acceleration=acceleration,
             distance_reference=config.distance_from, uses_all_obstacles=all_obstacles,
+            obstacle_reach=reach,
             envelopes=envelopes,
         )  # fmt: skip
     except ServoqpError as exc:

@@ -30,7 +30,8 @@ class Measurements:
         obstacle: The closest obstacle from the laser, measured from the controller's
             :attr:`Controller.distance_reference`.
         obstacles: Every obstacle the laser sees, closest first, for controllers that set
-            ``uses_all_obstacles``; empty otherwise.
+            ``uses_all_obstacles``, as far as their ``obstacle_reach`` (and the closest one
+            always); empty otherwise.
         fault: Why this step's measurements are missing (a lost camera frame, the target
             out of the image), empty when they are all there: the simulator then asks no
             controller (the command holds and decays).

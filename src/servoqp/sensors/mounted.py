@@ -16,6 +16,8 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+import numpy as np
+
 from servoqp._validation import FloatArray, as_vector
 from servoqp.exceptions import SensorConfigError
 from servoqp.sensors.laser import (
@@ -117,6 +119,7 @@ class MountedLaser:
         obstacles: Sequence[Obstacle],
         reference: str | None = None,
         every: bool = True,
+        reach: float = math.inf,
     ) -> tuple[ObstacleReading, tuple[ObstacleMeasurement, ...]]:
         """The closest obstacle and (``every``) every obstacle seen at ``q``, closest first.
 
@@ -125,6 +128,8 @@ class MountedLaser:
             obstacles: The scene's obstacles.
             reference: The reference point's name (default: :attr:`default_reference`).
             every: Measure every obstacle in view; else only the closest (one fit).
+            reach: With ``every``: only the obstacles nearer than this, m, and the closest
+                (the farthest any task or constraint of the controller reads).
         """
         scan = self.scanner.cast(
             *self._scanner_pose(*self.robot.planar_pose(q, self.frame)), obstacles
@@ -138,6 +143,10 @@ class MountedLaser:
         )
         if not every:
             return self.extractor.measurement(rows[0], point, in_frame), ()
+        if reach < math.inf and len(rows) > 1:  # no record of an obstacle no one reads
+            near = rows[:, 0] < reach
+            near[int(np.argmin(rows[:, 0]))] = True
+            rows = rows[near]
         found = sorted(
             (self.extractor.measurement(row, point, in_frame) for row in rows), key=lambda m: m.d
         )

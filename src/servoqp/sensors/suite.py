@@ -166,7 +166,12 @@ class SensorSuite:
             self.feature_filter.reset()
 
     def measure(
-        self, q: FloatArray, t: float, reference: str | None = None, all_obstacles: bool = False
+        self,
+        q: FloatArray,
+        t: float,
+        reference: str | None = None,
+        all_obstacles: bool = False,
+        reach: float = math.inf,
     ) -> Measurements:
         """Every sensor's measurement at the configuration ``q``.
 
@@ -175,6 +180,7 @@ class SensorSuite:
             t: Time, s.
             reference: The laser's reference point the controller asks for, by name.
             all_obstacles: Also measure every obstacle in view (``Measurements.obstacles``).
+            reach: With ``all_obstacles``: only those nearer than this, m (the closest always).
         """
         if self.joint_noise_std > 0.0 and len(self._noisy):
             q = q.copy()
@@ -184,7 +190,9 @@ class SensorSuite:
             self.camera.measure(q) if self.camera is not None else (_EMPTY, _EMPTY, False)
         )
         if self.laser is not None:
-            obstacle, everything = self.laser.measure(q, self.obstacles, reference, all_obstacles)
+            obstacle, everything = self.laser.measure(
+                q, self.obstacles, reference, all_obstacles, reach
+            )
         else:
             obstacle, everything = NoObstacle(math.inf), ()
         fault, age = "", 0.0

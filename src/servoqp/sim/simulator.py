@@ -450,6 +450,7 @@ class Simulator:
         laser = self.sensors.laser
         reference = getattr(self.controller, "distance_reference", None)
         all_obstacles = bool(getattr(self.controller, "uses_all_obstacles", False))
+        reach = float(getattr(self.controller, "obstacle_reach", math.inf))
         nu = len(self.robot.input_names)
         self.controller.reset()
         self.sensors.reset()
@@ -463,7 +464,7 @@ class Simulator:
         rows = 0
         for k in range(steps):
             t = k * p.dt
-            measurements = self.sensors.measure(q, t, reference, all_obstacles)
+            measurements = self.sensors.measure(q, t, reference, all_obstacles, reach)
             fault = measurements.fault or self._not_finite(measurements)
             if fault:  # no data: the controller is not asked; the command holds and decays
                 if fault != measurements.fault:

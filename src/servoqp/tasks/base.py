@@ -229,6 +229,11 @@ class Task(ABC):
     """Whether the task reads every obstacle the laser sees (``Measurements.obstacles``), not
     only the closest: its controller then asks the laser for them all."""
 
+    obstacle_reach = math.inf
+    """With :attr:`all_obstacles`: the farthest obstacle the task reads, m (``d`` below it). The
+    laser gives its controller no record of an obstacle farther than every task's and
+    constraint's reach (the closest one always); ``inf``: any."""
+
     is_task_function = True
     """Whether ``J`` is the derivative of ``e`` over the inputs (False for a velocity target such
     as :class:`~servoqp.tasks.gradient.GradientTask`, whose ``J`` selects the inputs)."""

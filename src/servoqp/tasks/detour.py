@@ -157,6 +157,7 @@ class DetourTask(Task):
         self.leave_sine = math.sin(math.radians(leave_angle_deg))
         self.engage_sine = math.sin(math.radians(engage_angle_deg))
         self.d_release = float(d_release)
+        self.obstacle_reach = self.d_release  # every obstacle it reads is within d_release
         self.reset()
 
     def reset(self) -> None:
