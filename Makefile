@@ -17,6 +17,8 @@ LATEST := .venv-latest
 LOCKED  = $(PY) -m pip install --quiet --require-hashes --no-deps -r
 # The package itself, editable, built by the locked setuptools.
 PROJECT = $(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
+# The sensors' compiled loops, compiled once here and cached (not in each run's first seconds).
+COMPILE = $(PY) -c "from servoqp.sensors._kernels import compile_all; compile_all()"
 
 .PHONY: run test lint format install lock test-latest clean
 
@@ -34,11 +36,13 @@ $(PY):
 $(RUN_STAMP): pyproject.toml requirements/run.lock | $(PY)
 	$(LOCKED) requirements/run.lock
 	$(PROJECT)
+	$(COMPILE)
 	touch $@
 
 $(STAMP): pyproject.toml requirements/dev.lock | $(PY)
 	$(LOCKED) requirements/dev.lock
 	$(PROJECT)
+	$(COMPILE)
 	$(PY) scripts/lock.py --check
 	touch $@ $(RUN_STAMP)
 

@@ -117,3 +117,48 @@ def test_the_projection_is_the_matrix_product_to_the_last_bit():
         assert np.array_equal(
             projection.in_image, projection.in_front & camera.intrinsics.in_image(projection.s)
         )
+
+
+CHECK_COMPILED = """
+import json, sys
+from pathlib import Path
+import numpy as np
+from servoqp.config.loader import load_scenario
+from servoqp.sensors import _kernels as kernels
+from servoqp.sim.scenario import build_scenario
+
+def signatures():
+    return {n: [str(s) for s in k.signatures] for n, k in vars(kernels).items() if hasattr(k, "stats")}
+
+kernels.compile_all()
+compiled = signatures()
+path = Path(sys.argv[1])
+built = build_scenario(load_scenario(path), path.parent, path)
+simulator = built.simulator()
+sensors = simulator.sensors
+sensors.measure(sensors.robot.prepare(np.array(built.q0, dtype=np.float64)), 0.0, None, True)
+simulator.footprint.least_clearance(0.0, 0.0, 0.0, sensors.obstacles)
+print(json.dumps([compiled, signatures()]))
+"""
+
+
+def test_the_install_compiles_every_kernel_for_the_types_the_sensors_use():
+    """``compile_all`` (run by ``make install``) gives each kernel the one signature a scenario's
+    sensors and footprint then call it with: no run compiles a second (a process of its own)."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "configs" / "tiago_clutter.yaml"
+    output = subprocess.run(
+        [sys.executable, "-c", CHECK_COMPILED, str(path)],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    compiled, after = json.loads(output.strip().splitlines()[-1])
+    assert after == compiled
+    assert all(
+        len(compiled[name]) == 1 for name in ("scan", "extract", "project", "circle_clearances")
+    )

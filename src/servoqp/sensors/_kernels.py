@@ -730,3 +730,35 @@ def measure_runs(  # pragma: no cover - compiled
         )
         found[j, 0], found[j, 1], found[j, 2], found[j, 3], found[j, 4] = d, nx, ny, chi, points
     return found
+
+
+def compile_all() -> None:
+    """Compile (or load from the cache) every kernel for the types the sensors call it with.
+
+    ``make install`` and ``make run`` call it once, so that no run, test or campaign worker of a
+    fresh installation spends its first seconds compiling.
+    """
+    count = 8
+    angles = -math.pi + 2.0 * math.pi / count * np.arange(count, dtype=np.float64)
+    directions = np.column_stack((np.cos(angles), np.sin(angles)))
+    none = np.zeros(0)
+    circles = np.array([[2.0, 0.0, 0.5]])
+    first, step = float(angles[0]), float(angles[1] - angles[0])
+    ranges, hit = scan(
+        count, circles, none, 0.0, 0.0, 0.0, first, step, True, directions, 0.02, 10.0,
+        none, none, 0.0, none, 0.0, none,
+    )  # fmt: skip
+    extract(
+        ranges, hit, directions, first, step, float(angles[-1]), True, 0.0, 0.0, 0.25, True, 2,
+        0.05, 2, 10.0,
+    )  # fmt: skip
+    clean(ranges, hit, directions, True, 0.25, 2, 0.05, 2)
+    square = np.array([[-0.3, -0.3], [0.3, -0.3], [0.3, 0.3], [-0.3, 0.3]])
+    edges = np.roll(square, -1, axis=0) - square
+    circle_clearances(0.0, 0.0, 0.0, circles, square, edges, np.einsum("ij,ij->i", edges, edges))
+    pose = np.eye(4)
+    project(pose, np.array([[0.0, 0.0, 1.0]]), np.array([-1.0, 1.0, -1.0, 1.0]), 1e-9)
+    fit_local(np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.0, 0.0]), 1.0, -1.0)
+    smallest_eigenvector(2.0, 0.0, 0.0, 1.0, 0.0, 3.0)
+    pairwise_sum(np.ones(3))
+    hypot(3.0, 4.0)
