@@ -39,6 +39,10 @@ else:
         return types.float64(types.float64, types.float64, types.float64), codegen
 
 
+MOMENT_BLOCK = 256
+"""Points per block of the fit's moments: the BLAS's blocking of a product's inner dimension."""
+
+
 @njit(cache=True, error_model="numpy")
 def hypot(x: float, y: float) -> float:  # pragma: no cover - compiled
     """``sqrt(x^2 + y^2)`` correctly rounded, by the same steps as Python's ``math.hypot``.
@@ -460,21 +464,36 @@ def fit_local(  # pragma: no cover - compiled
         a, b, c = 0.0, -dy / norm, dx / norm
         e = -(b * ux[0] + c * uy[0])
     else:
-        # The moments of Z = [x, y, x^2 + y^2]: Z^T Z as a matrix product accumulates them
-        # (each product added by one fused multiply-add, in order).
+        # The moments of Z = [x, y, x^2 + y^2] as the BLAS accumulates Z^T Z (a rank-k update):
+        # each product added by one fused multiply-add, in order, within blocks of at most
+        # MOMENT_BLOCK points (the last two blocks halved), the blocks' sums then added.
         sx = sy = sz = sxx = sxy = sxz = syy = syz = szz = 0.0
-        for i in range(n):
-            xi, yi = ux[i], uy[i]
-            zi = xi * xi + yi * yi
-            sx += xi
-            sy += yi
-            sz += zi
-            sxx = fma(xi, xi, sxx)
-            sxy = fma(xi, yi, sxy)
-            sxz = fma(xi, zi, sxz)
-            syy = fma(yi, yi, syy)
-            syz = fma(yi, zi, syz)
-            szz = fma(zi, zi, szz)
+        start = 0
+        while start < n:
+            size = n - start
+            if size >= 2 * MOMENT_BLOCK:
+                size = MOMENT_BLOCK
+            elif size > MOMENT_BLOCK:
+                size = (size + 1) // 2
+            bxx = bxy = bxz = byy = byz = bzz = 0.0
+            for i in range(start, start + size):
+                xi, yi = ux[i], uy[i]
+                zi = xi * xi + yi * yi
+                sx += xi
+                sy += yi
+                sz += zi
+                bxx = fma(xi, xi, bxx)
+                bxy = fma(xi, yi, bxy)
+                bxz = fma(xi, zi, bxz)
+                byy = fma(yi, yi, byy)
+                byz = fma(yi, zi, byz)
+                bzz = fma(zi, zi, bzz)
+            if start == 0:
+                sxx, sxy, sxz, syy, syz, szz = bxx, bxy, bxz, byy, byz, bzz
+            else:
+                sxx, sxy, sxz = sxx + bxx, sxy + bxy, sxz + bxz
+                syy, syz, szz = syy + byy, syz + byz, szz + bzz
+            start += size
         mx, my, mz = sx / n, sy / n, sz / n
         # Centre at the mean: x' = x - mx, z' = |p - m|^2 - mean = z - 2 mx x - 2 my y + k0.
         cxx, cyy, cxy = sxx / n - mx * mx, syy / n - my * my, sxy / n - mx * my
