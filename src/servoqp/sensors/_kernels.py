@@ -241,7 +241,7 @@ def circle_clearances(  # pragma: no cover - compiled
     """Each circle's ``(cx, cy, radius)`` distance to a convex outline (negative inside).
 
     The outline is at the pose ``(x, y, theta)``. The circle's centre in the outline's frame
-    (``R(theta)^T (c - p)``, as the matrix product's fused multiply-adds), its distance to the
+    (``R(theta)^T (c - p)``, as numpy's matrix product rounds it), its distance to the
     nearest point of each edge, signed by whether it lies inside every edge, less the radius.
     """
     c, s = math.cos(theta), math.sin(theta)
@@ -249,7 +249,10 @@ def circle_clearances(  # pragma: no cover - compiled
     out = np.empty(len(circles))
     for i in range(len(circles)):
         dx, dy = circles[i, 0] - x, circles[i, 1] - y
-        lx, ly = fma(dy, s, dx * c), fma(dy, c, dx * -s)
+        if len(circles) == 1:  # a single row: numpy's vector-matrix product, each term rounded
+            lx, ly = dx * c + dy * s, dx * -s + dy * c
+        else:
+            lx, ly = fma(dy, s, dx * c), fma(dy, c, dx * -s)
         nearest, inside = math.inf, True
         for k in range(count):
             px, py = lx - vertices[k, 0], ly - vertices[k, 1]
