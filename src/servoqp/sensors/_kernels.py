@@ -146,12 +146,16 @@ def cast_circles(  # pragma: no cover - compiled
         if not full_circle:
             lo, hi = max(lo, 0), min(hi, count)
         c_sq = rho * rho - radius * radius
-        for i in range(lo, hi):
-            beam = i - count if i >= count else i
-            b = fma(directions[beam, 0], fx, directions[beam, 1] * fy)  # as a matrix product
-            t = b - math.sqrt(max(b * b - c_sq, 0.0))
-            if t < ranges[beam]:
-                ranges[beam] = t
+        # The sector as at most two runs of beams, across the seam at -pi; each run's distances
+        # to the centre's foot as numpy's matrix-vector product rounds them (one beam: a dot).
+        for start, stop in ((lo, min(hi, count)), (0, hi - count)):
+            single = stop - start == 1
+            for beam in range(start, stop):
+                ux, uy = directions[beam, 0], directions[beam, 1]
+                b = ux * fx + uy * fy if single else fma(ux, fx, uy * fy)
+                t = b - math.sqrt(max(b * b - c_sq, 0.0))
+                if t < ranges[beam]:
+                    ranges[beam] = t
     return ranges
 
 
@@ -290,7 +294,10 @@ def project(  # pragma: no cover - compiled
         )
         c = np.empty(3)
         for j in range(3):
-            c[j] = fma(wz, pose[2, j], fma(wy, pose[1, j], wx * pose[0, j]))
+            if n == 1:  # a single row: numpy's vector-matrix product, each term rounded
+                c[j] = wx * pose[0, j] + wy * pose[1, j] + wz * pose[2, j]
+            else:
+                c[j] = fma(wz, pose[2, j], fma(wy, pose[1, j], wx * pose[0, j]))
         depths[i] = c[2]
         flat = flat or abs(c[2]) < min_depth
         x, y = c[0] / c[2], c[1] / c[2]
@@ -733,10 +740,12 @@ def measure_runs(  # pragma: no cover - compiled
     beams = np.flatnonzero(hit)
     n = len(beams)
     square = np.empty(n)
-    for i in range(n):
+    for i in range(n):  # u . P as numpy's matrix-vector product rounds it (one beam: a dot)
         b = beams[i]
         r = ranges[b]
-        square[i] = r * (r - 2.0 * fma(directions[b, 0], rx, directions[b, 1] * ry))
+        ux, uy = directions[b, 0], directions[b, 1]
+        along = ux * rx + uy * ry if n == 1 else fma(ux, rx, uy * ry)
+        square[i] = r * (r - 2.0 * along)
     if every:
         order, bounds = runs(ranges, directions, beams, full_circle, window, missing_beams)
     else:

@@ -33,7 +33,7 @@ from servoqp._validation import (
     positive,
 )
 from servoqp.exceptions import SensorConfigError
-from servoqp.sensors import _kernels as _kernels
+from servoqp.sensors import _kernels
 
 _NO_HIT = math.inf
 _NO_DRAWS = np.zeros(0)
