@@ -30,7 +30,6 @@ contract, the statuses and what the cascade commands on each, and the measured f
 
 from __future__ import annotations
 
-import itertools
 import math
 import operator
 import time
@@ -44,7 +43,10 @@ import qpsolvers
 
 from servoqp._validation import FloatArray, all_finite
 from servoqp.exceptions import ConfigError
+from servoqp.qp import _kernels
+from servoqp.qp._kernels import argument
 from servoqp.qp.backends import BackendSolution, check_solver, solve_problem
+from servoqp.qp.compiled import CompiledStack
 from servoqp.qp.least_squares import (
     INFEASIBLE_INTERVAL,
     RANK_TOLERANCE,
@@ -61,7 +63,6 @@ from servoqp.qp.sources import (
     gather_hard,
     gather_rows,
     hard_names,
-    task_rows,
 )
 from servoqp.tasks.base import ControlContext, Task
 from servoqp.terms import Bounds, Inequality
@@ -205,9 +206,14 @@ def _crossing(stacked: StackedHierarchy, x: FloatArray, *, certain: bool = False
     """How far ``x`` crosses a hard bound or hard row (0 if it meets them all; inf if NaN).
 
     ``certain``: the most any evaluation can find, each row's crossing plus its round-off
-    (:func:`_row_round_off`; bounds compare exactly). On plain floats below 32 entries, as
-    :func:`_row_products`: a numpy call costs more than such a sum.
+    (:func:`_row_round_off`; bounds compare exactly). Compiled
+    (:func:`servoqp.qp._kernels.crossing`) but where ``certain``.
     """
+    G, h = stacked.hard.G, stacked.hard.h
+    if not certain:
+        Gx = G @ x if G.size >= _kernels.SMALL else _NO_VALUES
+        lb, ub = argument(stacked.lb), argument(stacked.ub)
+        return float(_kernels.crossing(argument(x), lb, ub, argument(G), argument(h), Gx))
     values = x.tolist()
     if not math.isfinite(sum(values)):
         return math.inf
@@ -215,12 +221,8 @@ def _crossing(stacked: StackedHierarchy, x: FloatArray, *, certain: bool = False
     excess: float = max(
         0.0, max(map(sub, stacked.lb.tolist(), values)), max(map(sub, values, stacked.ub.tolist()))
     )
-    if not len(stacked.hard.h):
+    if not len(h):
         return excess
-    G, h = stacked.hard.G, stacked.hard.h
-    if not certain:
-        at_x = _row_products(G, values, values, norms=False)[0]
-        return max(excess, max(map(sub, at_x, h.tolist())))
     if G.size >= 32:
         rows = G @ x - h + _row_round_off(stacked, x)
         return max(excess, float(rows.max()))
@@ -246,7 +248,10 @@ def _row_round_off(stacked: StackedHierarchy, x: FloatArray) -> FloatArray:
 
 
 _ONE_VECTOR = np.ones(1)
-_ONE_VECTOR.flags.writeable = False
+"""The direction of a robot of one input (never written to)."""
+_NO_PRODUCTS = np.zeros((0, 0))
+_NO_VALUES = np.zeros(0)
+"""What a compiled loop is given for a matrix whose products it sums itself."""
 
 
 def _not_finite(stacked: StackedHierarchy) -> str:
@@ -366,36 +371,6 @@ def _squared_norms(matrix: FloatArray) -> FloatArray:
     return squares
 
 
-def _squared_row_norms(matrix: FloatArray) -> list[float]:
-    """Each row's squared norm, as floats.
-
-    Summed in Python below 32 entries, as :func:`~servoqp._validation.all_finite`: a numpy
-    reduction costs more than the whole sum on such sizes.
-    """
-    if matrix.size < 32:
-        return [sum(v * v for v in row) for row in matrix.tolist()]
-    norms: list[float] = _squared_norms(matrix).tolist()
-    return norms
-
-
-def _row_products(
-    matrix: FloatArray, u: list[float], v: list[float], *, norms: bool
-) -> tuple[list[float], list[float], list[float] | None]:
-    """``matrix u``, ``matrix v`` and (if ``norms``) each row's squared norm, as floats.
-
-    In Python below 32 entries (:func:`_squared_row_norms`), by numpy above.
-    """
-    squares = _squared_row_norms(matrix) if norms else None
-    if matrix.size < 32:
-        rows = matrix.tolist()
-        return (
-            [sum(map(operator.mul, row, u)) for row in rows],
-            [sum(map(operator.mul, row, v)) for row in rows],
-            squares,
-        )
-    return (matrix @ np.array(u)).tolist(), (matrix @ np.array(v)).tolist(), squares
-
-
 def _visible(reduced: FloatArray, original: FloatArray) -> np.ndarray:
     """Which reduced rows are more than round-off of their original norm.
 
@@ -418,11 +393,15 @@ class _Stage:
         if not (all_finite(self.lb) and all_finite(self.ub)):  # some inf
             reach = REACH * data_scale(stacked)  # the box every command stays in
             self.lb, self.ub = np.maximum(self.lb, -reach), np.minimum(self.ub, reach)
-        self.held_G, self.held_h = stacked.hard.G, stacked.hard.h
+        self.lb, self.ub = argument(self.lb), argument(self.ub)
+        self.held_G, self.held_h = (
+            argument(stacked.hard.G),
+            argument(stacked.hard.h),
+        )
         self.N: FloatArray | None = None  # None: the identity
         self._bound_rows: tuple[FloatArray, FloatArray, np.ndarray] | None = None
         """For the current ``N``: it, ``[N; -N]`` on the inputs it moves, and which they are."""
-        self._held_norm_cache: tuple[FloatArray, list[float]] | None = None
+        self._held_norm_cache: tuple[FloatArray, FloatArray] | None = None
 
     @property
     def free(self) -> int:
@@ -508,22 +487,11 @@ class _Stage:
 
         The test :meth:`~servoqp.qp.least_squares.LeastSquares.meets` makes of the problem
         :meth:`level` writes, without writing it: the bounds, and the held rows with their
-        rooms clipped at 0.
+        rooms clipped at 0 (compiled: :func:`servoqp.qp._kernels.admits`).
         """
-        values: list[float] = y.tolist()
-        x_list: list[float] = x_p.tolist()
-        tolerance = 1e-12 * (1.0 + max(max(values), -min(values)))
-        sub, zeros = operator.sub, itertools.repeat(0.0)
-        below: float = max(map(sub, map(min, map(sub, self.lb.tolist(), x_list), zeros), values))
-        above: float = max(map(sub, values, map(max, map(sub, self.ub.tolist(), x_list), zeros)))
-        if below > tolerance or above > tolerance:
-            return False
-        if not len(self.held_h):
-            return True
-        at_y, at_x, _ = _row_products(self.held_G, values, x_list, norms=False)
-        rooms = map(max, map(sub, self.held_h.tolist(), at_x), zeros)
-        worst: float = max(map(sub, at_y, rooms))
-        return worst <= tolerance
+        G = self.held_G
+        held = _NO_PRODUCTS if G.size < _kernels.SMALL else np.array((G @ y, G @ x_p))
+        return bool(_kernels.admits(y, x_p, self.lb, self.ub, G, self.held_h, held))
 
     def one_direction(
         self, A: FloatArray, b: FloatArray, x_p: FloatArray, damping: float = 0.0
@@ -541,48 +509,30 @@ class _Stage:
             ``x_p + n y``, or ``None`` where the bounds and rows leave no ``y`` (beyond 1e-12).
         """
         reduced = self.N is not None
-        n_vector = self.N[:, 0] if self.N is not None else _ONE_VECTOR
-        n_list, x_list = n_vector.tolist(), x_p.tolist()
-        tolerance = RANK_TOLERANCE**2
-        p = q = 0.0
-        along, at_x, norms = _row_products(A, n_list, x_list, norms=reduced)
-        for a, ax, b_i, norm in zip(along, at_x, b.tolist(), norms or along, strict=True):
-            if not reduced or a * a > tolerance * max(1.0, norm):  # else round-off
-                p += a * a
-                q += a * (ax + b_i)
-        # The interval of y that the bounds and the held rows leave, each row ``g y <= room``
-        # as scalar_minimiser takes it.
-        low, high = -math.inf, math.inf
-        for n_i, x_i, lo, up in zip(n_list, x_list, self.lb.tolist(), self.ub.tolist(),
-                                    strict=True):  # fmt: skip
-            if n_i * n_i > tolerance:  # lo <= x_i + n_i y <= up, as rows of room >= 0
-                room_up, room_lo = max(up - x_i, 0.0), max(x_i - lo, 0.0)
-                if n_i > 0.0:
-                    high, low = min(high, room_up / n_i), max(low, room_lo / -n_i)
-                else:
-                    low, high = max(low, room_up / n_i), min(high, room_lo / -n_i)
-        if len(self.held_h):
-            g_list, gx_list, _ = _row_products(self.held_G, n_list, x_list, norms=False)
-            row_norms = self._held_norms() if reduced else g_list
-            for g_i, gx_i, h_i, norm in zip(g_list, gx_list, self.held_h.tolist(), row_norms,
-                                            strict=True):  # fmt: skip
-                if not reduced or g_i * g_i > tolerance * max(1.0, norm):
-                    room = max(h_i - gx_i, 0.0)
-                    if g_i > 0.0:
-                        high = min(high, room / g_i)
-                    elif g_i < 0.0:
-                        low = max(low, room / g_i)
+        n_vector = np.ascontiguousarray(self.N[:, 0]) if self.N is not None else _ONE_VECTOR
+        G = self.held_G
+        products = held = _NO_PRODUCTS
+        if A.size >= _kernels.SMALL:  # numpy's products (below, summed in the loop itself)
+            norms = _squared_norms(A) if reduced else A[:, 0]
+            products = np.array((A @ n_vector, A @ x_p, norms))
+        if len(self.held_h) and G.size >= _kernels.SMALL:
+            norms = self._held_norms() if reduced else G[:, 0]
+            held = np.array((G @ n_vector, G @ x_p, norms))
+        p, q, low, high = _kernels.one_direction(
+            argument(A), argument(b), n_vector, x_p, self.lb, self.ub, G, self.held_h, reduced,
+            RANK_TOLERANCE**2, products, held,
+        )  # fmt: skip
         y = scalar_minimiser(p + damping, q, low, high, [], [])
         if y is None:
             return None
         if math.sqrt(p) > RANK_TOLERANCE * max(1.0, math.sqrt(p)):  # the level moves along n
-            self.N = np.zeros((len(x_list), 0))
+            self.N = np.zeros((len(x_p), 0))
         return x_p + y * n_vector
 
-    def _held_norms(self) -> list[float]:
+    def _held_norms(self) -> FloatArray:
         """The held rows' squared norms (kept while the held rows are the same)."""
         if self._held_norm_cache is None or self._held_norm_cache[0] is not self.held_G:
-            self._held_norm_cache = (self.held_G, _squared_row_norms(self.held_G))
+            self._held_norm_cache = (self.held_G, _squared_norms(self.held_G))
         return self._held_norm_cache[1]
 
     def hold(self, tasks: SingularValues, rows: FloatArray, room: FloatArray) -> None:
@@ -633,9 +583,14 @@ class HierarchicalQP:
         self.damping = float(damping)
         self.solver = check_solver(solver)
         self._regularisation = self.damping
+        self._rows = CompiledStack([level.tasks for level in self.levels])
 
     def stack(self, context: ControlContext) -> StackedHierarchy:
-        """Evaluate every task and constraint of this step."""
+        """Evaluate every task and constraint of this step.
+
+        The levels' task rows are the compiled stack's buffers (:mod:`servoqp.qp.compiled`),
+        valid until the next step.
+        """
         n = context.nu
         hard_bounds, hard, layout = gather_hard(
             self.bound_sources, self.bound_names, self.hard_sources, self.hard_names, context
@@ -644,9 +599,10 @@ class HierarchicalQP:
         ub = hard_bounds.ub if hard_bounds is not None else np.full(n, np.inf)
         if len(self._names) != len(self.levels):  # levels added since
             self._names = [level.name or f"level {i}" for i, level in enumerate(self.levels)]
+            self._rows = CompiledStack([level.tasks for level in self.levels])
         levels = []
-        for name, level in zip(self._names, self.levels, strict=True):
-            A, b = task_rows(level.tasks, context)
+        for name, level, (A, b) in zip(self._names, self.levels, self._rows.rows(context),
+                                       strict=True):  # fmt: skip
             levels.append(StackedLevel(name, A, b, gather_rows(level.inequalities, context)))
         return StackedHierarchy(lb, ub, hard, levels, layout)
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from servoqp._validation import FloatArray, read_only
 from servoqp.constraints.limits import combine_bounds
-from servoqp.tasks.base import ControlContext, Task
+from servoqp.tasks.base import ControlContext
 from servoqp.terms import Bounds, Inequality
 
 BoundsSource = Callable[[ControlContext], Bounds | None]
@@ -176,24 +176,3 @@ def gather_hard(
         tuple(zip(row_names, [0 if r is None else len(r.h) for r in each_rows], strict=True)),
     )
     return combine_bounds(each_bounds), _stacked(each_rows, context.nu), layout
-
-
-def task_rows(tasks: Sequence[Task], context: ControlContext) -> tuple[FloatArray, FloatArray]:
-    """``(A, b)`` with ``sum_i w_i ||J_i qdot + gain_i e_i + de_i/dt||^2 = ||A qdot + b||^2``.
-
-    Rows ``sqrt(w_i) J_i`` and residuals ``sqrt(w_i) (gain_i e_i + de_i/dt)`` of every active
-    task, in order (none: a ``0 x nu`` matrix).
-    """
-    rows, residuals = [], []
-    for task in tasks:
-        value = context.value_of(task)
-        if not value.active:
-            continue
-        J, r = task.weighted_rows(value)
-        rows.append(J)
-        residuals.append(r)
-    if not rows:
-        return np.zeros((0, context.nu)), np.zeros(0)
-    if len(rows) == 1:
-        return rows[0], residuals[0]
-    return np.concatenate(rows), np.concatenate(residuals)

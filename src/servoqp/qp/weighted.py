@@ -33,6 +33,7 @@ import qpsolvers
 
 from servoqp.exceptions import ConfigError
 from servoqp.qp.backends import ACTIVE_SET_BACKENDS, check_solver, for_backend, solve_problem
+from servoqp.qp.compiled import CompiledStack
 from servoqp.qp.sources import (
     BoundsSource,
     HardLayout,
@@ -40,7 +41,6 @@ from servoqp.qp.sources import (
     as_bound_sources,
     gather_hard,
     hard_names,
-    task_rows,
 )
 from servoqp.qp.types import QPResult
 from servoqp.tasks.base import ControlContext, Task
@@ -92,6 +92,14 @@ class WeightedQP:
         )
         self._previous: np.ndarray | None = None
         self._damping_eye: np.ndarray | None = None
+        self._rows = CompiledStack([self.tasks])
+
+    def task_rows(self, context: ControlContext) -> tuple[np.ndarray, np.ndarray]:
+        """``(A, b)`` of every active task (the compiled stack's buffers, until the next step).
+
+        ``sum_i w_i ||J_i qdot + gain_i e_i + de_i/dt||^2 = ||A qdot + b||^2``.
+        """
+        return self._rows.rows(context)[0]
 
     @staticmethod
     def _refine(
@@ -127,7 +135,7 @@ class WeightedQP:
 
     def least_squares(self, context: ControlContext) -> tuple[np.ndarray, np.ndarray]:
         """``(A, b)`` with cost ``||A qdot + b||^2 / 2``: every active task, and the damping."""
-        A, b = task_rows(self.tasks, context)
+        A, b = self.task_rows(context)
         if self.damping > 0.0:
             n = context.nu
             A = np.concatenate((A, math.sqrt(self.damping) * np.eye(n)))
@@ -143,7 +151,7 @@ class WeightedQP:
 
     def build(self, context: ControlContext) -> qpsolvers.Problem:
         """The QP of this step."""
-        return self._problem(context, *task_rows(self.tasks, context))[0]
+        return self._problem(context, *self.task_rows(context))[0]
 
     def _problem(
         self, context: ControlContext, A: np.ndarray, b: np.ndarray
@@ -174,7 +182,7 @@ class WeightedQP:
     def solve(self, context: ControlContext) -> QPResult:
         """Build and solve; on failure, zeros with the reason and the problem attached."""
         start = time.perf_counter()
-        problem, layout = self._problem(context, *task_rows(self.tasks, context))
+        problem, layout = self._problem(context, *self.task_rows(context))
         built = time.perf_counter()
         initvals = self._previous if self.warm_start else None
         solution = solve_problem(problem, self.solver, initvals)

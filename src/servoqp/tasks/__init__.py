@@ -3,7 +3,7 @@
 Importing this package registers every task type in :data:`TASKS`.
 """
 
-from servoqp.tasks.base import ControlContext, Task, TaskValue
+from servoqp.tasks.base import ControlContext, Task, TaskRows, TaskValue
 from servoqp.tasks.camera_points import CameraPointsTask
 from servoqp.tasks.composite import BlendedTask, StackedTask
 from servoqp.tasks.damping import DampingTask
@@ -35,6 +35,7 @@ __all__ = [
     "Registry",
     "StackedTask",
     "Task",
+    "TaskRows",
     "TaskValue",
     "VisualPointsTask",
 ]

@@ -68,7 +68,7 @@ class ControlContext:
         t: Time, s.
     """
 
-    __slots__ = ("_cache", "measurements", "q", "robot", "t")
+    __slots__ = ("_cache", "_views", "measurements", "q", "robot", "t")
 
     def __init__(
         self,
@@ -86,6 +86,11 @@ class ControlContext:
             self.q = np.zeros(0) if q is None else q
             self.t = t
         self._cache: dict[Any, Any] = {}
+        self._views: dict[Task, TaskRows] = _NO_VIEWS
+
+    def provide(self, views: dict[Task, TaskRows]) -> None:
+        """Hand the tasks of a compiled stack their views (:meth:`Task.write` fills them)."""
+        self._views = views
 
     @classmethod
     def at(cls, robot: RobotModel, q: Any, t: float = 0.0) -> ControlContext:
@@ -128,10 +133,12 @@ class ControlContext:
         if value is None:
             if task.during is not None and not self.value_of(task.during).active:
                 if task._idle_rows is None:  # its size, read once
-                    task._idle_rows = len(task.evaluate(self).e)
+                    size = task.row_count(self.nu)
+                    task._idle_rows = len(task.evaluate(self).e) if size is None else size
                 value = TaskValue.inactive(task._idle_rows, self.nu)
             else:
-                value = task.evaluate(self)
+                views = self._views.get(task)
+                value = task.evaluate(self) if views is None else task.write(self, views)
             self._cache[task] = value
         return value
 
@@ -162,6 +169,28 @@ class ControlContext:
                 reduced = REDUCED_SIGNS[axes][:, None] * reduced
             self._cache[key] = reduced
         return np.asarray(self._cache[key])
+
+
+class TaskRows(NamedTuple):
+    """The views a task writes one step into, in place (:meth:`Task.write`).
+
+    Attributes:
+        J: The task's Jacobian rows (k x nu); for a task of weight 1 in a compiled stack, its
+            rows of the QP's matrix itself.
+        e: Its error (k,).
+    """
+
+    J: FloatArray
+    e: FloatArray
+
+    @classmethod
+    def new(cls, size: int, nu: int) -> TaskRows:
+        """Fresh views of ``size`` rows (what :meth:`Task.evaluate` of an in-place task fills)."""
+        return cls(np.zeros((size, nu)), np.zeros(size))
+
+
+_NO_VIEWS: dict[Any, TaskRows] = {}
+"""A context's views when no compiled stack gave it any (never written to)."""
 
 
 class TaskValue(NamedTuple):
@@ -261,7 +290,6 @@ class Task(ABC):
             raise ConfigError(f"task '{self.name}': during names the task itself.")
         self.during = during
         self._idle_rows: int | None = None  # the rows of a gated task, once read
-        self._scaled: tuple[FloatArray, FloatArray] | None = None
 
     @property
     def envelopes(self) -> dict[str, float]:
@@ -278,24 +306,26 @@ class Task(ABC):
     def evaluate(self, context: ControlContext) -> TaskValue:
         """The error, Jacobian and feedforward at this step."""
 
+    def row_count(self, nu: int) -> int | None:
+        """How many rows the task has on a robot of ``nu`` inputs; ``None``: its first value's.
+
+        A compiled stack (:mod:`servoqp.qp.compiled`) places the task's rows by it, once.
+        """
+        return None
+
+    def write(self, context: ControlContext, rows: TaskRows) -> TaskValue:
+        """This step's value, written into ``rows`` where the task can (the in-place form).
+
+        The default is the easy way: :meth:`evaluate`, a new value, which the stack then
+        copies into its place. An in-place task writes ``J`` and ``e`` into ``rows`` (of
+        :meth:`row_count` rows) and returns a value made of them, ``TaskValue(rows.e,
+        rows.J)``; its :meth:`evaluate` is then ``write(context, TaskRows.new(k, nu))``.
+        """
+        return self.evaluate(context)
+
     def target_rate(self, value: TaskValue) -> FloatArray:
         """``J qdot`` this task asks for: ``-gain e - de/dt``."""
         return -self.residual(value)
-
-    def weighted_rows(self, value: TaskValue) -> tuple[FloatArray, FloatArray]:
-        """``(sqrt(weight) J, sqrt(weight) (gain e + de/dt))``: rows of ``||A qdot + b||^2``.
-
-        A read-only ``J`` (a constant selection, as the posture's) is scaled once and kept.
-        """
-        if self.weight == 1.0:
-            return value.J, self.residual(value)
-        scale = math.sqrt(self.weight)
-        J = value.J
-        if J.flags.writeable:
-            return scale * J, scale * self.residual(value)
-        if self._scaled is None or self._scaled[0] is not J:
-            self._scaled = (J, scale * J)
-        return self._scaled[1], scale * self.residual(value)
 
     def residual(self, value: TaskValue) -> FloatArray:
         """``gain e + de/dt``: the cost's residual is ``J qdot + residual``."""

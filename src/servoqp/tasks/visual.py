@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from servoqp.sensors.visual import InteractionModel
-from servoqp.tasks.base import ControlContext, Task, TaskValue
+from servoqp.tasks.base import ControlContext, Task, TaskRows, TaskValue
 from servoqp.tasks.registry import TASKS
 
 
@@ -41,9 +43,18 @@ class VisualPointsTask(Task):
         self.frame = frame
         self.axes = axes
 
+    def row_count(self, nu: int) -> int:
+        """Three rows: ``V_x, V_z, Omega_y`` of the camera."""
+        return 3
+
     def evaluate(self, context: ControlContext) -> TaskValue:
         """``C (s - s*)`` and ``C L_red J_arm``."""
+        return self.write(context, TaskRows.new(3, context.nu))
+
+    def write(self, context: ControlContext, rows: TaskRows) -> TaskValue:
+        """``C L_red J_arm`` and ``C (s - s*)``, written into ``rows`` (the in-place form)."""
         m = context.sensed
         CL = self.interaction.CL(m.s, m.depths)
-        J = CL @ context.camera_jacobian(self.frame, self.axes)
-        return TaskValue(self.interaction.task_error(m.s), J)
+        np.matmul(CL, context.camera_jacobian(self.frame, self.axes), out=rows.J)
+        rows.e[:] = self.interaction.task_error(m.s)
+        return TaskValue(rows.e, rows.J)

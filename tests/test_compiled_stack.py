@@ -1,0 +1,245 @@
+"""The compiled stack: tasks' rows written in place into buffers allocated once, the same rows as
+the tasks' own values; and the cascade's compiled loops against their Python statements."""
+
+from __future__ import annotations
+
+import math
+import operator
+
+import numpy as np
+import pytest
+
+from servoqp.config.schema import CameraConfig
+from servoqp.exceptions import ControlError
+from servoqp.qp import _kernels
+from servoqp.qp.compiled import CompiledStack
+from servoqp.tasks import (
+    ControlContext,
+    JointTask,
+    Task,
+    TaskRows,
+    TaskValue,
+    VisualPointsTask,
+)
+
+from conftest import at
+from paper_runs import scenario
+
+
+@pytest.fixture(scope="module")
+def world():
+    return scenario("paper_method2", camera=CameraConfig(interaction="current"))
+
+
+def context_at(world, q, t=0.0):
+    return ControlContext(world.robot, world.sensors.measure(q, t, "O0", True))
+
+
+class Evaluated(Task):
+    """A task of the easy way only: another task's value, returned as a new record."""
+
+    def __init__(self, inner: Task, **kwargs) -> None:
+        super().__init__(gain=inner.gain, **kwargs)
+        self.inner = inner
+
+    def evaluate(self, context):
+        value = self.inner.evaluate(context)
+        return TaskValue(value.e.copy(), value.J.copy(), value.feedforward)
+
+
+class Idle(Task):
+    """A task with nothing to do (as a detour not engaged): its rows of zeros, inactive."""
+
+    def evaluate(self, context):
+        return TaskValue.inactive(2, context.nu)
+
+
+class Resized(Task):
+    """A task that changes its number of rows between steps (refused by a compiled stack)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.rows_now = 2
+
+    def evaluate(self, context):
+        return TaskValue(np.ones(self.rows_now), np.ones((self.rows_now, context.nu)))
+
+
+def rows_by_formula(tasks, context):
+    """``sqrt(w) J`` and ``sqrt(w) (gain e + de/dt)`` of every active task, stacked."""
+    A, b = [], []
+    for task in tasks:
+        value = task.evaluate(context)
+        if not value.active:
+            continue
+        scale = math.sqrt(task.weight)
+        rate = task.gain * value.e + (0.0 if value.feedforward is None else value.feedforward)
+        A.append(scale * value.J)
+        b.append(scale * rate)
+    return np.concatenate(A), np.concatenate(b)
+
+
+def test_in_place_and_adapted_tasks_give_the_same_rows(world):
+    """A task written in place (visual) and the same task by the easy way: bitwise the same."""
+    in_place = VisualPointsTask(world.interaction, gain=0.7)
+    adapted = Evaluated(VisualPointsTask(world.interaction, gain=0.7))
+    first, second = CompiledStack([[in_place]]), CompiledStack([[adapted]])
+    for q in (at(2.0, 5.0, 0.1, 1.4, 0.2), at(2.5, 6.0, -0.2, 1.7, -0.1)):
+        context = context_at(world, q)
+        ((A1, b1),) = first.rows(context)
+        ((A2, b2),) = second.rows(context_at(world, q))
+        np.testing.assert_array_equal(A1, A2)
+        np.testing.assert_array_equal(b1, b2)
+        value = in_place.evaluate(context_at(world, q))  # the task alone, fresh arrays
+        np.testing.assert_array_equal(A1, value.J)
+        np.testing.assert_array_equal(b1, 0.7 * value.e)
+
+
+def test_rows_are_the_weighted_formula_and_written_in_place(world):
+    """Weights and gains as ``||A qdot + b||^2`` states; every step writes the same buffers."""
+    tasks = [VisualPointsTask(world.interaction, gain=0.5, weight=4.0),
+             JointTask("q5", 0.2, gain=2.0, weight=0.25)]  # fmt: skip
+    stack = CompiledStack([tasks])
+    seen = None
+    for q in (at(2.0, 5.0, 0.1, 1.4, 0.2), at(2.2, 5.5, 0.3, 1.2, -0.3)):
+        ((A, b),) = stack.rows(context_at(world, q))
+        A_ref, b_ref = rows_by_formula(tasks, context_at(world, q))
+        np.testing.assert_allclose(A, A_ref, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(b, b_ref, rtol=0, atol=1e-15)
+        if seen is not None:
+            assert np.shares_memory(A, seen)  # the same buffer, written anew
+        seen = A
+
+
+def test_an_idle_task_between_active_ones_leaves_no_rows(world):
+    """The rows of the tasks about an idle one: theirs alone, in order."""
+    tasks = [JointTask("q1", 1.5), Idle(), VisualPointsTask(world.interaction)]
+    q = at(2.0, 5.0, 0.1, 1.4, 0.2)
+    ((A, b),) = CompiledStack([tasks]).rows(context_at(world, q))
+    A_ref, b_ref = rows_by_formula(tasks, context_at(world, q))
+    assert A.shape == (4, 4)
+    np.testing.assert_array_equal(A, A_ref)
+    np.testing.assert_array_equal(b, b_ref)
+
+
+def test_a_task_that_changes_its_size_is_refused_by_name(world):
+    task = Resized()
+    stack = CompiledStack([[task]])
+    stack.rows(context_at(world, at(2.0, 5.0, 0.1, 1.4, 0.2)))
+    task.rows_now = 3
+    with pytest.raises(ControlError, match=r"task 'task': 3 rows .* compiled for 2"):
+        stack.rows(context_at(world, at(2.0, 5.0, 0.1, 1.4, 0.2)))
+
+
+def test_task_rows_new_are_fresh_views():
+    rows = TaskRows.new(3, 4)
+    assert rows.J.shape == (3, 4)
+    assert rows.e.shape == (3,)
+    assert not np.shares_memory(rows.J, TaskRows.new(3, 4).J)
+
+
+# The cascade's compiled loops against the Python they replaced, written out here.
+
+
+def python_crossing(x, lb, ub, G, h):
+    values = x.tolist()
+    if not math.isfinite(sum(values)):
+        return math.inf
+    sub = operator.sub
+    excess = max(0.0, max(map(sub, lb.tolist(), values)), max(map(sub, values, ub.tolist())))
+    if not len(h):
+        return excess
+    at_x = [sum(map(operator.mul, row, values)) for row in G.tolist()]
+    return max(excess, max(map(sub, at_x, h.tolist())))
+
+
+def python_admits(y, x, lb, ub, G, h):
+    values, xs = y.tolist(), x.tolist()
+    tolerance = 1e-12 * (1.0 + max(max(values), -min(values)))
+    below = max(min(lo - xi, 0.0) - yi for lo, xi, yi in zip(lb.tolist(), xs, values, strict=True))
+    above = max(yi - max(up - xi, 0.0) for up, xi, yi in zip(ub.tolist(), xs, values, strict=True))
+    if below > tolerance or above > tolerance:
+        return False
+    if not len(h):
+        return True
+    rows = G.tolist()
+    at_y = [sum(map(operator.mul, row, values)) for row in rows]
+    at_x = [sum(map(operator.mul, row, xs)) for row in rows]
+    return (
+        max(gy - max(hi - gx, 0.0) for gy, gx, hi in zip(at_y, at_x, h.tolist(), strict=True))
+        <= tolerance
+    )
+
+
+def test_compiled_loops_are_the_python_they_replaced():
+    """Random small problems, some at their bounds, some with NaN and infinite bounds: every
+    value bitwise what the Python statements give."""
+    rng = np.random.default_rng(11)
+    none = np.zeros((0, 0))
+    for trial in range(3000):
+        n, m = int(rng.integers(1, 6)), int(rng.integers(0, 5))
+        x = rng.normal(size=n)
+        y = rng.normal(size=n) * 10.0 ** rng.integers(-3, 3)
+        lb, ub = x - rng.uniform(0, 2, n), x + rng.uniform(0, 2, n)
+        if trial % 5 == 0:
+            lb[rng.integers(n)] = -math.inf
+        if trial % 7 == 0:
+            y[rng.integers(n)] = math.nan
+        if trial % 11 == 0:
+            y = np.clip(y, lb - x, ub - x)  # at a bound
+        G, h = rng.normal(size=(m, n)), rng.normal(size=m)
+        got = _kernels.crossing(y, lb, ub, G, h, np.zeros(0))
+        want = python_crossing(y, lb, ub, G, h)
+        assert got == want or (math.isnan(got) and math.isnan(want))
+        if np.all(np.isfinite(y)):
+            assert _kernels.admits(y, x, lb, ub, G, h, none) == python_admits(y, x, lb, ub, G, h)
+
+
+def python_one_direction(A, b, n, x, lb, ub, G, h, reduced, tolerance):
+    """``p, q`` along ``n`` and the interval the bounds and rows leave, as written before."""
+    p = q = 0.0
+    for row, b_i in zip(A.tolist(), b.tolist(), strict=True):
+        a = sum(map(operator.mul, row, n.tolist()))
+        ax = sum(map(operator.mul, row, x.tolist()))
+        norm = sum(v * v for v in row)
+        if not reduced or a * a > tolerance * max(1.0, norm):
+            p += a * a
+            q += a * (ax + b_i)
+    low, high = -math.inf, math.inf
+    for n_i, x_i, lo, up in zip(n.tolist(), x.tolist(), lb.tolist(), ub.tolist(), strict=True):
+        if n_i * n_i > tolerance:
+            room_up, room_lo = max(up - x_i, 0.0), max(x_i - lo, 0.0)
+            if n_i > 0.0:
+                high, low = min(high, room_up / n_i), max(low, room_lo / -n_i)
+            else:
+                low, high = max(low, room_up / n_i), min(high, room_lo / -n_i)
+    for row, h_i in zip(G.tolist(), h.tolist(), strict=True):
+        g = sum(map(operator.mul, row, n.tolist()))
+        gx = sum(map(operator.mul, row, x.tolist()))
+        norm = sum(v * v for v in row)
+        if not reduced or g * g > tolerance * max(1.0, norm):
+            room = max(h_i - gx, 0.0)
+            if g > 0.0:
+                high = min(high, room / g)
+            elif g < 0.0:
+                low = max(low, room / g)
+    return p, q, low, high
+
+
+def test_the_one_direction_loop_is_the_python_it_replaced():
+    rng = np.random.default_rng(12)
+    none = np.zeros((0, 0))
+    for trial in range(2000):
+        n, k, m = int(rng.integers(1, 6)), int(rng.integers(1, 3)), int(rng.integers(0, 5))
+        direction = rng.normal(size=n)
+        direction[rng.random(n) < 0.2] = 0.0  # inputs the direction does not move
+        x = rng.normal(size=n)
+        lb, ub = x - rng.uniform(0, 2, n), x + rng.uniform(0, 2, n)
+        A, b = rng.normal(size=(k, n)), rng.normal(size=k)
+        G, h = rng.normal(size=(m, n)), rng.normal(size=m)
+        if trial % 3 == 0:
+            G[:, :] *= 1e-12  # rows in the span of the levels above: round-off
+        reduced = bool(trial % 2)
+        got = _kernels.one_direction(A, b, direction, x, lb, ub, G, h, reduced, 1e-20, none, none)
+        want = python_one_direction(A, b, direction, x, lb, ub, G, h, reduced, 1e-20)
+        assert got == want
