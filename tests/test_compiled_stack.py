@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from servoqp.config.schema import CameraConfig
+from servoqp.controllers.base import Diagnostics
 from servoqp.exceptions import ControlError
 from servoqp.qp import _kernels
 from servoqp.qp.compiled import CompiledStack
@@ -243,3 +244,27 @@ def test_the_one_direction_loop_is_the_python_it_replaced():
         got = _kernels.one_direction(A, b, direction, x, lb, ub, G, h, reduced, 1e-20, none, none)
         want = python_one_direction(A, b, direction, x, lb, ub, G, h, reduced, 1e-20)
         assert got == want
+
+
+def test_a_stacks_diagnostics_are_one_list_in_the_logged_order():
+    """``hqp``'s command: its diagnostics in the order of ``logged`` (the log's columns), each
+    what it names: the tasks' ``||e||``, the levels' residuals at the command, the active set."""
+    built = scenario("hqp_three_obstacles")
+    controller = built.controller
+    q = built.q0
+    measurements = built.sensors.measure(q, 0.0, "O0", True)
+    command = controller.step(measurements)
+    diagnostics = command.diagnostics
+    assert isinstance(diagnostics, Diagnostics)
+    assert tuple(diagnostics) == controller.logged
+    assert len(diagnostics.row) == len(controller.logged)
+    context = ControlContext(built.robot, measurements)
+    for label, task in zip(controller.labels, controller.tasks, strict=True):
+        e = task.evaluate(context).e
+        assert diagnostics[f"e_{label}"] == pytest.approx(float(np.linalg.norm(e)), rel=1e-14)
+    result = controller.qp.solve(context)
+    for k, level in enumerate(result.levels):
+        assert diagnostics[f"r_level{k + 1}"] == level.task_residual
+    for name, value in result.active().items():
+        assert diagnostics[f"active_{name}"] == value
+    assert diagnostics.get("no such column", -1.0) == -1.0

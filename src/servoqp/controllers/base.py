@@ -7,7 +7,7 @@ so they all run in the same simulator and the same plots.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from types import MappingProxyType
 from typing import Any, NamedTuple, Protocol
 
@@ -18,6 +18,40 @@ from servoqp.sensors.measurements import DistanceReference, Measurements
 
 _FLOAT64 = np.dtype(np.float64)
 _NO_DIAGNOSTICS: Mapping[str, float] = MappingProxyType({})
+
+
+class Diagnostics(Mapping[str, float]):
+    """A controller's logged scalars as one list, in the order of its :attr:`Controller.logged`.
+
+    The simulator copies :attr:`row` into the log's row in one go where :attr:`names` are the
+    columns it logs; read by name, it is any mapping.
+
+    Args:
+        names: The names, in order (the controller's ``logged``).
+        row: One value per name.
+        index: Each name's place (built once by the controller: :meth:`index_of`).
+    """
+
+    __slots__ = ("_index", "names", "row")
+
+    def __init__(self, names: tuple[str, ...], row: list[float], index: dict[str, int]) -> None:
+        self.names = names
+        self.row = row
+        self._index = index
+
+    @staticmethod
+    def index_of(names: tuple[str, ...]) -> dict[str, int]:
+        """Each name's place in ``names``."""
+        return {name: i for i, name in enumerate(names)}
+
+    def __getitem__(self, name: str) -> float:
+        return self.row[self._index[name]]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.names)
+
+    def __len__(self) -> int:
+        return len(self.names)
 
 
 class _CommandFields(NamedTuple):

@@ -18,7 +18,7 @@ from servoqp._validation import FloatArray, all_finite
 from servoqp.blending import Smoothstep
 from servoqp.config.stack import BuildEnvironment, LevelConstraintSpecBase, TaskStackConfig
 from servoqp.constraints import AccelerationBounds
-from servoqp.controllers.base import Command, blend_phase
+from servoqp.controllers.base import Command, Diagnostics, blend_phase
 from servoqp.exceptions import ConfigError, ServoqpError
 from servoqp.qp.hierarchy import HierarchicalQP, Level
 from servoqp.qp.sources import MASK_INPUTS, BoundsSource, InequalitySource, unique_labels
@@ -158,6 +158,7 @@ class TaskStackController:
         hierarchy, each level's residual ``||A_k qdot + b_k||`` (``r_level<k>``, from 1); what
         of the hard set binds (:attr:`active_columns`); a stack of one task, the determinant of
         its Jacobian where it is square (``det_JT``: ``J_T`` of law (15) for ``paper15-qp``)."""
+        self._index = Diagnostics.index_of(self.logged)
 
     def reset(self) -> None:
         """Forget the last command (acceleration bounds) and the tasks' memories."""
@@ -201,23 +202,19 @@ class TaskStackController:
             near = isinstance(obstacle, ObstacleMeasurement) and obstacle.d < self._influence
             phase = "avoidance" if near else "visual"
         values = context.value_of
-        errors = {name: _length(values(task).e) for name, task in self._logged_tasks}
+        logged = [mu] if self.blend is not None else []  # in the order of self.logged
+        logged += [_length(values(task).e) for _, task in self._logged_tasks]
         if self._residuals:  # a hierarchy: each level's residual at the command sent
-            levels = self._result.levels if status == "optimal" else []  # type: ignore[union-attr]
-            for name, level in zip(self._residuals, levels, strict=False):
-                errors[name] = level.task_residual
-            for name in self._residuals[len(levels) :]:
-                errors[name] = math.nan
+            residuals = self._result.task_residuals() if status == "optimal" else []  # type: ignore[union-attr]
+            logged += residuals + [math.nan] * (len(self._residuals) - len(residuals))
         if self._active_sources:
             active = self._result.active() if status == "optimal" else {}
-            for column, source in self._active_sources:
-                errors[column] = active.get(source, math.nan)
-        failure = "" if status == "optimal" else status
-        if self.blend is not None:
-            errors["mu"] = mu
+            logged += [active.get(source, math.nan) for _, source in self._active_sources]
         if self._square:
-            errors["det_JT"] = self._determinant(context)
-        return Command(qdot, phase, errors, failure, self._lost(context))
+            logged.append(self._determinant(context))
+        failure = "" if status == "optimal" else status
+        diagnostics = Diagnostics(self.logged, logged, self._index)
+        return Command(qdot, phase, diagnostics, failure, self._lost(context))
 
     def _lost(self, context: ControlContext) -> str:
         """The tasks that could not be evaluated at this step, and why ("" when none)."""

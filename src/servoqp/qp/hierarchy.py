@@ -152,14 +152,21 @@ class HierarchyResult:
         layout = self._stacked.layout
         return layout.active(self.qdot, self._stacked.hard) if layout is not None else {}
 
+    def task_residuals(self) -> list[float]:
+        """Every level's ``||A_k x + b_k||`` at :attr:`qdot`, in order (0 for a level of none)."""
+        x = self.qdot
+        return [_norm(level.A @ x + level.b) if len(level.b) else 0.0
+                for level in self._stacked.levels]  # fmt: skip
+
     @property
     def levels(self) -> list[LevelResult]:
         """Every level's result, in order, measured at :attr:`qdot` (when first asked)."""
         if self._levels is None:
             x = self.qdot
             levels = []
-            for level, level_status in zip(self._stacked.levels, self._statuses, strict=True):
-                residual = _norm(level.A @ x + level.b) if len(level.b) else 0.0
+            for level, level_status, residual in zip(
+                self._stacked.levels, self._statuses, self.task_residuals(), strict=True
+            ):
                 slack = (
                     _norm(np.maximum(level.soft.G @ x - level.soft.h, 0.0))
                     if len(level.soft.h)

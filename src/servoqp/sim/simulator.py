@@ -23,7 +23,7 @@ from typing import Any, Literal
 import numpy as np
 
 from servoqp._validation import FloatArray, all_finite
-from servoqp.controllers.base import Command, Controller
+from servoqp.controllers.base import Command, Controller, Diagnostics
 from servoqp.exceptions import ConfigError, ControlError
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.measurements import Measurements
@@ -645,7 +645,10 @@ class Simulator:
                 clearance = self.footprint.least_clearance(x, y, theta, obstacles)
             values += [nan] * len(laser.references) + [clearance]
         diagnostics = command.diagnostics
-        values += [diagnostics.get(name, nan) for name in self._logged]
+        if type(diagnostics) is Diagnostics and diagnostics.names == self._logged:
+            values += diagnostics.row  # in the log's order already: one copy
+        else:
+            values += [diagnostics.get(name, nan) for name in self._logged]
         camera = self.sensors.camera
         if camera is not None:
             if self.interaction is not None:
