@@ -17,6 +17,7 @@ from servoqp.qp.compiled import CompiledStack
 from servoqp.tasks import (
     ControlContext,
     JointTask,
+    PanCentringTask,
     Task,
     TaskRows,
     TaskValue,
@@ -268,3 +269,25 @@ def test_a_stacks_diagnostics_are_one_list_in_the_logged_order():
     for name, value in result.active().items():
         assert diagnostics[f"active_{name}"] == value
     assert diagnostics.get("no such column", -1.0) == -1.0
+
+
+def test_the_visual_and_the_centring_tasks_share_one_interaction_matrix(world, monkeypatch):
+    """``L_red(s, Z)`` of the current features, once a step for every task on that target."""
+    import servoqp.sensors.visual as visual
+
+    calls = []
+    original = visual.reduced_interaction_matrix
+
+    def counted(s, depths):
+        calls.append(1)
+        return original(s, depths)
+
+    monkeypatch.setattr(visual, "reduced_interaction_matrix", counted)
+    tasks = [VisualPointsTask(world.interaction), PanCentringTask(world.interaction)]
+    context = context_at(world, at(2.0, 5.0, 0.1, 1.4, 0.2))
+    values = [context.value_of(task) for task in tasks]
+    assert len(calls) == 1
+    alone = PanCentringTask(world.interaction).evaluate(
+        context_at(world, at(2.0, 5.0, 0.1, 1.4, 0.2))
+    )
+    np.testing.assert_array_equal(values[1].J, alone.J)

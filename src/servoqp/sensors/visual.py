@@ -156,7 +156,13 @@ class InteractionModel:
         """``C L_red`` (3x3) for :attr:`mode`; a constant for ``DESIRED``."""
         if self.mode is InteractionMode.DESIRED:
             return self.CL_star
-        return np.asarray(self.C @ self.L_red(s, depths))
+        return self.C_times(self.L_red(s, depths))
+
+    def C_times(self, L_red: FloatArray) -> FloatArray:
+        """``C L_red`` of :meth:`L_red`'s matrix (``CL_star`` for ``DESIRED``)."""
+        if self.mode is InteractionMode.DESIRED:
+            return self.CL_star
+        return np.asarray(self.C @ L_red)
 
     def task_error(self, s: FloatArray) -> FloatArray:
         """``e = C (s - s*)`` of eq. (2) (3,)."""

@@ -25,6 +25,7 @@ from servoqp.robot import RobotModel
 from servoqp.robot.kinematics import REDUCED_SIGNS
 from servoqp.robot.paper_shape import REDUCED_TWIST_ROWS
 from servoqp.sensors.measurements import Measurements
+from servoqp.sensors.visual import InteractionModel
 from servoqp.terms import Equality, Objective
 
 ENVELOPE_ROLES: dict[str, str] = {
@@ -141,6 +142,19 @@ class ControlContext:
                 value = task.evaluate(self) if views is None else task.write(self, views)
             self._cache[task] = value
         return value
+
+    def interaction_matrix(self, interaction: InteractionModel) -> FloatArray:
+        """``interaction.L_red`` at the measured features and depths, computed once per step.
+
+        (The visual task and a pan centring on the same target read the same matrix.) Keyed by
+        the model's ``id``: the tasks that hold it keep it alive for the context's step.
+        """
+        key = ("L_red", id(interaction))
+        matrix: FloatArray | None = self._cache.get(key)
+        if matrix is None:
+            m = self.sensed
+            matrix = self._cache[key] = interaction.L_red(m.s, m.depths)
+        return matrix
 
     def camera_jacobian(self, frame: str | None = None, axes: str = "paper") -> FloatArray:
         """``J_arm`` (3 x nu) at the measured state, computed once per step.

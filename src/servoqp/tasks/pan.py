@@ -63,6 +63,6 @@ class PanCentringTask(Task):
         assert self.interaction is not None
         m = context.sensed
         e1 = self.l_vec @ (m.s - self.interaction.s_star)
-        L_red = self.interaction.L_red(m.s, m.depths)
+        L_red = context.interaction_matrix(self.interaction)
         row = self.l_vec @ L_red @ context.camera_jacobian(self.frame, self.axes)
         return TaskValue(np.array([e1]), row.reshape(1, -1))

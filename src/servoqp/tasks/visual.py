@@ -54,7 +54,7 @@ class VisualPointsTask(Task):
     def write(self, context: ControlContext, rows: TaskRows) -> TaskValue:
         """``C L_red J_arm`` and ``C (s - s*)``, written into ``rows`` (the in-place form)."""
         m = context.sensed
-        CL = self.interaction.CL(m.s, m.depths)
+        CL = self.interaction.C_times(context.interaction_matrix(self.interaction))
         np.matmul(CL, context.camera_jacobian(self.frame, self.axes), out=rows.J)
         rows.e[:] = self.interaction.task_error(m.s)
         return TaskValue(rows.e, rows.J)
