@@ -291,3 +291,39 @@ def test_the_visual_and_the_centring_tasks_share_one_interaction_matrix(world, m
         context_at(world, at(2.0, 5.0, 0.1, 1.4, 0.2))
     )
     np.testing.assert_array_equal(values[1].J, alone.J)
+
+
+def test_a_reduced_levels_feasibility_test_never_admits_what_the_problem_refuses():
+    """In a reduced space, ``_Stage.admits`` against the problem ``_Stage.level`` writes: every
+    point it admits the problem's own test admits; it leaves only points at the edge."""
+    from servoqp.qp.hierarchy import StackedHierarchy, _Stage
+    from servoqp.terms import Inequality
+
+    rng = np.random.default_rng(13)
+    admitted = agreed = 0
+    for trial in range(1500):
+        n, m = int(rng.integers(3, 8)), int(rng.integers(0, 6))
+        G, h = rng.normal(size=(m, n)), rng.uniform(-0.2, 1.0, m)
+        x = rng.normal(size=n) * 0.1
+        lb, ub = x - rng.uniform(0.0, 1.0, n), x + rng.uniform(0.0, 1.0, n)
+        if trial % 4 == 0:
+            lb[0], ub[0] = -math.inf, math.inf
+        stacked = StackedHierarchy(lb, ub, Inequality(G, h), [])
+        stage = _Stage(stacked)
+        Q = np.linalg.qr(rng.normal(size=(n, n)))[0]
+        r = int(rng.integers(2, n))
+        basis = Q[:, :r].copy()
+        if trial % 3 == 0 and m:
+            stage.held_G[0] = 3.0 * Q[:, r]  # a row in the span of the levels above
+        if trial % 5 == 0:
+            basis[0] = 0.0  # an input the basis does not move
+        stage.N = basis
+        z = rng.normal(size=basis.shape[1]) * 10.0 ** rng.integers(-4, 1)
+        AN, residual = np.ones((1, basis.shape[1])), np.zeros(1)
+        problem = stage.level(x, AN, residual, np.zeros((0, basis.shape[1])), np.zeros(0))
+        fast, exact = stage.admits(x, z), problem.meets(z)
+        assert exact or not fast
+        admitted += fast
+        agreed += fast == exact
+    assert admitted > 300
+    assert agreed > 1490

@@ -200,3 +200,58 @@ def crossing(
         value = (Gx[i] if len(Gx) else row_dot(G, i, x)) - h[i]
         worst = value if i == 0 else _max(worst, value)
     return _max(excess, worst)
+
+
+@njit("b1(f8[:], f8[:], f8[:, :], f8[:, :], f8[:], f8[:], f8[:], f8, f8)", cache=True)
+def admits_reduced(
+    z: np.ndarray,
+    x: np.ndarray,
+    N: np.ndarray,
+    G: np.ndarray,
+    h: np.ndarray,
+    lb: np.ndarray,
+    ub: np.ndarray,
+    rank_squared: float,
+    share: float,
+) -> bool:  # pragma: no cover - compiled
+    """Whether ``z`` surely meets a reduced level's rows (``x = x_p + N z``, no soft rows).
+
+    The rows :meth:`~servoqp.qp.hierarchy._Stage.level` writes: each held row ``g`` as
+    ``g N`` where it is more than round-off of its norm (``rank_squared``), its room ``h - g
+    x_p`` clipped at 0; each input ``N`` moves as two rows, its rooms to its bounds clipped at
+    0. ``True`` only where every row is met within ``share`` of the problem's own tolerance
+    ``1e-12 (1 + |z|)``: the products here are not summed in the BLAS's order, so a point this
+    finds feasible, the problem's own test finds feasible too; any other (a row nearer its
+    bound, a NaN) is left to that test.
+    """
+    top = 0.0
+    for c in range(len(z)):
+        top = _max(top, abs(z[c]))
+    tolerance = share * 1e-12 * (1.0 + top)
+    n, r = N.shape
+    for i in range(G.shape[0]):
+        reduced = 0.0
+        along = 0.0
+        for c in range(r):
+            g = 0.0
+            for j in range(n):
+                g += G[i, j] * N[j, c]
+            reduced += g * g
+            along += g * z[c]
+        if not reduced > rank_squared * _max(1.0, row_square(G, i)):
+            continue  # in the span of the levels above: it holds at every z
+        if not along - _max(h[i] - row_dot(G, i, x), 0.0) <= tolerance:
+            return False
+    for j in range(n):
+        size = 0.0
+        along = 0.0
+        for c in range(r):
+            size += N[j, c] * N[j, c]
+            along += N[j, c] * z[c]
+        if not size > rank_squared:
+            continue  # an input N does not move
+        if not along - _max(ub[j] - x[j], 0.0) <= tolerance:
+            return False
+        if not -along - _max(x[j] - lb[j], 0.0) <= tolerance:
+            return False
+    return True

@@ -490,13 +490,22 @@ class _Stage:
         return LeastSquares(M, c, G, h, z_lb, z_ub)
 
     def admits(self, x_p: FloatArray, y: FloatArray) -> bool:
-        """Whether ``y`` meets every row of a first level without soft rows (``N`` the identity).
+        """Whether ``y`` meets every row of a level without soft rows.
 
         The test :meth:`~servoqp.qp.least_squares.LeastSquares.meets` makes of the problem
-        :meth:`level` writes, without writing it: the bounds, and the held rows with their
-        rooms clipped at 0 (compiled: :func:`servoqp.qp._kernels.admits`).
+        :meth:`level` writes, without writing it (compiled): with ``N`` the identity, the
+        bounds and the held rows with their rooms clipped at 0, exactly as that test
+        (:func:`servoqp.qp._kernels.admits`); in a reduced space, the held rows and the bounds
+        as the rows :meth:`level` makes of them, within half that test's tolerance
+        (:func:`servoqp.qp._kernels.admits_reduced`: ``False`` leaves the point to the
+        problem's own test).
         """
         G = self.held_G
+        if self.N is not None:
+            return bool(_kernels.admits_reduced(
+                y, x_p, argument(self.N), G, self.held_h, self.lb, self.ub, RANK_TOLERANCE**2,
+                0.5,
+            ))  # fmt: skip
         held = _NO_PRODUCTS if G.size < _kernels.SMALL else np.array((G @ y, G @ x_p))
         return bool(_kernels.admits(y, x_p, self.lb, self.ub, G, self.held_h, held))
 
@@ -675,12 +684,7 @@ class HierarchicalQP:
             unconstrained = None
             if r + m > 1:
                 unconstrained = svd.least_norm(residual, self.damping)
-            if (
-                unconstrained is not None
-                and m == 0
-                and stage.N is None
-                and stage.admits(x_p, unconstrained)
-            ):
+            if unconstrained is not None and m == 0 and stage.admits(x_p, unconstrained):
                 y = unconstrained  # it meets every row: the level's minimiser, no QP to solve
             else:
                 problem = stage.level(x_p, AN, residual, stage.reduce(C), soft_room, self.damping)
