@@ -327,3 +327,20 @@ def test_a_reduced_levels_feasibility_test_never_admits_what_the_problem_refuses
         agreed += fast == exact
     assert admitted > 300
     assert agreed > 1490
+
+
+def test_a_results_residuals_stay_true_after_the_next_step():
+    """The rows are the stack's buffers, rewritten each step; a result measured its residuals
+    when it was made, so that it still tells its own step's after another's."""
+    built = scenario("hqp_three_obstacles")
+    qp = built.controller.qp
+    first = ControlContext(built.robot, built.sensors.measure(built.q0, 0.0, "O0", True))
+    stacked = qp.stack(first)
+    rows = [(level.A.copy(), level.b.copy()) for level in stacked.levels]
+    result = qp.solve_stacked(stacked)
+    want = [float(np.linalg.norm(A @ result.qdot + b)) if len(b) else 0.0 for A, b in rows]
+    moved = built.robot.integrate(built.q0, np.array([0.3, 0.2, 0.1, -0.1]), 1.0)
+    qp.solve(ControlContext(built.robot, built.sensors.measure(moved, 1.0, "O0", True)))
+    assert not np.array_equal(stacked.levels[0].A, rows[0][0])  # the buffer was rewritten
+    got = [level.task_residual for level in result.levels]
+    np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-15)

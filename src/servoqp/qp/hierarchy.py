@@ -119,8 +119,8 @@ class HierarchyResult:
         failed_level: The index of the level that failed, if one did.
     """
 
-    __slots__ = ("_levels", "_stacked", "_statuses", "failed_level", "qdot", "solve_time",
-                 "status")  # fmt: skip
+    __slots__ = ("_levels", "_residuals", "_stacked", "_statuses", "failed_level", "qdot",
+                 "solve_time", "status")  # fmt: skip
 
     def __init__(
         self,
@@ -138,6 +138,9 @@ class HierarchyResult:
         self._stacked = stacked
         self._statuses = statuses or ["not solved"] * len(stacked.levels)
         self._levels: list[LevelResult] | None = None
+        # Measured now: a compiled stack's rows are its buffers, which the next step rewrites.
+        self._residuals = [_norm(level.A @ qdot + level.b) if len(level.b) else 0.0
+                           for level in stacked.levels]  # fmt: skip
 
     @property
     def ok(self) -> bool:
@@ -153,10 +156,12 @@ class HierarchyResult:
         return layout.active(self.qdot, self._stacked.hard) if layout is not None else {}
 
     def task_residuals(self) -> list[float]:
-        """Every level's ``||A_k x + b_k||`` at :attr:`qdot`, in order (0 for a level of none)."""
-        x = self.qdot
-        return [_norm(level.A @ x + level.b) if len(level.b) else 0.0
-                for level in self._stacked.levels]  # fmt: skip
+        """Every level's ``||A_k x + b_k||`` at :attr:`qdot`, in order (0 for a level of none).
+
+        Measured when the result is made (the rows of a compiled stack are rewritten by the
+        next step; the result stays true after it).
+        """
+        return list(self._residuals)
 
     @property
     def levels(self) -> list[LevelResult]:
