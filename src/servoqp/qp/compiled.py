@@ -88,17 +88,14 @@ class _Level:
                     f"its stack was compiled for {A.shape[0]} of {A.shape[1]} (a task keeps its "
                     "size; an idle one returns as many rows of zeros)."
                 )
-            if place.scale == 1.0:
-                if J is not place.rows.J:  # the easy way: copied into its place
-                    A[...] = J
-                np.multiply(value.e, task.gain, out=b)
-                if value.feedforward is not None:
-                    np.add(b, value.feedforward, out=b)
-            else:
+            if place.scale != 1.0:
                 np.multiply(J, place.scale, out=A)
-                np.multiply(value.e, task.gain, out=b)
-                if value.feedforward is not None:
-                    np.add(b, value.feedforward, out=b)
+            elif J is not place.rows.J:  # the easy way: copied into its place
+                A[...] = J
+            np.multiply(value.e, task.gain, out=b)
+            if value.feedforward is not None:
+                np.add(b, value.feedforward, out=b)
+            if place.scale != 1.0:
                 np.multiply(b, place.scale, out=b)
         if not gaps:
             return self.A[:end], self.b[:end]
