@@ -12,6 +12,11 @@ Each step is timed on the same configurations (a closed-loop trajectory), in alt
 the two velocities are compared (they solve the same QP: they must agree). Prints the median
 and the 10th-90th percentiles, in microseconds, and the speed-up of the medians.
 
+Beside them, the floor: the same QP written by hand for this one problem, straight numpy and
+Pinocchio calls with no checks, no records and no layers (the kinematics, the rows, ``H = A^T
+A``, the bounds, one ``daqp.solve``). It is what a step costs in Python on this machine when
+nothing but the arithmetic is called; servoqp's step over it is what its layers cost.
+
 Run: ``.venv/bin/python benchmarks/bench_pink.py [--steps N] [--rounds R]`` (needs the
 ``bench`` extra, which ``make install`` includes; else ``pip install -e '.[bench]'`` from the
 repository).
@@ -24,6 +29,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import daqp
 import numpy as np
 import pinocchio as pin
 
@@ -62,6 +68,7 @@ class Problem:
     robot: RobotModel
     pink_step: Callable[[np.ndarray], np.ndarray]
     servoqp_step: Callable[[np.ndarray], np.ndarray]
+    floor_step: Callable[[np.ndarray], np.ndarray]
     q0: np.ndarray
 
 
@@ -108,7 +115,58 @@ def build(name: str, robot: RobotModel, targets: dict[str, pin.SE3], q0: np.ndar
             raise RuntimeError(result.message)
         return result.qdot
 
-    return Problem(name, robot, pink_step, servoqp_step, q0)
+    return Problem(name, robot, pink_step, servoqp_step, floor(robot, targets, q0), q0)
+
+
+def floor(
+    robot: RobotModel, targets: dict[str, pin.SE3], q0: np.ndarray
+) -> Callable[[np.ndarray], np.ndarray]:
+    """The same QP by hand for this problem: the arithmetic's calls and nothing else.
+
+    Rows ``A`` (frame tasks, then the posture's joints scaled by its cost), ``H = A^T A +
+    damping I``, ``c = A^T b``, the velocity limits intersected with the position limits'
+    rows on the limited joints, one ``daqp.solve``. No input is checked.
+    """
+    model, data = robot.model, robot.model.createData()
+    frames = [(model.getFrameId(frame), target) for frame, target in targets.items()]
+    k = 6 * len(frames)
+    nu = robot.nu
+    free_flyer = robot.nq > robot.nv  # talos: the posture leaves the base's 6 inputs free
+    posture = list(range(6 if free_flyer else 0, nu))
+    nq_posture = 7 if free_flyer else 0
+    A = np.zeros((k + len(posture), nu))
+    A[k:, posture] = np.eye(len(posture)) * POSTURE_COST
+    b = np.zeros(k + len(posture))
+    gain = 1.0 / DT
+    damping = DAMPING * np.eye(nu)
+    limits = robot.position_limits()
+    inputs, coordinates = limits.input_indices, limits.configuration_indices
+    limit_gain = PINK_LIMIT_GAIN / DT
+    velocity = robot.velocity_limits()
+    no_rows = np.zeros((0, nu))
+    sense = np.zeros(nu, dtype=np.intc)
+
+    def step(q: np.ndarray) -> np.ndarray:
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        for i, (frame_id, target) in enumerate(frames):
+            error = target.actInv(data.oMf[frame_id])
+            J = pin.getFrameJacobian(model, data, frame_id, pin.LOCAL)
+            A[6 * i : 6 * i + 6] = pin.Jlog6(error) @ J
+            b[6 * i : 6 * i + 6] = gain * pin.log6(error).vector
+        b[k:] = (gain * POSTURE_COST) * (q[nq_posture:] - q0[nq_posture:])
+        H = A.T @ A + damping
+        c = A.T @ b
+        upper, lower = velocity.copy(), -velocity
+        near = q[coordinates]
+        upper[inputs] = np.minimum(upper[inputs], limit_gain * (limits.upper - near))
+        lower[inputs] = np.maximum(lower[inputs], limit_gain * (limits.lower - near))
+        x, _, flag, _ = daqp.solve(H, c, no_rows, upper, lower, sense)
+        if flag < 1:
+            raise RuntimeError(f"daqp exit flag {flag}")
+        return np.asarray(x)
+
+    return step
 
 
 def panda() -> Problem:
@@ -164,23 +222,38 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=300, help="configurations per round")
     parser.add_argument("--rounds", type=int, default=10, help="alternating rounds")
     args = parser.parse_args()
-    print(f"{'problem':<16}{'library':<10}{'median us':>11}{'p10':>9}{'p90':>9}   speed-up")
+    print(
+        f"{'problem':<16}{'library':<10}{'median us':>11}{'p10':>9}{'p90':>9}"
+        "   Pink over it   it over the floor"
+    )
     for problem in (panda(), talos()):
         states = trajectory(problem, args.steps)
         gap = max(
             float(np.max(np.abs(problem.pink_step(q) - problem.servoqp_step(q)))) for q in states
         )
-        pink_times, ours = [], []
-        for _ in range(args.rounds):  # alternate, so that both see the same machine load
-            pink_times.append(time_calls(problem.pink_step, states))
-            ours.append(time_calls(problem.servoqp_step, states))
-        p = np.concatenate(pink_times) * 1e6
-        s = np.concatenate(ours) * 1e6
-        for label, t in (("pink", p), ("servoqp", s)):
-            p10, p50, p90 = np.percentile(t, [10, 50, 90])
-            extra = f"   {np.median(p) / np.median(s):.2f}x" if label == "servoqp" else ""
+        floor_gap = max(
+            float(np.max(np.abs(problem.floor_step(q) - problem.servoqp_step(q)))) for q in states
+        )
+        steps = {"pink": problem.pink_step, "servoqp": problem.servoqp_step,
+                 "floor": problem.floor_step}  # fmt: skip
+        times: dict[str, list[np.ndarray]] = {label: [] for label in steps}
+        for _ in range(args.rounds):  # alternate, so that all see the same machine load
+            for label, step in steps.items():
+                times[label].append(time_calls(step, states))
+        stats = {
+            label: np.percentile(np.concatenate(runs) * 1e6, [10, 50, 90])
+            for label, runs in times.items()
+        }
+        median = {label: values[1] for label, values in stats.items()}
+        for label, (p10, p50, p90) in stats.items():
+            extra = ""
+            if label != "pink":
+                extra = f"   {median['pink'] / p50:>11.2f}x"
+            if label == "servoqp":
+                extra += f"{p50 / median['floor']:>19.2f}x"
             print(f"{problem.name:<16}{label:<10}{p50:>11.1f}{p10:>9.1f}{p90:>9.1f}{extra}")
-        print(f"{'':<16}same solution: max |v_pink - v_servoqp| = {gap:.1e}, {len(states)} states")
+        print(f"{'':<16}same solution: max |v_pink - v_servoqp| = {gap:.1e}, "
+              f"|v_floor - v_servoqp| = {floor_gap:.1e}, {len(states)} states")  # fmt: skip
 
 
 if __name__ == "__main__":
