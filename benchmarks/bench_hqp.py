@@ -223,7 +223,7 @@ def main() -> None:
     reference = medians[f"kernel step (as at {args.kernel_at})"]
     print(f"hqp step / kernel step: {medians['hqp step'] / reference:.2f} (target <= 1.3)")
     ratio = medians["+ field of view: hqp step"] / medians["hqp step"]
-    print(f"with the field of view / without: {ratio:.2f} (target <= 2)")
+    print(f"with the field of view / without: {ratio:.2f} (target <= 1.3)")
     print(f"hqp and the kernel's commands differ by at most {gap:.1e} (its regularisation)")
     print(
         f"a damper row binds at the command at {binding} steps; it crosses level 1's "

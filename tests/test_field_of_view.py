@@ -42,6 +42,24 @@ def test_rows_are_the_image_velocities(world):
             np.testing.assert_allclose(rows @ u, (plus - minus) / 2e-6, atol=1e-6)
 
 
+def test_a_camera_of_one_input_has_the_same_rows(world):
+    """One input (numpy's matrix-vector product) and two (the compiled loop) give the same rows
+    for the same column, and the same bounds; a depth per point is required."""
+    from servoqp.exceptions import SensorConfigError
+
+    fov = FieldOfView(world.sensors.camera.intrinsics, margin=20.0, gain=2.0)
+    rng = np.random.default_rng(91)
+    s, depths = rng.normal(size=8) * 0.3, rng.uniform(1.0, 5.0, 4)
+    column = rng.normal(size=(3, 1))
+    one = fov._rows(s, depths, column, reduced=True)
+    two = fov._rows(s, depths, np.hstack((column, rng.normal(size=(3, 1)))), reduced=True)
+    assert one.G.shape == (16, 1) and two.G.shape == (16, 2)
+    np.testing.assert_allclose(one.G[:, 0], two.G[:, 0], rtol=1e-15, atol=1e-15)
+    np.testing.assert_array_equal(one.h, two.h)
+    with pytest.raises(SensorConfigError, match="one value per point"):
+        fov._rows(s, depths[:3], column, reduced=True)
+
+
 class PanAway:
     """Turns the camera away from the target (q1 up by 1.2 rad), with or without the FOV rows."""
 

@@ -119,6 +119,29 @@ def test_the_projection_is_the_matrix_product_to_the_last_bit():
         )
 
 
+@pytest.mark.parametrize("reduced", [True, False])
+def test_the_field_of_view_rows_are_the_matrix_product_to_the_last_bit(reduced):
+    """``G = [L J; -L J]`` and ``h = [high - gain s; gain s - low]`` as numpy computes them, on
+    one to six points, two to twenty inputs, Jacobians of either memory order."""
+    from servoqp.sensors.visual import interaction_matrix, reduced_interaction_matrix
+
+    rng = np.random.default_rng(53)
+    matrix = reduced_interaction_matrix if reduced else interaction_matrix
+    for _ in range(300):
+        n, nu = int(rng.integers(1, 7)), int(rng.integers(2, 21))
+        s = rng.normal(size=2 * n) * 0.5
+        depths = rng.uniform(0.5, 10.0, n)
+        J = rng.normal(size=(3 if reduced else 6, nu))
+        if rng.random() < 0.5:
+            J = np.asfortranarray(J)
+        gain = float(rng.uniform(0.1, 5.0))
+        high, low = rng.uniform(0.5, 1.0, 2 * n), rng.uniform(-1.0, -0.5, 2 * n)
+        G, h = kernels.view_rows(s, depths, J, reduced, gain, high, low)
+        rates = matrix(s, depths) @ J
+        assert np.array_equal(G, np.concatenate((rates, -rates)))
+        assert np.array_equal(h, np.concatenate((high - gain * s, gain * s - low)))
+
+
 CHECK_COMPILED = """
 import json, sys
 from pathlib import Path

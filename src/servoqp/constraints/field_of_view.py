@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from servoqp._validation import FloatArray
-from servoqp.exceptions import ConfigError
+from servoqp.exceptions import ConfigError, SensorConfigError
+from servoqp.sensors._kernels import view_rows
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.visual import interaction_matrix, reduced_interaction_matrix
 from servoqp.tasks.base import ControlContext
@@ -68,13 +69,28 @@ class FieldOfView:
     def inequality(self, context: ControlContext) -> Inequality:
         """Two rows per image coordinate (16 for four points)."""
         m = context.sensed
-        return self._rows(
-            m.s, reduced_interaction_matrix(m.s, m.depths) @ context.camera_jacobian()
-        )
+        return self._rows(m.s, m.depths, context.camera_jacobian(), reduced=True)
 
-    def _rows(self, s: FloatArray, rates: FloatArray) -> Inequality:
-        """``sdot = rates qdot`` kept from each edge: ``+-sdot <= gain (edge - s)``."""
+    def _rows(
+        self, s: FloatArray, depths: FloatArray, jacobian: FloatArray, *, reduced: bool
+    ) -> Inequality:
+        """``sdot = L(s, Z) J qdot`` kept from each edge: ``+-sdot <= gain (edge - s)``.
+
+        ``L`` the interaction matrix (``reduced``: its columns ``V_x, V_z, Omega_y``), ``J``
+        the camera's Jacobian over the inputs (its rows those columns' twist components).
+        Compiled (:func:`servoqp.sensors._kernels.view_rows`) on two inputs or more.
+        """
         gain_high, gain_low = self._limits(len(s))
+        if len(s) != 2 * len(depths):
+            raise SensorConfigError(
+                f"depths must hold one value per point ({len(s) // 2}), got shape "
+                f"{np.shape(depths)}."
+            )
+        if jacobian.shape[1] > 1:
+            G, h = view_rows(s, depths, jacobian, reduced, self.gain, gain_high, gain_low)
+            return Inequality(G, h)
+        L = reduced_interaction_matrix(s, depths) if reduced else interaction_matrix(s, depths)
+        rates = L @ jacobian  # numpy's matrix-vector product (the loop sums as a matrix one)
         gain_s = self.gain * s
         return Inequality(
             np.concatenate((rates, -rates)),
@@ -123,4 +139,4 @@ class FrameFieldOfView(FieldOfView):
         """Two rows per image coordinate."""
         placement, jacobian = context.robot.frame_kinematics(context.q, self.frame)
         s, depths = project(placement, self.points)
-        return self._rows(s, interaction_matrix(s, depths) @ jacobian)
+        return self._rows(s, depths, jacobian, reduced=False)

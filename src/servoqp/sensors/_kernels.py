@@ -1,8 +1,9 @@
 """The sensors' per-beam and per-point arithmetic, compiled (numba).
 
 The laser's ray casting on circles, its echoes, the scan's cleaning, its runs of echoes and the
-local fit of an obstacle's closest point; the camera's projection of the target's points; the
-circles' clearance to the base's outline.
+local fit of an obstacle's closest point; the camera's projection of the target's points and the
+rows that keep them in its image (the field of view); the circles' clearance to the base's
+outline.
 
 :mod:`servoqp.sensors.laser` states what each step means and holds the public API; these functions
 are its loops over beams, written once, in the order of operations documented there. They take
@@ -306,6 +307,62 @@ def project(  # pragma: no cover - compiled
             c[2] > 0.0 and bounds[0] <= x and bounds[1] >= x and bounds[2] <= y and bounds[3] >= y
         )
     return s, depths, in_image, flat
+
+
+@njit(
+    "Tuple((f8[:, :], f8[:]))(f8[:], f8[:], f8[:, :], b1, f8, f8[:], f8[:])",
+    cache=True,
+    error_model="numpy",
+)
+def view_rows(  # pragma: no cover - compiled
+    s: np.ndarray,
+    depths: np.ndarray,
+    J: np.ndarray,
+    reduced: bool,
+    gain: float,
+    high: np.ndarray,
+    low: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The field of view's rows ``G = [R; -R]``, ``h = [high - gain s; gain s - low]``.
+
+    ``R = L(s, Z) J`` (2n x nu), the features' rates over the inputs: ``L`` the interaction
+    matrix of each point (``reduced``: its columns ``V_x, V_z, Omega_y``, 3; else all 6), its
+    entries as :mod:`servoqp.sensors.visual` writes them, and the product as the BLAS sums a
+    matrix product of two columns or more (each entry's terms by fused multiply-adds, in
+    order; its caller computes a one-column product with numpy). Compiled when this module is
+    imported, for arrays of any layout.
+    """
+    n = len(depths)
+    m, nu, k = 2 * n, J.shape[1], J.shape[0]
+    G = np.empty((2 * m, nu))
+    h = np.empty(2 * m)
+    row = np.zeros(6)
+    for i in range(n):
+        X, Y = s[2 * i], s[2 * i + 1]
+        inv_z = 1.0 / depths[i]
+        for c in range(2):
+            if reduced:  # [-1/Z, X/Z, -(1 + X^2)] and [0, Y/Z, -X Y]
+                row[0] = -inv_z if c == 0 else 0.0
+                row[1] = X * inv_z if c == 0 else Y * inv_z
+                row[2] = -1.0 - X * X if c == 0 else -X * Y
+            elif c == 0:  # [-1/Z, 0, X/Z, X Y, -(1 + X^2), Y]
+                row[0], row[1], row[2] = -inv_z, 0.0, X * inv_z
+                row[3], row[4], row[5] = X * Y, -(1.0 + X * X), Y
+            else:  # [0, -1/Z, Y/Z, 1 + Y^2, -X Y, -X]
+                row[0], row[1], row[2] = 0.0, -inv_z, Y * inv_z
+                row[3], row[4], row[5] = 1.0 + Y * Y, -X * Y, -X
+            r = 2 * i + c
+            for j in range(nu):
+                total = row[0] * J[0, j]
+                for q in range(1, k):
+                    total = fma(row[q], J[q, j], total)
+                G[r, j] = total
+                G[m + r, j] = -total
+    for r in range(m):
+        gain_s = gain * s[r]
+        h[r] = high[r] - gain_s
+        h[m + r] = gain_s - low[r]
+    return G, h
 
 
 @njit(cache=True, error_model="numpy")
