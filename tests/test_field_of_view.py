@@ -53,7 +53,8 @@ def test_a_camera_of_one_input_has_the_same_rows(world):
     column = rng.normal(size=(3, 1))
     one = fov._rows(s, depths, column, reduced=True)
     two = fov._rows(s, depths, np.hstack((column, rng.normal(size=(3, 1)))), reduced=True)
-    assert one.G.shape == (16, 1) and two.G.shape == (16, 2)
+    assert one.G.shape == (16, 1)
+    assert two.G.shape == (16, 2)
     np.testing.assert_allclose(one.G[:, 0], two.G[:, 0], rtol=1e-15, atol=1e-15)
     np.testing.assert_array_equal(one.h, two.h)
     with pytest.raises(SensorConfigError, match="one value per point"):
