@@ -118,6 +118,33 @@ def test_least_clearance_is_the_polygon_distance():
             assert least == pytest.approx(min(expected, polygon), abs=1e-12)
 
 
+def box_clearance(box, x, y, theta, circle):
+    """A circle's clearance to an axis-aligned box at a pose, in plain Python floats."""
+    c, s = math.cos(theta), math.sin(theta)
+    dx, dy = float(circle.center[0]) - x, float(circle.center[1]) - y
+    px, py = c * dx + s * dy, -s * dx + c * dy
+    x_min, x_max, y_min, y_max = box
+    ox, oy = max(x_min - px, 0.0, px - x_max), max(y_min - py, 0.0, py - y_max)
+    if ox == 0.0 and oy == 0.0:
+        return -min(px - x_min, x_max - px, py - y_min, y_max - py) - float(circle.radius)
+    return math.hypot(ox, oy) - float(circle.radius)
+
+
+def test_a_box_outline_is_the_python_formula_to_the_last_bit():
+    """The rectangle's compiled pass gives each circle's clearance as the plain formula does, at
+    every pose, inside and outside, one circle or several."""
+    box = (-0.3, 0.14, -0.19, 0.19)
+    footprint = Footprint.rectangle(box[0], box[1], box[3])
+    rng = np.random.default_rng(8)
+    for _ in range(2000):
+        x, y, theta = rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-4, 4)
+        circles = [Circle(rng.uniform(-1.2, 1.2, 2), rng.uniform(0.01, 0.4))
+                   for _ in range(int(rng.integers(1, 6)))]  # fmt: skip
+        expected = [box_clearance(box, x, y, theta, o) for o in circles]
+        assert [footprint.clearance(x, y, theta, o) for o in circles] == expected
+        assert footprint.least_clearance(x, y, theta, circles) == min(expected)
+
+
 def tiago_scenario(**robot):
     data = yaml.safe_load((CONFIGS / "tiago_clutter.yaml").read_text())
     data["robot"].update(robot)

@@ -272,6 +272,40 @@ def circle_clearances(  # pragma: no cover - compiled
 
 
 @njit(cache=True, error_model="numpy")
+def box_clearances(  # pragma: no cover - compiled
+    x: float, y: float, theta: float, circles: np.ndarray, box: np.ndarray
+) -> np.ndarray:
+    """Each circle's ``(cx, cy, radius)`` distance to a rectangle (negative inside).
+
+    The rectangle ``box = (x_min, x_max, y_min, y_max)`` in its own frame, at the pose ``(x, y,
+    theta)``: the circle's centre in that frame (each term rounded), its distance to the box by
+    :func:`hypot`, or minus its depth inside, less the radius. Python's ``max`` and ``min``
+    (the first of equal values kept), as :meth:`servoqp.sim.scene.Footprint.clearance` writes
+    it.
+    """
+    c, s = math.cos(theta), math.sin(theta)
+    x_min, x_max, y_min, y_max = box[0], box[1], box[2], box[3]
+    out = np.empty(len(circles))
+    for i in range(len(circles)):
+        dx, dy = circles[i, 0] - x, circles[i, 1] - y
+        px, py = c * dx + s * dy, -s * dx + c * dy
+        ox = x_min - px
+        ox = 0.0 if ox < 0.0 else ox
+        ox = px - x_max if px - x_max > ox else ox
+        oy = y_min - py
+        oy = 0.0 if oy < 0.0 else oy
+        oy = py - y_max if py - y_max > oy else oy
+        if ox == 0.0 and oy == 0.0:
+            inside = px - x_min
+            for depth in (x_max - px, py - y_min, y_max - py):
+                inside = depth if depth < inside else inside
+            out[i] = -inside - circles[i, 2]
+        else:
+            out[i] = hypot(ox, oy) - circles[i, 2]
+    return out
+
+
+@njit(cache=True, error_model="numpy")
 def project(  # pragma: no cover - compiled
     pose: np.ndarray, points: np.ndarray, bounds: np.ndarray, min_depth: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
@@ -844,6 +878,7 @@ def compile_all() -> None:
     square = np.array([[-0.3, -0.3], [0.3, -0.3], [0.3, 0.3], [-0.3, 0.3]])
     edges = np.roll(square, -1, axis=0) - square
     circle_clearances(0.0, 0.0, 0.0, circles, square, edges, np.einsum("ij,ij->i", edges, edges))
+    box_clearances(0.0, 0.0, 0.0, circles, np.array([-0.3, 0.3, -0.3, 0.3]))
     pose = np.eye(4)
     project(pose, np.array([[0.0, 0.0, 1.0]]), np.array([-1.0, 1.0, -1.0, 1.0]), 1e-9)
     fit_local(np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.0, 0.0]), 1.0, -1.0)

@@ -73,6 +73,7 @@ class Footprint:
     vertices: FloatArray
 
     _box: tuple[float, float, float, float] | None = field(init=False, repr=False, compare=False)
+    _box_array: FloatArray = field(init=False, repr=False, compare=False)
     _edges: FloatArray = field(init=False, repr=False, compare=False)
     _edge_norms: FloatArray = field(init=False, repr=False, compare=False)
     _circle_rows: dict[tuple[int, ...], tuple[tuple[Circle, ...], FloatArray]] = field(
@@ -90,6 +91,7 @@ class Footprint:
             if np.all(np.isin(v[:, 0], (x_min, x_max)) & np.isin(v[:, 1], (y_min, y_max))):
                 box = (x_min, x_max, y_min, y_max)
         object.__setattr__(self, "_box", box)
+        object.__setattr__(self, "_box_array", np.array(box if box is not None else (0.0,) * 4))
         edges = np.roll(v, -1, axis=0) - v  # for a circle's distance, in F_M
         object.__setattr__(self, "_edges", edges)
         object.__setattr__(self, "_edge_norms", np.einsum("ij,ij->i", edges, edges))
@@ -118,18 +120,23 @@ class Footprint:
     ) -> float:
         """The least :meth:`clearance` to ``obstacles``, m.
 
-        One numpy pass over the circles, for an outline that is not a rectangle.
+        The circles in one compiled pass: for a rectangle, each as :meth:`clearance` computes
+        it; for another outline, two or more as one matrix product (one as :meth:`clearance`).
         """
         circles = [o for o in obstacles if isinstance(o, Circle)]
-        if self._box is not None or len(circles) < 2:
+        if not circles or (self._box is None and len(circles) < 2):
             return min(self.clearance(x, y, theta, o) for o in obstacles)
-        others = [self.clearance(x, y, theta, o) for o in obstacles if not isinstance(o, Circle)]
-        return min([float(self._circle_clearances(x, y, theta, circles).min()), *others])
+        values: list[float] = self._circle_clearances(x, y, theta, circles).tolist()
+        if len(circles) == len(obstacles):
+            return min(values)
+        each = iter(values)  # the obstacles' order: Python's min keeps the first of equals
+        return min(next(each) if isinstance(o, Circle) else self.clearance(x, y, theta, o)
+                   for o in obstacles)  # fmt: skip
 
     def _circle_clearances(
         self, x: float, y: float, theta: float, circles: list[Circle]
     ) -> FloatArray:
-        """Each circle's distance to the outline: its centre in ``F_M`` against the edges."""
+        """Each circle's distance to the outline: its centre in ``F_M`` against the outline."""
         key = tuple(map(id, circles))
         held = self._circle_rows.get(key)
         if held is None:  # (the circles held with their rows: their ids stay theirs)
@@ -137,6 +144,8 @@ class Footprint:
             self._circle_rows.clear()  # one list of obstacles at a time
             held = self._circle_rows[key] = (tuple(circles), rows)
         rows = held[1]
+        if self._box is not None:
+            return np.asarray(_kernels.box_clearances(x, y, theta, rows, self._box_array))
         return np.asarray(
             _kernels.circle_clearances(
                 x, y, theta, rows, self.vertices, self._edges, self._edge_norms
@@ -144,19 +153,12 @@ class Footprint:
         )
 
     def clearance(self, x: float, y: float, theta: float, obstacle: Obstacle) -> float:
-        """Distance from the footprint to ``obstacle``, m; ``<= 0`` when they touch or overlap."""
-        if isinstance(obstacle, Circle) and self._box is not None:
-            # The circle's centre in F_M, against the axis-aligned rectangle.
-            c, s = math.cos(theta), math.sin(theta)
-            dx, dy = obstacle.center[0] - x, obstacle.center[1] - y
-            px, py = c * dx + s * dy, -s * dx + c * dy
-            x_min, x_max, y_min, y_max = self._box
-            ox = max(x_min - px, 0.0, px - x_max)
-            oy = max(y_min - py, 0.0, py - y_max)
-            if ox == 0.0 and oy == 0.0:
-                inside = min(px - x_min, x_max - px, py - y_min, y_max - py)
-                return -float(inside) - float(obstacle.radius)
-            return math.hypot(ox, oy) - float(obstacle.radius)
+        """Distance from the footprint to ``obstacle``, m; ``<= 0`` when they touch or overlap.
+
+        A circle: its centre in ``F_M`` against the box (its distance to it, or minus its
+        depth inside, less the radius) or against the edges (compiled,
+        :func:`servoqp.sensors._kernels.box_clearances` and ``circle_clearances``).
+        """
         if isinstance(obstacle, Circle):
             return float(self._circle_clearances(x, y, theta, [obstacle])[0])
         corners = self.in_world(x, y, theta)
