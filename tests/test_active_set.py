@@ -91,6 +91,55 @@ def test_beyond_53_inputs_a_bound_source_counts_its_inputs_at_a_bound():
     }
 
 
+def python_active(layout: HardLayout, x: np.ndarray, hard: Inequality) -> dict[str, float]:
+    """The active set in plain Python floats, written from its docstring."""
+    tolerance, masks, found = 1e-7, len(x) <= 53, {}
+    for name, bounds in layout.bounds:
+        mask = 0
+        if bounds is not None:
+            for i, (v, lo, up) in enumerate(
+                zip(x.tolist(), bounds.lb.tolist(), bounds.ub.tolist(), strict=True)
+            ):
+                if up - v <= tolerance * (1.0 + abs(v)) or v - lo <= tolerance * (1.0 + abs(v)):
+                    mask += (1 << i) if masks else 1
+        found[name] = float(mask)
+    start = 0
+    for name, count in layout.rows:
+        values = (hard.G @ x).tolist()[start : start + count]
+        limits = hard.h.tolist()[start : start + count]
+        found[name] = float(
+            sum(h - g <= tolerance * (1.0 + abs(g)) for g, h in zip(values, limits, strict=True))
+        )
+        start += count
+    return found
+
+
+@pytest.mark.parametrize("n", [1, 4, 53, 54, 70])
+def test_the_compiled_active_set_is_the_python_loop(n):
+    """Bit masks up to 53 inputs, counts beyond; commands at, near and off their bounds and rows,
+    NaN included: the same figures as the plain loop."""
+    rng = np.random.default_rng(n)
+    for _ in range(200):
+        lb, ub = rng.uniform(-2.0, -0.1, n), rng.uniform(0.1, 2.0, n)
+        x = rng.uniform(-2.5, 2.5, n)
+        at = rng.random(n) < 0.3
+        x[at] = np.where(rng.random(int(at.sum())) < 0.5, lb[at], ub[at]) * (1 + 1e-9)
+        if rng.random() < 0.1:
+            x[int(rng.integers(n))] = np.nan
+        G = rng.normal(size=(5, n))
+        h = G @ np.nan_to_num(x) + rng.choice([0.0, 1e-9, 1e-3, -1e-3], 5)
+        layout = HardLayout(
+            (
+                ("velocity_bounds", Bounds(lb, ub)),
+                ("none", None),
+                ("joint_limits", Bounds(lb * 2, ub)),
+            ),
+            (("obstacle_damper", 2), ("field_of_view", 3)),
+        )
+        hard = Inequality(G, h)
+        assert layout.active(x, hard) == python_active(layout, x, hard)
+
+
 def test_sources_are_named_by_their_constraint_type_and_made_unique():
     limits = JointPositionLimits.__new__(JointPositionLimits)
     view = FieldOfView.__new__(FieldOfView)

@@ -1,6 +1,7 @@
 """The cascade's loops over a step's few inputs and rows, compiled (numba).
 
-:mod:`servoqp.qp.hierarchy` states what each computes and calls them; they are its loops on
+:mod:`servoqp.qp.hierarchy` states what each computes and calls them (and
+:meth:`servoqp.qp.sources.HardLayout.active` the active set's two); they are its loops on
 plain floats, in the same order of operations: a row's product with a vector summed from left
 to right (numpy's product where a matrix has 32 entries or more, computed by the caller and
 passed in), Python's ``max`` and ``min`` (the first argument kept on a tie or a NaN), the
@@ -255,3 +256,37 @@ def admits_reduced(
         if not -along - _max(x[j] - lb[j], 0.0) <= tolerance:
             return False
     return True
+
+
+@njit("f8(f8[:], f8[:], f8[:], b1, f8)", cache=True)
+def bound_mask(
+    x: np.ndarray, lb: np.ndarray, ub: np.ndarray, masks: bool, tolerance: float
+) -> float:  # pragma: no cover - compiled
+    """The inputs at one of their bounds, within ``tolerance (1 + |x_i|)``.
+
+    As a bit mask (bit ``i``: input ``i``) when ``masks``, else how many they are
+    (:meth:`servoqp.qp.sources.HardLayout.active`).
+    """
+    mask = 0
+    for i in range(len(x)):
+        value = x[i]
+        near = tolerance * (1.0 + abs(value))
+        if ub[i] - value <= near or value - lb[i] <= near:
+            mask += (1 << i) if masks else 1
+    return float(mask)
+
+
+@njit("f8(f8[:], f8[:], i8, i8, f8)", cache=True)
+def rows_met(
+    Gx: np.ndarray, h: np.ndarray, start: int, count: int, tolerance: float
+) -> float:  # pragma: no cover - compiled
+    """How many of the rows ``start`` to ``start + count`` are met with equality at ``x``.
+
+    ``Gx``: their values at ``x``; a row is met within ``tolerance (1 + |G_i x|)``.
+    """
+    met = 0
+    for i in range(start, start + count):
+        g = Gx[i]
+        if h[i] - g <= tolerance * (1.0 + abs(g)):
+            met += 1
+    return float(met)

@@ -10,6 +10,8 @@ import numpy as np
 
 from servoqp._validation import FloatArray, read_only
 from servoqp.constraints.limits import combine_bounds
+from servoqp.qp import _kernels
+from servoqp.qp._kernels import argument
 from servoqp.tasks.base import ControlContext
 from servoqp.terms import Bounds, Inequality
 
@@ -97,28 +99,22 @@ class HardLayout(NamedTuple):
         :data:`ACTIVE_TOLERANCE` (relative to ``1 + |x_i|`` or ``1 + |G x|``).
         """
         masks = len(x) <= MASK_INPUTS
-        # in Python floats: a step's few inputs and rows cost less so than numpy's calls
-        xs = x.tolist()
-        near = [ACTIVE_TOLERANCE * (1.0 + abs(value)) for value in xs]
+        xs = argument(x)
         found: dict[str, float] = {}
         for name, bounds in self.bounds:
-            mask = 0
-            if bounds is not None:
-                parts = zip(xs, bounds.lb.tolist(), bounds.ub.tolist(), near, strict=True)
-                for i, (value, low, high, tolerance) in enumerate(parts):
-                    if high - value <= tolerance or value - low <= tolerance:
-                        mask += (1 << i) if masks else 1
-            found[name] = float(mask)
+            if bounds is None:
+                found[name] = 0.0
+                continue
+            if not len(bounds.lb) == len(bounds.ub) == len(xs):
+                raise ValueError(f"{name}: bounds of {len(bounds.lb)} inputs for {len(xs)}")
+            found[name] = _kernels.bound_mask(
+                xs, argument(bounds.lb), argument(bounds.ub), masks, ACTIVE_TOLERANCE
+            )
         if self.rows:
-            Gx = (hard.G @ x).tolist()
-            h = hard.h.tolist()
+            Gx, h = argument(hard.G @ x), argument(hard.h)
             start = 0
             for name, count in self.rows:
-                met = 0
-                for g, limit in zip(Gx[start : start + count], h[start : start + count],
-                                    strict=True):  # fmt: skip
-                    met += limit - g <= ACTIVE_TOLERANCE * (1.0 + abs(g))
-                found[name] = float(met)
+                found[name] = _kernels.rows_met(Gx, h, start, count, ACTIVE_TOLERANCE)
                 start += count
         return found
 
