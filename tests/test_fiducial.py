@@ -215,8 +215,9 @@ def test_detect_reads_a_folder_of_photographs_and_a_video(method2, tmp_path):
     cv2.imwrite(str(folder / "photo8_small.png"), blank[::2, ::2])  # another size: skipped
     (folder / "photo7_huge.png").write_bytes(png_header(100_000, 100_000))  # never decoded
     video.release()
+    results = {}
     for source, tolerance in ((folder, 1.0), (tmp_path / "clip.avi", 2.0)):
-        result = servoqp("detect", source)
+        result = results[source] = servoqp("detect", source)
         assert result.returncode == 0, result.stderr
         lines = [line for line in result.stdout.splitlines() if "corners" in line]
         assert len(lines) == 6
@@ -225,7 +226,7 @@ def test_detect_reads_a_folder_of_photographs_and_a_video(method2, tmp_path):
             found = np.array([float(v) for v in listed]).reshape(4, 2)
             assert np.abs(found - corners).max() < tolerance, (source, line)
             assert "||s - s*||" in line
-    listing = servoqp("detect", folder)
+    listing = results[folder]
     assert "photo9_none.png: marker 0 (DICT_4X4_50) not found" in listing.stdout
     assert "skipped: photo8_small.png is 320 x 240 px; the scenario's camera is 640 x 480" in (
         listing.stderr

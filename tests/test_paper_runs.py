@@ -109,15 +109,17 @@ class TestMethod2:
         C = np.linalg.pinv(L)
         Dx = shape.parameters.Dx
         worst = 0.0
+        states = log.block(shape.robot.configuration_names)
+        features = log.block([f"s{i}" for i in range(8)])
+        commands = log.block(("v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd"))
+        q5s, ds, alphas, sides = log["q5"], log["d"], log["alpha"], log["side"]
         for k in range(len(log)):
-            q = log.block(shape.robot.configuration_names)[k]
-            s = log.block([f"s{i}" for i in range(8)])[k]
-            qdot = log.block(("v_cmd", "omega_cmd", "q1dot_cmd", "q5dot_cmd"))[k]
+            q, s, qdot = states[k], features[k], commands[k]
             CLJ = C @ L @ shape.paper_jacobian(q)
             e = C @ (s - s_star)
-            e_VS = np.append(e, log["q5"][k])
+            e_VS = np.append(e, q5s[k])
             J_VS = np.vstack((CLJ, [0, 0, 0, 1]))
-            d, alpha, side = log["d"][k], log["alpha"][k], log["side"][k]
+            d, alpha, side = ds[k], alphas[k], sides[k]
             if math.isfinite(d):
                 J_d = side * np.array([math.sin(alpha), -Dx * math.cos(alpha), 0, 0])
                 mu, dmu = smoothstep(d, 0.7, 0.6)

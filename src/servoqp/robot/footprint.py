@@ -19,7 +19,6 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-from scipy.spatial import ConvexHull, QhullError
 
 from servoqp._validation import FloatArray
 from servoqp.exceptions import RobotDescriptionError
@@ -172,6 +171,8 @@ def outline(points: FloatArray, what: str) -> FloatArray:
     """
     if points.ndim != 2 or points.shape[1] != 2 or not np.all(np.isfinite(points)):
         raise RobotDescriptionError(f"{what}: corners [x, y] of finite numbers, m.")
+    from scipy.spatial import ConvexHull, QhullError  # on use: a third of the CLI's start-up
+
     try:
         hull = ConvexHull(points)
     except QhullError:
