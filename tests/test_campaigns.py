@@ -41,7 +41,8 @@ TINY = {
         "heading_deg": [-20.0, 20.0],
         "obstacles": {"count": [1, 2], "radius": [0.1, 0.2], "lateral": [-0.3, 0.3]},
     },
-    "success": {"budget_s": 25.0, "budget_per_m_s": 8.0},
+    # short runs: the campaigns' machinery is what is tested here, not the laws
+    "success": {"budget_s": 10.0, "budget_per_m_s": 2.0},
     "controllers": {"hqp": {"law": "hqp"}, "law15": {"law": "law15"}},
     "obstacle_free": False,
 }
@@ -340,10 +341,13 @@ def test_a_bad_store_is_refused_in_one_line(reference, tmp_path, kind, message):
     out = tmp_path / "out"
     out.mkdir()
     db = out / "campaign.sqlite"
-    if kind == "truncated":
-        good = tmp_path / "good"
-        assert servoqp("campaign", spec_file, "--out", good, "--quiet").returncode == 0
-        db.write_bytes((good / "campaign.sqlite").read_bytes()[:1500])
+    if kind == "truncated":  # a store of the campaign's rows, cut short
+        spec, base = load_campaign(spec_file)
+        good = CampaignStore(tmp_path / "good.sqlite", SceneSampler(spec, base).digest())
+        for row in reference:
+            good.add(row)
+        good.close()
+        db.write_bytes((tmp_path / "good.sqlite").read_bytes()[:1500])
     elif kind == "text":
         db.write_text("not a database at all\n" * 100)
     elif kind == "directory":
