@@ -59,7 +59,7 @@ format: $(STAMP)
 	$(VENV)/bin/ruff format src tests benchmarks scripts
 
 test: lint
-	$(PY) -m pytest -n auto --dist loadfile
+	$(PY) -m pytest -n auto --dist worksteal
 
 lock: $(STAMP)
 	$(PY) scripts/lock.py
@@ -72,7 +72,7 @@ test-latest:
 	$(LATEST)/bin/python -m pip list --format=freeze > $(LATEST)/versions.txt
 	@echo "the newest versions, as installed: $(LATEST)/versions.txt"
 	$(call checks,$(LATEST))
-	$(LATEST)/bin/python -m pytest -n auto --dist loadfile
+	$(LATEST)/bin/python -m pytest -n auto --dist worksteal
 
 clean:
 	rm -rf $(VENV) $(LATEST) build dist src/*.egg-info .pytest_cache .mypy_cache .ruff_cache
