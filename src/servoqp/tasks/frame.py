@@ -10,7 +10,7 @@ import pinocchio as pin
 
 from servoqp._validation import FloatArray
 from servoqp.exceptions import ConfigError, did_you_mean
-from servoqp.tasks.base import ControlContext, Task, TaskValue
+from servoqp.tasks.base import ControlContext, Task, TaskRows, TaskValue
 from servoqp.tasks.registry import TASKS
 
 AXES = ("x", "y", "z", "rx", "ry", "rz")
@@ -80,18 +80,29 @@ class FrameTask(Task):
         """Set ``T_world_target`` (``pin.SE3`` or 4x4 homogeneous matrix)."""
         self.target = _as_placement(target, f"frame task '{self.name}'")
 
+    def row_count(self, nu: int) -> int:
+        """One row per selected axis."""
+        return len(self.rows)
+
     def evaluate(self, context: ControlContext) -> TaskValue:
         """``log6(T_target^-1 T_frame)[axes]`` and ``(Jlog6 J_frame)[axes]``.
 
         Raises:
             ConfigError: if no target was set.
         """
+        return self.write(context, TaskRows.new(len(self.rows), context.nu))
+
+    def write(self, context: ControlContext, rows: TaskRows) -> TaskValue:
+        """:meth:`evaluate`, written into ``rows`` (the in-place form)."""
         if self.target is None:
             raise ConfigError(f"frame task '{self.name}': no target; call set_target first.")
         T_world_frame, J_frame = context.robot.frame_kinematics(context.q, self.frame)
         T_target_frame = self.target.actInv(T_world_frame)
         error: FloatArray = pin.log6(T_target_frame).vector
-        jacobian = pin.Jlog6(T_target_frame) @ J_frame
         if len(self.rows) == 6:
-            return TaskValue(error, jacobian)
-        return TaskValue(error[self.rows], jacobian[self.rows])
+            np.matmul(pin.Jlog6(T_target_frame), J_frame, out=rows.J)
+            rows.e[:] = error
+        else:
+            rows.J[:] = (pin.Jlog6(T_target_frame) @ J_frame)[self.rows]
+            rows.e[:] = error[self.rows]
+        return TaskValue(rows.e, rows.J)
