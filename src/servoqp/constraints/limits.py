@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
 
 from servoqp._validation import FloatArray
+from servoqp.constraints import _kernels
 from servoqp.exceptions import ConfigError
 from servoqp.robot.kinematics import Kinematics, PositionLimits
 from servoqp.tasks.base import ControlContext
@@ -89,13 +89,9 @@ class JointPositionLimits:
         self.gain = float(gain)
         self._gain_lower = self.gain * limits.lower
         self._gain_upper = self.gain * limits.upper
-        self._joints = list(
-            zip(
-                limits.input_indices.tolist(), limits.configuration_indices.tolist(),
-                self._gain_lower.tolist(), self._gain_upper.tolist(), strict=True,
-            )
-        )  # fmt: skip
-        """``(input, configuration index, gain q_min, gain q_max)`` of each limited joint."""
+        self._inputs = np.ascontiguousarray(limits.input_indices, dtype=np.int64)
+        self._coordinates = np.ascontiguousarray(limits.configuration_indices, dtype=np.int64)
+        """Each limited joint's input and configuration index."""
 
     @classmethod
     def from_robot(cls, robot: Kinematics, gain: float = 1.0) -> JointPositionLimits:
@@ -105,18 +101,16 @@ class JointPositionLimits:
     def bounds(self, context: ControlContext) -> Bounds:
         """Bounds on the limited joints' velocities; every other input is free.
 
-        On plain floats: a few joints' bounds cost less so than as numpy operations.
+        ``gain q_min - gain q`` and ``gain q_max - gain q``, joint by joint in one compiled loop
+        (:func:`servoqp.constraints._kernels.joint_bounds`).
         """
         # lb < ub always (q_min < q_max); outside a limit both point back inside.
-        q = context.q.tolist()
-        gain = self.gain
-        lb = [-math.inf] * context.nu
-        ub = [math.inf] * context.nu
-        for u, j, gain_lower, gain_upper in self._joints:
-            gain_q = gain * q[j]
-            lb[u] = gain_lower - gain_q
-            ub[u] = gain_upper - gain_q
-        return Bounds(np.array(lb), np.array(ub))
+        lb, ub = np.empty(context.nu), np.empty(context.nu)
+        _kernels.joint_bounds(
+            _kernels.contiguous(context.q), self._inputs, self._coordinates, self.gain,
+            self._gain_lower, self._gain_upper, lb, ub,
+        )  # fmt: skip
+        return Bounds(lb, ub)
 
 
 @CONSTRAINTS.register("acceleration_bounds")
