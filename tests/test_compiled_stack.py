@@ -344,3 +344,76 @@ def test_a_results_residuals_stay_true_after_the_next_step():
     assert not np.array_equal(stacked.levels[0].A, rows[0][0])  # the buffer was rewritten
     got = [level.task_residual for level in result.levels]
     np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-15)
+
+
+@pytest.fixture(scope="module")
+def panda():
+    from servoqp.robot import RobotModel
+
+    return RobotModel.from_example_robot_data(
+        "panda", locked_joints={"panda_finger_joint1": 0.0, "panda_finger_joint2": 0.0}
+    )
+
+
+@pytest.mark.parametrize("axes", ["all", ["x", "y", "z"], ["rz", "x"]])
+def test_a_frame_task_in_place_is_its_value_bitwise(panda, axes):
+    """FrameTask writes its rows into its place; they are the value it returns alone."""
+    from servoqp.tasks import FrameTask
+
+    q0 = panda.reference_configuration("default")
+    goal = panda.frame_placement(q0 + 0.3, "panda_hand_tcp")
+    task = FrameTask("panda_hand_tcp", goal, axes=axes, gain=2.0)
+    stack = CompiledStack([[task]])
+    for step in range(3):
+        q = q0 + 0.1 * step
+        ((A, b),) = stack.rows(ControlContext.at(panda, q))
+        value = task.evaluate(ControlContext.at(panda, q))
+        np.testing.assert_array_equal(A, value.J)
+        np.testing.assert_array_equal(b, 2.0 * value.e)
+        assert A.shape == (task.row_count(panda.nu), panda.nu)
+
+
+def test_a_constant_jacobian_is_written_once_and_kept(panda, monkeypatch):
+    """The posture's J (read-only, its own data) is scaled into A once; A stays right after."""
+    from servoqp.tasks import PostureTask
+
+    q0 = panda.reference_configuration("default")
+    task = PostureTask(q0, gain=3.0, weight=0.01)
+    stack = CompiledStack([[task]])
+    written = []
+    multiply = np.multiply
+
+    def counting(x, y, out=None):
+        if out is not None and out.ndim == 2:
+            written.append(out.shape)
+        return multiply(x, y, out=out)
+
+    ((A, _),) = stack.rows(ControlContext.at(panda, q0))
+    monkeypatch.setattr(np, "multiply", counting)
+    for step in range(1, 4):
+        q = q0 + 0.05 * step
+        ((A, b),) = stack.rows(ControlContext.at(panda, q))
+        A_ref, b_ref = rows_by_formula([task], ControlContext.at(panda, q))
+        np.testing.assert_array_equal(A, A_ref)
+        np.testing.assert_array_equal(b, b_ref)
+    assert written == []  # never scaled again
+
+
+def test_a_jacobian_that_can_change_is_written_every_step(world):
+    """A task whose J is a writeable array (the same object each step) is copied every step."""
+
+    class Mutable(Task):
+        def __init__(self) -> None:
+            super().__init__(weight=4.0)
+            self.J = np.ones((1, 4))
+
+        def evaluate(self, context):
+            return TaskValue(np.ones(1), self.J)
+
+    task = Mutable()
+    stack = CompiledStack([[task]])
+    q = at(2.0, 5.0, 0.1, 1.4, 0.2)
+    stack.rows(context_at(world, q))
+    task.J[0, 2] = 7.0  # written where it lies: the next step reads it anew
+    ((A, _),) = stack.rows(context_at(world, q))
+    np.testing.assert_array_equal(A, 2.0 * task.J)

@@ -15,6 +15,9 @@ A task writes its step in one of two ways (docs/qp.md, "Adding a task"):
   of :class:`TaskRows` it is handed, which for a task of weight 1 are its rows of the level's
   ``A`` itself.
 
+A ``J`` that cannot change (read-only and its own data, as the posture task's selection of
+the joints' inputs), returned again at a later step, is not written again.
+
 An inactive task (idle, or unevaluable) contributes no rows: the level's ``A`` is the buffer's
 rows up to the last active task, and only where an inactive task lies between active ones are
 the active rows gathered in a new array. The arrays handed on are the buffers: what the QPs
@@ -69,12 +72,15 @@ class _Level:
             places.append(_Place(task, start, stop, scale, TaskRows(J, np.zeros(size)), A, b))
             start = stop
         self.places = places
+        self._held: list[FloatArray | None] = [None] * len(places)
+        """Each place's constant ``J`` already in its rows of ``A`` (see :func:`_constant`)."""
 
     def write(self, context: ControlContext) -> tuple[FloatArray, FloatArray]:
         """Every active task's rows and residuals at this step (see the module docstring)."""
         end = 0
         gaps = False
-        for place in self.places:
+        held = self._held
+        for index, place in enumerate(self.places):
             value = context.value_of(place.task)
             if not value.active:
                 continue
@@ -82,16 +88,20 @@ class _Level:
             end = place.stop
             task, A, b = place.task, place.A, place.b
             J = value.J
-            if J.shape != A.shape:
+            if J is held[index]:  # a constant, in its rows already
+                pass
+            elif J.shape != A.shape:
                 raise ControlError(
                     f"task '{task.name}': {J.shape[0]} rows of {J.shape[1]} columns this step; "
                     f"its stack was compiled for {A.shape[0]} of {A.shape[1]} (a task keeps its "
                     "size; an idle one returns as many rows of zeros)."
                 )
-            if place.scale != 1.0:
-                np.multiply(J, place.scale, out=A)
-            elif J is not place.rows.J:  # the easy way: copied into its place
-                A[...] = J
+            else:
+                if place.scale != 1.0:
+                    np.multiply(J, place.scale, out=A)
+                elif J is not place.rows.J:  # the easy way: copied into its place
+                    A[...] = J
+                held[index] = J if _constant(J) else None
             np.multiply(value.e, task.gain, out=b)
             if value.feedforward is not None:
                 np.add(b, value.feedforward, out=b)
@@ -101,6 +111,14 @@ class _Level:
             return self.A[:end], self.b[:end]
         active = [p for p in self.places if context.value_of(p.task).active]
         return np.concatenate([p.A for p in active]), np.concatenate([p.b for p in active])
+
+
+def _constant(array: FloatArray) -> bool:
+    """Whether ``array`` cannot change: read-only, and its own data (the posture's ``J``).
+
+    Such a ``J``, returned again at a later step (the same object), is not written again.
+    """
+    return not array.flags.writeable and array.base is None
 
 
 class CompiledStack:
