@@ -94,6 +94,24 @@ def test_kkt_conditions_with_bounds(world, solver):
     assert active_seen > 0
 
 
+def test_a_reset_qp_starts_cold_as_its_first_run_did(world):
+    """A warm-started backend starts each step from the last solution; a reset forgets it."""
+    solver = solver_or_skip("proxqp")
+    tasks = [VisualPointsTask(world.interaction, gain=2.0), JointTask("q5", 0.3, gain=1.0)]
+    bounds = Bounds(np.array([-0.05, -0.2, -0.3, -0.1]), np.array([0.05, 0.2, 0.3, 0.1]))
+    qp = WeightedQP(tasks, bounds=bounds, damping=1e-6, solver=solver, refine=False)
+    assert qp.warm_start
+    states = [near_obstacle(np.random.default_rng(72 + i)) for i in range(4)]
+
+    def run():
+        return [qp.solve(context_at(world, q)).qdot.copy() for q in states]
+
+    first = run()
+    assert not np.array_equal(np.array(run()), np.array(first))  # started where it ended
+    qp.reset()
+    np.testing.assert_array_equal(np.array(run()), np.array(first))
+
+
 def test_law_15_through_the_qp_equals_the_closed_form_on_1000_states(world):
     same = Paper15QPConfig(**world.controller.params.model_dump(exclude={"law"}))
     qp_controller = paper15_qp(world.shape, world.interaction, same)

@@ -161,7 +161,9 @@ class TaskStackController:
         self._index = Diagnostics.index_of(self.logged)
 
     def reset(self) -> None:
-        """Forget the last command (acceleration bounds) and the tasks' memories."""
+        """Forget the last command (acceleration bounds, the QP's start), the tasks' memories."""
+        if isinstance(self.qp, WeightedQP):
+            self.qp.reset()
         for constraint in self.acceleration:
             constraint.reset()
         for task in self.tasks:

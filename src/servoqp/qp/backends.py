@@ -8,6 +8,7 @@ the console from compiled code is kept out of servoqp's output (logged at debug 
 
 from __future__ import annotations
 
+import functools
 import logging
 from collections.abc import Mapping
 from types import MappingProxyType
@@ -114,6 +115,18 @@ DAQP_SUCCESS = frozenset({1, 2})
 """DAQP's exit flags for a solution found (optimal; optimal with soft rows relaxed)."""
 
 
+@functools.cache
+def _no_rows(n: int) -> np.ndarray:
+    """An empty ``G`` over ``n`` variables (shared: DAQP reads its buffers, never writes)."""
+    return np.zeros((0, n))
+
+
+@functools.cache
+def _inequalities(count: int) -> np.ndarray:
+    """DAQP's ``sense`` for ``count`` inequality constraints (shared, as :func:`_no_rows`)."""
+    return np.zeros(count, dtype=np.intc)
+
+
 class DaqpProblem:
     """A problem in DAQP's own form, to be solved for one or more linear terms ``q``.
 
@@ -136,7 +149,7 @@ class DaqpProblem:
     ) -> None:
         n = P.shape[0]
         if G is None or h is None or not len(h):
-            G, h = np.zeros((0, n)), None
+            G, h = _no_rows(n), None
         else:
             G = np.ascontiguousarray(G)
         self.bounded = n
@@ -158,7 +171,7 @@ class DaqpProblem:
         self.G = G if _usable(G) else np.array(G, order="C")
         self.upper = upper if upper.flags.writeable else upper.copy()
         self.lower = lower if lower.flags.writeable else lower.copy()
-        self.sense = np.zeros(len(upper), dtype=np.intc)  # every row an inequality
+        self.sense = _inequalities(len(upper))  # every row an inequality
 
     def solve(
         self,

@@ -165,10 +165,15 @@ def gather_hard(
     The intersection of every bound source's bounds (``None`` if there are none), every row
     source's rows stacked (:func:`gather_rows`), and their :class:`HardLayout`.
     """
+    # (the names are the sources', one each: zipped without the check, at every step)
     each_bounds = [source(context) for source in bounds]
+    if not rows:
+        layout = HardLayout(tuple(zip(bound_names, each_bounds, strict=False)), ())
+        return combine_bounds(each_bounds), no_rows(context.nu), layout
     each_rows = [source(context) for source in rows]
+    counts = [0 if r is None else len(r.h) for r in each_rows]
     layout = HardLayout(
-        tuple(zip(bound_names, each_bounds, strict=True)),
-        tuple(zip(row_names, [0 if r is None else len(r.h) for r in each_rows], strict=True)),
+        tuple(zip(bound_names, each_bounds, strict=False)),
+        tuple(zip(row_names, counts, strict=False)),
     )
     return combine_bounds(each_bounds), _stacked(each_rows, context.nu), layout

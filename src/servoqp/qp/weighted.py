@@ -19,7 +19,7 @@ active-set ones (daqp, quadprog), whose bounds are exact; ``paper15-qp`` always 
 (15) is inverted near the singularity of ``J_T``).
 
 With ``warm_start`` each solve starts from the previous step's solution (by default after the
-first-order backends only).
+first-order backends only; a new run, :meth:`WeightedQP.reset`, starts cold).
 """
 
 from __future__ import annotations
@@ -62,7 +62,8 @@ class WeightedQP:
             active bounds, and not for the active-set ones (daqp, quadprog).
         warm_start: Start each solve from the previous step's solution; ``None``: for the
             first-order backends (their iterate), not for the active-set ones (on the problems
-            of ``benchmarks/bench_pink.py`` a warm-started daqp was no faster).
+            of ``benchmarks/bench_pink.py`` a warm-started daqp was no faster, from the previous
+            solution or from the constraints active at it).
     """
 
     def __init__(
@@ -91,8 +92,12 @@ class WeightedQP:
             self.solver not in ACTIVE_SET_BACKENDS if warm_start is None else warm_start
         )
         self._previous: np.ndarray | None = None
-        self._damping_eye: np.ndarray | None = None
+        """The previous step's solution (the start of the next, with ``warm_start``)."""
         self._rows = CompiledStack([self.tasks])
+
+    def reset(self) -> None:
+        """Forget the previous step's solution (a new run starts cold, as the first did)."""
+        self._previous = None
 
     def task_rows(self, context: ControlContext) -> tuple[np.ndarray, np.ndarray]:
         """``(A, b)`` of every active task (the compiled stack's buffers, until the next step).
@@ -162,7 +167,8 @@ class WeightedQP:
         """
         P = A.T @ A
         if self.damping > 0.0:
-            P += self._damping_matrix(len(P))
+            n = len(P)
+            P.reshape(n * n)[:: n + 1] += self.damping  # its diagonal (P is A^T A's, new)
         c = A.T @ b
         bounds, rows, layout = gather_hard(
             self.bound_sources, self.bound_names, self.inequalities, self.hard_names, context
@@ -173,11 +179,6 @@ class WeightedQP:
         ub = bounds.ub if bounds is not None else None
         problem = qpsolvers.Problem(P, c, G, h, None, None, lb, ub)
         return for_backend(problem, self.solver), layout
-
-    def _damping_matrix(self, n: int) -> np.ndarray:
-        if self._damping_eye is None or len(self._damping_eye) != n:
-            self._damping_eye = self.damping * np.eye(n)
-        return self._damping_eye
 
     def solve(self, context: ControlContext) -> QPResult:
         """Build and solve; on failure, zeros with the reason and the problem attached."""
