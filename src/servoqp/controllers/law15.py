@@ -12,7 +12,7 @@ with ``J_mu = mu'(d) J_d``; ``mu`` rises from 0 on ``xi_+`` to 1 on ``xi_0``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -31,8 +31,7 @@ J_Q5 = np.array([0.0, 0.0, 0.0, 1.0])
 """``J_q5`` of eq. (11)."""
 
 
-@dataclass(frozen=True)
-class Law15Terms:
+class Law15Terms(NamedTuple):
     """The terms of (10)-(15) at one instant, for logging and for tests.
 
     ``J_VS``, ``J_AV``, ``e_VS`` and ``e_AV`` share their first three rows (``C L_red J_arm``

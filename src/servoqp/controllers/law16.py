@@ -14,7 +14,7 @@ blended by (9) with ``mu`` from 0 on ``xi_0`` to 1 on ``xi_-``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -33,8 +33,7 @@ def arm_target(params: Law16Config) -> tuple[float, float]:
     return math.radians(params.q1_star_deg), math.radians(params.q5_star_deg)
 
 
-@dataclass(frozen=True)
-class Law16Terms:
+class Law16Terms(NamedTuple):
     """The terms of (16) and (9) at one instant.
 
     Attributes:

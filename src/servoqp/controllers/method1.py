@@ -32,8 +32,7 @@ Choices where the text is open (docs/reproduction.md):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -52,8 +51,7 @@ _BAR_FACTOR = {"bisector": 0.5, "printed": 1.0}
 ``printed``, ``(1 - exp(-t)) x``. The choice is discussed in docs/reproduction.md, ambiguities."""
 
 
-@dataclass(frozen=True)
-class PanTerms:
+class PanTerms(NamedTuple):
     """The terms of (3)-(8) at one instant.
 
     Attributes:

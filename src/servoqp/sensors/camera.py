@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
@@ -112,9 +113,8 @@ class CameraIntrinsics:
         return (x_min <= X) & (x_max >= X) & (y_min <= Y) & (y_max >= Y)
 
 
-@dataclass(frozen=True)
-class Projection:
-    """Projection of the target points into the camera.
+class Projection(NamedTuple):
+    """Projection of the target points into the camera (an immutable record, built every step).
 
     Attributes:
         s: Normalised image coordinates ``(X1, Y1, ..., Xn, Yn)`` (2n,), dimensionless.

@@ -19,8 +19,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
-from typing import Literal
+from dataclasses import dataclass
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 
@@ -183,9 +183,8 @@ class ConvexPolygon:
 Obstacle = Circle | ConvexPolygon
 
 
-@dataclass(frozen=True)
-class LaserScan:
-    """One scan.
+class LaserScan(NamedTuple):
+    """One scan (an immutable record, built every step).
 
     Attributes:
         angles: Beam angles in the laser frame (m,), rad, increasing.
@@ -311,9 +310,23 @@ class LaserScanner:
         )
 
 
-@dataclass(frozen=True)
-class ObstacleMeasurement:
+class _ObstacleFields(NamedTuple):
+    d: float
+    alpha: float
+    chi: float
+    side: int
+    closest_point: FloatArray
+    normal: FloatArray
+    tangent: FloatArray
+    reference_point: FloatArray
+    n_points: int
+    jacobian: FloatArray | None = None
+
+
+class ObstacleMeasurement(_ObstacleFields):
     """``(d, alpha, chi)`` of the closest obstacle, and the geometry behind them (base frame).
+
+    An immutable record, built for every obstacle at every step.
 
     Attributes:
         d: Distance from the reference point ``P`` to the closest point ``Q``, m.
@@ -330,17 +343,10 @@ class ObstacleMeasurement:
             paper robot, whose ``J_d`` is eq. (13)'s closed form.
     """
 
-    d: float
-    alpha: float
-    chi: float
-    side: int
-    closest_point: FloatArray
-    normal: FloatArray
-    tangent: FloatArray
-    reference_point: FloatArray
-    n_points: int
-    jacobian: FloatArray | None = None
-    detected: Literal[True] = field(default=True, init=False)
+    __slots__ = ()
+
+    detected: ClassVar[Literal[True]] = True
+    """An obstacle was seen (:class:`NoObstacle`'s is ``False``)."""
 
     def distance_jacobian(self) -> FloatArray:
         """``J_d``: ``ddot = J_d qdot`` over the robot's inputs.
@@ -360,18 +366,22 @@ class ObstacleMeasurement:
         return np.array([side * sa, side * (-px * ca - py * sa), 0.0, 0.0])
 
 
-@dataclass(frozen=True)
-class NoObstacle:
-    """No echo within range: no obstacle to avoid.
+class _NoObstacleFields(NamedTuple):
+    max_range: float
+
+
+class NoObstacle(_NoObstacleFields):
+    """No echo within range: no obstacle to avoid (an immutable record).
 
     Attributes:
         max_range: The scanner's maximum range, m; every obstacle is farther than this.
         d: ``inf``: compare with envelopes as usual (never NaN).
     """
 
-    max_range: float
-    d: float = field(default=math.inf, init=False)
-    detected: Literal[False] = field(default=False, init=False)
+    __slots__ = ()
+
+    d: ClassVar[float] = math.inf
+    detected: ClassVar[Literal[False]] = False
 
 
 ObstacleReading = ObstacleMeasurement | NoObstacle
@@ -519,7 +529,7 @@ class ObstacleExtractor:
         hit[dropped] = False
         ranges = scan.ranges.copy()
         ranges[dropped] = scan.max_range
-        return replace(scan, hit=hit, ranges=ranges)
+        return scan._replace(hit=hit, ranges=ranges)
 
     def measure_all(
         self, scan: LaserScan, reference_point: VectorLike = (0.0, 0.0)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -16,9 +16,8 @@ DistanceReference = str
 (sec. 4) or ``O0`` (sec. 5); a laser of a scenario has one, ``P``."""
 
 
-@dataclass(frozen=True)
-class Measurements:
-    """What a controller knows at one control step.
+class Measurements(NamedTuple):
+    """What a controller knows at one control step (an immutable record, built every step).
 
     Attributes:
         t: Time since the start, s.

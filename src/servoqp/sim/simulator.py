@@ -17,7 +17,7 @@ import tempfile
 import time
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
@@ -468,7 +468,7 @@ class Simulator:
             fault = measurements.fault or self._not_finite(measurements)
             if fault:  # no data: the controller is not asked; the command holds and decays
                 if fault != measurements.fault:
-                    measurements = replace(measurements, fault=fault)
+                    measurements = measurements._replace(fault=fault)
                 faults[fault] = faults.get(fault, 0) + 1
                 missing = missing + 1
                 command = Command(qdot=previous * hold, phase="fault")
