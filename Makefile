@@ -19,7 +19,7 @@ LOCKED  = $(PY) -m pip install --quiet --require-hashes --no-deps -r
 PROJECT = $(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 # The sensors' and the cascade's compiled loops, compiled once here and cached (not in each run's
 # first seconds; the cascade's compile for their one signature when imported).
-COMPILE = $(PY) -c "import servoqp.qp._kernels, servoqp.constraints._kernels; from servoqp.sensors._kernels import compile_all; compile_all()"
+COMPILE = $(PY) -c "import servoqp.qp._kernels, servoqp.constraints._kernels, servoqp.controllers._kernels; from servoqp.sensors._kernels import compile_all; compile_all()"
 
 .PHONY: run test lint format install lock test-latest clean
 

@@ -19,6 +19,17 @@ VectorLike = ArrayLike
 """Anything ``numpy.asarray`` turns into a vector (what servoqp accepts)."""
 
 
+def contiguous(array: NDArray[Any]) -> FloatArray:
+    """``array`` as a compiled loop takes it: float64, C-contiguous, writeable (copied if not).
+
+    (Checked, not converted, where it already is: the arrays a step makes are.)
+    """
+    flags = array.flags
+    if array.dtype is _FLOAT64 and flags.c_contiguous and flags.writeable:
+        return array
+    return np.array(array, dtype=np.float64, order="C")
+
+
 def all_finite(vector: NDArray[np.float64]) -> bool:
     """Whether every entry of a float vector is finite.
 

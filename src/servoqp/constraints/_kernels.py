@@ -12,16 +12,6 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-_FLOAT64 = np.dtype(np.float64)
-
-
-def contiguous(array: np.ndarray) -> np.ndarray:
-    """``array`` as the loops take it: float64, C-contiguous, writeable (copied only if not)."""
-    flags = array.flags
-    if array.dtype is _FLOAT64 and flags.c_contiguous and flags.writeable:
-        return array
-    return np.array(array, dtype=np.float64, order="C")
-
 
 @njit("void(f8[::1], i8[::1], i8[::1], f8, f8[::1], f8[::1], f8[::1], f8[::1])", cache=True)
 def joint_bounds(

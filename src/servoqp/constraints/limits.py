@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from servoqp._validation import FloatArray
+from servoqp._validation import FloatArray, contiguous
 from servoqp.constraints import _kernels
 from servoqp.exceptions import ConfigError
 from servoqp.robot.kinematics import Kinematics, PositionLimits
@@ -107,7 +107,7 @@ class JointPositionLimits:
         # lb < ub always (q_min < q_max); outside a limit both point back inside.
         lb, ub = np.empty(context.nu), np.empty(context.nu)
         _kernels.joint_bounds(
-            _kernels.contiguous(context.q), self._inputs, self._coordinates, self.gain,
+            contiguous(context.q), self._inputs, self._coordinates, self.gain,
             self._gain_lower, self._gain_upper, lb, ub,
         )  # fmt: skip
         return Bounds(lb, ub)

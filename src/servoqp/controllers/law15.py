@@ -16,10 +16,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from servoqp._lapack import solve_det
-from servoqp._validation import FloatArray
+from servoqp._validation import FloatArray, contiguous
 from servoqp.blending import Smoothstep
 from servoqp.config.schema import Law15Config
+from servoqp.controllers import _kernels
 from servoqp.controllers.base import Command, blend_phase
 from servoqp.exceptions import ControlError
 from servoqp.robot import PaperShape
@@ -108,32 +108,25 @@ def law15_terms(
         ControlError: if ``J_T`` is singular.
     """
     e_vs_last = q5 - math.radians(params.q5_star_deg)
-    J_T = np.empty((4, 4))
-    J_T[:3] = CLJ
-    e_prime = np.empty(4)
-    e_prime[:3] = e
+    seen = isinstance(obstacle, ObstacleMeasurement)
     if isinstance(obstacle, ObstacleMeasurement):
         J_d = obstacle.distance_jacobian()
         e_av_last = obstacle.d - params.d0
         mu = mu_of_d(obstacle.d)
         dmu = mu_of_d.derivative(obstacle.d)
         J_mu = dmu * J_d
-        # Last rows: e_AV - e_VS = [0, 0, 0, (d - d0) - (q5 - q5*)], so (15) changes only there;
-        # J_d = [j0, j1, 0, 0] and J_q5 = [0, 0, 0, 1].
-        k = mu + (e_av_last - e_vs_last) * dmu
-        J_T[3] = (k * float(J_d[0]), k * float(J_d[1]), 0.0, 1.0 - mu)
-        e_prime[3] = (1.0 - mu) * e_vs_last + mu * e_av_last
+        j0, j1 = J_d[:2].tolist()  # J_d = [j0, j1, 0, 0] and J_q5 = [0, 0, 0, 1]
     else:
-        J_d, e_av_last, mu, J_mu = J_Q5, e_vs_last, 0.0, np.zeros(4)
-        J_T[3] = J_Q5
-        e_prime[3] = e_vs_last
-    try:
-        x, det_JT = solve_det(J_T, e_prime)
-    except np.linalg.LinAlgError as exc:
-        raise ControlError(f"law (15): J_T is singular (mu = {mu:.3f}).") from exc
-    return Law15Terms(
-        e, CLJ, e_vs_last, e_av_last, J_d, J_mu, mu, e_prime, J_T, det_JT, -params.lam * x
-    )
+        J_d, e_av_last, mu, dmu, J_mu = J_Q5, e_vs_last, 0.0, 0.0, np.zeros(4)
+        j0 = j1 = 0.0
+    J_T, e_prime, qdot = np.empty((4, 4)), np.empty(4), np.empty(4)
+    det_JT = _kernels.law15(
+        contiguous(CLJ), contiguous(e), e_vs_last, seen, e_av_last, j0, j1, mu, dmu,
+        params.lam, J_T, e_prime, np.empty((4, 4)), qdot,
+    )  # fmt: skip
+    if math.isnan(det_JT):
+        raise ControlError(f"law (15): J_T is singular (mu = {mu:.3f}).")
+    return Law15Terms(e, CLJ, e_vs_last, e_av_last, J_d, J_mu, mu, e_prime, J_T, det_JT, qdot)
 
 
 class MixedTaskController:

@@ -1,0 +1,138 @@
+"""The closed-form laws' arithmetic on a step's few numbers, compiled (numba).
+
+:mod:`servoqp.controllers.law15` states what :func:`law15` computes and calls it. The square
+solve is an LU factorisation with partial pivoting, left-looking (each column updated by the
+columns before it, then its pivot chosen and the column below scaled by the pivot's reciprocal),
+each product summed from left to right, and the substitutions column by column: a fixed order of
+operations, the same on every machine (on the development machine it is LAPACK's ``dgesv``'s,
+bitwise, as its tests show). The determinant is numpy's formula on the factors, ``sign exp(sum
+log |u_ii|)``. The functions take arrays and scalars only and check nothing; each is compiled
+for its one signature when this module is first imported, and cached beside this file
+(``cache=True``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit("f8(f8[:, ::1], f8[::1], f8[::1])", cache=True)
+def solve_det(
+    lu: np.ndarray, x: np.ndarray, b: np.ndarray
+) -> float:  # pragma: no cover - compiled
+    """Solve ``A x = b`` in place: ``lu`` holds ``A`` on entry, its LU factors on return.
+
+    Returns:
+        ``det(A)``, or NaN where a pivot is zero (``A`` singular: ``x`` is then undefined).
+    """
+    n = lu.shape[0]
+    pivots = np.empty(n, dtype=np.int64)
+    for j in range(n):
+        for i in range(j):  # the rows swapped so far, in this column
+            p = pivots[i]
+            if p != i:
+                lu[i, j], lu[p, j] = lu[p, j], lu[i, j]
+        for i in range(1, j):  # the unit lower factor's solve on the column's upper part
+            total = 0.0
+            for k in range(i):
+                total += lu[i, k] * lu[k, j]
+            lu[i, j] -= total
+        for i in range(j, n):  # the column's lower part, less the columns before it
+            total = 0.0
+            for k in range(j):
+                total += lu[i, k] * lu[k, j]
+            lu[i, j] -= total
+        p = j
+        largest = abs(lu[j, j])
+        for i in range(j + 1, n):
+            if abs(lu[i, j]) > largest:
+                largest = abs(lu[i, j])
+                p = i
+        pivots[j] = p
+        pivot = lu[p, j]
+        if pivot == 0.0:
+            return math.nan
+        if p != j:
+            for k in range(j + 1):
+                lu[j, k], lu[p, k] = lu[p, k], lu[j, k]
+        reciprocal = 1.0 / pivot
+        for i in range(j + 1, n):
+            lu[i, j] *= reciprocal
+    for i in range(n):
+        x[i] = b[i]
+    for i in range(n):
+        p = pivots[i]
+        if p != i:
+            x[i], x[p] = x[p], x[i]
+    for k in range(n):  # L y = P b, column by column
+        for i in range(k + 1, n):
+            x[i] -= x[k] * lu[i, k]
+    for k in range(n - 1, -1, -1):  # U x = y, column by column
+        x[k] /= lu[k, k]
+        for i in range(k):
+            x[i] -= x[k] * lu[i, k]
+    swaps = 0
+    for i in range(n):
+        if pivots[i] != i:
+            swaps += 1
+    sign = -1.0 if swaps % 2 else 1.0
+    log_det = 0.0
+    for i in range(n):
+        u = lu[i, i]
+        if u < 0.0:
+            sign, u = -sign, -u
+        log_det += math.log(u)
+    return sign * math.exp(log_det)
+
+
+@njit(
+    "f8(f8[:, ::1], f8[::1], f8, b1, f8, f8, f8, f8, f8, f8, f8[:, ::1], f8[::1], f8[:, ::1],"
+    " f8[::1])",
+    cache=True,
+)
+def law15(
+    CLJ: np.ndarray,
+    e: np.ndarray,
+    e_vs_last: float,
+    seen: bool,
+    e_av_last: float,
+    j0: float,
+    j1: float,
+    mu: float,
+    dmu: float,
+    lam: float,
+    J_T: np.ndarray,
+    e_prime: np.ndarray,
+    lu: np.ndarray,
+    qdot: np.ndarray,
+) -> float:  # pragma: no cover - compiled
+    """Law (15): ``J_T`` and ``e'`` into ``J_T`` and ``e_prime``, the command into ``qdot``.
+
+    ``seen``: an obstacle measured, its ``J_d = [j0, j1, 0, 0]``; else the last rows are
+    ``J_q5`` and ``q5 - q5*``. ``lu`` is work space (4x4).
+
+    Returns:
+        ``det(J_T)``, NaN where ``J_T`` is singular (``qdot`` then undefined).
+    """
+    for i in range(3):
+        for j in range(4):
+            J_T[i, j] = CLJ[i, j]
+        e_prime[i] = e[i]
+    if seen:
+        # e_AV - e_VS = [0, 0, 0, (d - d0) - (q5 - q5*)]: (15) changes only in the last row
+        k = mu + (e_av_last - e_vs_last) * dmu
+        J_T[3, 0], J_T[3, 1], J_T[3, 2], J_T[3, 3] = k * j0, k * j1, 0.0, 1.0 - mu
+        e_prime[3] = (1.0 - mu) * e_vs_last + mu * e_av_last
+    else:
+        J_T[3, 0], J_T[3, 1], J_T[3, 2], J_T[3, 3] = 0.0, 0.0, 0.0, 1.0
+        e_prime[3] = e_vs_last
+    for i in range(4):
+        for j in range(4):
+            lu[i, j] = J_T[i, j]
+    det = solve_det(lu, qdot, e_prime)
+    for i in range(4):
+        qdot[i] = -lam * qdot[i]
+    return det
