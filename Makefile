@@ -17,8 +17,9 @@ LATEST := .venv-latest
 LOCKED  = $(PY) -m pip install --quiet --require-hashes --no-deps -r
 # The package itself, editable, built by the locked setuptools.
 PROJECT = $(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
-# The sensors' and the cascade's compiled loops, compiled once here and cached (not in each run's
-# first seconds; the cascade's compile for their one signature when imported).
+# The compiled loops (the sensors', the cascade's, the joint bounds', law (15)'s), compiled once
+# here and cached (not in each run's first seconds; all but the sensors' compile for their one
+# signature when imported).
 COMPILE = $(PY) -c "import servoqp.qp._kernels, servoqp.constraints._kernels, servoqp.controllers._kernels; from servoqp.sensors._kernels import compile_all; compile_all()"
 
 .PHONY: run test lint format install lock test-latest clean
