@@ -600,11 +600,8 @@ class RobotModel:
         self._placements(q)
         pose = self._planar_poses.get(frame_id)
         if pose is None:
-            placement = self._oMf[frame_id]
-            (x, y, _), ((c, *_), (s, *_), _) = (
-                placement.translation.tolist(),
-                placement.rotation.tolist(),
-            )
+            # one conversion of the placement (its 4x4 matrix) instead of two
+            (c, _, _, x), (s, _, _, y), _, _ = self._oMf[frame_id].homogeneous.tolist()
             pose = self._planar_poses[frame_id] = (x, y, math.atan2(s, c))
         return pose
 

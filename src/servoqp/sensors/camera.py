@@ -119,19 +119,22 @@ class Projection(NamedTuple):
     Attributes:
         s: Normalised image coordinates ``(X1, Y1, ..., Xn, Yn)`` (2n,), dimensionless.
         depths: Depths ``Z_i`` along ``z_c`` (n,), m.
-        in_front: Per point, ``Z_i > 0``.
         in_image: Per point, inside the image (and in front of the camera).
     """
 
     s: FloatArray
     depths: FloatArray
-    in_front: np.ndarray
     in_image: np.ndarray
+
+    @property
+    def in_front(self) -> np.ndarray:
+        """Per point, ``Z_i > 0``."""
+        return self.depths > 0.0
 
     @property
     def visible(self) -> bool:
         """Whether every point is in front of the camera and inside the image."""
-        return bool(np.logical_and.reduce(self.in_image))
+        return all(self.in_image.tolist())  # (a few points: no numpy reduction)
 
 
 @dataclass(frozen=True)
@@ -220,4 +223,4 @@ class Camera:
             raise SensorConfigError(
                 "A target point lies in the camera's focal plane (depth 0 m); it has no image."
             )
-        return Projection(s=s, depths=depths, in_front=depths > 0.0, in_image=in_image)
+        return Projection(s, depths, in_image)
