@@ -22,6 +22,7 @@ from servoqp.campaigns.campaign import plan
 from servoqp.campaigns.runs import run_job
 from servoqp.campaigns.spec import load_campaign
 from servoqp.config.loader import scenario_from_mapping
+from servoqp.exceptions import ServoqpError
 
 
 def main() -> None:
@@ -36,7 +37,10 @@ def main() -> None:
     if not 1 <= args.workers <= 64:
         parser.error(f"--workers is 1 to 64, got {args.workers}")
 
-    spec, base = load_campaign(args.campaign)
+    try:
+        spec, base = load_campaign(args.campaign)
+    except ServoqpError as exc:  # a name or file that is not a campaign: said, not a traceback
+        parser.error(str(exc))
     if args.controller not in spec.controllers:
         parser.error(
             f"--controller {args.controller!r} is not one of the campaign's: "
