@@ -417,3 +417,43 @@ def test_a_jacobian_that_can_change_is_written_every_step(world):
     task.J[0, 2] = 7.0  # written where it lies: the next step reads it anew
     ((A, _),) = stack.rows(context_at(world, q))
     np.testing.assert_array_equal(A, 2.0 * task.J)
+
+
+def test_the_compiled_decomposition_and_least_norm_point_are_the_two_calls_bitwise():
+    """``SingularValues.with_least_norm``: the SVD, rank and least-norm point of the two calls.
+
+    Every shape up to 32 x 47 whose smaller side is at most ``SVD_SIZE``, scaled, rank-deficient,
+    damped or not; above it the two calls themselves are used.
+    """
+    from servoqp.qp.least_squares import SingularValues
+
+    rng = np.random.default_rng(16)
+    for rows in range(1, 33):
+        for cols in range(2, 48):
+            if min(rows, cols) > _kernels.SVD_SIZE:
+                continue
+            M = rng.standard_normal((rows, cols)) * 10.0 ** rng.uniform(-3, 3)
+            if rows > 1 and (rows + cols) % 3 == 0:
+                M[0] = 0.5 * M[1]  # rank-deficient
+            c = rng.standard_normal(rows)
+            damping = 0.0 if (rows + cols) % 2 else 1e-3
+            fast, z = SingularValues.with_least_norm(M, c, damping)
+            slow = SingularValues(M)
+            assert fast.rank == slow.rank
+            for name in ("u", "sigma", "vt"):
+                np.testing.assert_array_equal(getattr(fast, name), getattr(slow, name))
+                assert (
+                    getattr(fast, name).flags.f_contiguous
+                    == getattr(slow, name).flags.f_contiguous
+                )
+            np.testing.assert_array_equal(z, slow.least_norm(c, damping))
+
+
+def test_a_large_decomposition_is_left_to_the_two_calls(monkeypatch):
+    from servoqp.qp.least_squares import SingularValues
+
+    monkeypatch.setattr(_kernels, "svd_least_norm", None)  # would fail if called
+    M = np.random.default_rng(17).standard_normal((20, 40))
+    svd, z = SingularValues.with_least_norm(M, np.ones(20))
+    np.testing.assert_array_equal(z, SingularValues(M).least_norm(np.ones(20)))
+    assert svd.rank == 20
