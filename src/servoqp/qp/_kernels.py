@@ -13,11 +13,9 @@ cached beside this file (``cache=True``): an installation compiles them once.
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 from numba import njit
-from numba.core.errors import NumbaPerformanceWarning
 
 SMALL = 32
 """Below this many entries a matrix's products are summed here; from it on, by numpy."""
@@ -292,43 +290,3 @@ def rows_met(
         if h[i] - g <= tolerance * (1.0 + abs(g)):
             met += 1
     return float(met)
-
-
-SVD_SIZE = 16
-"""The compiled decomposition serves matrices whose smaller side is at most this: there it is
-scipy's ``dgesdd`` to the last bit (numba calls the same LAPACK; proved on every shape of up to
-32 x 47 with that side, ``tests/test_compiled_stack.py``); on both sides above about 33 the
-routine's blocked path, which depends on its work space, may round otherwise."""
-
-
-def _svd_least_norm(
-    matrix: np.ndarray, c: np.ndarray, damping: float, tolerance: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, int, np.ndarray]:  # pragma: no cover - compiled
-    """``matrix``'s full SVD, its rank and the least-norm minimiser of its least squares.
-
-    The minimiser of ``||matrix z + c||^2 + damping ||z||^2``:
-    :class:`servoqp.qp.least_squares.SingularValues` and its ``least_norm`` in one call, in
-    their order of operations: the rank counts the singular values above ``tolerance max(1,
-    sigma_max)``; ``z = (w * (c u_r)) v_r`` with ``w = -1 / sigma`` (``sigma / -(sigma^2 +
-    damping)`` when damped), each vector-matrix product as numpy's (the transposed matrix by a
-    one-column one, which numba hands to the BLAS as numpy does).
-
-    Raises:
-        numpy.linalg.LinAlgError: where the decomposition does not converge.
-    """
-    k = matrix.shape[0]
-    u, sigma, vt = np.linalg.svd(matrix, full_matrices=True)
-    cut = tolerance * (sigma[0] if sigma[0] > 1.0 else 1.0)
-    rank = len(sigma)
-    while rank and sigma[rank - 1] <= cut:
-        rank -= 1
-    top = sigma[:rank]
-    weights = top / -(top * top + damping) if damping else -1.0 / top
-    along = (u[:, :rank].T @ c.reshape(k, 1)).ravel()
-    z = (vt[:rank].T @ (weights * along).reshape(rank, 1)).ravel()
-    return u, sigma, vt, rank, z
-
-
-with warnings.catch_warnings():  # its products on strided views are numpy's order, on purpose
-    warnings.simplefilter("ignore", NumbaPerformanceWarning)
-    svd_least_norm = njit("(f8[:, ::1], f8[::1], f8, f8)", cache=True)(_svd_least_norm)

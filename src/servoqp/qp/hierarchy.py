@@ -685,11 +685,10 @@ class HierarchicalQP:
             residual = A @ x_p + b
             # One SVD of the level's rows: what it leaves free, and its least-norm point (which
             # a level of one variable, solved in closed form, does not need).
+            svd = SingularValues(AN)
             unconstrained = None
             if r + m > 1:
-                svd, unconstrained = SingularValues.with_least_norm(AN, residual, self.damping)
-            else:
-                svd = SingularValues(AN)
+                unconstrained = svd.least_norm(residual, self.damping)
             if unconstrained is not None and m == 0 and stage.admits(x_p, unconstrained):
                 y = unconstrained  # it meets every row: the level's minimiser, no QP to solve
             else:

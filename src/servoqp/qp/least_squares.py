@@ -30,8 +30,7 @@ import numpy as np
 import qpsolvers
 from scipy.linalg import lapack
 
-from servoqp._validation import FloatArray, contiguous
-from servoqp.qp import _kernels
+from servoqp._validation import FloatArray
 from servoqp.qp.backends import BackendSolution, DaqpProblem, for_backend, solve_problem
 
 RANK_TOLERANCE = 1e-10
@@ -187,31 +186,6 @@ class SingularValues:
         while rank and values[rank - 1] <= cut:
             rank -= 1
         self.rank = rank
-
-    @classmethod
-    def with_least_norm(
-        cls, matrix: FloatArray, c: FloatArray, damping: float = 0.0
-    ) -> tuple[SingularValues, FloatArray]:
-        """The decomposition of ``matrix`` and its :meth:`least_norm` point for ``c``, at once.
-
-        One compiled call (:func:`servoqp.qp._kernels.svd_least_norm`, the same numbers to the
-        last bit) where ``matrix`` has two columns or more and its smaller side at most
-        :data:`~servoqp.qp._kernels.SVD_SIZE`; the two calls otherwise.
-        """
-        rows, cols = matrix.shape
-        if rows and cols > 1 and min(rows, cols) <= _kernels.SVD_SIZE:
-            try:
-                u, sigma, vt, rank, z = _kernels.svd_least_norm(
-                    contiguous(matrix), contiguous(c), damping, RANK_TOLERANCE
-                )
-            except np.linalg.LinAlgError:  # not converged: the driver of __init__ decides
-                pass
-            else:
-                svd = cls.__new__(cls)
-                svd.u, svd.sigma, svd.vt, svd.rank = u, sigma, vt, rank
-                return svd, z
-        svd = cls(matrix)
-        return svd, svd.least_norm(c, damping)
 
     def null_space(self) -> FloatArray:
         """An orthonormal basis (as columns) of the matrix's null space."""
