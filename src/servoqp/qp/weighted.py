@@ -167,8 +167,7 @@ class WeightedQP:
         """
         P = A.T @ A
         if self.damping > 0.0:
-            n = len(P)
-            P.reshape(n * n)[:: n + 1] += self.damping  # its diagonal (P is A^T A's, new)
+            P.flat[:: len(P) + 1] += self.damping  # its diagonal, in place (P is new)
         c = A.T @ b
         bounds, rows, layout = gather_hard(
             self.bound_sources, self.bound_names, self.inequalities, self.hard_names, context
