@@ -53,3 +53,18 @@ def test_a_configuration_that_is_a_strided_view_is_read_right(talos):
     bounds = limits.bounds(context)
     np.testing.assert_array_equal(bounds.lb, expected[0])
     np.testing.assert_array_equal(bounds.ub, expected[1])
+
+
+def test_limits_of_another_robot_are_refused_by_joint_not_read_out_of_range(talos):
+    from servoqp.exceptions import ConfigError
+
+    panda = RobotModel.from_example_robot_data(
+        "panda", locked_joints={"panda_finger_joint1": 0.0, "panda_finger_joint2": 0.0}
+    )
+    limits = JointPositionLimits.from_robot(talos)
+    context = ControlContext.at(panda, panda.reference_configuration("default"))
+    with pytest.raises(
+        ConfigError,
+        match=r"joint limits: .* is input \d+, coordinate \d+; this robot has 7 inputs",
+    ):
+        limits.bounds(context)

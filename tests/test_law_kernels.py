@@ -67,3 +67,17 @@ def test_law_15s_kernel_is_its_equations():
         np.testing.assert_allclose(e_prime, np.append(e, e_last), atol=1e-15)
         np.testing.assert_allclose(qdot, -lam * np.linalg.solve(J_T, e_prime), atol=1e-12)
         assert det == pytest.approx(np.linalg.det(J_T), rel=1e-12)
+
+
+def test_law_15_refuses_rows_of_another_size():
+    """The compiled call reads 3 x 4 and 3 entries: any other size is said, not read past."""
+    from servoqp.blending import Smoothstep
+    from servoqp.config.schema import Law15Config
+    from servoqp.controllers.law15 import law15_terms
+    from servoqp.exceptions import ControlError
+    from servoqp.sensors.laser import NoObstacle
+
+    params = Law15Config()
+    with pytest.raises(ControlError, match=r"C L J must be 3 x 4 and e of 3.*\(3, 5\)"):
+        law15_terms(e=np.zeros(3), CLJ=np.zeros((3, 5)), q5=0.0, obstacle=NoObstacle(10.0),
+                    params=params, mu_of_d=Smoothstep(params.d_plus, params.d0))  # fmt: skip

@@ -92,6 +92,8 @@ class JointPositionLimits:
         self._inputs = np.ascontiguousarray(limits.input_indices, dtype=np.int64)
         self._coordinates = np.ascontiguousarray(limits.configuration_indices, dtype=np.int64)
         """Each limited joint's input and configuration index."""
+        self._sizes = (-1, -1)
+        """The ``(nu, nq)`` its indices were last checked against."""
 
     @classmethod
     def from_robot(cls, robot: Kinematics, gain: float = 1.0) -> JointPositionLimits:
@@ -105,12 +107,32 @@ class JointPositionLimits:
         (:func:`servoqp.constraints._kernels.joint_bounds`).
         """
         # lb < ub always (q_min < q_max); outside a limit both point back inside.
-        lb, ub = np.empty(context.nu), np.empty(context.nu)
+        nu, q = context.nu, contiguous(context.q)
+        if (nu, len(q)) != self._sizes:  # the compiled loop reads these indices unchecked
+            self._check_sizes(nu, len(q))
+        lb, ub = np.empty(nu), np.empty(nu)
         _kernels.joint_bounds(
-            contiguous(context.q), self._inputs, self._coordinates, self.gain,
-            self._gain_lower, self._gain_upper, lb, ub,
+            q, self._inputs, self._coordinates, self.gain, self._gain_lower, self._gain_upper, lb,
+            ub,
         )  # fmt: skip
         return Bounds(lb, ub)
+
+    def _check_sizes(self, nu: int, nq: int) -> None:
+        """Refuse a robot whose inputs or configuration the limits' joints do not index.
+
+        Raises:
+            ConfigError: naming the first joint out of range and the robot's sizes.
+        """
+        for i, (u, j) in enumerate(zip(self._inputs.tolist(), self._coordinates.tolist(),
+                                       strict=True)):  # fmt: skip
+            if not (0 <= u < nu and 0 <= j < nq):
+                names = self.limits.names
+                name = names[i] if i < len(names) else f"joint {i}"
+                raise ConfigError(
+                    f"joint limits: {name} is input {u}, coordinate {j}; this robot has {nu} "
+                    f"inputs and {nq} coordinates (limits read from another robot?)."
+                )
+        self._sizes = (nu, nq)
 
 
 @CONSTRAINTS.register("acceleration_bounds")

@@ -107,6 +107,11 @@ def law15_terms(
     Raises:
         ControlError: if ``J_T`` is singular.
     """
+    if CLJ.shape != (3, 4) or e.shape != (3,):  # the compiled call reads these sizes
+        raise ControlError(
+            f"law (15): C L J must be 3 x 4 and e of 3 (the paper's inputs v, omega, q1dot, "
+            f"q5dot), got {CLJ.shape} and {e.shape}."
+        )
     e_vs_last = q5 - math.radians(params.q5_star_deg)
     seen = isinstance(obstacle, ObstacleMeasurement)
     if isinstance(obstacle, ObstacleMeasurement):
