@@ -53,9 +53,7 @@ def test_law_15s_kernel_is_its_equations():
         CLJ, e = rng.normal(size=(3, 4)), rng.normal(size=3)
         e_vs, e_av, j0, j1, mu, dmu, lam = rng.normal(size=7)
         J_T, e_prime, qdot = np.empty((4, 4)), np.empty(4), np.empty(4)
-        det = _kernels.law15(
-            CLJ, e, e_vs, seen, e_av, j0, j1, mu, dmu, lam, J_T, e_prime, np.empty((4, 4)), qdot
-        )
+        det = _kernels.law15(CLJ, e, e_vs, seen, e_av, j0, j1, mu, dmu, lam, J_T, e_prime, qdot)
         J_d = np.array([j0, j1, 0.0, 0.0]) if seen else np.array([0.0, 0.0, 0.0, 1.0])
         J_q5 = np.array([0.0, 0.0, 0.0, 1.0])
         if seen:

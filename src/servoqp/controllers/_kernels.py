@@ -89,8 +89,7 @@ def solve_det(
 
 
 @njit(
-    "f8(f8[:, ::1], f8[::1], f8, b1, f8, f8, f8, f8, f8, f8, f8[:, ::1], f8[::1], f8[:, ::1],"
-    " f8[::1])",
+    "f8(f8[:, ::1], f8[::1], f8, b1, f8, f8, f8, f8, f8, f8, f8[:, ::1], f8[::1], f8[::1])",
     cache=True,
 )
 def law15(
@@ -106,13 +105,12 @@ def law15(
     lam: float,
     J_T: np.ndarray,
     e_prime: np.ndarray,
-    lu: np.ndarray,
     qdot: np.ndarray,
 ) -> float:  # pragma: no cover - compiled
     """Law (15): ``J_T`` and ``e'`` into ``J_T`` and ``e_prime``, the command into ``qdot``.
 
     ``seen``: an obstacle measured, its ``J_d = [j0, j1, 0, 0]``; else the last rows are
-    ``J_q5`` and ``q5 - q5*``. ``lu`` is work space (4x4).
+    ``J_q5`` and ``q5 - q5*``.
 
     Returns:
         ``det(J_T)``, NaN where ``J_T`` is singular (``qdot`` then undefined).
@@ -129,10 +127,7 @@ def law15(
     else:
         J_T[3, 0], J_T[3, 1], J_T[3, 2], J_T[3, 3] = 0.0, 0.0, 0.0, 1.0
         e_prime[3] = e_vs_last
-    for i in range(4):
-        for j in range(4):
-            lu[i, j] = J_T[i, j]
-    det = solve_det(lu, qdot, e_prime)
+    det = solve_det(J_T.copy(), qdot, e_prime)  # the copy becomes the LU factors
     for i in range(4):
         qdot[i] = -lam * qdot[i]
     return det

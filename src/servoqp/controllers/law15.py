@@ -114,7 +114,7 @@ def law15_terms(
         )
     e_vs_last = q5 - math.radians(params.q5_star_deg)
     seen = isinstance(obstacle, ObstacleMeasurement)
-    if isinstance(obstacle, ObstacleMeasurement):
+    if isinstance(obstacle, ObstacleMeasurement):  # (seen, said so for the type checker)
         J_d = obstacle.distance_jacobian()
         e_av_last = obstacle.d - params.d0
         mu = mu_of_d(obstacle.d)
@@ -127,7 +127,7 @@ def law15_terms(
     J_T, e_prime, qdot = np.empty((4, 4)), np.empty(4), np.empty(4)
     det_JT = _kernels.law15(
         contiguous(CLJ), contiguous(e), e_vs_last, seen, e_av_last, j0, j1, mu, dmu,
-        params.lam, J_T, e_prime, np.empty((4, 4)), qdot,
+        params.lam, J_T, e_prime, qdot,
     )  # fmt: skip
     if math.isnan(det_JT):
         raise ControlError(f"law (15): J_T is singular (mu = {mu:.3f}).")

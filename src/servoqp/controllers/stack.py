@@ -162,8 +162,7 @@ class TaskStackController:
 
     def reset(self) -> None:
         """Forget the last command (acceleration bounds, the QP's start), the tasks' memories."""
-        if isinstance(self.qp, WeightedQP):
-            self.qp.reset()
+        self.qp.reset()
         for constraint in self.acceleration:
             constraint.reset()
         for task in self.tasks:

@@ -606,6 +606,9 @@ class HierarchicalQP:
         self._regularisation = self.damping
         self._rows = CompiledStack([level.tasks for level in self.levels])
 
+    def reset(self) -> None:
+        """A new run: the cascade keeps nothing from one step to the next, so nothing to forget."""
+
     def stack(self, context: ControlContext) -> StackedHierarchy:
         """Evaluate every task and constraint of this step.
 
