@@ -9,11 +9,14 @@ import operator
 import numpy as np
 import pytest
 
+from lexicographic import random_hierarchy
 from servoqp.config.schema import CameraConfig
 from servoqp.controllers.base import Diagnostics
 from servoqp.exceptions import ControlError
-from servoqp.qp import _kernels
+from servoqp.qp import _kernels, hierarchy
 from servoqp.qp.compiled import CompiledStack
+from servoqp.qp.hierarchy import SVD_IN_KERNEL, HierarchicalQP
+from servoqp.qp.least_squares import RANK_TOLERANCE, SingularValues
 from servoqp.tasks import (
     ControlContext,
     JointTask,
@@ -23,6 +26,7 @@ from servoqp.tasks import (
     TaskValue,
     VisualPointsTask,
 )
+from servoqp.terms import Inequality
 
 from conftest import at
 from paper_runs import scenario
@@ -417,3 +421,92 @@ def test_a_jacobian_that_can_change_is_written_every_step(world):
     task.J[0, 2] = 7.0  # written where it lies: the next step reads it anew
     ((A, _),) = stack.rows(context_at(world, q))
     np.testing.assert_array_equal(A, 2.0 * task.J)
+
+
+def python_first_level(A, b, x, lb, ub, G, h, damping):
+    """A first level of task rows by the statements it replaced: ``x + y`` and ``N``, or None."""
+    svd = SingularValues(A)
+    y = svd.least_norm(A @ x + b, damping)
+    held = np.zeros((0, 0)) if G.size < _kernels.SMALL else np.array((G @ y, G @ x))
+    if not _kernels.admits(y, x, lb, ub, G, h, held):
+        return None
+    return x + y, svd.null_space(), svd.rank
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_the_first_level_in_one_call_is_the_python_it_replaced(seed):
+    """Random first levels (1-16 rows over 2-30 inputs, rank-deficient ones, bounds and hard
+    rows that cut the least-norm point or not, damped or not): the kernel admits exactly the
+    points the Python statements admit, and its command and null space are theirs to the bit
+    (the null space in the same memory layout, for the products of the levels below)."""
+    rng = np.random.default_rng(seed)
+    admitted = 0
+    for _ in range(1000):
+        n = int(rng.integers(2, 31))
+        k = int(rng.integers(1, min(n, SVD_IN_KERNEL) + 1))
+        A, b = rng.normal(size=(k, n)), rng.normal(size=k)
+        if rng.random() < 0.25:
+            A[-1] = A[0]  # rank-deficient
+        x = 0.01 * rng.normal(size=n)
+        m = int(rng.integers(0, 12))  # 12 x 30 rows: products summed here and by numpy
+        G, h = rng.normal(size=(m, n)), rng.uniform(0.0, 3.0, m)
+        lb, ub = np.full(n, -3.0), np.full(n, 3.0)
+        damping = 0.0 if rng.random() < 0.7 else 1e-6
+        x_out, vt = np.empty(n), np.empty((n, n), order="F")
+        rank = _kernels.first_level(A, b, x, lb, ub, G, h, damping, RANK_TOLERANCE, x_out, vt)
+        want = python_first_level(A, b, x, lb, ub, G, h, damping)
+        assert (rank >= 0) == (want is not None)
+        if want is None:
+            continue
+        admitted += 1
+        moved, null_space, want_rank = want
+        assert rank == want_rank
+        assert np.array_equal(x_out, moved)
+        assert np.array_equal(vt[rank:].T, null_space)
+        assert vt[rank:].T.strides == null_space.strides
+    assert 200 < admitted < 1000  # both outcomes met
+
+
+def test_a_first_level_with_nan_is_left_to_the_cascade():
+    n = 4
+    A, b, x = np.ones((3, n)), np.ones(3), np.zeros(n)
+    A[1, 2] = math.nan
+    lb, ub, G, h = np.full(n, -1.0), np.full(n, 1.0), np.zeros((0, n)), np.zeros(0)
+    x_out, vt = np.full(n, 7.0), np.empty((n, n), order="F")
+    assert _kernels.first_level(A, b, x, lb, ub, G, h, 0.0, RANK_TOLERANCE, x_out, vt) == -1
+    assert np.all(x_out == 7.0)  # nothing written
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_cascade_with_its_first_level_in_one_call_is_the_cascade_without(seed, monkeypatch):
+    """Random hierarchies of every kind (``lexicographic.random_hierarchy``: soft rows, infinite
+    bounds, rank-deficient levels): every command and status bitwise what the cascade gives
+    with the compiled first level switched off."""
+    rng = np.random.default_rng(100 + seed)
+    problems = [
+        random_hierarchy(rng, int(rng.integers(2, 12)), int(rng.integers(1, 4)), decades=0.5)
+        for _ in range(150)
+    ]
+    # levels of task rows only, as a controller's (the generator mixes in soft rows)
+    for index, problem in enumerate(problems[::2]):
+        levels = [level._replace(soft=Inequality(level.soft.G[:0], level.soft.h[:0]))
+                  for level in problem.levels]  # fmt: skip
+        problem = problem._replace(levels=[lv for lv in levels if len(lv.b)] or levels)
+        if index % 2:  # and bounds far enough not to cut the first level's point
+            problem = problem._replace(lb=problem.lb - 100.0, ub=problem.ub + 100.0)
+        problems[2 * index] = problem
+    kernel, solved = _kernels.first_level, []
+
+    def counted(*arguments):
+        solved.append(kernel(*arguments) >= 0)
+        return kernel(*arguments)
+
+    monkeypatch.setattr(_kernels, "first_level", counted)
+    cascade = HierarchicalQP([])
+    with_kernel = [cascade.solve_stacked(problem) for problem in problems]
+    assert sum(solved) >= 20  # levels the kernel solved (the others crossed a bound or row)
+    monkeypatch.setattr(hierarchy, "SVD_IN_KERNEL", 0)
+    without = [cascade.solve_stacked(problem) for problem in problems]
+    for ours, theirs in zip(with_kernel, without, strict=True):
+        assert ours.status == theirs.status
+        assert np.array_equal(ours.qdot, theirs.qdot)

@@ -290,3 +290,80 @@ def rows_met(
         if h[i] - g <= tolerance * (1.0 + abs(g)):
             met += 1
     return float(met)
+
+
+@njit(cache=True, inline="always")
+def _matvec(matrix: np.ndarray, vector: np.ndarray) -> np.ndarray:  # pragma: no cover - compiled
+    """The product ``matrix @ vector`` as numpy computes it (``matrix`` C-contiguous), to the bit.
+
+    numba's own matrix-vector product calls the BLAS otherwise than numpy does (another
+    summation order); a product with a one-column matrix is numpy's (measured: docs/qp.md).
+    """
+    product: np.ndarray = (matrix @ vector.reshape(vector.shape[0], 1)).ravel()
+    return product
+
+
+@njit(
+    "i8(f8[:, ::1], f8[::1], f8[::1], f8[::1], f8[::1], f8[:, ::1], f8[::1], f8, f8, f8[::1],"
+    " f8[::1, :])",
+    cache=True,
+)
+def first_level(
+    A: np.ndarray,
+    b: np.ndarray,
+    x: np.ndarray,
+    lb: np.ndarray,
+    ub: np.ndarray,
+    G: np.ndarray,
+    h: np.ndarray,
+    damping: float,
+    rank_tolerance: float,
+    x_out: np.ndarray,
+    vt_out: np.ndarray,
+) -> int:  # pragma: no cover - compiled
+    """A first level of task rows only, in closed form where its least-norm point is admitted.
+
+    The cascade's own steps (``HierarchicalQP.solve_stacked`` with ``N`` the identity), in
+    numpy's and LAPACK's order of operations: the residual ``A x + b``; the SVD of ``A``
+    (numba's ``dgesdd``, which is scipy's to the bit where the smaller side of ``A`` is at
+    most 16: the caller's condition); its rank (singular values above ``rank_tolerance
+    max(1, sigma_1)``); the least-norm minimiser ``y`` of ``||A y + residual||^2 + damping
+    ||y||^2`` (``SingularValues.least_norm``); and whether ``y`` meets the bounds and hard rows
+    (:func:`admits`, its rows' products as numpy computes them).
+
+    Returns:
+        The rank, with ``x + y`` in ``x_out`` and ``V^T`` in ``vt_out`` (the null space is its
+        rows from the rank on); -1 where ``y`` crosses a bound or row (a QP to solve), or where
+        the data hold NaN or inf: nothing is written, the caller solves the level itself.
+    """
+    k, n = A.shape
+    for i in range(k):
+        if not math.isfinite(b[i]):
+            return -1
+        for j in range(n):
+            if not math.isfinite(A[i, j]):
+                return -1
+    residual = _matvec(A, x) + b
+    u, sigma, vt = np.linalg.svd(A, full_matrices=True)
+    cut = rank_tolerance * _max(1.0, sigma[0])
+    rank = len(sigma)
+    while rank and sigma[rank - 1] <= cut:
+        rank -= 1
+    y = np.zeros(n)
+    if rank:
+        values = sigma[:rank]
+        weights = values / -(values * values + damping) if damping else -1.0 / values
+        # (weights * (residual @ u[:, :rank])) @ vt[:rank], each as numpy computes it
+        along = (np.asfortranarray(u[:, :rank]).T @ residual.reshape(k, 1)).ravel()
+        y = (np.asfortranarray(vt[:rank]).T @ (weights * along).reshape(rank, 1)).ravel()
+    held = np.zeros((0, 0))
+    if G.size >= SMALL:
+        held = np.empty((2, G.shape[0]))
+        held[0] = _matvec(G, y)
+        held[1] = _matvec(G, x)
+    if not admits(y, x, lb, ub, G, h, held):
+        return -1
+    for i in range(n):
+        x_out[i] = x[i] + y[i]
+    vt_out[:, :] = vt
+    return rank

@@ -200,6 +200,17 @@ PROJECTION_OPTIONS = MappingProxyType({"primal_tol": 1e-12})
 """DAQP's settings for the projections on the hard set (``P = I``: exact active set)."""
 
 
+SVD_IN_KERNEL = 16
+"""A first level whose rows' smaller side is at most this is solved by one compiled call
+(:meth:`_Stage.first_level`): there numba's ``dgesdd`` is scipy's to the bit (measured: beyond
+about 33 on both sides its blocked path rounds otherwise; docs/qp.md, "Fewer calls a step")."""
+
+
+def _rows(matrix: FloatArray) -> bool:
+    """Whether ``matrix`` is float64 and C-contiguous: rows a compiled call takes as they are."""
+    return matrix.dtype == np.float64 and matrix.flags.c_contiguous
+
+
 def _norm(vector: FloatArray) -> float:
     return math.sqrt(float(vector @ vector))
 
@@ -514,6 +525,41 @@ class _Stage:
         held = _NO_PRODUCTS if G.size < _kernels.SMALL else np.array((G @ y, G @ x_p))
         return bool(_kernels.admits(y, x_p, self.lb, self.ub, G, self.held_h, held))
 
+    def first_level(
+        self, A: FloatArray, b: FloatArray, x_p: FloatArray, damping: float = 0.0
+    ) -> FloatArray | None:
+        """A level of task rows only with ``N`` the identity, solved in one compiled call.
+
+        :func:`servoqp.qp._kernels.first_level`: the level's residual, SVD, least-norm point
+        and the test :meth:`admits` makes of it, each as the steps of
+        :meth:`HierarchicalQP.solve_stacked` compute them (to the bit: numba's ``dgesdd`` is
+        scipy's where the smaller side of ``A`` is at most :data:`SVD_IN_KERNEL`; the products
+        numpy's, on C-contiguous rows). Where the point is admitted the level is held (``N``
+        its null space) and ``x_p`` moved.
+
+        Returns:
+            The moved ``x_p``; ``None`` where the point crosses a row (a QP to solve), the
+            data hold NaN or inf, or ``A`` is not of the kernel's shape or layout: the caller
+            solves the level itself, nothing held.
+        """
+        k, n = A.shape
+        if not (n >= 2 and 1 <= min(k, n) <= SVD_IN_KERNEL and _rows(A) and _rows(self.held_G)):
+            return None
+        x_out, vt = np.empty(n), np.empty((n, n), order="F")
+        try:
+            rank = _kernels.first_level(
+                A, np.ascontiguousarray(b), x_p, np.ascontiguousarray(self.lb),
+                np.ascontiguousarray(self.ub), self.held_G, np.ascontiguousarray(self.held_h),
+                damping, RANK_TOLERANCE, x_out, vt,
+            )  # fmt: skip
+        except np.linalg.LinAlgError:  # dgesdd did not converge: the caller's path decides
+            return None
+        if rank < 0:
+            return None
+        if rank:
+            self.N = vt[rank:].T  # the null space, as SingularValues.null_space gives it
+        return x_out
+
     def one_direction(
         self, A: FloatArray, b: FloatArray, x_p: FloatArray, damping: float = 0.0
     ) -> FloatArray | None:
@@ -674,6 +720,12 @@ class HierarchicalQP:
                 x_p = moved
                 statuses.append("optimal")
                 continue
+            if stage.N is None and C.shape[0] == 0:  # a first level of task rows only
+                solved = stage.first_level(A, b, x_p, self.damping)
+                if solved is not None:  # in closed form: its least-norm point is admitted
+                    x_p = solved
+                    statuses.append("optimal")
+                    continue
             AN = stage.reduce(A)
             if stage.N is not None and A.shape[0]:
                 # A row in the span of the equalities above cannot move: numerically zero.
