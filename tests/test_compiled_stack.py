@@ -510,3 +510,13 @@ def test_a_cascade_with_its_first_level_in_one_call_is_the_cascade_without(seed,
     for ours, theirs in zip(with_kernel, without, strict=True):
         assert ours.status == theirs.status
         assert np.array_equal(ours.qdot, theirs.qdot)
+
+
+def test_a_levels_residual_is_numpys_to_the_bit():
+    """``||A x + b||`` as the result measured it before (``sqrt(v @ v)``, ``v = A @ x + b``)."""
+    rng = np.random.default_rng(13)
+    for _ in range(3000):
+        k, n = int(rng.integers(1, 40)), int(rng.integers(1, 40))
+        A, b, x = rng.normal(size=(k, n)), rng.normal(size=k), rng.normal(size=n)
+        v = A @ x + b
+        assert _kernels.residual_norm(A, b, x) == math.sqrt(float(v @ v))

@@ -367,3 +367,10 @@ def first_level(
         x_out[i] = x[i] + y[i]
     vt_out[:, :] = vt
     return rank
+
+
+@njit("f8(f8[:, ::1], f8[::1], f8[::1])", cache=True)
+def residual_norm(A: np.ndarray, b: np.ndarray, x: np.ndarray) -> float:  # pragma: no cover
+    """``||A x + b||`` as numpy computes ``sqrt((A @ x + b) @ (A @ x + b))``, to the bit."""
+    v = _matvec(A, x) + b
+    return math.sqrt(np.dot(v, v))

@@ -41,7 +41,7 @@ from typing import NamedTuple
 import numpy as np
 import qpsolvers
 
-from servoqp._validation import FloatArray, all_finite
+from servoqp._validation import FloatArray, all_finite, contiguous
 from servoqp.exceptions import ConfigError
 from servoqp.qp import _kernels
 from servoqp.qp._kernels import argument
@@ -139,8 +139,12 @@ class HierarchyResult:
         self._statuses = statuses or ["not solved"] * len(stacked.levels)
         self._levels: list[LevelResult] | None = None
         # Measured now: a compiled stack's rows are its buffers, which the next step rewrites.
-        self._residuals = [_norm(level.A @ qdot + level.b) if len(level.b) else 0.0
-                           for level in stacked.levels]  # fmt: skip
+        x = contiguous(qdot)
+        self._residuals = [
+            _kernels.residual_norm(contiguous(level.A), contiguous(level.b), x)
+            if len(level.b) else 0.0
+            for level in stacked.levels
+        ]  # fmt: skip
 
     @property
     def ok(self) -> bool:
@@ -548,9 +552,8 @@ class _Stage:
         x_out, vt = np.empty(n), np.empty((n, n), order="F")
         try:
             rank = _kernels.first_level(
-                A, np.ascontiguousarray(b), x_p, np.ascontiguousarray(self.lb),
-                np.ascontiguousarray(self.ub), self.held_G, np.ascontiguousarray(self.held_h),
-                damping, RANK_TOLERANCE, x_out, vt,
+                contiguous(A), contiguous(b), x_p, contiguous(self.lb), contiguous(self.ub),
+                self.held_G, contiguous(self.held_h), damping, RANK_TOLERANCE, x_out, vt,
             )  # fmt: skip
         except np.linalg.LinAlgError:  # dgesdd did not converge: the caller's path decides
             return None
