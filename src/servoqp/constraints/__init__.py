@@ -6,6 +6,7 @@ returns ``None``. Importing this package registers every constraint type in
 :data:`CONSTRAINTS`, by the name scenario files use.
 """
 
+from servoqp.constraints.collision import CollisionDamper
 from servoqp.constraints.field_of_view import FieldOfView
 from servoqp.constraints.limits import (
     AccelerationBounds,
@@ -19,6 +20,7 @@ from servoqp.tasks.registry import CONSTRAINTS
 __all__ = [
     "CONSTRAINTS",
     "AccelerationBounds",
+    "CollisionDamper",
     "FieldOfView",
     "JointPositionLimits",
     "ObstacleDamper",

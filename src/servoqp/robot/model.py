@@ -187,6 +187,8 @@ class RobotModel:
         self._reference_checked: bytes | None = None
         self.urdf_path: Path | None = None
         """The URDF the model was read from (set by :meth:`from_urdf`), for the viewer."""
+        self.srdf_path: Path | None = None
+        """The SRDF read with it, if any: its ``disable_collisions`` pairs are not kept apart."""
         self.description_file: Path | None = None
         """The YAML file that says how the URDF was read, if any (the paper robot's)."""
         self.locked_joints: dict[str, float] = {}
@@ -305,6 +307,7 @@ class RobotModel:
             wheels=wheels,
         )
         robot.urdf_path = urdf
+        robot.srdf_path = Path(srdf) if srdf is not None else None
         robot.locked_joints = locked
         if footprint is not None and base not in ("planar", "unicycle"):
             raise RobotDescriptionError(
@@ -632,13 +635,28 @@ class RobotModel:
 
         (eigenpy returns one column as a vector.)
         """
-        jacobian: FloatArray = pin.getFrameJacobian(self.model, self.data, frame_id, reference)
+        return self._over_inputs(pin.getFrameJacobian(self.model, self.data, frame_id, reference))
+
+    def _over_inputs(self, jacobian: FloatArray) -> FloatArray:
+        """A Jacobian over Pinocchio's velocity (6 x nv) as one over the inputs, ``J S``."""
         if self.nv == 1:
             return jacobian.reshape(6, 1)
         if self._input_matrix is not None:
             mixed: FloatArray = jacobian @ self._input_matrix
             return mixed
         return jacobian if self._input_columns is None else jacobian[:, self._input_columns]
+
+    def joint_jacobian_world(self, q: Any, joint: int) -> tuple[FloatArray, FloatArray]:
+        """A joint's Jacobian over the inputs in world axes: its origin's velocity and ``omega``.
+
+        (``LOCAL_WORLD_ALIGNED``: each 3 x nu.) A point ``p`` moving with the joint has the
+        velocity ``v_O + omega x (p - O)``, ``O`` the joint's origin (``data.oMi[joint]``).
+        """
+        self._placements(q)
+        jacobian = self._over_inputs(
+            pin.getJointJacobian(self.model, self.data, joint, pin.LOCAL_WORLD_ALIGNED)
+        )
+        return jacobian[:3], jacobian[3:]
 
     def frame_jacobian(self, q: Any, frame: str, reference: str = "local") -> FloatArray:
         """6 x nu map from the inputs to the frame's twist ``(v, omega)``.

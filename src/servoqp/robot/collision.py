@@ -1,0 +1,380 @@
+"""A robot's collision geometry and the distances of its links: to obstacles and to each other.
+
+The geometry is the URDF's ``<collision>`` elements, read by Pinocchio onto the robot's own model
+(its locked joints and added frames included) as a ``GeometryModel``; each mesh is replaced by its
+convex hull (coal's), which contains it: a distance to the hull is never more than the distance to
+the mesh, and between convex shapes the closest points move smoothly with the configuration, so
+the distance has the derivative below. Boxes, cylinders, spheres and capsules stay as they are.
+
+Pairs are of two kinds:
+
+- **link-obstacle**: every object of the robot against every solid obstacle of the scene
+  (:func:`solid_obstacles`: the scene's vertical cylinders and prisms at their heights);
+- **self-collision**: the pairs of the SRDF's ``disable_collisions`` taken away from all pairs
+  when the robot has an SRDF, else every pair of objects on joints that are neither the same
+  nor parent and child (adjacent links touch by design).
+
+For a pair at distance ``d > 0`` with closest points ``p1`` (on the first object) and ``p2``,
+``n = (p1 - p2) / d`` and, each point moving with its body,
+
+    d_dot = n^T (J_1(p1) - J_2(p2)) qdot
+
+(``J_k(p)``: the world velocity of the point ``p`` fixed to body ``k``, over the robot's inputs;
+zero for an obstacle). This is the distance's derivative where the closest points are unique.
+
+**Faces and edges.** Where a face or an edge of one shape lies flat on the other (a finger's
+side on a table), every point of the contact is a closest point, and one point's rate is not
+the distance's: turning the face brings another of its points nearer first, at a rate the row
+of the first does not see. The distance's rate is then the least of ``n^T (v_1(p) - v_2(p'))``
+over the contact, an affine function of ``p`` (rigid bodies), so its least is at a corner of the
+contact, inside the first shape's face: each corner of the first shape (a polytope's vertices, a
+box's corners, the rims of a cylinder, :data:`RIM_POINTS` on each, a capsule's end spheres'
+points nearest the plane) within
+:data:`CORNER_MARGIN` of the separating plane beyond the closest point gets a row of its own,
+its height over the plane as its distance. A damper on these keeps the pair apart where a
+damper on the closest points alone lets it in (measured: a panda finger 9 mm past ``d_s``).
+
+Only the pairs whose bounding spheres come within a reach are computed (a broad phase: the
+spheres' test costs one vector operation over all pairs). docs/qp.md, "Collision avoidance",
+states the constraint built on these and its measured cost.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from servoqp._validation import FloatArray
+from servoqp.exceptions import RobotDescriptionError
+
+if TYPE_CHECKING:
+    from servoqp.robot.model import RobotModel
+
+try:
+    import coal
+except ImportError:  # pragma: no cover - Pinocchio before 3.4 ships hpp-fcl under its old name
+    import hppfcl as coal
+
+
+GJK_TOLERANCE = 1e-10
+"""coal's GJK stops within this of the distance, m (its default, 1e-6, is a micrometre: the
+distance's finite differences over a micro-step would be noise)."""
+
+
+class Solid(NamedTuple):
+    """An obstacle as a 3-D solid.
+
+    Attributes:
+        name: A label (``obstacle 3``).
+        shape: Its coal shape, in its own frame.
+        placement: Its frame in the world.
+    """
+
+    name: str
+    shape: Any
+    placement: pin.SE3
+
+
+def solid_obstacles(obstacles: Sequence[Any], heights: Sequence[float]) -> list[Solid]:
+    """The scene's obstacles as solids: a circle a cylinder, a polygon a prism, from the floor.
+
+    Args:
+        obstacles: :class:`~servoqp.sensors.laser.Circle` and
+            :class:`~servoqp.sensors.laser.ConvexPolygon` obstacles.
+        heights: Each one's height, m.
+    """
+    solids = []
+    for index, (obstacle, height) in enumerate(zip(obstacles, heights, strict=True)):
+        name = f"obstacle {index}"
+        if hasattr(obstacle, "radius"):
+            x, y = np.asarray(obstacle.center, dtype=np.float64).tolist()
+            shape = coal.Cylinder(float(obstacle.radius), float(height))
+            placement = pin.SE3(np.eye(3), np.array([x, y, 0.5 * height]))
+        else:
+            corners = np.asarray(obstacle.vertices, dtype=np.float64)
+            points = coal.StdVec_Vec3s()
+            for z in (0.0, float(height)):
+                for x, y in corners.tolist():
+                    points.append(np.array([x, y, z]))
+            shape = coal.Convex.convexHull(points, False, None)
+            placement = pin.SE3.Identity()
+        solids.append(Solid(name, shape, placement))
+    return solids
+
+
+class Proximities(NamedTuple):
+    """The pairs within reach at one configuration: their rows ``d_dot = J qdot``.
+
+    Each pair within reach has its own row (``witness``: its closest points, its distance) and,
+    where its first object is a polytope, a row for each corner of that object near the
+    separating plane (module docstring, "Faces and edges").
+
+    Attributes:
+        pairs: Each row's pair, its index in :attr:`CollisionGeometry.pairs` (r,).
+        witness: Whether a row is its pair's own (r,): ``distances[witness]`` are the pairs'
+            distances.
+        distances: Each row's distance, m (r,): the pair's (0 where the shapes overlap), or
+            the corner's height over the separating plane.
+        jacobians: ``d_dot = jacobians @ qdot`` (r x nu); zeros where the shapes overlap (no
+            normal).
+        normals: ``n = (p1 - p2) / d`` in the world (r x 3).
+        points: Each row's two points ``p1`` and ``p2`` in the world (r x 2 x 3).
+    """
+
+    pairs: np.ndarray
+    witness: np.ndarray
+    distances: FloatArray
+    jacobians: FloatArray
+    normals: FloatArray
+    points: FloatArray
+
+    def closest(self) -> tuple[int, float]:
+        """The nearest pair's index and distance (``(-1, inf)`` where there is none)."""
+        own = np.flatnonzero(self.witness)
+        if not len(own):
+            return -1, math.inf
+        row = int(own[np.argmin(self.distances[own])])
+        return int(self.pairs[row]), float(self.distances[row])
+
+
+CORNER_MARGIN = 5e-3
+"""A polytope's corner gets a row of its own while it is within this of the separating plane
+beyond the closest point, m (a face or an edge lying flat on the other shape: module
+docstring)."""
+
+RIM_POINTS = 16
+"""Points on each rim of a cylinder, as its corners."""
+
+
+def _corners(shape: Any) -> tuple[FloatArray, float]:
+    """A shape's corners in its own frame, and their radius.
+
+    A polytope's vertices, a box's corners, a cylinder's rims; a capsule's two end centres with
+    its radius (the point of an end sphere nearest a plane is its centre less the radius along
+    the plane's normal); none for a sphere or an ellipsoid (their closest points are unique).
+    """
+    if isinstance(shape, coal.ConvexBase):
+        return np.asarray(shape.points(), dtype=np.float64).reshape(-1, 3), 0.0
+    if isinstance(shape, coal.Box):
+        signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+        corners: FloatArray = signs * np.asarray(shape.halfSide, dtype=np.float64)
+        return corners, 0.0
+    if isinstance(shape, coal.Cylinder):
+        angles = np.linspace(0.0, 2.0 * math.pi, RIM_POINTS, endpoint=False)
+        ring = np.column_stack([shape.radius * np.cos(angles), shape.radius * np.sin(angles)])
+        rims = [np.column_stack([ring, np.full(RIM_POINTS, z)])
+                for z in (-shape.halfLength, shape.halfLength)]  # fmt: skip
+        return np.vstack(rims), 0.0
+    if isinstance(shape, coal.Capsule):
+        ends = np.array([[0.0, 0.0, -shape.halfLength], [0.0, 0.0, shape.halfLength]])
+        return ends, float(shape.radius)
+    return np.zeros((0, 3)), 0.0
+
+
+class CollisionGeometry:
+    """A robot's collision objects and the pairs whose distances are kept (module docstring).
+
+    Build one with :meth:`from_robot`; add a scene's obstacles with :meth:`with_obstacles`.
+
+    Args:
+        robot: The robot.
+        model: Its ``GeometryModel`` (the robot's objects, then any obstacles on the world).
+        robot_objects: How many of the model's objects are the robot's (the first ones).
+        self_pairs: The self-collision pairs, as object indices.
+    """
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        model: pin.GeometryModel,
+        robot_objects: int,
+        self_pairs: Sequence[tuple[int, int]],
+    ) -> None:
+        self.robot = robot
+        self.model = model
+        self.robot_objects = robot_objects
+        self.self_pairs = list(self_pairs)
+        obstacles = range(robot_objects, len(model.geometryObjects))
+        self.pairs: list[tuple[int, int]] = [
+            *self.self_pairs,
+            *((i, j) for j in obstacles for i in range(robot_objects)),
+        ]
+        """Every pair kept: the self-collision pairs, then each object against each obstacle."""
+        model.removeAllCollisionPairs()
+        for i, j in self.pairs:
+            model.addCollisionPair(pin.CollisionPair(i, j))
+        self.data = pin.GeometryData(model)
+        for request in self.data.distanceRequests:
+            request.gjk_tolerance = GJK_TOLERANCE
+        self._first = np.array([i for i, _ in self.pairs], dtype=int)
+        self._second = np.array([j for _, j in self.pairs], dtype=int)
+        centres, radii = [], []
+        for item in model.geometryObjects:
+            shape = item.geometry
+            shape.computeLocalAABB()
+            centres.append(np.array(shape.aabb_center, dtype=np.float64))
+            radii.append(float(shape.aabb_radius))
+        self._centres = np.array(centres).reshape(-1, 3)
+        self._radii = np.array(radii)
+        self._joints = [int(item.parentJoint) for item in model.geometryObjects]
+        self._corners = [_corners(item.geometry) for item in model.geometryObjects]
+
+    @property
+    def names(self) -> list[str]:
+        """Every object's name (the robot's, then the obstacles')."""
+        return [item.name for item in self.model.geometryObjects]
+
+    def pair_names(self, index: int) -> tuple[str, str]:
+        """The names of pair ``index``'s two objects."""
+        i, j = self.pairs[index]
+        objects = self.model.geometryObjects
+        return objects[i].name, objects[j].name
+
+    @classmethod
+    def from_robot(cls, robot: RobotModel, package_dirs: Sequence[Path] = ()) -> CollisionGeometry:
+        """The robot's collision geometry, from its URDF (its meshes as convex hulls).
+
+        Raises:
+            RobotDescriptionError: the robot has no URDF, its URDF has no ``<collision>``
+                element, or a mesh cannot be found or read (say which; the robot then runs
+                without link constraints: :func:`describe`).
+        """
+        urdf = getattr(robot, "urdf_path", None)
+        if urdf is None:
+            raise RobotDescriptionError(f"{robot.source}: no URDF, so no collision geometry.")
+        urdf = Path(urdf)
+        if next(ET.parse(urdf).getroot().iter("collision"), None) is None:
+            raise RobotDescriptionError(f"{urdf}: no <collision> element in the URDF.")
+        search = [str(p) for p in (*package_dirs, *urdf.resolve().parents)]
+        try:
+            model = pin.buildGeomFromUrdf(
+                robot.model, str(urdf), pin.GeometryType.COLLISION, package_dirs=search
+            )
+        except (RuntimeError, ValueError) as exc:
+            raise RobotDescriptionError(
+                f"{urdf}: its collision geometry cannot be read: {str(exc).strip()}"
+            ) from None
+        for item in model.geometryObjects:
+            shape = item.geometry
+            if isinstance(shape, coal.BVHModelBase):  # a mesh: its convex hull (qhull's)
+                shape.buildConvexHull(True, "Qt")  # (True: the mesh was convex already)
+                if shape.convex is None:  # pragma: no cover - qhull failed
+                    raise RobotDescriptionError(
+                        f"{urdf}: the convex hull of {item.name}'s mesh cannot be built."
+                    )
+                item.geometry = shape.convex
+        srdf = getattr(robot, "srdf_path", None)
+        return cls(robot, model, len(model.geometryObjects), _self_pairs(robot, model, srdf))
+
+    def with_obstacles(self, solids: Sequence[Solid]) -> CollisionGeometry:
+        """This robot's geometry beside ``solids``: its pairs and each object against each."""
+        model = pin.GeometryModel()
+        for item in list(self.model.geometryObjects)[: self.robot_objects]:
+            model.addGeometryObject(item)
+        for solid in solids:
+            model.addGeometryObject(
+                pin.GeometryObject(solid.name, 0, 0, solid.placement, solid.shape)
+            )
+        return CollisionGeometry(self.robot, model, self.robot_objects, self.self_pairs)
+
+    def proximities(self, q: Any, reach: float) -> Proximities:
+        """The pairs whose bounding spheres come within ``reach`` of each other, at ``q``.
+
+        Each one's distance, closest points, normal and ``d_dot`` row, and its corners' rows
+        (module docstring).
+        """
+        robot = self.robot
+        checked = robot.prepare(q)
+        pin.updateGeometryPlacements(robot.model, robot.data, self.model, self.data)
+        placements = self.data.oMg
+        centres = np.array([placements[k].act(c) for k, c in enumerate(self._centres)])
+        centres = centres.reshape(-1, 3)
+        gaps = np.linalg.norm(centres[self._first] - centres[self._second], axis=1)
+        near = np.flatnonzero(gaps - self._radii[self._first] - self._radii[self._second] < reach)
+        rows: list[tuple[int, bool, float, FloatArray, FloatArray, FloatArray]] = []
+        for pair in near.tolist():
+            result = pin.computeDistance(self.model, self.data, pair)
+            p1 = np.array(result.getNearestPoint1(), dtype=np.float64)
+            p2 = np.array(result.getNearestPoint2(), dtype=np.float64)
+            distance = float(result.min_distance)
+            if distance <= 0.0:  # overlapping: the distance is 0 and has no normal
+                rows.append((pair, True, 0.0, np.zeros(3), p1, p2))
+                continue
+            normal = (p1 - p2) / distance
+            rows.append((pair, True, distance, normal, p1, p2))
+            first = self.pairs[pair][0]
+            corners, radius = self._corners[first]
+            if not len(corners):
+                continue
+            placement = placements[first]
+            world = corners @ placement.rotation.T + placement.translation - radius * normal
+            heights = (world - p2) @ normal
+            kept = (heights < distance + CORNER_MARGIN) & (
+                np.einsum("ij,ij->i", world - p1, world - p1) > 1e-18  # not the closest point
+            )
+            for corner, height in zip(world[kept], heights[kept].tolist(), strict=True):
+                rows.append((pair, False, height, normal, corner, corner - height * normal))
+        count = len(rows)
+        pairs = np.array([row[0] for row in rows], dtype=int)
+        witness = np.array([row[1] for row in rows], dtype=bool)
+        distances = np.array([row[2] for row in rows], dtype=np.float64)
+        normals = np.array([row[3] for row in rows], dtype=np.float64).reshape(count, 3)
+        points = np.array([(row[4], row[5]) for row in rows], dtype=np.float64)
+        points = points.reshape(count, 2, 3)
+        jacobians = np.zeros((count, robot.nu))
+        moving = distances > 0.0
+        for side, sign in ((0, 1.0), (1, -1.0)):
+            joints = np.array([self._joints[self.pairs[pair][side]] for pair in pairs.tolist()],
+                              dtype=int)  # fmt: skip
+            for joint in np.unique(joints[moving]).tolist():
+                if joint == 0:  # the world: still
+                    continue
+                chosen = np.flatnonzero(moving & (joints == joint))
+                linear, angular = robot.joint_jacobian_world(checked, joint)
+                n = normals[chosen]
+                arms = points[chosen, side] - robot.data.oMi[joint].translation
+                # n^T (J_v - [r]x J_w) = n^T J_v - (n x r)^T J_w
+                jacobians[chosen] += sign * (n @ linear - np.cross(n, arms) @ angular)
+        return Proximities(pairs, witness, distances, jacobians, normals, points)
+
+
+def _self_pairs(
+    robot: RobotModel, model: pin.GeometryModel, srdf: Path | None
+) -> list[tuple[int, int]]:
+    """The self-collision pairs: the SRDF's kept, or those of non-adjacent joints."""
+    count = len(model.geometryObjects)
+    joints = [int(item.parentJoint) for item in model.geometryObjects]
+    if srdf is not None:
+        full = pin.GeometryModel(model)
+        full.addAllCollisionPairs()
+        pin.removeCollisionPairs(robot.model, full, str(srdf), False)
+        return sorted((int(p.first), int(p.second)) for p in full.collisionPairs)
+    parents = [int(p) for p in robot.model.parents]
+    pairs = []
+    for i in range(count):
+        for j in range(i + 1, count):
+            a, b = joints[i], joints[j]
+            if a == b or parents[a] == b or parents[b] == a:
+                continue
+            pairs.append((i, j))
+    return pairs
+
+
+def describe(robot: RobotModel, package_dirs: Sequence[Path] = ()) -> str:
+    """One line: the robot's collision geometry, or why it has none (and what that means)."""
+    try:
+        geometry = CollisionGeometry.from_robot(robot, package_dirs)
+    except RobotDescriptionError as exc:
+        return f"{robot.name}: no collision geometry ({exc}); it runs without link constraints."
+    convex = sum(1 for item in geometry.model.geometryObjects
+                 if isinstance(item.geometry, coal.ConvexBase))  # fmt: skip
+    return (
+        f"{robot.name}: {geometry.robot_objects} collision objects ({convex} meshes as their "
+        f"convex hulls), {len(geometry.self_pairs)} self-collision pairs."
+    )

@@ -1,0 +1,247 @@
+"""The whole body's distances: to obstacles and to itself, their derivatives, and the damper on them.
+
+The distances are coal's between the robot's collision geometry (meshes as their convex hulls)
+and the scene's solids; ``d_dot = n^T (J_1(p1) - J_2(p2)) qdot`` is checked against finite
+differences through ``pin.integrate`` on every bundled robot that has collision geometry,
+against Pink's ``SelfCollisionBarrier`` on the same pairs (distances and rows), and the damper
+in closed loop, where it keeps every pair from coming nearer than ``d_s``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from servoqp.constraints import CollisionDamper, JointPositionLimits, VelocityBounds
+from servoqp.exceptions import ConfigError, RobotDescriptionError
+from servoqp.qp import HierarchicalQP, Level
+from servoqp.robot import RobotModel, load_robot
+from servoqp.robot.collision import (
+    GJK_TOLERANCE,
+    CollisionGeometry,
+    Solid,
+    describe,
+    solid_obstacles,
+)
+from servoqp.robot.description import DESCRIPTION_DIR
+from servoqp.sensors import Circle, ConvexPolygon
+from servoqp.tasks import ControlContext, FrameTask, PostureTask
+
+try:
+    import coal
+except ImportError:  # pragma: no cover
+    import hppfcl as coal
+
+FINGERS = {"panda_finger_joint1": 0.02, "panda_finger_joint2": 0.02}
+
+
+@pytest.fixture(scope="module")
+def robots():
+    return {
+        "panda": RobotModel.from_example_robot_data("panda", locked_joints=FINGERS),
+        "tiago": RobotModel.from_example_robot_data("tiago"),
+        "talos": RobotModel.from_example_robot_data("talos"),
+        "pioneer_pan": RobotModel.from_urdf(DESCRIPTION_DIR / "pioneer_pan.urdf", base="unicycle"),
+    }
+
+
+def random_configuration(robot, rng):
+    model = robot.model
+    low = np.maximum(model.lowerPositionLimit, -3.0)
+    high = np.minimum(model.upperPositionLimit, 3.0)
+    return robot.check_configuration(pin.randomConfiguration(model, low, high))
+
+
+def test_every_bundled_robot_says_what_collision_geometry_it_has(robots):
+    paper = load_robot()
+    line = describe(paper)
+    assert "no collision geometry" in line
+    assert "no <collision> element" in line
+    assert "runs without link constraints" in line
+    with pytest.raises(RobotDescriptionError, match="no <collision> element"):
+        CollisionGeometry.from_robot(paper)
+    for _name, robot in robots.items():
+        line = describe(robot)
+        assert line.startswith(f"{robot.name}: "), line
+        assert "collision objects" in line, line
+        assert "\n" not in line
+    panda = CollisionGeometry.from_robot(robots["panda"])
+    assert panda.robot_objects == 17
+    assert len(panda.self_pairs) == 44  # the SRDF's pairs kept (as example-robot-data's own)
+
+
+def test_meshes_become_their_convex_hulls(robots):
+    """A mesh taken as convex when it is not gives a wrong distance (its support function
+    climbs to a local maximum: 4.6 cm too far on TIAGo's base against its arm); its hull,
+    which contains it, is what the distances are measured to."""
+    for name in ("panda", "tiago", "talos"):
+        geometry = CollisionGeometry.from_robot(robots[name])
+        for item in geometry.model.geometryObjects:
+            assert not isinstance(item.geometry, coal.BVHModelBase), (name, item.name)
+
+
+def own(found):
+    """Each pair's own distance, by pair (every pair within an infinite reach)."""
+    return found.distances[found.witness]
+
+
+def box(name, centre, size):
+    return Solid(name, coal.Box(*size), pin.SE3(np.eye(3), np.array(centre, dtype=float)))
+
+
+@pytest.mark.parametrize("name", ["panda", "tiago", "talos", "pioneer_pan"])
+def test_the_distance_derivative_against_finite_differences(robots, name):
+    """Random configurations and input velocities: ``n^T (J_1 - J_2) u`` is the central
+    difference of every pair's distance (self-collision and link-obstacle pairs, 5 mm apart
+    or more), to 1e-3 relative (the step 1e-5; coal's GJK to 1e-10 m)."""
+    robot = robots[name]
+    rng = np.random.default_rng(7)
+    solids = [box("table", (0.6, 0.0, 0.4), (0.4, 1.0, 0.05)),
+              Solid("pillar", coal.Cylinder(0.1, 1.5), pin.SE3(np.eye(3), np.array([0.0, 0.7, 0.75])))]  # fmt: skip
+    geometry = CollisionGeometry.from_robot(robot).with_obstacles(solids)
+    checked = worst = 0
+    h = 1e-5
+    for _ in range(8):
+        q = random_configuration(robot, rng)
+        found = geometry.proximities(q, 0.5)
+        u = rng.normal(size=robot.nu)
+        ahead = own(geometry.proximities(robot.integrate(q, u, h), math.inf))
+        behind = own(geometry.proximities(robot.integrate(q, -u, h), math.inf))
+        for row, pair in enumerate(found.pairs.tolist()):
+            if not found.witness[row] or found.distances[row] < 5e-3:
+                continue
+            fd = (ahead[pair] - behind[pair]) / (2 * h)
+            analytic = float(found.jacobians[row] @ u)
+            worst = max(worst, abs(fd - analytic) / (1.0 + abs(analytic)))
+            checked += 1
+    assert checked > 10
+    assert worst < 1e-3
+
+
+def test_the_broad_phase_keeps_every_pair_within_reach(robots):
+    """A pair left out by the bounding spheres is farther than the reach."""
+    robot = robots["tiago"]
+    geometry = CollisionGeometry.from_robot(robot)
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q = random_configuration(robot, rng)
+        everything = own(geometry.proximities(q, math.inf))
+        near = geometry.proximities(q, 0.1)
+        assert len(everything) == len(geometry.pairs)
+        left_out = np.setdiff1d(np.arange(len(geometry.pairs)), near.pairs)
+        assert np.all(everything[left_out] >= 0.1)
+        assert len(set(near.pairs.tolist())) < len(geometry.pairs)
+
+
+@pytest.mark.parametrize("name", ["panda", "tiago"])
+def test_self_collision_is_pinks_on_the_same_pairs(robots, name):
+    """Pink's ``SelfCollisionBarrier`` on the same geometry and pairs: the same distances to
+    1e-9 m, and its rows (the barrier's Jacobian, a distance's gradient) ours to 1e-8 where both
+    found the same closest points (to 1e-9 m; Pink's normal is divided by their gap, ours by
+    the distance)."""
+    pink = pytest.importorskip("pink")
+    from pink.barriers import SelfCollisionBarrier
+
+    robot = robots[name]
+    geometry = CollisionGeometry.from_robot(robot)
+    pairs = len(geometry.pairs)
+    barrier = SelfCollisionBarrier(n_collision_pairs=pairs, d_min=0.0)
+    rng = np.random.default_rng(11)
+    for _ in range(4):
+        q = random_configuration(robot, rng)
+        found = geometry.proximities(q, math.inf)
+        ours = found._replace(**{field: getattr(found, field)[found.witness]
+                                 for field in ("pairs", "witness", "distances", "jacobians",
+                                               "normals", "points")})  # fmt: skip
+        data = pin.GeometryData(geometry.model)
+        for request in data.distanceRequests:  # GJK to the same tolerance as ours
+            request.gjk_tolerance = GJK_TOLERANCE
+        configuration = pink.Configuration(
+            robot.model, robot.model.createData(), q, collision_model=geometry.model,
+            collision_data=data,
+        )  # fmt: skip
+        theirs = np.array([data.distanceResults[k].min_distance for k in range(pairs)])
+        apart = ours.distances > 1e-3  # (overlapping pairs: coal's penetration depth there)
+        np.testing.assert_allclose(ours.distances[apart], theirs[apart], atol=1e-9, rtol=0)
+        rows = barrier.compute_jacobian(configuration)
+        order = np.argpartition(-(theirs - barrier.d_min), -pairs)[-pairs:]
+        # Where two faces or an edge and a face are closest, any of their points is a witness
+        # (each run of GJK may return another, and so another row of the same d_dot's
+        # subgradient): the rows are compared where both runs found the same points.
+        points = np.array([[data.distanceResults[k].getNearestPoint1(),
+                            data.distanceResults[k].getNearestPoint2()] for k in order.tolist()])  # fmt: skip
+        same = apart[order] & np.all(np.abs(points - ours.points[order]) < 1e-9, axis=(1, 2))
+        assert same.sum() >= 0.75 * apart.sum()  # (TIAGo's boxes: 81 % of its pairs)
+        np.testing.assert_allclose(rows[same], ours.jacobians[order][same], atol=1e-8, rtol=0)
+        kept = apart[order]  # elsewhere two rows of one subgradient, close
+        np.testing.assert_allclose(rows[kept], ours.jacobians[order][kept], atol=1e-4, rtol=0)
+
+
+def test_the_scenes_obstacles_are_solids_of_their_heights():
+    circle, polygon = (
+        Circle(np.array([2.0, 1.0]), 0.3),
+        ConvexPolygon(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 2.0], [0.0, 2.0]])),
+    )
+    cylinder, prism = solid_obstacles([circle, polygon], [1.2, 0.5])
+    assert cylinder.shape.radius == 0.3
+    assert cylinder.shape.halfLength == 0.6
+    np.testing.assert_allclose(cylinder.placement.translation, [2.0, 1.0, 0.6])
+    point = coal.Sphere(1e-6)
+    above = pin.SE3(np.eye(3), np.array([0.5, 1.0, 0.9]))  # 0.4 m above the prism's top
+    request, result = coal.DistanceRequest(), coal.DistanceResult()
+    distance = coal.distance(prism.shape, coal.Transform3s(), point,
+                             coal.Transform3s(above.rotation, above.translation), request, result)  # fmt: skip
+    assert distance == pytest.approx(0.4, abs=1e-5)
+
+
+def test_the_damper_refuses_what_it_cannot_do(robots):
+    geometry = CollisionGeometry.from_robot(robots["panda"])
+    with pytest.raises(ConfigError, match="d_security < d_influence"):
+        CollisionDamper(geometry, 0.05, 0.1, 0.1)
+    with pytest.raises(ConfigError, match="xi must be > 0"):
+        CollisionDamper(geometry, 0.1, 0.02, 0.0)
+
+
+@pytest.mark.parametrize("scene", ["obstacle", "self"])
+def test_the_damper_keeps_every_pair_from_d_s_in_closed_loop(robots, scene):
+    """Panda drawn into a box on its way (``obstacle``) or folded by its posture task into its
+    own body (``self``): with the damper as hard rows of the hierarchy, no pair comes nearer
+    than ``d_s - 1e-6`` over the run, while without it a pair does."""
+    robot = robots["panda"]
+    home = robot.reference_configuration("default")
+    d_i, d_s = 0.10, 0.03
+    if scene == "obstacle":
+        start = robot.frame_placement(home, "panda_hand_tcp")
+        target = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.0, -0.45]))
+        solids = [box("block", start.translation + np.array([0.0, 0.0, -0.25]), (0.3, 0.3, 0.04))]
+        geometry = CollisionGeometry.from_robot(robot).with_obstacles(solids)
+        tasks = [FrameTask("panda_hand_tcp", target, axes=["x", "y", "z"], gain=1.0)]
+    else:
+        geometry = CollisionGeometry.from_robot(robot)
+        folded = home.copy()
+        folded[1], folded[3], folded[5] = 1.2, -2.9, 3.6  # the hand into the base
+        tasks = [PostureTask(folded, gain=1.0)]
+    dt, steps = 0.01, 300
+
+    def run(with_damper):
+        damper = CollisionDamper(geometry, d_i, d_s, 0.2)
+        qp = HierarchicalQP(
+            [Level(tasks)],
+            bounds=[VelocityBounds.from_robot(robot).bounds,
+                    JointPositionLimits.from_robot(robot, 10.0).bounds],
+            inequalities=[damper.inequality] if with_damper else [],
+        )  # fmt: skip
+        q, least = home.copy(), math.inf
+        for _ in range(steps):
+            result = qp.solve(ControlContext.at(robot, q))
+            assert result.ok, result.status
+            q = robot.integrate(q, result.qdot, dt)
+            # every pair within d_i (those beyond are farther: the broad phase's bound)
+            least = min(least, geometry.proximities(q, d_i).closest()[1])
+        return least
+
+    assert run(False) < d_s - 1e-3  # the scene does bring a pair together
+    assert run(True) >= d_s - 1e-6
