@@ -12,7 +12,8 @@ Pairs are of two kinds:
   (:func:`solid_obstacles`: the scene's vertical cylinders and prisms at their heights);
 - **self-collision**: the pairs of the SRDF's ``disable_collisions`` taken away from all pairs
   when the robot has an SRDF, else every pair of objects on joints that are neither the same
-  nor parent and child (adjacent links touch by design).
+  nor parent and child (adjacent links touch by design), less those nearer than
+  :data:`TOUCHING` at the neutral configuration (what an SRDF would disable).
 
 For a pair at distance ``d > 0`` with closest points ``p1`` (on the first object) and ``p2``,
 ``n = (p1 - p2) / d`` and, each point moving with its body,
@@ -31,7 +32,8 @@ contact, inside the first shape's face: each corner of the first shape (a polyto
 box's corners, the rims of a cylinder, :data:`RIM_POINTS` on each, a capsule's end spheres'
 points nearest the plane) within
 :data:`CORNER_MARGIN` of the separating plane beyond the closest point gets a row of its own,
-its height over the plane as its distance. A damper on these keeps the pair apart where a
+its height over the plane as its distance (at most :data:`CORNER_ROWS`, the lowest; for the
+pairs nearer than the reach). A damper on these keeps the pair apart where a
 damper on the closest points alone lets it in (measured: a panda finger 9 mm past ``d_s``).
 
 Only the pairs whose bounding spheres come within a reach are computed (a broad phase: the
@@ -143,10 +145,18 @@ class Proximities(NamedTuple):
         return int(self.pairs[row]), float(self.distances[row])
 
 
+TOUCHING = 0.01
+"""Without an SRDF, two links nearer than this at the neutral configuration, m, are taken to
+touch by design: their pair is not kept apart."""
+
 CORNER_MARGIN = 5e-3
 """A polytope's corner gets a row of its own while it is within this of the separating plane
 beyond the closest point, m (a face or an edge lying flat on the other shape: module
 docstring)."""
+
+CORNER_ROWS = 8
+"""At most this many corners of a pair get rows, the lowest over the plane (a box's face has
+four; a tessellated curve may put dozens within the margin)."""
 
 RIM_POINTS = 16
 """Points on each rim of a cylinder, as its corners."""
@@ -224,6 +234,8 @@ class CollisionGeometry:
         self._radii = np.array(radii)
         self._joints = [int(item.parentJoint) for item in model.geometryObjects]
         self._corners = [_corners(item.geometry) for item in model.geometryObjects]
+        joints = np.array(self._joints, dtype=int)
+        self._pair_joints = (joints[self._first], joints[self._second])
 
     @property
     def names(self) -> list[str]:
@@ -297,41 +309,53 @@ class CollisionGeometry:
         centres = centres.reshape(-1, 3)
         gaps = np.linalg.norm(centres[self._first] - centres[self._second], axis=1)
         near = np.flatnonzero(gaps - self._radii[self._first] - self._radii[self._second] < reach)
-        rows: list[tuple[int, bool, float, FloatArray, FloatArray, FloatArray]] = []
-        for pair in near.tolist():
+        blocks: list[tuple[int, bool, FloatArray, FloatArray, FloatArray, FloatArray]] = []
+        placed: dict[int, FloatArray] = {}
+        for pair in near.tolist():  # each pair's row, then its corners' (as blocks of rows)
             result = pin.computeDistance(self.model, self.data, pair)
             p1 = np.array(result.getNearestPoint1(), dtype=np.float64)
             p2 = np.array(result.getNearestPoint2(), dtype=np.float64)
             distance = float(result.min_distance)
             if distance <= 0.0:  # overlapping: the distance is 0 and has no normal
-                rows.append((pair, True, 0.0, np.zeros(3), p1, p2))
+                blocks.append((pair, True, np.zeros(1), np.zeros((1, 3)), p1[None], p2[None]))
                 continue
             normal = (p1 - p2) / distance
-            rows.append((pair, True, distance, normal, p1, p2))
+            blocks.append((pair, True, np.array([distance]), normal[None], p1[None], p2[None]))
             first = self.pairs[pair][0]
             corners, radius = self._corners[first]
-            if not len(corners):
+            if not len(corners) or distance >= reach:
                 continue
-            placement = placements[first]
-            world = corners @ placement.rotation.T + placement.translation - radius * normal
+            world = placed.get(first)
+            if world is None:  # its corners in the world, once a call
+                placement = self.data.oMg[first]
+                world = placed[first] = corners @ placement.rotation.T + placement.translation
+            if radius:
+                world = world - radius * normal
             heights = (world - p2) @ normal
-            kept = (heights < distance + CORNER_MARGIN) & (
-                np.einsum("ij,ij->i", world - p1, world - p1) > 1e-18  # not the closest point
-            )
-            for corner, height in zip(world[kept], heights[kept].tolist(), strict=True):
-                rows.append((pair, False, height, normal, corner, corner - height * normal))
-        count = len(rows)
-        pairs = np.array([row[0] for row in rows], dtype=int)
-        witness = np.array([row[1] for row in rows], dtype=bool)
-        distances = np.array([row[2] for row in rows], dtype=np.float64)
-        normals = np.array([row[3] for row in rows], dtype=np.float64).reshape(count, 3)
-        points = np.array([(row[4], row[5]) for row in rows], dtype=np.float64)
-        points = points.reshape(count, 2, 3)
+            offsets = world - p1
+            kept = np.flatnonzero((heights < distance + CORNER_MARGIN)
+                                  & (np.einsum("ij,ij->i", offsets, offsets) > 1e-18))  # fmt: skip
+            if len(kept) > CORNER_ROWS:  # the lowest
+                kept = kept[np.argsort(heights[kept], kind="stable")[:CORNER_ROWS]]
+            if len(kept):
+                lifted = world[kept] - heights[kept, None] * normal
+                blocks.append((pair, False, heights[kept], np.tile(normal, (len(kept), 1)),
+                               world[kept], lifted))  # fmt: skip
+        sizes = [len(block[2]) for block in blocks]
+        count = sum(sizes)
+        pairs = np.repeat(np.array([block[0] for block in blocks], dtype=int), sizes)
+        witness = np.repeat(np.array([block[1] for block in blocks], dtype=bool), sizes)
+        if blocks:
+            distances = np.concatenate([block[2] for block in blocks])
+            normals = np.concatenate([block[3] for block in blocks])
+            firsts = np.concatenate([block[4] for block in blocks])
+            points = np.stack((firsts, np.concatenate([block[5] for block in blocks])), axis=1)
+        else:
+            distances, normals, points = np.zeros(0), np.zeros((0, 3)), np.zeros((0, 2, 3))
         jacobians = np.zeros((count, robot.nu))
         moving = distances > 0.0
         for side, sign in ((0, 1.0), (1, -1.0)):
-            joints = np.array([self._joints[self.pairs[pair][side]] for pair in pairs.tolist()],
-                              dtype=int)  # fmt: skip
+            joints = self._pair_joints[side][pairs]
             for joint in np.unique(joints[moving]).tolist():
                 if joint == 0:  # the world: still
                     continue
@@ -347,23 +371,40 @@ class CollisionGeometry:
 def _self_pairs(
     robot: RobotModel, model: pin.GeometryModel, srdf: Path | None
 ) -> list[tuple[int, int]]:
-    """The self-collision pairs: the SRDF's kept, or those of non-adjacent joints."""
+    """The self-collision pairs (module docstring).
+
+    With an SRDF, all pairs but its ``disable_collisions``. Without one, the pairs of objects
+    on joints that are neither the same nor parent and child, less those nearer than
+    :data:`TOUCHING` at Pinocchio's neutral configuration (links that touch by design, as a
+    hand's fingers at its palm: what a robot's SRDF would disable).
+    """
     count = len(model.geometryObjects)
-    joints = [int(item.parentJoint) for item in model.geometryObjects]
     if srdf is not None:
         full = pin.GeometryModel(model)
         full.addAllCollisionPairs()
         pin.removeCollisionPairs(robot.model, full, str(srdf), False)
         return sorted((int(p.first), int(p.second)) for p in full.collisionPairs)
+    joints = [int(item.parentJoint) for item in model.geometryObjects]
     parents = [int(p) for p in robot.model.parents]
-    pairs = []
-    for i in range(count):
-        for j in range(i + 1, count):
-            a, b = joints[i], joints[j]
-            if a == b or parents[a] == b or parents[b] == a:
-                continue
-            pairs.append((i, j))
-    return pairs
+    candidates = [
+        (i, j)
+        for i in range(count)
+        for j in range(i + 1, count)
+        if joints[i] != joints[j] and parents[joints[i]] != joints[j]
+        and parents[joints[j]] != joints[i]
+    ]  # fmt: skip
+    probe = pin.GeometryModel(model)
+    probe.removeAllCollisionPairs()
+    for i, j in candidates:
+        probe.addCollisionPair(pin.CollisionPair(i, j))
+    data = pin.GeometryData(probe)
+    robot.prepare(robot.neutral())
+    pin.updateGeometryPlacements(robot.model, robot.data, probe, data)
+    return [
+        pair
+        for index, pair in enumerate(candidates)
+        if pin.computeDistance(probe, data, index).min_distance >= TOUCHING
+    ]
 
 
 def describe(robot: RobotModel, package_dirs: Sequence[Path] = ()) -> str:
