@@ -258,20 +258,21 @@ def test_info_shows_any_robot_in_tables():
     assert "Postures: neutral" in lines
     assert any(line.split()[:5] == ["shoulder_pan_joint", "revolute", "z", "-6.283", "6.283"]
                for line in lines)  # fmt: skip
-    assert "Collision geometry: 8 objects" in ur5.stdout
+    assert "Collision geometry: 8 collision objects (" in ur5.stdout
     assert "/../" not in ur5.stdout  # paths shown normalised
     tool = next(line for line in lines if line.split()[:1] == ["tool0"])
     assert tool.split()[2:5] == ["+0.817", "+0.191", "-0.005"]  # its position at neutral, m
     pioneer = servoqp("info", "robot_description/pioneer_pan.urdf", "--base", "unicycle")
     assert pioneer.returncode == 0, pioneer.stderr
     assert "inputs: 5 (v, omega, qdot_left_wheel_joint, qdot_pan_joint" in pioneer.stdout
-    assert "Collision geometry: 3 objects" in pioneer.stdout  # its chassis and wheels
+    assert "Collision geometry: 3 collision objects (" in pioneer.stdout  # chassis and wheels
     assert (
         "Footprint (the base's outline, m): 4 corners, x -0.250 to +0.190, y -0.190 to +0.190, "
         "within 0.314 of the base's origin" in pioneer.stdout
     )
     bare = servoqp("info", "robot_description/servoqp_mobile_manipulator.urdf")
-    assert "Collision geometry: none (the URDF has no <collision> elements)." in bare.stdout
+    assert "Collision geometry: none (" in bare.stdout
+    assert "no <collision> element in the URDF); it runs without link constraints." in bare.stdout
     wrong = servoqp("info", "pandas")
     assert wrong.returncode == 2
     assert "Did you mean 'panda'?" in wrong.stderr

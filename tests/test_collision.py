@@ -245,3 +245,35 @@ def test_the_damper_keeps_every_pair_from_d_s_in_closed_loop(robots, scene):
 
     assert run(False) < d_s - 1e-3  # the scene does bring a pair together
     assert run(True) >= d_s - 1e-6
+
+
+def test_the_damper_in_yaml_and_a_robot_without_geometry():
+    """``type: collision_damper`` in a stack builds the damper on the robot's geometry and the
+    scene's obstacles; on the paper robot (no ``<collision>`` element) it is refused, saying
+    why and where."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+    from test_config_stack import CONFIGS
+
+    damper = {"type": "collision_damper", "d_influence": 0.1, "d_security": 0.02}
+    data = yaml.safe_load((CONFIGS / "tiago_obstacles.yaml").read_text())
+    data["controller"]["constraints"].append(dict(damper, self_collision=False))
+    data["simulation"]["duration"] = 0.5
+    built = build_scenario(scenario_from_mapping(data, "test.yaml"), base_dir=CONFIGS)
+    sources = [getattr(source, "__self__", None) for source in built.controller.qp.hard_sources]
+    found = [s for s in sources if isinstance(s, CollisionDamper)]
+    assert len(found) == 1
+    geometry = found[0].geometry
+    assert not geometry.self_pairs
+    assert len(geometry.pairs) == geometry.robot_objects * len(data["scene"]["obstacles"])
+    result = built.simulator().run(built.q0)
+    assert result.status == "completed", result.message
+    paper = yaml.safe_load((CONFIGS / "qp_task_stack.yaml").read_text())
+    paper["controller"]["constraints"].append(damper)
+    with pytest.raises(ConfigError) as info:
+        build_scenario(scenario_from_mapping(paper, "paper.yaml"), base_dir=CONFIGS)
+    message = "\n".join(info.value.errors) or str(info.value)
+    assert "no <collision> element" in message
+    assert "collision damper needs the robot's collision geometry" in message

@@ -77,6 +77,7 @@ def test_every_registered_task_and_constraint_has_a_yaml_form():
 
 REQUIRED = {
     "obstacle_damper": {"d_influence": 0.7, "d_security": 0.6},
+    "collision_damper": {"d_influence": 0.1, "d_security": 0.03},
     "acceleration_bounds": {"limits": [1.0]},
 }
 

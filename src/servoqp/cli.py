@@ -11,7 +11,6 @@ import math
 import os
 import sys
 import tempfile
-import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -165,7 +164,9 @@ def _robot_info(name: str, base: str | None, posture: str) -> None:
     """``servoqp info ROBOT``: any robot, in tables."""
     import pinocchio as pin
 
+    from servoqp.exceptions import RobotDescriptionError
     from servoqp.robot import RobotModel
+    from servoqp.robot.collision import CollisionGeometry, summary
 
     path = Path(name)
     if path.suffix == ".urdf" or path.exists():
@@ -220,28 +221,17 @@ def _robot_info(name: str, base: str | None, posture: str) -> None:
             f"{float(np.max(np.hypot(*corners.T))):.3f} of the base's origin"
         )
         click.echo("")
-    urdf_file = robot.urdf_path
-    if urdf_file is None:
-        click.echo("Collision geometry: no URDF file to read it from.")
-        return
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
-            geometry = pin.buildGeomFromUrdf(
-                model, str(urdf_file), pin.GeometryType.COLLISION,
-                [str(p) for p in Path(urdf_file).resolve().parents],
-            )  # fmt: skip
-    except (RuntimeError, ValueError) as exc:
-        click.echo(f"Collision geometry: cannot be loaded ({exc}).")
-        return
-    if not geometry.geometryObjects:
-        click.echo("Collision geometry: none (the URDF has no <collision> elements).")
+        geometry = CollisionGeometry.from_robot(robot)
+    except RobotDescriptionError as exc:
+        reason = str(exc).rstrip(".")
+        click.echo(f"Collision geometry: none ({reason}); it runs without link constraints.")
         return
     objects = [("collision object", "on frame", "shape")]
-    for item in geometry.geometryObjects:
-        shape = type(item.geometry).__name__ if item.geometry is not None else "?"
-        objects.append((item.name, str(model.frames[item.parentFrame].name), shape))
-    click.echo(f"Collision geometry: {len(geometry.geometryObjects)} objects")
+    for item in list(geometry.model.geometryObjects)[: geometry.robot_objects]:
+        objects.append((item.name, str(model.frames[item.parentFrame].name),
+                        type(item.geometry).__name__))  # fmt: skip
+    click.echo(f"Collision geometry: {summary(geometry)}")
     click.echo(_table(objects))
 
 

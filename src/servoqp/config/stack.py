@@ -35,8 +35,9 @@ from servoqp.config import plugins
 from servoqp.config.base import DAMPER_XI, StrictModel
 from servoqp.constraints import CONSTRAINTS
 from servoqp.constraints.field_of_view import FieldOfView, FrameFieldOfView
-from servoqp.exceptions import ConfigError, ServoqpError
+from servoqp.exceptions import ConfigError, RobotDescriptionError, ServoqpError
 from servoqp.qp.sources import BoundsSource, InequalitySource
+from servoqp.robot.collision import CollisionGeometry, solid_obstacles
 from servoqp.robot.kinematics import in_paper_axes
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon
@@ -59,6 +60,7 @@ class BuildEnvironment:
         robot: The robot (its frames, limits).
         q0: The initial configuration (``posture: initial``).
         obstacles: The scene's obstacles, by index.
+        obstacle_heights: Their heights, m (the solids the collision damper keeps links from).
         interaction: The paper robot's ``s*`` and ``C`` (``None`` on another robot).
         intrinsics: The camera's (``None`` without the paper's camera).
         target_points: The scene's target points (world, n x 3), if any.
@@ -79,6 +81,7 @@ class BuildEnvironment:
     robot: Any
     q0: FloatArray
     obstacles: list[Circle | ConvexPolygon] = field(default_factory=list)
+    obstacle_heights: list[float] = field(default_factory=list)
     interaction: InteractionModel | None = None
     intrinsics: CameraIntrinsics | None = None
     target_points: FloatArray | None = None
@@ -685,6 +688,45 @@ class ObstacleDamperSpec(LevelConstraintSpecBase):
         )  # fmt: skip
 
 
+class CollisionDamperSpec(LevelConstraintSpecBase):
+    """The velocity damper on every pair of links and obstacles, and of links with each other.
+
+    From the robot's URDF collision geometry (any robot that has one): see
+    :class:`~servoqp.constraints.CollisionDamper`.
+    """
+
+    type: Literal["collision_damper"]
+    d_influence: PositiveFloat = Field(description="A pair gets a row below this distance, m.")
+    d_security: NonNegativeFloat = Field(description="The distance never crossed, m.")
+    xi: PositiveFloat = Field(DAMPER_XI, description="Damper speed, m/s.")
+    obstacles: bool = Field(
+        True, description="Keep every link from the scene's obstacles (solids of their heights)."
+    )
+    self_collision: bool = Field(True, description="Keep the links from each other.")
+
+    def build(self, env: BuildEnvironment) -> BuiltConstraint:
+        """One row per pair within ``d_influence`` (and a face's corners), from the geometry."""
+        try:
+            geometry = CollisionGeometry.from_robot(env.robot)
+        except RobotDescriptionError as exc:
+            raise ConfigError(
+                f"{exc} The collision damper needs the robot's collision geometry "
+                "(servoqp info ROBOT says what a robot has)."
+            ) from None
+        solids = solid_obstacles(env.obstacles, env.obstacle_heights) if self.obstacles else []
+        geometry = geometry.with_obstacles(solids, self_collision=self.self_collision)
+        if not geometry.pairs:
+            raise ConfigError(
+                "collision_damper: no pair to keep apart (no obstacle in the scene, and "
+                "self_collision false or no self-collision pair)."
+            )
+        damper = self.constraint_class()(geometry, self.d_influence, self.d_security, self.xi)
+        return BuiltConstraint(
+            rows=damper.inequality, priority=self.priority,
+            envelopes={"d_influence": self.d_influence, "d_security": self.d_security},
+        )  # fmt: skip
+
+
 class FieldOfViewSpec(LevelConstraintSpecBase):
     """Every target point ``margin_px`` inside the image.
 
@@ -747,8 +789,8 @@ class AccelerationBoundsSpec(LevelConstraintSpecBase):
 
 CONSTRAINT_SPECS: dict[str, type[ConstraintSpecBase]] = {
     cls.model_fields["type"].annotation.__args__[0]: cls  # type: ignore[union-attr]
-    for cls in (VelocityBoundsSpec, JointLimitsSpec, ObstacleDamperSpec, FieldOfViewSpec,
-                AccelerationBoundsSpec)
+    for cls in (VelocityBoundsSpec, JointLimitsSpec, ObstacleDamperSpec, CollisionDamperSpec,
+                FieldOfViewSpec, AccelerationBoundsSpec)
 }  # fmt: skip
 """The spec of each built-in YAML constraint type, by its registry name."""
 
@@ -817,6 +859,7 @@ ConstraintSpec = Annotated[
     Annotated[VelocityBoundsSpec, Tag("velocity_bounds")]
     | Annotated[JointLimitsSpec, Tag("joint_limits")]
     | Annotated[ObstacleDamperSpec, Tag("obstacle_damper")]
+    | Annotated[CollisionDamperSpec, Tag("collision_damper")]
     | Annotated[FieldOfViewSpec, Tag("field_of_view")]
     | Annotated[AccelerationBoundsSpec, Tag("acceleration_bounds")]
     | Annotated[PluginConstraintSpec, Tag(PluginConstraintSpec.__name__)],

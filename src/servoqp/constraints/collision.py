@@ -9,9 +9,11 @@ import numpy as np
 from servoqp.exceptions import ConfigError
 from servoqp.robot.collision import CollisionGeometry, Proximities
 from servoqp.tasks.base import ControlContext
+from servoqp.tasks.registry import CONSTRAINTS
 from servoqp.terms import Inequality
 
 
+@CONSTRAINTS.register("collision_damper")
 class CollisionDamper:
     """``d_dot >= -xi (d - d_s) / (d_i - d_s)`` for every pair of the geometry within ``d_i``.
 
@@ -31,8 +33,6 @@ class CollisionDamper:
         d_security: ``d_s``: the distance never to cross, m (``0 <= d_s < d_i``).
         xi: Convergence speed, m/s (> 0).
     """
-
-    type_name = "collision_damper"
 
     def __init__(
         self, geometry: CollisionGeometry, d_influence: float, d_security: float, xi: float

@@ -44,6 +44,7 @@ states the constraint built on these and its measured cost.
 from __future__ import annotations
 
 import math
+import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from pathlib import Path
@@ -265,9 +266,11 @@ class CollisionGeometry:
             raise RobotDescriptionError(f"{urdf}: no <collision> element in the URDF.")
         search = [str(p) for p in (*package_dirs, *urdf.resolve().parents)]
         try:
-            model = pin.buildGeomFromUrdf(
-                robot.model, str(urdf), pin.GeometryType.COLLISION, package_dirs=search
-            )
+            with warnings.catch_warnings():  # (Pinocchio's notes on the URDF's other elements)
+                warnings.simplefilter("ignore", UserWarning)
+                model = pin.buildGeomFromUrdf(
+                    robot.model, str(urdf), pin.GeometryType.COLLISION, package_dirs=search
+                )
         except (RuntimeError, ValueError) as exc:
             raise RobotDescriptionError(
                 f"{urdf}: its collision geometry cannot be read: {str(exc).strip()}"
@@ -284,8 +287,13 @@ class CollisionGeometry:
         srdf = getattr(robot, "srdf_path", None)
         return cls(robot, model, len(model.geometryObjects), _self_pairs(robot, model, srdf))
 
-    def with_obstacles(self, solids: Sequence[Solid]) -> CollisionGeometry:
-        """This robot's geometry beside ``solids``: its pairs and each object against each."""
+    def with_obstacles(
+        self, solids: Sequence[Solid], *, self_collision: bool = True
+    ) -> CollisionGeometry:
+        """This robot's geometry beside ``solids``: each object against each solid.
+
+        ``self_collision``: keep the self-collision pairs too (else the obstacles' only).
+        """
         model = pin.GeometryModel()
         for item in list(self.model.geometryObjects)[: self.robot_objects]:
             model.addGeometryObject(item)
@@ -293,7 +301,8 @@ class CollisionGeometry:
             model.addGeometryObject(
                 pin.GeometryObject(solid.name, 0, 0, solid.placement, solid.shape)
             )
-        return CollisionGeometry(self.robot, model, self.robot_objects, self.self_pairs)
+        pairs = self.self_pairs if self_collision else []
+        return CollisionGeometry(self.robot, model, self.robot_objects, pairs)
 
     def proximities(self, q: Any, reach: float) -> Proximities:
         """The pairs whose bounding spheres come within ``reach`` of each other, at ``q``.
@@ -407,15 +416,21 @@ def _self_pairs(
     ]
 
 
+def summary(geometry: CollisionGeometry) -> str:
+    """A robot's collision geometry in one sentence: its objects and self-collision pairs."""
+    convex = sum(1 for item in list(geometry.model.geometryObjects)[: geometry.robot_objects]
+                 if isinstance(item.geometry, coal.ConvexBase))  # fmt: skip
+    return (
+        f"{geometry.robot_objects} collision objects ({convex} meshes as their convex hulls), "
+        f"{len(geometry.self_pairs)} self-collision pairs."
+    )
+
+
 def describe(robot: RobotModel, package_dirs: Sequence[Path] = ()) -> str:
     """One line: the robot's collision geometry, or why it has none (and what that means)."""
     try:
         geometry = CollisionGeometry.from_robot(robot, package_dirs)
     except RobotDescriptionError as exc:
-        return f"{robot.name}: no collision geometry ({exc}); it runs without link constraints."
-    convex = sum(1 for item in geometry.model.geometryObjects
-                 if isinstance(item.geometry, coal.ConvexBase))  # fmt: skip
-    return (
-        f"{robot.name}: {geometry.robot_objects} collision objects ({convex} meshes as their "
-        f"convex hulls), {len(geometry.self_pairs)} self-collision pairs."
-    )
+        reason = str(exc).rstrip(".")
+        return f"{robot.name}: no collision geometry ({reason}); it runs without link constraints."
+    return f"{robot.name}: {summary(geometry)}"

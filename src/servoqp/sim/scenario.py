@@ -329,7 +329,8 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
         distance_from = getattr(config.controller, "distance_from", None)
         reference = laser.references[laser.reference_name(distance_from)]
     env = BuildEnvironment(
-        robot=robot, q0=q0, obstacles=obstacles, dt=sim.dt,
+        robot=robot, q0=q0, obstacles=obstacles, obstacle_heights=list(scene.obstacle_heights),
+        dt=sim.dt,
         laser=laser is not None, laser_frame=None if laser is None else laser.frame,
         laser_reference=(0.0, 0.0) if reference is None else tuple(reference.tolist()),
         camera=camera, interaction=interaction,
