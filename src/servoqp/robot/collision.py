@@ -234,7 +234,17 @@ class CollisionGeometry:
         self._centres = np.array(centres).reshape(-1, 3)
         self._radii = np.array(radii)
         self._joints = [int(item.parentJoint) for item in model.geometryObjects]
-        self._corners = [_corners(item.geometry) for item in model.geometryObjects]
+        corners = [_corners(item.geometry) for item in model.geometryObjects]
+        most = max((len(points) for points, _ in corners), default=0)
+        table = np.zeros((len(corners), most, 3))
+        for index, (points, _) in enumerate(corners):
+            table[index, : len(points)] = points
+        self._corner_table = (
+            table,
+            np.array([len(points) for points, _ in corners], dtype=int),
+            np.array([radius for _, radius in corners]),
+        )
+        """Each object's corners in its frame (padded to the most), their count and radius."""
         joints = np.array(self._joints, dtype=int)
         self._pair_joints = (joints[self._first], joints[self._second])
 
@@ -314,53 +324,31 @@ class CollisionGeometry:
         checked = robot.prepare(q)
         pin.updateGeometryPlacements(robot.model, robot.data, self.model, self.data)
         placements = self.data.oMg
-        centres = np.array([placements[k].act(c) for k, c in enumerate(self._centres)])
-        centres = centres.reshape(-1, 3)
+        count = len(self._radii)
+        rotations = np.array([placements[k].rotation for k in range(count)]).reshape(count, 3, 3)
+        origins = np.array([placements[k].translation for k in range(count)]).reshape(count, 3)
+        centres = (rotations @ self._centres[:, :, None])[:, :, 0] + origins
         gaps = np.linalg.norm(centres[self._first] - centres[self._second], axis=1)
         near = np.flatnonzero(gaps - self._radii[self._first] - self._radii[self._second] < reach)
-        blocks: list[tuple[int, bool, FloatArray, FloatArray, FloatArray, FloatArray]] = []
-        placed: dict[int, FloatArray] = {}
-        for pair in near.tolist():  # each pair's row, then its corners' (as blocks of rows)
+        distances = np.zeros(len(near))
+        points = np.zeros((len(near), 2, 3))
+        for row, pair in enumerate(near.tolist()):  # each pair's closest points (coal's)
             result = pin.computeDistance(self.model, self.data, pair)
-            p1 = np.array(result.getNearestPoint1(), dtype=np.float64)
-            p2 = np.array(result.getNearestPoint2(), dtype=np.float64)
-            distance = float(result.min_distance)
-            if distance <= 0.0:  # overlapping: the distance is 0 and has no normal
-                blocks.append((pair, True, np.zeros(1), np.zeros((1, 3)), p1[None], p2[None]))
-                continue
-            normal = (p1 - p2) / distance
-            blocks.append((pair, True, np.array([distance]), normal[None], p1[None], p2[None]))
-            first = self.pairs[pair][0]
-            corners, radius = self._corners[first]
-            if not len(corners) or distance >= reach:
-                continue
-            world = placed.get(first)
-            if world is None:  # its corners in the world, once a call
-                placement = self.data.oMg[first]
-                world = placed[first] = corners @ placement.rotation.T + placement.translation
-            if radius:
-                world = world - radius * normal
-            heights = (world - p2) @ normal
-            offsets = world - p1
-            kept = np.flatnonzero((heights < distance + CORNER_MARGIN)
-                                  & (np.einsum("ij,ij->i", offsets, offsets) > 1e-18))  # fmt: skip
-            if len(kept) > CORNER_ROWS:  # the lowest
-                kept = kept[np.argsort(heights[kept], kind="stable")[:CORNER_ROWS]]
-            if len(kept):
-                lifted = world[kept] - heights[kept, None] * normal
-                blocks.append((pair, False, heights[kept], np.tile(normal, (len(kept), 1)),
-                               world[kept], lifted))  # fmt: skip
-        sizes = [len(block[2]) for block in blocks]
-        count = sum(sizes)
-        pairs = np.repeat(np.array([block[0] for block in blocks], dtype=int), sizes)
-        witness = np.repeat(np.array([block[1] for block in blocks], dtype=bool), sizes)
-        if blocks:
-            distances = np.concatenate([block[2] for block in blocks])
-            normals = np.concatenate([block[3] for block in blocks])
-            firsts = np.concatenate([block[4] for block in blocks])
-            points = np.stack((firsts, np.concatenate([block[5] for block in blocks])), axis=1)
-        else:
-            distances, normals, points = np.zeros(0), np.zeros((0, 3)), np.zeros((0, 2, 3))
+            distances[row] = result.min_distance
+            points[row] = result.getNearestPoint1(), result.getNearestPoint2()
+        distances = np.maximum(distances, 0.0)  # overlapping: 0, and no normal
+        apart = distances > 0.0
+        normals = np.zeros((len(near), 3))
+        normals[apart] = (points[apart, 0] - points[apart, 1]) / distances[apart, None]
+        pairs, witness = near, np.ones(len(near), dtype=bool)
+        corners = self._corner_rows(near, distances, normals, points, rotations, origins, reach)
+        if corners is not None:  # after the pairs' own rows, in the same order
+            pairs = np.concatenate((near, corners[0]))
+            witness = np.concatenate((witness, np.zeros(len(corners[0]), dtype=bool)))
+            distances = np.concatenate((distances, corners[1]))
+            normals = np.concatenate((normals, corners[2]))
+            points = np.concatenate((points, corners[3]))
+        count = len(pairs)
         jacobians = np.zeros((count, robot.nu))
         moving = distances > 0.0
         for side, sign in ((0, 1.0), (1, -1.0)):
@@ -371,10 +359,61 @@ class CollisionGeometry:
                 chosen = np.flatnonzero(moving & (joints == joint))
                 linear, angular = robot.joint_jacobian_world(checked, joint)
                 n = normals[chosen]
-                arms = points[chosen, side] - robot.data.oMi[joint].translation
+                r = points[chosen, side] - robot.data.oMi[joint].translation
                 # n^T (J_v - [r]x J_w) = n^T J_v - (n x r)^T J_w
-                jacobians[chosen] += sign * (n @ linear - np.cross(n, arms) @ angular)
+                turn = np.column_stack((n[:, 1] * r[:, 2] - n[:, 2] * r[:, 1],
+                                        n[:, 2] * r[:, 0] - n[:, 0] * r[:, 2],
+                                        n[:, 0] * r[:, 1] - n[:, 1] * r[:, 0]))  # fmt: skip
+                jacobians[chosen] += sign * (n @ linear - turn @ angular)
         return Proximities(pairs, witness, distances, jacobians, normals, points)
+
+    def _corner_rows(
+        self,
+        near: np.ndarray,
+        distances: FloatArray,
+        normals: FloatArray,
+        points: FloatArray,
+        rotations: FloatArray,
+        origins: FloatArray,
+        reach: float,
+    ) -> tuple[np.ndarray, FloatArray, FloatArray, FloatArray] | None:
+        """The corners' rows of the pairs nearer than ``reach`` (module docstring, "Faces").
+
+        Returns their pairs, heights over the separating plane, normals and points (the
+        corner, and its foot on the plane), or ``None`` where there are none.
+        """
+        chosen = np.flatnonzero((distances > 0.0) & (distances < reach))
+        if not len(chosen):
+            return None
+        firsts = self._first[near[chosen]]
+        local, counts, radii = self._corner_table
+        if not counts[firsts].any():
+            return None
+        n, p1, p2 = normals[chosen], points[chosen, 0], points[chosen, 1]
+        objects = np.unique(firsts)  # each object's corners in the world, once
+        placed = np.zeros((len(rotations), local.shape[1], 3))
+        placed[objects] = local[objects] @ rotations[objects].transpose(0, 2, 1)
+        placed[objects] += origins[objects, None, :]
+        world = placed[firsts] - radii[firsts, None, None] * n[:, None, :]
+        heights = ((world - p2[:, None, :]) @ n[:, :, None])[:, :, 0]
+        offsets = world - p1[:, None, :]
+        valid = (
+            (np.arange(local.shape[1]) < counts[firsts, None])
+            & (heights < distances[chosen, None] + CORNER_MARGIN)
+            & ((offsets * offsets).sum(axis=2) > 1e-18)  # not the closest point
+        )
+        ranked = np.where(valid, heights, np.inf)
+        order = np.argsort(ranked, axis=1, kind="stable")[:, :CORNER_ROWS]  # the lowest
+        kept = np.take_along_axis(valid, order, axis=1)
+        rows, slots = np.nonzero(kept)
+        if not len(rows):
+            return None
+        corner = order[rows, slots]
+        height = heights[rows, corner]
+        top = world[rows, corner]
+        normal = n[rows]
+        foot = top - height[:, None] * normal
+        return near[chosen][rows], height, normal, np.stack((top, foot), axis=1)
 
 
 def _self_pairs(
