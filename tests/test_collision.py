@@ -277,3 +277,31 @@ def test_the_damper_in_yaml_and_a_robot_without_geometry():
     message = "\n".join(info.value.errors) or str(info.value)
     assert "no <collision> element" in message
     assert "collision damper needs the robot's collision geometry" in message
+
+
+def test_the_bundled_self_collision_scene():
+    """configs/panda_self_collision.yaml: the posture would fold the forearm into the base; the
+    damper holds every pair at d_s (the logged ``d_links``, and the true geometry along the
+    run), while the same scene without it goes through."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+    from test_config_stack import CONFIGS
+
+    data = yaml.safe_load((CONFIGS / "panda_self_collision.yaml").read_text())
+    built = build_scenario(scenario_from_mapping(data, "panda_self_collision.yaml"), CONFIGS)
+    result = built.simulator().run(built.q0)
+    assert result.status == "completed", result.message
+    logged = result.log["d_links"]
+    assert np.isfinite(logged).sum() > 100  # the pair came within d_i and stayed
+    assert np.nanmin(logged) >= 0.03 - 1e-6
+    assert np.nanmin(logged) < 0.031  # held at d_s, not kept far from it
+    geometry = CollisionGeometry.from_robot(built.robot)
+    states = result.states[::20]
+    assert min(geometry.proximities(q, 0.1).closest()[1] for q in states) >= 0.03 - 1e-6
+    data["controller"]["constraints"].pop()  # the damper
+    free = build_scenario(scenario_from_mapping(data, "free.yaml"), CONFIGS)
+    through = free.simulator().run(free.q0)
+    least = min(geometry.proximities(q, 0.1).closest()[1] for q in through.states[::20])
+    assert least < 0.03 - 1e-3

@@ -51,6 +51,16 @@ class CollisionDamper:
         self.last: Proximities | None = None
         """The pairs of the last step within reach (their distances, for diagnostics)."""
 
+    logged: tuple[str, ...] = ("d_links",)
+    """What a controller logs of it at each step (:meth:`logged_values`)."""
+
+    def logged_values(self) -> list[float]:
+        """The nearest pair's distance at the last step, m (NaN: none within ``d_i``)."""
+        if self.last is None:
+            return [math.nan]
+        _, distance = self.last.closest()
+        return [distance if distance < self.d_influence else math.nan]
+
     def inequality(self, context: ControlContext) -> Inequality | None:
         """One row per pair nearer than ``d_i`` (and not overlapping), or ``None``."""
         found = self.last = self.geometry.proximities(context.q, self.d_influence)

@@ -146,18 +146,29 @@ class TaskStackController:
         self._active_sources = [(column, column.removeprefix("active_"))
                                 for column in self.active_columns]  # fmt: skip
         self._square = len(self.tasks) == 1  # its one task's det J is logged (J_T of (15))
+        sources = [*inequalities, *(row for rows in soft.values() for row in rows)]
+        owners = [getattr(source, "__self__", None) for source in sources]
+        self.reporters: list[Any] = [
+            owner for owner in owners if callable(getattr(owner, "logged_values", None))
+        ]
+        """The constraints that say something of each step (``logged`` names,
+        ``logged_values()``), in the order of their columns."""
+        own = unique_labels([name for owner in self.reporters for name in owner.logged])
         self.logged = (
             (("mu",) if self.blend is not None else ())
             + tuple(name for name, _ in self._logged_tasks)
             + tuple(self._residuals)
             + tuple(self.active_columns)
+            + tuple(own)
             + (("det_JT",) if self._square else ())
         )
         """What the log records of each step: with a blended task, its ``mu``; each task's
         ``||e||`` (``e_<label>``); in a
         hierarchy, each level's residual ``||A_k qdot + b_k||`` (``r_level<k>``, from 1); what
         of the hard set binds (:attr:`active_columns`); a stack of one task, the determinant of
-        its Jacobian where it is square (``det_JT``: ``J_T`` of law (15) for ``paper15-qp``)."""
+        its Jacobian where it is square (``det_JT``: ``J_T`` of law (15) for ``paper15-qp``);
+        before it, what each constraint with ``logged`` names says of the step
+        (``logged_values()``: the collision damper's ``d_links``, made unique if several)."""
         self._index = Diagnostics.index_of(self.logged)
 
     def reset(self) -> None:
@@ -211,6 +222,8 @@ class TaskStackController:
         if self._active_sources:
             active = self._result.active() if status == "optimal" else {}
             logged += [active.get(source, math.nan) for _, source in self._active_sources]
+        for owner in self.reporters:
+            logged += owner.logged_values()
         if self._square:
             logged.append(self._determinant(context))
         failure = "" if status == "optimal" else status

@@ -16,6 +16,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -698,7 +699,31 @@ def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Fig
     active = getattr(scenario.controller, "active_columns", None)
     if active:
         figures["active_set"] = active_set_figure(result.log, active, result.input_names, title)
+    dampers = [owner for owner in getattr(scenario.controller, "reporters", [])
+               if "d_links" in getattr(owner, "logged", ())]  # fmt: skip
+    if dampers and "d_links" in result.log:
+        figures["links"] = _links_figure(result, dampers[0], title)
     return figures
+
+
+def _links_figure(result: SimulationResult, damper: Any, title: str) -> Figure:
+    """The nearest pair of links (or link and obstacle) over time, with the damper's envelopes.
+
+    From the log's ``d_links`` (NaN, a gap, while no pair is within ``d_influence``).
+    """
+    fig, ax = plt.subplots(figsize=(7.0, 3.2), constrained_layout=True)
+    ax.plot(result.t, result.log["d_links"], color=_BASE, lw=1.4, label="nearest pair")
+    for value, name, dashes in ((damper.d_influence, "d_influence", ":"),
+                                (damper.d_security, "d_security", "--")):  # fmt: skip
+        ax.axhline(value, color="0.4", lw=1.0, ls=dashes, label=f"{name} {value:g} m")
+    ax.set_xlim(float(result.t[0]), float(result.t[-1]))
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("distance (m)")
+    ax.set_ylim(bottom=0.0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"Links kept apart ({title})")
+    return fig
 
 
 def _joints_figure(scenario: Scenario, result: SimulationResult) -> Figure:
