@@ -24,6 +24,7 @@ from servoqp.robot.collision import (
     CollisionGeometry,
     Solid,
     describe,
+    shape_of,
     solid_obstacles,
 )
 from servoqp.robot.description import DESCRIPTION_DIR
@@ -305,3 +306,73 @@ def test_the_bundled_self_collision_scene():
     through = free.simulator().run(free.q0)
     least = min(geometry.proximities(q, 0.1).closest()[1] for q in through.states[::20])
     assert least < 0.03 - 1e-3
+
+
+def table(x, y, top=0.75, size=(0.8, 0.6), leg=0.05):
+    """A table as solids: its top and four legs at its corners (m)."""
+    legs = [
+        {"type": "box", "center": [x + sx * (size[0] / 2 - leg), y + sy * (size[1] / 2 - leg),
+                                   top / 2], "size": [leg, leg, top]}
+        for sx in (-1, 1) for sy in (-1, 1)
+    ]  # fmt: skip
+    board = {"type": "box", "center": [x, y, top + 0.02], "size": [size[0], size[1], 0.04]}
+    return [board, *legs]
+
+
+def test_solids_in_yaml_the_laser_sees_their_slice():
+    """A table (a top above the laser's plane, four legs through it), a ball and a lamp: the
+    laser meets the legs' rectangles and the ball's circle at its height, not the top nor the
+    lamp above it; every solid is a body the links are kept from."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+    from test_config_stack import CONFIGS
+
+    data = yaml.safe_load((CONFIGS / "tiago_obstacles.yaml").read_text())
+    plane = len(data["scene"]["obstacles"])
+    data["scene"]["obstacles"] += table(4.0, 0.0) + [
+        {"type": "sphere", "center": [5.0, 1.0, 0.2], "radius": 0.3},
+        {"type": "cylinder", "center": [5.0, -1.0], "radius": 0.2, "bottom": 1.5,
+         "height": 0.3},
+    ]  # fmt: skip
+    data["controller"]["constraints"].append(
+        {"type": "collision_damper", "d_influence": 0.1, "d_security": 0.02,
+         "self_collision": False}
+    )  # fmt: skip
+    built = build_scenario(scenario_from_mapping(data, "table.yaml"), base_dir=CONFIGS)
+    scene, laser = built.scene, built.sensors.laser
+    height = float(built.robot.frame_pose(built.q0, laser.frame)[2, 3])
+    assert 0.0 < height < 0.75  # the laser's plane: under the top, above the floor
+    seen = scene.obstacles[plane:]
+    assert len(seen) == 5  # four legs and the ball
+    legs = [o for o in seen if isinstance(o, ConvexPolygon)]
+    assert len(legs) == 4
+    np.testing.assert_allclose(np.ptp(legs[0].vertices, axis=0), [0.05, 0.05], atol=1e-12)
+    (ball,) = [o for o in seen if isinstance(o, Circle)]
+    assert ball.radius == pytest.approx(math.sqrt(0.3**2 - (height - 0.2) ** 2))
+    assert len(scene.bodies) == 7
+    assert len(scene.solids()) == plane + 7
+    damper = next(s.__self__ for s in built.controller.qp.hard_sources
+                  if isinstance(getattr(s, "__self__", None), CollisionDamper))  # fmt: skip
+    assert len(damper.geometry.pairs) == damper.geometry.robot_objects * (plane + 7)
+    top = damper.geometry.names.index("solid 0")  # the table's top, 0.77 m up
+    placement = damper.geometry.model.geometryObjects[top].placement
+    np.testing.assert_allclose(placement.translation, [4.0, 0.0, 0.77])
+
+
+def test_a_solids_slice_and_its_turn():
+    from servoqp.config.schema import BoxConfig, CylinderConfig, SphereConfig
+
+    board = BoxConfig(type="box", center=(1.0, 2.0, 0.5), size=(2.0, 1.0, 0.2), yaw_deg=90.0)
+    assert board.slice(0.7) is None
+    cut = board.slice(0.5)
+    np.testing.assert_allclose(cut.vertices.min(axis=0), [0.5, 1.0], atol=1e-12)  # turned
+    np.testing.assert_allclose(cut.vertices.max(axis=0), [1.5, 3.0], atol=1e-12)
+    assert SphereConfig(type="sphere", center=(0.0, 0.0, 1.0), radius=0.5).slice(0.4) is None
+    lamp = CylinderConfig(type="cylinder", center=(0.0, 0.0), radius=0.2, bottom=1.0, height=0.5)
+    assert lamp.slice(0.9) is None
+    assert lamp.slice(1.2).radius == 0.2
+    kind, sizes = shape_of(board.solid("board"))
+    assert kind == "box"
+    assert sizes == pytest.approx((2.0, 1.0, 0.2))

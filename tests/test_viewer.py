@@ -481,3 +481,24 @@ def test_the_default_view_is_as_near_as_the_scene_fits(vis, name):
     ndc = np.abs(pixels / [400.0, 300.0] - 1.0)
     assert np.max(ndc) <= VIEW_FILL + 1e-6
     assert np.max(ndc) > VIEW_FILL - 0.01
+
+
+def test_the_viewer_draws_the_scenes_solids(vis):
+    """A table of boxes and a ball in the scene: drawn (the viewer's calls succeed on them) and
+    inside the view it frames, top included."""
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+    from servoqp.viz.viewer import _obstacle_corners
+    from test_collision import table
+
+    data = yaml.safe_load((CONFIGS / "tiago_obstacles.yaml").read_text())
+    data["scene"]["obstacles"] += table(4.0, 0.0) + [
+        {"type": "sphere", "center": [5.0, 1.0, 0.2], "radius": 0.3}
+    ]
+    data["simulation"]["duration"] = 0.2
+    scenario = build_scenario(scenario_from_mapping(data, "table.yaml"), base_dir=CONFIGS)
+    states = run_scenario(scenario).result.states
+    scene_viewer(vis, scenario, states, envelopes(scenario))
+    corners = np.array(_obstacle_corners(scenario.scene, 0.0))
+    assert corners[:, 2].max() >= 0.79  # the table's top, 0.77 m up and 2 cm thick
+    assert corners[:, 0].max() >= 5.3  # the ball's far side

@@ -17,6 +17,7 @@ from servoqp.config.base import DAMPER_XI, StrictModel
 from servoqp.config.stack import HQPDetourParameters, TaskStackConfig
 from servoqp.exceptions import ConfigError, SensorConfigError, ServoqpError
 from servoqp.robot import RobotModel
+from servoqp.robot.collision import Solid, box, cylinder, sphere
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner
 
@@ -317,7 +318,92 @@ class PolygonConfig(StrictModel):
         return ConvexPolygon(np.array(self.vertices))
 
 
-ObstacleConfig = Annotated[CircleConfig | PolygonConfig, Field(discriminator="type")]
+Size = Annotated[float, Field(gt=0.0, le=MAX_OBSTACLE_HEIGHT)]
+"""A solid's side, radius or height, m (at most 100)."""
+
+Place = Annotated[float, Field(ge=-1e4, le=1e4)]
+"""A coordinate of a solid, m (within 10 km of the origin)."""
+
+
+class BoxConfig(StrictModel):
+    """A box (a table's top, a shelf's board, a leg), turned about the vertical.
+
+    The laser sees its slice at the scan's height (a rectangle), if it crosses it.
+    """
+
+    type: Literal["box"]
+    center: tuple[Place, Place, Place] = Field(description="Centre (x, y, z), m.")
+    size: tuple[Size, Size, Size] = Field(description="Sides along its x, y, z, m.")
+    yaw_deg: float = Field(0.0, ge=-360.0, le=360.0, description="Turn about the vertical, deg.")
+
+    def solid(self, name: str) -> Solid:
+        """The box as a solid."""
+        return box(name, self.center, self.size, math.radians(self.yaw_deg))
+
+    def slice(self, z: float) -> ConvexPolygon | None:
+        """Its section by the plane at height ``z``: its rectangle, or ``None``."""
+        if abs(z - self.center[2]) > 0.5 * self.size[2]:
+            return None
+        c, s = math.cos(math.radians(self.yaw_deg)), math.sin(math.radians(self.yaw_deg))
+        hx, hy = 0.5 * self.size[0], 0.5 * self.size[1]
+        corners = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]  # counter-clockwise
+        x, y = self.center[0], self.center[1]
+        return ConvexPolygon(
+            np.array([[x + c * a - s * b, y + s * a + c * b] for a, b in corners])
+        )
+
+
+class SphereConfig(StrictModel):
+    """A ball. The laser sees its slice at the scan's height (a circle), if it crosses it."""
+
+    type: Literal["sphere"]
+    center: tuple[Place, Place, Place] = Field(description="Centre (x, y, z), m.")
+    radius: Size = Field(description="Radius, m.")
+
+    def solid(self, name: str) -> Solid:
+        """The ball as a solid."""
+        return sphere(name, self.center, self.radius)
+
+    def slice(self, z: float) -> Circle | None:
+        """Its section by the plane at height ``z``: a circle, or ``None``."""
+        offset = z - self.center[2]
+        if abs(offset) >= self.radius:
+            return None
+        return Circle(np.array(self.center[:2]), math.sqrt(self.radius**2 - offset**2))
+
+
+class CylinderConfig(StrictModel):
+    """A vertical cylinder from any height (a pillar, a lamp's shade).
+
+    (``circle`` is one from the floor.) The laser sees it where it crosses the scan's height.
+    """
+
+    type: Literal["cylinder"]
+    center: tuple[Place, Place] = Field(description="Axis (x, y), m.")
+    radius: Size = Field(description="Radius, m.")
+    bottom: Annotated[float, Field(ge=0.0, le=MAX_OBSTACLE_HEIGHT)] = Field(
+        0.0, description="Height of its lower face, m."
+    )
+    height: Size = Field(description="Height, m.")
+
+    def solid(self, name: str) -> Solid:
+        """The cylinder as a solid."""
+        return cylinder(name, self.center, self.radius, self.bottom, self.height)
+
+    def slice(self, z: float) -> Circle | None:
+        """Its section by the plane at height ``z``: its circle, or ``None``."""
+        if not self.bottom <= z <= self.bottom + self.height:
+            return None
+        return Circle(np.array(self.center), self.radius)
+
+
+SolidConfig = BoxConfig | SphereConfig | CylinderConfig
+"""An obstacle given as a solid (the laser sees its slice)."""
+
+ObstacleConfig = Annotated[
+    CircleConfig | PolygonConfig | BoxConfig | SphereConfig | CylinderConfig,
+    Field(discriminator="type"),
+]
 
 
 class SceneConfig(StrictModel):
@@ -331,8 +417,10 @@ class SceneConfig(StrictModel):
     obstacles: list[ObstacleConfig] = Field(
         default_factory=list,
         max_length=MAX_OBSTACLES,
-        description="Vertical circles and convex polygons on the world's xy plane; the laser "
-        "sees them (at most 1000: each scan casts every beam against every obstacle).",
+        description="Vertical circles and convex polygons on the world's xy plane (the laser "
+        "sees them whole), and solids: boxes, spheres, cylinders from any height (the laser "
+        "sees their slice at its height); at most 1000: each scan casts every beam against "
+        "every obstacle.",
     )
 
 

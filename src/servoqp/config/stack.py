@@ -37,7 +37,7 @@ from servoqp.constraints import CONSTRAINTS
 from servoqp.constraints.field_of_view import FieldOfView, FrameFieldOfView
 from servoqp.exceptions import ConfigError, RobotDescriptionError, ServoqpError
 from servoqp.qp.sources import BoundsSource, InequalitySource
-from servoqp.robot.collision import CollisionGeometry, solid_obstacles
+from servoqp.robot.collision import CollisionGeometry, Solid
 from servoqp.robot.kinematics import in_paper_axes
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon
@@ -60,7 +60,7 @@ class BuildEnvironment:
         robot: The robot (its frames, limits).
         q0: The initial configuration (``posture: initial``).
         obstacles: The scene's obstacles, by index.
-        obstacle_heights: Their heights, m (the solids the collision damper keeps links from).
+        solids: Every obstacle in 3-D (what the collision damper keeps the links from).
         interaction: The paper robot's ``s*`` and ``C`` (``None`` on another robot).
         intrinsics: The camera's (``None`` without the paper's camera).
         target_points: The scene's target points (world, n x 3), if any.
@@ -81,7 +81,7 @@ class BuildEnvironment:
     robot: Any
     q0: FloatArray
     obstacles: list[Circle | ConvexPolygon] = field(default_factory=list)
-    obstacle_heights: list[float] = field(default_factory=list)
+    solids: list[Solid] = field(default_factory=list)
     interaction: InteractionModel | None = None
     intrinsics: CameraIntrinsics | None = None
     target_points: FloatArray | None = None
@@ -713,7 +713,7 @@ class CollisionDamperSpec(LevelConstraintSpecBase):
                 f"{exc} The collision damper needs the robot's collision geometry "
                 "(servoqp info ROBOT says what a robot has)."
             ) from None
-        solids = solid_obstacles(env.obstacles, env.obstacle_heights) if self.obstacles else []
+        solids = env.solids if self.obstacles else []
         geometry = geometry.with_obstacles(solids, self_collision=self.self_collision)
         if not geometry.pairs:
             raise ConfigError(

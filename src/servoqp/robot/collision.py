@@ -84,8 +84,69 @@ class Solid(NamedTuple):
     placement: pin.SE3
 
 
+def box(name: str, center: Sequence[float], size: Sequence[float], yaw: float = 0.0) -> Solid:
+    """A box of sides ``size`` (m) about ``center``, turned by ``yaw`` (rad) about the vertical."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    rotation = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    shape = coal.Box(*(float(v) for v in size))
+    return Solid(name, shape, pin.SE3(rotation, np.asarray(center, dtype=np.float64)))
+
+
+def sphere(name: str, center: Sequence[float], radius: float) -> Solid:
+    """A ball of ``radius`` about ``center``, m."""
+    placement = pin.SE3(np.eye(3), np.asarray(center, dtype=np.float64))
+    return Solid(name, coal.Sphere(float(radius)), placement)
+
+
+def cylinder(
+    name: str, center: Sequence[float], radius: float, bottom: float, height: float
+) -> Solid:
+    """A vertical cylinder on ``center`` ``(x, y)`` from ``bottom`` up ``height``, m."""
+    x, y = (float(v) for v in center)
+    placement = pin.SE3(np.eye(3), np.array([x, y, bottom + 0.5 * height]))
+    return Solid(name, coal.Cylinder(float(radius), float(height)), placement)
+
+
+def shape_of(solid: Solid) -> tuple[str, tuple[float, ...]]:
+    """A solid's kind and sizes, m.
+
+    ``box`` (its sides), ``sphere`` (its radius), ``cylinder`` (radius and height, along its z),
+    or ``other`` (none).
+    """
+    shape = solid.shape
+    if isinstance(shape, coal.Box):
+        x, y, z = (2.0 * float(v) for v in shape.halfSide)
+        return "box", (x, y, z)
+    if isinstance(shape, coal.Sphere):
+        return "sphere", (float(shape.radius),)
+    if isinstance(shape, coal.Cylinder):
+        return "cylinder", (float(shape.radius), 2.0 * float(shape.halfLength))
+    return "other", ()
+
+
+def surface_points(solid: Solid) -> FloatArray:
+    """Points of a solid's surface whose convex hull is the solid (world, m; for drawing).
+
+    A box's corners, a cylinder's rims (:data:`RIM_POINTS` each), a polytope's vertices, a
+    sphere's points on seven circles of latitude.
+    """
+    corners, _ = _corners(solid.shape)
+    kind, sizes = shape_of(solid)
+    if kind == "sphere":
+        angles = np.linspace(0.0, 2.0 * math.pi, RIM_POINTS, endpoint=False)
+        rings = [np.column_stack((math.cos(a) * np.cos(angles), math.cos(a) * np.sin(angles),
+                                  np.full(RIM_POINTS, math.sin(a))))
+                 for a in np.linspace(-math.pi / 2, math.pi / 2, 7)]  # fmt: skip
+        corners = sizes[0] * np.vstack(rings)
+    placement = solid.placement
+    world: FloatArray = corners @ placement.rotation.T + placement.translation
+    return world
+
+
 def solid_obstacles(obstacles: Sequence[Any], heights: Sequence[float]) -> list[Solid]:
-    """The scene's obstacles as solids: a circle a cylinder, a polygon a prism, from the floor.
+    """The scene's plane obstacles as solids: a circle a cylinder, a polygon a prism.
+
+    Each from the floor up its height.
 
     Args:
         obstacles: :class:`~servoqp.sensors.laser.Circle` and
@@ -96,18 +157,15 @@ def solid_obstacles(obstacles: Sequence[Any], heights: Sequence[float]) -> list[
     for index, (obstacle, height) in enumerate(zip(obstacles, heights, strict=True)):
         name = f"obstacle {index}"
         if hasattr(obstacle, "radius"):
-            x, y = np.asarray(obstacle.center, dtype=np.float64).tolist()
-            shape = coal.Cylinder(float(obstacle.radius), float(height))
-            placement = pin.SE3(np.eye(3), np.array([x, y, 0.5 * height]))
-        else:
-            corners = np.asarray(obstacle.vertices, dtype=np.float64)
-            points = coal.StdVec_Vec3s()
-            for z in (0.0, float(height)):
-                for x, y in corners.tolist():
-                    points.append(np.array([x, y, z]))
-            shape = coal.Convex.convexHull(points, False, None)
-            placement = pin.SE3.Identity()
-        solids.append(Solid(name, shape, placement))
+            solids.append(cylinder(name, obstacle.center, obstacle.radius, 0.0, height))
+            continue
+        corners = np.asarray(obstacle.vertices, dtype=np.float64)
+        points = coal.StdVec_Vec3s()
+        for z in (0.0, float(height)):
+            for x, y in corners.tolist():
+                points.append(np.array([x, y, z]))
+        shape = coal.Convex.convexHull(points, False, None)
+        solids.append(Solid(name, shape, pin.SE3.Identity()))
     return solids
 
 

@@ -122,6 +122,8 @@ class MarkerRenderer:
         camera: The pinhole camera (its intrinsics: the image's size).
         corners: The target's square, world ``(4, 3)`` (``PointTarget.square``'s order).
         obstacles: The scene's obstacles and their heights, drawn as silhouettes in front.
+        bodies: The scene's solids, each as points of its surface (world, ``k x 3``): drawn as
+            the silhouette of their convex hull, in front.
         blur_sigma_px: Gaussian blur of the image, px (0: none).
         noise_std: Gaussian noise of the grey levels (0-255; 0: none).
         seed: The noise's seed.
@@ -135,6 +137,7 @@ class MarkerRenderer:
         camera: Camera,
         corners: FloatArray,
         obstacles: Sequence[tuple[Circle | ConvexPolygon, float]] = (),
+        bodies: Sequence[FloatArray] = (),
         blur_sigma_px: float = 0.0,
         noise_std: float = 0.0,
         seed: int = 0,
@@ -153,6 +156,7 @@ class MarkerRenderer:
         if self.corners.shape != (4, 3):
             raise SensorConfigError("camera.features: detection needs the target's four corners.")
         self.obstacles = list(obstacles)
+        self.bodies = [np.asarray(points, dtype=np.float64).reshape(-1, 3) for points in bodies]
         self.blur_sigma_px = float(blur_sigma_px)
         self.noise_std = float(noise_std)
         self._rng = np.random.default_rng([seed, 3])
@@ -214,6 +218,8 @@ class MarkerRenderer:
             depth = math.inf
         for obstacle, height in self.obstacles:
             self._silhouette(image, pose, obstacle, height, depth)
+        for points in self.bodies:
+            self._hull(image, pose, points, depth)
         if self.blur_sigma_px > 0.0:
             image = cv2.GaussianBlur(image, (0, 0), self.blur_sigma_px)
         if self._noise is not None:
@@ -227,7 +233,6 @@ class MarkerRenderer:
         self, image: np.ndarray, pose: FloatArray, obstacle: object, height: float, depth: float
     ) -> None:
         """An obstacle's silhouette, where it stands between the camera and the target."""
-        cv2 = opencv()
         if height <= 0.0:
             return
         if isinstance(obstacle, Circle):
@@ -243,6 +248,11 @@ class MarkerRenderer:
             [np.column_stack((ring, np.zeros(len(ring)))),
              np.column_stack((ring, np.full(len(ring), height)))]
         )  # fmt: skip
+        self._hull(image, pose, points, depth)
+
+    def _hull(self, image: np.ndarray, pose: FloatArray, points: FloatArray, depth: float) -> None:
+        """The silhouette of the convex hull of ``points`` (world), where it is in front."""
+        cv2 = opencv()
         p_c = (points - pose[:3, 3]) @ pose[:3, :3]
         if np.any(p_c[:, 2] <= 0.05) or float(np.mean(p_c[:, 2])) >= depth:
             return  # behind the camera, or behind the target

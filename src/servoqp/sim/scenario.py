@@ -26,6 +26,7 @@ from servoqp.config.schema import (
     Paper16QPConfig,
     PaperRobotConfig,
     ScenarioConfig,
+    SolidConfig,
     URDFRobotConfig,
 )
 from servoqp.config.stack import BuildEnvironment, TaskStackConfig
@@ -40,6 +41,7 @@ from servoqp.controllers.qp_paper import paper15_qp
 from servoqp.controllers.stack import build_stack_controller
 from servoqp.exceptions import ConfigError, ServoqpError, did_you_mean
 from servoqp.robot import AddedFrame, PaperShape, RobotModel, ShapeFrames, Wheels, load_robot
+from servoqp.robot.collision import surface_points
 from servoqp.robot.paper_shape import laser_references
 from servoqp.sensors.camera import Camera, CameraIntrinsics, PointTarget
 from servoqp.sensors.fiducial import MarkerCamera, MarkerDetector, MarkerRenderer, MarkerSpec
@@ -126,6 +128,7 @@ def marker_renderer(
         return MarkerRenderer(
             marker, camera, corners, list(zip(scene.obstacles, scene.obstacle_heights,
                                               strict=True)),
+            bodies=[surface_points(body) for body in scene.bodies],
             blur_sigma_px=c.image_blur_px, noise_std=c.image_grey_noise,
             seed=config.simulation.seed,
         )  # fmt: skip
@@ -291,7 +294,7 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
     c = config.sensors.camera
     camera = c.on(robot) if c is not None else None
     height = 0.0 if camera is None else float(robot.frame_pose(q0, camera[0])[2, 3])
-    scene = _scene(config, height)
+    scene = _scene(config, height, _scan_height(config, robot, q0))
     if c is not None and c.features == "detection" and scene.target is None:
         raise ConfigError(
             "sensors.camera.features: detection renders the marker of scene.target, and this "
@@ -329,8 +332,7 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
         distance_from = getattr(config.controller, "distance_from", None)
         reference = laser.references[laser.reference_name(distance_from)]
     env = BuildEnvironment(
-        robot=robot, q0=q0, obstacles=obstacles, obstacle_heights=list(scene.obstacle_heights),
-        dt=sim.dt,
+        robot=robot, q0=q0, obstacles=obstacles, solids=scene.solids(), dt=sim.dt,
         laser=laser is not None, laser_frame=None if laser is None else laser.frame,
         laser_reference=(0.0, 0.0) if reference is None else tuple(reference.tolist()),
         camera=camera, interaction=interaction,
@@ -523,20 +525,42 @@ def _check_target_in_front(sensors: SensorSuite, points: FloatArray, q0: FloatAr
         )
 
 
-def _scene(config: ScenarioConfig, camera_height: float) -> Scene:
-    """The obstacles and the target, if the scenario has one (at the camera's height)."""
-    obstacles = [o.build() for o in config.scene.obstacles]
-    heights = [o.height for o in config.scene.obstacles]
+def _scene(config: ScenarioConfig, camera_height: float, scan_height: float) -> Scene:
+    """The obstacles and the target, if the scenario has one (at the camera's height).
+
+    The plane obstacles as they are; each solid as a body, and its slice at ``scan_height`` (the
+    laser's) among the plane ones where it crosses it.
+    """
+    plane = [o for o in config.scene.obstacles if not isinstance(o, SolidConfig)]
+    solid = [o for o in config.scene.obstacles if isinstance(o, SolidConfig)]
+    slices = [cut for o in solid if (cut := o.slice(scan_height)) is not None]
+    obstacles = [o.build() for o in plane] + slices
+    heights = [o.height for o in plane] + [0.0] * len(slices)
+    bodies = [o.solid(f"solid {index}") for index, o in enumerate(solid)]
     t = config.scene.target
     if t is None:
-        return Scene(obstacles=obstacles, obstacle_heights=heights)
+        return Scene(obstacles=obstacles, obstacle_heights=heights, bodies=bodies)
     height = t.height if t.height is not None else camera_height
     facing = math.radians(t.facing_deg)
     target = PointTarget.square(np.array([t.center[0], t.center[1], height]), facing, t.side)
     return Scene(
         obstacles=obstacles, obstacle_heights=heights, target=target, target_facing=facing,
-        desired_distance=t.desired_distance,
+        desired_distance=t.desired_distance, bodies=bodies,
     )  # fmt: skip
+
+
+def _scan_height(config: ScenarioConfig, robot: RobotModel, q0: FloatArray) -> float:
+    """The height of the laser's scan plane at ``q0``, m.
+
+    0 without a laser, or where its frame is wrong (:func:`_laser_on` says what is).
+    """
+    laser = config.sensors.laser
+    if laser is None:
+        return 0.0
+    frame = laser.frame if laser.frame is not None else robot.named_frames.get("laser")
+    if frame is None or not robot.model.existFrame(frame):
+        return 0.0
+    return float(robot.frame_pose(q0, frame)[2, 3])
 
 
 def _load_model(config: ScenarioConfig, base: Path, where: str) -> RobotModel:

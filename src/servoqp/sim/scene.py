@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from servoqp._validation import FloatArray
+from servoqp.robot.collision import Solid, solid_obstacles
 from servoqp.sensors import _kernels
 from servoqp.sensors.camera import Camera, PointTarget, desired_camera_pose
 from servoqp.sensors.laser import Circle, ConvexPolygon, Obstacle
@@ -20,8 +21,12 @@ class Scene:
     """What is around the robot: obstacles and, for a camera, a target and its desired view.
 
     Attributes:
-        obstacles: Circles and convex polygons (world, m).
-        obstacle_heights: Height of each obstacle, m (drawing only; the laser sees them all).
+        obstacles: What the laser and the base's outline meet, in the plane (world, m): the
+            scene's circles and convex polygons, then the slices of its solids at the laser's
+            height (those that cross it).
+        obstacle_heights: Height of each of ``obstacles``, m (drawing; 0 for a solid's slice,
+            drawn as the solid).
+        bodies: The scene's solids (boxes, spheres, cylinders from any height), 3-D.
         target: The target points (world, m), if the scene has one.
         target_facing: Heading of the target's normal on the camera side, rad.
         desired_distance: Distance from the target centre to the desired camera pose, m (``Z*``).
@@ -32,6 +37,16 @@ class Scene:
     target: PointTarget | None = None
     target_facing: float = 0.0
     desired_distance: float = 1.0
+    bodies: Sequence[Solid] = ()
+
+    def solids(self) -> list[Solid]:
+        """Every obstacle in 3-D (what the links are kept from).
+
+        The plane ones as cylinders and prisms of their heights, then the bodies.
+        """
+        plane = [(o, h) for o, h in zip(self.obstacles, self.obstacle_heights, strict=False)
+                 if h > 0.0]  # fmt: skip
+        return solid_obstacles([o for o, _ in plane], [h for _, h in plane]) + list(self.bodies)
 
     def _target(self) -> PointTarget:
         if self.target is None:

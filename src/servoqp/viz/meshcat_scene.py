@@ -31,6 +31,7 @@ from pinocchio.visualize import MeshcatVisualizer
 from servoqp._validation import FloatArray
 from servoqp.exceptions import RobotDescriptionError
 from servoqp.robot import RobotModel
+from servoqp.robot.collision import Solid, shape_of
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon
 from servoqp.tasks.base import envelope_role
@@ -237,6 +238,23 @@ class SceneViewer:
                 node.set_transform(tf.translation_matrix([*obstacle.center, 0.0]) @ _z_up(height))
             else:
                 node.set_object(_prism(obstacle.vertices, height), material)
+
+    def add_bodies(self, bodies: Sequence[Solid], name: str = "bodies") -> None:
+        """The scene's solids (boxes, spheres, vertical cylinders), where they stand."""
+        material = g.MeshLambertMaterial(color=_OBSTACLE, opacity=0.9)
+        for index, body in enumerate(bodies):
+            kind, sizes = shape_of(body)
+            placement = np.asarray(body.placement.homogeneous)
+            node = self.vis[f"{ROOT}/{name}/{index}"]
+            if kind == "box":
+                node.set_object(g.Box(list(sizes)), material)
+                node.set_transform(placement)
+            elif kind == "sphere":
+                node.set_object(g.Sphere(sizes[0]), material)
+                node.set_transform(placement)
+            elif kind == "cylinder":  # meshcat's along y, turned up
+                node.set_object(g.Cylinder(sizes[1], sizes[0]), material)
+                node.set_transform(placement @ tf.rotation_matrix(math.pi / 2, [1, 0, 0]))
 
     def add_points(self, points: FloatArray, name: str = "target", plate: bool = True) -> None:
         """Target points (spheres), and the plate they lie on when there are four."""

@@ -71,6 +71,7 @@ def _fixed_scene(
     robot, scene = scenario.robot, scenario.scene
     viewer = SceneViewer(vis, robot, scenario.package_dirs, visual=visual)
     viewer.add_obstacles(scene.obstacles, scene.obstacle_heights, envelopes)
+    viewer.add_bodies(scene.bodies)
     spots = _obstacle_corners(scene, max(envelopes.values(), default=0.0))
     base = robot.base_pose(scenario.q0)
     spots += _joint_origins(robot, [scenario.q0])
@@ -141,6 +142,13 @@ def _obstacle_corners(scene: Any, reach: float) -> list[FloatArray]:
             high = obstacle.vertices.max(axis=0) + reach
         corners += [np.array([x, y, z]) for x in (low[0], high[0]) for y in (low[1], high[1])
                     for z in (0.0, max(height, 0.0))]  # fmt: skip
+    for body in scene.bodies:  # each solid's bounding sphere's box
+        shape = body.shape
+        shape.computeLocalAABB()
+        centre = body.placement.act(np.asarray(shape.aabb_center, dtype=np.float64))
+        size = float(shape.aabb_radius) + reach
+        corners += [centre + size * np.array(signs) for signs in
+                    ((-1, -1, -1), (1, 1, 1))]  # fmt: skip
     return corners
 
 
