@@ -37,7 +37,7 @@ except ImportError as exc:  # pragma: no cover - a benchmark-only dependency
     ) from exc
 
 REACH = 0.1
-"""``d_i``, m: the pairs whose bounding spheres come this near are computed."""
+"""``d_i``, m: the pairs whose bounding boxes come this near are computed."""
 
 
 def walk(robot: RobotModel, steps: int, rng: np.random.Generator) -> list[np.ndarray]:

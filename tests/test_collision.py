@@ -123,7 +123,7 @@ def test_the_distance_derivative_against_finite_differences(robots, name):
 
 
 def test_the_broad_phase_keeps_every_pair_within_reach(robots):
-    """A pair left out by the bounding spheres is farther than the reach."""
+    """A pair left out by the bounding boxes is farther than the reach."""
     robot = robots["tiago"]
     geometry = CollisionGeometry.from_robot(robot)
     rng = np.random.default_rng(3)
@@ -376,3 +376,33 @@ def test_a_solids_slice_and_its_turn():
     kind, sizes = shape_of(board.solid("board"))
     assert kind == "box"
     assert sizes == pytest.approx((2.0, 1.0, 0.2))
+
+
+def test_the_bundled_table_scene():
+    """configs/tiago_table.yaml, its first 20 s: the laser sees the pillars and the table's
+    legs, not its top; the wrist reaching over the table comes within d_influence of the top
+    and no nearer than d_s, while the same run without the collision damper puts the wrist
+    into the table's edge (from 14.9 s)."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+    from test_config_stack import CONFIGS
+
+    data = yaml.safe_load((CONFIGS / "tiago_table.yaml").read_text())
+    data["simulation"]["duration"] = 20.0
+    built = build_scenario(scenario_from_mapping(data, "tiago_table.yaml"), CONFIGS)
+    assert len(built.scene.obstacles) == 6  # two pillars, four legs
+    result = built.simulator().run(built.q0)
+    assert result.status == "completed", result.message
+    logged = result.log["d_links"]
+    assert np.isfinite(logged).sum() > 100
+    geometry = CollisionGeometry.from_robot(built.robot).with_obstacles(
+        built.scene.solids(), self_collision=False
+    )
+    near = [geometry.proximities(q, 0.1).closest()[1] for q in result.states[::10]]
+    assert min(min(near), np.nanmin(logged)) >= 0.03 - 1e-6
+    data["controller"]["constraints"].pop()  # the collision damper
+    free = build_scenario(scenario_from_mapping(data, "free.yaml"), CONFIGS)
+    through = free.simulator().run(free.q0)
+    assert min(geometry.proximities(q, 0.1).closest()[1] for q in through.states[::10]) < 0.029

@@ -36,8 +36,9 @@ its height over the plane as its distance (at most :data:`CORNER_ROWS`, the lowe
 pairs nearer than the reach). A damper on these keeps the pair apart where a
 damper on the closest points alone lets it in (measured: a panda finger 9 mm past ``d_s``).
 
-Only the pairs whose bounding spheres come within a reach are computed (a broad phase: the
-spheres' test costs one vector operation over all pairs). docs/qp.md, "Collision avoidance",
+Only the pairs whose bounding boxes (in the world's axes) and spheres both come within a reach
+are computed (a broad phase: one vector operation over all pairs; each gap is no more than the
+distance of the shapes inside). docs/qp.md, "Collision avoidance",
 states the constraint built on these and its measured cost.
 """
 
@@ -283,14 +284,19 @@ class CollisionGeometry:
             request.gjk_tolerance = GJK_TOLERANCE
         self._first = np.array([i for i, _ in self.pairs], dtype=int)
         self._second = np.array([j for _, j in self.pairs], dtype=int)
-        centres, radii = [], []
+        centres, halves = [], []
         for item in model.geometryObjects:
             shape = item.geometry
             shape.computeLocalAABB()
-            centres.append(np.array(shape.aabb_center, dtype=np.float64))
-            radii.append(float(shape.aabb_radius))
+            low = np.array(shape.aabb_local.min_, dtype=np.float64)
+            high = np.array(shape.aabb_local.max_, dtype=np.float64)
+            centres.append(0.5 * (low + high))
+            halves.append(0.5 * (high - low))
         self._centres = np.array(centres).reshape(-1, 3)
-        self._radii = np.array(radii)
+        self._halves = np.array(halves).reshape(-1, 3)
+        """Each object's bounding box in its frame: its centre and half sides."""
+        self._radii = np.linalg.norm(self._halves, axis=1)
+        """The radius of the sphere about each box."""
         self._joints = [int(item.parentJoint) for item in model.geometryObjects]
         corners = [_corners(item.geometry) for item in model.geometryObjects]
         most = max((len(points) for points, _ in corners), default=0)
@@ -373,7 +379,7 @@ class CollisionGeometry:
         return CollisionGeometry(self.robot, model, self.robot_objects, pairs)
 
     def proximities(self, q: Any, reach: float) -> Proximities:
-        """The pairs whose bounding spheres come within ``reach`` of each other, at ``q``.
+        """The pairs whose bounding boxes come within ``reach`` of each other, at ``q``.
 
         Each one's distance, closest points, normal and ``d_dot`` row, and its corners' rows
         (module docstring).
@@ -382,12 +388,19 @@ class CollisionGeometry:
         checked = robot.prepare(q)
         pin.updateGeometryPlacements(robot.model, robot.data, self.model, self.data)
         placements = self.data.oMg
-        count = len(self._radii)
+        count = len(self._halves)
         rotations = np.array([placements[k].rotation for k in range(count)]).reshape(count, 3, 3)
         origins = np.array([placements[k].translation for k in range(count)]).reshape(count, 3)
+        # the broad phase: each object's bounding box in the world's axes, and the gap between
+        # two boxes (no more than the distance of what they hold)
         centres = (rotations @ self._centres[:, :, None])[:, :, 0] + origins
-        gaps = np.linalg.norm(centres[self._first] - centres[self._second], axis=1)
-        near = np.flatnonzero(gaps - self._radii[self._first] - self._radii[self._second] < reach)
+        halves = (np.abs(rotations) @ self._halves[:, :, None])[:, :, 0]
+        first, second = self._first, self._second
+        offsets = centres[first] - centres[second]
+        apart = np.abs(offsets) - halves[first] - halves[second]
+        boxes = np.linalg.norm(np.maximum(apart, 0.0), axis=1)
+        spheres = np.linalg.norm(offsets, axis=1) - self._radii[first] - self._radii[second]
+        near = np.flatnonzero(np.maximum(boxes, spheres) < reach)  # both are lower bounds
         distances = np.zeros(len(near))
         points = np.zeros((len(near), 2, 3))
         for row, pair in enumerate(near.tolist()):  # each pair's closest points (coal's)

@@ -140,8 +140,22 @@ class ConvexPolygon:
         return np.asarray(np.where(valid, t, _NO_HIT).min(axis=1))
 
     def distances(self, points: FloatArray) -> FloatArray:
-        """Distances from each of ``points`` (k, 2) to the boundary, m (negative inside)."""
-        return np.array([self.distance(p) for p in np.asarray(points)])
+        """Distances from each of ``points`` (k, 2) to the boundary, m (negative inside).
+
+        Each as :meth:`distance` computes it, all the points at once.
+        """
+        p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        start = self.vertices
+        edge = np.roll(self.vertices, -1, axis=0) - start
+        offsets = p[:, None, :] - start[None, :, :]  # (k, edges, 2)
+        s = np.clip(
+            np.einsum("kij,ij->ki", offsets, edge) / np.einsum("ij,ij->i", edge, edge), 0, 1
+        )
+        gaps = start[None] + s[:, :, None] * edge[None] - p[:, None, :]
+        nearest = np.min(np.linalg.norm(gaps, axis=2), axis=1)
+        outward = edge[None, :, 1] * offsets[:, :, 0] - edge[None, :, 0] * offsets[:, :, 1]
+        signed: FloatArray = np.where(np.all(outward <= 0.0, axis=1), -nearest, nearest)
+        return signed
 
     def distance(self, point: FloatArray) -> float:
         """Euclidean distance from ``point`` to the polygon's boundary, m (negative inside)."""

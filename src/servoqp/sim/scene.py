@@ -181,6 +181,6 @@ class Footprint:
         if not _separated(corners, obstacle.vertices):
             return 0.0
         return min(
-            min(obstacle.distance(p) for p in corners),
-            min(outline.distance(p) for p in obstacle.vertices),
+            float(obstacle.distances(corners).min()),
+            float(outline.distances(obstacle.vertices).min()),
         )
