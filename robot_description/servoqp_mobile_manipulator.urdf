@@ -29,6 +29,11 @@
       <geometry><box size="0.60 0.46 0.25"/></geometry>
       <material name="base_grey"/>
     </visual>
+    <collision>
+      <!-- chassis 0.60 x 0.46 x 0.25 m, from x = -0.20 to 0.40 m, from z = 0.10 to 0.35 m -->
+      <origin xyz="0.10 0 0.225" rpy="0 0 0"/>
+      <geometry><box size="0.60 0.46 0.25"/></geometry>
+    </collision>
     <inertial>
       <origin xyz="0.10 0 0.225" rpy="0 0 0"/>
       <mass value="40.0"/>
@@ -43,6 +48,10 @@
       <geometry><cylinder radius="0.10" length="0.05"/></geometry>
       <material name="tyre_black"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.10" length="0.05"/></geometry>
+    </collision>
     <inertial>
       <mass value="1.0"/>
       <inertia ixx="0.0027" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.0027"/>
@@ -60,6 +69,10 @@
       <geometry><cylinder radius="0.10" length="0.05"/></geometry>
       <material name="tyre_black"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.10" length="0.05"/></geometry>
+    </collision>
     <inertial>
       <mass value="1.0"/>
       <inertia ixx="0.0027" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.0027"/>
@@ -77,6 +90,9 @@
       <geometry><sphere radius="0.05"/></geometry>
       <material name="tyre_black"/>
     </visual>
+    <collision>
+      <geometry><sphere radius="0.05"/></geometry>
+    </collision>
     <inertial>
       <mass value="0.3"/>
       <inertia ixx="0.0003" ixy="0" ixz="0" iyy="0.0003" iyz="0" izz="0.0003"/>
@@ -97,6 +113,10 @@
       <geometry><cylinder radius="0.035" length="0.06"/></geometry>
       <material name="laser_yellow"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.035" length="0.06"/></geometry>
+    </collision>
     <inertial>
       <mass value="0.4"/>
       <inertia ixx="0.0002" ixy="0" ixz="0" iyy="0.0002" iyz="0" izz="0.0003"/>
@@ -116,6 +136,10 @@
       <geometry><cylinder radius="0.07" length="0.10"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.07" length="0.10"/></geometry>
+    </collision>
     <inertial>
       <origin xyz="0 0 0.05" rpy="0 0 0"/>
       <mass value="2.0"/>
@@ -137,6 +161,10 @@
       <geometry><box size="0.45 0.08 0.08"/></geometry>
       <material name="arm_orange"/>
     </visual>
+    <collision>
+      <origin xyz="0.225 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.45 0.08 0.08"/></geometry>
+    </collision>
     <inertial>
       <origin xyz="0.225 0 0" rpy="0 0 0"/>
       <mass value="3.0"/>
@@ -158,6 +186,10 @@
       <geometry><box size="0.30 0.07 0.07"/></geometry>
       <material name="arm_orange"/>
     </visual>
+    <collision>
+      <origin xyz="0.15 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.30 0.07 0.07"/></geometry>
+    </collision>
     <inertial>
       <origin xyz="0.15 0 0" rpy="0 0 0"/>
       <mass value="2.0"/>
@@ -179,6 +211,10 @@
       <geometry><cylinder radius="0.035" length="0.10"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0.05 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.035" length="0.10"/></geometry>
+    </collision>
     <inertial>
       <origin xyz="0.05 0 0" rpy="0 0 0"/>
       <mass value="0.8"/>
@@ -200,6 +236,10 @@
       <geometry><cylinder radius="0.04" length="0.09"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.09"/></geometry>
+    </collision>
     <inertial>
       <mass value="0.5"/>
       <inertia ixx="0.0003" ixy="0" ixz="0" iyy="0.0003" iyz="0" izz="0.0003"/>
@@ -220,12 +260,21 @@
       <geometry><cylinder radius="0.03" length="0.08"/></geometry>
       <material name="joint_dark"/>
     </visual>
+    <collision>
+      <origin xyz="0.04 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.03" length="0.08"/></geometry>
+    </collision>
     <visual>
       <!-- camera body around the optical centre -->
       <origin xyz="0.10 -0.05 0.04" rpy="0 0 0"/>
       <geometry><box size="0.06 0.05 0.07"/></geometry>
       <material name="camera_blue"/>
     </visual>
+    <collision>
+      <!-- camera body around the optical centre -->
+      <origin xyz="0.10 -0.05 0.04" rpy="0 0 0"/>
+      <geometry><box size="0.06 0.05 0.07"/></geometry>
+    </collision>
     <inertial>
       <origin xyz="0.06 0 0" rpy="0 0 0"/>
       <mass value="0.4"/>

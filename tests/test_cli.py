@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 
 import pytest
 import yaml
@@ -249,7 +250,7 @@ def test_an_out_the_system_refuses_is_found_before_simulating(tmp_path):
     assert ".servoqp-x." not in result.stderr
 
 
-def test_info_shows_any_robot_in_tables():
+def test_info_shows_any_robot_in_tables(tmp_path):
     """`servoqp info ROBOT`: a URDF or an example-robot-data name (it failed on any URDF but
     the paper's, on its locked joints)."""
     ur5 = servoqp("info", "ur5")
@@ -270,7 +271,13 @@ def test_info_shows_any_robot_in_tables():
         "Footprint (the base's outline, m): 4 corners, x -0.250 to +0.190, y -0.190 to +0.190, "
         "within 0.314 of the base's origin" in pioneer.stdout
     )
-    bare = servoqp("info", "robot_description/servoqp_mobile_manipulator.urdf")
+    paper = servoqp("info", "robot_description/servoqp_mobile_manipulator.urdf")
+    assert "Collision geometry: 12 collision objects (0 meshes" in paper.stdout
+    bare_urdf = tmp_path / "bare.urdf"
+    pioneer_urdf = CONFIGS.parent / "robot_description" / "pioneer_pan.urdf"
+    text = re.sub(r"<collision>.*?</collision>", "", pioneer_urdf.read_text(), flags=re.S)
+    bare_urdf.write_text(text)
+    bare = servoqp("info", bare_urdf)
     assert "Collision geometry: none (" in bare.stdout
     assert "no <collision> element in the URDF); it runs without link constraints." in bare.stdout
     wrong = servoqp("info", "pandas")

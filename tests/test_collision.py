@@ -10,6 +10,7 @@ in closed loop, where it keeps every pair from coming nearer than ``d_s``.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pinocchio as pin
@@ -56,14 +57,24 @@ def random_configuration(robot, rng):
     return robot.check_configuration(pin.randomConfiguration(model, low, high))
 
 
-def test_every_bundled_robot_says_what_collision_geometry_it_has(robots):
-    paper = load_robot()
-    line = describe(paper)
+def bare(tmp_path):
+    """The bundled Pioneer's URDF without its collision elements."""
+    text = (DESCRIPTION_DIR / "pioneer_pan.urdf").read_text()
+    path = tmp_path / "bare.urdf"
+    path.write_text(re.sub(r"<collision>.*?</collision>", "", text, flags=re.S))
+    return path
+
+
+def test_every_bundled_robot_says_what_collision_geometry_it_has(robots, tmp_path):
+    paper = describe(load_robot())
+    assert paper.startswith("servoqp_mobile_manipulator: 12 collision objects"), paper
+    robot = RobotModel.from_urdf(bare(tmp_path), base="unicycle")
+    line = describe(robot)
     assert "no collision geometry" in line
     assert "no <collision> element" in line
     assert "runs without link constraints" in line
     with pytest.raises(RobotDescriptionError, match="no <collision> element"):
-        CollisionGeometry.from_robot(paper)
+        CollisionGeometry.from_robot(robot)
     for _name, robot in robots.items():
         line = describe(robot)
         assert line.startswith(f"{robot.name}: "), line
@@ -105,7 +116,7 @@ def test_the_distance_derivative_against_finite_differences(robots, name):
     geometry = CollisionGeometry.from_robot(robot).with_obstacles(solids)
     checked = worst = 0
     h = 1e-5
-    for _ in range(8):
+    for _ in range(8 if len(geometry.pairs) > 20 else 30):  # (the Pioneer: 3 objects)
         q = random_configuration(robot, rng)
         found = geometry.proximities(q, 0.5)
         u = rng.normal(size=robot.nu)
@@ -248,10 +259,10 @@ def test_the_damper_keeps_every_pair_from_d_s_in_closed_loop(robots, scene):
     assert run(True) >= d_s - 1e-6
 
 
-def test_the_damper_in_yaml_and_a_robot_without_geometry():
+def test_the_damper_in_yaml_and_a_robot_without_geometry(tmp_path):
     """``type: collision_damper`` in a stack builds the damper on the robot's geometry and the
-    scene's obstacles; on the paper robot (no ``<collision>`` element) it is refused, saying
-    why and where."""
+    scene's obstacles; on a robot without collision geometry (the Pioneer's URDF stripped of
+    its ``<collision>`` elements) it is refused, saying why and where."""
     import yaml
 
     from servoqp.config.loader import scenario_from_mapping
@@ -271,10 +282,11 @@ def test_the_damper_in_yaml_and_a_robot_without_geometry():
     assert len(geometry.pairs) == geometry.robot_objects * len(data["scene"]["obstacles"])
     result = built.simulator().run(built.q0)
     assert result.status == "completed", result.message
-    paper = yaml.safe_load((CONFIGS / "qp_task_stack.yaml").read_text())
-    paper["controller"]["constraints"].append(damper)
+    pioneer = yaml.safe_load((CONFIGS / "pioneer_pan.yaml").read_text())
+    pioneer["robot"]["urdf"] = str(bare(tmp_path))
+    pioneer["controller"]["constraints"].append(damper)
     with pytest.raises(ConfigError) as info:
-        build_scenario(scenario_from_mapping(paper, "paper.yaml"), base_dir=CONFIGS)
+        build_scenario(scenario_from_mapping(pioneer, "pioneer.yaml"), base_dir=CONFIGS)
     message = "\n".join(info.value.errors) or str(info.value)
     assert "no <collision> element" in message
     assert "collision damper needs the robot's collision geometry" in message

@@ -151,13 +151,14 @@ def scenario(damper: bool):
 
 
 def test_the_obstacle_damper_keeps_any_robot_off_the_obstacle():
-    """Straight through a circle without the damper; with it, never closer than d_s."""
+    """Straight into a circle without the damper (the base's outline, from its URDF's collision
+    geometry, meets it: the run says collided); with it, never closer than d_s."""
     run = {}
     for damper in (False, True):
         built = build_scenario(scenario_from_mapping(scenario(damper), "laser.yaml"), Path.cwd())
         output = run_scenario(built)
         result, summary = output.result, output.summary
-        assert summary["metrics"]["status"] == "completed"
+        assert summary["metrics"]["status"] == ("completed" if damper else "collided")
         run[damper] = summary["metrics"]["min_distance"]
         assert len(result.log["d"]) == len(result.t)
     assert run[False] < 0.2  # the laser's reference point runs into the obstacle
