@@ -418,3 +418,40 @@ def test_the_bundled_table_scene():
     free = build_scenario(scenario_from_mapping(data, "free.yaml"), CONFIGS)
     through = free.simulator().run(free.q0)
     assert min(geometry.proximities(q, 0.1).closest()[1] for q in through.states[::10]) < 0.029
+
+
+def test_the_bundled_overhang_scene():
+    """configs/paper_overhang.yaml, its first 55 s: the paper robot's camera, which goes through
+    the shelf's board at 27.8 s without the collision damper, is held no nearer than d_s, and
+    the base passes beneath the board (0.13 m under it, from 47.6 s), the target in view
+    throughout."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+    from test_config_stack import CONFIGS
+
+    data = yaml.safe_load((CONFIGS / "paper_overhang.yaml").read_text())
+    data["simulation"]["duration"] = 55.0
+    built = build_scenario(scenario_from_mapping(data, "paper_overhang.yaml"), CONFIGS)
+    assert len(built.scene.obstacles) == 2  # the legs: the board is above the laser's plane
+    result = built.simulator().run(built.q0)
+    assert result.status == "completed", result.message
+    assert np.all(result.log["visible"] == 1.0)
+    assert np.nanmin(result.log["d_links"]) >= 0.03 - 1e-6
+    geometry = CollisionGeometry.from_robot(built.robot).with_obstacles(
+        built.scene.solids(), self_collision=False
+    )
+    base = geometry.pairs.index((geometry.names.index("base_link_0"),
+                                 geometry.names.index("solid 0")))  # fmt: skip
+    under = []
+    for q in result.states[::10]:
+        found = geometry.proximities(q, math.inf)
+        assert found.closest()[1] >= 0.03 - 1e-6
+        under.append(found.distances[found.witness][base])
+    assert min(under) == pytest.approx(0.13, abs=1e-6)  # beneath the board: 0.48 - 0.35 m
+    data["controller"]["constraints"].pop()  # the collision damper
+    data["simulation"]["duration"] = 30.0
+    free = build_scenario(scenario_from_mapping(data, "free.yaml"), CONFIGS)
+    through = free.simulator().run(free.q0)
+    assert min(geometry.proximities(q, 0.1).closest()[1] for q in through.states[::10]) < 0.029

@@ -591,7 +591,17 @@ def run_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Figur
     if scenario.task_labels:  # a task stack: its tasks and the joints it drives
         figures["task_errors"] = _task_errors_figure(scenario, result)
         figures["joints"] = _joints_figure(scenario, result)
+    figures.update(_links(scenario, result))
     return figures
+
+
+def _links(scenario: Scenario, result: SimulationResult) -> dict[str, Figure]:
+    """The nearest pair of links where a collision damper logs it (``d_links``), else none."""
+    dampers = [owner for owner in getattr(scenario.controller, "reporters", [])
+               if "d_links" in getattr(owner, "logged", ())]  # fmt: skip
+    if not dampers or "d_links" not in result.log:
+        return {}
+    return {"links": _links_figure(result, dampers[0], scenario.config.name)}
 
 
 def _paper_set(
@@ -699,10 +709,7 @@ def robot_figures(scenario: Scenario, result: SimulationResult) -> dict[str, Fig
     active = getattr(scenario.controller, "active_columns", None)
     if active:
         figures["active_set"] = active_set_figure(result.log, active, result.input_names, title)
-    dampers = [owner for owner in getattr(scenario.controller, "reporters", [])
-               if "d_links" in getattr(owner, "logged", ())]  # fmt: skip
-    if dampers and "d_links" in result.log:
-        figures["links"] = _links_figure(result, dampers[0], title)
+    figures.update(_links(scenario, result))
     return figures
 
 
