@@ -8,8 +8,9 @@ the distance has the derivative below. Boxes, cylinders, spheres and capsules st
 
 Pairs are of two kinds:
 
-- **link-obstacle**: every object of the robot against every solid obstacle of the scene
-  (:func:`solid_obstacles`: the scene's vertical cylinders and prisms at their heights);
+- **link-obstacle**: every object of the robot against every solid of the scene (its plane
+  obstacles as cylinders and prisms of their heights, :func:`solid_obstacles`; its boxes,
+  spheres and cylinders, :func:`box`, :func:`sphere`, :func:`cylinder`);
 - **self-collision**: the pairs of the SRDF's ``disable_collisions`` taken away from all pairs
   when the robot has an SRDF, else every pair of objects on joints that are neither the same
   nor parent and child (adjacent links touch by design), less those nearer than
