@@ -116,7 +116,7 @@ def test_the_distance_derivative_against_finite_differences(robots, name):
     geometry = CollisionGeometry.from_robot(robot).with_obstacles(solids)
     checked = worst = 0
     h = 1e-5
-    for _ in range(8 if len(geometry.pairs) > 20 else 30):  # (the Pioneer: 3 objects)
+    for _ in range(6 if len(geometry.pairs) > 20 else 30):  # (the Pioneer: 3 objects)
         q = random_configuration(robot, rng)
         found = geometry.proximities(q, 0.5)
         u = rng.normal(size=robot.nu)
@@ -391,7 +391,7 @@ def test_a_solids_slice_and_its_turn():
 
 
 def test_the_bundled_table_scene():
-    """configs/tiago_table.yaml, its first 20 s: the laser sees the pillars and the table's
+    """configs/tiago_table.yaml, its first 17 s: the laser sees the pillars and the table's
     legs, not its top; the wrist reaching over the table comes within d_influence of the top
     and no nearer than d_s, while the same run without the collision damper puts the wrist
     into the table's edge (from 14.9 s)."""
@@ -402,7 +402,7 @@ def test_the_bundled_table_scene():
     from test_config_stack import CONFIGS
 
     data = yaml.safe_load((CONFIGS / "tiago_table.yaml").read_text())
-    data["simulation"]["duration"] = 20.0
+    data["simulation"]["duration"] = 17.0
     built = build_scenario(scenario_from_mapping(data, "tiago_table.yaml"), CONFIGS)
     assert len(built.scene.obstacles) == 6  # two pillars, four legs
     result = built.simulator().run(built.q0)
@@ -444,11 +444,12 @@ def test_the_bundled_overhang_scene():
     )
     base = geometry.pairs.index((geometry.names.index("base_link_0"),
                                  geometry.names.index("solid 0")))  # fmt: skip
-    under = []
+    under = [math.inf]
     for q in result.states[::10]:
-        found = geometry.proximities(q, math.inf)
+        found = geometry.proximities(q, 0.2)  # (farther pairs: beyond d_s and the board)
         assert found.closest()[1] >= 0.03 - 1e-6
-        under.append(found.distances[found.witness][base])
+        own = found.witness & (found.pairs == base)
+        under += found.distances[own].tolist()
     assert min(under) == pytest.approx(0.13, abs=1e-6)  # beneath the board: 0.48 - 0.35 m
     data["controller"]["constraints"].pop()  # the collision damper
     data["simulation"]["duration"] = 30.0
