@@ -24,8 +24,8 @@ class CollisionDamper:
     ``-n^T (J_1 - J_2) qdot <= xi (d - d_s) / (d_i - d_s)``: the distance approaches ``d_s`` no
     faster than exponentially and never crosses it (to first order in the step). A pair
     already within ``d_s`` may not come closer (its right-hand side is negative: it must move
-    apart at that rate); a pair whose shapes overlap has no normal and no row (the status of a
-    run says collided first).
+    apart at that rate); a pair whose shapes overlap has no normal and no row (a collision
+    already: the log's ``d_links`` says 0; only the base's outline ends a run as ``collided``).
 
     Args:
         geometry: The robot's collision geometry, with the scene's obstacles if any.
