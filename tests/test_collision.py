@@ -310,6 +310,9 @@ def test_the_bundled_self_collision_scene():
     assert np.isfinite(logged).sum() > 100  # the pair came within d_i and stayed
     assert np.nanmin(logged) >= 0.03 - 1e-6
     assert np.nanmin(logged) < 0.031  # held at d_s, not kept far from it
+    from servoqp.sim.summary import summarise
+
+    assert summarise(built, result)["metrics"]["min_link_distance"] == np.nanmin(logged)
     geometry = CollisionGeometry.from_robot(built.robot)
     states = result.states[::20]
     assert min(geometry.proximities(q, 0.1).closest()[1] for q in states) >= 0.03 - 1e-6

@@ -471,6 +471,8 @@ def _summary_line(m: dict[str, Any]) -> str:
     parts = []
     if "min_distance" in m:
         parts.append(f"min d {_show(m['min_distance'], ' m')}")
+    if m.get("min_link_distance") is not None:
+        parts.append(f"nearest links {_show(m['min_link_distance'], ' m')}")
     if "final_feature_error" in m:
         parts.append(f"final ||s - s*|| {_show(m['final_feature_error'], '', 6)}")
     if m.get("min_abs_det_JT") is not None:

@@ -118,6 +118,8 @@ def summarise(scenario: Scenario, result: SimulationResult) -> dict[str, Any]:
                 "min_clearance": _min(log["clearance"]),
             }
         )
+    if "d_links" in log:  # a collision damper's nearest pair (NaN while none within d_i)
+        metrics["min_link_distance"] = _min(log["d_links"])
     if "feature_error" in log and len(log):
         metrics["final_feature_error"] = _finite(float(log["feature_error"][-1]))
     if "e0" in log and len(log):
