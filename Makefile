@@ -20,7 +20,7 @@ PROJECT = $(PY) -m pip install --quiet --no-deps --no-build-isolation -e .
 # The compiled loops (the sensors', the cascade's, the joint bounds', law (15)'s), compiled once
 # here and cached (not in each run's first seconds; all but the sensors' compile for their one
 # signature when imported).
-COMPILE = $(PY) -c "import servoqp.qp._kernels, servoqp.constraints._kernels, servoqp.controllers._kernels; from servoqp.sensors._kernels import compile_all; compile_all()"
+COMPILE = $(PY) -c "import servoqp.qp._kernels, servoqp.constraints._kernels, servoqp.controllers._kernels, servoqp.robot._kernels; from servoqp.sensors._kernels import compile_all; compile_all()"
 
 .PHONY: run test lint format install lock test-latest clean
 

@@ -371,7 +371,9 @@ def test_solids_in_yaml_the_laser_sees_their_slice():
     damper = next(s.__self__ for s in built.controller.qp.hard_sources
                   if isinstance(getattr(s, "__self__", None), CollisionDamper))  # fmt: skip
     assert len(damper.geometry.pairs) == damper.geometry.robot_objects * (plane + 7)
-    top = damper.geometry.names.index("solid 0")  # the table's top, 0.77 m up
+    top = damper.geometry.names.index(
+        f"scene.obstacles[{plane}] (box)"
+    )  # the table's top, 0.77 m up
     placement = damper.geometry.model.geometryObjects[top].placement
     np.testing.assert_allclose(placement.translation, [4.0, 0.0, 0.77])
 
@@ -446,7 +448,7 @@ def test_the_bundled_overhang_scene():
         built.scene.solids(), self_collision=False
     )
     base = geometry.pairs.index((geometry.names.index("base_link_0"),
-                                 geometry.names.index("solid 0")))  # fmt: skip
+                                 geometry.names.index("scene.obstacles[0] (box)")))  # fmt: skip
     under = [math.inf]
     for q in result.states[::10]:
         found = geometry.proximities(q, 0.2)  # (farther pairs: beyond d_s and the board)
@@ -459,3 +461,195 @@ def test_the_bundled_overhang_scene():
     free = build_scenario(scenario_from_mapping(data, "free.yaml"), CONFIGS)
     through = free.simulator().run(free.q0)
     assert min(geometry.proximities(q, 0.1).closest()[1] for q in through.states[::10]) < 0.029
+
+
+def write_obj(path, vertices, faces):
+    """An OBJ file of ``vertices`` (n x 3, m) and triangles (0-based)."""
+    lines = [f"v {x!r} {y!r} {z!r}" for x, y, z in vertices]
+    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in faces]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+BOX_FACES = [(0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7), (0, 1, 5), (0, 5, 4),
+             (1, 2, 6), (1, 6, 5), (2, 3, 7), (2, 7, 6), (3, 0, 4), (3, 4, 7)]  # fmt: skip
+
+
+def box_obj(path, size):
+    """A box of sides ``size`` with a corner at the origin, as an OBJ file."""
+    x, y, z = size
+    corners = [(0, 0, 0), (x, 0, 0), (x, y, 0), (0, y, 0),
+               (0, 0, z), (x, 0, z), (x, y, z), (0, y, z)]  # fmt: skip
+    return write_obj(path, corners, BOX_FACES)
+
+
+def test_a_mesh_obstacle_is_its_convex_hull(robots, tmp_path):
+    """A box read from an OBJ file, scaled, turned and placed, is the box primitive at the same
+    place: the same distances to every link of TIAGo (1e-9), the same laser slice; the bundled
+    traffic cone's slice is the circle of its radius at that height (its 16-gon)."""
+    from servoqp.config.schema import BoxConfig, MeshConfig
+    from test_config_stack import CONFIGS
+
+    box_obj(tmp_path / "unit.obj", (1.0, 1.0, 1.0))
+    read = MeshConfig(type="mesh", file="unit.obj", position=(1.0, -0.3, 0.2),
+                      rpy_deg=(0.0, 0.0, 90.0), scale=(0.6, 0.4, 0.9))  # fmt: skip
+    # the mesh's origin is its corner: turned 90 deg, x runs along +y and y along -x
+    same = BoxConfig(type="box", center=(1.0 - 0.2, -0.3 + 0.3, 0.65), size=(0.6, 0.4, 0.9),
+                     yaw_deg=90.0)  # fmt: skip
+    body, solid = read.solid("mesh", tmp_path), same.solid("box")
+    assert body.mesh_file == str(tmp_path / "unit.obj")
+    assert body.scale == (0.6, 0.4, 0.9)
+    robot = robots["tiago"]
+    geometry = CollisionGeometry.from_robot(robot)
+    rng = np.random.default_rng(4)
+    for q in (random_configuration(robot, rng) for _ in range(5)):
+        a = geometry.with_obstacles([body], self_collision=False).proximities(q, 10.0)
+        b = geometry.with_obstacles([solid], self_collision=False).proximities(q, 10.0)
+        np.testing.assert_allclose(a.distances[a.witness], b.distances[b.witness], atol=1e-9)
+    cut, expected = read.slice_of(body, 0.5), same.slice(0.5)
+    np.testing.assert_allclose(cut.vertices.min(axis=0), expected.vertices.min(axis=0), atol=1e-12)
+    np.testing.assert_allclose(cut.vertices.max(axis=0), expected.vertices.max(axis=0), atol=1e-12)
+    assert read.slice_of(body, 1.2) is None
+    assert read.slice_of(body, 0.1) is None
+    cone = MeshConfig(type="mesh", file="meshes/traffic_cone.obj", position=(2.0, 1.0, 0.0))
+    ring = cone.slice_of(cone.solid("cone", CONFIGS), 0.35).vertices
+    radius = 0.16 - (0.16 - 0.03) * 0.35 / 0.7  # its foot's radius to its top's, 0.7 m up
+    reach = np.hypot(*(ring - [2.0, 1.0]).T)
+    assert reach.max() == pytest.approx(radius, abs=1e-6)  # (the file: 6 decimals)
+    assert reach.min() >= radius * math.cos(math.pi / 16) - 1e-6
+
+
+def test_a_mesh_that_cannot_be_read_is_said_by_its_key(tmp_path, monkeypatch):
+    """A missing, unreadable, flat, too large or too fine mesh is refused at load, by its key
+    path; a mesh far from convex is read as its hull, with a warning that says so."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.exceptions import ServoqpWarning
+    from servoqp.robot import collision
+    from servoqp.sim.scenario import build_scenario
+    from test_config_stack import CONFIGS
+
+    data = yaml.safe_load((CONFIGS / "paper_overhang.yaml").read_text())
+
+    def build(**obstacle):
+        data["scene"]["obstacles"] = [{"type": "mesh", **obstacle}]
+        return build_scenario(scenario_from_mapping(data, "mesh.yaml"), tmp_path)
+
+    with pytest.raises(ConfigError, match=r"obstacles\[0\]\.file = 'cone\.ply'.*not a mesh file"):
+        build(file="cone.ply")
+    with pytest.raises(ConfigError, match=r"scene\.obstacles\[0\]\.file: .*gone\.obj: no such"):
+        build(file="gone.obj")
+    (tmp_path / "junk.obj").write_text("not a mesh\n")
+    with pytest.raises(ConfigError, match=r"obstacles\[0\]\.file: .*not a mesh coal can read"):
+        build(file="junk.obj")
+    write_obj(tmp_path / "flat.obj", [(0, 0, 0), (1, 0, 0), (0, 1, 0)], [(0, 1, 2)])
+    with pytest.raises(ConfigError, match="flat"):
+        build(file="flat.obj")
+    box_obj(tmp_path / "box.obj", (0.2, 0.2, 1.0))
+    monkeypatch.setattr(collision, "MESH_BYTES", 100)
+    with pytest.raises(ConfigError, match="at most 100"):
+        build(file="box.obj", position=[3.0, 9.0, 0.0])
+    monkeypatch.setattr(collision, "MESH_BYTES", 10**6)
+    monkeypatch.setattr(collision, "MESH_VERTICES", 7)
+    with pytest.raises(ConfigError, match="8 vertices; a mesh obstacle has at most 7"):
+        build(file="box.obj", position=[3.0, 9.0, 0.0])
+    monkeypatch.setattr(collision, "MESH_VERTICES", 10**5)
+    # an L of two boxes in one mesh: 1.25 m^3 (before its scale) of its hull's 1.625
+    corners = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1),
+               (0, 1, 1)]  # fmt: skip
+    other = [(x + 1.0, y, z) for x, y, z in corners[:4]] + [
+        (x + 1.0, y, 0.25 * z) for x, y, z in corners[4:]
+    ]
+    faces = BOX_FACES + [(a + 8, b + 8, c + 8) for a, b, c in BOX_FACES]
+    write_obj(tmp_path / "ell.obj", corners + other, faces)
+    with pytest.warns(ServoqpWarning, match="not convex .* 77 % of its convex hull"):
+        built = build(file="ell.obj", position=[3.0, 9.0, 0.0], scale=0.3)
+    assert built.links is not None  # a solid in the scene: every link checked
+
+
+def test_every_link_is_judged_against_the_scenes_solids(tmp_path):
+    """configs/paper_overhang.yaml without its collision damper: the camera's link goes into
+    the board, and the run ends collided there, naming the pair (the base's footprint never
+    touches anything); link_collisions false lets it through; true on a robot without
+    collision geometry is refused, naming the key."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+    from test_config_stack import CONFIGS
+
+    data = yaml.safe_load((CONFIGS / "paper_overhang.yaml").read_text())
+    data["controller"]["constraints"].pop()  # the collision damper
+    data["simulation"]["duration"] = 30.0
+    built = build_scenario(scenario_from_mapping(data, "free.yaml"), CONFIGS)
+    assert built.links is not None
+    assert len(built.links.pairs) == 12 * 3
+    result = built.simulator().run(built.q0)
+    assert result.status == "collided"
+    assert result.message == "t = 27.78 s: arm_link_6_1 touches scene.obstacles[0] (box)."
+    assert np.nanmin(result.log["clearance"]) > 0.1  # the base, far from the legs
+    inside = built.links.contact(result.final_q)  # the state it stopped at is a touch ...
+    assert inside is not None
+    assert built.links.pair_names(inside)[1] == "scene.obstacles[0] (box)"
+    assert built.links.contact(result.states[-100]) is None  # ... and one second before, none
+    data["simulation"]["link_collisions"] = False
+    blind = build_scenario(scenario_from_mapping(data, "blind.yaml"), CONFIGS)
+    assert blind.links is None
+    assert blind.simulator().run(blind.q0).status == "completed"
+    data = yaml.safe_load((CONFIGS / "pioneer_pan.yaml").read_text())
+    data["simulation"]["link_collisions"] = True
+    data["robot"]["urdf"] = str(bare(tmp_path))
+    with pytest.raises(ConfigError, match=r"simulation\.link_collisions: .*no <collision>"):
+        build_scenario(scenario_from_mapping(data, "bare.yaml"), CONFIGS)
+
+
+def test_the_broad_phase_kernel_keeps_the_pairs_of_its_numpy_statement(robots):
+    """The compiled broad phase against the numpy statements it replaced, on 200 random
+    configurations of TIAGo among solids and on its self pairs, at four reaches: the same
+    pairs."""
+    robot = robots["tiago"]
+    solids = [box(f"b{k}", (0.3 * k, 0.4 - 0.2 * k, 0.5), (0.3, 0.2, 0.4)) for k in range(4)]
+    geometry = CollisionGeometry.from_robot(robot).with_obstacles(solids)
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        q = random_configuration(robot, rng)
+        reach = float(rng.choice([0.0, 0.02, 0.1, 0.5]))
+        _, rotations, origins, near = geometry._broad_phase(q, reach)
+        centres = (rotations @ geometry._centres[:, :, None])[:, :, 0] + origins
+        halves = (np.abs(rotations) @ geometry._halves[:, :, None])[:, :, 0]
+        first, second = geometry._first, geometry._second
+        offsets = centres[first] - centres[second]
+        apart = np.abs(offsets) - halves[first] - halves[second]
+        boxes = np.linalg.norm(np.maximum(apart, 0.0), axis=1)
+        spheres = (
+            np.linalg.norm(offsets, axis=1) - geometry._radii[first] - geometry._radii[second]
+        )
+        np.testing.assert_array_equal(near, np.flatnonzero(np.maximum(boxes, spheres) < reach))
+
+
+def test_hqp_keeps_every_link_with_its_collision_key():
+    """The hqp preset under the shelf of configs/paper_overhang.yaml: without ``collision`` its
+    camera goes into the board (the run ends collided), with it every link is held no nearer
+    than d_s (its d_links logged), the target in view; a wrong envelope is refused by its key."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+    from test_config_stack import CONFIGS
+
+    data = yaml.safe_load((CONFIGS / "paper_overhang.yaml").read_text())
+    data["simulation"]["duration"] = 45.0
+    data["controller"] = {"law": "hqp"}
+    plain = build_scenario(scenario_from_mapping(data, "hqp.yaml"), CONFIGS)
+    assert plain.simulator().run(plain.q0).status == "collided"
+    data["controller"]["collision"] = {"d_influence": 0.1, "d_security": 0.03}
+    kept = build_scenario(scenario_from_mapping(data, "hqp.yaml"), CONFIGS)
+    result = kept.simulator().run(kept.q0)
+    assert result.status == "completed", result.message
+    assert np.isfinite(result.log["d_links"]).sum() > 100
+    assert np.nanmin(result.log["d_links"]) >= 0.03 - 1e-6
+    assert np.all(result.log["visible"] == 1.0)
+    data["controller"]["collision"] = {"d_influence": 0.03, "d_security": 0.1}
+    with pytest.raises(ConfigError, match=r"controller\.collision: .*d_security < d_influence"):
+        build_scenario(scenario_from_mapping(data, "hqp.yaml"), CONFIGS)

@@ -484,8 +484,9 @@ def test_the_default_view_is_as_near_as_the_scene_fits(vis, name):
 
 
 def test_the_viewer_draws_the_scenes_solids(vis):
-    """A table of boxes and a ball in the scene: drawn (the viewer's calls succeed on them) and
-    inside the view it frames, top included."""
+    """A table of boxes, a ball and a mesh (the bundled traffic cone) in the scene: drawn (the
+    viewer's calls succeed on them, the cone from its file) and inside the view it frames, top
+    included."""
     from servoqp.config.loader import scenario_from_mapping
     from servoqp.sim.scenario import build_scenario
     from servoqp.viz.viewer import _obstacle_corners
@@ -493,7 +494,8 @@ def test_the_viewer_draws_the_scenes_solids(vis):
 
     data = yaml.safe_load((CONFIGS / "tiago_obstacles.yaml").read_text())
     data["scene"]["obstacles"] += table(4.0, 0.0) + [
-        {"type": "sphere", "center": [5.0, 1.0, 0.2], "radius": 0.3}
+        {"type": "sphere", "center": [5.0, 1.0, 0.2], "radius": 0.3},
+        {"type": "mesh", "file": "meshes/traffic_cone.obj", "position": [3.0, -1.5, 0.0]},
     ]
     data["simulation"]["duration"] = 0.2
     scenario = build_scenario(scenario_from_mapping(data, "table.yaml"), base_dir=CONFIGS)
@@ -502,3 +504,5 @@ def test_the_viewer_draws_the_scenes_solids(vis):
     corners = np.array(_obstacle_corners(scenario.scene, 0.0))
     assert corners[:, 2].max() >= 0.79  # the table's top, 0.77 m up and 2 cm thick
     assert corners[:, 0].max() >= 5.3  # the ball's far side
+    assert corners[:, 1].min() <= -1.5 - 0.16  # the cone's foot
+    assert scenario.scene.bodies[-1].mesh_file == str(CONFIGS / "meshes" / "traffic_cone.obj")

@@ -8,16 +8,18 @@ file against this schema and reports every error with the file, the key path and
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import Field, PositiveFloat, model_validator
+import pinocchio as pin
+from pydantic import Field, PositiveFloat, field_validator, model_validator
 
 from servoqp.config.base import DAMPER_XI, StrictModel
-from servoqp.config.stack import HQPDetourParameters, TaskStackConfig
+from servoqp.config.stack import CollisionParameters, HQPDetourParameters, TaskStackConfig
 from servoqp.exceptions import ConfigError, SensorConfigError, ServoqpError
 from servoqp.robot import RobotModel
-from servoqp.robot.collision import Solid, box, cylinder, sphere
+from servoqp.robot.collision import Solid, box, convex_slice, cylinder, mesh, sphere
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner
 
@@ -325,7 +327,23 @@ Place = Annotated[float, Field(ge=-1e4, le=1e4)]
 """A coordinate of a solid, m (within 10 km of the origin)."""
 
 
-class BoxConfig(StrictModel):
+class _Solid(StrictModel):
+    """An obstacle in 3-D: its solid, and the slice of it the laser sees."""
+
+    def solid(self, name: str, base: Path | None = None) -> Solid:
+        """The obstacle as a solid (a file's relative to ``base``)."""
+        raise NotImplementedError
+
+    def slice(self, z: float) -> Circle | ConvexPolygon | None:
+        """Its section by the plane at height ``z``, or ``None``."""
+        raise NotImplementedError
+
+    def slice_of(self, body: Solid, z: float) -> Circle | ConvexPolygon | None:
+        """Its section by the plane at height ``z``, given its solid ``body``, or ``None``."""
+        return self.slice(z)
+
+
+class BoxConfig(_Solid):
     """A box (a table's top, a shelf's board, a leg), turned about the vertical.
 
     The laser sees its slice at the scan's height (a rectangle), if it crosses it.
@@ -336,7 +354,7 @@ class BoxConfig(StrictModel):
     size: tuple[Size, Size, Size] = Field(description="Sides along its x, y, z, m.")
     yaw_deg: float = Field(0.0, ge=-360.0, le=360.0, description="Turn about the vertical, deg.")
 
-    def solid(self, name: str) -> Solid:
+    def solid(self, name: str, base: Path | None = None) -> Solid:
         """The box as a solid."""
         return box(name, self.center, self.size, math.radians(self.yaw_deg))
 
@@ -353,14 +371,14 @@ class BoxConfig(StrictModel):
         )
 
 
-class SphereConfig(StrictModel):
+class SphereConfig(_Solid):
     """A ball. The laser sees its slice at the scan's height (a circle), if it crosses it."""
 
     type: Literal["sphere"]
     center: tuple[Place, Place, Place] = Field(description="Centre (x, y, z), m.")
     radius: Size = Field(description="Radius, m.")
 
-    def solid(self, name: str) -> Solid:
+    def solid(self, name: str, base: Path | None = None) -> Solid:
         """The ball as a solid."""
         return sphere(name, self.center, self.radius)
 
@@ -372,7 +390,7 @@ class SphereConfig(StrictModel):
         return Circle(np.array(self.center[:2]), math.sqrt(self.radius**2 - offset**2))
 
 
-class CylinderConfig(StrictModel):
+class CylinderConfig(_Solid):
     """A vertical cylinder from any height (a pillar, a lamp's shade).
 
     (``circle`` is one from the floor.) The laser sees it where it crosses the scan's height.
@@ -386,7 +404,7 @@ class CylinderConfig(StrictModel):
     )
     height: Size = Field(description="Height, m.")
 
-    def solid(self, name: str) -> Solid:
+    def solid(self, name: str, base: Path | None = None) -> Solid:
         """The cylinder as a solid."""
         return cylinder(name, self.center, self.radius, self.bottom, self.height)
 
@@ -397,11 +415,71 @@ class CylinderConfig(StrictModel):
         return Circle(np.array(self.center), self.radius)
 
 
-SolidConfig = BoxConfig | SphereConfig | CylinderConfig
+MESH_SUFFIXES = (".stl", ".obj", ".dae")
+"""The mesh files a scene's obstacle may be read from (coal's loader; meshcat draws them)."""
+
+
+class MeshConfig(_Solid):
+    """An obstacle read from a mesh file (STL, OBJ, DAE), as its convex hull.
+
+    The links and the laser meet the mesh's convex hull: a chair or an arch is given as its
+    convex parts, each a mesh of its own (a warning says when a mesh is far from convex). The
+    laser sees the hull's slice at the scan's height, if it crosses it.
+    """
+
+    type: Literal["mesh"]
+    file: str = Field(description="The mesh file, relative to the scenario file.")
+    position: tuple[Place, Place, Place] = Field(
+        (0.0, 0.0, 0.0), description="Where the mesh's origin stands (x, y, z), m."
+    )
+    rpy_deg: tuple[float, float, float] = Field(
+        (0.0, 0.0, 0.0),
+        description="The mesh's roll, pitch, yaw (about x, y, z of the world, in that order), "
+        "deg (a mesh drawn y-up: roll 90).",
+    )
+    scale: (
+        Annotated[float, Field(gt=0.0, le=1000.0)]
+        | tuple[
+            Annotated[float, Field(gt=0.0, le=1000.0)],
+            Annotated[float, Field(gt=0.0, le=1000.0)],
+            Annotated[float, Field(gt=0.0, le=1000.0)],
+        ]
+    ) = Field(1.0, description="Its scale, one factor or one per axis (a mesh in mm: 0.001).")
+
+    @field_validator("file")
+    @classmethod
+    def _kind(cls, file: str) -> str:
+        if Path(file).suffix.lower() not in MESH_SUFFIXES:
+            raise ValueError(
+                f"{file!r} is not a mesh file servoqp reads: {', '.join(MESH_SUFFIXES)}"
+            )
+        return file
+
+    def solid(self, name: str, base: Path | None = None) -> Solid:
+        """The mesh's convex hull, placed (``file`` relative to ``base``).
+
+        Raises:
+            ValueError: the file cannot be read as a mesh (see
+                :func:`~servoqp.robot.collision.mesh`).
+        """
+        path = Path(self.file)
+        if base is not None and not path.is_absolute():
+            path = base / path
+        rotation = pin.rpy.rpyToMatrix(*(math.radians(a) for a in self.rpy_deg))
+        scale = self.scale if isinstance(self.scale, tuple) else (self.scale,) * 3
+        return mesh(name, path, pin.SE3(rotation, np.array(self.position, float)), scale)
+
+    def slice_of(self, body: Solid, z: float) -> ConvexPolygon | None:
+        """The hull's section by the plane at height ``z``, or ``None``."""
+        corners = convex_slice(body, z)
+        return None if corners is None else ConvexPolygon(corners)
+
+
+SolidConfig = BoxConfig | SphereConfig | CylinderConfig | MeshConfig
 """An obstacle given as a solid (the laser sees its slice)."""
 
 ObstacleConfig = Annotated[
-    CircleConfig | PolygonConfig | BoxConfig | SphereConfig | CylinderConfig,
+    CircleConfig | PolygonConfig | BoxConfig | SphereConfig | CylinderConfig | MeshConfig,
     Field(discriminator="type"),
 ]
 
@@ -418,8 +496,8 @@ class SceneConfig(StrictModel):
         default_factory=list,
         max_length=MAX_OBSTACLES,
         description="Vertical circles and convex polygons on the world's xy plane (the laser "
-        "sees them whole), and solids: boxes, spheres, cylinders from any height (the laser "
-        "sees their slice at its height); at most 1000: each scan casts every beam against "
+        "sees them whole), and solids: boxes, spheres, cylinders from any height, meshes (the "
+        "laser sees their slice at its height); at most 1000: each scan casts every beam against "
         "every obstacle.",
     )
 
@@ -581,6 +659,11 @@ class HQPConfig(StrictModel):
         description="Go round an obstacle in the way, on one side kept, as a level above the "
         "visual task (null: no detour; {} its defaults).",
     )
+    collision: CollisionParameters | None = Field(
+        None,
+        description="Keep every link from the scene's obstacles and from each other, as hard "
+        "rows (the collision_damper constraint's; null: only the base, by its laser).",
+    )
     solver: str = Field("daqp", description="QP backend (qpsolvers name: daqp, proxqp, osqp).")
 
     @model_validator(mode="after")
@@ -619,7 +702,16 @@ class SimulationConfig(StrictModel):
         "clip", description="clip: each input at its bound; scale: the whole command."
     )
     stop_on_collision: bool = Field(
-        True, description="End the run when the base's footprint touches an obstacle."
+        True,
+        description="End the run when the base's footprint touches an obstacle (and, where "
+        "link_collisions, any link of the robot).",
+    )
+    link_collisions: bool | None = Field(
+        None,
+        description="Check each step every link of the robot's collision geometry against "
+        "every obstacle in 3-D (a touch ends the run collided); null: where the robot has "
+        "collision geometry and the scene a box, sphere, cylinder or mesh; true needs the "
+        "geometry.",
     )
     image_noise_px: NonNegativeFloat = Field(
         0.0, description="Gaussian noise on each measured image coordinate, px."

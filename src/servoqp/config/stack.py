@@ -33,7 +33,7 @@ from pydantic import (
 from servoqp._validation import FloatArray
 from servoqp.config import plugins
 from servoqp.config.base import DAMPER_XI, StrictModel
-from servoqp.constraints import CONSTRAINTS
+from servoqp.constraints import CONSTRAINTS, CollisionDamper
 from servoqp.constraints.field_of_view import FieldOfView, FrameFieldOfView
 from servoqp.exceptions import ConfigError, RobotDescriptionError, ServoqpError
 from servoqp.qp.sources import BoundsSource, InequalitySource
@@ -688,14 +688,9 @@ class ObstacleDamperSpec(LevelConstraintSpecBase):
         )  # fmt: skip
 
 
-class CollisionDamperSpec(LevelConstraintSpecBase):
-    """The velocity damper on every pair of links and obstacles, and of links with each other.
+class CollisionParameters(StrictModel):
+    """The collision damper's envelopes and pairs (:class:`CollisionDamperSpec`, ``hqp``'s)."""
 
-    From the robot's URDF collision geometry (any robot that has one): see
-    :class:`~servoqp.constraints.CollisionDamper`.
-    """
-
-    type: Literal["collision_damper"]
     d_influence: PositiveFloat = Field(description="A pair gets a row below this distance, m.")
     d_security: NonNegativeFloat = Field(description="The distance never crossed, m.")
     xi: PositiveFloat = Field(DAMPER_XI, description="Damper speed, m/s.")
@@ -704,8 +699,12 @@ class CollisionDamperSpec(LevelConstraintSpecBase):
     )
     self_collision: bool = Field(True, description="Keep the links from each other.")
 
-    def build(self, env: BuildEnvironment) -> BuiltConstraint:
-        """One row per pair within ``d_influence`` (and a face's corners), from the geometry."""
+    def damper(self, env: BuildEnvironment, cls: Any = None) -> Any:
+        """The :class:`~servoqp.constraints.CollisionDamper` (or ``cls``) on the geometry.
+
+        Raises:
+            ConfigError: the robot has no collision geometry, or no pair is left to keep apart.
+        """
         try:
             geometry = CollisionGeometry.from_robot(env.robot)
         except RobotDescriptionError as exc:
@@ -720,7 +719,22 @@ class CollisionDamperSpec(LevelConstraintSpecBase):
                 "collision_damper: no pair to keep apart (no obstacle in the scene, and "
                 "self_collision false or no self-collision pair)."
             )
-        damper = self.constraint_class()(geometry, self.d_influence, self.d_security, self.xi)
+        damper = CollisionDamper if cls is None else cls
+        return damper(geometry, self.d_influence, self.d_security, self.xi)
+
+
+class CollisionDamperSpec(CollisionParameters, LevelConstraintSpecBase):
+    """The velocity damper on every pair of links and obstacles, and of links with each other.
+
+    From the robot's URDF collision geometry (any robot that has one): see
+    :class:`~servoqp.constraints.CollisionDamper`.
+    """
+
+    type: Literal["collision_damper"]
+
+    def build(self, env: BuildEnvironment) -> BuiltConstraint:
+        """One row per pair within ``d_influence`` (and a face's corners), from the geometry."""
+        damper = self.damper(env, self.constraint_class())
         return BuiltConstraint(
             rows=damper.inequality, priority=self.priority,
             envelopes={"d_influence": self.d_influence, "d_security": self.d_security},

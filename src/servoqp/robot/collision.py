@@ -56,7 +56,8 @@ import numpy as np
 import pinocchio as pin
 
 from servoqp._validation import FloatArray
-from servoqp.exceptions import RobotDescriptionError
+from servoqp.exceptions import RobotDescriptionError, ServoqpWarning
+from servoqp.robot import _kernels
 
 if TYPE_CHECKING:
     from servoqp.robot.model import RobotModel
@@ -72,6 +73,16 @@ GJK_TOLERANCE = 1e-10
 distance's finite differences over a micro-step would be noise)."""
 
 
+MESH_BYTES = 50_000_000
+"""The largest mesh file an obstacle may be read from, bytes (checked before it is read)."""
+
+MESH_VERTICES = 200_000
+"""The most vertices an obstacle's mesh may have (its convex hull is built from them)."""
+
+CONVEX_ENOUGH = 0.9
+"""A mesh whose volume is less than this share of its convex hull's is said not convex."""
+
+
 class Solid(NamedTuple):
     """An obstacle as a 3-D solid.
 
@@ -79,11 +90,15 @@ class Solid(NamedTuple):
         name: A label (``obstacle 3``).
         shape: Its coal shape, in its own frame.
         placement: Its frame in the world.
+        mesh_file: The mesh it was read from, if any (its shape is the mesh's convex hull).
+        scale: The mesh's scale along its axes.
     """
 
     name: str
     shape: Any
     placement: pin.SE3
+    mesh_file: str | None = None
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
 
 
 def box(name: str, center: Sequence[float], size: Sequence[float], yaw: float = 0.0) -> Solid:
@@ -107,6 +122,92 @@ def cylinder(
     x, y = (float(v) for v in center)
     placement = pin.SE3(np.eye(3), np.array([x, y, bottom + 0.5 * height]))
     return Solid(name, coal.Cylinder(float(radius), float(height)), placement)
+
+
+def mesh(
+    name: str,
+    path: Path,
+    placement: pin.SE3,
+    scale: Sequence[float] = (1.0, 1.0, 1.0),
+) -> Solid:
+    """An obstacle read from a mesh file (STL, OBJ, DAE: what coal's loader reads).
+
+    Its shape is the mesh's convex hull (qhull's), what the links and the laser then meet: a
+    mesh much less than its hull (:data:`CONVEX_ENOUGH`) is given as its convex parts, each a
+    mesh of its own, for a closer fit (a warning says so).
+
+    Raises:
+        ValueError: the file is missing, larger than :data:`MESH_BYTES`, unreadable, empty,
+            flat, or has more than :data:`MESH_VERTICES` vertices (the message says which).
+    """
+    if not path.is_file():
+        raise ValueError(f"{path}: no such file")
+    size = path.stat().st_size
+    if size > MESH_BYTES:
+        raise ValueError(f"{path}: {size:,} bytes; a mesh obstacle is at most {MESH_BYTES:,}")
+    factors = np.array([float(v) for v in scale], dtype=np.float64)
+    try:
+        model = coal.MeshLoader().load(str(path), factors)
+    except ValueError as exc:
+        reason = str(exc).strip().splitlines()
+        said = next((line for line in reversed(reason) if not line.startswith("Hint")), "")
+        raise ValueError(f"{path}: not a mesh coal can read ({said.strip()})") from None
+    if model.num_vertices == 0 or model.num_tris == 0:
+        raise ValueError(f"{path}: no triangle in the mesh")
+    if model.num_vertices > MESH_VERTICES:
+        raise ValueError(
+            f"{path}: {model.num_vertices:,} vertices; a mesh obstacle has at most "
+            f"{MESH_VERTICES:,} (simplify it, or give its convex parts)"
+        )
+    points = np.asarray(model.vertices(), dtype=np.float64).reshape(-1, 3)
+    extent = points.max(axis=0) - points.min(axis=0)
+    if np.sort(extent)[0] <= 1e-9 * max(float(extent.max()), 1e-300):
+        raise ValueError(f"{path}: the mesh is flat (no volume to keep the links from)")
+    model.buildConvexHull(True, "Qt")
+    hull = model.convex
+    if hull is None:  # pragma: no cover - qhull failed on a mesh with volume
+        raise ValueError(f"{path}: qhull cannot build the mesh's convex hull")
+    volume, whole = abs(float(model.computeVolume())), float(hull.computeVolume())
+    if volume < CONVEX_ENOUGH * whole:
+        warnings.warn(
+            f"{path}: the mesh is not convex (its volume is {100 * volume / whole:.0f} % of its "
+            "convex hull's, or it is open): the links and the laser meet its convex hull; give "
+            "its convex parts as meshes of their own for a closer fit",
+            ServoqpWarning,
+            stacklevel=2,
+        )
+    return Solid(name, hull, placement, str(path), (factors[0], factors[1], factors[2]))
+
+
+def convex_slice(solid: Solid, z: float) -> FloatArray | None:
+    """The section of a convex solid by the plane at height ``z``: its corners, or ``None``.
+
+    In the world's plane, counter-clockwise (m); ``None`` where the plane misses it or meets
+    it in a point or a segment. The section of a polytope is the hull of where its
+    vertices' segments cross the plane.
+    """
+    from scipy.spatial import ConvexHull, QhullError
+
+    corners, _ = _corners(solid.shape)
+    placement = solid.placement
+    world = corners @ placement.rotation.T + placement.translation
+    heights = world[:, 2] - z
+    below, above = world[heights <= 0.0], world[heights >= 0.0]
+    if not len(below) or not len(above):
+        return None
+    hb, ha = heights[heights <= 0.0], heights[heights >= 0.0]
+    gap = ha[None, :] - hb[:, None]  # >= 0; 0 where both lie on the plane
+    share = np.divide(-hb[:, None], gap, out=np.zeros_like(gap), where=gap > 0.0)
+    cut = below[:, None, :2] + share[:, :, None] * (above[None, :, :2] - below[:, None, :2])
+    flat = cut.reshape(-1, 2)
+    try:
+        hull = ConvexHull(flat)
+    except QhullError:  # a point or a segment: nothing the laser meets
+        return None
+    if hull.volume <= 1e-12:
+        return None
+    ring: FloatArray = flat[hull.vertices]  # counter-clockwise (qhull's order in 2-D)
+    return ring
 
 
 def shape_of(solid: Solid) -> tuple[str, tuple[float, ...]]:
@@ -145,7 +246,9 @@ def surface_points(solid: Solid) -> FloatArray:
     return world
 
 
-def solid_obstacles(obstacles: Sequence[Any], heights: Sequence[float]) -> list[Solid]:
+def solid_obstacles(
+    obstacles: Sequence[Any], heights: Sequence[float], names: Sequence[str] | None = None
+) -> list[Solid]:
     """The scene's plane obstacles as solids: a circle a cylinder, a polygon a prism.
 
     Each from the floor up its height.
@@ -154,10 +257,11 @@ def solid_obstacles(obstacles: Sequence[Any], heights: Sequence[float]) -> list[
         obstacles: :class:`~servoqp.sensors.laser.Circle` and
             :class:`~servoqp.sensors.laser.ConvexPolygon` obstacles.
         heights: Each one's height, m.
+        names: Each one's name (default: ``obstacle <index>``).
     """
     solids = []
-    for index, (obstacle, height) in enumerate(zip(obstacles, heights, strict=True)):
-        name = f"obstacle {index}"
+    labels = names if names is not None else [f"obstacle {k}" for k in range(len(obstacles))]
+    for obstacle, height, name in zip(obstacles, heights, labels, strict=True):
         if hasattr(obstacle, "radius"):
             solids.append(cylinder(name, obstacle.center, obstacle.radius, 0.0, height))
             continue
@@ -312,6 +416,21 @@ class CollisionGeometry:
         """Each object's corners in its frame (padded to the most), their count and radius."""
         joints = np.array(self._joints, dtype=int)
         self._pair_joints = (joints[self._first], joints[self._second])
+        self._moving = np.array([k for k, joint in enumerate(self._joints) if joint != 0], int)
+        """The objects that move with the robot (the others stand on the world: obstacles)."""
+        count = len(self._joints)
+        self._rotations = np.zeros((count, 3, 3))
+        self._origins = np.zeros((count, 3))
+        for k, item in enumerate(model.geometryObjects):  # the still ones' placements, once
+            self._rotations[k] = item.placement.rotation
+            self._origins[k] = item.placement.translation
+        """Each object's placement in the world (the moving ones' refreshed at each call)."""
+        self._scratch = (
+            np.zeros((count, 3)),
+            np.zeros((count, 3)),
+            np.zeros(len(self.pairs), int),
+        )
+        """The broad phase's world boxes and kept pairs (:func:`_kernels.near_pairs`)."""
 
     @property
     def names(self) -> list[str]:
@@ -386,22 +505,11 @@ class CollisionGeometry:
         (module docstring).
         """
         robot = self.robot
-        checked = robot.prepare(q)
-        pin.updateGeometryPlacements(robot.model, robot.data, self.model, self.data)
-        placements = self.data.oMg
-        count = len(self._halves)
-        rotations = np.array([placements[k].rotation for k in range(count)]).reshape(count, 3, 3)
-        origins = np.array([placements[k].translation for k in range(count)]).reshape(count, 3)
-        # the broad phase: each object's bounding box in the world's axes, and the gap between
-        # two boxes (no more than the distance of what they hold)
-        centres = (rotations @ self._centres[:, :, None])[:, :, 0] + origins
-        halves = (np.abs(rotations) @ self._halves[:, :, None])[:, :, 0]
-        first, second = self._first, self._second
-        offsets = centres[first] - centres[second]
-        apart = np.abs(offsets) - halves[first] - halves[second]
-        boxes = np.linalg.norm(np.maximum(apart, 0.0), axis=1)
-        spheres = np.linalg.norm(offsets, axis=1) - self._radii[first] - self._radii[second]
-        near = np.flatnonzero(np.maximum(boxes, spheres) < reach)  # both are lower bounds
+        checked, rotations, origins, near = self._broad_phase(q, reach)
+        if not len(near):  # (most steps, away from everything: nothing more to compute)
+            empty = np.zeros(0)
+            return Proximities(near, np.zeros(0, dtype=bool), empty, np.zeros((0, robot.nu)),
+                               np.zeros((0, 3)), np.zeros((0, 2, 3)))  # fmt: skip
         distances = np.zeros(len(near))
         points = np.zeros((len(near), 2, 3))
         for row, pair in enumerate(near.tolist()):  # each pair's closest points (coal's)
@@ -438,6 +546,44 @@ class CollisionGeometry:
                                         n[:, 0] * r[:, 1] - n[:, 1] * r[:, 0]))  # fmt: skip
                 jacobians[chosen] += sign * (n @ linear - turn @ angular)
         return Proximities(pairs, witness, distances, jacobians, normals, points)
+
+    def _broad_phase(self, q: Any, reach: float) -> tuple[Any, FloatArray, FloatArray, Any]:
+        """The placements at ``q`` and the pairs whose bounding boxes come within ``reach``.
+
+        Returns the robot's checked configuration, each object's rotation and origin in the
+        world, and the indices of the pairs near enough.
+        """
+        robot = self.robot
+        checked = robot.prepare(q)
+        pin.updateGeometryPlacements(robot.model, robot.data, self.model, self.data)
+        placements = self.data.oMg
+        rotations, origins, moving = self._rotations, self._origins, self._moving
+        if len(moving):  # (one array of the moving ones' placements: a third of a loop's cost)
+            placed = np.array([placements[k].homogeneous for k in moving.tolist()])
+            rotations[moving] = placed[:, :3, :3]
+            origins[moving] = placed[:, :3, 3]
+        # each object's bounding box in the world's axes, and the gap between two boxes and
+        # between their spheres (both no more than the distance of what they hold)
+        world_centres, world_halves, out = self._scratch
+        kept = _kernels.near_pairs(
+            rotations, origins, self._centres, self._halves, self._radii, self._first,
+            self._second, float(reach), world_centres, world_halves, out,
+        )  # fmt: skip
+        return checked, rotations, origins, out[:kept].copy()
+
+    def contact(self, q: Any) -> int | None:
+        """The first pair whose shapes touch or overlap at ``q`` (its index), or ``None``.
+
+        coal's collision test on every pair (Pinocchio's loop, in C++: 18 us for the paper
+        robot's 12 objects against 6 obstacles, a third of this module's broad phase); no rows.
+        """
+        robot = self.robot
+        robot.prepare(q)
+        pin.updateGeometryPlacements(robot.model, robot.data, self.model, self.data)
+        if not pin.computeCollisions(self.model, self.data, True):
+            return None
+        results = self.data.collisionResults  # (it stops at the first: the ones before it
+        return next(k for k in range(len(results)) if results[k].isCollision())  # are clear)
 
     def _corner_rows(
         self,

@@ -39,9 +39,9 @@ from servoqp.controllers.method1 import PanPlatformController
 from servoqp.controllers.qp_law16 import paper16_qp
 from servoqp.controllers.qp_paper import paper15_qp
 from servoqp.controllers.stack import build_stack_controller
-from servoqp.exceptions import ConfigError, ServoqpError, did_you_mean
+from servoqp.exceptions import ConfigError, RobotDescriptionError, ServoqpError, did_you_mean
 from servoqp.robot import AddedFrame, PaperShape, RobotModel, ShapeFrames, Wheels, load_robot
-from servoqp.robot.collision import surface_points
+from servoqp.robot.collision import CollisionGeometry, surface_points
 from servoqp.robot.paper_shape import laser_references
 from servoqp.sensors.camera import Camera, CameraIntrinsics, PointTarget
 from servoqp.sensors.fiducial import MarkerCamera, MarkerDetector, MarkerRenderer, MarkerSpec
@@ -73,6 +73,8 @@ class Scenario:
         package_dirs: Where the viewer looks for ``package://`` meshes.
         shape: The robot read as the paper's shape (:class:`~servoqp.robot.PaperShape`: what
             the paper's closed forms need), or ``None`` if it is not of it.
+        links: The robot's collision geometry against the scene's obstacles, checked at each
+            step (``simulation.link_collisions``), or ``None``.
     """
 
     config: ScenarioConfig
@@ -87,6 +89,7 @@ class Scenario:
     base_dir: Path = field(default_factory=Path.cwd)
     package_dirs: list[Path] = field(default_factory=list)
     shape: PaperShape | None = None
+    links: CollisionGeometry | None = None
 
     @property
     def name(self) -> str:
@@ -100,7 +103,10 @@ class Scenario:
 
     def simulator(self) -> Simulator:
         """A simulator of this scenario."""
-        return Simulator(self.robot, self.sensors, self.controller, self.params, self.interaction)
+        return Simulator(
+            self.robot, self.sensors, self.controller, self.params, self.interaction,
+            links=self.links,
+        )  # fmt: skip
 
 
 def resolve_path(path: str, base: Path) -> Path:
@@ -237,7 +243,11 @@ def build_controller(
             field_of_view = FieldOfView(
                 intrinsics, c.field_of_view_margin_px, c.field_of_view_gain
             )
-        return hqp(shape, interaction, c, input_bounds(config, robot), field_of_view)
+        try:
+            collision = None if c.collision is None else c.collision.damper(env)
+        except ConfigError as exc:
+            raise ConfigError(f"controller.collision: {exc}") from None
+        return hqp(shape, interaction, c, input_bounds(config, robot), field_of_view, collision)
     if isinstance(c, Paper16QPConfig):  # the variant (16) as QPs
         return paper16_qp(shape, interaction, c)
     if isinstance(c, Law16Config):
@@ -294,7 +304,7 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
     c = config.sensors.camera
     camera = c.on(robot) if c is not None else None
     height = 0.0 if camera is None else float(robot.frame_pose(q0, camera[0])[2, 3])
-    scene = _scene(config, height, _scan_height(config, robot, q0))
+    scene = _scene(config, height, _scan_height(config, robot, q0), base)
     if c is not None and c.features == "detection" and scene.target is None:
         raise ConfigError(
             "sensors.camera.features: detection renders the marker of scene.target, and this "
@@ -359,7 +369,32 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
     return Scenario(
         config, source, robot, scene, sensors, controller, params, q0, interaction, base,
         packages, None if isinstance(shape, ServoqpError) else shape,
+        _link_check(config, robot, scene, packages),
     )  # fmt: skip
+
+
+def _link_check(
+    config: ScenarioConfig, robot: RobotModel, scene: Scene, packages: list[Path]
+) -> CollisionGeometry | None:
+    """The links against the scene's obstacles, as ``simulation.link_collisions`` asks.
+
+    Raises:
+        ConfigError: ``link_collisions: true`` on a robot without collision geometry.
+    """
+    wanted = config.simulation.link_collisions
+    solids = scene.solids()
+    if wanted is False or not solids or (wanted is None and not scene.bodies):
+        return None
+    try:
+        geometry = CollisionGeometry.from_robot(robot, packages)
+    except RobotDescriptionError as exc:
+        if wanted:
+            raise ConfigError(
+                f"simulation.link_collisions: {exc} Set it false, or give the URDF "
+                "<collision> elements."
+            ) from None
+        return None
+    return geometry.with_obstacles(solids, self_collision=False)
 
 
 def _laser_on(
@@ -525,27 +560,42 @@ def _check_target_in_front(sensors: SensorSuite, points: FloatArray, q0: FloatAr
         )
 
 
-def _scene(config: ScenarioConfig, camera_height: float, scan_height: float) -> Scene:
+def _scene(config: ScenarioConfig, camera_height: float, scan_height: float, base: Path) -> Scene:
     """The obstacles and the target, if the scenario has one (at the camera's height).
 
     The plane obstacles as they are; each solid as a body, and its slice at ``scan_height`` (the
     laser's) among the plane ones where it crosses it.
+
+    Raises:
+        ConfigError: a mesh that cannot be read, by its key path.
     """
-    plane = [o for o in config.scene.obstacles if not isinstance(o, SolidConfig)]
-    solid = [o for o in config.scene.obstacles if isinstance(o, SolidConfig)]
-    slices = [cut for o in solid if (cut := o.slice(scan_height)) is not None]
-    obstacles = [o.build() for o in plane] + slices
-    heights = [o.height for o in plane] + [0.0] * len(slices)
-    bodies = [o.solid(f"solid {index}") for index, o in enumerate(solid)]
+    every = list(enumerate(config.scene.obstacles))
+    plane = [(i, o) for i, o in every if not isinstance(o, SolidConfig)]
+    solid = [(i, o) for i, o in every if isinstance(o, SolidConfig)]
+    bodies = []
+    for key, o in solid:
+        try:
+            bodies.append(o.solid(f"scene.obstacles[{key}] ({o.type})", base))
+        except ValueError as exc:
+            raise ConfigError(f"scene.obstacles[{key}].file: {exc}.") from None
+    slices = [
+        (f"scene.obstacles[{key}]", cut)
+        for (key, o), body in zip(solid, bodies, strict=True)
+        if (cut := o.slice_of(body, scan_height)) is not None
+    ]
+    obstacles = [o.build() for _, o in plane] + [cut for _, cut in slices]
+    heights = [o.height for _, o in plane] + [0.0] * len(slices)
+    names = [f"scene.obstacles[{key}]" for key, _ in plane] + [name for name, _ in slices]
     t = config.scene.target
     if t is None:
-        return Scene(obstacles=obstacles, obstacle_heights=heights, bodies=bodies)
+        return Scene(obstacles=obstacles, obstacle_heights=heights, bodies=bodies,
+                     obstacle_names=names)  # fmt: skip
     height = t.height if t.height is not None else camera_height
     facing = math.radians(t.facing_deg)
     target = PointTarget.square(np.array([t.center[0], t.center[1], height]), facing, t.side)
     return Scene(
         obstacles=obstacles, obstacle_heights=heights, target=target, target_facing=facing,
-        desired_distance=t.desired_distance, bodies=bodies,
+        desired_distance=t.desired_distance, bodies=bodies, obstacle_names=names,
     )  # fmt: skip
 
 

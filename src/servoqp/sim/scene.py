@@ -26,7 +26,10 @@ class Scene:
             height (those that cross it).
         obstacle_heights: Height of each of ``obstacles``, m (drawing; 0 for a solid's slice,
             drawn as the solid).
-        bodies: The scene's solids (boxes, spheres, cylinders from any height), 3-D.
+        bodies: The scene's solids (boxes, spheres, cylinders from any height, meshes), 3-D,
+            each named by its key (``scene.obstacles[3] (box)``).
+        obstacle_names: The name of each of ``obstacles``: its key (``scene.obstacles[0]``; a
+            solid's slice its solid's); none: ``obstacle <index>``.
         target: The target points (world, m), if the scene has one.
         target_facing: Heading of the target's normal on the camera side, rad.
         desired_distance: Distance from the target centre to the desired camera pose, m (``Z*``).
@@ -38,15 +41,19 @@ class Scene:
     target_facing: float = 0.0
     desired_distance: float = 1.0
     bodies: Sequence[Solid] = ()
+    obstacle_names: Sequence[str] = ()
 
     def solids(self) -> list[Solid]:
         """Every obstacle in 3-D (what the links are kept from).
 
         The plane ones as cylinders and prisms of their heights, then the bodies.
         """
-        plane = [(o, h) for o, h in zip(self.obstacles, self.obstacle_heights, strict=False)
-                 if h > 0.0]  # fmt: skip
-        return solid_obstacles([o for o, _ in plane], [h for _, h in plane]) + list(self.bodies)
+        names = list(self.obstacle_names) or [f"obstacle {k}" for k in range(len(self.obstacles))]
+        plane = [(o, h, name) for o, h, name in zip(self.obstacles, self.obstacle_heights, names,
+                                                   strict=False) if h > 0.0]  # fmt: skip
+        return solid_obstacles(
+            [o for o, _, _ in plane], [h for _, h, _ in plane], [n for _, _, n in plane]
+        ) + list(self.bodies)
 
     def _target(self) -> PointTarget:
         if self.target is None:

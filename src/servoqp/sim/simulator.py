@@ -25,6 +25,7 @@ import numpy as np
 from servoqp._validation import FloatArray, all_finite
 from servoqp.controllers.base import Command, Controller, Diagnostics
 from servoqp.exceptions import ConfigError, ControlError
+from servoqp.robot.collision import CollisionGeometry
 from servoqp.sensors.laser import ObstacleMeasurement
 from servoqp.sensors.measurements import Measurements
 from servoqp.sensors.suite import FAULTS, NOT_FINITE, SensorSuite
@@ -358,6 +359,10 @@ class Simulator:
         interaction: The target's ``s*`` and ``C``: with one, the log has ``e = C (s - s*)``
             and ``||s - s*||`` (the same for every law on a scene).
         footprint: The base outline for collision checks (default: the robot's, if it has one).
+        links: The robot's collision geometry against the scene's obstacles: where
+            ``stop_on_collision``, a touch of any link ends the run ``collided``
+            (:meth:`~servoqp.robot.collision.CollisionGeometry.contact`; none: the footprint's
+            check only).
     """
 
     def __init__(
@@ -368,8 +373,10 @@ class Simulator:
         params: SimulationParameters,
         interaction: InteractionModel | None = None,
         footprint: Footprint | None = None,
+        links: CollisionGeometry | None = None,
     ) -> None:
         self.robot = robot
+        self.links = links
         self.sensors = sensors
         self.controller = controller
         self.params = params
@@ -448,6 +455,7 @@ class Simulator:
         # each row's side row: the laser frame's planar pose (for the true distances)
         writer = _LogWriter(len(self.columns), 3, steps, self._derive)
         laser = self.sensors.laser
+        links = self.links
         reference = getattr(self.controller, "distance_reference", None)
         all_obstacles = bool(getattr(self.controller, "uses_all_obstacles", False))
         reach = float(getattr(self.controller, "obstacle_reach", math.inf))
@@ -513,6 +521,12 @@ class Simulator:
             if p.stop_on_collision and clearance <= 0.0:  # NaN: no footprint
                 status, message = "collided", f"t = {t:.2f} s: the base touches an obstacle."
                 break
+            if p.stop_on_collision and links is not None:
+                touching = links.contact(q)
+                if touching is not None:
+                    link, obstacle = links.pair_names(touching)
+                    status, message = "collided", f"t = {t:.2f} s: {link} touches {obstacle}."
+                    break
             if p.stall_window is not None and k % STALL_CHECK == 0:
                 stalled = self._stalled(k, q, measurements, command, checks)
                 if stalled:

@@ -246,7 +246,10 @@ class SceneViewer:
             kind, sizes = shape_of(body)
             placement = np.asarray(body.placement.homogeneous)
             node = self.vis[f"{ROOT}/{name}/{index}"]
-            if kind == "box":
+            if body.mesh_file is not None:  # the mesh itself (the links meet its hull)
+                node.set_object(_mesh_geometry(body.mesh_file), material)
+                node.set_transform(placement @ np.diag([*body.scale, 1.0]))
+            elif kind == "box":
                 node.set_object(g.Box(list(sizes)), material)
                 node.set_transform(placement)
             elif kind == "sphere":
@@ -551,3 +554,10 @@ def write_static_html(viewer: SceneViewer, path: Path) -> Path:
     """Write :meth:`SceneViewer.static_html` to ``path``."""
     path.write_text(viewer.static_html(), encoding="utf-8")
     return path
+
+
+def _mesh_geometry(path: str) -> g.MeshGeometry:
+    """A mesh file (STL, OBJ or DAE: what a scene's mesh obstacle may be) as meshcat's."""
+    kinds = {".stl": g.StlMeshGeometry, ".obj": g.ObjMeshGeometry, ".dae": g.DaeMeshGeometry}
+    mesh: g.MeshGeometry = kinds[Path(path).suffix.lower()].from_file(path)
+    return mesh
