@@ -23,6 +23,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle as CirclePatch
+from matplotlib.patches import Polygon as PolygonPatch
 from matplotlib.ticker import MaxNLocator
 
 from servoqp.campaigns.campaign import plan, unique, wilson
@@ -98,6 +99,7 @@ def write_report(
         n: [r for r in rows if r["controller"] == n and not r["obstacle_free"]] for n in names
     }
     free = {n: [r for r in rows if r["controller"] == n and r["obstacle_free"]] for n in names}
+    judged = "any link of the robot" if spec.checks_links() else "the robot's outline"
     lines = [
         f"# Campaign {spec.name}",
         "",
@@ -106,7 +108,7 @@ def write_report(
         f"{ran} of the campaign's {spec.scenes} scenes (seed {spec.seed}) drawn on "
         f"`{spec.base}`; {len(rows)} runs in the store. {_dropped(dropped, ran, spec)}",
         "",
-        "Success: the run ends `completed` (no collision of the robot's outline, no "
+        f"Success: the run ends `completed` (no collision of {judged}, no "
         "failed solve), the target in view throughout, "
         f"`||s - s*|| < {spec.success.feature_error}` at the end of the budget "
         f"({spec.success.budget_s:g} s + {spec.success.budget_per_m_s:g} s per metre of "
@@ -337,7 +339,10 @@ def _gallery_figure(worst: list[dict[str, Any]], jobs_by_key: dict[Any, Job]) ->
     for ax, (row, scene, path_xy) in zip(axes.flat, drawn, strict=False):
         if scene is not None:
             for o in scene["obstacles"]:
-                ax.add_patch(CirclePatch(o["center"], o["radius"], color="#55555F"))
+                if o["type"] == "box":  # a shelf's board, over the path: the floor shows
+                    ax.add_patch(PolygonPatch(_outline(o), color="#8C6D46", alpha=0.45))
+                else:
+                    ax.add_patch(CirclePatch(o["center"], o["radius"], color="#55555F"))
             tx, ty = scene["target"]["center"]
             ax.plot([tx, tx], [ty - 0.25, ty + 0.25], color="#C44E52", linewidth=3)
         if len(path_xy):
@@ -363,6 +368,11 @@ def _gallery_extent(
     for _row, scene, path_xy in drawn:
         if scene is not None:
             for o in scene["obstacles"]:
+                if o["type"] == "box":
+                    corners = _outline(o)
+                    xs += corners[:, 0].tolist()
+                    ys += corners[:, 1].tolist()
+                    continue
                 (cx, cy), r = o["center"], o["radius"]
                 xs += [cx - r, cx + r]
                 ys += [cy - r, cy + r]
@@ -374,3 +384,13 @@ def _gallery_extent(
     mx = 0.04 * (max(xs) - min(xs)) + 0.1  # each axis its own margin: a long, flat scene
     my = 0.04 * (max(ys) - min(ys)) + 0.1  # keeps its height
     return min(xs) - mx, max(xs) + mx, min(ys) - my, max(ys) + my
+
+
+def _outline(box: dict[str, Any]) -> np.ndarray:
+    """A box obstacle's outline seen from above, its corners (4 x 2, m)."""
+    yaw = math.radians(box.get("yaw_deg", 0.0))
+    c, s = math.cos(yaw), math.sin(yaw)
+    hx, hy = 0.5 * box["size"][0], 0.5 * box["size"][1]
+    local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+    corners: np.ndarray = local @ np.array([[c, s], [-s, c]]) + np.asarray(box["center"][:2])
+    return corners

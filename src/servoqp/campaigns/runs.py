@@ -1,7 +1,8 @@
 """One run of a campaign, from its scenario mapping to its row: success, and why not.
 
 A run succeeds (docs/campaigns.md, "Success") when it ends ``completed`` (no collision of the
-robot's outline with the true obstacles, no failed solve), the target is in view at every
+robot's outline with the true obstacles, nor of any link where the campaign checks its links,
+no failed solve), the target is in view at every
 step, and ``||s - s*||`` is below the threshold at the end of the time budget (the run's
 duration) after having come below it for good at ``time_to_converge``. A run that fails is
 given its first reason in this order: ``collided``, ``solver_failed`` (or another status),

@@ -27,7 +27,8 @@ from scipy import ndimage
 
 from servoqp.campaigns.spec import PASSAGE_CELL, PASSAGE_MARGIN, CampaignSpec
 from servoqp.config.loader import load_yaml, scenario_from_mapping
-from servoqp.exceptions import ConfigError
+from servoqp.exceptions import ConfigError, RobotDescriptionError
+from servoqp.robot.collision import CollisionGeometry, Solid, box
 from servoqp.sim.scenario import build_scenario, read_shape
 
 TRIES = 200
@@ -132,6 +133,16 @@ class SceneSampler:
         self.base_radius = float(np.max(np.hypot(*robot.footprint.T)))
         """The radius of the circle about the base's origin that holds its footprint, m."""
         self._check_headings(base_file)
+        self._geometry: CollisionGeometry | None = None
+        """The robot's collision geometry, where shelves are drawn (kept off it)."""
+        if spec.distribution.overhangs is not None:
+            try:
+                self._geometry = CollisionGeometry.from_robot(robot, self._scenario.package_dirs)
+            except RobotDescriptionError as exc:
+                raise ConfigError(
+                    f"distribution.overhangs: shelves are kept off the robot by its collision "
+                    f"geometry, and {robot.name} has none: {exc}"
+                ) from None
         target = config.scene.target
         self.side = target.side
         self.desired_distance = target.desired_distance
@@ -193,13 +204,21 @@ class SceneSampler:
         # as at the start (the camera is at (cx, cy) from the base, at the origin).
         goal = (target[0] - self.desired_distance - cx, target[1] - cy)
         obstacles = self._obstacles(rng, target, goal)
+        if d.overhangs is not None:
+            ends = (
+                self._shape.configuration([0.0, 0.0, heading, q1, 0.0]),
+                self._shape.configuration([goal[0], goal[1], 0.0, math.pi / 2.0, 0.0]),
+            )  # the robot at the start, and at the goal facing the target
+            obstacles += self._overhangs(rng, target, goal, obstacles, ends)
         way = True
         passage = d.obstacles.passage
         if passage is not None and obstacles:
-            # O0, Dx ahead of the base: at the start, and at the goal facing the target
+            # O0, Dx ahead of the base: at the start, and at the goal facing the target; the
+            # laser's obstacles (circles: a shelf's legs too, not its board)
             ahead = self._shape.parameters.Dx
             start = (ahead * math.cos(heading), ahead * math.sin(heading))
-            circles = [(o["center"][0], o["center"][1], o["radius"]) for o in obstacles]
+            circles = [(o["center"][0], o["center"][1], o["radius"])
+                       for o in obstacles if o["type"] == "circle"]  # fmt: skip
             way = passable(circles, start, (goal[0] + ahead, goal[1]), passage)
         image_noise = float(rng.uniform(*d.image_noise_px))
         laser_noise = float(rng.uniform(*d.laser_noise_std))
@@ -233,6 +252,8 @@ class SceneSampler:
                 "seed": noise_seed,
             }
         )
+        if spec.checks_links():
+            simulation["link_collisions"] = True
         mapping["simulation"] = simulation
         sensors = dict(mapping.get("sensors") or {})
         if "laser" in sensors or self._scenario.sensors.laser is not None:
@@ -327,7 +348,87 @@ class SceneSampler:
                 if keep:
                     placed.append((x, y, r))
                     break
-        return [
+        circles = [
             {"type": "circle", "center": [round(x, 6), round(y, 6)], "radius": round(r, 6)}
             for x, y, r in placed
         ]
+        if o.height is not None:  # drawn after the circles: the same circles as without
+            for circle in circles:
+                circle["height"] = round(float(rng.uniform(*o.height)), 6)
+        return circles
+
+    def _overhangs(
+        self,
+        rng: np.random.Generator,
+        target: tuple[float, float],
+        goal: tuple[float, float],
+        obstacles: list[dict[str, Any]],
+        ends: tuple[Any, Any],
+    ) -> list[dict[str, Any]]:
+        """Shelves over the path: a board and its two legs each (:class:`OverhangDistribution`).
+
+        A shelf whose legs would come nearer the start, the goal, the target or another
+        obstacle than the distribution's clearances, or whose board nearer the target than its
+        clearance or any link of the robot at the start and at the goal (``ends``: its
+        configurations there) than ``start_clearance``, is drawn again (at most
+        :data:`TRIES`).
+        """
+        h = self.spec.distribution.overhangs
+        o = self.spec.distribution.obstacles
+        assert h is not None
+        count = int(rng.integers(h.count[0], h.count[1] + 1))
+        length = math.hypot(*target)
+        ux, uy = target[0] / length, target[1] / length
+        yaw = math.atan2(uy, ux)
+        placed = [(c["center"][0], c["center"][1], c["radius"]) for c in obstacles]
+        shelves: list[dict[str, Any]] = []
+        r = h.leg_radius
+        for _ in range(count):
+            for _ in range(TRIES):
+                s = float(rng.uniform(*h.along)) * length
+                side = 1.0 if rng.uniform() < 0.5 else -1.0
+                edge = float(rng.uniform(*h.edge))
+                size = (float(rng.uniform(*h.length)), float(rng.uniform(*h.depth)))
+                bottom = float(rng.uniform(*h.height))
+                w = side * (edge + 0.5 * size[1])  # the board's centre from the line
+                cx, cy = s * ux - w * uy, s * uy + w * ux
+                far = side * (edge + size[1] - r)  # the legs, under the far side's corners
+                legs = [
+                    (s * ux + a * ux - far * uy, s * uy + a * uy + far * ux)
+                    for a in (-0.5 * size[0] + r, 0.5 * size[0] - r)
+                ]
+                keep = all(
+                    math.hypot(x, y) >= r + self.base_radius + o.start_clearance
+                    and math.hypot(x - goal[0], y - goal[1])
+                    >= r + self.base_radius + o.start_clearance
+                    and math.hypot(x - target[0], y - target[1]) >= r + o.target_clearance
+                    and all(math.hypot(x - a, y - b) >= r + c + o.gap for a, b, c in placed)
+                    for x, y in legs
+                )
+                tx, ty = target[0] - cx, target[1] - cy  # the target in the board's axes
+                gap = math.hypot(max(abs(tx * ux + ty * uy) - 0.5 * size[0], 0.0),
+                                 max(abs(-tx * uy + ty * ux) - 0.5 * size[1], 0.0))  # fmt: skip
+                board = box("board", (cx, cy, bottom + 0.5 * h.thickness),
+                            (size[0], size[1], h.thickness), yaw)  # fmt: skip
+                keep = (keep and gap >= o.target_clearance
+                        and self._clear(board, ends, o.start_clearance))  # fmt: skip
+                if keep:
+                    top, middle = bottom + h.thickness, bottom + 0.5 * h.thickness
+                    shelves.append({
+                        "type": "box",
+                        "center": [round(cx, 6), round(cy, 6), round(middle, 6)],
+                        "size": [round(size[0], 6), round(size[1], 6), round(h.thickness, 6)],
+                        "yaw_deg": round(math.degrees(yaw), 6),
+                    })  # fmt: skip
+                    for x, y in legs:
+                        placed.append((x, y, r))
+                        shelves.append({"type": "circle", "center": [round(x, 6), round(y, 6)],
+                                        "radius": r, "height": round(top, 6)})  # fmt: skip
+                    break
+        return shelves
+
+    def _clear(self, board: Solid, ends: tuple[Any, Any], clearance: float) -> bool:
+        """Whether ``board`` keeps ``clearance`` from every link at both ``ends``."""
+        assert self._geometry is not None  # (drawn with overhangs only)
+        near = self._geometry.with_obstacles([board], self_collision=False)
+        return all(near.proximities(q, clearance).closest()[1] >= clearance for q in ends)

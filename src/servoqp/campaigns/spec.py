@@ -53,6 +53,9 @@ LENGTH = Annotated[float, Field(gt=0.0, le=1000.0)]
 OFFSET = Annotated[float, Field(ge=-1000.0, le=1000.0)]
 """An offset of the distribution, m."""
 
+SHARE = Annotated[float, Field(ge=0.0, le=1.0)]
+"""A fraction of the way from the base to the target."""
+
 
 def _ordered(name: str, interval: tuple[float, float]) -> None:
     if interval[0] > interval[1]:
@@ -68,9 +71,7 @@ class ObstacleDistribution(StrictModel):
     radius: tuple[LENGTH, LENGTH] = Field(
         (0.1, 0.4), description="Radius, [least, most], m (uniform)."
     )
-    along: tuple[
-        Annotated[float, Field(ge=0.0, le=1.0)], Annotated[float, Field(ge=0.0, le=1.0)]
-    ] = Field(
+    along: tuple[SHARE, SHARE] = Field(
         (0.15, 0.8),
         description="Where along the line from the base to the target, as a fraction of its "
         "length, [least, most] (uniform).",
@@ -88,6 +89,11 @@ class ObstacleDistribution(StrictModel):
     target_clearance: Annotated[float, Field(ge=0.0, le=1000.0)] = Field(
         1.5, description="Least distance from an obstacle's surface to the target, m."
     )
+    height: tuple[LENGTH, LENGTH] | None = Field(
+        None,
+        description="Each obstacle's height, [least, most], m (uniform; null: the base "
+        "scenario's circles' height, 0.4 m, under the paper robot's arm).",
+    )
     passage: Annotated[float, Field(ge=0.0, le=1000.0)] | None = Field(
         0.6,
         description="A scene counts only if O0 (the camera joint's axis: the paper's arm base) "
@@ -99,7 +105,47 @@ class ObstacleDistribution(StrictModel):
 
     @model_validator(mode="after")
     def _intervals(self) -> ObstacleDistribution:
-        for name in ("count", "radius", "along", "lateral"):
+        for name in ("count", "radius", "along", "lateral", "height"):
+            if getattr(self, name) is not None:
+                _ordered(name, getattr(self, name))
+        return self
+
+
+class OverhangDistribution(StrictModel):
+    """Shelves whose board juts over the path: the laser sees their legs, not the board.
+
+    Each a board (a box along the line from the base to the target) on two legs at its far
+    side's corners; its near edge ``edge`` m from the line (negative: over it).
+    """
+
+    count: tuple[Annotated[int, Field(ge=0, le=20)], Annotated[int, Field(ge=0, le=20)]] = Field(
+        (0, 2), description="How many shelves, [least, most] (uniform)."
+    )
+    along: tuple[SHARE, SHARE] = Field(
+        (0.2, 0.8),
+        description="Where along the line from the base to the target, as a fraction of its "
+        "length, [least, most] (uniform).",
+    )
+    edge: tuple[OFFSET, OFFSET] = Field(
+        (-0.2, 0.3),
+        description="The board's near edge from the line, [least, most], m (uniform; negative: "
+        "over it; the side, left or right, drawn evenly).",
+    )
+    height: tuple[LENGTH, LENGTH] = Field(
+        (0.45, 0.6), description="The board's lower face above the floor, [least, most], m."
+    )
+    length: tuple[LENGTH, LENGTH] = Field(
+        (0.6, 1.2), description="The board's side along the line, [least, most], m."
+    )
+    depth: tuple[LENGTH, LENGTH] = Field(
+        (0.4, 0.8), description="The board's side across the line, [least, most], m."
+    )
+    thickness: LENGTH = Field(0.05, description="The board's thickness, m.")
+    leg_radius: LENGTH = Field(0.03, description="Its legs' radius, m.")
+
+    @model_validator(mode="after")
+    def _intervals(self) -> OverhangDistribution:
+        for name in ("count", "along", "edge", "height", "length", "depth"):
             _ordered(name, getattr(self, name))
         return self
 
@@ -118,6 +164,9 @@ class SceneDistribution(StrictModel):
         "(uniform); the joint that turns the camera (the paper's q1) points it at the target.",
     )
     obstacles: ObstacleDistribution = Field(default_factory=ObstacleDistribution)
+    overhangs: OverhangDistribution | None = Field(
+        None, description="Shelves jutting over the path at the arm's height (null: none)."
+    )
     image_noise_px: tuple[NonNegativeFloat, NonNegativeFloat] = Field(
         (0.0, 0.0), description="Image noise, px, [least, most] (uniform)."
     )
@@ -213,6 +262,21 @@ class CampaignSpec(StrictModel):
         "success definition's check that the budget is enough): true, false, or how many of "
         "the first scenes.",
     )
+    link_collisions: bool | None = Field(
+        None,
+        description="Check every link of the robot against every obstacle at each step (the "
+        "robot's collision geometry; a touch ends the run collided); false: the base's "
+        "footprint only; null: where the distribution draws heights or overhangs (the default "
+        "circles, 0.4 m high, pass under the paper robot's arm).",
+    )
+
+    def checks_links(self) -> bool:
+        """Whether the scenes' runs check every link (``link_collisions``)."""
+        if self.link_collisions is not None:
+            return self.link_collisions
+        d = self.distribution
+        return d.obstacles.height is not None or d.overhangs is not None
+
     fault_levels: dict[str, dict[str, Any]] = Field(
         default_factory=_no_faults,
         description="Sensor faults to run each scene under, by name: each a mapping merged "
