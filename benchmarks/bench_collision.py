@@ -12,6 +12,11 @@ Both run on the same geometry (meshes as convex hulls) and configurations, in al
 Prints the median and the 10th-90th percentiles in microseconds, the pairs each computed, and
 the rows servoqp's damper would hand the QP.
 
+Then the paper's robot (12 objects) among the solids of the first scene of
+``configs/campaigns/clutter_tall.yaml`` (tall cylinders and shelves), along its first 30 s
+under the campaign's clutter controller: the damper's pass at ``d_i = 0.1 m``, and the
+simulator's judge of every link (``geometry.contact(q)``: coal's collision test on every pair).
+
 Run: ``.venv/bin/python benchmarks/bench_collision.py [--steps N] [--rounds R]`` (Pink: the
 ``bench`` extra, which ``make install`` includes).
 """
@@ -112,6 +117,48 @@ def main() -> None:
             if key == "near":
                 counted += f"; {np.median(rows):.0f} damper rows"
             print(f"{label:<44}{p50:>11.1f}{p10:>9.1f}{p90:>9.1f}   {counted}")
+    paper_robot(args.steps, args.rounds)
+
+
+def paper_robot(steps: int, rounds: int) -> None:
+    """The paper's robot among a tall-clutter scene's solids (the module docstring)."""
+    from servoqp.campaigns.campaign import plan
+    from servoqp.campaigns.spec import load_campaign
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+
+    spec, base = load_campaign("clutter_tall")
+    job = plan(spec, base, scenes=1).jobs[0]
+    mapping = dict(job.mapping, controller=spec.controllers["clutter_links"])
+    mapping["simulation"] = dict(mapping["simulation"], duration=30.0)
+    scenario = build_scenario(scenario_from_mapping(mapping, "clutter_tall"), base)
+    states = scenario.simulator().run(scenario.q0).states
+    path = states[:: max(1, len(states) // steps)][:steps]
+    geometry = CollisionGeometry.from_robot(scenario.robot).with_obstacles(
+        scenario.scene.solids(), self_collision=False
+    )
+    judge = scenario.links
+    assert judge is not None  # (the scene has solids: every link judged)
+    times: dict[str, list[float]] = {"near": [], "judge": []}
+    rows = []
+    for _ in range(rounds):
+        for q in path:
+            start = time.perf_counter()
+            found = geometry.proximities(q, REACH)
+            middle = time.perf_counter()
+            judge.contact(q)
+            times["near"].append(middle - start)
+            times["judge"].append(time.perf_counter() - middle)
+            rows.append(int(((found.distances > 0) & (found.distances < REACH)).sum()))
+    pairs = len(geometry.pairs)
+    labels = {
+        "near": f"paper robot: servoqp, pairs within {REACH} m",
+        "judge": "paper robot: servoqp, every link judged",
+    }
+    for key, label in labels.items():
+        p10, p50, p90 = np.percentile(np.array(times[key]) * 1e6, [10, 50, 90])
+        counted = f"{pairs}" + (f"; {np.median(rows):.0f} damper rows" if key == "near" else "")
+        print(f"{label:<44}{p50:>11.1f}{p10:>9.1f}{p90:>9.1f}   {counted}")
 
 
 if __name__ == "__main__":

@@ -574,8 +574,8 @@ class CollisionGeometry:
     def contact(self, q: Any) -> int | None:
         """The first pair whose shapes touch or overlap at ``q`` (its index), or ``None``.
 
-        coal's collision test on every pair (Pinocchio's loop, in C++: 18 us for the paper
-        robot's 12 objects against 6 obstacles, a third of this module's broad phase); no rows.
+        coal's collision test on every pair, in Pinocchio's loop (C++; no rows): what the
+        simulator judges a run by (``simulation.link_collisions``).
         """
         robot = self.robot
         robot.prepare(q)
