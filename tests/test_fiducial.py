@@ -90,6 +90,14 @@ def test_a_foreign_marker_a_missing_one_and_an_occluded_one_are_not_found(method
     pillar = [(Circle(between[:2], 0.2), 3.0)]
     hidden = MarkerRenderer(MarkerSpec(), camera.camera, points, obstacles=pillar)
     assert MarkerDetector(MarkerSpec()).detect(hidden.render(pose)) is None
+    # and so does a mesh obstacle there (the bundled traffic cone, four times its size)
+    from servoqp.config.schema import MeshConfig
+    from servoqp.robot.collision import surface_points
+
+    cone = MeshConfig(type="mesh", file="meshes/traffic_cone.obj", scale=4.0,
+                      position=(between[0], between[1], 0.0)).solid("cone", ROOT / "configs")  # fmt: skip
+    veiled = MarkerRenderer(MarkerSpec(), camera.camera, points, bodies=[surface_points(cone)])
+    assert MarkerDetector(MarkerSpec()).detect(veiled.render(pose)) is None
     behind = [(Circle(middle[:2] + [1.0, 0.0], 0.2), 3.0)]  # behind the target: no matter
     seen = MarkerRenderer(MarkerSpec(), camera.camera, points, obstacles=behind)
     assert MarkerDetector(MarkerSpec()).detect(seen.render(pose)) is not None
