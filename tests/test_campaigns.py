@@ -722,53 +722,43 @@ def test_the_drawn_joints_replace_the_base_scenarios_in_either_unit(tmp_path):
 
 
 def test_tall_obstacles_and_shelves_are_drawn_clear_of_the_robot_and_every_link_judged(tmp_path):
-    """Heights drawn after the circles (the same circles as without them), shelves whose board
-    keeps start_clearance from every link at the start and whose legs keep the circles'
-    clearances; every link checked in each scene's runs."""
-    from servoqp.robot.collision import CollisionGeometry, box
+    """Heights drawn with the circles, and shelves whose board and legs keep start_clearance
+    from every link of the robot at the start (a tall obstacle where the arm reaches would be
+    in it), the legs the circles' clearances; every link checked in each scene's runs."""
+    from servoqp.robot.collision import CollisionGeometry, box, cylinder
 
-    flat = write(
-        tmp_path,
-        scenes=20,
-        distribution={
-            "target_distance": [6.0, 10.0],
-            "obstacles": {"count": [2, 4], "radius": [0.1, 0.3]},
-        },
-    )
-    spec, base = load_campaign(flat)
-    assert not spec.checks_links()
-    low = SceneSampler(spec, base)
     tall = json.loads(json.dumps(TINY))
     tall["distribution"] = {
         "target_distance": [6.0, 10.0],
-        "obstacles": {"count": [2, 4], "radius": [0.1, 0.3], "height": [0.3, 1.5]},
+        "obstacles": {"count": [2, 4], "radius": [0.1, 0.3], "height": [0.3, 1.5],
+                      "along": [0.05, 0.8]},
         "overhangs": {"count": [1, 2]},
     }  # fmt: skip
     (tmp_path / "tall.yaml").write_text(yaml.safe_dump(tall))
     spec, base = load_campaign(tmp_path / "tall.yaml")
     assert spec.checks_links()
+    assert not load_campaign(write(tmp_path))[0].checks_links()
     sampler = SceneSampler(spec, base)
     geometry = CollisionGeometry.from_robot(sampler._scenario.robot)
     h = spec.distribution.overhangs
-    shelves = 0
+    shelves = circles = 0
     for index in range(20):
         drawn = sampler.draw(index).mapping | {"controller": {"law": "hqp"}}
         assert drawn["simulation"]["link_collisions"] is True
         obstacles = drawn["scene"]["obstacles"]
-        before = low.draw(index).mapping["scene"]["obstacles"]
-        assert [{k: v for k, v in o.items() if k != "height"} for o in obstacles[: len(before)]] \
-            == before  # fmt: skip
-        assert all(0.3 <= o["height"] <= 1.5 for o in obstacles[: len(before)])
-        boards = [o for o in obstacles if o["type"] == "box"]
-        shelves += len(boards)
-        legs = obstacles[len(before) :]
-        assert len(legs) == 3 * len(boards)
         built = build_scenario(scenario_from_mapping(drawn, "tall.yaml"), ROOT / "configs")
-        start = built.q0
-        for board in boards:
-            assert h.height[0] <= board["center"][2] - 0.5 * h.thickness <= h.height[1]
-            solid = box("board", board["center"], board["size"], math.radians(board["yaw_deg"]))
-            near = geometry.with_obstacles([solid], self_collision=False)
-            assert near.proximities(start, 1.0).closest()[1] >= 0.5 - 1e-9
-    assert shelves >= 20
-    assert built.links is not None  # every link against every obstacle, in the scenario
+        solids = []
+        for o in obstacles:
+            if o["type"] == "box":
+                shelves += 1
+                assert h.height[0] <= o["center"][2] - 0.5 * h.thickness <= h.height[1]
+                solids.append(box("board", o["center"], o["size"], math.radians(o["yaw_deg"])))
+            else:
+                circles += o["radius"] > h.leg_radius
+                assert 0.3 <= o["height"] <= 1.5 or o["radius"] == h.leg_radius
+                solids.append(cylinder("circle", o["center"], o["radius"], 0.0, o["height"]))
+        near = geometry.with_obstacles(solids, self_collision=False)
+        assert near.proximities(built.q0, 1.0).closest()[1] >= 0.5 - 1e-9
+        assert built.links is not None  # every link against every obstacle, in the scenario
+        assert len(built.links.pairs) == geometry.robot_objects * len(obstacles)
+    assert shelves >= 20 and circles >= 40

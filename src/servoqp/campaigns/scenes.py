@@ -28,7 +28,7 @@ from scipy import ndimage
 from servoqp.campaigns.spec import PASSAGE_CELL, PASSAGE_MARGIN, CampaignSpec
 from servoqp.config.loader import load_yaml, scenario_from_mapping
 from servoqp.exceptions import ConfigError, RobotDescriptionError
-from servoqp.robot.collision import CollisionGeometry, Solid, box
+from servoqp.robot.collision import CollisionGeometry, Solid, box, cylinder
 from servoqp.sim.scenario import build_scenario, read_shape
 
 TRIES = 200
@@ -134,14 +134,14 @@ class SceneSampler:
         """The radius of the circle about the base's origin that holds its footprint, m."""
         self._check_headings(base_file)
         self._geometry: CollisionGeometry | None = None
-        """The robot's collision geometry, where shelves are drawn (kept off it)."""
-        if spec.distribution.overhangs is not None:
+        """The robot's collision geometry, where heights or shelves are drawn (kept off it)."""
+        if spec.distribution.overhangs is not None or spec.distribution.obstacles.height:
             try:
                 self._geometry = CollisionGeometry.from_robot(robot, self._scenario.package_dirs)
             except RobotDescriptionError as exc:
                 raise ConfigError(
-                    f"distribution.overhangs: shelves are kept off the robot by its collision "
-                    f"geometry, and {robot.name} has none: {exc}"
+                    "distribution: tall obstacles and shelves are kept off the robot by its "
+                    f"collision geometry, and {robot.name} has none: {exc}"
                 ) from None
         target = config.scene.target
         self.side = target.side
@@ -203,12 +203,12 @@ class SceneSampler:
         # The base's place at the goal: the camera at its desired distance, the base behind it
         # as at the start (the camera is at (cx, cy) from the base, at the origin).
         goal = (target[0] - self.desired_distance - cx, target[1] - cy)
-        obstacles = self._obstacles(rng, target, goal)
+        ends = (
+            self._shape.configuration([0.0, 0.0, heading, q1, 0.0]),
+            self._shape.configuration([goal[0], goal[1], 0.0, math.pi / 2.0, 0.0]),
+        )  # the robot at the start, and at the goal facing the target
+        obstacles = self._obstacles(rng, target, goal, ends)
         if d.overhangs is not None:
-            ends = (
-                self._shape.configuration([0.0, 0.0, heading, q1, 0.0]),
-                self._shape.configuration([goal[0], goal[1], 0.0, math.pi / 2.0, 0.0]),
-            )  # the robot at the start, and at the goal facing the target
             obstacles += self._overhangs(rng, target, goal, obstacles, ends)
         way = True
         passage = d.obstacles.passage
@@ -324,37 +324,52 @@ class SceneSampler:
                 )
 
     def _obstacles(
-        self, rng: np.random.Generator, target: tuple[float, float], goal: tuple[float, float]
+        self,
+        rng: np.random.Generator,
+        target: tuple[float, float],
+        goal: tuple[float, float],
+        ends: tuple[Any, Any],
     ) -> list[dict[str, Any]]:
-        """Circles about the line from the base (the origin) to the target."""
+        """Circles about the line from the base (the origin) to the target.
+
+        With heights drawn, each circle (a cylinder of its height) also keeps
+        ``start_clearance`` from every link of the robot at both ``ends`` (its configurations
+        at the start and at the goal: an arm reaching over a low obstacle would be in a tall
+        one).
+        """
         o = self.spec.distribution.obstacles
         count = int(rng.integers(o.count[0], o.count[1] + 1))
         length = math.hypot(*target)
         ux, uy = target[0] / length, target[1] / length
-        placed: list[tuple[float, float, float]] = []
+        placed: list[tuple[float, float, float, float | None]] = []
         for _ in range(count):
             for _ in range(TRIES):
                 r = float(rng.uniform(*o.radius))
                 s = float(rng.uniform(*o.along)) * length
                 w = float(rng.uniform(*o.lateral))
+                height = None if o.height is None else float(rng.uniform(*o.height))
                 x, y = s * ux - w * uy, s * uy + w * ux
                 keep = (
                     math.hypot(x, y) >= r + self.base_radius + o.start_clearance
                     and math.hypot(x - goal[0], y - goal[1])
                     >= r + self.base_radius + o.start_clearance
                     and math.hypot(x - target[0], y - target[1]) >= r + o.target_clearance
-                    and all(math.hypot(x - a, y - b) >= r + c + o.gap for a, b, c in placed)
+                    and all(math.hypot(x - a, y - b) >= r + c + o.gap for a, b, c, _ in placed)
                 )
+                if keep and height is not None:
+                    solid = cylinder("circle", (x, y), r, 0.0, round(height, 6))
+                    keep = self._clear([solid], ends, o.start_clearance)
                 if keep:
-                    placed.append((x, y, r))
+                    placed.append((x, y, r, height))
                     break
-        circles = [
-            {"type": "circle", "center": [round(x, 6), round(y, 6)], "radius": round(r, 6)}
-            for x, y, r in placed
-        ]
-        if o.height is not None:  # drawn after the circles: the same circles as without
-            for circle in circles:
-                circle["height"] = round(float(rng.uniform(*o.height)), 6)
+        circles = []
+        for x, y, r, height in placed:
+            circle: dict[str, Any] = {
+                "type": "circle", "center": [round(x, 6), round(y, 6)], "radius": round(r, 6)
+            }  # fmt: skip
+            if height is not None:
+                circle["height"] = round(height, 6)
+            circles.append(circle)
         return circles
 
     def _overhangs(
@@ -410,8 +425,9 @@ class SceneSampler:
                                  max(abs(-tx * uy + ty * ux) - 0.5 * size[1], 0.0))  # fmt: skip
                 board = box("board", (cx, cy, bottom + 0.5 * h.thickness),
                             (size[0], size[1], h.thickness), yaw)  # fmt: skip
+                posts = [cylinder("leg", leg, r, 0.0, bottom + h.thickness) for leg in legs]
                 keep = (keep and gap >= o.target_clearance
-                        and self._clear(board, ends, o.start_clearance))  # fmt: skip
+                        and self._clear([board, *posts], ends, o.start_clearance))  # fmt: skip
                 if keep:
                     top, middle = bottom + h.thickness, bottom + 0.5 * h.thickness
                     shelves.append({
@@ -427,8 +443,8 @@ class SceneSampler:
                     break
         return shelves
 
-    def _clear(self, board: Solid, ends: tuple[Any, Any], clearance: float) -> bool:
-        """Whether ``board`` keeps ``clearance`` from every link at both ``ends``."""
-        assert self._geometry is not None  # (drawn with overhangs only)
-        near = self._geometry.with_obstacles([board], self_collision=False)
+    def _clear(self, solids: list[Solid], ends: tuple[Any, Any], clearance: float) -> bool:
+        """Whether ``solids`` keep ``clearance`` from every link at both ``ends``."""
+        assert self._geometry is not None  # (drawn with heights or shelves only)
+        near = self._geometry.with_obstacles(solids, self_collision=False)
         return all(near.proximities(q, clearance).closest()[1] >= clearance for q in ends)
