@@ -761,4 +761,5 @@ def test_tall_obstacles_and_shelves_are_drawn_clear_of_the_robot_and_every_link_
         assert near.proximities(built.q0, 1.0).closest()[1] >= 0.5 - 1e-9
         assert built.links is not None  # every link against every obstacle, in the scenario
         assert len(built.links.pairs) == geometry.robot_objects * len(obstacles)
-    assert shelves >= 20 and circles >= 40
+    assert shelves >= 20
+    assert circles >= 40
