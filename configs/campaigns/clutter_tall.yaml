@@ -7,7 +7,8 @@ description: >
   One to five circular obstacles (radius 0.1-0.4 m, 0.3-1.5 m tall) about the straight line
   from the base to a target 6-14 m ahead of the camera, and up to two shelves whose board
   (0.45-0.6 m up) reaches from 0.3 m beside the line to 0.2 m over it, on two legs; the base
-  turned up to 45 deg from its line of sight; the paper's gains and bounds.
+  turned up to 45 deg from its line of sight; the paper's gains and bounds; the laser sees what
+  lies 0.35-0.55 m up, where the arm is.
 base: ../paper_method2.yaml        # robot, sensors, bounds, dt; the scene and controller are drawn
 seed: 2
 scenes: 1000
@@ -33,16 +34,18 @@ success:
   budget_s: 60.0                   # s, plus budget_per_m_s per metre of target distance
   budget_per_m_s: 12.0
 obstacle_free: false
+sensors:                           # over the base scenario's: the laser also sees what the arm
+  laser: {band_m: [0.35, 0.55]}    # could meet (0.35-0.525 m up), flattened into its scan
 link_collisions: true              # every link against every obstacle, at each step
 controllers:
   clutter_links:                   # the clutter controller, every link kept by the collision damper,
-    law: hqp                       # its detour wide enough for the arm to clear what it goes round
-    lambda: 0.1
+    law: hqp                       # its detour wide enough for the arm (0.9 m ahead of O0) to
+    lambda: 0.1                    # clear what it goes round
     d_influence: 0.7
     d_security: 0.6
     xi: 0.05
-    detour: {d_engage: 1.0, d_follow: 0.95, speed: 0.3, normal_gain: 5.0, leave_angle_deg: 10.0,
-             d_release: 1.5, centring_gain: 1.0}
+    detour: {d_engage: 1.3, d_follow: 1.2, speed: 0.3, normal_gain: 5.0, leave_angle_deg: 10.0,
+             d_release: 1.8, centring_gain: 1.0}
     collision: {d_influence: 0.10, d_security: 0.03, xi: 0.05, self_collision: false}
   clutter:                         # configs/clutter.yaml: the base only, by its laser
     law: hqp

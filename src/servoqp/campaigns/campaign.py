@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 
 from servoqp.campaigns.runs import Job, run_job
 from servoqp.campaigns.scenes import Scene, SceneSampler
-from servoqp.campaigns.spec import CampaignSpec
+from servoqp.campaigns.spec import CampaignSpec, merged
 from servoqp.campaigns.store import CampaignStore, StoreInUseError
 from servoqp.config.loader import scenario_from_mapping
 from servoqp.exceptions import ConfigError, ServoqpError
@@ -150,17 +150,6 @@ def plan(
     """Every run of the campaign drawn at once, and the scenes dropped (:func:`schedule`)."""
     drawn = schedule(spec, base_dir, scenes=scenes, controllers=controllers)
     return Plan(list(drawn), drawn.dropped)
-
-
-def merged(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
-    """``base`` with ``overrides`` merged in, mapping by mapping (a copy)."""
-    result = copy.deepcopy(base)
-    for key, value in overrides.items():
-        if isinstance(value, dict) and isinstance(result.get(key), dict):
-            result[key] = merged(result[key], value)
-        else:
-            result[key] = copy.deepcopy(value)
-    return result
 
 
 def _check(mapping: dict[str, Any], name: str, base_file: Path) -> None:

@@ -17,7 +17,7 @@ import copy
 import hashlib
 import json
 import math
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
-from servoqp.campaigns.spec import PASSAGE_CELL, PASSAGE_MARGIN, CampaignSpec
+from servoqp.campaigns.spec import PASSAGE_CELL, PASSAGE_MARGIN, CampaignSpec, merged
 from servoqp.config.loader import load_yaml, scenario_from_mapping
 from servoqp.exceptions import ConfigError, RobotDescriptionError
 from servoqp.robot.collision import CollisionGeometry, Solid, box, cylinder
@@ -40,17 +40,21 @@ def passable(
     start: tuple[float, float],
     goal: tuple[float, float],
     clearance: float,
+    boxes: Sequence[tuple[float, float, float, float, float]] = (),
 ) -> bool:
     """Whether a point can go from ``start`` to ``goal`` keeping ``clearance`` from every circle.
 
-    ``circles``: ``(x, y, radius)``, m. The free cells of a grid about them
+    ``circles``: ``(x, y, radius)``, m; ``boxes``: rectangles ``(x, y, half length, half
+    width, yaw)`` (m, rad), kept from as well. The free cells of a grid about them
     (:data:`~servoqp.campaigns.spec.PASSAGE_CELL`; a cell is free if its centre is at least
-    ``radius + clearance`` from every centre) are
+    ``radius + clearance`` from every centre, and ``clearance`` from every rectangle) are
     labelled into 8-connected regions; the way exists if ``start``'s cell and ``goal``'s are
     free and in one region.
     """
-    points = [start, goal] + [(x, y) for x, y, _ in circles]
-    reach = max((r for _, _, r in circles), default=0.0) + clearance + PASSAGE_MARGIN
+    round_boxes = [(x, y, math.hypot(a, b)) for x, y, a, b, _ in boxes]  # (for the extent)
+    points = [start, goal] + [(x, y) for x, y, _ in [*circles, *round_boxes]]
+    reach = max((r for _, _, r in [*circles, *round_boxes]), default=0.0) + clearance
+    reach += PASSAGE_MARGIN
     low_x = min(p[0] for p in points) - reach
     low_y = min(p[1] for p in points) - reach
     high_x = max(p[0] for p in points) + reach
@@ -60,6 +64,11 @@ def passable(
     free = np.ones((len(ys), len(xs)), dtype=bool)
     for cx, cy, r in circles:
         free &= np.hypot(xs[None, :] - cx, ys[:, None] - cy) >= r + clearance
+    for cx, cy, a, b, yaw in boxes:  # each cell in the rectangle's axes
+        dx, dy = xs[None, :] - cx, ys[:, None] - cy
+        along = np.abs(math.cos(yaw) * dx + math.sin(yaw) * dy) - a
+        across = np.abs(-math.sin(yaw) * dx + math.cos(yaw) * dy) - b
+        free &= np.hypot(np.maximum(along, 0.0), np.maximum(across, 0.0)) >= clearance
     regions, _ = ndimage.label(free, structure=np.ones((3, 3)))
 
     def region(p: tuple[float, float]) -> int:
@@ -107,6 +116,12 @@ class SceneSampler:
         self.spec = spec
         base_file = (base_dir / spec.base).resolve()
         data = load_yaml(base_file)
+        if spec.sensors and isinstance(data, dict):  # the campaign's sensors over the base's
+            data = merged(data, {"sensors": spec.sensors})
+            try:
+                scenario_from_mapping(data, str(base_file))
+            except ConfigError as exc:
+                raise ConfigError(f"sensors (merged into {base_file.name}): {exc}") from None
         config = scenario_from_mapping(data, str(base_file))
         if config.scene.target is None:
             raise ConfigError(
@@ -219,7 +234,10 @@ class SceneSampler:
             start = (ahead * math.cos(heading), ahead * math.sin(heading))
             circles = [(o["center"][0], o["center"][1], o["radius"])
                        for o in obstacles if o["type"] == "circle"]  # fmt: skip
-            way = passable(circles, start, (goal[0] + ahead, goal[1]), passage)
+            boards = [(o["center"][0], o["center"][1], 0.5 * o["size"][0], 0.5 * o["size"][1],
+                       math.radians(o["yaw_deg"])) for o in obstacles
+                      if o["type"] == "box" and self._seen_above(o)]  # fmt: skip
+            way = passable(circles, start, (goal[0] + ahead, goal[1]), passage, boards)
         image_noise = float(rng.uniform(*d.image_noise_px))
         laser_noise = float(rng.uniform(*d.laser_noise_std))
         noise_seed = int(rng.integers(0, 2**31 - 1))
@@ -262,6 +280,15 @@ class SceneSampler:
             sensors["laser"] = laser
         mapping["sensors"] = sensors
         return Scene(index, mapping, distance, len(obstacles), way)
+
+    def _seen_above(self, board: dict[str, Any]) -> bool:
+        """Whether the base scenario's laser sees ``board`` (a box) within its band."""
+        laser = self._scenario.config.sensors.laser
+        if laser is None or laser.band_m is None:
+            return False
+        low, high = laser.band_m
+        middle, half = float(board["center"][2]), 0.5 * float(board["size"][2])
+        return middle - half <= high and middle + half >= low
 
     def _initial(self, heading: float, q1: float) -> dict[str, Any]:
         """The start: the base at the origin turned ``heading``, ``q1`` and ``q5 = 0``.

@@ -9,6 +9,7 @@ number of scenes, the workers or the engine. docs/campaigns.md describes the key
 
 from __future__ import annotations
 
+import copy
 import math
 import re
 from pathlib import Path
@@ -262,6 +263,11 @@ class CampaignSpec(StrictModel):
         "success definition's check that the budget is enough): true, false, or how many of "
         "the first scenes.",
     )
+    sensors: dict[str, Any] = Field(
+        default_factory=dict,
+        description="Merged into the base scenario's sensors for every scene, key by key (e.g. "
+        "{laser: {band_m: [0.3, 0.7]}}: the laser sees what the arm could meet).",
+    )
     link_collisions: bool | None = Field(
         None,
         description="Check every link of the robot against every obstacle at each step (the "
@@ -314,6 +320,17 @@ class CampaignSpec(StrictModel):
                     "simulation keys only"
                 )
         return self
+
+
+def merged(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``overrides`` merged in, mapping by mapping (a copy)."""
+    result = copy.deepcopy(base)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(result.get(key), dict):
+            result[key] = merged(result[key], value)
+        else:
+            result[key] = copy.deepcopy(value)
+    return result
 
 
 def load_campaign(path: str | Path) -> tuple[CampaignSpec, Path]:

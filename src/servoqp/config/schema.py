@@ -19,7 +19,15 @@ from servoqp.config.base import DAMPER_XI, StrictModel
 from servoqp.config.stack import CollisionParameters, HQPDetourParameters, TaskStackConfig
 from servoqp.exceptions import ConfigError, SensorConfigError, ServoqpError
 from servoqp.robot import RobotModel
-from servoqp.robot.collision import Solid, box, convex_slice, cylinder, mesh, sphere
+from servoqp.robot.collision import (
+    Solid,
+    box,
+    convex_band,
+    convex_slice,
+    cylinder,
+    mesh,
+    sphere,
+)
 from servoqp.sensors.camera import CameraIntrinsics
 from servoqp.sensors.laser import Circle, ConvexPolygon, LaserScanner
 
@@ -238,6 +246,21 @@ class LaserConfig(StrictModel):
         description="Probability that a beam returns a spurious echo, its range uniform in "
         "[min_range, max_range] (each beam, each scan).",
     )
+    band_m: tuple[NonNegativeFloat, NonNegativeFloat] | None = Field(
+        None,
+        description="Also see every solid's part between these heights above the floor, "
+        "[low, high] m, projected onto the scan's plane (a 3-D sensor's points flattened into "
+        "the scan: a shelf's board at the arm's height); the base's outline still meets only "
+        "what crosses the scan's plane. null: the plane only.",
+    )
+
+    @model_validator(mode="after")
+    def _band(self) -> LaserConfig:
+        if self.band_m is not None and not self.band_m[0] <= self.band_m[1] <= 1000.0:
+            raise ValueError(
+                f"band_m: [low, high] with low <= high <= 1000, got {list(self.band_m)}"
+            )
+        return self
 
     def scanner(self, seed: int) -> LaserScanner:
         """The scanner of this laser, its noise seeded by ``seed``."""
@@ -342,6 +365,10 @@ class _Solid(StrictModel):
         """Its section by the plane at height ``z``, given its solid ``body``, or ``None``."""
         return self.slice(z)
 
+    def band_of(self, body: Solid, low: float, high: float) -> Circle | ConvexPolygon | None:
+        """Its part between heights ``low`` and ``high``, seen from above, or ``None``."""
+        raise NotImplementedError
+
 
 class BoxConfig(_Solid):
     """A box (a table's top, a shelf's board, a leg), turned about the vertical.
@@ -357,6 +384,11 @@ class BoxConfig(_Solid):
     def solid(self, name: str, base: Path | None = None) -> Solid:
         """The box as a solid."""
         return box(name, self.center, self.size, math.radians(self.yaw_deg))
+
+    def band_of(self, body: Solid, low: float, high: float) -> ConvexPolygon | None:
+        """Its rectangle where it reaches between ``low`` and ``high``, else ``None``."""
+        z = min(max(self.center[2], low), high)  # its height in the band nearest its centre
+        return self.slice(z)
 
     def slice(self, z: float) -> ConvexPolygon | None:
         """Its section by the plane at height ``z``: its rectangle, or ``None``."""
@@ -381,6 +413,10 @@ class SphereConfig(_Solid):
     def solid(self, name: str, base: Path | None = None) -> Solid:
         """The ball as a solid."""
         return sphere(name, self.center, self.radius)
+
+    def band_of(self, body: Solid, low: float, high: float) -> Circle | None:
+        """Its widest section between ``low`` and ``high``, or ``None``."""
+        return self.slice(min(max(self.center[2], low), high))
 
     def slice(self, z: float) -> Circle | None:
         """Its section by the plane at height ``z``: a circle, or ``None``."""
@@ -407,6 +443,10 @@ class CylinderConfig(_Solid):
     def solid(self, name: str, base: Path | None = None) -> Solid:
         """The cylinder as a solid."""
         return cylinder(name, self.center, self.radius, self.bottom, self.height)
+
+    def band_of(self, body: Solid, low: float, high: float) -> Circle | None:
+        """Its circle where it reaches between ``low`` and ``high``, else ``None``."""
+        return self.slice(min(max(self.bottom + 0.5 * self.height, low), high))
 
     def slice(self, z: float) -> Circle | None:
         """Its section by the plane at height ``z``: its circle, or ``None``."""
@@ -472,6 +512,11 @@ class MeshConfig(_Solid):
     def slice_of(self, body: Solid, z: float) -> ConvexPolygon | None:
         """The hull's section by the plane at height ``z``, or ``None``."""
         corners = convex_slice(body, z)
+        return None if corners is None else ConvexPolygon(corners)
+
+    def band_of(self, body: Solid, low: float, high: float) -> ConvexPolygon | None:
+        """The hull's part between ``low`` and ``high``, seen from above, or ``None``."""
+        corners = convex_band(body, low, high)
         return None if corners is None else ConvexPolygon(corners)
 
 

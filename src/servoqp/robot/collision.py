@@ -210,6 +210,33 @@ def convex_slice(solid: Solid, z: float) -> FloatArray | None:
     return ring
 
 
+def convex_band(solid: Solid, low: float, high: float) -> FloatArray | None:
+    """A convex solid's part between heights ``low`` and ``high``, seen from above.
+
+    Its corners in the world's plane, counter-clockwise (m), or ``None`` where it has no part
+    there of any area: the hull of its sections at the band's ends and of its corners within
+    the band.
+    """
+    from scipy.spatial import ConvexHull, QhullError
+
+    corners, _ = _corners(solid.shape)
+    placement = solid.placement
+    world = corners @ placement.rotation.T + placement.translation
+    inside = world[(world[:, 2] >= low) & (world[:, 2] <= high), :2]
+    ends = [cut for z in (low, high) if (cut := convex_slice(solid, z)) is not None]
+    flat = np.vstack([inside, *ends]) if len(inside) or ends else np.zeros((0, 2))
+    if len(flat) < 3:
+        return None
+    try:
+        hull = ConvexHull(flat)
+    except QhullError:
+        return None
+    if hull.volume <= 1e-12:
+        return None
+    ring: FloatArray = flat[hull.vertices]
+    return ring
+
+
 def shape_of(solid: Solid) -> tuple[str, tuple[float, ...]]:
     """A solid's kind and sizes, m.
 

@@ -96,7 +96,10 @@ class SensorSuite:
 
     Args:
         robot: The robot carrying them.
-        obstacles: The scene's obstacles (the laser sees them).
+        obstacles: The scene's obstacles (the laser sees them; the base's outline meets them).
+        above: What only the laser sees besides: the parts of solids within its band
+            (``sensors.laser.band_m``: a shelf's board at the arm's height), projected onto
+            its plane.
         camera: The camera on a frame, if any.
         laser: The laser on a frame, if any.
         joint_noise_std: Gaussian noise on the measured joint coordinates, rad or m.
@@ -118,6 +121,7 @@ class SensorSuite:
         robot: Any,
         obstacles: Sequence[Obstacle] = (),
         *,
+        above: Sequence[Obstacle] = (),
         camera: CameraSensor | None = None,
         laser: MountedLaser | None = None,
         joint_noise_std: float = 0.0,
@@ -138,6 +142,9 @@ class SensorSuite:
             raise ConfigError(f"latency is a number of steps >= 0, got {latency_steps}.")
         self.robot = robot
         self.obstacles = list(obstacles)
+        self.above = list(above)
+        self._seen = self.obstacles + self.above
+        """What the laser scans: the obstacles, then what it sees above them."""
         self.camera = camera
         self.laser = laser
         self.joint_noise_std = float(joint_noise_std)
@@ -191,7 +198,7 @@ class SensorSuite:
         )
         if self.laser is not None:
             obstacle, everything = self.laser.measure(
-                q, self.obstacles, reference, all_obstacles, reach
+                q, self._seen, reference, all_obstacles, reach
             )
         else:
             obstacle, everything = NoObstacle(math.inf), ()

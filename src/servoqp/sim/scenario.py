@@ -330,7 +330,8 @@ def _build(config: ScenarioConfig, base: Path, source: Path | None, robot: Robot
     shape = read_shape(robot, camera)
     laser = _laser_on(config, robot, q0, shape)
     sensors = SensorSuite(
-        robot, obstacles, camera=seen, laser=laser, joint_noise_std=sim.joint_noise_std,
+        robot, obstacles, above=scene.above, camera=seen, laser=laser,
+        joint_noise_std=sim.joint_noise_std,
         noisy_coordinates=[robot.configuration_index(n) for n in robot.joint_names],
         seed=sim.seed, marker=marker, latency_steps=sim.latency_steps,
         **({} if c is None else c.suite_arguments(sim.dt)),
@@ -586,16 +587,25 @@ def _scene(config: ScenarioConfig, camera_height: float, scan_height: float, bas
     obstacles = [o.build() for _, o in plane] + [cut for _, cut in slices]
     heights = [o.height for _, o in plane] + [0.0] * len(slices)
     names = [f"scene.obstacles[{key}]" for key, _ in plane] + [name for name, _ in slices]
+    laser = config.sensors.laser
+    above = []
+    if laser is not None and laser.band_m is not None:  # what the laser sees above its plane
+        low, high = laser.band_m
+        above = [
+            cut
+            for (_, o), body in zip(solid, bodies, strict=True)
+            if (cut := o.band_of(body, low, high)) is not None
+        ]
     t = config.scene.target
     if t is None:
         return Scene(obstacles=obstacles, obstacle_heights=heights, bodies=bodies,
-                     obstacle_names=names)  # fmt: skip
+                     obstacle_names=names, above=above)  # fmt: skip
     height = t.height if t.height is not None else camera_height
     facing = math.radians(t.facing_deg)
     target = PointTarget.square(np.array([t.center[0], t.center[1], height]), facing, t.side)
     return Scene(
         obstacles=obstacles, obstacle_heights=heights, target=target, target_facing=facing,
-        desired_distance=t.desired_distance, bodies=bodies, obstacle_names=names,
+        desired_distance=t.desired_distance, bodies=bodies, obstacle_names=names, above=above,
     )  # fmt: skip
 
 

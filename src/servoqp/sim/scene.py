@@ -30,6 +30,8 @@ class Scene:
             each named by its key (``scene.obstacles[3] (box)``).
         obstacle_names: The name of each of ``obstacles``: its key (``scene.obstacles[0]``; a
             solid's slice its solid's); none: ``obstacle <index>``.
+        above: What only the laser sees besides ``obstacles``: each solid's part within its
+            band (``sensors.laser.band_m``), seen from above; none without a band.
         target: The target points (world, m), if the scene has one.
         target_facing: Heading of the target's normal on the camera side, rad.
         desired_distance: Distance from the target centre to the desired camera pose, m (``Z*``).
@@ -42,6 +44,7 @@ class Scene:
     desired_distance: float = 1.0
     bodies: Sequence[Solid] = ()
     obstacle_names: Sequence[str] = ()
+    above: Sequence[Obstacle] = ()
 
     def solids(self) -> list[Solid]:
         """Every obstacle in 3-D (what the links are kept from).
