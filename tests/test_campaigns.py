@@ -548,6 +548,17 @@ def test_a_way_through_is_found_or_its_absence_proved():
             angles.append(angles[-1] + 2.0 * math.asin(2.0 / 12.0))
         walls = [(6.0 * math.cos(a), 6.0 * math.sin(a), 1.0) for a in angles]
         assert passable(walls, (12.0, 0.0), goal, clearance) is expected
+    # a closed corridor 3 m wide between two walls of circles (0.25 m, at y = +-1.75 m): a
+    # point keeping 0.6 m goes along y in [-0.9, 0.9]; a board hung from the upper wall down
+    # to y_low leaves it y <= y_low - 0.6, a way where y_low - 0.6 > -0.9
+    corridor = [(x, y, 0.25) for x in np.arange(-6.0, 6.5, 0.5) for y in (-1.75, 1.75)]
+    corridor += [(x, y, 0.25) for x in (-6.0, 6.0) for y in np.arange(-1.25, 1.5, 0.5)]
+    assert passable(corridor, (-5.0, 0.0), (5.0, 0.0), clearance)
+    for y_low, expected in ((0.0, True), (-0.5, False)):
+        board = (0.0, 0.5 * (1.5 + y_low), 0.4, 0.5 * (1.5 - y_low), 0.0)  # x, y, half sides
+        assert passable(corridor, (-5.0, -0.8), (5.0, -0.8), clearance, [board]) is expected
+        turned = (0.0, 0.5 * (1.5 + y_low), 0.5 * (1.5 - y_low), 0.4, math.pi / 2)  # the same
+        assert passable(corridor, (-5.0, -0.8), (5.0, -0.8), clearance, [turned]) is expected
 
 
 def test_impassable_scenes_are_dropped_counted_and_the_next_drawn(tmp_path):
@@ -763,3 +774,15 @@ def test_tall_obstacles_and_shelves_are_drawn_clear_of_the_robot_and_every_link_
         assert len(built.links.pairs) == geometry.robot_objects * len(obstacles)
     assert shelves >= 20
     assert circles >= 40
+
+
+def test_a_campaigns_sensors_are_merged_over_its_bases(tmp_path):
+    """``sensors`` in a campaign: merged key by key into the base scenario's for every scene (the
+    base's other laser keys kept); a wrong key is refused, saying it came from the campaign."""
+    spec, base = load_campaign(write(tmp_path, sensors={"laser": {"band_m": [0.35, 0.55]}}))
+    drawn = SceneSampler(spec, base).draw(0).mapping
+    assert drawn["sensors"]["laser"]["band_m"] == [0.35, 0.55]
+    assert drawn["sensors"]["laser"]["max_range"] == 10.0  # paper_method2.yaml's, kept
+    spec, base = load_campaign(write(tmp_path, sensors={"laser": {"band": [0.35, 0.55]}}))
+    with pytest.raises(ConfigError, match=r"sensors \(merged into paper_method2\.yaml\): .*band"):
+        SceneSampler(spec, base)

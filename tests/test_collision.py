@@ -653,3 +653,52 @@ def test_hqp_keeps_every_link_with_its_collision_key():
     data["controller"]["collision"] = {"d_influence": 0.03, "d_security": 0.1}
     with pytest.raises(ConfigError, match=r"controller\.collision: .*d_security < d_influence"):
         build_scenario(scenario_from_mapping(data, "hqp.yaml"), CONFIGS)
+
+
+def test_the_laser_sees_a_band_and_the_base_meets_its_plane(tmp_path):
+    """sensors.laser.band_m: each solid's part between the band's heights, seen from above
+    (a box's rectangle, a ball's widest circle there, a cylinder's circle, a mesh's hull's
+    shadow), is in the laser's scan; the base's outline still meets only what crosses the
+    scan's plane. A board over the path at the arm's height, which the laser's plane misses,
+    is then seen, nearer than the shelf's legs; without a band nothing changes."""
+    import copy
+
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.config.schema import BoxConfig, CylinderConfig, MeshConfig, SphereConfig
+    from servoqp.sim.scenario import build_scenario
+    from test_config_stack import CONFIGS
+
+    board = BoxConfig(type="box", center=(1.0, 0.0, 0.5), size=(2.0, 1.0, 0.1))
+    body = board.solid("board")
+    assert board.band_of(body, 0.3, 0.46) is not None
+    assert board.band_of(body, 0.56, 1.0) is None
+    assert board.band_of(body, 0.3, 0.46).vertices.tolist() == board.slice(0.5).vertices.tolist()
+    ball = SphereConfig(type="sphere", center=(0.0, 0.0, 1.0), radius=0.5)
+    assert ball.band_of(ball.solid("ball"), 0.0, 0.8).radius == pytest.approx(math.sqrt(0.21))
+    assert ball.band_of(ball.solid("ball"), 0.9, 2.0).radius == 0.5  # its equator within
+    lamp = CylinderConfig(type="cylinder", center=(0.0, 0.0), radius=0.2, bottom=1.5, height=0.3)
+    assert lamp.band_of(lamp.solid("lamp"), 0.3, 1.4) is None
+    assert lamp.band_of(lamp.solid("lamp"), 0.3, 1.6).radius == 0.2
+    box_obj(tmp_path / "unit.obj", (1.0, 1.0, 1.0))
+    cube = MeshConfig(type="mesh", file="unit.obj", position=(2.0, 0.0, 1.0))  # 1 to 2 m up
+    shadow = cube.band_of(cube.solid("cube", tmp_path), 0.5, 1.2)
+    np.testing.assert_allclose(shadow.vertices.min(axis=0), [2.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(shadow.vertices.max(axis=0), [3.0, 1.0], atol=1e-12)
+    assert cube.band_of(cube.solid("cube", tmp_path), 0.2, 0.9) is None
+
+    data = yaml.safe_load((CONFIGS / "paper_overhang.yaml").read_text())
+    data["simulation"]["duration"] = 2.0
+    plain = build_scenario(scenario_from_mapping(copy.deepcopy(data), "plane.yaml"), CONFIGS)
+    data["sensors"] = {"laser": {"band_m": [0.35, 0.55]}}
+    banded = build_scenario(scenario_from_mapping(data, "band.yaml"), CONFIGS)
+    assert len(plain.scene.above) == 0
+    assert len(banded.scene.above) == 3  # the board's shadow, and the legs' again
+    assert len(banded.sensors.obstacles) == len(plain.sensors.obstacles) == 2  # the legs
+    a, b = plain.simulator().run(plain.q0), banded.simulator().run(banded.q0)
+    assert b.log["d"][0] < a.log["d"][0] - 0.1  # the board's edge, nearer than the legs
+    np.testing.assert_array_equal(a.log["clearance"][:1], b.log["clearance"][:1])
+    data["sensors"]["laser"]["band_m"] = [0.6, 0.4]
+    with pytest.raises(ConfigError, match=r"sensors\.laser.*band_m: \[low, high\]"):
+        build_scenario(scenario_from_mapping(data, "band.yaml"), CONFIGS)
