@@ -288,6 +288,32 @@ def test_sector_casting_on_circles_matches_casting_every_beam():
             np.testing.assert_allclose(scan.ranges[hit], expected[hit], atol=1e-9)
 
 
+def test_polygons_cast_together_as_each_alone():
+    """The scanner casts every polygon's edges in one pass: each beam's range is the least of
+    each polygon's own ``ray_distances``, to the bit (noise-free, one polygon inside another's
+    shadow, overlapping ones, a beam grazing a corner)."""
+    rng = np.random.default_rng(43)
+    scanner = LaserScanner(resolution=math.radians(0.5), max_range=30.0)
+    for _ in range(40):
+        pose = rng.uniform([-1, -1, -math.pi], [1, 1, math.pi])
+        polygons = []
+        for _ in range(rng.integers(1, 5)):
+            centre, half = rng.uniform(-6, 6, 2), rng.uniform(0.1, 1.5, 2)
+            box = centre + half * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]])
+            if min(np.abs(box - pose[:2]).max(axis=1)) > 0.1 and np.any(
+                np.abs(centre - pose[:2]) > half + 0.05
+            ):
+                polygons.append(ConvexPolygon(box))
+        polygons.append(ConvexPolygon([[2.0, 2.0], [3.0, 2.0], [2.5, 3.0]]))
+        scan = scanner.scan(pose, polygons)
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        world = scan.directions @ np.array([[c, s], [-s, c]])
+        each = np.min([p.ray_distances(pose[:2], world) for p in polygons], axis=0)
+        hit = each <= scanner.max_range
+        np.testing.assert_array_equal(scan.hit, hit)
+        np.testing.assert_array_equal(scan.ranges[hit], each[hit])
+
+
 class TestEveryObstacle:
     def test_each_visible_obstacle_is_measured_closest_first(self):
         scanner = LaserScanner(resolution=RESOLUTION)

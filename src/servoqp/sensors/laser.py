@@ -126,18 +126,13 @@ class ConvexPolygon:
             )
         object.__setattr__(self, "vertices", v)
 
+    def edges(self) -> tuple[FloatArray, FloatArray]:
+        """Each edge's start corner and its vector to the next corner, both (k, 2)."""
+        return self.vertices, np.roll(self.vertices, -1, axis=0) - self.vertices
+
     def ray_distances(self, origin: FloatArray, directions: FloatArray) -> FloatArray:
         """Distance along each unit ray ``origin + t u`` to the first hit, ``inf`` if none."""
-        start = self.vertices
-        edge = np.roll(self.vertices, -1, axis=0) - start
-        w = start - origin  # (k, 2)
-        u = directions[:, None, :]  # (m, 1, 2)
-        denom = u[..., 0] * edge[:, 1] - u[..., 1] * edge[:, 0]  # u x e, (m, k)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (w[:, 0] * edge[:, 1] - w[:, 1] * edge[:, 0]) / denom
-            s = (w[:, 0] * u[..., 1] - w[:, 1] * u[..., 0]) / denom
-        valid = (np.abs(denom) > 1e-12) & (t >= 0.0) & (s >= 0.0) & (s <= 1.0)
-        return np.asarray(np.where(valid, t, _NO_HIT).min(axis=1))
+        return _ray_distances(*self.edges(), origin, directions)
 
     def distances(self, points: FloatArray) -> FloatArray:
         """Distances from each of ``points`` (k, 2) to the boundary, m (negative inside).
@@ -195,6 +190,25 @@ class ConvexPolygon:
 
 
 Obstacle = Circle | ConvexPolygon
+
+
+def _ray_distances(
+    start: FloatArray, edge: FloatArray, origin: FloatArray, directions: FloatArray
+) -> FloatArray:
+    """Distance along each unit ray ``origin + t u`` to the first of the segments it meets.
+
+    The segments ``start + s edge`` (``s`` in [0, 1]) may be any polygons' edges stacked: the
+    nearest hit over them all is the least of each polygon's, to the bit (each ``t`` is the
+    same elementwise arithmetic whatever the other rows). ``inf`` where a ray meets none.
+    """
+    w = start - origin  # (k, 2)
+    u = directions[:, None, :]  # (m, 1, 2)
+    denom = u[..., 0] * edge[:, 1] - u[..., 1] * edge[:, 0]  # u x e, (m, k)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (w[:, 0] * edge[:, 1] - w[:, 1] * edge[:, 0]) / denom
+        s = (w[:, 0] * u[..., 1] - w[:, 1] * u[..., 0]) / denom
+    valid = (np.abs(denom) > 1e-12) & (t >= 0.0) & (s >= 0.0) & (s <= 1.0)
+    return np.asarray(np.where(valid, t, _NO_HIT).min(axis=1))
 
 
 class LaserScan(NamedTuple):
@@ -279,17 +293,27 @@ class LaserScanner:
         self._shapes_key: tuple[int, ...] | None = None
         self._shapes_held: tuple[Obstacle, ...] = ()
         self._circles = np.zeros((0, 3))
-        self._polygons: list[ConvexPolygon] = []
+        self._edges: tuple[FloatArray, FloatArray] | None = None
 
-    def _shapes(self, obstacles: Sequence[Obstacle]) -> tuple[FloatArray, list[ConvexPolygon]]:
-        """The circles as rows ``(cx, cy, radius)`` and the polygons (cached per obstacle list)."""
+    def _shapes(
+        self, obstacles: Sequence[Obstacle]
+    ) -> tuple[FloatArray, tuple[FloatArray, FloatArray] | None]:
+        """The circles as rows ``(cx, cy, radius)`` and every polygon's edges stacked.
+
+        The edges are ``None`` without a polygon; both are cached per obstacle list.
+        """
         key = tuple(map(id, obstacles))
         if key != self._shapes_key:  # (the obstacles held: their ids stay theirs)
             circles = [(*o.center.tolist(), o.radius) for o in obstacles if isinstance(o, Circle)]
             self._circles = np.array(circles, dtype=np.float64).reshape(-1, 3)
-            self._polygons = [o for o in obstacles if not isinstance(o, Circle)]
+            edges = [o.edges() for o in obstacles if not isinstance(o, Circle)]
+            self._edges = (
+                (np.concatenate([e[0] for e in edges]), np.concatenate([e[1] for e in edges]))
+                if edges
+                else None
+            )
             self._shapes_key, self._shapes_held = key, tuple(obstacles)
-        return self._circles, self._polygons
+        return self._circles, self._edges
 
     def scan(self, pose: VectorLike, obstacles: Sequence[Obstacle]) -> LaserScan:
         """Cast the beams from the planar world pose ``(x, y, yaw)`` of the laser."""
@@ -302,13 +326,13 @@ class LaserScanner:
         A circle's beams are only those of its sector, within ``asin(R / rho)`` of its centre's
         bearing; a polygon's are every beam.
         """
-        circles, polygons = self._shapes(obstacles)
+        circles, edges = self._shapes(obstacles)
         floor = _NO_DRAWS
-        if polygons:
+        if edges is not None:  # every polygon's edges in one pass
             c, s = math.cos(yaw), math.sin(yaw)
             origin = np.array([x, y])
             directions = self._directions @ np.array([[c, s], [-s, c]])
-            floor = np.min([p.ray_distances(origin, directions) for p in polygons], axis=0)
+            floor = _ray_distances(*edges, origin, directions)
         count, rng, none = len(self.angles), self._rng, _NO_DRAWS
         noise = rng.normal(0.0, self.noise_std, size=count) if self.noise_std > 0.0 else none
         lost = rng.random(count) if self.dropout > 0.0 else none  # echoes lost
