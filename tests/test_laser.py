@@ -15,6 +15,7 @@ from servoqp.sensors import (
     NoObstacle,
     ObstacleExtractor,
     ObstacleMeasurement,
+    _kernels,
 )
 
 RESOLUTION = math.radians(0.5)
@@ -286,6 +287,38 @@ def test_sector_casting_on_circles_matches_casting_every_beam():
             hit = expected <= scanner.max_range
             np.testing.assert_array_equal(scan.hit, hit)
             np.testing.assert_allclose(scan.ranges[hit], expected[hit], atol=1e-9)
+
+
+def _numpy_ray_distances(start, edge, origin, directions):
+    """The segments' ray casting as numpy's elementwise statements compute it."""
+    w = start - origin
+    u = directions[:, None, :]
+    denom = u[..., 0] * edge[:, 1] - u[..., 1] * edge[:, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (w[:, 0] * edge[:, 1] - w[:, 1] * edge[:, 0]) / denom
+        s = (w[:, 0] * u[..., 1] - w[:, 1] * u[..., 0]) / denom
+    valid = (np.abs(denom) > 1e-12) & (t >= 0.0) & (s >= 0.0) & (s <= 1.0)
+    return np.where(valid, t, np.inf).min(axis=1)
+
+
+def test_compiled_segment_casting_is_numpys_to_the_bit():
+    """The compiled ray casting on polygons' edges against numpy's statements: every range
+    bitwise, on random polygons about the laser, rays along an edge (``denom`` 0) and through
+    corners included."""
+    rng = np.random.default_rng(47)
+    angles = np.radians(np.arange(-180.0, 180.0, 0.5))
+    directions = np.column_stack((np.cos(angles), np.sin(angles)))
+    for trial in range(300):
+        origin = rng.uniform(-2, 2, 2)
+        corners = rng.uniform(-8, 8, (rng.integers(1, 7), 2))
+        if trial % 3 == 0:  # corners on the beams: rays through corners and along edges
+            radius = rng.uniform(0.5, 5.0, len(corners))
+            picked = angles[rng.integers(0, len(angles), len(corners))]
+            corners = origin + radius[:, None] * np.column_stack((np.cos(picked), np.sin(picked)))
+        start = np.ascontiguousarray(corners)
+        edge = np.roll(corners, -1, axis=0) - corners
+        got = _kernels.cast_segments(start, edge, float(origin[0]), float(origin[1]), directions)
+        np.testing.assert_array_equal(got, _numpy_ray_distances(start, edge, origin, directions))
 
 
 def test_polygons_cast_together_as_each_alone():

@@ -161,6 +161,36 @@ def cast_circles(  # pragma: no cover - compiled
 
 
 @njit(cache=True, error_model="numpy")
+def cast_segments(  # pragma: no cover - compiled
+    starts: np.ndarray, edges: np.ndarray, x: float, y: float, directions: np.ndarray
+) -> np.ndarray:
+    """Each unit ray ``(x, y) + t u`` (``directions``, the world's) to the first segment it meets.
+
+    The segments ``start + s edge``, ``s`` in [0, 1] (any polygons' edges stacked); ``inf``
+    where a ray meets none. Per ray and segment, with ``w = start - (x, y)``: ``denom = u x
+    edge``, ``t = (w x edge) / denom``, ``s = (w x u) / denom``; a hit where ``|denom| >
+    1e-12``, ``t >= 0`` and ``0 <= s <= 1``. Each product and difference as numpy's
+    elementwise arithmetic rounds it (no fused multiply-add).
+    """
+    count = len(directions)
+    ranges = np.full(count, np.inf)
+    for k in range(len(starts)):
+        wx, wy = starts[k, 0] - x, starts[k, 1] - y
+        ex, ey = edges[k, 0], edges[k, 1]
+        across = wx * ey - wy * ex
+        for beam in range(count):
+            ux, uy = directions[beam, 0], directions[beam, 1]
+            denom = ux * ey - uy * ex
+            if not abs(denom) > 1e-12:
+                continue
+            t = across / denom
+            s = (wx * uy - wy * ux) / denom
+            if t >= 0.0 and s >= 0.0 and s <= 1.0 and t < ranges[beam]:
+                ranges[beam] = t
+    return ranges
+
+
+@njit(cache=True, error_model="numpy")
 def echoes(  # pragma: no cover - compiled
     ranges: np.ndarray,
     min_range: float,
@@ -877,6 +907,7 @@ def compile_all() -> None:
     clean(ranges, hit, directions, True, 0.25, 2, 0.05, 2)
     square = np.array([[-0.3, -0.3], [0.3, -0.3], [0.3, 0.3], [-0.3, 0.3]])
     edges = np.roll(square, -1, axis=0) - square
+    cast_segments(square, edges, 1.0, 0.0, directions)
     circle_clearances(0.0, 0.0, 0.0, circles, square, edges, np.einsum("ij,ij->i", edges, edges))
     box_clearances(0.0, 0.0, 0.0, circles, np.array([-0.3, 0.3, -0.3, 0.3]))
     pose = np.eye(4)

@@ -132,7 +132,9 @@ class ConvexPolygon:
 
     def ray_distances(self, origin: FloatArray, directions: FloatArray) -> FloatArray:
         """Distance along each unit ray ``origin + t u`` to the first hit, ``inf`` if none."""
-        return _ray_distances(*self.edges(), origin, directions)
+        start, edge = self.edges()
+        u = np.ascontiguousarray(directions, dtype=np.float64).reshape(-1, 2)
+        return _kernels.cast_segments(start, edge, float(origin[0]), float(origin[1]), u)
 
     def distances(self, points: FloatArray) -> FloatArray:
         """Distances from each of ``points`` (k, 2) to the boundary, m (negative inside).
@@ -190,25 +192,6 @@ class ConvexPolygon:
 
 
 Obstacle = Circle | ConvexPolygon
-
-
-def _ray_distances(
-    start: FloatArray, edge: FloatArray, origin: FloatArray, directions: FloatArray
-) -> FloatArray:
-    """Distance along each unit ray ``origin + t u`` to the first of the segments it meets.
-
-    The segments ``start + s edge`` (``s`` in [0, 1]) may be any polygons' edges stacked: the
-    nearest hit over them all is the least of each polygon's, to the bit (each ``t`` is the
-    same elementwise arithmetic whatever the other rows). ``inf`` where a ray meets none.
-    """
-    w = start - origin  # (k, 2)
-    u = directions[:, None, :]  # (m, 1, 2)
-    denom = u[..., 0] * edge[:, 1] - u[..., 1] * edge[:, 0]  # u x e, (m, k)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (w[:, 0] * edge[:, 1] - w[:, 1] * edge[:, 0]) / denom
-        s = (w[:, 0] * u[..., 1] - w[:, 1] * u[..., 0]) / denom
-    valid = (np.abs(denom) > 1e-12) & (t >= 0.0) & (s >= 0.0) & (s <= 1.0)
-    return np.asarray(np.where(valid, t, _NO_HIT).min(axis=1))
 
 
 class LaserScan(NamedTuple):
@@ -330,9 +313,8 @@ class LaserScanner:
         floor = _NO_DRAWS
         if edges is not None:  # every polygon's edges in one pass
             c, s = math.cos(yaw), math.sin(yaw)
-            origin = np.array([x, y])
             directions = self._directions @ np.array([[c, s], [-s, c]])
-            floor = _ray_distances(*edges, origin, directions)
+            floor = _kernels.cast_segments(*edges, x, y, directions)
         count, rng, none = len(self.angles), self._rng, _NO_DRAWS
         noise = rng.normal(0.0, self.noise_std, size=count) if self.noise_std > 0.0 else none
         lost = rng.random(count) if self.dropout > 0.0 else none  # echoes lost
