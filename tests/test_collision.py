@@ -100,8 +100,9 @@ def own(found):
     return found.distances[found.witness]
 
 
-def box(name, centre, size):
-    return Solid(name, coal.Box(*size), pin.SE3(np.eye(3), np.array(centre, dtype=float)))
+def box(name, centre, size, yaw=0.0):
+    turn = pin.utils.rpyToMatrix(0.0, 0.0, yaw)
+    return Solid(name, coal.Box(*size), pin.SE3(turn, np.array(centre, dtype=float)))
 
 
 @pytest.mark.parametrize("name", ["panda", "tiago", "talos", "pioneer_pan"])
@@ -224,7 +225,7 @@ def test_the_damper_keeps_every_pair_from_d_s_in_closed_loop(robots, scene):
     than ``d_s - 1e-6`` over the run, while without it a pair does."""
     robot = robots["panda"]
     home = robot.reference_configuration("default")
-    d_i, d_s = 0.10, 0.03
+    d_s = 0.03
     if scene == "obstacle":
         start = robot.frame_placement(home, "panda_hand_tcp")
         target = pin.SE3(start.rotation, start.translation + np.array([0.0, 0.0, -0.45]))
@@ -236,27 +237,62 @@ def test_the_damper_keeps_every_pair_from_d_s_in_closed_loop(robots, scene):
         folded = home.copy()
         folded[1], folded[3], folded[5] = 1.2, -2.9, 3.6  # the hand into the base
         tasks = [PostureTask(folded, gain=1.0)]
-    dt, steps = 0.01, 300
+    assert closest_over_run(robot, geometry, tasks, home, False) < d_s - 1e-3  # (a pair does)
+    assert closest_over_run(robot, geometry, tasks, home, True) >= d_s - 1e-6
 
-    def run(with_damper):
-        damper = CollisionDamper(geometry, d_i, d_s, 0.2)
-        qp = HierarchicalQP(
-            [Level(tasks)],
-            bounds=[VelocityBounds.from_robot(robot).bounds,
-                    JointPositionLimits.from_robot(robot, 10.0).bounds],
-            inequalities=[damper.inequality] if with_damper else [],
-        )  # fmt: skip
-        q, least = home.copy(), math.inf
-        for _ in range(steps):
-            result = qp.solve(ControlContext.at(robot, q))
-            assert result.ok, result.status
-            q = robot.integrate(q, result.qdot, dt)
-            # every pair within d_i (those beyond are farther: the broad phase's bound)
-            least = min(least, geometry.proximities(q, d_i).closest()[1])
-        return least
 
-    assert run(False) < d_s - 1e-3  # the scene does bring a pair together
-    assert run(True) >= d_s - 1e-6
+def closest_over_run(robot, geometry, tasks, q0, with_damper, steps=300, d_i=0.10, d_s=0.03):
+    """The nearest pair's distance over a closed-loop run of ``tasks`` from ``q0`` (0.01 s
+    steps), with or without the damper (``xi`` 0.2) as hard rows of the hierarchy."""
+    damper = CollisionDamper(geometry, d_i, d_s, 0.2)
+    qp = HierarchicalQP(
+        [Level(tasks)],
+        bounds=[VelocityBounds.from_robot(robot).bounds,
+                JointPositionLimits.from_robot(robot, 10.0).bounds],
+        inequalities=[damper.inequality] if with_damper else [],
+    )  # fmt: skip
+    q, least = q0.copy(), math.inf
+    for _ in range(steps):
+        result = qp.solve(ControlContext.at(robot, q))
+        assert result.ok, result.status
+        q = robot.integrate(q, result.qdot, 0.01)
+        # every pair within d_i (those beyond are farther: the broad phase's bound)
+        least = min(least, geometry.proximities(q, d_i).closest()[1])
+    return least
+
+
+def test_the_damper_keeps_every_pair_from_d_s_on_random_scenes(robots):
+    """Random scenes on panda: the hand sent through a block drawn on its way (its place, sides
+    and turn drawn; the hand's orientation held), and postures drawn about one that folds the
+    forearm into the base. With the damper no pair comes nearer than ``d_s - 1e-6`` in any of
+    them; without it, a pair does in most (the scenes test something)."""
+    robot, rng, d_i, d_s = robots["panda"], np.random.default_rng(29), 0.10, 0.03
+    home = robot.reference_configuration("default")
+    start = robot.frame_placement(home, "panda_hand_tcp")
+    low, high = robot.model.lowerPositionLimit, robot.model.upperPositionLimit
+    base = CollisionGeometry.from_robot(robot)
+    through = 0
+    for k in range(10):
+        if k % 2 == 0:  # the hand through a block, drawn clear of the start by d_i
+            while True:
+                goal = start.translation + rng.uniform([-0.15, -0.15, -0.5], [0.15, 0.15, -0.3])
+                middle = start.translation + rng.uniform(0.4, 0.7) * (goal - start.translation)
+                sides = rng.uniform([0.2, 0.2, 0.03], [0.4, 0.4, 0.08])
+                block = box("block", middle, tuple(sides), yaw=rng.uniform(-math.pi, math.pi))
+                geometry = base.with_obstacles([block], self_collision=False)
+                if geometry.proximities(home, d_i).closest()[1] > d_i:
+                    break
+            tasks = [FrameTask("panda_hand_tcp", pin.SE3(start.rotation, goal), gain=1.0)]
+        else:  # a posture folding the forearm into the base
+            folded = home.copy()
+            folded[1], folded[3], folded[5] = 1.2, -2.9, 3.6
+            folded = np.clip(folded + rng.uniform(-0.3, 0.3, len(folded)), low, high)
+            geometry, tasks = base, [PostureTask(folded, gain=1.0)]
+        free = closest_over_run(robot, geometry, tasks, home, False, steps=200)
+        kept = closest_over_run(robot, geometry, tasks, home, True, steps=200)
+        assert kept >= d_s - 1e-6, f"scene {k}: a pair at {kept:.6f} m"
+        through += free < d_s - 1e-3
+    assert through >= 6, f"only {through} of 10 scenes bring a pair together without the damper"
 
 
 def test_the_damper_in_yaml_and_a_robot_without_geometry(tmp_path):
