@@ -227,3 +227,45 @@ def test_a_base_figure_draws_the_footprint_the_collisions_are_tested_with():
     expected = built.robot.footprint + built.q0[:2]  # at the start, theta = 0
     assert sorted(map(tuple, np.round(first, 9))) == sorted(map(tuple, np.round(expected, 9)))
     assert "footprint" in [t.get_text() for t in ax.get_legend().get_texts()]
+
+
+def test_what_the_laser_band_sees_is_drawn_hatched_with_its_envelopes():
+    """The overhang scene with the laser's band over the arm's heights: its board, which the
+    plane's scan does not meet, is drawn in the trajectory and base figures (hatched), and the
+    envelopes go round it as round the legs; without the band it is not drawn."""
+    import yaml
+
+    from servoqp.config.loader import scenario_from_mapping
+    from servoqp.sim.scenario import build_scenario
+
+    path = CONFIGS / "paper_overhang.yaml"
+    mapping = yaml.safe_load(path.read_text())
+    mapping["simulation"]["duration"] = 1.0
+
+    def hatched(figure):
+        return [p for ax in figure.axes for p in ax.patches if p.get_hatch() == "////"]
+
+    def trajectory(band):
+        if band is not None:
+            mapping["sensors"] = {"laser": {"band_m": band}}
+        built = build_scenario(scenario_from_mapping(mapping, "overhang"), path.parent, path)
+        # the board and the legs' parts within the band
+        assert len(built.scene.above) == (0 if band is None else 3)
+        figures = run_figures(built, built.simulator().run(built.q0))
+        kept = figures.pop("fig09_trajectory")
+        for figure in figures.values():
+            matplotlib.pyplot.close(figure)
+        return kept
+
+    without, with_band = trajectory(None), trajectory([0.35, 0.55])
+    assert not hatched(without)
+    seen = hatched(with_band)
+    assert len(seen) == 3
+    assert [p.get_label() for p in seen].count("seen in the laser's band") == 1  # one entry
+    # each envelope's outline about each of them too
+    envelopes = [line for line in without.axes[0].get_lines() if line.get_label().startswith("d_")]
+    assert envelopes
+    assert len(with_band.axes[0].get_lines()) == len(without.axes[0].get_lines()) + 3 * len(
+        envelopes
+    )
+    matplotlib.pyplot.close("all")

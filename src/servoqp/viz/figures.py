@@ -115,8 +115,13 @@ def offset_outline(obstacle: Obstacle, distance: float) -> FloatArray:
     return np.vstack(pieces)
 
 
-def draw_obstacles(ax: Axes, obstacles: Sequence[Obstacle]) -> None:
-    """The obstacles, filled, in the world plane."""
+def draw_obstacles(
+    ax: Axes, obstacles: Sequence[Obstacle], above: Sequence[Obstacle] = ()
+) -> None:
+    """The obstacles, filled, in the world plane.
+
+    ``above``: what the laser's band also sees (a shelf's board over the plane), hatched.
+    """
     for obstacle in obstacles:
         if isinstance(obstacle, Circle):
             ax.add_patch(
@@ -124,13 +129,20 @@ def draw_obstacles(ax: Axes, obstacles: Sequence[Obstacle]) -> None:
             )
         else:
             ax.add_patch(PolygonPatch(obstacle.vertices, closed=True, color=_OBSTACLE, zorder=3))
+    for i, obstacle in enumerate(above):
+        kind = {"fill": False, "ec": _OBSTACLE, "hatch": "////", "lw": 0.8, "zorder": 3,
+                "label": "seen in the laser's band" if i == 0 else None}  # fmt: skip
+        if isinstance(obstacle, Circle):
+            ax.add_patch(CirclePatch(tuple(obstacle.center), obstacle.radius, **kind))
+        else:
+            ax.add_patch(PolygonPatch(obstacle.vertices, closed=True, **kind))
 
 
 def _draw_obstacles(ax: Axes, ctx: FigureContext) -> None:
-    draw_obstacles(ax, ctx.scene.obstacles)
+    draw_obstacles(ax, ctx.scene.obstacles, ctx.scene.above)
     for name, distance in ctx.envelopes.items():
         colour, line = style.envelope_colour(name), style.envelope_style(name)
-        for obstacle in ctx.scene.obstacles:
+        for obstacle in [*ctx.scene.obstacles, *ctx.scene.above]:  # the laser sees both
             outline = offset_outline(obstacle, distance)
             ax.plot(outline[:, 0], outline[:, 1], line, color=colour, lw=0.9, label=None)
         ax.plot([], [], line, color=colour, lw=0.9, label=f"{name} = {distance:g} m")
@@ -196,7 +208,7 @@ def _extent(log: SimulationLog, ctx: FigureContext) -> tuple[float, float, float
     xs = [log["x"], _target_points(ctx)[:, 0]]
     ys = [log["y"], _target_points(ctx)[:, 1]]
     reach = max(ctx.envelopes.values(), default=0.0)
-    for obstacle in ctx.scene.obstacles:
+    for obstacle in [*ctx.scene.obstacles, *ctx.scene.above]:
         outline = offset_outline(obstacle, reach)
         xs.append(outline[:, 0])
         ys.append(outline[:, 1])
@@ -818,7 +830,7 @@ def _base_figure(scenario: Scenario, result: SimulationResult) -> Figure:
     )  # fmt: skip
     path = result.states[:, :2]
     ax = axes[0, 0]
-    draw_obstacles(ax, scenario.scene.obstacles)
+    draw_obstacles(ax, scenario.scene.obstacles, scenario.scene.above)
     footprint = scenario.robot.footprint
     if footprint is not None:  # the outline the collision test meets the obstacles with
         outline = Footprint(footprint)
