@@ -8,7 +8,7 @@ description: >
   from the base to a target 6-14 m ahead of the camera, and up to two shelves whose board
   (0.45-0.6 m up) reaches from 0.3 m beside the line to 0.2 m over it, on two legs; the base
   turned up to 45 deg from its line of sight; the paper's gains and bounds; the laser sees what
-  lies 0.35-0.55 m up, where the arm is.
+  lies 0.35-0.65 m up, where the arm is and the collision damper's reach above it.
 base: ../paper_method2.yaml        # robot, sensors, bounds, dt; the scene and controller are drawn
 seed: 2
 scenes: 1000
@@ -35,7 +35,8 @@ success:
   budget_per_m_s: 12.0
 obstacle_free: false
 sensors:                           # over the base scenario's: the laser also sees what the arm
-  laser: {band_m: [0.35, 0.55]}    # could meet (0.35-0.525 m up), flattened into its scan
+  laser: {band_m: [0.35, 0.65]}    # (0.35-0.525 m up) could meet, and what lies within the
+                                   # collision damper's d_influence (0.1 m) above it
 link_collisions: true              # every link against every obstacle, at each step
 controllers:
   clutter_links:                   # the clutter controller, every link kept by the collision damper,
