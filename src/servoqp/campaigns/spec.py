@@ -63,6 +63,15 @@ def _ordered(name: str, interval: tuple[float, float]) -> None:
         raise ValueError(f"{name}: [low, high] with low <= high, got {list(interval)}")
 
 
+def _along(default: tuple[float, float]) -> Any:
+    """The ``along`` interval of what is drawn about the line from the base to the target."""
+    return Field(
+        default,
+        description="Where along the line from the base to the target, as a fraction of its "
+        "length, [least, most] (uniform).",
+    )
+
+
 class ObstacleDistribution(StrictModel):
     """Circular obstacles about the straight line from the base to the target."""
 
@@ -72,11 +81,7 @@ class ObstacleDistribution(StrictModel):
     radius: tuple[LENGTH, LENGTH] = Field(
         (0.1, 0.4), description="Radius, [least, most], m (uniform)."
     )
-    along: tuple[SHARE, SHARE] = Field(
-        (0.15, 0.8),
-        description="Where along the line from the base to the target, as a fraction of its "
-        "length, [least, most] (uniform).",
-    )
+    along: tuple[SHARE, SHARE] = _along((0.15, 0.8))
     lateral: tuple[OFFSET, OFFSET] = Field(
         (-0.8, 0.8), description="Offset of the centre from the line, [least, most], m (uniform)."
     )
@@ -122,11 +127,7 @@ class OverhangDistribution(StrictModel):
     count: tuple[Annotated[int, Field(ge=0, le=20)], Annotated[int, Field(ge=0, le=20)]] = Field(
         (0, 2), description="How many shelves, [least, most] (uniform)."
     )
-    along: tuple[SHARE, SHARE] = Field(
-        (0.2, 0.8),
-        description="Where along the line from the base to the target, as a fraction of its "
-        "length, [least, most] (uniform).",
-    )
+    along: tuple[SHARE, SHARE] = _along((0.2, 0.8))
     edge: tuple[OFFSET, OFFSET] = Field(
         (-0.2, 0.3),
         description="The board's near edge from the line, [least, most], m (uniform; negative: "
