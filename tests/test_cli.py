@@ -303,3 +303,31 @@ def test_a_finished_run_is_kept_unless_force(tmp_path):
                      "--no-figures", "--force")  # fmt: skip
     assert forced.returncode == 0, forced.stderr
     assert "completed after 0.3 s simulated" in forced.stdout
+
+
+def test_a_signal_inside_compiled_code_is_still_a_signal(tmp_path, monkeypatch, capsys):
+    """Ctrl-C landing while numba loads a kernel comes out of it as a SystemError caused by the
+    KeyboardInterrupt (seen in a fresh clone's suite): still 130 and one line, as is SIGTERM's
+    Terminated so wrapped (143); a SystemError of no signal stays an internal error."""
+    import signal
+
+    from servoqp import cli as module
+
+    def wrapped(signal_error):
+        def main(**_):
+            try:
+                raise signal_error
+            except BaseException as inner:
+                raise SystemError("returned a result with an exception set") from inner
+
+        return main
+
+    monkeypatch.setattr(module.cli, "main", wrapped(KeyboardInterrupt()))
+    code, _, err = main_of(["info"], tmp_path, monkeypatch, capsys)
+    assert (code, err.strip()) == (130, "Stopped by SIGINT (Ctrl-C).")
+    monkeypatch.setattr(module.cli, "main", wrapped(module.Terminated(signal.SIGTERM)))
+    code, _, err = main_of(["info"], tmp_path, monkeypatch, capsys)
+    assert (code, err.strip()) == (143, "Stopped by SIGTERM.")
+    monkeypatch.setattr(module.cli, "main", wrapped(ValueError("no signal")))
+    with pytest.raises(SystemError):
+        main_of(["info"], tmp_path, monkeypatch, capsys)

@@ -983,6 +983,20 @@ def campaign(
         sys.exit(1)
 
 
+def _signal_within(exc: BaseException) -> BaseException | None:
+    """The Ctrl-C or :class:`Terminated` an error was raised from, if any.
+
+    A signal that lands while C code calls back into Python (numba loading a compiled kernel)
+    comes out as a ``SystemError`` whose cause is the signal's exception.
+    """
+    seen: BaseException | None = exc
+    while seen is not None:
+        if isinstance(seen, (KeyboardInterrupt, Terminated)):
+            return seen
+        seen = seen.__cause__ or seen.__context__
+    return None
+
+
 def main() -> None:
     """Entry point: run the CLI, turning servoqp errors into a message and exit code 2.
 
@@ -996,7 +1010,13 @@ def main() -> None:
         if hasattr(signal, name):
             signal.signal(getattr(signal, name), _raise_terminated)
     try:
-        cli.main(standalone_mode=False)
+        try:
+            cli.main(standalone_mode=False)
+        except SystemError as exc:  # a signal raised inside a C callback (numba's cache loader)
+            signalled = _signal_within(exc)
+            if signalled is None:
+                raise
+            raise signalled from None
     except Terminated as exc:
         click.echo(f"Stopped by {signal.Signals(exc.signum).name}.", err=True)
         sys.exit(128 + exc.signum)
