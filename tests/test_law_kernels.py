@@ -47,24 +47,50 @@ def test_a_singular_matrix_gives_nan():
 
 
 def test_law_15s_kernel_is_its_equations():
-    """``J_T`` and ``e'`` of (14)-(15) as written, and ``qdot = -lambda J_T^{-1} e'``."""
+    """``J_d`` (13), ``mu``, ``J_T`` and ``e'`` of (14)-(15) as written, ``qdot = -lambda J_T^-1 e'``.
+
+    Seen with ``J_d`` in closed form and with one given, and unseen; ``mu`` and ``mu'`` are
+    :class:`~servoqp.blending.Smoothstep`'s, bitwise.
+    """
+    from servoqp.blending import Smoothstep
+
     rng = np.random.default_rng(15)
-    for seen in (True, False):
-        CLJ, e = rng.normal(size=(3, 4)), rng.normal(size=3)
-        e_vs, e_av, j0, j1, mu, dmu, lam = rng.normal(size=7)
-        J_T, e_prime, qdot = np.empty((4, 4)), np.empty(4), np.empty(4)
-        det = _kernels.law15(CLJ, e, e_vs, seen, e_av, j0, j1, mu, dmu, lam, J_T, e_prime, qdot)
-        J_d = np.array([j0, j1, 0.0, 0.0]) if seen else np.array([0.0, 0.0, 0.0, 1.0])
-        J_q5 = np.array([0.0, 0.0, 0.0, 1.0])
-        if seen:
-            last = (1 - mu) * J_q5 + mu * J_d + (e_av - e_vs) * dmu * J_d
-            e_last = (1 - mu) * e_vs + mu * e_av
-        else:
-            last, e_last = J_q5, e_vs
-        np.testing.assert_allclose(J_T, np.vstack((CLJ, last)), atol=1e-15)
-        np.testing.assert_allclose(e_prime, np.append(e, e_last), atol=1e-15)
-        np.testing.assert_allclose(qdot, -lam * np.linalg.solve(J_T, e_prime), atol=1e-12)
-        assert det == pytest.approx(np.linalg.det(J_T), rel=1e-12)
+    J_q5 = np.array([0.0, 0.0, 0.0, 1.0])
+    for seen, closed in ((True, True), (True, False), (False, True)):
+        for d in (0.3, 0.62, 0.65, 0.69, 0.7, 2.0):
+            CLJ, e = rng.normal(size=(3, 4)), rng.normal(size=3)
+            e_vs, alpha, px, py, lam = rng.normal(size=5)
+            side = float(rng.choice([-1.0, 1.0]))
+            step = Smoothstep(0.7, 0.6)
+            J_d, J_mu = rng.normal(size=4), np.empty(4)
+            given = J_d.copy()
+            J_T, e_prime, qdot = np.empty((4, 4)), np.empty(4), np.empty(4)
+            det, mu, e_av = _kernels.law15(
+                CLJ, e, e_vs, seen, closed, alpha, side, px, py, d, 0.6, step.d_start,
+                step.d_end, lam, J_d, J_mu, J_T, e_prime, qdot,
+            )  # fmt: skip
+            if not seen:
+                expected_J_d, last, e_last = J_q5, J_q5, e_vs
+                assert (mu, e_av) == (0.0, e_vs)
+                np.testing.assert_array_equal(J_mu, np.zeros(4))
+            else:
+                sa, ca = math.sin(alpha), math.cos(alpha)
+                expected_J_d = (
+                    np.array([side * sa, side * (-px * ca - py * sa), 0.0, 0.0])
+                    if closed
+                    else given
+                )
+                assert mu == step(d)
+                assert e_av == d - 0.6
+                np.testing.assert_array_equal(J_mu, step.derivative(d) * expected_J_d)
+                J_av_last = np.array([expected_J_d[0], expected_J_d[1], 0.0, 0.0])
+                last = (1 - mu) * J_q5 + mu * J_av_last + (e_av - e_vs) * J_mu * [1, 1, 0, 0]
+                e_last = (1 - mu) * e_vs + mu * e_av
+            np.testing.assert_array_equal(J_d, expected_J_d)
+            np.testing.assert_allclose(J_T, np.vstack((CLJ, last)), atol=1e-15)
+            np.testing.assert_allclose(e_prime, np.append(e, e_last), atol=1e-15)
+            np.testing.assert_allclose(qdot, -lam * np.linalg.solve(J_T, e_prime), atol=1e-12)
+            assert det == pytest.approx(np.linalg.det(J_T), rel=1e-12)
 
 
 def test_law_15_refuses_rows_of_another_size():

@@ -183,5 +183,6 @@ def test_the_install_compiles_every_kernel_for_the_types_the_sensors_use():
     compiled, after = json.loads(output.strip().splitlines()[-1])
     assert after == compiled
     assert all(
-        len(compiled[name]) == 1 for name in ("scan", "extract", "project", "circle_clearances")
+        len(compiled[name]) == 1
+        for name in ("scan", "readings", "scan_readings", "project", "circle_clearances")
     )

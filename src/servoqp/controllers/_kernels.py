@@ -89,7 +89,8 @@ def solve_det(
 
 
 @njit(
-    "f8(f8[:, ::1], f8[::1], f8, b1, f8, f8, f8, f8, f8, f8, f8[:, ::1], f8[::1], f8[::1])",
+    "UniTuple(f8, 3)(f8[:, ::1], f8[::1], f8, b1, b1, f8, f8, f8, f8, f8, f8, f8, f8, f8, "
+    "f8[::1], f8[::1], f8[:, ::1], f8[::1], f8[::1])",
     cache=True,
 )
 def law15(
@@ -97,37 +98,64 @@ def law15(
     e: np.ndarray,
     e_vs_last: float,
     seen: bool,
-    e_av_last: float,
-    j0: float,
-    j1: float,
-    mu: float,
-    dmu: float,
+    closed_form: bool,
+    alpha: float,
+    side: float,
+    px: float,
+    py: float,
+    d: float,
+    d0: float,
+    d_start: float,
+    d_end: float,
     lam: float,
+    J_d: np.ndarray,
+    J_mu: np.ndarray,
     J_T: np.ndarray,
     e_prime: np.ndarray,
     qdot: np.ndarray,
-) -> float:  # pragma: no cover - compiled
-    """Law (15): ``J_T`` and ``e'`` into ``J_T`` and ``e_prime``, the command into ``qdot``.
+) -> tuple[float, float, float]:  # pragma: no cover - compiled
+    """Law (15) from the obstacle's reading: ``J_d``, ``mu``, ``J_mu``, ``J_T``, ``e'``, ``qdot``.
 
-    ``seen``: an obstacle measured, its ``J_d = [j0, j1, 0, 0]``; else the last rows are
-    ``J_q5`` and ``q5 - q5*``.
+    ``seen``: an obstacle measured at ``d`` from ``P = (px, py)``, its ``J_d`` the closed form
+    ``sigma [sin alpha, -px cos alpha - py sin alpha, 0, 0]`` (``closed_form``, written into
+    ``J_d``) or the one ``J_d`` holds on entry (``[j0, j1, 0, 0]``: its last two entries are
+    not read); ``mu`` the smoothstep from ``d_start`` to ``d_end``
+    (:class:`~servoqp.blending.Smoothstep`'s formula). Unseen: ``J_d = J_q5``, ``J_mu = 0`` and
+    the last rows ``J_q5`` and ``q5 - q5*``.
 
     Returns:
-        ``det(J_T)``, NaN where ``J_T`` is singular (``qdot`` then undefined).
+        ``(det(J_T), mu, d - d0)`` (``q5 - q5*`` for the last unseen), ``det`` NaN where ``J_T``
+        is singular (``qdot`` then undefined).
     """
     for i in range(3):
         for j in range(4):
             J_T[i, j] = CLJ[i, j]
         e_prime[i] = e[i]
-    if seen:
+    if not seen:
+        J_d[0], J_d[1], J_d[2], J_d[3] = 0.0, 0.0, 0.0, 1.0
+        for j in range(4):
+            J_mu[j] = 0.0
+        J_T[3, 0], J_T[3, 1], J_T[3, 2], J_T[3, 3] = 0.0, 0.0, 0.0, 1.0
+        e_prime[3] = e_vs_last
+        mu, e_av_last = 0.0, e_vs_last
+    else:
+        if closed_form:
+            sa, ca = math.sin(alpha), math.cos(alpha)
+            J_d[0], J_d[1], J_d[2], J_d[3] = side * sa, side * (-px * ca - py * sa), 0.0, 0.0
+        e_av_last = d - d0
+        u = (d_start - d) / (d_start - d_end)  # clipped to [0, 1] as Python's max and min
+        u = 0.0 if u < 0.0 else u
+        u = 1.0 if u > 1.0 else u
+        mu = u * u * (3.0 - 2.0 * u)
+        dmu = -6.0 * u * (1.0 - u) / (d_start - d_end)
+        for j in range(4):
+            J_mu[j] = dmu * J_d[j]
+        j0, j1 = J_d[0], J_d[1]
         # e_AV - e_VS = [0, 0, 0, (d - d0) - (q5 - q5*)]: (15) changes only in the last row
         k = mu + (e_av_last - e_vs_last) * dmu
         J_T[3, 0], J_T[3, 1], J_T[3, 2], J_T[3, 3] = k * j0, k * j1, 0.0, 1.0 - mu
         e_prime[3] = (1.0 - mu) * e_vs_last + mu * e_av_last
-    else:
-        J_T[3, 0], J_T[3, 1], J_T[3, 2], J_T[3, 3] = 0.0, 0.0, 0.0, 1.0
-        e_prime[3] = e_vs_last
     det = solve_det(J_T.copy(), qdot, e_prime)  # the copy becomes the LU factors
     for i in range(4):
         qdot[i] = -lam * qdot[i]
-    return det
+    return det, mu, e_av_last

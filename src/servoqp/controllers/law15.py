@@ -113,22 +113,23 @@ def law15_terms(
             f"q5dot), got {CLJ.shape} and {e.shape}."
         )
     e_vs_last = q5 - math.radians(params.q5_star_deg)
-    seen = isinstance(obstacle, ObstacleMeasurement)
-    if isinstance(obstacle, ObstacleMeasurement):  # (seen, said so for the type checker)
-        J_d = obstacle.distance_jacobian()
-        e_av_last = obstacle.d - params.d0
-        mu = mu_of_d(obstacle.d)
-        dmu = mu_of_d.derivative(obstacle.d)
-        J_mu = dmu * J_d
-        j0, j1 = J_d[:2].tolist()  # J_d = [j0, j1, 0, 0] and J_q5 = [0, 0, 0, 1]
-    else:
-        J_d, e_av_last, mu, dmu, J_mu = J_Q5, e_vs_last, 0.0, 0.0, np.zeros(4)
-        j0 = j1 = 0.0
+    J_d, J_mu = np.empty(4), np.empty(4)
     J_T, e_prime, qdot = np.empty((4, 4)), np.empty(4), np.empty(4)
-    det_JT = _kernels.law15(
-        contiguous(CLJ), contiguous(e), e_vs_last, seen, e_av_last, j0, j1, mu, dmu,
-        params.lam, J_T, e_prime, qdot,
-    )  # fmt: skip
+    if isinstance(obstacle, ObstacleMeasurement):  # J_d: eq. (13)'s closed form, or the given
+        given = obstacle.jacobian
+        if given is not None:
+            J_d[:] = given
+        px, py = obstacle.reference_point.tolist()
+        det_JT, mu, e_av_last = _kernels.law15(
+            contiguous(CLJ), contiguous(e), e_vs_last, True, given is None, obstacle.alpha,
+            float(obstacle.side), px, py, obstacle.d, params.d0, mu_of_d.d_start, mu_of_d.d_end,
+            params.lam, J_d, J_mu, J_T, e_prime, qdot,
+        )  # fmt: skip
+    else:
+        det_JT, mu, e_av_last = _kernels.law15(
+            contiguous(CLJ), contiguous(e), e_vs_last, False, True, 0.0, 0.0, 0.0, 0.0, math.inf,
+            params.d0, mu_of_d.d_start, mu_of_d.d_end, params.lam, J_d, J_mu, J_T, e_prime, qdot,
+        )  # fmt: skip
     if math.isnan(det_JT):
         raise ControlError(f"law (15): J_T is singular (mu = {mu:.3f}).")
     return Law15Terms(e, CLJ, e_vs_last, e_av_last, J_d, J_mu, mu, e_prime, J_T, det_JT, qdot)

@@ -805,39 +805,6 @@ def measure_at(  # pragma: no cover - compiled
 
 
 @njit(cache=True, error_model="numpy")
-def extract(  # pragma: no cover - compiled
-    ranges: np.ndarray,
-    hit: np.ndarray,
-    directions: np.ndarray,
-    first: float,
-    step: float,
-    last: float,
-    full_circle: bool,
-    rx: float,
-    ry: float,
-    window: float,
-    every: bool,
-    min_echoes: int,
-    spike_gap: float,
-    missing_beams: int,
-    max_range: float,
-) -> np.ndarray:
-    """:func:`measure_runs` on the scan without the echoes :func:`clean` leaves out."""
-    if min_echoes > 1:
-        dropped = clean(
-            ranges, hit, directions, full_circle, window, min_echoes, spike_gap, missing_beams
-        )
-        if len(dropped):
-            ranges, hit = ranges.copy(), hit.copy()
-            ranges[dropped] = max_range
-            hit[dropped] = False
-    return measure_runs(
-        ranges, hit, directions, first, step, last, full_circle, rx, ry, window, every,
-        missing_beams,
-    )  # fmt: skip
-
-
-@njit(cache=True, error_model="numpy")
 def measure_runs(  # pragma: no cover - compiled
     ranges: np.ndarray,
     hit: np.ndarray,
@@ -884,6 +851,109 @@ def measure_runs(  # pragma: no cover - compiled
     return found
 
 
+@njit(cache=True, error_model="numpy")
+def readings(  # pragma: no cover - compiled
+    ranges: np.ndarray,
+    hit: np.ndarray,
+    directions: np.ndarray,
+    first: float,
+    step: float,
+    last: float,
+    full_circle: bool,
+    rx: float,
+    ry: float,
+    window: float,
+    every: bool,
+    min_echoes: int,
+    spike_gap: float,
+    missing_beams: int,
+    max_range: float,
+    cos_yaw: float,
+    sin_yaw: float,
+    px: float,
+    py: float,
+) -> np.ndarray:
+    """Each obstacle's reading in the base frame ``F_M``, a row each.
+
+    :func:`measure_runs` on the scan without the echoes :func:`clean` leaves out, each row
+    ``(d, nx, ny, chi, n_points, alpha, side, tx, ty, qx, qy)``: the normal ``n`` turned from
+    the laser frame into ``F_M`` by the mount's yaw (``cos_yaw``, ``sin_yaw``); the tangent
+    ``tau``, the normal turned by +90 deg and reversed where that puts ``alpha = atan2(tau)``
+    outside ``[-pi/2, pi/2]`` (Remark 1), ``side`` -1 then, else +1; the closest point
+    ``Q = P - d n`` from the reference ``P = (px, py)`` in ``F_M`` (``(rx, ry)`` in the laser
+    frame).
+    """
+    if min_echoes > 1:  # the scan without the echoes that are no obstacle
+        dropped = clean(
+            ranges, hit, directions, full_circle, window, min_echoes, spike_gap, missing_beams
+        )
+        if len(dropped):
+            ranges, hit = ranges.copy(), hit.copy()
+            ranges[dropped] = max_range
+            hit[dropped] = False
+    found = measure_runs(
+        ranges, hit, directions, first, step, last, full_circle, rx, ry, window, every,
+        missing_beams,
+    )  # fmt: skip
+    rows = np.empty((len(found), 11))
+    for j in range(len(found)):
+        d, lx, ly = found[j, 0], found[j, 1], found[j, 2]
+        nx, ny = cos_yaw * lx - sin_yaw * ly, sin_yaw * lx + cos_yaw * ly
+        tx, ty, side = -ny, nx, 1.0
+        if abs(math.atan2(ty, tx)) > 0.5 * math.pi:
+            tx, ty, side = -tx, -ty, -1.0
+        rows[j, 0], rows[j, 1], rows[j, 2], rows[j, 3], rows[j, 4] = (
+            d, nx, ny, found[j, 3], found[j, 4]
+        )  # fmt: skip
+        rows[j, 5], rows[j, 6], rows[j, 7], rows[j, 8] = math.atan2(ty, tx), side, tx, ty
+        rows[j, 9], rows[j, 10] = px - d * nx, py - d * ny
+    return rows
+
+
+@njit(cache=True, error_model="numpy")
+def scan_readings(  # pragma: no cover - compiled
+    count: int,
+    circles: np.ndarray,
+    floor: np.ndarray,
+    x: float,
+    y: float,
+    yaw: float,
+    first: float,
+    step: float,
+    last: float,
+    full_circle: bool,
+    directions: np.ndarray,
+    min_range: float,
+    max_range: float,
+    noise: np.ndarray,
+    lost: np.ndarray,
+    dropout: float,
+    ghosts: np.ndarray,
+    spurious: float,
+    ghost_ranges: np.ndarray,
+    rx: float,
+    ry: float,
+    window: float,
+    every: bool,
+    min_echoes: int,
+    spike_gap: float,
+    missing_beams: int,
+    cos_yaw: float,
+    sin_yaw: float,
+    px: float,
+    py: float,
+) -> np.ndarray:
+    """:func:`scan` from the pose ``(x, y, yaw)``, then its :func:`readings`: one call a step."""
+    ranges, hit = scan(
+        count, circles, floor, x, y, yaw, first, step, full_circle, directions, min_range,
+        max_range, noise, lost, dropout, ghosts, spurious, ghost_ranges,
+    )  # fmt: skip
+    return readings(
+        ranges, hit, directions, first, step, last, full_circle, rx, ry, window, every,
+        min_echoes, spike_gap, missing_beams, max_range, cos_yaw, sin_yaw, px, py,
+    )  # fmt: skip
+
+
 def compile_all() -> None:
     """Compile (or load from the cache) every kernel for the types the sensors call it with.
 
@@ -900,9 +970,14 @@ def compile_all() -> None:
         count, circles, none, 0.0, 0.0, 0.0, first, step, True, directions, 0.02, 10.0,
         none, none, 0.0, none, 0.0, none,
     )  # fmt: skip
-    extract(
+    readings(
         ranges, hit, directions, first, step, float(angles[-1]), True, 0.0, 0.0, 0.25, True, 2,
-        0.05, 2, 10.0,
+        0.05, 2, 10.0, 1.0, 0.0, 0.0, 0.0,
+    )  # fmt: skip
+    scan_readings(
+        count, circles, none, 0.0, 0.0, 0.0, first, step, float(angles[-1]), True, directions,
+        0.02, 10.0, none, none, 0.0, none, 0.0, none, 0.0, 0.0, 0.25, False, 1, 0.05, 2, 1.0,
+        0.0, 0.0, 0.0,
     )  # fmt: skip
     clean(ranges, hit, directions, True, 0.25, 2, 0.05, 2)
     square = np.array([[-0.3, -0.3], [0.3, -0.3], [0.3, 0.3], [-0.3, 0.3]])

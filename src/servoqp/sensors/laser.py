@@ -272,6 +272,7 @@ class LaserScanner:
         self._directions = np.column_stack((np.cos(self.angles), np.sin(self.angles)))
         self._first = float(self.angles[0])
         self._step = float(self.angles[1] - self.angles[0]) if count > 1 else 2.0 * math.pi
+        self._last = float(self.angles[-1])
         self._rng = np.random.default_rng(seed)
         self._shapes_key: tuple[int, ...] | None = None
         self._shapes_held: tuple[Obstacle, ...] = ()
@@ -309,6 +310,52 @@ class LaserScanner:
         A circle's beams are only those of its sector, within ``asin(R / rho)`` of its centre's
         bearing; a polygon's are every beam.
         """
+        circles, floor, noise, lost, ghosts, ghost_ranges = self._inputs(x, y, yaw, obstacles)
+        ranges, hit = _kernels.scan(
+            len(self.angles), circles, floor, x, y, yaw, self._first, self._step,
+            self.full_circle, self._directions, self.min_range, self.max_range, noise, lost,
+            self.dropout, ghosts, self.spurious, ghost_ranges,
+        )  # fmt: skip
+        return LaserScan(
+            self.angles, ranges, hit, self.max_range, self.full_circle, self._directions
+        )
+
+    def readings(
+        self,
+        x: float,
+        y: float,
+        yaw: float,
+        obstacles: Sequence[Obstacle],
+        extractor: ObstacleExtractor,
+        reference: FloatArray,
+        every: bool,
+    ) -> FloatArray:
+        """``extractor.fits(self.cast(x, y, yaw, obstacles), reference, every)`` in one call.
+
+        The same draws and the same rows, row for row, without the scan's record between them
+        (the simulator's laser, each step).
+        """
+        circles, floor, noise, lost, ghosts, ghost_ranges = self._inputs(x, y, yaw, obstacles)
+        rx, ry, cos_yaw, sin_yaw = extractor.frames(reference)
+        px, py = reference.tolist()
+        return np.asarray(
+            _kernels.scan_readings(
+                len(self.angles), circles, floor, x, y, yaw, self._first, self._step,
+                self._last, self.full_circle, self._directions, self.min_range, self.max_range,
+                noise, lost, self.dropout, ghosts, self.spurious, ghost_ranges, rx, ry,
+                extractor.window, every, extractor.min_echoes, SPIKE_GAP, MISSING_BEAMS,
+                cos_yaw, sin_yaw, px, py,
+            )
+        )  # fmt: skip
+
+    def _inputs(
+        self, x: float, y: float, yaw: float, obstacles: Sequence[Obstacle]
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """The casting's circles, the polygons' ranges (or none) and the scan's random draws.
+
+        The draws, in this order, each one per beam or none: the noise, the lost echoes, the
+        spurious echoes and their ranges.
+        """
         circles, edges = self._shapes(obstacles)
         floor = _NO_DRAWS
         if edges is not None:  # every polygon's edges in one pass
@@ -320,14 +367,7 @@ class LaserScanner:
         lost = rng.random(count) if self.dropout > 0.0 else none  # echoes lost
         ghosts = rng.random(count) if self.spurious > 0.0 else none  # echoes from nothing
         ghost_ranges = rng.uniform(self.min_range, self.max_range, count) if len(ghosts) else none
-        ranges, hit = _kernels.scan(
-            count, circles, floor, x, y, yaw, self._first, self._step, self.full_circle,
-            self._directions, self.min_range, self.max_range, noise, lost, self.dropout, ghosts,
-            self.spurious, ghost_ranges,
-        )  # fmt: skip
-        return LaserScan(
-            self.angles, ranges, hit, self.max_range, self.full_circle, self._directions
-        )
+        return circles, floor, noise, lost, ghosts, ghost_ranges
 
 
 class _ObstacleFields(NamedTuple):
@@ -448,18 +488,22 @@ class ObstacleExtractor:
         """``(k, 2)`` echoes of ``scan`` in ``F_M``, m, in beam order."""
         return np.asarray(scan.points() @ self._rotation.T + self._translation)
 
-    def _laser_reference(self, reference: FloatArray) -> tuple[float, float]:
-        """The reference point in the laser frame (cached per point)."""
+    def frames(self, reference: FloatArray) -> tuple[float, float, float, float]:
+        """``P`` (in ``F_M``) in the laser frame, and the mount's ``cos`` and ``sin`` of its yaw.
+
+        ``P`` in the laser frame is kept per point.
+        """
         key = (float(reference[0]), float(reference[1]))
         laser_ref = self._laser_references.get(key)
         if laser_ref is None:
             rx, ry = (self._rotation.T @ (reference - self._translation)).tolist()
             laser_ref = self._laser_references[key] = (rx, ry)
-        return laser_ref
+        return laser_ref[0], laser_ref[1], self._cos_yaw, self._sin_yaw
 
     def fits(self, scan: LaserScan, reference: FloatArray, every: bool) -> FloatArray:
-        """Each obstacle's ``(d, nx, ny, chi, n_points)``, the normal in the laser frame.
+        """Each obstacle's reading in ``F_M``: :class:`ObstacleMeasurement`'s fields in a row.
 
+        A row is ``(d, nx, ny, chi, n_points, alpha, side, tx, ty, qx, qy)`` (:meth:`measurement`).
         ``every``: one row per obstacle of the scan, in beam order; else one row for the closest
         (none without an echo). ``reference`` is ``P`` in ``F_M``, already checked. The scan
         is first cleaned (:meth:`clean`). Each obstacle's closest point ``Q`` is found about its
@@ -470,15 +514,19 @@ class ObstacleExtractor:
         nearest echo decides (no curvature). Obstacles are the runs of consecutive echoes: at
         most :data:`MISSING_BEAMS` beams without an echo inside one, and its echoes at most
         ``2 window`` apart (on a full-circle scan the last and first beams are neighbours).
+        The normal ``n`` points from ``Q`` towards ``P``; the tangent ``tau`` is ``n`` turned by
+        +90 deg, reversed (``side`` -1) where Remark 1's ``alpha`` in ``[-pi/2, pi/2]`` needs it.
         """
-        rx, ry = self._laser_reference(reference)
+        rx, ry, cos_yaw, sin_yaw = self.frames(reference)
+        px, py = reference.tolist()
         angles = scan.angles
         step = float(angles[1] - angles[0]) if len(angles) > 1 else 0.0
         return np.asarray(
-            _kernels.extract(
+            _kernels.readings(
                 scan.ranges, scan.hit, scan.directions, float(angles[0]), step,
                 float(angles[-1]), scan.full_circle, rx, ry, self.window, every,
-                self.min_echoes, SPIKE_GAP, MISSING_BEAMS, scan.max_range,
+                self.min_echoes, SPIKE_GAP, MISSING_BEAMS, scan.max_range, cos_yaw, sin_yaw,
+                px, py,
             )
         )  # fmt: skip
 
@@ -490,26 +538,12 @@ class ObstacleExtractor:
         ``in_frame``: ``J_P``, the planar velocity of ``P`` over the robot's inputs in the
         laser's axes, for the measurement's ``J_d = n^T J_P``.
         """
-        d, nx, ny, chi, n_points = row.tolist()
-        c, s = self._cos_yaw, self._sin_yaw
-        nx, ny = c * nx - s * ny, s * nx + c * ny  # into F_M
-        tx, ty = -ny, nx  # tau: the normal turned by +90 deg (obstacle on its left)
-        side = 1
-        if abs(math.atan2(ty, tx)) > 0.5 * math.pi:  # Remark 1: alpha in [-pi/2, pi/2]
-            tx, ty, side = -tx, -ty, -1
+        d, nx, ny, chi, n_points, alpha, side, tx, ty, qx, qy = row.tolist()
         normal = np.array([nx, ny])
         return ObstacleMeasurement(
-            d=d,
-            alpha=math.atan2(ty, tx),
-            chi=chi,
-            side=side,
-            closest_point=np.array([reference[0] - d * nx, reference[1] - d * ny]),
-            normal=normal,
-            tangent=np.array([tx, ty]),
-            reference_point=reference,
-            n_points=int(n_points),
-            jacobian=None if in_frame is None else normal @ in_frame,
-        )
+            d, alpha, chi, int(side), np.array([qx, qy]), normal, np.array([tx, ty]), reference,
+            int(n_points), None if in_frame is None else normal @ in_frame,
+        )  # fmt: skip
 
     def measure(
         self, scan: LaserScan, reference_point: VectorLike = (0.0, 0.0)

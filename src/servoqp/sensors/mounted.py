@@ -73,6 +73,8 @@ class MountedLaser:
         robot.frame_id(frame)  # the frame exists (a "did you mean" otherwise)
         self.scanner = scanner
         self.mount = as_vector(mount, 3, "laser mount (x, y, yaw)", error=SensorConfigError)
+        self._at_frame = not self.mount.any()
+        """The scanner is its frame (no offset, no yaw)."""
         self.extractor = ObstacleExtractor(
             laser_mount=self.mount, window=window, min_echoes=min_echoes
         )
@@ -107,9 +109,9 @@ class MountedLaser:
 
     def _scanner_pose(self, x: float, y: float, yaw: float) -> tuple[float, float, float]:
         """The scanner's planar pose in the world, from its frame's ``(x, y, yaw)``."""
-        lx, ly, lyaw = self.mount.tolist()
-        if lx == 0.0 and ly == 0.0 and lyaw == 0.0:
+        if self._at_frame:
             return x, y, yaw
+        lx, ly, lyaw = self.mount.tolist()
         c, s = math.cos(yaw), math.sin(yaw)
         return x + c * lx - s * ly, y + s * lx + c * ly, yaw + lyaw
 
@@ -131,13 +133,11 @@ class MountedLaser:
             reach: With ``every``: only the obstacles nearer than this, m, and the closest
                 (the farthest any task or constraint of the controller reads).
         """
-        scan = self.scanner.cast(
-            *self._scanner_pose(*self.robot.planar_pose(q, self.frame)), obstacles
-        )
         point = self.references[self.reference_name(reference)]
-        rows = self.extractor.fits(scan, point, every)
+        x, y, yaw = self._scanner_pose(*self.robot.planar_pose(q, self.frame))
+        rows = self.scanner.readings(x, y, yaw, obstacles, self.extractor, point, every)
         if not len(rows):
-            return NoObstacle(scan.max_range), ()
+            return NoObstacle(self.scanner.max_range), ()
         in_frame = (
             self.robot.planar_point_jacobian(q, self.frame, point) if self.jacobians else None
         )
