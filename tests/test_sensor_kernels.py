@@ -28,6 +28,23 @@ def test_pairwise_sum_is_numpys_to_the_last_bit(n):
     assert kernels.pairwise_sum(values) == np.add.reduce(values)
 
 
+def test_the_obstacles_within_reach_are_pythons_nearest_first():
+    """The rows nearer than the reach and the nearest (numpy's ``argmin``), in Python's stable
+    ``sorted`` by ``d``: what the laser's every-obstacle measurement keeps, ties included."""
+    rng = np.random.default_rng(60)
+    for _ in range(2000):
+        n = int(rng.integers(0, 8))
+        rows = np.column_stack((rng.choice([0.5, 0.7, 1.0, 1.5, 3.0], n), rng.normal(size=(n, 2))))
+        reach = float(rng.choice([0.4, 0.8, 2.0, math.inf]))
+        expected = rows
+        if n:
+            near = rows[:, 0] < reach
+            near[int(np.argmin(rows[:, 0]))] = True
+            expected = rows[near]
+        expected = np.array(sorted(expected.tolist(), key=lambda row: row[0])).reshape(-1, 3)
+        assert np.array_equal(kernels.nearest_first(rows, reach), expected)
+
+
 def test_closed_form_smallest_eigenvector_matches_eigh():
     rng = np.random.default_rng(40)
     for _ in range(500):

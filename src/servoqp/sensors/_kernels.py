@@ -911,6 +911,32 @@ def readings(  # pragma: no cover - compiled
 
 
 @njit(cache=True, error_model="numpy")
+def nearest_first(rows: np.ndarray, reach: float) -> np.ndarray:  # pragma: no cover - compiled
+    """The rows of :func:`readings` nearer than ``reach`` and the nearest, by ``d`` (stable).
+
+    The nearest is numpy's ``argmin`` (the first of equals); the order is Python's ``sorted``
+    by ``d``: rows of equal ``d`` keep theirs.
+    """
+    n = len(rows)
+    keep = np.empty(n, dtype=np.bool_)
+    nearest = 0
+    for j in range(n):
+        keep[j] = rows[j, 0] < reach
+        if rows[j, 0] < rows[nearest, 0]:
+            nearest = j
+    if n:
+        keep[nearest] = True
+    order = np.flatnonzero(keep)
+    for i in range(1, len(order)):  # insertion: stable
+        k, j = order[i], i - 1
+        while j >= 0 and rows[order[j], 0] > rows[k, 0]:
+            order[j + 1] = order[j]
+            j -= 1
+        order[j + 1] = k
+    return rows[order]
+
+
+@njit(cache=True, error_model="numpy")
 def scan_readings(  # pragma: no cover - compiled
     count: int,
     circles: np.ndarray,
@@ -942,16 +968,22 @@ def scan_readings(  # pragma: no cover - compiled
     sin_yaw: float,
     px: float,
     py: float,
+    reach: float,
 ) -> np.ndarray:
-    """:func:`scan` from the pose ``(x, y, yaw)``, then its :func:`readings`: one call a step."""
+    """:func:`scan` from the pose ``(x, y, yaw)``, then its :func:`readings`: one call a step.
+
+    ``every``: the obstacles nearer than ``reach`` and the nearest, nearest first
+    (:func:`nearest_first`).
+    """
     ranges, hit = scan(
         count, circles, floor, x, y, yaw, first, step, full_circle, directions, min_range,
         max_range, noise, lost, dropout, ghosts, spurious, ghost_ranges,
     )  # fmt: skip
-    return readings(
+    rows = readings(
         ranges, hit, directions, first, step, last, full_circle, rx, ry, window, every,
         min_echoes, spike_gap, missing_beams, max_range, cos_yaw, sin_yaw, px, py,
     )  # fmt: skip
+    return nearest_first(rows, reach) if every else rows
 
 
 def compile_all() -> None:
@@ -977,7 +1009,7 @@ def compile_all() -> None:
     scan_readings(
         count, circles, none, 0.0, 0.0, 0.0, first, step, float(angles[-1]), True, directions,
         0.02, 10.0, none, none, 0.0, none, 0.0, none, 0.0, 0.0, 0.25, False, 1, 0.05, 2, 1.0,
-        0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, math.inf,
     )  # fmt: skip
     clean(ranges, hit, directions, True, 0.25, 2, 0.05, 2)
     square = np.array([[-0.3, -0.3], [0.3, -0.3], [0.3, 0.3], [-0.3, 0.3]])

@@ -329,11 +329,13 @@ class LaserScanner:
         extractor: ObstacleExtractor,
         reference: FloatArray,
         every: bool,
+        reach: float = math.inf,
     ) -> FloatArray:
         """``extractor.fits(self.cast(x, y, yaw, obstacles), reference, every)`` in one call.
 
-        The same draws and the same rows, row for row, without the scan's record between them
-        (the simulator's laser, each step).
+        The same draws and the same rows, without the scan's record between them (the
+        simulator's laser, each step); with ``every``, only the obstacles nearer than ``reach``
+        and the nearest, nearest first (by ``d``; rows of equal ``d`` in beam order).
         """
         circles, floor, noise, lost, ghosts, ghost_ranges = self._inputs(x, y, yaw, obstacles)
         rx, ry, cos_yaw, sin_yaw = extractor.frames(reference)
@@ -344,7 +346,7 @@ class LaserScanner:
                 self._last, self.full_circle, self._directions, self.min_range, self.max_range,
                 noise, lost, self.dropout, ghosts, self.spurious, ghost_ranges, rx, ry,
                 extractor.window, every, extractor.min_echoes, SPIKE_GAP, MISSING_BEAMS,
-                cos_yaw, sin_yaw, px, py,
+                cos_yaw, sin_yaw, px, py, reach,
             )
         )  # fmt: skip
 

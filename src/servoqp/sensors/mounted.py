@@ -16,8 +16,6 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-import numpy as np
-
 from servoqp._validation import FloatArray, as_vector
 from servoqp.exceptions import SensorConfigError
 from servoqp.sensors.laser import (
@@ -135,7 +133,7 @@ class MountedLaser:
         """
         point = self.references[self.reference_name(reference)]
         x, y, yaw = self._scanner_pose(*self.robot.planar_pose(q, self.frame))
-        rows = self.scanner.readings(x, y, yaw, obstacles, self.extractor, point, every)
+        rows = self.scanner.readings(x, y, yaw, obstacles, self.extractor, point, every, reach)
         if not len(rows):
             return NoObstacle(self.scanner.max_range), ()
         in_frame = (
@@ -143,11 +141,6 @@ class MountedLaser:
         )
         if not every:
             return self.extractor.measurement(rows[0], point, in_frame), ()
-        if reach < math.inf and len(rows) > 1:  # no record of an obstacle no one reads
-            near = rows[:, 0] < reach
-            near[int(np.argmin(rows[:, 0]))] = True
-            rows = rows[near]
-        found = sorted(
-            (self.extractor.measurement(row, point, in_frame) for row in rows), key=lambda m: m.d
-        )
+        # no record of an obstacle no one reads: the rows within reach, nearest first
+        found = [self.extractor.measurement(row, point, in_frame) for row in rows]
         return found[0], tuple(found)
