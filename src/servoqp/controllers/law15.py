@@ -20,7 +20,7 @@ from servoqp._validation import FloatArray, contiguous
 from servoqp.blending import Smoothstep
 from servoqp.config.schema import Law15Config
 from servoqp.controllers import _kernels
-from servoqp.controllers.base import Command, blend_phase
+from servoqp.controllers.base import Command, Diagnostics, blend_phase
 from servoqp.exceptions import ControlError
 from servoqp.robot import PaperShape
 from servoqp.sensors.laser import ObstacleMeasurement, ObstacleReading
@@ -29,6 +29,9 @@ from servoqp.sensors.visual import InteractionModel
 
 J_Q5 = np.array([0.0, 0.0, 0.0, 1.0])
 """``J_q5`` of eq. (11)."""
+
+_LOGGED = ("mu", "e_av", "det_JT")
+_INDEX = Diagnostics.index_of(_LOGGED)
 
 
 class Law15Terms(NamedTuple):
@@ -147,7 +150,7 @@ class MixedTaskController:
 
     name = "law15"
     distance_reference: DistanceReference = "O0"
-    logged: tuple[str, ...] = ("mu", "e_av", "det_JT")
+    logged: tuple[str, ...] = _LOGGED
 
     def __init__(
         self,
@@ -182,12 +185,6 @@ class MixedTaskController:
     def step(self, measurements: Measurements) -> Command:
         """Law (15): ``qdot = -lambda J_T^{-1} e'``."""
         terms = self.terms(measurements)
-        return Command(
-            qdot=terms.qdot,
-            phase=blend_phase(terms.mu),
-            diagnostics={
-                "mu": terms.mu,
-                "e_av": terms.e_av_last if terms.mu > 0 else math.nan,
-                "det_JT": terms.det_JT,
-            },
-        )
+        mu = terms.mu
+        logged = [mu, terms.e_av_last if mu > 0 else math.nan, terms.det_JT]  # as `logged`
+        return Command(terms.qdot, blend_phase(mu), Diagnostics(self.logged, logged, _INDEX))

@@ -74,17 +74,19 @@ class Bounds:
     """
 
     limits: FloatArray = field(default_factory=lambda: np.full(4, math.inf))
+    _lower: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         limits = np.asarray(self.limits, dtype=np.float64).reshape(-1)
         if np.any(np.isnan(limits)) or np.any(limits <= 0.0):
             raise ConfigError(f"velocity bounds must be > 0 (or inf), got {limits.tolist()}.")
         object.__setattr__(self, "limits", limits)
+        object.__setattr__(self, "_lower", -limits)
 
     def saturate(self, qdot: FloatArray, mode: Saturation) -> FloatArray:
         """The command each actuator can execute."""
         if mode == "clip":
-            return np.minimum(np.maximum(qdot, -self.limits), self.limits)
+            return np.minimum(np.maximum(qdot, self._lower), self.limits)
         ratio = float(np.max(np.abs(qdot) / self.limits))
         return qdot / ratio if ratio > 1.0 else qdot
 
