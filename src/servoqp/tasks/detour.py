@@ -188,7 +188,7 @@ class DetourTask(Task):
         """
         m = context.sensed
         depths = np.asarray(m.depths, dtype=np.float64)
-        if len(depths) == 0 or not np.all(np.isfinite(depths)):
+        if len(depths) == 0 or not all(map(math.isfinite, depths.tolist())):
             return None
         s = np.asarray(m.s, dtype=np.float64).reshape(-1, 2)
         centre = np.array(
@@ -284,11 +284,11 @@ class DetourTask(Task):
             self.side, self.active, self._left, self._last = 0, False, None, None
             return TaskValue.inactive(2, nu)
         closest = seen[0]
-        pose = context.robot.planar_pose(context.q, self.laser_frame)
-        g = self.target_direction(context, closest.reference_point, pose)
         reach = self.d_release if self.active else self.d_engage
         near = [o for o in seen if o.d < reach]
-        if g is None or not near:
+        pose = context.robot.planar_pose(context.q, self.laser_frame)
+        g = self.target_direction(context, closest.reference_point, pose) if near else None
+        if g is None:  # nothing near, or no target to go round towards
             self.active, self._last = False, None
             return TaskValue.inactive(2, nu)
         facing = [float(o.normal @ g) for o in near]
