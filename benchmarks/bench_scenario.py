@@ -84,7 +84,8 @@ def floor_run(scenario: Any) -> tuple[float, Any]:
     upper, lower = p.bounds.limits, -p.bounds.limits
     row = np.empty(len(sim.columns))
     q = robot.prepare(np.array(scenario.q0, dtype=np.float64))
-    rest = (math.nan,) * (len(row) - (1 + len(q) + 2 * 4 + 5 + 3 * len(camera.points)))
+    points = len(camera.points)
+    rest = (math.nan,) * (len(row) - (1 + len(q) + 2 * 4 + 5 + 3 * points))
     start = time.perf_counter()
     for k in range(p.steps):
         pin.computeJointJacobians(model, data, q)
@@ -97,9 +98,11 @@ def floor_run(scenario: Any) -> tuple[float, Any]:
             none, 0.0, none, 0.0, none, rx, ry, extractor.window, False, extractor.min_echoes,
             SPIKE_GAP, MISSING_BEAMS, cos_yaw, sin_yaw, px, py, math.inf,
         )  # fmt: skip
-        features, depths, _, _ = sensor_kernels.project(
-            data.oMf[camera_frame].homogeneous, camera.points, camera.intrinsics.bounds, 1e-9
-        )
+        features, depths = np.empty(2 * points), np.empty(points)
+        sensor_kernels.project(
+            data.oMf[camera_frame].homogeneous, camera.points, camera.intrinsics.bounds, 1e-9,
+            features, depths, np.empty(points, dtype=np.bool_),
+        )  # fmt: skip
         CLJ = CL @ take(q)
         e = C @ (features - s_star)
         J_d, J_mu, J_T, e_prime, qdot = (np.empty(4), np.empty(4), np.empty((4, 4)),

@@ -337,9 +337,18 @@ def box_clearances(  # pragma: no cover - compiled
 
 @njit(cache=True, error_model="numpy")
 def project(  # pragma: no cover - compiled
-    pose: np.ndarray, points: np.ndarray, bounds: np.ndarray, min_depth: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    pose: np.ndarray,
+    points: np.ndarray,
+    bounds: np.ndarray,
+    min_depth: float,
+    s: np.ndarray,
+    depths: np.ndarray,
+    in_image: np.ndarray,
+) -> bool:
     """The points' normalised coordinates ``s`` (2n,), depths, and which are in the image.
+
+    Written into the caller's ``s``, ``depths`` and ``in_image`` (a compiled function that
+    returns a new array pays more for handing it to Python than these loops cost).
 
     ``p_c = R^T (p - t)`` for the camera pose ``(R, t)`` (the matrix product's fused
     multiply-adds, in order), ``s = (X / Z, Y / Z)``; a point is in the image when in front
@@ -347,9 +356,6 @@ def project(  # pragma: no cover - compiled
     point lies within ``min_depth`` of the focal plane (no image).
     """
     n = len(points)
-    s = np.empty(2 * n)
-    depths = np.empty(n)
-    in_image = np.empty(n, dtype=np.bool_)
     flat = False
     for i in range(n):
         wx, wy, wz = (
@@ -370,7 +376,7 @@ def project(  # pragma: no cover - compiled
         in_image[i] = (
             c[2] > 0.0 and bounds[0] <= x and bounds[1] >= x and bounds[2] <= y and bounds[3] >= y
         )
-    return s, depths, in_image, flat
+    return flat
 
 
 @njit(
@@ -1018,7 +1024,10 @@ def compile_all() -> None:
     circle_clearances(0.0, 0.0, 0.0, circles, square, edges, np.einsum("ij,ij->i", edges, edges))
     box_clearances(0.0, 0.0, 0.0, circles, np.array([-0.3, 0.3, -0.3, 0.3]))
     pose = np.eye(4)
-    project(pose, np.array([[0.0, 0.0, 1.0]]), np.array([-1.0, 1.0, -1.0, 1.0]), 1e-9)
+    project(
+        pose, np.array([[0.0, 0.0, 1.0]]), np.array([-1.0, 1.0, -1.0, 1.0]), 1e-9, np.empty(2),
+        np.empty(1), np.empty(1, dtype=np.bool_),
+    )  # fmt: skip
     fit_local(np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.0, 0.0]), 1.0, -1.0)
     smallest_eigenvector(2.0, 0.0, 0.0, 1.0, 0.0, 3.0)
     pairwise_sum(np.ones(3))

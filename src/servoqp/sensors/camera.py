@@ -216,8 +216,10 @@ class Camera:
         """
         pose = np.asarray(T_world_camera, dtype=np.float64)
         points = np.asarray(points_world, dtype=np.float64)
-        s, depths, in_image, flat = _kernels.project(
-            pose, points, self.intrinsics.bounds, _MIN_DEPTH
+        n = len(points)
+        s, depths, in_image = np.empty(2 * n), np.empty(n), np.empty(n, dtype=np.bool_)
+        flat = _kernels.project(
+            pose, points, self.intrinsics.bounds, _MIN_DEPTH, s, depths, in_image
         )
         if flat:
             raise SensorConfigError(
