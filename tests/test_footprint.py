@@ -118,6 +118,33 @@ def test_least_clearance_is_the_polygon_distance():
             assert least == pytest.approx(min(expected, polygon), abs=1e-12)
 
 
+def test_the_least_clearance_of_circles_is_pythons_min_of_each_to_the_last_bit():
+    """One compiled call for the least: Python's ``min`` of every circle's clearance (each as
+    the rectangle's pass or the outline's product gives it), a circle repeated among them."""
+    from servoqp.sensors import _kernels
+
+    corners = collision_footprint(PIONEER, ()) + [0.0, 0.0]
+    octagon = np.array([[math.cos(a), math.sin(a)] for a in np.arange(8) * math.pi / 4]) * 0.3
+    rng = np.random.default_rng(9)
+    octagon_outline = Footprint(octagon)
+    for footprint in (Footprint.rectangle(-0.3, 0.14, 0.19), Footprint(corners), octagon_outline):
+        for _ in range(500):
+            x, y, theta = rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-4, 4)
+            circles = [Circle(rng.uniform(-1.2, 1.2, 2), rng.uniform(0.01, 0.4))
+                       for _ in range(int(rng.integers(2, 6)))]  # fmt: skip
+            circles.append(Circle(circles[0].center.copy(), circles[0].radius))
+            if footprint is not octagon_outline:  # rectangles: each circle's own clearance
+                each = [footprint.clearance(x, y, theta, o) for o in circles]
+            else:  # another outline: the circles' clearances in one product
+                v = footprint.vertices
+                edges = np.roll(v, -1, axis=0) - v
+                each = _kernels.circle_clearances(
+                    x, y, theta, np.array([(*o.center, o.radius) for o in circles]), v, edges,
+                    np.einsum("ij,ij->i", edges, edges),
+                ).tolist()  # fmt: skip
+            assert footprint.least_clearance(x, y, theta, circles) == min(each)
+
+
 def box_clearance(box, x, y, theta, circle):
     """A circle's clearance to an axis-aligned box at a pose, in plain Python floats."""
     c, s = math.cos(theta), math.sin(theta)

@@ -336,6 +336,33 @@ def box_clearances(  # pragma: no cover - compiled
 
 
 @njit(cache=True, error_model="numpy")
+def least_clearance(  # pragma: no cover - compiled
+    x: float,
+    y: float,
+    theta: float,
+    circles: np.ndarray,
+    box: np.ndarray,
+    boxed: bool,
+    vertices: np.ndarray,
+    edges: np.ndarray,
+    edge_norms: np.ndarray,
+) -> float:
+    """The least of :func:`box_clearances` (``boxed``) or :func:`circle_clearances`.
+
+    Python's ``min`` of them: the first of equal values (one float handed back, not an array).
+    """
+    if boxed:
+        values = box_clearances(x, y, theta, circles, box)
+    else:
+        values = circle_clearances(x, y, theta, circles, vertices, edges, edge_norms)
+    least: float = values[0]
+    for i in range(1, len(values)):
+        if values[i] < least:
+            least = values[i]
+    return least
+
+
+@njit(cache=True, error_model="numpy")
 def project(  # pragma: no cover - compiled
     pose: np.ndarray,
     points: np.ndarray,
@@ -1023,6 +1050,11 @@ def compile_all() -> None:
     cast_segments(square, edges, 1.0, 0.0, directions)
     circle_clearances(0.0, 0.0, 0.0, circles, square, edges, np.einsum("ij,ij->i", edges, edges))
     box_clearances(0.0, 0.0, 0.0, circles, np.array([-0.3, 0.3, -0.3, 0.3]))
+    for boxed in (True, False):
+        least_clearance(
+            0.0, 0.0, 0.0, circles, np.array([-0.3, 0.3, -0.3, 0.3]), boxed, square, edges,
+            np.einsum("ij,ij->i", edges, edges),
+        )  # fmt: skip
     pose = np.eye(4)
     project(
         pose, np.array([[0.0, 0.0, 1.0]]), np.array([-1.0, 1.0, -1.0, 1.0]), 1e-9, np.empty(2),

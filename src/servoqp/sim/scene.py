@@ -101,8 +101,8 @@ class Footprint:
     _box_array: FloatArray = field(init=False, repr=False, compare=False)
     _edges: FloatArray = field(init=False, repr=False, compare=False)
     _edge_norms: FloatArray = field(init=False, repr=False, compare=False)
-    _circle_rows: dict[tuple[int, ...], tuple[tuple[Circle, ...], FloatArray]] = field(
-        init=False, repr=False, compare=False, default_factory=dict
+    _circle_rows: dict[tuple[int, ...], tuple[tuple[Obstacle, ...], list[Circle], FloatArray]] = (
+        field(init=False, repr=False, compare=False, default_factory=dict)
     )
 
     def __post_init__(self) -> None:
@@ -148,27 +148,37 @@ class Footprint:
         The circles in one compiled pass: for a rectangle, each as :meth:`clearance` computes
         it; for another outline, two or more as one matrix product (one as :meth:`clearance`).
         """
-        circles = [o for o in obstacles if isinstance(o, Circle)]
+        circles, rows = self._circles(obstacles)
         if not circles or (self._box is None and len(circles) < 2):
             return min(self.clearance(x, y, theta, o) for o in obstacles)
-        values: list[float] = self._circle_clearances(x, y, theta, circles).tolist()
-        if len(circles) == len(obstacles):
-            return min(values)
+        if len(circles) == len(obstacles):  # one compiled call, the least handed back
+            return float(
+                _kernels.least_clearance(
+                    x, y, theta, rows, self._box_array, self._box is not None, self.vertices,
+                    self._edges, self._edge_norms,
+                )
+            )  # fmt: skip
+        values: list[float] = self._circle_clearances(x, y, theta, rows).tolist()
         each = iter(values)  # the obstacles' order: Python's min keeps the first of equals
         return min(next(each) if isinstance(o, Circle) else self.clearance(x, y, theta, o)
                    for o in obstacles)  # fmt: skip
 
-    def _circle_clearances(
-        self, x: float, y: float, theta: float, circles: list[Circle]
-    ) -> FloatArray:
-        """Each circle's distance to the outline: its centre in ``F_M`` against the outline."""
-        key = tuple(map(id, circles))
+    def _circles(self, obstacles: Sequence[Obstacle]) -> tuple[list[Circle], FloatArray]:
+        """The circles among ``obstacles`` and their rows ``(cx, cy, radius)``, kept per list.
+
+        (The obstacles held with their rows: their ids stay theirs.)
+        """
+        key = tuple(map(id, obstacles))
         held = self._circle_rows.get(key)
-        if held is None:  # (the circles held with their rows: their ids stay theirs)
+        if held is None:
+            circles = [o for o in obstacles if isinstance(o, Circle)]
             rows = np.array([(*o.center.tolist(), o.radius) for o in circles]).reshape(-1, 3)
             self._circle_rows.clear()  # one list of obstacles at a time
-            held = self._circle_rows[key] = (tuple(circles), rows)
-        rows = held[1]
+            held = self._circle_rows[key] = (tuple(obstacles), circles, rows)
+        return held[1], held[2]
+
+    def _circle_clearances(self, x: float, y: float, theta: float, rows: FloatArray) -> FloatArray:
+        """Each circle's distance to the outline: its centre in ``F_M`` against the outline."""
         if self._box is not None:
             return np.asarray(_kernels.box_clearances(x, y, theta, rows, self._box_array))
         return np.asarray(
@@ -185,7 +195,7 @@ class Footprint:
         :func:`servoqp.sensors._kernels.box_clearances` and ``circle_clearances``).
         """
         if isinstance(obstacle, Circle):
-            return float(self._circle_clearances(x, y, theta, [obstacle])[0])
+            return float(self._circle_clearances(x, y, theta, self._circles([obstacle])[1])[0])
         corners = self.in_world(x, y, theta)
         outline = ConvexPolygon(corners)
         if not _separated(corners, obstacle.vertices):
