@@ -118,21 +118,17 @@ def law15_terms(
     e_vs_last = q5 - math.radians(params.q5_star_deg)
     J_d, J_mu = np.empty(4), np.empty(4)
     J_T, e_prime, qdot = np.empty((4, 4)), np.empty(4), np.empty(4)
-    if isinstance(obstacle, ObstacleMeasurement):  # J_d: eq. (13)'s closed form, or the given
-        given = obstacle.jacobian
-        if given is not None:
-            J_d[:] = given
+    seen = isinstance(obstacle, ObstacleMeasurement)
+    given, alpha, side, px, py, d = None, 0.0, 0.0, 0.0, 0.0, math.inf
+    if isinstance(obstacle, ObstacleMeasurement):  # (seen, said so for the type checker)
+        given, alpha, side, d = obstacle.jacobian, obstacle.alpha, float(obstacle.side), obstacle.d
         px, py = obstacle.reference_point.tolist()
-        det_JT, mu, e_av_last = _kernels.law15(
-            contiguous(CLJ), contiguous(e), e_vs_last, True, given is None, obstacle.alpha,
-            float(obstacle.side), px, py, obstacle.d, params.d0, mu_of_d.d_start, mu_of_d.d_end,
-            params.lam, J_d, J_mu, J_T, e_prime, qdot,
-        )  # fmt: skip
-    else:
-        det_JT, mu, e_av_last = _kernels.law15(
-            contiguous(CLJ), contiguous(e), e_vs_last, False, True, 0.0, 0.0, 0.0, 0.0, math.inf,
-            params.d0, mu_of_d.d_start, mu_of_d.d_end, params.lam, J_d, J_mu, J_T, e_prime, qdot,
-        )  # fmt: skip
+        if given is not None:  # J_d as the laser gave it; else eq. (13)'s closed form
+            J_d[:] = given
+    det_JT, mu, e_av_last = _kernels.law15(
+        contiguous(CLJ), contiguous(e), e_vs_last, seen, given is None, alpha, side, px, py, d,
+        params.d0, mu_of_d.d_start, mu_of_d.d_end, params.lam, J_d, J_mu, J_T, e_prime, qdot,
+    )  # fmt: skip
     if math.isnan(det_JT):
         raise ControlError(f"law (15): J_T is singular (mu = {mu:.3f}).")
     return Law15Terms(e, CLJ, e_vs_last, e_av_last, J_d, J_mu, mu, e_prime, J_T, det_JT, qdot)

@@ -336,7 +336,7 @@ def box_clearances(  # pragma: no cover - compiled
 
 
 @njit(cache=True, error_model="numpy")
-def least_clearance(  # pragma: no cover - compiled
+def clearances(  # pragma: no cover - compiled
     x: float,
     y: float,
     theta: float,
@@ -346,17 +346,21 @@ def least_clearance(  # pragma: no cover - compiled
     vertices: np.ndarray,
     edges: np.ndarray,
     edge_norms: np.ndarray,
+    out: np.ndarray,
 ) -> float:
-    """The least of :func:`box_clearances` (``boxed``) or :func:`circle_clearances`.
+    """Each circle's clearance to the outline into ``out``; returns the least of them.
 
-    Python's ``min`` of them: the first of equal values (one float handed back, not an array).
+    :func:`box_clearances` where the outline is the rectangle ``box`` (``boxed``), else
+    :func:`circle_clearances`. The least is Python's ``min`` of them (the first of equal
+    values): one float handed back, the values in the caller's array.
     """
     if boxed:
         values = box_clearances(x, y, theta, circles, box)
     else:
         values = circle_clearances(x, y, theta, circles, vertices, edges, edge_norms)
     least: float = values[0]
-    for i in range(1, len(values)):
+    for i in range(len(values)):
+        out[i] = values[i]
         if values[i] < least:
             least = values[i]
     return least
@@ -838,53 +842,6 @@ def measure_at(  # pragma: no cover - compiled
 
 
 @njit(cache=True, error_model="numpy")
-def measure_runs(  # pragma: no cover - compiled
-    ranges: np.ndarray,
-    hit: np.ndarray,
-    directions: np.ndarray,
-    first: float,
-    step: float,
-    last: float,
-    full_circle: bool,
-    rx: float,
-    ry: float,
-    window: float,
-    every: bool,
-    missing_beams: int,
-) -> np.ndarray:
-    """Each obstacle's ``(distance, nx, ny, curvature, n_points)``, one row per obstacle.
-
-    ``every``: one obstacle per run of :func:`runs` (so no fit straddles two obstacles), in the
-    runs' order; else the one whose echo is the nearest to the reference (one row). The echo
-    nearest to ``P``: ``|r u - P|^2 = r (r - 2 u . P) + |P|^2``.
-    """
-    beams = np.flatnonzero(hit)
-    n = len(beams)
-    square = np.empty(n)
-    for i in range(n):  # u . P as numpy's matrix-vector product rounds it (one beam: a dot)
-        b = beams[i]
-        r = ranges[b]
-        ux, uy = directions[b, 0], directions[b, 1]
-        along = ux * rx + uy * ry if n == 1 else fma(ux, rx, uy * ry)
-        square[i] = r * (r - 2.0 * along)
-    if every:
-        order, bounds = runs(ranges, directions, beams, full_circle, window, missing_beams)
-    else:
-        order, bounds = np.arange(n), np.array([0, n])
-    found = np.empty((len(bounds) - 1 if n else 0, 5))
-    for j in range(len(found)):
-        best, nearest = order[bounds[j]], math.inf
-        for i in range(bounds[j], bounds[j + 1]):
-            if square[order[i]] < nearest:
-                nearest, best = square[order[i]], order[i]
-        d, nx, ny, chi, points = measure_at(
-            ranges, hit, directions, first, step, last, full_circle, beams[best], rx, ry, window
-        )
-        found[j, 0], found[j, 1], found[j, 2], found[j, 3], found[j, 4] = d, nx, ny, chi, points
-    return found
-
-
-@njit(cache=True, error_model="numpy")
 def readings(  # pragma: no cover - compiled
     ranges: np.ndarray,
     hit: np.ndarray,
@@ -906,15 +863,19 @@ def readings(  # pragma: no cover - compiled
     px: float,
     py: float,
 ) -> np.ndarray:
-    """Each obstacle's reading in the base frame ``F_M``, a row each.
+    """Each obstacle's reading in the base frame ``F_M``, a row each, from the cleaned scan.
 
-    :func:`measure_runs` on the scan without the echoes :func:`clean` leaves out, each row
-    ``(d, nx, ny, chi, n_points, alpha, side, tx, ty, qx, qy)``: the normal ``n`` turned from
-    the laser frame into ``F_M`` by the mount's yaw (``cos_yaw``, ``sin_yaw``); the tangent
-    ``tau``, the normal turned by +90 deg and reversed where that puts ``alpha = atan2(tau)``
-    outside ``[-pi/2, pi/2]`` (Remark 1), ``side`` -1 then, else +1; the closest point
-    ``Q = P - d n`` from the reference ``P = (px, py)`` in ``F_M`` (``(rx, ry)`` in the laser
-    frame).
+    The scan without the echoes :func:`clean` leaves out (``min_echoes`` above 1). ``every``:
+    one obstacle per run of :func:`runs` (so no fit straddles two obstacles), in the runs' order;
+    else the one whose echo is the nearest to the reference (one row). The echo nearest to ``P``:
+    ``|r u - P|^2 = r (r - 2 u . P) + |P|^2``; its obstacle measured by :func:`measure_at`.
+
+    Each row ``(d, nx, ny, chi, n_points, alpha, side, tx, ty, qx, qy)``: the normal ``n``
+    turned from the laser frame into ``F_M`` by the mount's yaw (``cos_yaw``, ``sin_yaw``); the
+    tangent ``tau``, the normal turned by +90 deg and reversed where that puts ``alpha =
+    atan2(tau)`` outside ``[-pi/2, pi/2]`` (Remark 1), ``side`` -1 then, else +1; the closest
+    point ``Q = P - d n`` from the reference ``P = (px, py)`` in ``F_M`` (``(rx, ry)`` in the
+    laser frame).
     """
     if min_echoes > 1:  # the scan without the echoes that are no obstacle
         dropped = clean(
@@ -924,20 +885,33 @@ def readings(  # pragma: no cover - compiled
             ranges, hit = ranges.copy(), hit.copy()
             ranges[dropped] = max_range
             hit[dropped] = False
-    found = measure_runs(
-        ranges, hit, directions, first, step, last, full_circle, rx, ry, window, every,
-        missing_beams,
-    )  # fmt: skip
-    rows = np.empty((len(found), 11))
-    for j in range(len(found)):
-        d, lx, ly = found[j, 0], found[j, 1], found[j, 2]
+    beams = np.flatnonzero(hit)
+    n = len(beams)
+    square = np.empty(n)
+    for i in range(n):  # u . P as numpy's matrix-vector product rounds it (one beam: a dot)
+        b = beams[i]
+        r = ranges[b]
+        ux, uy = directions[b, 0], directions[b, 1]
+        along = ux * rx + uy * ry if n == 1 else fma(ux, rx, uy * ry)
+        square[i] = r * (r - 2.0 * along)
+    if every:
+        order, bounds = runs(ranges, directions, beams, full_circle, window, missing_beams)
+    else:
+        order, bounds = np.arange(n), np.array([0, n])
+    rows = np.empty((len(bounds) - 1 if n else 0, 11))
+    for j in range(len(rows)):
+        best, nearest = order[bounds[j]], math.inf
+        for i in range(bounds[j], bounds[j + 1]):
+            if square[order[i]] < nearest:
+                nearest, best = square[order[i]], order[i]
+        d, lx, ly, chi, points = measure_at(
+            ranges, hit, directions, first, step, last, full_circle, beams[best], rx, ry, window
+        )
         nx, ny = cos_yaw * lx - sin_yaw * ly, sin_yaw * lx + cos_yaw * ly
         tx, ty, side = -ny, nx, 1.0
         if abs(math.atan2(ty, tx)) > 0.5 * math.pi:
             tx, ty, side = -tx, -ty, -1.0
-        rows[j, 0], rows[j, 1], rows[j, 2], rows[j, 3], rows[j, 4] = (
-            d, nx, ny, found[j, 3], found[j, 4]
-        )  # fmt: skip
+        rows[j, 0], rows[j, 1], rows[j, 2], rows[j, 3], rows[j, 4] = d, nx, ny, chi, points
         rows[j, 5], rows[j, 6], rows[j, 7], rows[j, 8] = math.atan2(ty, tx), side, tx, ty
         rows[j, 9], rows[j, 10] = px - d * nx, py - d * ny
     return rows
@@ -1051,9 +1025,9 @@ def compile_all() -> None:
     circle_clearances(0.0, 0.0, 0.0, circles, square, edges, np.einsum("ij,ij->i", edges, edges))
     box_clearances(0.0, 0.0, 0.0, circles, np.array([-0.3, 0.3, -0.3, 0.3]))
     for boxed in (True, False):
-        least_clearance(
+        clearances(
             0.0, 0.0, 0.0, circles, np.array([-0.3, 0.3, -0.3, 0.3]), boxed, square, edges,
-            np.einsum("ij,ij->i", edges, edges),
+            np.einsum("ij,ij->i", edges, edges), np.empty(1),
         )  # fmt: skip
     pose = np.eye(4)
     project(

@@ -101,9 +101,13 @@ class Footprint:
     _box_array: FloatArray = field(init=False, repr=False, compare=False)
     _edges: FloatArray = field(init=False, repr=False, compare=False)
     _edge_norms: FloatArray = field(init=False, repr=False, compare=False)
-    _circle_rows: dict[tuple[int, ...], tuple[tuple[Obstacle, ...], list[Circle], FloatArray]] = (
-        field(init=False, repr=False, compare=False, default_factory=dict)
+    _outline: tuple[FloatArray, bool, FloatArray, FloatArray, FloatArray] = field(
+        init=False, repr=False, compare=False
     )
+    """The outline as the compiled clearances take it (``servoqp.sensors._kernels.clearances``)."""
+    _circle_rows: dict[
+        tuple[int, ...], tuple[tuple[Obstacle, ...], list[Circle], FloatArray, FloatArray]
+    ] = field(init=False, repr=False, compare=False, default_factory=dict)
 
     def __post_init__(self) -> None:
         v = np.asarray(self.vertices, dtype=np.float64)
@@ -120,6 +124,8 @@ class Footprint:
         edges = np.roll(v, -1, axis=0) - v  # for a circle's distance, in F_M
         object.__setattr__(self, "_edges", edges)
         object.__setattr__(self, "_edge_norms", np.einsum("ij,ij->i", edges, edges))
+        outline = (self._box_array, box is not None, v, edges, self._edge_norms)
+        object.__setattr__(self, "_outline", outline)
 
     @classmethod
     def rectangle(cls, x_min: float, x_max: float, half_width: float) -> Footprint:
@@ -148,25 +154,24 @@ class Footprint:
         The circles in one compiled pass: for a rectangle, each as :meth:`clearance` computes
         it; for another outline, two or more as one matrix product (one as :meth:`clearance`).
         """
-        circles, rows = self._circles(obstacles)
+        circles, rows, values = self._circles(obstacles)
         if not circles or (self._box is None and len(circles) < 2):
             return min(self.clearance(x, y, theta, o) for o in obstacles)
+        least = float(_kernels.clearances(x, y, theta, rows, *self._outline, values))
         if len(circles) == len(obstacles):  # one compiled call, the least handed back
-            return float(
-                _kernels.least_clearance(
-                    x, y, theta, rows, self._box_array, self._box is not None, self.vertices,
-                    self._edges, self._edge_norms,
-                )
-            )  # fmt: skip
-        values: list[float] = self._circle_clearances(x, y, theta, rows).tolist()
-        each = iter(values)  # the obstacles' order: Python's min keeps the first of equals
+            return least
+        each = iter(
+            values.tolist()
+        )  # the obstacles' order: Python's min keeps the first of equals
         return min(next(each) if isinstance(o, Circle) else self.clearance(x, y, theta, o)
                    for o in obstacles)  # fmt: skip
 
-    def _circles(self, obstacles: Sequence[Obstacle]) -> tuple[list[Circle], FloatArray]:
-        """The circles among ``obstacles`` and their rows ``(cx, cy, radius)``, kept per list.
+    def _circles(
+        self, obstacles: Sequence[Obstacle]
+    ) -> tuple[list[Circle], FloatArray, FloatArray]:
+        """The circles among ``obstacles``, their rows ``(cx, cy, radius)``, their clearances.
 
-        (The obstacles held with their rows: their ids stay theirs.)
+        Kept per list (the obstacles held with their rows: their ids stay theirs).
         """
         key = tuple(map(id, obstacles))
         held = self._circle_rows.get(key)
@@ -174,18 +179,9 @@ class Footprint:
             circles = [o for o in obstacles if isinstance(o, Circle)]
             rows = np.array([(*o.center.tolist(), o.radius) for o in circles]).reshape(-1, 3)
             self._circle_rows.clear()  # one list of obstacles at a time
-            held = self._circle_rows[key] = (tuple(obstacles), circles, rows)
-        return held[1], held[2]
-
-    def _circle_clearances(self, x: float, y: float, theta: float, rows: FloatArray) -> FloatArray:
-        """Each circle's distance to the outline: its centre in ``F_M`` against the outline."""
-        if self._box is not None:
-            return np.asarray(_kernels.box_clearances(x, y, theta, rows, self._box_array))
-        return np.asarray(
-            _kernels.circle_clearances(
-                x, y, theta, rows, self.vertices, self._edges, self._edge_norms
-            )
-        )
+            held = (tuple(obstacles), circles, rows, np.empty(len(circles)))
+            self._circle_rows[key] = held
+        return held[1], held[2], held[3]
 
     def clearance(self, x: float, y: float, theta: float, obstacle: Obstacle) -> float:
         """Distance from the footprint to ``obstacle``, m; ``<= 0`` when they touch or overlap.
@@ -195,7 +191,8 @@ class Footprint:
         :func:`servoqp.sensors._kernels.box_clearances` and ``circle_clearances``).
         """
         if isinstance(obstacle, Circle):
-            return float(self._circle_clearances(x, y, theta, self._circles([obstacle])[1])[0])
+            _, rows, values = self._circles([obstacle])
+            return float(_kernels.clearances(x, y, theta, rows, *self._outline, values))
         corners = self.in_world(x, y, theta)
         outline = ConvexPolygon(corners)
         if not _separated(corners, obstacle.vertices):
